@@ -1,0 +1,3 @@
+from vastpath.cli import main
+
+main()

@@ -1,0 +1,39 @@
+"""The ``vastpath`` command. Each sub-command lives in its own module and registers on ``app``."""
+
+import sys
+
+import typer
+from rich.console import Console
+
+from vastpath.errors import InputError
+
+app = typer.Typer(
+    name="vastpath",
+    help="Two-layer UAV route planning over vast airspace.",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+)
+console = Console(stderr=True)
+
+# Sub-command modules register themselves on ``app`` when imported.
+from vastpath.cli import scenario_cmd  # noqa: E402, F401
+
+
+def main() -> None:
+    """Entry point: bad input prints one line ``error: field: problem`` and exits with 2."""
+    try:
+        app(standalone_mode=False)
+    except InputError as err:
+        console.print(f"[bold red]error:[/] {err}", highlight=False, soft_wrap=True)
+        sys.exit(2)
+    except (typer.Abort, KeyboardInterrupt):
+        console.print("aborted")
+        sys.exit(130)
+    except typer.Exit as err:
+        sys.exit(err.exit_code)
+    except Exception as err:
+        if hasattr(err, "show") and hasattr(err, "exit_code"):  # click's usage errors: exit 2
+            err.show()
+            sys.exit(err.exit_code)
+        raise

@@ -1,0 +1,359 @@
+"""Scenario model: a validated TOML file that fixes airspace, environment, map and planners.
+
+Every field is checked by pydantic; a bad value raises :class:`vastpath.errors.InputError`
+naming the field (``airspace.start_km``) and the problem, in one line.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import tomli_w
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from vastpath.errors import InputError
+
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Fraction = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
+Point2 = tuple[Finite, Finite]
+
+
+class Strict(BaseModel):
+    """Base for every section: unknown fields are errors, floats must be finite."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+# --------------------------------------------------------------------------- airspace
+
+
+class Airspace(Strict):
+    """Target-centred airspace; local frame x east, y north, km (target at the origin).
+
+    ``target_latlon`` geo-references the frame (azimuthal equidistant, centred on the target);
+    ``start_latlon`` may then replace ``start_km``. ``radius_km`` defaults to the start distance.
+    """
+
+    start_km: Point2 | None = None
+    target_latlon: Point2 | None = None
+    start_latlon: Point2 | None = None
+    radius_km: Positive | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> Airspace:
+        if self.start_km is None and self.start_latlon is None:
+            raise ValueError("start_km (or start_latlon with target_latlon) is required")
+        if self.start_latlon is not None and self.target_latlon is None:
+            raise ValueError("start_latlon needs target_latlon")
+        for name in ("target_latlon", "start_latlon"):
+            ll = getattr(self, name)
+            if ll is not None and not (-90 <= ll[0] <= 90 and -180 <= ll[1] <= 180):
+                raise ValueError(f"{name} {ll} is not a (lat, lon) in degrees")
+        if self.start_km is not None:
+            d = math.hypot(*self.start_km)
+            if d == 0:
+                raise ValueError("start_km is on the target")
+            if self.radius_km is not None and d > self.radius_km:
+                raise ValueError(
+                    f"start_km is {d:.1f} km from the target, outside radius_km {self.radius_km}"
+                )
+        return self
+
+
+# --------------------------------------------------------------------------- environment
+
+
+class Feature(Strict):
+    """A planted feature: a smooth arc-shaped band at ``range_km`` around ``bearing_deg``.
+
+    ``value`` is the field's value at the feature's core (a peak for elevation and wind, a
+    minimum for visibility). Bearing is clockwise from north, degrees.
+    """
+
+    range_km: NonNegative
+    bearing_deg: Finite
+    arc_deg: Annotated[float, Field(gt=0, le=360)] = 360.0
+    width_km: Positive = 20.0
+    value: Finite
+
+
+class SyntheticField(Strict):
+    """Seeded synthetic field: spatially correlated background plus planted features."""
+
+    source: Literal["synthetic"] = "synthetic"
+    seed: int = 0
+    mean: Finite
+    std: NonNegative
+    correlation_km: Positive = 50.0
+    min: Finite | None = None
+    max: Finite | None = None
+    features: list[Feature] = Field(default_factory=list)
+
+
+class RasterField(Strict):
+    """A field read from a file (GeoTIFF DEM, NetCDF or GRIB weather)."""
+
+    source: Literal["file"] = "file"
+    path: Path
+    variable: str | None = None
+    u_variable: str | None = None
+    v_variable: str | None = None
+    units: str | None = None
+
+
+FieldSource = Annotated[SyntheticField | RasterField, Field(discriminator="source")]
+
+
+class Environment(Strict):
+    """Terrain elevation (m), visibility (km) and wind speed (m/s) on a regular grid."""
+
+    resolution_km: Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)] = 1.5
+    elevation: FieldSource
+    visibility: FieldSource
+    wind: FieldSource
+
+
+class Obstacles(Strict):
+    """Obstacle-factor thresholds: a cell is an obstacle above / below these (Sec. 3.2.1)."""
+
+    elevation_m: Annotated[float, Field(gt=0, le=9000, allow_inf_nan=False)] = 5200.0
+    visibility_km: Annotated[float, Field(ge=0, le=100, allow_inf_nan=False)] = 0.8
+    wind_ms: Annotated[float, Field(gt=0, le=150, allow_inf_nan=False)] = 25.0
+
+
+# --------------------------------------------------------------------------- layer 1 map
+
+
+class Decomposition(Strict):
+    """Adaptive ring decomposition (Sec. 3.2.1).
+
+    ``sectors`` lists sector counts from the innermost ring outward; the last count repeats
+    for all further rings. Ring boundaries closer than ``min_ring_km`` merge; rings wider than
+    ``max_ring_km`` split.
+    """
+
+    sectors: list[Annotated[int, Field(ge=1, le=1024)]] = Field(
+        default_factory=lambda: [8, 16, 32], min_length=1
+    )
+    min_ring_km: Positive = 60.0
+    max_ring_km: Positive = 200.0
+
+    @model_validator(mode="after")
+    def _check(self) -> Decomposition:
+        if self.max_ring_km < self.min_ring_km:
+            raise ValueError("max_ring_km is smaller than min_ring_km")
+        for inner, outer in itertools.pairwise(self.sectors):
+            if outer not in (inner, 2 * inner):
+                raise ValueError(
+                    f"sectors {self.sectors}: each ring must keep or double the count "
+                    "of the ring inside it (Eq. 11)"
+                )
+        return self
+
+
+def _increasing(name: str, edges: list[float]) -> None:
+    if any(b <= a for a, b in itertools.pairwise(edges)):
+        raise ValueError(f"{name} must be strictly increasing, got {edges}")
+
+
+class Probability(Strict):
+    """Table 1 grades and Eq. 12 weights.
+
+    Edges split each factor into four classes; ``grades`` are the class values from the best
+    class to the worst (elevation and wind: low is good; visibility: high is good).
+    """
+
+    grading: Literal["crisp", "fuzzy"] = "crisp"
+    elevation_edges_m: list[Finite] = Field(default_factory=lambda: [600.0, 2700.0, 4800.0])
+    visibility_edges_km: list[Finite] = Field(default_factory=lambda: [1.5, 2.5, 6.0])
+    wind_edges_ms: list[Finite] = Field(default_factory=lambda: [1.5, 10.0, 20.0])
+    grades: list[Fraction] = Field(default_factory=lambda: [0.8, 0.6, 0.4, 0.2])
+    weights: tuple[NonNegative, NonNegative, NonNegative] = (0.4, 0.3, 0.3)
+    blocked_below: Fraction = 0.0
+
+    @model_validator(mode="after")
+    def _check(self) -> Probability:
+        for name in ("elevation_edges_m", "visibility_edges_km", "wind_edges_ms"):
+            edges = getattr(self, name)
+            if len(edges) != 3:
+                raise ValueError(f"{name} needs 3 edges (4 classes), got {len(edges)}")
+            _increasing(name, edges)
+        if len(self.grades) != 4:
+            raise ValueError(f"grades needs 4 values, got {len(self.grades)}")
+        if not math.isclose(sum(self.weights), 1.0, abs_tol=1e-9):
+            raise ValueError(f"weights must sum to 1, got {sum(self.weights)}")
+        return self
+
+
+# --------------------------------------------------------------------------- UAV and planners
+
+
+class UAV(Strict):
+    """UAV limits: altitude band above ground (Eq. 28), pitch (Eq. 26), yaw (Eq. 27), S (Eq. 25)."""
+
+    altitude_min_m: NonNegative = 200.0
+    altitude_max_m: Positive = 3000.0
+    ceiling_m: Positive = 9000.0
+    max_pitch_deg: Annotated[float, Field(gt=0, lt=90)] = 30.0
+    max_yaw_deg: Annotated[float, Field(gt=0, le=180)] = 60.0
+    safety_distance_m: Positive = 800.0
+
+    @model_validator(mode="after")
+    def _check(self) -> UAV:
+        if self.altitude_max_m <= self.altitude_min_m:
+            raise ValueError("altitude_max_m must exceed altitude_min_m")
+        return self
+
+
+class HeadingPlanner(Strict):
+    """Layer-1 heading planner settings (Sec. 3.3, defaults of Sec. 4.1)."""
+
+    method: str = "iaco"
+    ants: Annotated[int, Field(ge=1)] = 50
+    iterations: Annotated[int, Field(ge=1)] = 100
+    alpha: NonNegative = 2.0
+    beta: NonNegative = 5.0
+    rho: Annotated[float, Field(gt=0, lt=1)] = 0.3
+    q: Positive = 20.0
+    tau0: Positive = 1.0
+    tau_min: Positive = 1e-3
+    objective_weights: tuple[NonNegative, NonNegative, NonNegative] = (0.3, 0.4, 0.3)
+    heuristic_weights: tuple[NonNegative, NonNegative] = (0.5, 0.5)
+    theta_max_rad: Positive = 2 * math.pi
+    delta_km: Positive = 1.0
+
+    @model_validator(mode="after")
+    def _check(self) -> HeadingPlanner:
+        for name in ("objective_weights", "heuristic_weights"):
+            w = getattr(self, name)
+            if not math.isclose(sum(w), 1.0, abs_tol=1e-9):
+                raise ValueError(f"{name} must sum to 1, got {sum(w)}")
+        return self
+
+
+class PathPlanner(Strict):
+    """Layer-2 path optimiser settings (Eq. 20-28, Sec. 3.4)."""
+
+    method: str = "amdbo"
+    waypoints_per_ring: Annotated[int, Field(ge=1, le=20)] = 2
+    waypoints_direct: Annotated[int, Field(ge=1, le=200)] = 12
+    population: Annotated[int, Field(ge=4)] = 30
+    iterations: Annotated[int, Field(ge=1)] = 300
+    weights: tuple[NonNegative, NonNegative, NonNegative] = (0.4, 0.3, 0.3)
+    scale_smoothness: NonNegative = 100.0
+    scale_safety: NonNegative = 100.0
+    penalty: NonNegative = 1e4
+
+
+class Planner(Strict):
+    """Planner settings for both layers and the run's seed."""
+
+    seed: int = 0
+    heading: HeadingPlanner = Field(default_factory=HeadingPlanner)
+    path: PathPlanner = Field(default_factory=PathPlanner)
+
+
+# --------------------------------------------------------------------------- scenario
+
+
+class Scenario(Strict):
+    """A whole planning scenario."""
+
+    name: str = "scenario"
+    description: str = ""
+    airspace: Airspace
+    environment: Environment
+    obstacles: Obstacles = Field(default_factory=Obstacles)
+    decomposition: Decomposition = Field(default_factory=Decomposition)
+    probability: Probability = Field(default_factory=Probability)
+    uav: UAV = Field(default_factory=UAV)
+    planner: Planner = Field(default_factory=Planner)
+
+    def to_toml(self) -> str:
+        """The scenario as TOML text that :func:`loads` reads back to an equal scenario."""
+        return tomli_w.dumps(self.model_dump(mode="json", exclude_none=True))
+
+
+def _field_name(loc: tuple[Any, ...]) -> str:
+    parts = [str(p) for p in loc if not (isinstance(p, str) and p in ("synthetic", "file"))]
+    name = ""
+    for p in parts:
+        name += f"[{p}]" if p.isdigit() else (f".{p}" if name else p)
+    return name or "scenario"
+
+
+def _raise_validation(err: ValidationError) -> None:
+    first = err.errors()[0]
+    msg = first["msg"].removeprefix("Value error, ")
+    if first["type"] == "missing":
+        msg = "required field is missing"
+    elif first["type"] == "extra_forbidden":
+        msg = "unknown field"
+    raise InputError(_field_name(first["loc"]), msg) from None
+
+
+def from_dict(data: dict[str, Any]) -> Scenario:
+    """Validate a parsed scenario; InputError names the first bad field."""
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as err:
+        _raise_validation(err)
+        raise  # unreachable
+
+
+def loads(text: str, source: str = "scenario") -> Scenario:
+    """Parse and validate TOML text."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(source, f"is not valid TOML ({err})") from None
+    return from_dict(data)
+
+
+def load(path: str | Path) -> Scenario:
+    """Read a scenario file; relative raster paths are taken relative to the file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(str(path), f"cannot be read ({err.__class__.__name__}: {err})") from None
+    scenario = loads(text, source=str(path))
+    for name in ("elevation", "visibility", "wind"):
+        src = getattr(scenario.environment, name)
+        if isinstance(src, RasterField) and not src.path.is_absolute():
+            src.path = (p.parent / src.path).resolve()
+    return scenario
+
+
+def builtin_names() -> list[str]:
+    """Names of the scenarios shipped with vastpath."""
+    folder = resources.files("vastpath") / "scenarios"
+    return sorted(
+        f.name.removesuffix(".toml") for f in folder.iterdir() if f.name.endswith(".toml")
+    )
+
+
+def builtin(name: str) -> Scenario:
+    """A built-in scenario by name (``paper``, ``m1``, ``m2``)."""
+    if name not in builtin_names():
+        raise InputError(
+            "scenario", f"no built-in scenario {name!r} (known: {', '.join(builtin_names())})"
+        )
+    text = (resources.files("vastpath") / "scenarios" / f"{name}.toml").read_text(encoding="utf-8")
+    return loads(text, source=f"scenario {name}")
+
+
+def resolve(name_or_path: str | None) -> Scenario:
+    """A built-in name, a TOML path, or None for the default ``paper`` scenario."""
+    if name_or_path is None:
+        return builtin("paper")
+    if name_or_path in builtin_names():
+        return builtin(name_or_path)
+    return load(name_or_path)
