@@ -1,0 +1,118 @@
+"""Scenario validation: every bad input gives one line naming the field, through the CLI too."""
+
+import subprocess
+import sys
+import tomllib
+
+import pytest
+
+from vastpath import scenario as sc
+from vastpath.errors import InputError
+
+
+def paper_dict() -> dict:
+    return tomllib.loads(sc.builtin("paper").to_toml())
+
+
+def test_builtins_round_trip_through_toml():
+    for name in sc.builtin_names():
+        s = sc.builtin(name)
+        assert sc.loads(s.to_toml()) == s
+
+
+def test_default_is_paper():
+    assert sc.resolve(None).name == "paper"
+    assert sc.resolve(None).airspace.start_km == (-674.0, 156.0)
+
+
+def _mutated(path: tuple, value) -> dict:
+    data = paper_dict()
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    if value is KeyError:
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    return data
+
+
+BAD = [
+    (("airspace",), KeyError, "airspace", "missing"),
+    (("environment", "resolution_km"), KeyError, None, None),  # has a default: valid
+    (("airspace", "start_km"), [0.0, 0.0], "airspace", "on the target"),
+    (("airspace", "start_km"), [900.0, 0.0], "airspace", "outside radius_km"),
+    (("airspace", "radius_km"), -5.0, "airspace.radius_km", "greater than 0"),
+    (("airspace", "radius_km"), "far", "airspace.radius_km", "valid number"),
+    (("airspace", "start_km"), [float("nan"), 1.0], "airspace.start_km[0]", "finite"),
+    (("obstacles", "elevation_m"), 20000.0, "obstacles.elevation_m", "less than or equal"),
+    (("obstacles", "visibility_km"), -1.0, "obstacles.visibility_km", "greater than or equal"),
+    (("uav", "altitude_max_m"), 10.0, "uav", "altitude_max_m"),
+    (("decomposition", "sectors"), [8, 12], "decomposition", "double"),
+    (("probability", "weights"), [0.5, 0.5, 0.5], "probability", "sum to 1"),
+    (("environment", "elevation", "mean"), KeyError, "environment.elevation.mean", "missing"),
+    (("environment", "elevation", "colour"), "red", "environment.elevation.colour", "unknown"),
+    (("bogus",), 1, "bogus", "unknown field"),
+]
+
+
+@pytest.mark.parametrize(("path", "value", "field", "words"), BAD)
+def test_invalid_scenarios_name_the_field(path, value, field, words):
+    data = _mutated(path, value)
+    if field is None:
+        sc.from_dict(data)
+        return
+    with pytest.raises(InputError) as info:
+        sc.from_dict(data)
+    assert info.value.field == field
+    assert words in info.value.problem
+    assert "\n" not in str(info.value)
+
+
+def test_unreadable_and_invalid_toml(tmp_path):
+    with pytest.raises(InputError, match="cannot be read"):
+        sc.load(tmp_path / "missing.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("airspace = [", encoding="utf-8")
+    with pytest.raises(InputError, match="not valid TOML"):
+        sc.load(bad)
+
+
+def test_relative_raster_paths_resolve_against_the_file(tmp_path):
+    data = paper_dict()
+    data["environment"]["elevation"] = {"source": "file", "path": "dem.tif"}
+    import tomli_w
+
+    f = tmp_path / "s.toml"
+    f.write_text(tomli_w.dumps(data), encoding="utf-8")
+    assert sc.load(f).environment.elevation.path == tmp_path / "dem.tif"
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "vastpath", *args], capture_output=True, text=True, timeout=60
+    )
+
+
+@pytest.mark.parametrize(("path", "value", "field", "words"), [b for b in BAD if b[2]])
+def test_cli_reports_invalid_scenarios_in_one_line_with_exit_2(tmp_path, path, value, field, words):
+    import tomli_w
+
+    data = _mutated(path, value)
+    f = tmp_path / "s.toml"
+    f.write_text(tomli_w.dumps(data), encoding="utf-8")
+    proc = run_cli("scenario", "check", str(f))
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith(f"error: {field}")
+    assert "Traceback" not in proc.stderr
+
+
+def test_cli_show_and_list():
+    proc = run_cli("scenario", "show", "m1")
+    assert proc.returncode == 0
+    assert sc.loads(proc.stdout) == sc.builtin("m1")
+    listed = run_cli("scenario", "list")
+    assert all(name in listed.stdout for name in sc.builtin_names())
+    assert run_cli("scenario", "show", "nope").returncode == 2
