@@ -1,0 +1,17 @@
+"""Paper tables and figures as experiments: seeded runs, a resumable store, executors.
+
+Importing this package registers every experiment module listed in ``MODULES`` in
+:data:`EXPERIMENTS`. A new experiment module adds its name to that list.
+"""
+
+import importlib
+
+from vastpath.experiments.experiment import EXPERIMENTS, Experiment, Settings, register
+from vastpath.experiments.runner import run_experiment
+
+MODULES: list[str] = []
+
+for _module in MODULES:
+    importlib.import_module(f"{__name__}.{_module}")
+
+__all__ = ["EXPERIMENTS", "MODULES", "Experiment", "Settings", "register", "run_experiment"]

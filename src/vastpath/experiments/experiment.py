@@ -1,0 +1,121 @@
+"""What an experiment is: settings, run specs with stable keys and seeds, and the registry.
+
+An experiment is a set of independent runs. Its module declares
+
+- ``runs(settings) -> list[spec]``: small frozen dataclasses of str/int fields (picklable);
+- ``execute(spec, settings, seed) -> dict``: a module-level function doing one run, returning a
+  JSON-serialisable record;
+- ``summarize(settings, results, out) -> list[Path]``: writes the table or figure from all
+  ``(spec, record)`` pairs, in the order ``runs`` declared them.
+
+A run's seed depends only on its store namespace, its key and the base seed, never on the
+order of the runs or on how many there are.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from vastpath.errors import InputError
+from vastpath.registry import Registry
+
+Budget = Literal["iterations", "evals"]
+BUDGETS: tuple[Budget, ...] = ("iterations", "evals")
+Record = dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Options shared by every experiment; all but ``runs`` change what a run computes."""
+
+    runs: int
+    iters: int
+    budget: Budget = "iterations"
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("runs", "iters"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or value < 1:
+                raise InputError(name, f"must be a positive integer, got {value!r}")
+        if self.budget not in BUDGETS:
+            raise InputError("budget", f"must be one of {', '.join(BUDGETS)}, got {self.budget!r}")
+        if not isinstance(self.seed, int) or self.seed < 0:
+            raise InputError("seed", f"must be a non-negative integer, got {self.seed!r}")
+
+    def identity(self) -> str:
+        """JSON of the settings a record depends on (``runs`` only says how many there are)."""
+        return json.dumps({"iters": self.iters, "budget": self.budget, "seed": self.seed})
+
+    def fingerprint(self) -> str:
+        """Short hash of :meth:`identity`: the settings part of a stored run's key."""
+        return hashlib.sha256(self.identity().encode()).hexdigest()[:16]
+
+
+def run_key(spec: Any) -> str:
+    """Stable text key of a run spec: ``field=value`` pairs joined by ``/``."""
+    return "/".join(f"{f.name}={getattr(spec, f.name)}" for f in dataclasses.fields(spec))
+
+
+def run_seed(base_seed: int, namespace: str, key: str) -> np.random.SeedSequence:
+    """Seed of one run: ``SeedSequence(base_seed)`` with a spawn key hashed from the run's key."""
+    digest = hashlib.sha256(f"{namespace}\0{key}".encode()).digest()
+    words = tuple(int.from_bytes(digest[i : i + 4], "little") for i in range(0, 16, 4))
+    return np.random.SeedSequence(base_seed, spawn_key=words)
+
+
+Execute = Callable[[Any, Settings, np.random.SeedSequence], Record]
+Summarize = Callable[[Settings, Sequence[tuple[Any, Record]], Path], list[Path]]
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """One paper table or figure, as runs plus a summary.
+
+    ``store`` names the namespace of the stored runs: experiments that declare the same runs
+    with the same ``store`` and ``execute`` share them (Fig. 10 reuses Table 4's runs).
+    """
+
+    name: str
+    description: str
+    runs: Callable[[Settings], list[Any]]
+    execute: Execute
+    summarize: Summarize
+    default_runs: int = 30
+    default_iters: int = 500
+    store: str = ""
+
+    @property
+    def namespace(self) -> str:
+        return self.store or self.name
+
+    def settings(
+        self,
+        runs: int | None = None,
+        iters: int | None = None,
+        budget: Budget = "iterations",
+        seed: int = 0,
+    ) -> Settings:
+        """Settings with this experiment's defaults for the options left as ``None``."""
+        return Settings(
+            runs=self.default_runs if runs is None else runs,
+            iters=self.default_iters if iters is None else iters,
+            budget=budget,
+            seed=seed,
+        )
+
+
+EXPERIMENTS: Registry[Experiment] = Registry("experiment")
+
+
+def register(experiment: Experiment) -> Experiment:
+    """File ``experiment`` under its name (a second one with the same name is an error)."""
+    return EXPERIMENTS.register(experiment.name)(experiment)

@@ -1,0 +1,187 @@
+"""The experiment runner: seeds, the resumable store, and executors that agree bit for bit."""
+
+from __future__ import annotations
+
+import os
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from exp_toy import ToyRun, executions, toy
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from vastpath.errors import InputError
+from vastpath.experiments import Settings, run_experiment
+from vastpath.experiments.executors import (
+    DaskExecutor,
+    ProcessExecutor,
+    SerialExecutor,
+    make_executor,
+)
+from vastpath.experiments.experiment import run_key, run_seed
+from vastpath.experiments.runner import chunk_size
+from vastpath.experiments.store import FILENAME, ResultStore
+
+HERE = Path(__file__).parent
+
+
+def stored(out: Path, experiment, s: Settings) -> dict[str, str]:
+    """Stored record JSON by run key."""
+    with ResultStore(out, experiment.namespace, s) as store:
+        keys = sorted(store.done_keys())
+        return dict(zip(keys, store.records(keys), strict=True))
+
+
+@given(st.lists(st.integers(0, 50), min_size=1, max_size=20, unique=True), st.randoms())
+@settings(max_examples=30, deadline=None)
+def test_a_runs_seed_depends_only_on_its_key(indices, random):
+    keys = [run_key(ToyRun("a", i)) for i in indices]
+    shuffled = random.sample(keys, len(keys))
+    first = {k: run_seed(7, "toy", k).generate_state(4).tolist() for k in keys}
+    again = {k: run_seed(7, "toy", k).generate_state(4).tolist() for k in shuffled}
+    assert first == again
+    assert len({tuple(v) for v in first.values()}) == len(keys)
+
+
+def test_seed_changes_with_base_seed_and_namespace():
+    key = run_key(ToyRun("a", 0))
+    states = {
+        tuple(run_seed(s, ns, key).generate_state(4)) for s in (0, 1) for ns in ("toy", "other")
+    }
+    assert len(states) == 4
+    assert key == "group=a/index=0"
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"runs": 0}, "runs"),
+        ({"iters": -3}, "iters"),
+        ({"budget": "x"}, "budget"),
+        ({"seed": -1}, "seed"),
+    ],
+)
+def test_bad_settings_are_input_errors(kwargs, field):
+    with pytest.raises(InputError) as err:
+        Settings(**{"runs": 2, "iters": 5, **kwargs})
+    assert err.value.field == field
+
+
+def test_bad_executor_options_are_input_errors():
+    with pytest.raises(InputError, match="executor"):
+        make_executor("threads")
+    with pytest.raises(InputError, match="scheduler"):
+        make_executor("process", scheduler="tcp://127.0.0.1:8786")
+
+
+def test_rerun_recomputes_nothing_and_settings_never_mix(tmp_path):
+    log = tmp_path / "log"
+    exp = toy(log=str(log))
+    small = exp.settings(runs=2)
+    run_experiment(exp, small, tmp_path, SerialExecutor(), progress=False)
+    assert len(executions(log)) == 4
+    run_experiment(exp, small, tmp_path, SerialExecutor(), progress=False)
+    assert len(executions(log)) == 4  # nothing recomputed
+    run_experiment(exp, exp.settings(runs=3), tmp_path, SerialExecutor(), progress=False)
+    assert executions(log)[4:] == ["group=a/index=2", "group=b/index=2"]  # only the new runs
+    other = exp.settings(runs=2, iters=9)
+    run_experiment(exp, other, tmp_path, SerialExecutor(), progress=False)
+    assert len(executions(log)) == 10  # new settings: all runs again, stored apart
+    assert len(stored(tmp_path, exp, small)) == 6
+    assert all(len(r["history"]) == 9 for r in stored(tmp_path, exp, other).values())
+    assert all(len(r["history"]) == 8 for r in stored(tmp_path, exp, small).values())
+
+
+def test_seeded_records_are_reproducible_and_differ_between_runs(tmp_path):
+    exp = toy()
+    s = exp.settings(runs=4)
+    run_experiment(exp, s, tmp_path / "one", SerialExecutor(), progress=False)
+    run_experiment(exp, s, tmp_path / "two", SerialExecutor(), progress=False)
+    one, two = stored(tmp_path / "one", exp, s), stored(tmp_path / "two", exp, s)
+    assert one == two
+    assert len({r["final"] for r in one.values()}) == len(one)
+    other_seed = stored_after(exp, exp.settings(runs=4, seed=1), tmp_path / "three")
+    assert not set(r["final"] for r in one.values()) & set(r["final"] for r in other_seed.values())
+
+
+def stored_after(exp, s, out):
+    run_experiment(exp, s, out, SerialExecutor(), progress=False)
+    return stored(out, exp, s)
+
+
+def test_process_executor_matches_serial_bit_for_bit(tmp_path):
+    exp = toy()
+    s = exp.settings(runs=20, iters=50)
+    serial = stored_after(exp, s, tmp_path / "serial")
+    run_experiment(exp, s, tmp_path / "process", ProcessExecutor(2), progress=False)
+    assert stored(tmp_path / "process", exp, s) == serial
+    assert (tmp_path / "serial/toy.csv").read_bytes() == (tmp_path / "process/toy.csv").read_bytes()
+
+
+def test_dask_local_cluster_matches_serial_bit_for_bit(tmp_path):
+    exp = toy()
+    s = exp.settings(runs=5, iters=30)
+    serial = stored_after(exp, s, tmp_path / "serial")
+    dask = DaskExecutor(workers=2, processes=False)
+    run_experiment(exp, s, tmp_path / "dask", dask, progress=False)
+    assert stored(tmp_path / "dask", exp, s) == serial
+
+
+def test_chunks_are_bounded_and_single_worker_runs_one_at_a_time():
+    assert chunk_size(720, 1) == 1
+    assert chunk_size(720, 2) == 16
+    assert chunk_size(40, 2) == 2
+    assert chunk_size(1, 8) == 1
+
+
+def test_duplicate_runs_are_refused(tmp_path):
+    exp = toy()
+    twice = type(exp)(**{**exp.__dict__, "runs": lambda s: [ToyRun("a", 0)] * 2})
+    with pytest.raises(ValueError, match="twice"):
+        run_experiment(twice, exp.settings(), tmp_path, SerialExecutor(), progress=False)
+
+
+def test_killed_runner_resumes_without_losing_or_recomputing_runs(tmp_path):
+    runs, total = 30, 60
+    out, log1, log2 = tmp_path / "out", tmp_path / "log1", tmp_path / "log2"
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")]),
+    }
+    code = "import sys, exp_toy; exp_toy.main(sys.argv[1:])"
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, str(out), str(log1), str(runs)],
+        env=env,
+        start_new_session=True,
+    )
+    try:
+        rows = 0
+        deadline = time.monotonic() + 60
+        while rows < 10 and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.01)
+            if (out / FILENAME).exists():
+                try:
+                    with sqlite3.connect(out / FILENAME, timeout=5) as db:
+                        rows = db.execute("SELECT count(*) FROM runs").fetchone()[0]
+                except sqlite3.OperationalError:  # schema not created yet
+                    rows = 0
+        assert proc.poll() is None, "the runner finished before it could be killed"
+        os.killpg(proc.pid, 9)
+    finally:
+        proc.wait()
+    exp = toy(log=str(log2))
+    s = exp.settings(runs=runs)
+    before = set(stored(out, exp, s))
+    assert 10 <= len(before) < total
+    run_experiment(exp, s, out, SerialExecutor(), progress=False)
+    after_kill = executions(log2)
+    assert sorted(after_kill) == sorted(set(after_kill))  # each remaining run once
+    assert not before & set(after_kill)  # no stored run executed again
+    assert len(before) + len(after_kill) == total
+    run_experiment(exp, s, tmp_path / "whole", SerialExecutor(), progress=False)
+    assert (out / "toy.csv").read_bytes() == (tmp_path / "whole/toy.csv").read_bytes()
+    assert stored(out, exp, s) == stored(tmp_path / "whole", exp, s)
