@@ -17,7 +17,10 @@ app = typer.Typer(
 console = Console(stderr=True)
 
 # Sub-command modules register themselves on ``app`` when imported.
-from vastpath.cli import scenario_cmd  # noqa: E402, F401
+from vastpath.cli import (  # noqa: E402
+    experiment_cmd,  # noqa: F401
+    scenario_cmd,  # noqa: F401
+)
 
 
 def main() -> None:

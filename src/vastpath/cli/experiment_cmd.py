@@ -1,0 +1,71 @@
+"""``vastpath experiment``: run a paper table or figure, resumably, and list the experiments."""
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from vastpath.cli import app
+from vastpath.errors import InputError
+
+
+def _int_option(field: str, text: str | None) -> int | None:
+    """Parse an integer option here, so a bad value is a one-line InputError."""
+    if text is None:
+        return None
+    try:
+        return int(text)
+    except ValueError:
+        raise InputError(field, f"must be an integer, got {text!r}") from None
+
+
+@app.command("experiment")
+def experiment(
+    name: Annotated[str | None, typer.Argument(help="Experiment to run (see --list).")] = None,
+    runs: Annotated[
+        str | None, typer.Option(metavar="N", help="Independent runs (default: the paper's).")
+    ] = None,
+    iters: Annotated[
+        str | None, typer.Option(metavar="N", help="Iterations per run (default: the paper's).")
+    ] = None,
+    out: Annotated[Path, typer.Option(help="Folder for results.sqlite and the outputs.")] = Path(
+        "results"
+    ),
+    executor: Annotated[str | None, typer.Option(help="serial | process (default) | dask.")] = None,
+    scheduler: Annotated[
+        str | None, typer.Option(metavar="ADDRESS", help="Join this Dask scheduler.")
+    ] = None,
+    budget: Annotated[
+        str, typer.Option(help="iterations (as the paper) | evals (pop x iters evaluations).")
+    ] = "iterations",
+    seed: Annotated[str, typer.Option(metavar="N", help="Base seed of all runs.")] = "0",
+    list_all: Annotated[bool, typer.Option("--list", help="List the experiments.")] = False,
+) -> None:
+    """Run experiment NAME; finished runs are kept in OUT, so a rerun resumes where it stopped."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from vastpath.experiments import EXPERIMENTS, run_experiment
+    from vastpath.experiments.executors import make_executor
+
+    if list_all:
+        table = Table("name", "description", "runs", "iters")
+        for known in EXPERIMENTS:
+            exp = EXPERIMENTS.get(known)
+            table.add_row(known, exp.description, str(exp.default_runs), str(exp.default_iters))
+        Console().print(table)
+        return
+    if name is None:
+        raise InputError("name", "give an experiment name, or --list to see them")
+    chosen = EXPERIMENTS.get(name)
+    settings = chosen.settings(
+        runs=_int_option("runs", runs),
+        iters=_int_option("iters", iters),
+        budget=budget,  # type: ignore[arg-type]  # checked by Settings
+        seed=_int_option("seed", seed),  # type: ignore[arg-type]
+    )
+    if executor is None:
+        executor = "dask" if scheduler else "process"
+    pool = make_executor(executor, scheduler)
+    for path in run_experiment(chosen, settings, out, pool):
+        typer.echo(path)
