@@ -1,0 +1,188 @@
+"""The environment of a scenario: elevation, visibility, wind and obstacle-factor grids.
+
+One ``xarray.Dataset`` on a square grid of cell centres covering the airspace
+``[-R, R]^2`` in the target-centred local frame (x east, y north, km), with the obstacle
+factor of Sec. 3.2.1: a cell is an obstacle where elevation, visibility or wind breaks its
+threshold.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from vastpath.atomic import atomic_path
+from vastpath.env.fields import synthetic_field
+from vastpath.env.frame import Frame
+from vastpath.errors import InputError
+from vastpath.scenario import Scenario, SyntheticField
+
+FRAME = "local km, target at origin, x east, y north"
+
+
+@dataclass(frozen=True)
+class Factor:
+    """One environmental factor: data variable, units, threshold field of ``Obstacles``, and
+    whether obstacles lie above (elevation, wind) or below (visibility) the threshold."""
+
+    name: str
+    units: str
+    threshold_field: str
+    obstacle_above: bool
+    long_name: str
+
+    @property
+    def threshold_attr(self) -> str:
+        """The dataset attribute holding the threshold (``elevation_threshold_m``)."""
+        return f"{self.name}_threshold_{self.threshold_field.split('_')[-1]}"
+
+
+FACTORS = {
+    f.name: f
+    for f in (
+        Factor("elevation", "m", "elevation_m", True, "terrain elevation"),
+        Factor("visibility", "km", "visibility_km", False, "visibility"),
+        Factor("wind", "m/s", "wind_ms", True, "wind speed"),
+    )
+}
+
+
+def grid_axis_km(radius_km: float, resolution_km: float) -> np.ndarray:
+    """Ascending cell centres, symmetric about 0, whose cells cover ``[-R, R]``:
+    ``n = ceil(2 R / resolution)`` cells of width ``resolution``."""
+    n = max(1, math.ceil(2.0 * radius_km / resolution_km - 1e-9))
+    return (np.arange(n) - 0.5 * (n - 1)) * resolution_km
+
+
+def factor_masks(ds: xr.Dataset) -> dict[str, np.ndarray]:
+    """Per-factor obstacle masks from the thresholds stored in ``ds.attrs`` (Sec. 3.2.1)."""
+    masks = {}
+    for kind, factor in FACTORS.items():
+        threshold = ds.attrs[factor.threshold_attr]
+        values = ds[kind].values
+        masks[kind] = values > threshold if factor.obstacle_above else values < threshold
+    return masks
+
+
+def _start_and_frame(scenario: Scenario) -> tuple[np.ndarray, Frame | None]:
+    air = scenario.airspace
+    frame = Frame(*air.target_latlon) if air.target_latlon is not None else None
+    if air.start_km is not None:
+        return np.asarray(air.start_km, dtype=float), frame
+    x, y = frame.from_latlon(np.asarray(air.start_latlon[0]), np.asarray(air.start_latlon[1]))
+    return np.array([float(x), float(y)]), frame
+
+
+def _field(
+    scenario: Scenario, kind: str, x_km: np.ndarray, y_km: np.ndarray, frame: Frame | None
+) -> np.ndarray:
+    src = getattr(scenario.environment, kind)
+    factor = FACTORS[kind]
+    threshold = getattr(scenario.obstacles, factor.threshold_field)
+    if isinstance(src, SyntheticField):
+        return synthetic_field(
+            src,
+            x_km,
+            y_km,
+            threshold,
+            factor.obstacle_above,
+            name=f"environment.{kind}",
+            terrain=kind == "elevation",
+        )
+    try:
+        from vastpath.env.io import read_field
+    except ImportError as err:
+        raise InputError(
+            f"environment.{kind}",
+            f"file sources need the raster reader vastpath.env.io, which cannot be loaded ({err})",
+        ) from None
+    grid = np.asarray(read_field(src, kind, x_km, y_km, frame))
+    if grid.shape != (len(y_km), len(x_km)):
+        raise InputError(
+            f"environment.{kind}.path",
+            f"reader returned a {grid.shape} grid, expected {(len(y_km), len(x_km))}",
+        )
+    return grid
+
+
+def build_environment(scenario: Scenario) -> xr.Dataset:
+    """Grids of the scenario's airspace: elevation [m], visibility [km], wind [m/s] and the
+    boolean obstacle factor (elevation > th | visibility < th | wind > th, Sec. 3.2.1).
+
+    Coordinates ``x``, ``y`` are cell centres in km (:func:`grid_axis_km`) over the square
+    ``[-R, R]^2``, R the airspace radius (the start distance when unset). ``attrs`` hold the
+    resolution, radius, start, thresholds, frame and, if geo-referenced, the target lat/lon.
+    """
+    start, frame = _start_and_frame(scenario)
+    radius = scenario.airspace.radius_km or float(np.hypot(*start))
+    if np.hypot(*start) > radius:
+        raise InputError("airspace.start_latlon", f"start lies outside radius_km {radius}")
+    res = scenario.environment.resolution_km
+    x = grid_axis_km(radius, res)
+    attrs: dict[str, float | str] = {
+        "resolution_km": res,
+        "radius_km": radius,
+        "start_x_km": float(start[0]),
+        "start_y_km": float(start[1]),
+        "frame": FRAME,
+        "scenario": scenario.name,
+    }
+    for factor in FACTORS.values():
+        attrs[factor.threshold_attr] = getattr(scenario.obstacles, factor.threshold_field)
+    if frame is not None:
+        attrs["target_lat"], attrs["target_lon"] = frame.target_lat, frame.target_lon
+    data = {
+        kind: (
+            ("y", "x"),
+            _field(scenario, kind, x, x, frame),
+            {"units": f.units, "long_name": f.long_name},
+        )
+        for kind, f in FACTORS.items()
+    }
+    ds = xr.Dataset(
+        data,
+        coords={
+            "x": ("x", x, {"units": "km", "long_name": "east of target"}),
+            "y": ("y", x.copy(), {"units": "km", "long_name": "north of target"}),
+        },
+        attrs=attrs,
+    )
+    masks = factor_masks(ds)
+    ds["obstacle"] = (
+        ("y", "x"),
+        masks["elevation"] | masks["visibility"] | masks["wind"],
+        {"long_name": "obstacle factor (Sec. 3.2.1)", "units": "1"},
+    )
+    return ds
+
+
+def write_environment(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
+    """Write ``ds`` as NetCDF-4 (h5netcdf engine), atomically; the bool mask as uint8 0/1."""
+    out = ds.copy()
+    out["obstacle"] = ds["obstacle"].astype(np.uint8)
+    out["obstacle"].attrs.update(
+        ds["obstacle"].attrs, flag_values="0 1", flag_meanings="free obstacle"
+    )
+    with atomic_path(path) as tmp:
+        out.to_netcdf(tmp, engine="h5netcdf")
+    return Path(path)
+
+
+def read_environment(path: str | os.PathLike[str]) -> xr.Dataset:
+    """Read a file written by :func:`write_environment` (the obstacle mask back to bool)."""
+    try:
+        with xr.open_dataset(path, engine="h5netcdf") as f:
+            ds = f.load()
+    except (OSError, ValueError) as err:
+        raise InputError(str(path), f"cannot be read as an environment ({err})") from None
+    attrs = ds["obstacle"].attrs
+    ds["obstacle"] = ds["obstacle"] != 0
+    ds["obstacle"].attrs.update(
+        {k: v for k, v in attrs.items() if k not in ("flag_values", "flag_meanings")}
+    )
+    return ds

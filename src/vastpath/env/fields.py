@@ -1,0 +1,197 @@
+"""Seeded synthetic terrain, visibility and wind grids: a correlated background plus features.
+
+A :class:`~vastpath.scenario.SyntheticField` becomes a grid in four steps, all whole-array:
+
+1. background: a Gaussian random field (white noise filtered in Fourier space) with the
+   covariance ``exp(-r^2 / (2 correlation_km^2))``; terrain adds ridged noise at three finer
+   scales. The background is standardised to exactly ``mean`` and ``std`` over the grid;
+2. the background is kept on the free side of the obstacle threshold: values past a knee
+   two thirds of the way from ``mean`` to the threshold are compressed smoothly (tanh) so
+   they approach the threshold but never reach it. Only planted features make obstacles;
+3. each :class:`~vastpath.scenario.Feature` is blended in, in the order listed: the field
+   moves to ``value`` by the weight of :func:`feature_weight` (1 on the core, smooth fall to
+   0 over a further ``width_km``), so later features win where features overlap;
+4. the result is clipped to ``[min, max]``.
+
+The same spec on the same grid gives the same field bit for bit.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import fft
+
+from vastpath.errors import InputError
+from vastpath.scenario import Feature, SyntheticField
+
+KNEE_FRACTION = 2.0 / 3.0
+"""Where background compression starts, as a fraction of the way from mean to threshold."""
+
+THRESHOLD_MARGIN = 1e-5
+"""Relative gap kept between the background and the threshold (survives float32 rounding)."""
+
+RIDGE_OCTAVES = (0.5, 0.25, 0.125)
+"""Terrain ridge scales as fractions of ``correlation_km``; octave ``k`` has weight ``2^-k``."""
+
+RIDGE_WEIGHT = 0.8
+"""Ridged noise relative to the smooth large-scale terrain (both of unit std)."""
+
+
+def gaussian_random_field(
+    shape: tuple[int, int], spacing_km: float, correlation_km: float, rng: np.random.Generator
+) -> np.ndarray:
+    """Zero-mean, unit-std (over the grid) field with covariance ``exp(-r^2 / (2 l^2))``.
+
+    White noise is low-pass filtered by the Gaussian transfer function
+    ``exp(-pi^2 l^2 |f|^2)`` (f in cycles/km), i.e. convolved with a Gaussian kernel of
+    std ``l / sqrt(2)``. The noise grid is padded by three kernel stds so the periodic
+    wrap-around of the FFT does not tie opposite edges together.
+    """
+    kernel_cells = correlation_km / np.sqrt(2.0) / spacing_km
+    pad = int(np.ceil(3.0 * kernel_cells))
+    ny, nx = (fft.next_fast_len(n + pad, real=True) for n in shape)
+    noise = rng.standard_normal((ny, nx), dtype=np.float32)
+    fy = fft.fftfreq(ny, d=spacing_km).astype(np.float32)
+    fx = fft.rfftfreq(nx, d=spacing_km).astype(np.float32)
+    c = np.float32(-((np.pi * correlation_km) ** 2))
+    transfer = np.exp(c * fy[:, None] ** 2) * np.exp(c * fx[None, :] ** 2)
+    field = fft.irfft2(fft.rfft2(noise, workers=-1) * transfer, s=(ny, nx), workers=-1)
+    return _standardise(field[: shape[0], : shape[1]])
+
+
+def _standardise(a: np.ndarray) -> np.ndarray:
+    a = a - a.mean(dtype=np.float64)
+    std = a.std(dtype=np.float64)
+    return (a / std if std > 0 else a).astype(np.float32)
+
+
+def ridged_terrain(
+    shape: tuple[int, int], spacing_km: float, correlation_km: float, rng: np.random.Generator
+) -> np.ndarray:
+    """Unit-std terrain texture: a smooth large-scale field plus ridged noise at finer scales.
+
+    Ridged noise ``(1 - |g|)^2`` of a unit Gaussian field g has sharp crests along the zero
+    lines of g, like mountain chains; octaves at :data:`RIDGE_OCTAVES` of the correlation
+    length are summed with halving weights (:data:`RIDGE_WEIGHT` in total, relative).
+    """
+    terrain = gaussian_random_field(shape, spacing_km, correlation_km, rng)
+    ridges = np.zeros(shape, dtype=np.float32)
+    for k, fraction in enumerate(RIDGE_OCTAVES):
+        g = gaussian_random_field(shape, spacing_km, fraction * correlation_km, rng)
+        ridges += np.float32(0.5**k) * (1.0 - np.abs(g)) ** 2
+    return _standardise(terrain + np.float32(RIDGE_WEIGHT) * _standardise(ridges))
+
+
+def soft_limit(values: np.ndarray, knee: float, limit: float) -> np.ndarray:
+    """Compress values past ``knee`` (towards ``limit``) so they approach ``limit`` but never
+    cross it: ``knee + (limit - knee) tanh(u)`` with ``u`` the overshoot in units of
+    ``limit - knee``. Identity on the other side of the knee, continuous slope at the knee."""
+    span = np.float32(limit - knee)
+    u = (values - np.float32(knee)) / span
+    return np.where(u > 0, np.float32(knee) + span * np.tanh(u), values)
+
+
+def arc_distance_km(x_km: np.ndarray, y_km: np.ndarray, feature: Feature) -> np.ndarray:
+    """Distance (km) from points to the feature's centre curve: the arc of radius
+    ``range_km`` spanning bearings ``bearing_deg +- arc_deg / 2`` (clockwise from north).
+
+    Within the arc's span the nearest point is the radial projection; outside it, the nearer
+    end of the arc. ``x_km`` and ``y_km`` broadcast against each other.
+    """
+    rho = np.hypot(x_km, y_km)
+    bearing = np.degrees(np.arctan2(x_km, y_km))
+    offset = (bearing - feature.bearing_deg + 180.0) % 360.0 - 180.0
+    half = 0.5 * feature.arc_deg
+    past_end = np.radians(np.maximum(np.abs(offset) - half, 0.0))
+    r = feature.range_km
+    return np.sqrt(np.maximum(rho**2 + r**2 - 2.0 * rho * r * np.cos(past_end), 0.0))
+
+
+def feature_weight(distance_km: np.ndarray, width_km: float) -> np.ndarray:
+    """Blend weight of a feature: 1 within ``width_km / 2`` of its centre curve (the core),
+    then a smoothstep down to 0 at ``1.5 width_km`` (the footprint's edge)."""
+    s = np.clip((distance_km - 0.5 * width_km) / width_km, 0.0, 1.0)
+    return 1.0 - s * s * (3.0 - 2.0 * s)
+
+
+def _footprint_window(feature: Feature, x_km: np.ndarray, y_km: np.ndarray) -> tuple[slice, slice]:
+    """Row and column slices of the grid that hold the feature's footprint (with margin)."""
+    half = 0.5 * feature.arc_deg
+    ends = feature.bearing_deg + np.array([-half, half])
+    cardinal = np.arange(0.0, 360.0, 90.0)
+    inside = ((cardinal - feature.bearing_deg + 180.0) % 360.0 - 180.0) ** 2 <= half**2
+    b = np.radians(np.concatenate([ends, cardinal[inside]]))
+    reach = 1.5 * feature.width_km
+    px, py = feature.range_km * np.sin(b), feature.range_km * np.cos(b)
+    cols = np.searchsorted(x_km, [px.min() - reach, px.max() + reach])
+    rows = np.searchsorted(y_km, [py.min() - reach, py.max() + reach])
+    return slice(rows[0], rows[1]), slice(cols[0], cols[1])
+
+
+def plant_features(
+    field: np.ndarray, features: list[Feature], x_km: np.ndarray, y_km: np.ndarray
+) -> np.ndarray:
+    """Blend each feature into ``field`` in order: ``f <- f + w (value - f)`` (in place)."""
+    for feature in features:
+        rows, cols = _footprint_window(feature, x_km, y_km)
+        d = arc_distance_km(x_km[None, cols], y_km[rows, None], feature)
+        w = feature_weight(d, feature.width_km).astype(np.float32)
+        window = field[rows, cols]
+        window += w * (np.float32(feature.value) - window)
+    return field
+
+
+def synthetic_field(
+    spec: SyntheticField,
+    x_km: np.ndarray,
+    y_km: np.ndarray,
+    threshold: float,
+    obstacle_above: bool,
+    name: str = "field",
+    terrain: bool = False,
+) -> np.ndarray:
+    """The grid (len(y), len(x)) float32 of a synthetic field on cell centres ``x_km, y_km``.
+
+    ``threshold`` is the obstacle threshold of this factor (obstacle above it when
+    ``obstacle_above``, else below it); the background stays on the free side, so only the
+    features make obstacle cells. ``terrain`` selects the ridged background. ``name`` is the
+    scenario field named in errors (``environment.elevation``).
+    """
+    _check_free_background(spec, threshold, obstacle_above, name)
+    rng = np.random.default_rng(spec.seed)
+    shape = (len(y_km), len(x_km))
+    spacing = float(x_km[1] - x_km[0]) if len(x_km) > 1 else 1.0
+    make = ridged_terrain if terrain else gaussian_random_field
+    field = np.float32(spec.mean) + np.float32(spec.std) * make(
+        shape, spacing, spec.correlation_km, rng
+    )
+    sign = 1.0 if obstacle_above else -1.0
+    limit = threshold - sign * THRESHOLD_MARGIN * max(abs(threshold), 1.0)
+    field = soft_limit(field, spec.mean + KNEE_FRACTION * (limit - spec.mean), limit)
+    field = plant_features(field, spec.features, x_km, y_km)
+    lo = -np.inf if spec.min is None else spec.min
+    hi = np.inf if spec.max is None else spec.max
+    return np.clip(field, lo, hi).astype(np.float32, copy=False)
+
+
+def _check_free_background(
+    spec: SyntheticField, threshold: float, obstacle_above: bool, name: str
+) -> None:
+    """The background must lie on the free side of the obstacle threshold."""
+    side = "below" if obstacle_above else "above"
+    beyond = spec.mean >= threshold if obstacle_above else spec.mean <= threshold
+    if beyond:
+        raise InputError(
+            f"{name}.mean",
+            f"{spec.mean} is not {side} the obstacle threshold {threshold}: the whole "
+            "background would be an obstacle",
+        )
+    bound = spec.min if obstacle_above else spec.max
+    if bound is not None and (bound >= threshold if obstacle_above else bound <= threshold):
+        raise InputError(
+            f"{name}.{'min' if obstacle_above else 'max'}",
+            f"{bound} is not {side} the obstacle threshold {threshold}: every cell would be "
+            "an obstacle",
+        )
+    if spec.min is not None and spec.max is not None and spec.min > spec.max:
+        raise InputError(f"{name}.min", f"{spec.min} is larger than max {spec.max}")

@@ -1,0 +1,173 @@
+"""Obstacle-factor cells as vertical cylinders, and closed-form clearances to them.
+
+Layer 2 keeps its distance to obstacles (Eq. 25, Fig. 5) as the horizontal clearance from the
+path to each obstacle's surface. Here the obstacle-factor mask of the environment is covered
+by vertical cylinders (centre, radius, top altitude) and the clearance of points and straight
+3D segments to them is computed exactly, with no sampling along the segment.
+
+Units: horizontal positions and clearances in km (local frame), altitudes and tops in m.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+from scipy import ndimage
+
+from vastpath.env.build import factor_masks
+from vastpath.errors import InputError
+
+CAUSES = ("elevation", "visibility", "wind")
+"""Cause of a cylinder: which threshold its cells break (weather causes fill the column)."""
+
+DEFAULT_MAX_RADIUS_KM = 8.0
+
+
+@dataclass(frozen=True)
+class Cylinders:
+    """``m`` vertical cylinders: axis ``xy_km`` (m, 2), ``radius_km`` (m,), ``top_m`` (m,).
+
+    ``top_m`` is the altitude of the cylinder's top; ``+inf`` for weather (the whole column).
+    ``cause`` (m,) names the broken threshold, one of :data:`CAUSES`.
+    """
+
+    xy_km: np.ndarray
+    radius_km: np.ndarray
+    top_m: np.ndarray
+    cause: np.ndarray
+
+    def __post_init__(self) -> None:
+        xy = np.asarray(self.xy_km, dtype=float).reshape(-1, 2)
+        m = len(xy)
+        for name, value in (("radius_km", self.radius_km), ("top_m", self.top_m)):
+            arr = np.asarray(value, dtype=float)
+            if arr.shape != (m,):
+                raise ValueError(f"{name} needs shape ({m},), got {arr.shape}")
+            object.__setattr__(self, name, arr)
+        cause = np.asarray(self.cause, dtype=str)
+        if cause.shape != (m,):
+            raise ValueError(f"cause needs shape ({m},), got {cause.shape}")
+        object.__setattr__(self, "xy_km", xy)
+        object.__setattr__(self, "cause", cause)
+
+    def __len__(self) -> int:
+        return len(self.radius_km)
+
+    def select(self, which: np.ndarray) -> Cylinders:
+        """The cylinders picked by a boolean mask or an index array."""
+        return Cylinders(
+            self.xy_km[which], self.radius_km[which], self.top_m[which], self.cause[which]
+        )
+
+    def near_box(self, lo_km: np.ndarray, hi_km: np.ndarray, margin_km: float = 0.0) -> Cylinders:
+        """Coarse prefilter: the cylinders whose disc reaches the box ``[lo, hi]`` grown by
+        ``margin_km`` (e.g. a corridor's bounding box and the safety distance S)."""
+        lo = np.asarray(lo_km, dtype=float) - margin_km
+        hi = np.asarray(hi_km, dtype=float) + margin_km
+        gap = np.maximum(lo - self.xy_km, 0.0) + np.maximum(self.xy_km - hi, 0.0)
+        return self.select(np.hypot(gap[:, 0], gap[:, 1]) <= self.radius_km)
+
+
+# --------------------------------------------------------------------------- mask -> cylinders
+
+
+def _cause_masks(ds: xr.Dataset) -> list[np.ndarray]:
+    """Disjoint masks of cells per cause; weather first, so a cell that is both terrain and
+    weather obstacle goes to the full-column (weather) cylinder."""
+    masks = factor_masks(ds)
+    visibility = masks["visibility"]
+    wind = masks["wind"] & ~visibility
+    return [masks["elevation"] & ~visibility & ~wind, visibility, wind]
+
+
+def cylinders_from_mask(ds: xr.Dataset, max_radius_km: float = DEFAULT_MAX_RADIUS_KM) -> Cylinders:
+    """Cover every obstacle cell of ``ds`` (its full square) with vertical cylinders.
+
+    Cells are split by cause, then into 8-connected regions (``scipy.ndimage.label``), then
+    by square tiles of ``floor(sqrt(2) max_radius / resolution)`` cells aligned to the grid:
+    every (region, tile) group of cells becomes one cylinder centred on the group's bounding
+    box, with the radius of the farthest cell corner, so no radius exceeds ``max_radius_km``.
+    Terrain cylinders reach the highest elevation of their cells; weather ones have top +inf.
+    """
+    res = float(ds.attrs["resolution_km"])
+    tile = int(np.floor(np.sqrt(2.0) * max_radius_km / res + 1e-9))
+    if not np.isfinite(max_radius_km) or tile < 1:
+        raise InputError(
+            "max_radius_km",
+            f"{max_radius_km} km is below half a cell's diagonal ({res / np.sqrt(2):.3g} km)",
+        )
+    x = ds["x"].values
+    y = ds["y"].values
+    elevation = ds["elevation"].values
+    parts = []
+    for code, mask in enumerate(_cause_masks(ds)):
+        labels, _ = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
+        iy, ix = np.nonzero(labels)
+        if len(iy) == 0:
+            continue
+        n_tx = len(x) // tile + 1
+        key = (labels[iy, ix].astype(np.int64) * (len(y) // tile + 1) + iy // tile) * n_tx
+        key += ix // tile
+        order = np.argsort(key, kind="stable")
+        key, iy, ix = key[order], iy[order], ix[order]
+        start = np.flatnonzero(np.r_[True, key[1:] != key[:-1]])
+        cx = 0.5 * (x[np.minimum.reduceat(ix, start)] + x[np.maximum.reduceat(ix, start)])
+        cy = 0.5 * (y[np.minimum.reduceat(iy, start)] + y[np.maximum.reduceat(iy, start)])
+        group = np.repeat(np.arange(len(start)), np.diff(np.r_[start, len(key)]))
+        corner = np.hypot(
+            np.abs(x[ix] - cx[group]) + 0.5 * res, np.abs(y[iy] - cy[group]) + 0.5 * res
+        )
+        radius = np.maximum.reduceat(corner, start)
+        if CAUSES[code] == "elevation":
+            top = np.maximum.reduceat(elevation[iy, ix].astype(float), start)
+        else:
+            top = np.full(len(start), np.inf)
+        parts.append((np.stack([cx, cy], axis=-1), radius, top, np.full(len(start), CAUSES[code])))
+    if not parts:
+        return Cylinders(np.zeros((0, 2)), np.zeros(0), np.zeros(0), np.zeros(0, dtype=str))
+    xy, radius, top, cause = (np.concatenate(p) for p in zip(*parts, strict=True))
+    return Cylinders(xy, radius, top, cause)
+
+
+# --------------------------------------------------------------------------- clearances
+
+
+def point_clearance_km(p: np.ndarray, cyl: Cylinders) -> np.ndarray:
+    """Horizontal clearance (km) from points ``p`` (..., 3) = (x_km, y_km, alt_m) to each
+    cylinder's surface, shape (..., m): axis distance minus radius (negative inside), and
+    +inf where the point is above the cylinder's top (Eq. 25's d_k for a single node)."""
+    p = np.asarray(p, dtype=float)[..., None, :]
+    d = np.hypot(p[..., 0] - cyl.xy_km[:, 0], p[..., 1] - cyl.xy_km[:, 1]) - cyl.radius_km
+    return np.where(p[..., 2] <= cyl.top_m, d, np.inf)
+
+
+def segment_clearance_km(p0: np.ndarray, p1: np.ndarray, cyl: Cylinders) -> np.ndarray:
+    """Horizontal clearance (km) from 3D segments ``p0 -> p1`` (..., 3) to each cylinder,
+    shape (..., m), in closed form (Eq. 25's d_k along a whole segment).
+
+    Altitude is linear along the segment, so the part at or below a cylinder's top is a
+    parameter interval ``[t0, t1]`` of ``p(t) = p0 + t (p1 - p0)``; the clearance is the 2D
+    distance from the cylinder's axis to that sub-segment minus the radius (negative =
+    penetration), or +inf when the segment passes wholly above the top.
+    """
+    a = np.asarray(p0, dtype=float)[..., None, :]
+    b = np.asarray(p1, dtype=float)[..., None, :]
+    z0, dz = a[..., 2], b[..., 2] - a[..., 2]
+    top = cyl.top_m
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_top = (top - z0) / dz  # where altitude crosses the top; +-inf for a level segment
+    level = dz == 0
+    climbing = dz > 0
+    t0 = np.where(climbing | level, 0.0, np.maximum(t_top, 0.0))
+    t1 = np.where(climbing, np.minimum(t_top, 1.0), 1.0)
+    empty = np.where(level, z0 > top, t0 > t1)
+    ax, ay = a[..., 0] - cyl.xy_km[:, 0], a[..., 1] - cyl.xy_km[:, 1]
+    ux, uy = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
+    uu = ux * ux + uy * uy
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_axis = np.where(uu > 0, -(ax * ux + ay * uy) / uu, 0.0)
+    t = np.clip(t_axis, t0, np.maximum(t0, t1))
+    d = np.hypot(ax + t * ux, ay + t * uy) - cyl.radius_km
+    return np.where(empty, np.inf, d)
