@@ -1,0 +1,16 @@
+"""Layer-1 heading planners, picked by name: ``iaco``, ``aco``, ``ga``, ``dstar``, ``exact``."""
+
+from vastpath.layer1.planners import aco, exact, iaco  # noqa: F401  (register the planners)
+from vastpath.layer1.planners.base import PLANNERS, HeadingResult
+from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.rng import RngLike
+from vastpath.scenario import HeadingPlanner
+
+__all__ = ["PLANNERS", "HeadingResult", "plan_headings"]
+
+
+def plan_headings(
+    prob_map: ProbabilityMap, settings: HeadingPlanner, rng: RngLike = None
+) -> HeadingResult:
+    """Plan a heading sequence with the planner named by ``settings.method``."""
+    return PLANNERS.get(settings.method)(settings).plan(prob_map, rng)

@@ -1,0 +1,33 @@
+"""Classic ACO (Eqs. 1-3): heuristic P alone, positive feedback only."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vastpath.layer1.objective import HeadingObjective
+from vastpath.layer1.planners.ants import AntColony, Walk
+from vastpath.layer1.planners.base import PLANNERS
+
+
+def evaporate_and_deposit(tau: np.ndarray, gain: np.ndarray, rho: float) -> np.ndarray:
+    """Eq. 1, ``tau <- (1 - rho) tau + delta tau``, with Eq. 2's delta tau summed over ants."""
+    return (1.0 - rho) * tau + gain
+
+
+@PLANNERS.register("aco")
+class ACOPlanner(AntColony):
+    """Ant colony of Sec. 2.1: eta = P of the next sub-region; each ant that reaches the
+    target deposits ``Q J`` on its sub-regions (dead-end ants deposit nothing)."""
+
+    method = "aco"
+
+    def heuristic(self, objective: HeadingObjective) -> np.ndarray:
+        return objective.prob_map.P
+
+    def update(
+        self, tau: np.ndarray, walk: Walk, J: np.ndarray, objective: HeadingObjective
+    ) -> np.ndarray:
+        paths = walk.paths[walk.complete]
+        d_tau = np.repeat(self.settings.q * J[walk.complete], paths.shape[1])
+        gain = np.bincount(paths.ravel(), d_tau, minlength=len(tau))
+        return evaporate_and_deposit(tau, gain, self.settings.rho)
