@@ -1,6 +1,12 @@
 """Layer-1 heading planners, picked by name: ``iaco``, ``aco``, ``ga``, ``dstar``, ``exact``."""
 
-from vastpath.layer1.planners import aco, exact, iaco  # noqa: F401  (register the planners)
+from vastpath.layer1.planners import (  # noqa: F401  (importing registers the planners)
+    aco,
+    dstar_lite,
+    exact,
+    ga,
+    iaco,
+)
 from vastpath.layer1.planners.base import PLANNERS, HeadingResult
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import RngLike
