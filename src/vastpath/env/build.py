@@ -20,7 +20,7 @@ from vastpath.atomic import atomic_path
 from vastpath.env.fields import synthetic_field
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.scenario import Scenario, SyntheticField
+from vastpath.scenario import Obstacles, Scenario, SyntheticField
 
 FRAME = "local km, target at origin, x east, y north"
 
@@ -110,6 +110,50 @@ def _field(
     return grid
 
 
+def environment_dataset(
+    x_km: np.ndarray,
+    y_km: np.ndarray,
+    grids: dict[str, np.ndarray],
+    obstacles: Obstacles,
+    start_km: tuple[float, float],
+    radius_km: float,
+    attrs: dict[str, float | str] | None = None,
+) -> xr.Dataset:
+    """Assemble the environment Dataset from grids ``(len(y), len(x))`` keyed by factor name,
+    adding the obstacle factor of Sec. 3.2.1 and the attributes of :func:`build_environment`.
+    Also handy for hand-made environments in tests."""
+    x_km, y_km = np.asarray(x_km, dtype=float), np.asarray(y_km, dtype=float)
+    all_attrs: dict[str, float | str] = {
+        "resolution_km": float(x_km[1] - x_km[0]) if len(x_km) > 1 else float(2 * radius_km),
+        "radius_km": float(radius_km),
+        "start_x_km": float(start_km[0]),
+        "start_y_km": float(start_km[1]),
+        "frame": FRAME,
+    }
+    for factor in FACTORS.values():
+        all_attrs[factor.threshold_attr] = getattr(obstacles, factor.threshold_field)
+    all_attrs.update(attrs or {})
+    data = {
+        kind: (("y", "x"), grids[kind], {"units": f.units, "long_name": f.long_name})
+        for kind, f in FACTORS.items()
+    }
+    ds = xr.Dataset(
+        data,
+        coords={
+            "x": ("x", x_km, {"units": "km", "long_name": "east of target"}),
+            "y": ("y", y_km, {"units": "km", "long_name": "north of target"}),
+        },
+        attrs=all_attrs,
+    )
+    masks = factor_masks(ds)
+    ds["obstacle"] = (
+        ("y", "x"),
+        masks["elevation"] | masks["visibility"] | masks["wind"],
+        {"long_name": "obstacle factor (Sec. 3.2.1)", "units": "1"},
+    )
+    return ds
+
+
 def build_environment(scenario: Scenario) -> xr.Dataset:
     """Grids of the scenario's airspace: elevation [m], visibility [km], wind [m/s] and the
     boolean obstacle factor (elevation > th | visibility < th | wind > th, Sec. 3.2.1).
@@ -124,41 +168,11 @@ def build_environment(scenario: Scenario) -> xr.Dataset:
         raise InputError("airspace.start_latlon", f"start lies outside radius_km {radius}")
     res = scenario.environment.resolution_km
     x = grid_axis_km(radius, res)
-    attrs: dict[str, float | str] = {
-        "resolution_km": res,
-        "radius_km": radius,
-        "start_x_km": float(start[0]),
-        "start_y_km": float(start[1]),
-        "frame": FRAME,
-        "scenario": scenario.name,
-    }
-    for factor in FACTORS.values():
-        attrs[factor.threshold_attr] = getattr(scenario.obstacles, factor.threshold_field)
+    attrs: dict[str, float | str] = {"resolution_km": res, "scenario": scenario.name}
     if frame is not None:
         attrs["target_lat"], attrs["target_lon"] = frame.target_lat, frame.target_lon
-    data = {
-        kind: (
-            ("y", "x"),
-            _field(scenario, kind, x, x, frame),
-            {"units": f.units, "long_name": f.long_name},
-        )
-        for kind, f in FACTORS.items()
-    }
-    ds = xr.Dataset(
-        data,
-        coords={
-            "x": ("x", x, {"units": "km", "long_name": "east of target"}),
-            "y": ("y", x.copy(), {"units": "km", "long_name": "north of target"}),
-        },
-        attrs=attrs,
-    )
-    masks = factor_masks(ds)
-    ds["obstacle"] = (
-        ("y", "x"),
-        masks["elevation"] | masks["visibility"] | masks["wind"],
-        {"long_name": "obstacle factor (Sec. 3.2.1)", "units": "1"},
-    )
-    return ds
+    grids = {kind: _field(scenario, kind, x, x, frame) for kind in FACTORS}
+    return environment_dataset(x, x, grids, scenario.obstacles, start, radius, attrs)
 
 
 def write_environment(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:

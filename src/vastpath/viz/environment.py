@@ -1,0 +1,99 @@
+"""Fig. 11: the environment of the airspace (elevation, visibility, wind, obstacle factor)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from matplotlib import colormaps
+from matplotlib.axes import Axes
+from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Patch
+
+from vastpath.atomic import atomic_path
+from vastpath.env.build import factor_masks
+from vastpath.env.obstacles import Cylinders
+
+CAUSE_COLOURS = ("#f4f4f0", "#8c5a2b", "#5b6f9e", "#c0392b")
+"""Free, elevation, visibility and wind obstacle cells in panel (d)."""
+
+LAND = ListedColormap(colormaps["terrain"](np.linspace(0.22, 1.0, 256)), name="land")
+"""The 'terrain' colour map without its sea blues: every elevation here is land."""
+
+
+def obstacle_cause_grid(ds: xr.Dataset) -> np.ndarray:
+    """Per cell 0 = free, 1 = elevation, 2 = visibility, 3 = wind (weather drawn on top)."""
+    masks = factor_masks(ds)
+    grid = np.zeros(ds["obstacle"].shape, dtype=np.int8)
+    grid[masks["elevation"]] = 1
+    grid[masks["visibility"]] = 2
+    grid[masks["wind"]] = 3
+    return grid
+
+
+def _decorate(ax: Axes, ds: xr.Dataset, title: str) -> None:
+    radius = float(ds.attrs["radius_km"])
+    ax.add_patch(Circle((0, 0), radius, fill=False, lw=1.0, ls="--", color="k"))
+    ax.plot(ds.attrs["start_x_km"], ds.attrs["start_y_km"], "^", ms=9, mfc="#2ecc71", mec="k")
+    ax.plot(0, 0, "*", ms=13, mfc="#f1c40f", mec="k")
+    ax.set_title(title, fontsize=11, loc="left")
+    ax.set_xlabel("x east of target (km)")
+    ax.set_ylabel("y north of target (km)")
+    ax.set_aspect("equal")
+    lim = radius * 1.04
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+
+
+def plot_environment(
+    ds: xr.Dataset, path: str | os.PathLike[str], cylinders: Cylinders | None = None
+) -> Path:
+    """Draw the four panels of Fig. 11 to a PNG at ``path`` (atomically, no pyplot state).
+
+    (a) elevation, (b) visibility, (c) wind speed, (d) obstacle factor by cause; km axes,
+    the airspace circle (dashed), start (triangle) and target (star). ``cylinders``, if
+    given, are outlined on panel (d).
+    """
+    x, y = ds["x"].values, ds["y"].values
+    half = 0.5 * float(ds.attrs["resolution_km"])
+    extent = (x[0] - half, x[-1] + half, y[0] - half, y[-1] + half)
+    fig = Figure(figsize=(12, 10.5), layout="constrained")
+    axes = fig.subplots(2, 2)
+    panels = (
+        ("elevation", "(a) Elevation", LAND, "m"),
+        ("visibility", "(b) Visibility", "cividis", "km"),
+        ("wind", "(c) Wind speed", "YlOrRd", "m/s"),
+    )
+    for ax, (name, title, cmap, units) in zip(axes.flat, panels, strict=False):
+        image = ax.imshow(
+            ds[name].values, origin="lower", extent=extent, cmap=cmap, interpolation="nearest"
+        )
+        fig.colorbar(image, ax=ax, shrink=0.85, label=f"{ds[name].attrs['long_name']} ({units})")
+        _decorate(ax, ds, title)
+    ax = axes.flat[3]
+    cmap = ListedColormap(CAUSE_COLOURS)
+    ax.imshow(
+        obstacle_cause_grid(ds),
+        origin="lower",
+        extent=extent,
+        cmap=cmap,
+        norm=BoundaryNorm(np.arange(-0.5, 4.5), cmap.N),
+        interpolation="nearest",
+    )
+    if cylinders is not None:
+        for (cx, cy), r in zip(cylinders.xy_km, cylinders.radius_km, strict=True):
+            ax.add_patch(Circle((cx, cy), r, fill=False, lw=0.3, color="0.35"))
+    a = ds.attrs
+    legend = [
+        Patch(color=CAUSE_COLOURS[1], label=f"elevation > {a['elevation_threshold_m']:g} m"),
+        Patch(color=CAUSE_COLOURS[2], label=f"visibility < {a['visibility_threshold_km']:g} km"),
+        Patch(color=CAUSE_COLOURS[3], label=f"wind > {a['wind_threshold_ms']:g} m/s"),
+    ]
+    _decorate(ax, ds, "(d) Obstacle factor")
+    ax.legend(handles=legend, loc="lower left", fontsize=8, framealpha=0.9)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=110)
+    return Path(path)
