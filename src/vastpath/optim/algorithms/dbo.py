@@ -1,0 +1,249 @@
+"""Dung Beetle Optimizer (DBO, Sec. 2.2, Eq. 4-10) and its AMDBO variants (Sec. 3.4.2, Table 5).
+
+DBO follows the reference implementation of Xue and Shen (2022, "Dung beetle optimizer: a new
+meta-heuristic algorithm for global optimization", J. Supercomputing): ball-rolling, breeding,
+foraging and stealing beetles in fixed groups, each moving from its personal best, clipped to
+the box, with greedy replacement of personal bests. One loop serves all five registered names:
+
+    dbo    no strategy          dbo1  + Tent initialisation (Eq. 29)
+    dbo2   + reverse learning (Eq. 30)    dbo3  + adaptive behaviour variation (Eq. 31)
+    amdbo  all three
+
+Departures from the reference, all deliberate:
+- Eq. 5 at 90 or 180 degrees leaves the beetle where it is (the reference means to, but then
+  applies tan(90 deg) ~ 1.6e16 anyway, which throws the beetle onto the box boundary).
+- Eq. 7 keeps brood balls inside the spawning area of Eq. 6 with its bounds ordered per
+  coordinate (``Lb* > Ub*`` where the local best is negative; the reference then clips every
+  such coordinate onto ``Ub*``). The foraging area of Eq. 8 stays unordered, as in the
+  reference: ordering it too changes Eq. 9 and was measured to wreck convergence on F1
+  (docs/notes/optim.md).
+- Breeding, foraging and stealing beetles are evaluated in one call: none of their moves reads
+  another's new value, so this equals the reference's three calls.
+"""
+
+from functools import partial
+from typing import Any
+
+import numpy as np
+
+from vastpath.optim.algorithm import Run, Steps, register
+from vastpath.optim.algorithms.amdbo import (
+    AdaptiveRoles,
+    cosine_similarity,
+    keep_better,
+    reverse_point,
+    tent_population,
+)
+
+ROLL, BREED, FORAGE, STEAL = range(4)
+
+
+def _round_half_up(v: float) -> int:
+    """MATLAB's ``round`` for positive numbers (Python's rounds half to even)."""
+    return int(np.floor(v + 0.5))
+
+
+def group_sizes(n: int) -> tuple[int, int, int, int]:
+    """Beetles per behaviour in the reference: ``round(0.2 n)`` roll, breeding up to index
+    ``round(0.4 n)``, foraging up to ``round(0.63 n)``, the rest steal (6/6/7/11 at n = 30)."""
+    ends = [_round_half_up(n * share) for share in (0.2, 0.4, 0.63)]
+    return ends[0], ends[1] - ends[0], ends[2] - ends[1], n - ends[2]
+
+
+def initial_roles(n: int) -> np.ndarray:
+    """Role label of each beetle: the groups of ``group_sizes`` in index order."""
+    return np.repeat(np.arange(4), group_sizes(n))
+
+
+def roll(
+    x: np.ndarray, x_prev: np.ndarray, worst: np.ndarray, k: float, b: float, sign: np.ndarray
+) -> np.ndarray:
+    """Eq. 4: ball rolling, ``x + b |x - x_worst| + sign k x_prev`` (``sign`` is +-1 per row)."""
+    return x + b * np.abs(x - worst) + (sign * k)[:, None] * x_prev
+
+
+def dance(x: np.ndarray, x_prev: np.ndarray, degrees: np.ndarray) -> np.ndarray:
+    """Eq. 5: dancing, ``x + tan(theta) |x - x_prev|`` with ``theta`` in whole degrees per row;
+    at 90 and 180 degrees the beetle stays."""
+    slope = np.where(degrees % 90 == 0, 0.0, np.tan(np.deg2rad(degrees)))
+    return x + slope[:, None] * np.abs(x - x_prev)
+
+
+def area_bounds(
+    centre: np.ndarray, r: float, lower: np.ndarray, upper: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 6 (centre = local best: spawning area) and Eq. 8 (centre = global best: foraging
+    area): ``Lb = max(centre (1 - R), lb)``, ``Ub = min(centre (1 + R), ub)``.
+
+    As in the paper and the reference, ``Lb > Ub`` where the centre is negative.
+    """
+    return np.minimum(np.maximum(centre * (1.0 - r), lower), upper), np.minimum(
+        np.maximum(centre * (1.0 + r), lower), upper
+    )
+
+
+def breed(
+    local_best: np.ndarray,
+    x: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    b1: np.ndarray,
+    b2: np.ndarray,
+) -> np.ndarray:
+    """Eq. 7: brood balls ``x_lbest + b1 (x - Lb*) + b2 (x - Ub*)``, kept inside the spawning
+    area with its bounds ordered per coordinate (the reference clips to the unordered pair,
+    which puts every negative coordinate on ``Ub*``)."""
+    moved = local_best + b1 * (x - lo) + b2 * (x - hi)
+    return np.minimum(np.maximum(moved, np.minimum(lo, hi)), np.maximum(lo, hi))
+
+
+def forage(
+    x: np.ndarray, lo: np.ndarray, hi: np.ndarray, c1: np.ndarray, c2: np.ndarray
+) -> np.ndarray:
+    """Eq. 9: small beetles foraging, ``x + C1 (x - Lb**) + C2 (x - Ub**)``.
+
+    ``c1`` is one normal draw per beetle, as in the reference (the paper says a D-vector);
+    ``c2`` is uniform per coordinate.
+    """
+    return x + c1[:, None] * (x - lo) + c2 * (x - hi)
+
+
+def steal(
+    global_best: np.ndarray, local_best: np.ndarray, x: np.ndarray, g: np.ndarray, s: float
+) -> np.ndarray:
+    """Eq. 10: thieves, ``x_gbest + S g (|x - x_gbest| + |x - x_lbest|)`` with ``g`` normal.
+
+    Both distances are absolute, as in the reference (the paper drops the first ``| |``).
+    """
+    return global_best + s * g * (np.abs(x - global_best) + np.abs(x - local_best))
+
+
+def _groups(roles: np.ndarray) -> tuple[np.ndarray, ...]:
+    return tuple(np.flatnonzero(roles == role) for role in (ROLL, BREED, FORAGE, STEAL))
+
+
+def run_dbo(
+    run: Run,
+    *,
+    tent: bool,
+    reverse: bool,
+    adaptive: bool,
+    k: float,
+    b: float,
+    s: float,
+    roll_prob: float,
+    alpha: float = 0.7,
+    rotate_every: int = 50,
+    similarity_threshold: float = 0.5,
+    variation_limit: int = 10,
+) -> Steps:
+    """DBO after the reference, with the three AMDBO strategies as switches.
+
+    ``roll_prob`` (0.9) is the chance that the rollers roll (Eq. 4) rather than dance
+    (Eq. 5); as in the reference it is drawn once per iteration for all rollers. ``R`` of
+    Eq. 6 and 8 is ``1 - t / run.n_iter``. ``alpha``: Tent break point (Eq. 29);
+    ``rotate_every``, ``similarity_threshold``, ``variation_limit``: see ``AdaptiveRoles``.
+    Reverse learning (Eq. 30) is applied to the new positions of breeding and stealing beetles,
+    in one extra evaluation call, before greedy replacement.
+    """
+    problem, evaluate, rng = run.problem, run.evaluate, run.rng
+    lower, upper = problem.bounds
+    n, d = run.pop_size, problem.dim
+    if tent and run.init is None:
+        x = tent_population(n, lower, upper, alpha, rng.random(d))
+    else:
+        x = run.initial_population()
+    fit = evaluate(x)
+    p_x, p_fit = x.copy(), fit.copy()
+    prev_p_x = p_x.copy()
+    i = fit.argmin()
+    best_x, best_f = x[i].copy(), fit[i]
+    roles = initial_roles(n)
+    schedule = None
+    if adaptive:
+        schedule = AdaptiveRoles(
+            roles,
+            rotate_every=rotate_every,
+            threshold=similarity_threshold,
+            limit=variation_limit,
+            explore=ROLL,
+            switched=(BREED, FORAGE),
+            diver=cosine_similarity(x, best_x),
+        )
+    rollers, breeders, foragers, stealers = _groups(roles)
+    for t in range(1, run.n_iter + 1):
+        worst = x[fit.argmax()]
+        if rng.random() < roll_prob:
+            sign = np.where(rng.random(rollers.size) > 0.1, 1.0, -1.0)
+            moved = roll(p_x[rollers], prev_p_x[rollers], worst, k, b, sign)
+        else:
+            moved = dance(p_x[rollers], prev_p_x[rollers], rng.integers(1, 181, rollers.size))
+        x[rollers] = problem.clip(moved)
+        fit[rollers] = evaluate(x[rollers])
+
+        local_best = x[fit.argmin()].copy()
+        r = 1.0 - t / run.n_iter
+        spawn_lo, spawn_hi = area_bounds(local_best, r, lower, upper)
+        food_lo, food_hi = area_bounds(best_x, r, lower, upper)
+        nb, nf, ns = breeders.size, foragers.size, stealers.size
+        moved = np.concatenate(
+            [
+                breed(local_best, p_x[breeders], spawn_lo, spawn_hi, *rng.random((2, nb, d))),
+                forage(
+                    p_x[foragers], food_lo, food_hi, rng.standard_normal(nf), rng.random((nf, d))
+                ),
+                steal(best_x, local_best, p_x[stealers], rng.standard_normal((ns, d)), s),
+            ]
+        )
+        rest = np.concatenate([breeders, foragers, stealers])
+        moved = problem.clip(moved)
+        moved_fit = evaluate(moved)
+        if reverse:
+            bs = np.r_[0:nb, nb + nf : nb + nf + ns]
+            x_rev = problem.clip(reverse_point(moved[bs], lower, upper, rng.random((bs.size, d))))
+            moved[bs], moved_fit[bs] = keep_better(moved[bs], moved_fit[bs], x_rev, evaluate(x_rev))
+        x[rest], fit[rest] = moved, moved_fit
+
+        prev_p_x = p_x.copy()
+        improved = fit < p_fit
+        p_x[improved], p_fit[improved] = x[improved], fit[improved]
+        i = p_fit.argmin()
+        new_best = p_fit[i] < best_f
+        if new_best:
+            best_x, best_f = p_x[i].copy(), p_fit[i]
+        if schedule is not None and schedule.update(t, cosine_similarity(x, best_x), new_best):
+            rollers, breeders, foragers, stealers = _groups(schedule.effective())
+        yield
+
+
+def _reverse_evals(pop_size: int, rotating: bool) -> int:
+    """Most beetles breeding or stealing in one iteration: roles rotating by one step put
+    either the breeders and thieves, or the rollers and foragers, into those two roles."""
+    n_roll, n_breed, n_forage, n_steal = group_sizes(pop_size)
+    return max(n_breed + n_steal, n_roll + n_forage) if rotating else n_breed + n_steal
+
+
+def _evals_per_iter(pop_size: int, *, reverse: bool, adaptive: bool, **_: Any) -> int:
+    return pop_size + (_reverse_evals(pop_size, adaptive) if reverse else 0)
+
+
+_DBO_OPTIONS = {"k": 0.1, "b": 0.3, "s": 0.5, "roll_prob": 0.9}
+_TENT_OPTIONS = {"alpha": 0.7}
+_ADAPTIVE_OPTIONS = {"rotate_every": 50, "similarity_threshold": 0.5, "variation_limit": 10}
+
+for _name, _tent, _reverse, _adaptive in [
+    ("dbo", False, False, False),
+    ("dbo1", True, False, False),
+    ("dbo2", False, True, False),
+    ("dbo3", False, False, True),
+    ("amdbo", True, True, True),
+]:
+    _switches = {"tent": _tent, "reverse": _reverse, "adaptive": _adaptive}
+    register(
+        _name,
+        partial(run_dbo, **_switches),
+        partial(_evals_per_iter, reverse=_reverse, adaptive=_adaptive),
+        **_DBO_OPTIONS,
+        **(_TENT_OPTIONS if _tent else {}),
+        **(_ADAPTIVE_OPTIONS if _adaptive else {}),
+    )

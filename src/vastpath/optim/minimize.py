@@ -1,0 +1,77 @@
+"""``minimize``: the one driver that runs any registered algorithm on a problem."""
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from vastpath.errors import InputError
+from vastpath.optim.algorithm import ALGORITHMS, Run
+from vastpath.optim.problem import Objective, Problem, as_problem
+from vastpath.optim.result import OptimizeResult
+from vastpath.optim.termination import Evaluator, iteration_count
+from vastpath.rng import RngLike, as_generator
+
+#: smallest population: DBO's four behaviour groups each get one beetle from 4 on
+MIN_POP = 4
+
+
+def minimize(
+    problem_or_func: Problem | Objective,
+    method: str,
+    *,
+    bounds: tuple[ArrayLike, ArrayLike] | None = None,
+    pop_size: int = 30,
+    max_iter: int | None = None,
+    max_evals: int | None = None,
+    rng: RngLike = None,
+    callback: Callable[[int, float], None] | None = None,
+    init: ArrayLike | None = None,
+    **options: Any,
+) -> OptimizeResult:
+    """Minimise with the algorithm registered as ``method`` (see ``ALGORITHMS``).
+
+    Give exactly one of ``max_iter`` and ``max_evals``. Under ``max_evals`` the run does as many
+    whole iterations as the budget affords (``termination.iteration_count``) and never exceeds
+    it. ``callback(nit, best_f)`` is called after each iteration; ``init`` is an optional initial
+    population ``X0[pop_size, d]`` inside the bounds; ``options`` are the algorithm's own
+    parameters (``ALGORITHMS.get(method).options`` lists them with their defaults).
+    """
+    algorithm = ALGORITHMS.get(method)
+    problem = as_problem(problem_or_func, bounds)
+    if pop_size < MIN_POP:
+        raise InputError("pop_size", f"must be >= {MIN_POP}, got {pop_size}")
+    opts = algorithm.with_defaults(options)
+    x0 = None if init is None else _checked_init(init, problem, pop_size)
+    n_iter = iteration_count(
+        max_iter, max_evals, pop_size, algorithm.evals_per_iter(pop_size, **opts)
+    )
+    evaluate = Evaluator(problem, max_evals)
+    run = Run(problem, evaluate, pop_size, n_iter, as_generator(rng), x0)
+    history = np.empty(n_iter)
+    history_nfev = np.empty(n_iter, dtype=np.int64)
+    nit = 0
+    for nit, _ in enumerate(algorithm.run(run, **opts), start=1):
+        history[nit - 1] = evaluate.best_f
+        history_nfev[nit - 1] = evaluate.nfev
+        if callback is not None:
+            callback(nit, evaluate.best_f)
+    return OptimizeResult(
+        x=evaluate.best_x,
+        f=evaluate.best_f,
+        nfev=evaluate.nfev,
+        nit=nit,
+        history=history[:nit],
+        history_nfev=history_nfev[:nit],
+        method=method,
+    )
+
+
+def _checked_init(init: ArrayLike, problem: Problem, pop_size: int) -> np.ndarray:
+    x0 = np.array(init, dtype=float)
+    if x0.shape != (pop_size, problem.dim):
+        raise InputError("init", f"shape must be ({pop_size}, {problem.dim}), got {x0.shape}")
+    if np.any(x0 < problem.lower) or np.any(x0 > problem.upper):
+        raise InputError("init", "every initial point must lie inside the bounds")
+    return x0

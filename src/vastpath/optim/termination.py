@@ -1,0 +1,57 @@
+"""The run's budget: a number of iterations or of function evaluations, and the evaluator
+that counts evaluations against it and keeps the best point seen."""
+
+import numpy as np
+
+from vastpath.errors import InputError
+from vastpath.optim.problem import Problem
+
+
+def iteration_count(
+    max_iter: int | None, max_evals: int | None, pop_size: int, evals_per_iter: int
+) -> int:
+    """Iterations to run: ``max_iter``, or as many whole iterations as ``max_evals`` affords.
+
+    Under an evaluation budget the initial population costs ``pop_size`` evaluations and each
+    iteration at most ``evals_per_iter``; the run stops before an iteration that could exceed
+    the budget, so ``nfev <= max_evals`` always (the remainder is left unspent). This count is
+    also the ``t_max`` of schedules such as DBO's ``R = 1 - t / t_max``.
+    """
+    if (max_iter is None) == (max_evals is None):
+        raise InputError("termination", "give exactly one of max_iter and max_evals")
+    if max_iter is not None:
+        if max_iter < 0:
+            raise InputError("max_iter", f"must be >= 0, got {max_iter}")
+        return int(max_iter)
+    if max_evals < pop_size:
+        raise InputError(
+            "max_evals", f"{max_evals} cannot pay for the initial population of {pop_size}"
+        )
+    return (max_evals - pop_size) // evals_per_iter
+
+
+class Evaluator:
+    """Calls the problem's function on whole populations, counts every row evaluated and keeps
+    the best point seen. A NaN value counts as +inf. Exceeding ``max_evals`` is a bug in the
+    algorithm and raises RuntimeError."""
+
+    def __init__(self, problem: Problem, max_evals: int | None = None) -> None:
+        self.problem = problem
+        self.max_evals = max_evals
+        self.nfev = 0
+        self.best_x = np.full(problem.dim, np.nan)
+        self.best_f = np.inf
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        n = x.shape[0]
+        if self.max_evals is not None and self.nfev + n > self.max_evals:
+            raise RuntimeError(f"{self.nfev} + {n} evaluations exceed max_evals={self.max_evals}")
+        f = np.fmin(np.asarray(self.problem.func(x), dtype=float), np.inf)
+        if f.shape != (n,):
+            raise InputError("func", f"must return shape ({n},) for {n} points, got {f.shape}")
+        self.nfev += n
+        i = f.argmin()
+        if f[i] < self.best_f:
+            self.best_f = float(f[i])
+            self.best_x = x[i].copy()
+        return f
