@@ -1,8 +1,9 @@
 """Heading-selection probability: Table 1 grades per cell and Eq. 12 per sub-region.
 
 Table 1 splits each factor into four classes by three edges. Crisp grading (the default) gives
-a cell its class's grade; an edge value belongs to the class above it (classes are half-open
-``[lo, hi)`` in the factor's value). Fuzzy grading interpolates linearly between class centres:
+a cell its class's grade. The outer classes are strict ("< 600 m", "> 4800 m"), so a value on an
+outer edge belongs to the inner class beside it; a value on the middle edge belongs to the class
+above it. Fuzzy grading interpolates linearly between class centres:
 the inner classes are centred between their edges, the two open-ended classes are "centred" on
 their finite edge, so fuzzy and crisp agree beyond the outer edges and at the inner centres.
 """
@@ -25,11 +26,12 @@ def class_grades(grades: list[float], low_is_good: bool) -> np.ndarray:
 
 
 def crisp_grade(values: np.ndarray, edges: list[float], grades: np.ndarray) -> np.ndarray:
-    """Table 1, crisp: the grade of the class ``[edges[i-1], edges[i])`` holding each value.
+    """Table 1, crisp: the grade of the class holding each value (edges as in the module doc).
 
     ``grades`` has one entry per class, ordered by increasing value (see :func:`class_grades`).
     """
-    return grades[np.searchsorted(np.asarray(edges, dtype=float), values, side="right")]
+    e = np.asarray(edges, dtype=float)
+    return grades[np.searchsorted(e[:-1], values, side="right") + (values > e[-1])]
 
 
 def fuzzy_grade(values: np.ndarray, edges: list[float], grades: np.ndarray) -> np.ndarray:
