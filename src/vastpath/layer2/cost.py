@@ -1,0 +1,145 @@
+"""The layer-2 objective (Eq. 20-28) over whole populations, every term inspectable on its own.
+
+``F = w1 F_l + lambda1 w2 F_e + lambda2 w3 F_s + P_f (penetration + pitch + yaw + band)``
+
+- ``F_l`` (Eq. 21) is the 3D length divided by the straight start -> target distance ``D``,
+  so a straight line scores 1 whatever the scene's size;
+- ``F_e`` (Eq. 22-24) is in radians;
+- ``F_s`` (Eq. 25) sums ``(S - d_k) / S`` over the cylinders closer than S; a penetration is
+  Eq. 25's infinite branch, realised as ``P_f (1 + depth / S)`` per penetrated cylinder;
+- the penalties of Eq. 26-28 are ``P_f`` times the violation measures of
+  :mod:`vastpath.layer2.constraints`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vastpath.layer2.constraints import (
+    Limits,
+    band_violation_km,
+    obstacle_clearance_km,
+    pitch_excess,
+    yaw_excess,
+)
+from vastpath.layer2.encoding import Encoding, full_route
+from vastpath.layer2.geometry import path_length_km, pitch_angles, yaw_angles
+
+Terms = dict[str, np.ndarray]
+
+
+@dataclass(frozen=True)
+class Weights:
+    """Eq. 20 weights w1..w3, scale factors lambda1 (smoothness), lambda2 (safety), penalty P_f."""
+
+    w: tuple[float, float, float]
+    scale_smoothness: float
+    scale_safety: float
+    penalty: float
+
+
+def smoothness_cost(routes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 24: sum of yaw changes (Eq. 22) and sum of absolute pitch changes (Eq. 23), rad.
+
+    Returns the two sums separately, each ``(n,)``; ``F_e`` is their sum. The paper's
+    ``phi_i - phi_{i-1}`` is taken in absolute value, as the reading of the task fixes.
+    """
+    yaw = yaw_angles(routes).sum(axis=-1)
+    pitch_change = np.abs(np.diff(pitch_angles(routes), axis=-1)).sum(axis=-1)
+    return yaw, pitch_change
+
+
+def safety_cost(clearance_km: np.ndarray, safety_km: float) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 25 over the cylinders ``clearance_km (n, m)``: ``(F_s, penetration)``, each ``(n,)``.
+
+    ``F_s`` sums ``(S - d_k) / S`` over the cylinders with ``0 < d_k < S`` (1 for a penetrated
+    one); ``penetration`` sums ``1 + |d_k| / S`` over the penetrated ones (``d_k <= 0``), the
+    measure that the large penalty multiplies, so a deeper penetration costs more.
+    """
+    d = clearance_km
+    inside = d <= 0
+    near = np.clip((safety_km - d) / safety_km, 0.0, 1.0)
+    f_s = np.where(inside, 1.0, near).sum(axis=-1)
+    penetration = np.where(inside, 1.0 - d / safety_km, 0.0).sum(axis=-1)
+    return f_s, penetration
+
+
+def objective(terms: Terms, weights: Weights) -> np.ndarray:
+    """Eq. 20 plus the Eq. 25-28 penalties: the total cost ``F`` of every route."""
+    w1, w2, w3 = weights.w
+    violation = terms["penetration"] + terms["pitch_excess"] + terms["yaw_excess"]
+    violation = violation + terms["band_violation"]
+    return (
+        w1 * terms["F_l"]
+        + weights.scale_smoothness * w2 * terms["F_e"]
+        + weights.scale_safety * w3 * terms["F_s"]
+        + weights.penalty * violation
+    )
+
+
+@dataclass(frozen=True)
+class PathCost:
+    """The cost of routes from ``start`` to ``target`` (nodes ``(x_km, y_km, alt_m)``)."""
+
+    start: np.ndarray
+    target: np.ndarray
+    limits: Limits
+    weights: Weights
+
+    @property
+    def straight_km(self) -> float:
+        """D: the 3D straight-line distance from start to target, the unit of ``F_l``."""
+        return float(path_length_km(np.stack([self.start, self.target])[None])[0])
+
+    def terms(self, routes: np.ndarray) -> Terms:
+        """Every term of the cost of ``routes (n, N, 3)`` (start and target included), ``(n,)``."""
+        lim = self.limits
+        length = path_length_km(routes)
+        yaw, pitch_change = smoothness_cost(routes)
+        f_s, penetration = safety_cost(obstacle_clearance_km(routes, lim.cylinders), lim.safety_km)
+        terms = {
+            "length_km": length,
+            "F_l": length / self.straight_km,
+            "yaw_sum": yaw,
+            "pitch_change_sum": pitch_change,
+            "F_e": yaw + pitch_change,
+            "F_s": f_s,
+            "penetration": penetration,
+            "pitch_excess": pitch_excess(routes, lim.max_pitch_rad),
+            "yaw_excess": yaw_excess(routes, lim.max_yaw_rad),
+            "band_violation": band_violation_km(routes, lim.terrain, lim.band, lim.step_km)
+            / self.straight_km,
+        }
+        terms["F"] = objective(terms, self.weights)
+        return terms
+
+    def __call__(self, routes: np.ndarray) -> np.ndarray:
+        return self.terms(routes)["F"]
+
+
+@dataclass(frozen=True)
+class PathProblem:
+    """A box problem on ``[0, 1]^dim``: decode a population, add start and target, cost it."""
+
+    encoding: Encoding
+    cost: PathCost
+
+    @property
+    def dim(self) -> int:
+        return self.encoding.dim
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.zeros(self.dim), np.ones(self.dim)
+
+    def routes(self, X: np.ndarray) -> np.ndarray:
+        """Full routes ``(n, W + 2, 3)`` of a population ``X (n, dim)``."""
+        return full_route(self.encoding.decode(X), self.cost.start, self.cost.target)
+
+    def cost_terms(self, X: np.ndarray) -> Terms:
+        return self.cost.terms(self.routes(X))
+
+    def __call__(self, X: np.ndarray) -> np.ndarray:
+        return self.cost(self.routes(X))

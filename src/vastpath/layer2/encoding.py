@@ -1,0 +1,139 @@
+"""Decision vectors <-> 3D waypoints, so that any box optimiser can search layer 2.
+
+A decision vector holds ``W`` waypoints, three numbers in ``[0, 1]`` each, laid out waypoint by
+waypoint: ``X[:, 3w : 3w + 3]`` is waypoint ``w``. ``decode`` maps a whole population
+``X (n, 3W)`` to waypoints ``(n, W, 3)`` of ``(x_km, y_km, alt_m)``; start and target are fixed
+and not part of the vector.
+
+Altitude (both modes): the third number places the waypoint inside the Eq. 28 band above the
+terrain under it, ``alt = h_f + h_min + u (h_max - h_min)``, capped at the UAV ceiling.
+
+Corridor mode (two-layer planner): ``K = waypoints_per_ring`` waypoints per corridor sub-region,
+sub-regions in corridor order (start's ring first). Inside a sub-region the ring is cut into
+``K`` radial slices of equal width; waypoint ``k`` lives in slice ``k`` counted from the outside,
+so the route visits the slices in order and always moves inward. The first number is the radial
+position inside the slice (0 = outer edge), the second the angular position inside the sector
+(0 = ``phi0``). In the start's sub-region the outer edge is the start's distance, so no waypoint
+lies behind the start.
+
+Direct mode (the direct DBO / AMDBO baselines): ``waypoints_direct`` waypoints anywhere in the
+box ``[-R, R]^2`` (R = airspace radius); the first two numbers are ``x`` and ``y`` as fractions of
+that box. Waypoints are flown in the order of their projection on the start -> target axis
+(a stable sort), so the order is a function of the positions and every vector decodes to a route.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from vastpath.layer1.corridor import Corridor
+
+Terrain = Callable[[np.ndarray, np.ndarray], np.ndarray]
+"""Terrain elevation (m) at local points ``(x_km, y_km)``, vectorised over any shape."""
+
+
+@dataclass(frozen=True)
+class AltitudeBand:
+    """Eq. 28 band: ``h_min + h_f <= h <= min(h_max + h_f, ceiling)`` (metres)."""
+
+    h_min_m: float
+    h_max_m: float
+    ceiling_m: float
+
+    def limits(self, h_f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Lowest and highest allowed altitude above terrain heights ``h_f``."""
+        lo = h_f + self.h_min_m
+        return lo, np.maximum(lo, np.minimum(h_f + self.h_max_m, self.ceiling_m))
+
+    def altitude(self, h_f: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Altitude at fraction ``u`` in [0, 1] of the band above ``h_f``."""
+        lo, hi = self.limits(h_f)
+        return lo + np.clip(u, 0.0, 1.0) * (hi - lo)
+
+
+def _population(X: np.ndarray, n_waypoints: int) -> np.ndarray:
+    X = np.atleast_2d(np.asarray(X, dtype=float))
+    if X.shape[1] != 3 * n_waypoints:
+        raise ValueError(f"decision vectors need {3 * n_waypoints} entries, got {X.shape[1]}")
+    return np.clip(X, 0.0, 1.0).reshape(len(X), n_waypoints, 3)
+
+
+@dataclass(frozen=True)
+class CorridorEncoding:
+    """``per_region`` waypoints in each corridor sub-region (see the module docstring)."""
+
+    corridor: Corridor
+    per_region: int
+    terrain: Terrain
+    band: AltitudeBand
+
+    @property
+    def n_waypoints(self) -> int:
+        return len(self.corridor) * self.per_region
+
+    @property
+    def dim(self) -> int:
+        return 3 * self.n_waypoints
+
+    def slices(self) -> np.ndarray:
+        """Per waypoint ``(r_outer, r_inner, phi0, phi1)`` of its slice, shape ``(W, 4)``."""
+        b = np.asarray(self.corridor.bounds, dtype=float).copy()
+        start_rho = float(np.hypot(*self.corridor.start_km))
+        b[0, 1] = min(b[0, 1], start_rho)
+        k = np.arange(self.per_region)
+        width = (b[:, 1] - b[:, 0])[:, None] / self.per_region
+        outer = b[:, 1, None] - k * width
+        inner = outer - width
+        phi0 = np.repeat(b[:, 2], self.per_region)
+        phi1 = np.repeat(b[:, 3], self.per_region)
+        return np.stack([outer.ravel(), inner.ravel(), phi0, phi1], axis=-1)
+
+    def decode(self, X: np.ndarray) -> np.ndarray:
+        """Waypoints ``(n, W, 3)`` of a population ``X (n, 3W)``."""
+        U = _population(X, self.n_waypoints)
+        s = self.slices()
+        rho = s[:, 0] + U[..., 0] * (s[:, 1] - s[:, 0])
+        phi = s[:, 2] + U[..., 1] * (s[:, 3] - s[:, 2])
+        x, y = rho * np.cos(phi), rho * np.sin(phi)
+        return np.stack([x, y, self.band.altitude(self.terrain(x, y), U[..., 2])], axis=-1)
+
+
+@dataclass(frozen=True)
+class DirectEncoding:
+    """``n_waypoints`` free waypoints in ``[-R, R]^2`` (see the module docstring)."""
+
+    n_waypoints: int
+    radius_km: float
+    start_km: np.ndarray
+    target_km: np.ndarray
+    terrain: Terrain
+    band: AltitudeBand
+
+    @property
+    def dim(self) -> int:
+        return 3 * self.n_waypoints
+
+    def decode(self, X: np.ndarray) -> np.ndarray:
+        """Waypoints ``(n, W, 3)``, ordered along the start -> target axis."""
+        U = _population(X, self.n_waypoints)
+        xy = (2.0 * U[..., :2] - 1.0) * self.radius_km
+        axis = np.asarray(self.target_km, float) - np.asarray(self.start_km, float)
+        order = np.argsort((xy - self.start_km) @ axis, axis=1, kind="stable")
+        xy = np.take_along_axis(xy, order[..., None], axis=1)
+        u_alt = np.take_along_axis(U[..., 2], order, axis=1)
+        alt = self.band.altitude(self.terrain(xy[..., 0], xy[..., 1]), u_alt)
+        return np.concatenate([xy, alt[..., None]], axis=-1)
+
+
+Encoding = CorridorEncoding | DirectEncoding
+
+
+def full_route(waypoints: np.ndarray, start: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Routes ``(n, W + 2, 3)``: the fixed start, the waypoints ``(n, W, 3)``, the fixed target."""
+    n = len(waypoints)
+    s = np.broadcast_to(np.asarray(start, float), (n, 1, 3))
+    t = np.broadcast_to(np.asarray(target, float), (n, 1, 3))
+    return np.concatenate([s, waypoints, t], axis=1)

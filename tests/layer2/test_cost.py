@@ -1,0 +1,114 @@
+"""Eq. 20-28 cost terms on hand-computed routes."""
+
+import math
+
+import numpy as np
+import pytest
+from layer2_scenes import WEIGHTS, cost_for, cylinders
+
+from vastpath.layer2.cost import objective, safety_cost, smoothness_cost
+from vastpath.layer2.geometry import path_length_km, pitch_angles, yaw_angles
+
+
+def terms_of(route, **kw):
+    return {k: float(v[0]) for k, v in cost_for(route, **kw).terms(np.asarray([route])).items()}
+
+
+def test_straight_line_costs_only_its_unit_length():
+    t = terms_of([[0, 0, 500], [5, 0, 500], [10, 0, 500]])
+    assert t["length_km"] == pytest.approx(10.0)
+    assert t["F_l"] == pytest.approx(1.0)
+    for name in ("F_e", "F_s", "penetration", "pitch_excess", "yaw_excess", "band_violation"):
+        assert t[name] == 0.0, name
+    assert t["F"] == pytest.approx(0.4)
+
+
+def test_one_right_angle_turn():
+    t = terms_of([[0, 0, 500], [10, 0, 500], [10, 10, 500]])
+    assert t["length_km"] == pytest.approx(20.0)
+    assert t["F_l"] == pytest.approx(20.0 / math.hypot(10, 10))
+    assert t["yaw_sum"] == pytest.approx(math.pi / 2)
+    assert t["pitch_change_sum"] == pytest.approx(0.0)
+    assert t["yaw_excess"] == pytest.approx(math.pi / 2 - math.pi / 3)  # limit 60 deg
+    expected = 0.4 * t["F_l"] + 100 * 0.3 * (math.pi / 2) + 1e4 * (math.pi / 6)
+    assert t["F"] == pytest.approx(expected)
+
+
+def test_one_climb():
+    # level for 10 km, then up 1 km over 10 km: pitch atan(0.1), climb within 30 deg
+    t = terms_of([[0, 0, 500], [10, 0, 500], [20, 0, 1500]])
+    assert t["length_km"] == pytest.approx(10 + math.sqrt(101))
+    assert t["yaw_sum"] == pytest.approx(0.0)
+    assert t["pitch_change_sum"] == pytest.approx(math.atan(0.1))
+    assert t["F_e"] == pytest.approx(math.atan(0.1))
+    assert t["pitch_excess"] == 0.0
+
+
+def test_steep_climb_and_descent_both_break_the_pitch_limit():
+    route = np.array([[[0, 0, 500], [1, 0, 1500], [2, 0, 500]]], dtype=float)
+    assert pitch_angles(route)[0] == pytest.approx([math.pi / 4, -math.pi / 4])
+    t = terms_of(route[0])
+    assert t["pitch_excess"] == pytest.approx(2 * (math.pi / 4 - math.pi / 6))
+    assert t["pitch_change_sum"] == pytest.approx(math.pi / 2)
+
+
+def test_near_and_penetrated_cylinders():
+    route = [[0, 0, 500], [10, 0, 500]]
+    near = terms_of(route, cyl=cylinders((5, 0.5, 0.2, np.inf)))  # clearance 0.3 km < S
+    assert near["F_s"] == pytest.approx((0.8 - 0.3) / 0.8)
+    assert near["penetration"] == 0.0
+    inside = terms_of(route, cyl=cylinders((5, 0.1, 0.2, np.inf)))  # 0.1 km deep
+    assert inside["F_s"] == pytest.approx(1.0)
+    assert inside["penetration"] == pytest.approx(1 + 0.1 / 0.8)
+    assert inside["F"] > 1e4
+    above = terms_of(route, cyl=cylinders((5, 0.0, 1.0, 400.0)))  # flies over its top
+    assert above["F_s"] == 0.0 and above["penetration"] == 0.0
+
+
+def test_safety_cost_branches_of_eq25():
+    d = np.array([[2.0, 0.8, 0.4, 0.0, -0.4]])
+    f_s, pen = safety_cost(d, 0.8)
+    assert f_s[0] == pytest.approx(0 + 0 + 0.5 + 1 + 1)
+    assert pen[0] == pytest.approx(1.0 + 1.5)
+
+
+def test_terrain_band_violation_between_nodes():
+    # a 2 km high ridge at x = 5 between two nodes that are inside the band
+    def ridge(x, y):
+        return 2000.0 * np.exp(-(((np.asarray(x) - 5.0) / 0.5) ** 2)) + 0 * np.asarray(y)
+
+    t = terms_of([[0, 0, 500], [10, 0, 500]], terrain=ridge)
+    assert t["band_violation"] > 0
+    assert t["F"] > 1.0
+    clear = terms_of([[0, 0, 2500], [10, 0, 2500]], terrain=ridge)
+    assert clear["band_violation"] == 0.0
+
+
+def test_terms_are_vectorised_over_the_population():
+    routes = np.array(
+        [
+            [[0, 0, 500], [5, 0, 500], [10, 0, 500]],
+            [[0, 0, 500], [5, 5, 800], [10, 0, 500]],
+            [[0, 0, 500], [5, -3, 3000], [10, 0, 500]],
+        ],
+        dtype=float,
+    )
+    cost = cost_for(routes[0], cyl=cylinders((5, 2, 0.5, 6000.0)))
+    batch = cost.terms(routes)
+    for i in range(len(routes)):
+        one = cost.terms(routes[i : i + 1])
+        for name, values in batch.items():
+            assert values[i] == pytest.approx(one[name][0]), name
+    assert np.allclose(batch["length_km"], path_length_km(routes))
+    yaw, pitch_change = smoothness_cost(routes)
+    assert np.allclose(batch["F_e"], yaw + pitch_change)
+    assert np.allclose(batch["F"], objective(batch, WEIGHTS))
+
+
+def test_yaw_ignores_pitch_and_vertical_segments_do_not_turn():
+    # climbing while flying straight ahead is no yaw change
+    route = np.array([[[0, 0, 0], [1, 0, 0], [2, 0, 500]]], dtype=float)
+    assert yaw_angles(route)[0] == pytest.approx([0.0])
+    vertical = np.array([[[0, 0, 0], [0, 0, 500], [1, 0, 500]]], dtype=float)
+    assert yaw_angles(vertical)[0] == pytest.approx([0.0])
+    assert pitch_angles(vertical)[0, 0] == pytest.approx(math.pi / 2)

@@ -1,0 +1,90 @@
+"""Decision vectors decode to waypoints inside the corridor (or the box), in flying order."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from layer2_scenes import BAND
+
+from vastpath.layer1.corridor import Corridor
+from vastpath.layer1.graph import successor_table
+from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.layer2.encoding import CorridorEncoding, DirectEncoding, full_route
+
+EPS = 1e-9
+
+
+def hilly(x, y):
+    return 1500.0 + 1000.0 * np.sin(np.asarray(x) / 37.0) * np.cos(np.asarray(y) / 23.0)
+
+
+def random_corridor(seed: int) -> tuple[ProbabilityMap, Corridor]:
+    """A random map and a random Eq. 11 walk from the start's sub-region to ring 0."""
+    rng = np.random.default_rng(seed)
+    pm = ProbabilityMap.random(rng, blocked_fraction=0.0)
+    succ = successor_table(pm.sectors)
+    seq = [pm.start_subregion]
+    while pm.ring_of[seq[-1]] > 0:
+        options = succ[seq[-1]][succ[seq[-1]] >= 0]
+        seq.append(int(rng.choice(options)))
+    return pm, Corridor.from_sequence(pm, np.asarray(seq))
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 10_000),
+    per_region=st.integers(1, 4),
+    n=st.integers(1, 6),
+    data=st.data(),
+)
+def test_corridor_decoding_lands_inside_the_corridor(seed, per_region, n, data):
+    pm, corridor = random_corridor(seed)
+    enc = CorridorEncoding(corridor, per_region, hilly, BAND)
+    values = data.draw(st.lists(st.floats(0.0, 1.0), min_size=n * enc.dim, max_size=n * enc.dim))
+    wp = enc.decode(np.asarray(values).reshape(n, enc.dim))
+    assert wp.shape == (n, len(corridor) * per_region, 3)
+
+    b = np.repeat(corridor.bounds, per_region, axis=0)
+    rho = np.hypot(wp[..., 0], wp[..., 1])
+    phi = np.mod(np.arctan2(wp[..., 1], wp[..., 0]), 2 * np.pi)
+    assert np.all(rho >= b[:, 0] - EPS) and np.all(rho <= b[:, 1] + EPS)
+    # the sector [phi0, phi1] may end at 2 pi, where arctan2 wraps to 0
+    dphi = np.mod(phi - b[:, 2] + EPS, 2 * np.pi)
+    assert np.all(dphi <= b[:, 3] - b[:, 2] + 2 * EPS)
+    # inward order: never farther out than the waypoint before, never behind the start
+    assert np.all(np.diff(rho, axis=1) <= EPS)
+    assert np.all(rho <= pm.start_distance_km + EPS)
+    h_f = hilly(wp[..., 0], wp[..., 1])
+    assert np.all(wp[..., 2] >= h_f + BAND.h_min_m - EPS)
+    assert np.all(wp[..., 2] <= h_f + BAND.h_max_m + EPS)
+
+
+def test_corridor_decoding_of_the_unit_corners():
+    _, corridor = random_corridor(3)
+    enc = CorridorEncoding(corridor, 2, hilly, BAND)
+    X = np.stack([np.zeros(enc.dim), np.ones(enc.dim)])
+    wp = enc.decode(X)
+    rho = np.hypot(wp[..., 0], wp[..., 1])
+    s = enc.slices()
+    assert np.allclose(rho[0], s[:, 0]) and np.allclose(rho[1], s[:, 1])
+    h_f = hilly(wp[..., 0], wp[..., 1])
+    assert np.allclose(wp[0, :, 2], h_f[0] + 200.0) and np.allclose(wp[1, :, 2], h_f[1] + 3000.0)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(0.0, 1.0), min_size=3 * 5 * 4, max_size=3 * 5 * 4))
+def test_direct_decoding_stays_in_the_box_in_axis_order(values):
+    start, target = np.array([-674.0, 156.0]), np.zeros(2)
+    enc = DirectEncoding(5, 700.0, start, target, hilly, BAND)
+    wp = enc.decode(np.asarray(values).reshape(4, enc.dim))
+    assert np.all(np.abs(wp[..., :2]) <= 700.0 + EPS)
+    progress = (wp[..., :2] - start) @ (target - start)
+    assert np.all(np.diff(progress, axis=1) >= -EPS)
+    h_f = hilly(wp[..., 0], wp[..., 1])
+    assert np.all((wp[..., 2] >= h_f + 200.0 - EPS) & (wp[..., 2] <= h_f + 3000.0 + EPS))
+
+
+def test_full_route_adds_the_fixed_ends():
+    wp = np.ones((2, 3, 3))
+    r = full_route(wp, np.array([9.0, 9.0, 9.0]), np.array([0.0, 0.0, 0.0]))
+    assert r.shape == (2, 5, 3)
+    assert np.all(r[:, 0] == 9.0) and np.all(r[:, -1] == 0.0) and np.all(r[:, 1:-1] == 1.0)
