@@ -1,0 +1,69 @@
+"""Improved Grey Wolf Optimizer (IGWO) of Nadimi-Shahraki, Taghian and Mirjalili (2021, "An
+improved grey wolf optimizer for solving engineering problems", Expert Systems with
+Applications 166): each wolf builds a GWO candidate and a dimension learning-based hunting
+(DLH) candidate from its neighbours, keeps the better, and replaces its position only if that
+improves it. Out-of-box coordinates go halfway between the old position and the bound, as in
+the reference implementation."""
+
+import numpy as np
+
+from vastpath.optim.algorithm import Run, Steps, register
+from vastpath.optim.algorithms.gwo import hunt, three_best
+
+
+def halfway_repair(v: np.ndarray, x: np.ndarray, lower: np.ndarray, upper: np.ndarray):
+    """Coordinates of ``v`` below ``lower`` (above ``upper``) become the midpoint of the old
+    position ``x`` and that bound."""
+    v = np.where(v < lower, (x + lower) / 2.0, v)
+    return np.where(v > upper, (x + upper) / 2.0, v)
+
+
+def neighbourhood(x: np.ndarray, x_gwo: np.ndarray) -> np.ndarray:
+    """IGWO Eq. 10-11: wolf ``j`` neighbours wolf ``i`` when ``|x_i - x_j| <= R_i``, with
+    ``R_i = |x_i - x_gwo_i|``; returns the boolean matrix (every wolf neighbours itself)."""
+    radius = np.linalg.norm(x - x_gwo, axis=1)
+    dist = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
+    return dist <= radius[:, None]
+
+
+def dlh(x: np.ndarray, neighbour: np.ndarray, partner: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """IGWO Eq. 12: ``x_DLH[i, d] = x[i, d] + r[i, d] (x[nbr[i, d], d] - x[partner[i], d])``."""
+    cols = np.arange(x.shape[1])
+    return x + r * (x[neighbour, cols] - x[partner])
+
+
+def pick_neighbours(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """For each wolf ``i`` and dimension, a neighbour index drawn uniformly from row ``i`` of
+    ``mask`` by the uniform numbers ``u[n, d]``."""
+    order = np.argsort(~mask, axis=1, kind="stable")
+    k = (u * mask.sum(axis=1)[:, None]).astype(np.intp)
+    return order[np.arange(mask.shape[0])[:, None], k]
+
+
+def run_igwo(run: Run) -> Steps:
+    """IGWO: two evaluation calls per iteration (GWO and DLH candidates), 2 n evaluations."""
+    problem, evaluate, rng = run.problem, run.evaluate, run.rng
+    lower, upper = problem.bounds
+    n, d = run.pop_size, problem.dim
+    x = run.initial_population()
+    fit = evaluate(x)
+    for t in range(run.n_iter):
+        a = 2.0 - 2.0 * t / run.n_iter
+        leaders, _ = three_best(x, fit)
+        x_gwo = halfway_repair(hunt(x, leaders, a, *rng.random((2, 3, n, d))), x, lower, upper)
+        f_gwo = evaluate(x_gwo)
+        neighbour = pick_neighbours(neighbourhood(x, x_gwo), rng.random((n, d)))
+        x_dlh = halfway_repair(
+            dlh(x, neighbour, rng.permutation(n), rng.random((n, d))), x, lower, upper
+        )
+        f_dlh = evaluate(x_dlh)
+        gwo_wins = f_gwo < f_dlh
+        cand = np.where(gwo_wins[:, None], x_gwo, x_dlh)
+        cand_f = np.where(gwo_wins, f_gwo, f_dlh)
+        better = cand_f < fit
+        x = np.where(better[:, None], cand, x)
+        fit = np.where(better, cand_f, fit)
+        yield
+
+
+register("igwo", run_igwo, lambda pop_size, **_: 2 * pop_size)
