@@ -39,12 +39,15 @@ class Airspace(Strict):
 
     ``target_latlon`` geo-references the frame (azimuthal equidistant, centred on the target);
     ``start_latlon`` may then replace ``start_km``. ``radius_km`` defaults to the start distance.
+    ``start_alt_m`` / ``target_alt_m`` (m above sea level) default to terrain + altitude_min_m.
     """
 
     start_km: Point2 | None = None
     target_latlon: Point2 | None = None
     start_latlon: Point2 | None = None
     radius_km: Positive | None = None
+    start_alt_m: Finite | None = None
+    target_alt_m: Finite | None = None
 
     @model_validator(mode="after")
     def _check(self) -> Airspace:
