@@ -194,9 +194,7 @@ def read_environment(path: str | os.PathLike[str]) -> xr.Dataset:
             ds = f.load()
     except (OSError, ValueError) as err:
         raise InputError(str(path), f"cannot be read as an environment ({err})") from None
-    attrs = ds["obstacle"].attrs
-    ds["obstacle"] = ds["obstacle"] != 0
-    ds["obstacle"].attrs.update(
-        {k: v for k, v in attrs.items() if k not in ("flag_values", "flag_meanings")}
-    )
+    flags = ds["obstacle"]
+    attrs = {k: v for k, v in flags.attrs.items() if k not in ("flag_values", "flag_meanings")}
+    ds["obstacle"] = (flags.dims, flags.values != 0, attrs)
     return ds

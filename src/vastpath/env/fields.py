@@ -9,7 +9,7 @@ A :class:`~vastpath.scenario.SyntheticField` becomes a grid in four steps, all w
    two thirds of the way from ``mean`` to the threshold are compressed smoothly (tanh) so
    they approach the threshold but never reach it. Only planted features make obstacles;
 3. each :class:`~vastpath.scenario.Feature` is blended in, in the order listed: the field
-   moves to ``value`` by the weight of :func:`feature_weight` (1 on the core, smooth fall to
+   moves to ``value`` as ``(1 - w) f + w value`` with the weight ``w`` of :func:`feature_weight` (1 on the core, smooth fall to
    0 over a further ``width_km``), so later features win where features overlap;
 4. the result is clipped to ``[min, max]``.
 
@@ -85,10 +85,13 @@ def ridged_terrain(
 def soft_limit(values: np.ndarray, knee: float, limit: float) -> np.ndarray:
     """Compress values past ``knee`` (towards ``limit``) so they approach ``limit`` but never
     cross it: ``knee + (limit - knee) tanh(u)`` with ``u`` the overshoot in units of
-    ``limit - knee``. Identity on the other side of the knee, continuous slope at the knee."""
+    ``limit - knee``. Identity on the other side of the knee, continuous slope at the knee,
+    increasing; float32 rounding onto the far side of ``limit`` is clamped."""
     span = np.float32(limit - knee)
     u = (values - np.float32(knee)) / span
-    return np.where(u > 0, np.float32(knee) + span * np.tanh(u), values)
+    capped = np.float32(knee) + span * np.tanh(u)
+    capped = (np.minimum if span > 0 else np.maximum)(capped, np.float32(limit))
+    return np.where(u > 0, capped, values)
 
 
 def arc_distance_km(x_km: np.ndarray, y_km: np.ndarray, feature: Feature) -> np.ndarray:
@@ -131,13 +134,13 @@ def _footprint_window(feature: Feature, x_km: np.ndarray, y_km: np.ndarray) -> t
 def plant_features(
     field: np.ndarray, features: list[Feature], x_km: np.ndarray, y_km: np.ndarray
 ) -> np.ndarray:
-    """Blend each feature into ``field`` in order: ``f <- f + w (value - f)`` (in place)."""
+    """Blend each feature into ``field`` in order: ``f <- (1 - w) f + w value`` (in place)."""
     for feature in features:
         rows, cols = _footprint_window(feature, x_km, y_km)
         d = arc_distance_km(x_km[None, cols], y_km[rows, None], feature)
         w = feature_weight(d, feature.width_km).astype(np.float32)
         window = field[rows, cols]
-        window += w * (np.float32(feature.value) - window)
+        window[...] = (1.0 - w) * window + w * np.float32(feature.value)
     return field
 
 

@@ -1,0 +1,136 @@
+"""The environment Dataset: grid, attributes, obstacle factor, NetCDF round trip."""
+
+import math
+
+import h5netcdf
+import numpy as np
+import pytest
+
+from vastpath.env.build import (
+    FRAME,
+    build_environment,
+    grid_axis_km,
+    read_environment,
+    write_environment,
+)
+from vastpath.env.frame import Frame
+from vastpath.errors import InputError
+from vastpath.scenario import Airspace
+
+
+@pytest.mark.parametrize(
+    ("radius", "res", "n"), [(700.0, 1.5, 934), (10.0, 2.0, 10), (1.0, 5.0, 1)]
+)
+def test_grid_axis_covers_the_square_symmetrically(radius, res, n):
+    x = grid_axis_km(radius, res)
+    assert len(x) == n
+    assert np.allclose(np.diff(x), res)
+    assert np.allclose(x, -x[::-1])
+    assert x[0] - res / 2 <= -radius and x[-1] + res / 2 >= radius
+    assert x[0] + res / 2 > -radius  # no cell wholly outside the square
+
+
+def test_paper_grid_size_and_layout():
+    from vastpath.scenario import builtin
+
+    s = builtin("paper")
+    assert len(grid_axis_km(s.airspace.radius_km, s.environment.resolution_km)) == 934
+
+
+def test_dataset_layout(paper_env):
+    ds = paper_env
+    assert set(ds.data_vars) == {"elevation", "visibility", "wind", "obstacle"}
+    for name in ds.data_vars:
+        assert ds[name].dims == ("y", "x")
+    assert ds["obstacle"].dtype == bool
+    assert {ds[v].attrs["units"] for v in ("elevation", "visibility", "wind")} == {"m", "km", "m/s"}
+    assert ds["x"].attrs["units"] == "km" and ds["y"].attrs["units"] == "km"
+    assert np.all(np.diff(ds["x"].values) > 0) and np.all(np.diff(ds["y"].values) > 0)
+    a = ds.attrs
+    assert a["resolution_km"] == 5.0 and a["radius_km"] == 700.0
+    assert (a["start_x_km"], a["start_y_km"]) == (-674.0, 156.0)
+    assert a["frame"] == FRAME
+    assert "target_lat" not in a
+
+
+def test_obstacle_is_the_or_of_the_three_thresholds(paper_env):
+    ds = paper_env
+    expected = (
+        (ds["elevation"].values > 5200.0)
+        | (ds["visibility"].values < 0.8)
+        | (ds["wind"].values > 25.0)
+    )
+    assert np.array_equal(ds["obstacle"].values, expected)
+    for kind in ("elevation", "visibility", "wind"):  # each factor contributes in this scene
+        assert (expected & (ds[kind].values > 5200.0 if kind == "elevation" else True)).any()
+
+
+def test_thresholds_come_from_the_scenario(make_scenario):
+    s = make_scenario()
+    s.obstacles.elevation_m = 6300.0  # above both terrain features (6200, 6500 m)
+    ds = build_environment(s)
+    assert ds.attrs["elevation_threshold_m"] == 6300.0
+    high = ds["elevation"].values > 6300.0
+    assert np.array_equal(
+        ds["obstacle"].values, high | (ds["visibility"].values < 0.8) | (ds["wind"].values > 25.0)
+    )
+    assert high.any()  # the 6500 m feature still blocks, the 6200 m one no longer does
+    assert not high[ds["elevation"].values == np.float32(6200.0)].any()
+
+
+def test_radius_defaults_to_the_start_distance(make_scenario):
+    s = make_scenario()
+    s.airspace.radius_km = None
+    ds = build_environment(s)
+    assert ds.attrs["radius_km"] == pytest.approx(math.hypot(-674.0, 156.0))
+
+
+def test_geo_referenced_scenario(make_scenario):
+    s = make_scenario(resolution_km=20.0)
+    frame = Frame(30.0, 90.0)
+    lat, lon = frame.to_latlon(np.array(-300.0), np.array(100.0))
+    s.airspace = Airspace(
+        target_latlon=(30.0, 90.0), start_latlon=(float(lat), float(lon)), radius_km=400.0
+    )
+    ds = build_environment(s)
+    assert (ds.attrs["target_lat"], ds.attrs["target_lon"]) == (30.0, 90.0)
+    assert ds.attrs["start_x_km"] == pytest.approx(-300.0, abs=1e-6)
+    assert ds.attrs["start_y_km"] == pytest.approx(100.0, abs=1e-6)
+
+
+def test_start_latlon_outside_the_radius_is_an_input_error(make_scenario):
+    s = make_scenario(resolution_km=20.0)
+    frame = Frame(30.0, 90.0)
+    lat, lon = frame.to_latlon(np.array(-500.0), np.array(0.0))
+    s.airspace = Airspace(
+        target_latlon=(30.0, 90.0), start_latlon=(float(lat), float(lon)), radius_km=400.0
+    )
+    with pytest.raises(InputError, match="^airspace.start_latlon: "):
+        build_environment(s)
+
+
+def test_netcdf_round_trip(paper_env, tmp_path):
+    path = write_environment(paper_env, tmp_path / "sub" / "env.nc")
+    assert sorted(p.name for p in path.parent.iterdir()) == ["env.nc"]  # no temp file left
+    with h5netcdf.File(path, "r") as f:
+        assert f.variables["obstacle"].dtype == np.uint8
+    back = read_environment(path)
+    assert back.identical(paper_env)
+    assert back["obstacle"].dtype == bool
+
+
+def test_failed_write_leaves_the_old_file(paper_env, tmp_path):
+    path = write_environment(paper_env, tmp_path / "env.nc")
+    before = path.read_bytes()
+    broken = paper_env.assign_attrs(bad={"a": 1})  # not storable in NetCDF
+    with pytest.raises(TypeError):
+        write_environment(broken, path)
+    assert path.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["env.nc"]
+
+
+def test_reading_a_non_environment_file_is_an_input_error(tmp_path):
+    bad = tmp_path / "bad.nc"
+    bad.write_text("not netcdf")
+    with pytest.raises(InputError, match="bad.nc: "):
+        read_environment(bad)

@@ -1,0 +1,192 @@
+"""Synthetic fields: seeded, correlated as specified, free background, features where planted."""
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from vastpath.env.build import FACTORS, build_environment, factor_masks, grid_axis_km
+from vastpath.env.fields import (
+    arc_distance_km,
+    feature_weight,
+    gaussian_random_field,
+    soft_limit,
+    synthetic_field,
+)
+from vastpath.errors import InputError
+from vastpath.scenario import Feature, RasterField, SyntheticField
+
+
+def test_same_spec_same_field_bit_for_bit_and_seed_matters():
+    x = grid_axis_km(100.0, 2.0)
+    spec = SyntheticField(seed=3, mean=2000.0, std=800.0, correlation_km=20.0)
+    a = synthetic_field(spec, x, x, 5200.0, True, terrain=True)
+    b = synthetic_field(spec, x, x, 5200.0, True, terrain=True)
+    c = synthetic_field(spec.model_copy(update={"seed": 4}), x, x, 5200.0, True, terrain=True)
+    assert a.dtype == np.float32 and a.shape == (len(x), len(x))
+    assert np.array_equal(a, b)
+    assert not np.allclose(a, c)
+
+
+def test_build_environment_is_deterministic(paper_scenario, paper_env):
+    again = build_environment(paper_scenario)
+    assert again.identical(paper_env)
+
+
+def test_background_has_the_requested_mean_and_std_when_the_threshold_is_far():
+    x = grid_axis_km(150.0, 1.5)
+    for terrain in (False, True):
+        spec = SyntheticField(seed=1, mean=9.0, std=4.0, correlation_km=15.0)
+        f = synthetic_field(spec, x, x, 1e6, True, terrain=terrain).astype(float)
+        assert f.mean() == pytest.approx(9.0, abs=1e-4)
+        assert f.std() == pytest.approx(4.0, abs=1e-4)
+
+
+def test_gaussian_field_correlation_follows_exp_minus_r2_over_2l2():
+    rng = np.random.default_rng(0)
+    n, spacing, ell = 600, 1.0, 6.0
+    g = gaussian_random_field((n, n), spacing, ell, rng).astype(float)
+    for lag in (0, 3, 6, 12):
+        along_x = np.mean(g[:, : n - lag] * g[:, lag:])
+        along_y = np.mean(g[: n - lag, :] * g[lag:, :])
+        expected = np.exp(-(lag**2) / (2 * ell**2))
+        assert 0.5 * (along_x + along_y) == pytest.approx(expected, abs=0.05), lag
+
+
+def test_gaussian_field_does_not_wrap_opposite_edges_together():
+    rng = np.random.default_rng(1)
+    g = gaussian_random_field((400, 400), 1.0, 8.0, rng).astype(float)
+    # adjacent cells correlate strongly, the two edge columns (400 cells apart) do not
+    assert np.corrcoef(g[:, 0], g[:, 1])[0, 1] > 0.9
+    assert abs(np.corrcoef(g[:, 0], g[:, -1])[0, 1]) < 0.3
+
+
+def test_arc_distance_hand_computed():
+    east = Feature(range_km=100.0, bearing_deg=90.0, arc_deg=60.0, value=1.0)
+    x = np.array([100.0, 150.0, 0.0, 0.0, 100 * np.sin(np.radians(120.0))])
+    y = np.array([0.0, 0.0, 100.0, 0.0, 100 * np.cos(np.radians(120.0))])
+    # on the arc; 50 km outward; due north: 60 deg past the arc's end at bearing 60,
+    # chord 2 R sin(30 deg) = 100; the centre: R; the arc's end point itself
+    assert np.allclose(arc_distance_km(x, y, east), [0.0, 50.0, 100.0, 100.0, 0.0], atol=1e-9)
+    ring = Feature(range_km=50.0, bearing_deg=0.0, arc_deg=360.0, value=1.0)
+    assert np.allclose(arc_distance_km(np.array([-30.0]), np.array([-40.0]), ring), [0.0])
+
+
+def test_feature_weight_profile():
+    d = np.array([0.0, 5.0, 7.5, 10.0, 12.5, 15.0, 40.0])
+    w = feature_weight(d, width_km=10.0)
+    assert np.allclose(w, [1.0, 1.0, 0.84375, 0.5, 0.15625, 0.0, 0.0])
+    assert np.all(np.diff(w) <= 0)
+
+
+@given(
+    st.floats(-1e4, 1e4),
+    st.floats(1e-3, 1e4),
+    st.booleans(),
+    st.lists(st.floats(-1e6, 1e6), min_size=1, max_size=50),
+)
+def test_soft_limit_never_reaches_the_limit_and_keeps_order(knee, gap, upward, values):
+    limit = knee + gap if upward else knee - gap
+    v = np.sort(np.asarray(values, dtype=np.float32))
+    out = soft_limit(v, knee, limit)
+    # float32 may round onto the limit itself, never past it
+    assert not np.any(out > np.float32(limit) if upward else out < np.float32(limit))
+    assert np.all(np.diff(out) >= 0)
+    untouched = v <= knee if upward else v >= knee
+    assert np.array_equal(out[untouched], v[untouched])
+
+
+def test_background_alone_never_makes_an_obstacle():
+    # a wide, rough background whose raw tail crosses every threshold by far
+    x = grid_axis_km(200.0, 2.0)
+    for kind, factor, mean, std in (
+        ("elevation", FACTORS["elevation"], 3000.0, 3000.0),
+        ("visibility", FACTORS["visibility"], 4.0, 5.0),
+        ("wind", FACTORS["wind"], 12.0, 15.0),
+    ):
+        spec = SyntheticField(seed=5, mean=mean, std=std, correlation_km=20.0)
+        th = {"elevation": 5200.0, "visibility": 0.8, "wind": 25.0}[kind]
+        f = synthetic_field(spec, x, x, th, factor.obstacle_above, terrain=kind == "elevation")
+        assert not np.any(f > th if factor.obstacle_above else f < th), kind
+        assert not np.any(f.astype(float) > th if factor.obstacle_above else f.astype(float) < th)
+
+
+def _footprints(scenario, x, y):
+    """Per factor: distance of every cell to each planted feature's centre curve."""
+    out = {}
+    for kind in FACTORS:
+        spec = getattr(scenario.environment, kind)
+        out[kind] = [(f, arc_distance_km(x[None, :], y[:, None], f)) for f in spec.features]
+    return out
+
+
+def test_planted_features_make_obstacles_along_their_core_and_nowhere_else(
+    paper_scenario, paper_env
+):
+    x, y = paper_env["x"].values, paper_env["y"].values
+    masks = factor_masks(paper_env)
+    footprint_any = np.zeros(paper_env["obstacle"].shape, dtype=bool)
+    for kind, features in _footprints(paper_scenario, x, y).items():
+        footprint = np.zeros_like(footprint_any)
+        for feature, d in features:
+            core = d <= 0.5 * feature.width_km
+            assert core.sum() > 0
+            assert np.all(masks[kind][core]), (kind, feature)
+            footprint |= d < 1.5 * feature.width_km
+        assert not np.any(masks[kind] & ~footprint), kind
+        footprint_any |= footprint
+    assert paper_env["obstacle"].values.sum() > 0
+    assert not np.any(paper_env["obstacle"].values & ~footprint_any)
+
+
+def test_feature_cores_take_the_feature_value(paper_scenario, paper_env):
+    x, y = paper_env["x"].values, paper_env["y"].values
+    for kind, features in _footprints(paper_scenario, x, y).items():
+        for feature, d in features:
+            core = paper_env[kind].values[d <= 0.5 * feature.width_km]
+            assert np.all(core == np.float32(feature.value)), (kind, feature)
+
+
+def test_a_free_feature_value_makes_no_obstacle(make_scenario):
+    s = make_scenario()
+    s.environment.elevation.features = [
+        Feature(range_km=300.0, bearing_deg=45.0, arc_deg=90.0, width_km=40.0, value=300.0)
+    ]
+    ds = build_environment(s)
+    d = arc_distance_km(
+        ds["x"].values[None, :], ds["y"].values[:, None], s.environment.elevation.features[0]
+    )
+    assert np.all(ds["elevation"].values[d <= 20.0] == np.float32(300.0))
+    assert not factor_masks(ds)["elevation"].any()
+
+
+def test_clip_to_min_and_max():
+    x = grid_axis_km(100.0, 2.0)
+    feature = Feature(range_km=50.0, bearing_deg=0.0, arc_deg=360.0, width_km=10.0, value=40.0)
+    spec = SyntheticField(seed=2, mean=9.0, std=6.0, min=0.0, max=30.0, features=[feature])
+    f = synthetic_field(spec, x, x, 25.0, True)
+    assert f.min() == 0.0 and f.max() == 30.0
+
+
+def test_background_beyond_the_threshold_is_an_input_error(make_scenario):
+    s = make_scenario()
+    s.environment.visibility.mean = 0.5
+    with pytest.raises(InputError, match=r"^environment\.visibility\.mean: "):
+        build_environment(s)
+    s = make_scenario()
+    s.environment.elevation.min = 6000.0
+    with pytest.raises(InputError, match=r"^environment\.elevation\.min: "):
+        build_environment(s)
+    s = make_scenario()
+    s.environment.wind.min, s.environment.wind.max = 10.0, 5.0
+    with pytest.raises(InputError, match=r"^environment\.wind\.min: "):
+        build_environment(s)
+
+
+def test_file_source_fails_with_a_one_line_input_error(make_scenario, tmp_path):
+    s = make_scenario()
+    s.airspace.target_latlon = (30.0, 90.0)
+    s.environment.elevation = RasterField(path=tmp_path / "missing-dem.tif")
+    with pytest.raises(InputError) as err:
+        build_environment(s)
+    assert "\n" not in str(err.value)
