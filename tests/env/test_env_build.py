@@ -105,7 +105,7 @@ def test_start_latlon_outside_the_radius_is_an_input_error(make_scenario):
     s.airspace = Airspace(
         target_latlon=(30.0, 90.0), start_latlon=(float(lat), float(lon)), radius_km=400.0
     )
-    with pytest.raises(InputError, match="^airspace.start_latlon: "):
+    with pytest.raises(InputError, match=r"^airspace\.start_latlon: "):
         build_environment(s)
 
 
@@ -132,5 +132,5 @@ def test_failed_write_leaves_the_old_file(paper_env, tmp_path):
 def test_reading_a_non_environment_file_is_an_input_error(tmp_path):
     bad = tmp_path / "bad.nc"
     bad.write_text("not netcdf")
-    with pytest.raises(InputError, match="bad.nc: "):
+    with pytest.raises(InputError, match=r"bad\.nc: "):
         read_environment(bad)

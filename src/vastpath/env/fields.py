@@ -8,9 +8,10 @@ A :class:`~vastpath.scenario.SyntheticField` becomes a grid in four steps, all w
 2. the background is kept on the free side of the obstacle threshold: values past a knee
    two thirds of the way from ``mean`` to the threshold are compressed smoothly (tanh) so
    they approach the threshold but never reach it. Only planted features make obstacles;
-3. each :class:`~vastpath.scenario.Feature` is blended in, in the order listed: the field
-   moves to ``value`` as ``(1 - w) f + w value`` with the weight ``w`` of :func:`feature_weight` (1 on the core, smooth fall to
-   0 over a further ``width_km``), so later features win where features overlap;
+3. each :class:`~vastpath.scenario.Feature` is blended in, in the order listed, as
+   ``f <- (1 - w) f + w value`` with the weight ``w`` of :func:`feature_weight` (1 on the
+   core, a smooth fall to 0 over a further ``width_km``), so later features win where
+   features overlap;
 4. the result is clipped to ``[min, max]``.
 
 The same spec on the same grid gives the same field bit for bit.
