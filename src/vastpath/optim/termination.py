@@ -32,8 +32,8 @@ def iteration_count(
 
 class Evaluator:
     """Calls the problem's function on whole populations, counts every row evaluated and keeps
-    the best point seen. A NaN value counts as +inf. Exceeding ``max_evals`` is a bug in the
-    algorithm and raises RuntimeError."""
+    the best point seen. A NaN value counts as +inf; an empty population is not passed on.
+    Exceeding ``max_evals`` is a bug in the algorithm and raises RuntimeError."""
 
     def __init__(self, problem: Problem, max_evals: int | None = None) -> None:
         self.problem = problem
@@ -44,6 +44,8 @@ class Evaluator:
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
         n = x.shape[0]
+        if n == 0:
+            return np.empty(0)
         if self.max_evals is not None and self.nfev + n > self.max_evals:
             raise RuntimeError(f"{self.nfev} + {n} evaluations exceed max_evals={self.max_evals}")
         f = np.fmin(np.asarray(self.problem.func(x), dtype=float), np.inf)
