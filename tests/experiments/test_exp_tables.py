@@ -1,0 +1,196 @@
+"""Tables 3-5 and Fig. 10: statistics against hand oracles, the paper's numbers, shared runs."""
+
+from __future__ import annotations
+
+import csv
+import re
+import statistics
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.stats import ranksums
+
+from vastpath.experiments import EXPERIMENTS, run_experiment
+from vastpath.experiments import table3 as t3
+from vastpath.experiments.executors import ProcessExecutor, SerialExecutor
+from vastpath.experiments.fig10 import mean_curve
+from vastpath.experiments.function_suite import (
+    CSV_COLUMNS,
+    POP_SIZE,
+    OptimRun,
+    comparison_rows,
+    rows_csv,
+    rows_markdown,
+)
+from vastpath.experiments.paper_values import TABLE4, TABLE5
+from vastpath.experiments.store import ResultStore
+
+PAPER = Path("/work/shared/paper/two-layer-uav-path-planning.txt")
+
+
+def fake_results(finals: dict[tuple[str, str], list[float]]):
+    return [
+        (OptimRun(function, algorithm, POP_SIZE, i), {"f": f, "nfev": 100 + i, "nit": 10})
+        for (function, algorithm), values in finals.items()
+        for i, f in enumerate(values)
+    ]
+
+
+def test_comparison_rows_match_hand_statistics_and_ranksums():
+    amdbo = [0.1, 0.2, 0.15, 0.05, 0.12]
+    dbo = [1.0, 2.0, 1.5, 0.9, 3.0]
+    igwo = [0.11, 0.21, 0.14, 0.06, 0.13]
+    paper = {"F1": {"dbo": ("1", "2", "3"), "igwo": ("4", "5", "6"), "amdbo": ("7", "8", "9")}}
+    results = fake_results({("F1", "dbo"): dbo, ("F1", "igwo"): igwo, ("F1", "amdbo"): amdbo})
+    rows = comparison_rows(results, ["F1"], ["dbo", "igwo", "amdbo"], paper)
+    by = {r.algorithm: r for r in rows}
+    for name, values in {"dbo": dbo, "igwo": igwo, "amdbo": amdbo}.items():
+        assert by[name].ave == pytest.approx(statistics.fmean(values), rel=1e-15)
+        assert by[name].best == min(values)
+        assert by[name].std == pytest.approx(statistics.stdev(values), rel=1e-12)  # ddof=1
+        assert by[name].nfev == 102
+    assert by["dbo"].p_value == ranksums(amdbo, dbo).pvalue
+    assert by["dbo"].verdict == "AMDBO better"
+    assert by["igwo"].verdict == "no significant difference"
+    assert by["amdbo"].p_value is None
+    worse = comparison_rows(
+        fake_results({("F1", "dbo"): amdbo, ("F1", "amdbo"): dbo}), ["F1"], ["dbo", "amdbo"], paper
+    )
+    assert worse[0].verdict == "AMDBO worse"
+
+
+def test_csv_has_exactly_the_columns_and_markdown_names_budget_and_ddof():
+    results = fake_results({("F1", "dbo"): [1.0, 2.0], ("F1", "amdbo"): [0.5, 0.25]})
+    paper = {"F1": {"dbo": ("1.59E-109", "b", "c"), "amdbo": ("d", "e", "f")}}
+    rows = comparison_rows(results, ["F1"], ["dbo", "amdbo"], paper)
+    table = list(csv.reader(rows_csv(rows).splitlines()))
+    assert tuple(table[0]) == CSV_COLUMNS
+    assert table[1][5] == "1.59E-109" and table[2][-1] == ""
+    assert float(table[2][2]) == 0.375
+    s = EXPERIMENTS.get("table4").settings(runs=2, iters=20, budget="evals")
+    text = rows_markdown("Table 4", rows, s)
+    assert "600 function evaluations per run" in text and "ddof=1" in text
+
+
+def paper_rows(title: str, algorithms: tuple[str, ...]) -> dict:
+    """Table 4 or 5 parsed from the paper's text."""
+    lines = PAPER.read_text(encoding="utf-8").splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith(title))
+    table: dict = {}
+    function = ""
+    for line in lines[start + 3 :]:
+        cells = line.split("\t")
+        if len(cells) != 6:
+            break
+        function = cells[0].replace("F_", "F") or function
+        index = ("AVE", "BEST", "STD").index(cells[1])
+        for algorithm, value in zip(algorithms, cells[2:], strict=True):
+            table.setdefault(function, {}).setdefault(algorithm, ["", "", ""])[index] = value
+    return {f: {a: tuple(v) for a, v in row.items()} for f, row in table.items()}
+
+
+@pytest.mark.skipif(not PAPER.exists(), reason="needs the paper's text")
+def test_paper_values_are_copied_exactly():
+    assert paper_rows("Table 4.", ("dbo", "ssa", "igwo", "amdbo")) == TABLE4
+    assert paper_rows("Table 5.", ("dbo1", "dbo2", "dbo3", "amdbo")) == TABLE5
+
+
+def test_printed_precision_check():
+    assert t3.agrees_to_printed_precision("-12569.5", -12569.486618)
+    assert t3.agrees_to_printed_precision("1", 0.998003837794449)
+    assert not t3.agrees_to_printed_precision("1.0316285", -1.031628453489877)
+    assert not t3.agrees_to_printed_precision("0.998", 0.9974)
+
+
+def test_table3_evaluates_every_function_at_its_minimiser(tmp_path):
+    exp = EXPERIMENTS.get("table3")
+    run_experiment(exp, exp.settings(), tmp_path, SerialExecutor(), progress=False)
+    rows = {r["function"]: r for r in csv.DictReader((tmp_path / "table3.csv").open())}
+    assert list(rows) == ["F1", "F2", "F3", "F4", "F5", "F6"]
+    for r in rows.values():
+        assert int(r["dimension"]) == int(r["paper_dimension"])
+        assert f"[{float(r['lower']):g}, {float(r['upper']):g}]" == r["paper_search_space"]
+        assert float(r["value_at_minimiser"]) == pytest.approx(float(r["optimum"]), rel=1e-9)
+    assert rows["F6"]["paper_value_agrees"] == "False"  # the paper drops the minus sign
+    assert rows["F3"]["paper_value_agrees"] == "True"
+
+
+def test_table3_minimisers_are_local_minima():
+    from vastpath.optim import FUNCTIONS
+
+    rng = np.random.default_rng(3)
+    for name in t3.FUNCTIONS:
+        problem = FUNCTIONS.get(name)
+        x = t3.minimiser(name, problem.dim)
+        near = problem.clip(x + rng.normal(scale=1e-3, size=(200, problem.dim)))
+        assert np.all(problem.func(near) >= problem.func(x[None])[0] - 1e-12)
+
+
+def test_table3_refuses_a_value_that_misses_the_optimum(monkeypatch):
+    monkeypatch.setattr(t3, "minimiser", lambda name, dim: np.full(dim, 0.5))
+    with pytest.raises(ValueError, match="F2: f"):
+        t3.execute(t3.FunctionCheck("F2"), None, None)
+
+
+def test_mean_curve_by_iterations_and_by_evaluations():
+    records = [
+        {"history": [5.0, 3.0, 1.0], "history_nfev": [10, 20, 30]},
+        {"history": [4.0, 2.0], "history_nfev": [15, 25]},
+    ]
+    x, y = mean_curve(records, "iterations")
+    assert x.tolist() == [1, 2, 3] and y.tolist() == [4.5, 2.5, 1.5]
+    x, y = mean_curve(records, "evals")
+    assert x[0] == 15 and x[-1] == 25
+    assert y[0] == 4.5 and y[-1] == 2.5  # (5+4)/2 at 15, (3+2)/2 at 25
+    assert y[(x >= 20) & (x < 25)] == pytest.approx(3.5)  # (3 + 4) / 2: run 2 still at 4
+
+
+class NoExecutor:
+    """Fails if anything is left to compute."""
+
+    workers = 1
+
+    def __enter__(self):
+        raise AssertionError("a run was recomputed")
+
+    def __exit__(self, *exc):
+        return None
+
+
+def test_fig10_and_table5_reuse_the_stored_runs(tmp_path):
+    table4, table5, fig10 = (EXPERIMENTS.get(n) for n in ("table4", "table5", "fig10"))
+    s = table4.settings(runs=2, iters=15)
+    run_experiment(table4, s, tmp_path, SerialExecutor(), progress=False)
+    (png,) = run_experiment(fig10, s, tmp_path, NoExecutor(), progress=False)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with ResultStore(tmp_path, fig10.namespace, s) as store:
+        before = store.done_keys()
+    run_experiment(table5, s, tmp_path, SerialExecutor(), progress=False)
+    with ResultStore(tmp_path, fig10.namespace, s) as store:
+        added = store.done_keys() - before
+    assert len(before) == 6 * 4 * 2
+    assert len(added) == 3 * 3 * 2  # AMDBO's F2, F4, F6 runs came from table4
+    assert all("algorithm=amdbo" not in key for key in added)
+
+
+def test_optimiser_runs_agree_between_serial_and_process(tmp_path):
+    table5 = EXPERIMENTS.get("table5")
+    s = table5.settings(runs=2, iters=10)
+    run_experiment(table5, s, tmp_path / "serial", SerialExecutor(), progress=False)
+    run_experiment(table5, s, tmp_path / "process", ProcessExecutor(2), progress=False)
+    serial = (tmp_path / "serial/table5.csv").read_text()
+    assert serial == (tmp_path / "process/table5.csv").read_text()
+    assert len(serial.splitlines()) == 1 + 3 * 4
+
+
+def test_evaluation_budget_is_equal_and_never_exceeded(tmp_path):
+    table5 = EXPERIMENTS.get("table5")
+    s = table5.settings(runs=2, iters=12, budget="evals")
+    run_experiment(table5, s, tmp_path, SerialExecutor(), progress=False)
+    with ResultStore(tmp_path, table5.namespace, s) as store:
+        keys = sorted(store.done_keys())
+        records = dict(zip(keys, store.records(keys), strict=True))
+    assert all(r["nfev"] <= POP_SIZE * 12 for r in records.values())
+    nit = {re.search("algorithm=(\\w+)", k)[1]: r["nit"] for k, r in records.items()}
+    assert nit["dbo1"] > nit["dbo2"]  # reverse learning pays for its extra evaluations
