@@ -7,7 +7,7 @@ target (the origin of the local frame).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -15,13 +15,13 @@ from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.scenario import HeadingPlanner
 
 
-def course_points(prob_map: ProbabilityMap, sequences: np.ndarray) -> np.ndarray:
-    """Vertices of the course of every sequence ``(A, N)``: shape ``(A, N + 2, 2)``, km."""
-    seqs = np.atleast_2d(np.asarray(sequences, dtype=np.int64))
-    a = len(seqs)
-    start = np.broadcast_to(prob_map.start_km, (a, 1, 2))
-    target = np.zeros((a, 1, 2))
-    return np.concatenate([start, prob_map.centroid_km[seqs], target], axis=1)
+def course_points(
+    start_km: np.ndarray, centroid_km: np.ndarray, sequences: np.ndarray
+) -> np.ndarray:
+    """Vertices start -> centroids -> target of every sequence ``(A, N)``: ``(A, N + 2, 2)``."""
+    a = len(sequences)
+    start = np.broadcast_to(start_km, (a, 1, 2))
+    return np.concatenate([start, centroid_km[sequences], np.zeros((a, 1, 2))], axis=1)
 
 
 def turn_angles(legs_in: np.ndarray, legs_out: np.ndarray) -> np.ndarray:
@@ -70,20 +70,21 @@ class HeadingObjective:
     prob_map: ProbabilityMap
     weights: tuple[float, float, float]
     theta_max_rad: float
+    centroid_km: np.ndarray = field(init=False, repr=False)
+    l_min_km: float = field(init=False)
+    sequence_length: int = field(init=False)
+
+    def __post_init__(self) -> None:
+        # the map's geometry, computed once: planners evaluate thousands of sequences
+        object.__setattr__(self, "centroid_km", self.prob_map.centroid_km)
+        # L_min of Eq. 14: the straight distance from the start to the target
+        object.__setattr__(self, "l_min_km", self.prob_map.start_distance_km)
+        # N: one sub-region per ring from the start's ring inward
+        object.__setattr__(self, "sequence_length", self.prob_map.start_ring + 1)
 
     @classmethod
     def from_settings(cls, prob_map: ProbabilityMap, settings: HeadingPlanner) -> HeadingObjective:
         return cls(prob_map, tuple(settings.objective_weights), settings.theta_max_rad)
-
-    @property
-    def l_min_km(self) -> float:
-        """L_min of Eq. 14: the straight distance from the start to the target."""
-        return self.prob_map.start_distance_km
-
-    @property
-    def sequence_length(self) -> int:
-        """N: one sub-region per ring from the start's ring inward."""
-        return self.prob_map.start_ring + 1
 
     def evaluate(self, sequences: np.ndarray) -> dict[str, np.ndarray]:
         """J, its terms and the Table 2 metrics of every sequence ``(A, N)``.
@@ -92,7 +93,7 @@ class HeadingObjective:
         ``HL_km`` (course length), ``HT_rad`` (sum of heading changes) and ``HP`` (mean P).
         """
         seqs = np.atleast_2d(np.asarray(sequences, dtype=np.int64))
-        legs = np.diff(course_points(self.prob_map, seqs), axis=1)
+        legs = np.diff(course_points(self.prob_map.start_km, self.centroid_km, seqs), axis=1)
         hl = np.linalg.norm(legs, axis=-1).sum(axis=1)
         ht = turn_angles(legs[:, :-1], legs[:, 1:]).sum(axis=1)
         hp = mean_probability(self.prob_map.P[seqs].sum(axis=1), seqs.shape[1])

@@ -99,6 +99,7 @@ class AntColony:
         objective = HeadingObjective.from_settings(prob_map, s)
         successors = successor_table(prob_map.sectors)
         eta = self.heuristic(objective)
+        start, steps = prob_map.start_subregion, prob_map.start_ring
         tau = np.full(prob_map.n_subregions, s.tau0)
         best_seq, best_j = None, -np.inf
         history = np.full(s.iterations, np.nan)
@@ -108,8 +109,8 @@ class AntColony:
                 transition_weights(tau, eta, s.alpha, s.beta),
                 successors,
                 prob_map.blocked,
-                prob_map.start_subregion,
-                prob_map.start_ring,
+                start,
+                steps,
                 s.ants,
                 gen,
             )

@@ -56,7 +56,7 @@ class IACOPlanner(AntColony):
         )
 
     def _p_d(self, objective: HeadingObjective) -> np.ndarray:
-        d = np.linalg.norm(objective.prob_map.centroid_km, axis=1)
+        d = np.linalg.norm(objective.centroid_km, axis=1)
         return distance_term(d, objective.l_min_km, self.settings.delta_km)
 
     def update(

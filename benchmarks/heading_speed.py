@@ -1,0 +1,89 @@
+"""Layer-1 heading planners side by side: time per run, and IACO's gap to the exact optimum.
+
+    .venv/bin/python benchmarks/heading_speed.py [--repeats N] [--maps N]
+
+Part 1 times every planner (default settings: 50 ants / population, 100 iterations) on a
+random paper-sized map and on the map built from the built-in ``paper`` scenario (when that
+map has a feasible route), all in this one process, and prints each median beside IACO's.
+Part 2 runs IACO, ACO and GA with their defaults on ``--maps`` random paper-sized maps
+(``ProbabilityMap.random(seed)``, seeds 0..N-1) and compares them with the exact DP optimum.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+from vastpath import scenario as sc
+from vastpath.env.build import build_environment
+from vastpath.errors import InputError
+from vastpath.layer1.decomposition import build_map
+from vastpath.layer1.planners import plan_headings
+from vastpath.layer1.planners.base import check_feasible
+from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.scenario import HeadingPlanner
+
+METHODS = ("iaco", "aco", "ga", "dstar", "exact")
+
+
+def time_method(prob_map: ProbabilityMap, method: str, repeats: int) -> list[float]:
+    settings = HeadingPlanner(method=method)
+    plan_headings(prob_map, settings, 0)  # warm-up
+    out = []
+    for seed in range(repeats):
+        start = time.perf_counter()
+        plan_headings(prob_map, settings, seed)
+        out.append(time.perf_counter() - start)
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=10)
+    parser.add_argument("--maps", type=int, default=20)
+    args = parser.parse_args()
+
+    scenario = sc.builtin("paper")
+    maps = {
+        "ProbabilityMap.random(0)": ProbabilityMap.random(0),
+        "paper scenario": build_map(build_environment(scenario), scenario),
+    }
+    for name, prob_map in maps.items():
+        print(f"\n{name}: {prob_map.n_rings} rings, {prob_map.n_subregions} sub-regions")
+        try:
+            check_feasible(prob_map)
+        except InputError as err:
+            print(f"  skipped: {err}")
+            continue
+        times = {m: time_method(prob_map, m, args.repeats) for m in METHODS}
+        ref = statistics.median(times["iaco"])
+        print(f"{'method':8} {'median ms':>10} {'min ms':>8} {'x IACO':>7}   ({args.repeats} runs)")
+        for m, t in times.items():
+            med = statistics.median(t)
+            print(f"{m:8} {1e3 * med:10.2f} {1e3 * min(t):8.2f} {med / ref:7.3f}")
+
+    print(f"\nquality on {args.maps} random paper-sized maps (defaults, seed = map index)")
+    exact = np.array(
+        [
+            plan_headings(ProbabilityMap.random(i), HeadingPlanner(method="exact")).J
+            for i in range(args.maps)
+        ]
+    )
+    print(f"{'method':8} {'hit %':>6} {'mean gap %':>11} {'max gap %':>10}")
+    for m in ("iaco", "aco", "ga"):
+        J = np.array(
+            [
+                plan_headings(ProbabilityMap.random(i), HeadingPlanner(method=m), i).J
+                for i in range(args.maps)
+            ]
+        )
+        gap = 100 * (exact - J) / exact
+        hit = 100 * np.mean(gap < 1e-9)
+        print(f"{m:8} {hit:6.0f} {gap.mean():11.3f} {gap.max():10.3f}")
+
+
+if __name__ == "__main__":
+    main()
