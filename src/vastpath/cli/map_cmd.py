@@ -1,0 +1,94 @@
+"""``vastpath map``: build the environment and the layer-1 map, write files and figures."""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Annotated, TypeVar
+
+import typer
+from rich.console import Console
+from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from vastpath import scenario as sc
+from vastpath.cli import app, console
+from vastpath.layer1.probmap import ProbabilityMap
+
+T = TypeVar("T")
+
+MAP_FILES = (
+    "map.json",
+    "environment.nc",
+    "fig11_environment.png",
+    "fig12_subregions.png",
+    "fig13a_probability.png",
+)
+
+
+@app.command("map")
+def map_command(
+    scenario: Annotated[str, typer.Argument(help="Built-in name or TOML path.")] = "paper",
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("out"),
+) -> None:
+    """Build the environment and the layer-1 probability map; write map.json, environment.nc
+    and Figs. 11, 12 and 13a."""
+    from vastpath.atomic import write_text
+    from vastpath.env.build import build_environment, write_environment
+    from vastpath.layer1.decomposition import build_map
+    from vastpath.viz.environment import plot_environment
+    from vastpath.viz.maps import plot_probability, plot_subregions
+
+    s = sc.resolve(scenario)
+    timings: dict[str, float] = {}
+    with Progress(
+        SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=console
+    ) as progress:
+
+        def step(name: str, fn: Callable[[], T]) -> T:
+            task = progress.add_task(name, total=1)
+            t0 = time.perf_counter()
+            result = fn()
+            timings[name] = time.perf_counter() - t0
+            progress.update(task, completed=1)
+            return result
+
+        ds = step("environment", lambda: build_environment(s))
+        prob_map = step("map", lambda: build_map(ds, s))
+        step("map.json", lambda: write_text(out / MAP_FILES[0], _json(prob_map)))
+        step("environment.nc", lambda: write_environment(ds, out / MAP_FILES[1]))
+        step("Fig. 11", lambda: plot_environment(ds, out / MAP_FILES[2]))
+        step("Fig. 12", lambda: plot_subregions(prob_map, out / MAP_FILES[3]))
+        step("Fig. 13a", lambda: plot_probability(prob_map, out / MAP_FILES[4]))
+    _summary(s.name, prob_map, timings, out)
+
+
+def _json(prob_map: ProbabilityMap) -> str:
+    return json.dumps(prob_map.to_json_dict(), indent=1) + "\n"
+
+
+def _summary(name: str, prob_map: ProbabilityMap, timings: dict[str, float], out: Path) -> None:
+    """Rings with radii, sector counts and P range; blocked count; timings."""
+    table = Table("ring", "r_in km", "r_out km", "sectors", "blocked", "P min", "P max")
+    for r in range(prob_map.n_rings):
+        sel = prob_map.ring_of == r
+        table.add_row(
+            str(r),
+            f"{prob_map.edges_km[r]:.1f}",
+            f"{prob_map.edges_km[r + 1]:.1f}",
+            str(prob_map.sectors[r]),
+            str(int(prob_map.blocked[sel].sum())),
+            f"{prob_map.P[sel].min():.2f}",
+            f"{prob_map.P[sel].max():.2f}",
+        )
+    stdout = Console()
+    stdout.print(f"[bold]{name}[/]: {prob_map.n_rings} rings, {prob_map.n_subregions} sub-regions")
+    stdout.print(table)
+    stdout.print(
+        f"blocked sub-regions: {int(prob_map.blocked.sum())} of {prob_map.n_subregions}; "
+        f"start in ring {prob_map.start_ring}"
+    )
+    stdout.print("timings: " + ", ".join(f"{k} {v:.2f} s" for k, v in timings.items()))
+    stdout.print(f"wrote {', '.join(MAP_FILES)} to {out}")
