@@ -327,11 +327,15 @@ def load(path: str | Path) -> Scenario:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as err:
         raise InputError(str(path), f"cannot be read ({err.__class__.__name__}: {err})") from None
-    scenario = loads(text, source=str(path))
+    return _resolve_paths(loads(text, source=str(path)), p.parent)
+
+
+def _resolve_paths(scenario: Scenario, folder: Path) -> Scenario:
+    """Take relative raster paths relative to ``folder``."""
     for name in ("elevation", "visibility", "wind"):
         src = getattr(scenario.environment, name)
         if isinstance(src, RasterField) and not src.path.is_absolute():
-            src.path = (p.parent / src.path).resolve()
+            src.path = (folder / src.path).resolve()
     return scenario
 
 
@@ -349,8 +353,9 @@ def builtin(name: str) -> Scenario:
         raise InputError(
             "scenario", f"no built-in scenario {name!r} (known: {', '.join(builtin_names())})"
         )
-    text = (resources.files("vastpath") / "scenarios" / f"{name}.toml").read_text(encoding="utf-8")
-    return loads(text, source=f"scenario {name}")
+    folder = resources.files("vastpath") / "scenarios"
+    text = (folder / f"{name}.toml").read_text(encoding="utf-8")
+    return _resolve_paths(loads(text, source=f"scenario {name}"), Path(str(folder)))
 
 
 def resolve(name_or_path: str | None) -> Scenario:
