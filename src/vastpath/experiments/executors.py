@@ -56,7 +56,9 @@ class SerialExecutor:
 class ProcessExecutor:
     """A ``concurrent.futures`` process pool on this machine (default: one worker per core).
 
-    Workers start with ``forkserver``, so a progress-bar thread in the parent is never forked.
+    Workers start with ``forkserver``, so no thread of the parent (a progress bar, a Dask
+    client) is ever forked; the server imports the experiments once, and every worker forks
+    from it with them loaded.
     """
 
     def __init__(self, workers: int | None = None) -> None:
@@ -65,6 +67,7 @@ class ProcessExecutor:
 
     def __enter__(self) -> ProcessExecutor:
         context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(["vastpath.experiments"])
         self._pool = cf.ProcessPoolExecutor(self.workers, mp_context=context)
         return self
 

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.stats import ranksums
 
 from vastpath.atomic import write_text
 from vastpath.experiments.experiment import Experiment, Record, Settings
@@ -126,6 +125,8 @@ def comparison_rows(
     paper: Mapping[str, Mapping[str, tuple[str, str, str]]],
 ) -> list[Row]:
     """AVE, BEST, STD of the final values and the rank-sum p-value of REFERENCE vs each."""
+    from scipy.stats import ranksums
+
     groups = group_records(results)
     rows = []
     for function in functions:
