@@ -1,0 +1,98 @@
+"""``vastpath map`` on a small scenario: the files, the public map.json keys, bad input."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+from typer.testing import CliRunner
+
+from vastpath import scenario as sc
+from vastpath.cli import app
+from vastpath.env.build import build_environment, read_environment
+from vastpath.layer1.decomposition import build_map
+from vastpath.layer1.probmap import ProbabilityMap
+
+SMALL = """
+name = "small"
+[airspace]
+start_km = [-100.0, 30.0]
+radius_km = 120.0
+[environment]
+resolution_km = 2.0
+[environment.elevation]
+source = "synthetic"
+mean = 2000.0
+std = 600.0
+correlation_km = 20.0
+[[environment.elevation.features]]
+range_km = {range_km}
+bearing_deg = 300.0
+arc_deg = {arc_deg}
+width_km = {width_km}
+value = 8000.0
+[environment.visibility]
+source = "synthetic"
+mean = 8.0
+std = 2.0
+correlation_km = 30.0
+min = 0.1
+[environment.wind]
+source = "synthetic"
+mean = 8.0
+std = 3.0
+correlation_km = 30.0
+min = 0.0
+[decomposition]
+sectors = [4, 8]
+min_ring_km = 20.0
+max_ring_km = 60.0
+[probability]
+blocked_below = 0.05
+"""
+
+
+def small(tmp_path, range_km=60.0, arc_deg=90.0, width_km=6.0):
+    path = tmp_path / "small.toml"
+    path.write_text(SMALL.format(range_km=range_km, arc_deg=arc_deg, width_km=width_km))
+    return path
+
+
+def test_map_writes_files_with_the_public_map_json_keys(tmp_path):
+    scenario, out = small(tmp_path), tmp_path / "out"
+    result = CliRunner().invoke(app, ["map", str(scenario), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    for name in ("fig11_environment.png", "fig12_subregions.png", "fig13a_probability.png"):
+        assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    data = json.loads((out / "map.json").read_text())
+    assert {"rings", "subregions", "connectivity", "start_km"} <= set(data)
+    assert set(data["rings"][0]) == {"r_inner_km", "r_outer_km", "sectors"}
+    n = sum(r["sectors"] for r in data["rings"])
+    assert len(data["subregions"]) == len(data["connectivity"]) == n
+    keys = {"ring", "sector", "P", "blocked", "centroid_km", "area_km2", "free_fraction"}
+    assert keys | {"Pe", "Pv", "Pw", "mean_elevation_m"} <= set(data["subregions"][0])
+    # the file holds the map that build_map computes, and the planted band makes a boundary
+    s = sc.load(scenario)
+    ds = build_environment(s)
+    want = build_map(ds, s)
+    got = ProbabilityMap.from_json_dict(data)
+    np.testing.assert_allclose(got.P, want.P)
+    np.testing.assert_allclose(got.edges_km, want.edges_km)
+    assert np.min(np.abs(got.edges_km - 60.0)) < 6.0
+    assert read_environment(out / "environment.nc").sizes == ds.sizes
+    assert f"{len(data['rings'])} rings" in result.output
+
+
+def test_map_reports_a_blocked_start_in_one_line_with_exit_2(tmp_path):
+    # a plateau all around the start's distance obstructs the whole outer ring
+    scenario = small(tmp_path, range_km=104.0, arc_deg=360.0, width_km=30.0)
+    proc = subprocess.run(
+        [sys.executable, "-m", "vastpath", "map", str(scenario), "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode == 2
+    errors = [ln for ln in proc.stderr.splitlines() if ln.startswith("error:")]
+    assert errors and errors[0].startswith("error: airspace.start_km"), proc.stderr
+    assert "Traceback" not in proc.stderr
