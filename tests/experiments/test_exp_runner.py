@@ -122,13 +122,19 @@ def test_process_executor_matches_serial_bit_for_bit(tmp_path):
     assert (tmp_path / "serial/toy.csv").read_bytes() == (tmp_path / "process/toy.csv").read_bytes()
 
 
-def test_dask_local_cluster_matches_serial_bit_for_bit(tmp_path):
+def test_dask_local_cluster_and_a_joined_scheduler_match_serial_bit_for_bit(tmp_path):
+    from distributed import LocalCluster
+
     exp = toy()
     s = exp.settings(runs=5, iters=30)
     serial = stored_after(exp, s, tmp_path / "serial")
     dask = DaskExecutor(workers=2, processes=False)
     run_experiment(exp, s, tmp_path / "dask", dask, progress=False)
     assert stored(tmp_path / "dask", exp, s) == serial
+    with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster:
+        joined = DaskExecutor(address=cluster.scheduler_address)
+        run_experiment(exp, s, tmp_path / "joined", joined, progress=False)
+    assert stored(tmp_path / "joined", exp, s) == serial
 
 
 def test_chunks_are_bounded_and_single_worker_runs_one_at_a_time():

@@ -141,8 +141,8 @@ def test_mean_curve_by_iterations_and_by_evaluations():
     x, y = mean_curve(records, "iterations")
     assert x.tolist() == [1, 2, 3] and y.tolist() == [4.5, 2.5, 1.5]
     x, y = mean_curve(records, "evals")
-    assert x[0] == 15 and x[-1] == 25
-    assert y[0] == 4.5 and y[-1] == 2.5  # (5+4)/2 at 15, (3+2)/2 at 25
+    assert x[0] == 15 and x[-1] == 30
+    assert y[0] == 4.5 and y[-1] == 1.5  # (5 + 4) / 2 at 15; (1 + 2) / 2 at 30: run 2 holds 2
     assert y[(x >= 20) & (x < 25)] == pytest.approx(3.5)  # (3 + 4) / 2: run 2 still at 4
 
 

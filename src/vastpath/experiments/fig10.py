@@ -28,16 +28,16 @@ from vastpath.experiments.function_suite import (
 def mean_curve(records: Sequence[Record], by: str) -> tuple[np.ndarray, np.ndarray]:
     """Mean over runs of the best-so-far value, against iterations or evaluations.
 
-    ``by="iterations"`` averages ``history`` index by index (a shorter run holds its last
-    value); ``by="evals"`` reads each run's best-so-far, a step function of ``history_nfev``,
-    on a common grid from the latest first entry to the earliest last entry.
+    ``by="iterations"`` averages ``history`` index by index; ``by="evals"`` reads each run's
+    best-so-far, a step function of ``history_nfev``, on a common grid from the latest first
+    entry to the latest last one. Either way a run that stopped early holds its last value.
     """
     if by == "iterations":
         length = max(len(r["history"]) for r in records)
         padded = [np.pad(r["history"], (0, length - len(r["history"])), "edge") for r in records]
         return np.arange(1, length + 1), np.mean(padded, axis=0)
     first = max(r["history_nfev"][0] for r in records)
-    last = min(r["history_nfev"][-1] for r in records)
+    last = max(r["history_nfev"][-1] for r in records)
     grid = np.linspace(first, last, 400)
     steps = [
         np.asarray(r["history"])[np.searchsorted(r["history_nfev"], grid, side="right") - 1]
@@ -76,9 +76,13 @@ def summarize(
         ax.set_ylabel("mean best-so-far f")
         ax.grid(alpha=0.3)
     axes.flat[0].legend()
+    if settings.budget == "iterations":
+        budget = f"{settings.iters} iterations"
+    else:
+        budget = f"{POP_SIZE * settings.iters} evaluations"
     fig.suptitle(
-        f"Mean convergence over {settings.runs} runs (pop {POP_SIZE}, budget: {settings.budget}, "
-        f"{settings.iters} iterations' worth, seed {settings.seed})"
+        f"Mean best-so-far over {settings.runs} runs: population {POP_SIZE}, {budget} per run, "
+        f"base seed {settings.seed}"
     )
     path = out / "fig10.png"
     with atomic_path(path) as tmp:
