@@ -80,8 +80,9 @@ def band_violation_km(
     The terrain is sampled along every segment with a step no longer than ``step_km``; the
     integral is the mean excess of each segment's samples times its horizontal length (km^2).
     """
-    below, above = band_excess_m(sample_segments(routes, step_km), terrain, band)
-    mean_excess_km = (below + above).mean(axis=-1) * 1e-3
+    s = sample_segments(routes, step_km)
+    below, above = band_excess_m(s.points, terrain, band)
+    mean_excess_km = s.segment_mean(below + above) * 1e-3
     return (mean_excess_km * horizontal_lengths_km(routes)).sum(axis=-1)
 
 
@@ -142,13 +143,14 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _band_records(route: np.ndarray, limits: Limits) -> list[Violation]:
-    samples = sample_segments(route[None], limits.step_km)[0]  # (N - 1, M + 1, 3)
-    below, above = band_excess_m(samples, limits.terrain, limits.band)
+    s = sample_segments(route[None], limits.step_km)
+    below, above = band_excess_m(s.points, limits.terrain, limits.band)
     seg_len = horizontal_lengths_km(route[None])[0]
-    frac = np.linspace(0.0, 1.0, samples.shape[1])
     records = []
-    for seg in range(len(samples)):
-        for side, excess in (("below", below[seg]), ("above", above[seg])):
+    for seg in range(len(route) - 1):
+        on = s.segment == seg
+        along = s.t[on] * seg_len[seg]
+        for side, excess in (("below", below[on]), ("above", above[on])):
             for a, b in _runs(excess > 0):
                 records.append(
                     Violation(
@@ -157,8 +159,8 @@ def _band_records(route: np.ndarray, limits: Limits) -> list[Violation]:
                         value=float(excess[a : b + 1].max()),
                         limit=0.0,
                         unit="m",
-                        detail=f"{side} the altitude band from {frac[a] * seg_len[seg]:.1f} to "
-                        f"{frac[b] * seg_len[seg]:.1f} km along the segment",
+                        detail=f"{side} the altitude band from {along[a]:.1f} to "
+                        f"{along[b]:.1f} km along the segment",
                     )
                 )
     return records

@@ -6,6 +6,8 @@ into km wherever lengths or angles mix the horizontal and the vertical.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 
@@ -47,20 +49,35 @@ def horizontal_lengths_km(routes: np.ndarray) -> np.ndarray:
     return np.hypot(v[..., 0], v[..., 1])
 
 
-def samples_per_segment(routes: np.ndarray, step_km: float) -> int:
-    """Samples per segment so that no step along any segment exceeds ``step_km``."""
-    longest = float(horizontal_lengths_km(routes).max(initial=0.0))
-    return max(1, int(np.ceil(longest / step_km)))
+@dataclass(frozen=True)
+class SegmentSamples:
+    """Points along every segment of a route batch, both ends included, as flat arrays.
 
-
-def sample_segments(routes: np.ndarray, step_km: float) -> np.ndarray:
-    """Points along every segment, both ends included: ``(n, N - 1, M + 1, 3)``.
-
-    ``M`` is :func:`samples_per_segment`, the same for every segment of the batch so the whole
-    batch is one array; the altitude is linear along the segment, as the UAV flies it.
+    ``points (T, 3)``; ``segment (T,)`` is the flat index ``route * (N - 1) + segment`` of the
+    segment a point lies on; ``t (T,)`` its fraction along it; ``counts (n, N - 1)`` the points
+    per segment. Each segment gets ``ceil(horizontal length / step) + 1`` points, so no step
+    exceeds ``step_km`` and short segments cost few samples.
     """
-    m = samples_per_segment(routes, step_km)
-    t = np.linspace(0.0, 1.0, m + 1)[:, None]
-    p0 = routes[..., :-1, None, :]
-    p1 = routes[..., 1:, None, :]
-    return p0 + t * (p1 - p0)
+
+    points: np.ndarray
+    segment: np.ndarray
+    t: np.ndarray
+    counts: np.ndarray
+
+    def segment_mean(self, values: np.ndarray) -> np.ndarray:
+        """Mean of per-point ``values (T,)`` over each segment, shape ``(n, N - 1)``."""
+        sums = np.bincount(self.segment, weights=values, minlength=self.counts.size)
+        return sums.reshape(self.counts.shape) / self.counts
+
+
+def sample_segments(routes: np.ndarray, step_km: float) -> SegmentSamples:
+    """Sample every segment of ``routes (n, N, 3)`` (altitude linear along a segment, as flown)."""
+    counts = np.ceil(horizontal_lengths_km(routes) / step_km).astype(np.int64) + 1
+    counts = np.maximum(counts, 2)
+    flat = counts.ravel()
+    segment = np.repeat(np.arange(flat.size), flat)
+    first = np.cumsum(flat) - flat
+    t = (np.arange(segment.size) - first[segment]) / (flat[segment] - 1)
+    p0 = routes[:, :-1].reshape(-1, 3)
+    d = (routes[:, 1:] - routes[:, :-1]).reshape(-1, 3)
+    return SegmentSamples(p0[segment] + t[:, None] * d[segment], segment, t, counts)
