@@ -187,7 +187,8 @@ def rows_markdown(title: str, rows: Sequence[Row], settings: Settings) -> str:
         "final best values. p = two-sided Wilcoxon rank-sum test (scipy.stats.ranksums) of "
         f"{REFERENCE.upper()}'s final values against that algorithm's; the verdict uses "
         f"p < {ALPHA} and the sign of the statistic (minimisation). evals and iters are the "
-        "mean spent per run.",
+        "mean spent per run. A run is keyed by (function, algorithm, population, index) and "
+        "seeded by that key, so Tables 4 and 5 and Fig. 10 share the runs they have in common.",
         "",
         "| F | algorithm | AVE | paper AVE | BEST | paper BEST | STD | paper STD | p "
         f"| {REFERENCE.upper()} vs it | evals | iters |",
