@@ -19,6 +19,7 @@ console = Console(stderr=True)
 # Sub-command modules register themselves on ``app`` when imported.
 from vastpath.cli import (  # noqa: E402
     experiment_cmd,  # noqa: F401
+    export_cmd,  # noqa: F401
     map_cmd,  # noqa: F401
     scenario_cmd,  # noqa: F401
 )

@@ -1,0 +1,42 @@
+"""GeoJSON (RFC 7946) export: a LineString of the route plus one Point per waypoint.
+
+Positions are ``[lon, lat, alt]``. The third coordinate is the altitude above mean sea level
+(the DEM's datum); RFC 7946 reads it as height above the WGS 84 ellipsoid, which differs by the
+local geoid undulation (tens of metres) and is not applied. Each feature says so.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from vastpath.export.mission import Mission
+
+ALTITUDE_NOTE = "metres above mean sea level (DEM datum); no geoid correction"
+
+
+def to_geojson(mission: Mission) -> dict[str, Any]:
+    """The mission as a GeoJSON FeatureCollection dict."""
+    positions = [
+        [float(lon), float(lat), float(alt)]
+        for lat, lon, alt in zip(mission.lat, mission.lon, mission.alt_m, strict=True)
+    ]
+    last = len(positions) - 1
+    points = [
+        {
+            "type": "Feature",
+            "geometry": {"type": "Point", "coordinates": p},
+            "properties": {
+                "index": i,
+                "role": "start" if i == 0 else "target" if i == last else "waypoint",
+                "alt_m": p[2],
+                "altitude": ALTITUDE_NOTE,
+            },
+        }
+        for i, p in enumerate(positions)
+    ]
+    route = {
+        "type": "Feature",
+        "geometry": {"type": "LineString", "coordinates": positions},
+        "properties": {"name": mission.name, "altitude": ALTITUDE_NOTE},
+    }
+    return {"type": "FeatureCollection", "features": [route, *points]}

@@ -1,0 +1,81 @@
+"""QGroundControl exports: a ``.plan`` file (JSON) and a MAVLink ``QGC WPL 110`` waypoint file.
+
+The mission is a takeoff (MAV_CMD_NAV_TAKEOFF, 22) at the start to the start's altitude, then one
+MAV_CMD_NAV_WAYPOINT (16) per further waypoint, the last at the target. The altitude frame is
+MAV_FRAME_GLOBAL (0, above mean sea level) or MAV_FRAME_GLOBAL_RELATIVE_ALT (3, above home).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from vastpath.export.mission import AltitudeFrame, Mission
+
+MAV_CMD_NAV_WAYPOINT = 16
+MAV_CMD_NAV_TAKEOFF = 22
+MAV_FRAME = {"amsl": 0, "relative": 3}
+MAV_AUTOPILOT_GENERIC = 0
+MAV_TYPE_FIXED_WING = 1
+
+
+def mission_items(mission: Mission, altitude: AltitudeFrame) -> list[dict[str, Any]]:
+    """MISSION_ITEM fields (seq from 1) shared by the .plan and WPL exports."""
+    alts = mission.altitudes(altitude)
+    return [
+        {
+            "seq": i + 1,
+            "command": MAV_CMD_NAV_TAKEOFF if i == 0 else MAV_CMD_NAV_WAYPOINT,
+            "frame": MAV_FRAME[altitude],
+            "params": [0.0, 0.0, 0.0, None, float(lat), float(lon), float(alt)],
+        }
+        for i, (lat, lon, alt) in enumerate(zip(mission.lat, mission.lon, alts, strict=True))
+    ]
+
+
+def to_qgc_plan(
+    mission: Mission, altitude: AltitudeFrame = "amsl", cruise_speed_ms: float = 25.0
+) -> dict[str, Any]:
+    """The mission as a QGroundControl plan (``fileType`` "Plan", version 1) dict."""
+    items = [
+        {
+            "type": "SimpleItem",
+            "autoContinue": True,
+            "command": item["command"],
+            "doJumpId": item["seq"],
+            "frame": item["frame"],
+            "params": item["params"],
+        }
+        for item in mission_items(mission, altitude)
+    ]
+    return {
+        "fileType": "Plan",
+        "version": 1,
+        "groundStation": "QGroundControl",
+        "mission": {
+            "version": 2,
+            "firmwareType": MAV_AUTOPILOT_GENERIC,
+            "vehicleType": MAV_TYPE_FIXED_WING,
+            "cruiseSpeed": cruise_speed_ms,
+            "hoverSpeed": 5,
+            "plannedHomePosition": list(mission.planned_home),
+            "items": items,
+        },
+        "geoFence": {"circles": [], "polygons": [], "version": 2},
+        "rallyPoints": {"points": [], "version": 2},
+    }
+
+
+def to_wpl(mission: Mission, altitude: AltitudeFrame = "amsl") -> str:
+    """The mission as ``QGC WPL 110`` text: line 0 is home (AMSL), then the mission items."""
+    lat, lon, alt = mission.planned_home
+    rows = [[0, 1, 0, MAV_CMD_NAV_WAYPOINT, 0.0, 0.0, 0.0, 0.0, lat, lon, alt, 1]]
+    for item in mission_items(mission, altitude):
+        p = [0.0 if v is None else v for v in item["params"]]
+        rows.append([item["seq"], 0, item["frame"], item["command"], *p, 1])
+    lines = ["QGC WPL 110"]
+    for r in rows:
+        params = "\t".join(f"{v:.6f}" for v in r[4:8])
+        lines.append(
+            f"{r[0]}\t{r[1]}\t{r[2]}\t{r[3]}\t{params}\t{r[8]:.10f}\t{r[9]:.10f}\t{r[10]:.4f}\t{r[11]}"
+        )
+    return "\n".join(lines) + "\n"
