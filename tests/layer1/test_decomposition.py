@@ -6,6 +6,7 @@ import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from vastpath.env.build import build_environment
 from vastpath.errors import InputError
 from vastpath.layer1.decomposition import (
     adaptive_ring_edges,
@@ -18,6 +19,7 @@ from vastpath.layer1.decomposition import (
     subregion_statistics,
     subregion_sums,
 )
+from vastpath.layer1.graph import successor_table
 from vastpath.layer1.probability import grade
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.scenario import Probability, builtin
@@ -235,3 +237,35 @@ def test_build_map_rejects_sub_regions_without_cells():
     ds = planted(50.0, 10.0, lambda rho, deg: np.zeros(rho.shape, bool))
     with pytest.raises(InputError, match="resolution_km"):
         build_map(ds, scenario_for(ds, sectors=[64], min_ring_km=10, max_ring_km=50))
+
+
+# ------------------------------------------------------------------ built-in scenarios
+
+
+def open_route(m):
+    """Whether a chain of unblocked Eq. 11 successors leads from the start to the innermost ring."""
+    succ = successor_table(m.sectors)
+    reach = {m.start_subregion}
+    for _ in range(m.start_ring):
+        reach = {int(k) for s in reach for k in succ[s] if k >= 0 and not m.blocked[k]}
+    return bool(reach)
+
+
+@pytest.mark.parametrize(
+    ("name", "edges"),
+    [
+        ("paper", [0, 80, 200, 310, 456, 540, 700]),
+        ("m1", [0, 150, 330, 520, 700]),
+        ("m2", [0, 70, 150, 216, 284, 393, 464, 530, 610, 700]),
+    ],
+)
+def test_builtin_scenarios_rings_free_start_and_open_route(name, edges):
+    s = builtin(name)
+    ds = build_environment(s)
+    m = build_map(ds, s)
+    assert m.edges_km == pytest.approx(edges, abs=5.0)  # the field generator may drift a little
+    i = np.abs(ds.y.values - m.start_km[1]).argmin()
+    j = np.abs(ds.x.values - m.start_km[0]).argmin()
+    assert not ds.obstacle.values[i, j]
+    assert open_route(m)
+    assert not any(m.blocked[m.ring_of == r].all() for r in range(m.n_rings))
