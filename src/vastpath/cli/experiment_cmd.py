@@ -9,10 +9,8 @@ from vastpath.cli import app
 from vastpath.errors import InputError
 
 
-def _int_option(field: str, text: str | None) -> int | None:
+def _int(field: str, text: str) -> int:
     """Parse an integer option here, so a bad value is a one-line InputError."""
-    if text is None:
-        return None
     try:
         return int(text)
     except ValueError:
@@ -59,10 +57,10 @@ def experiment(
         raise InputError("name", "give an experiment name, or --list to see them")
     chosen = EXPERIMENTS.get(name)
     settings = chosen.settings(
-        runs=_int_option("runs", runs),
-        iters=_int_option("iters", iters),
-        budget=budget,  # type: ignore[arg-type]  # checked by Settings
-        seed=_int_option("seed", seed),  # type: ignore[arg-type]
+        runs=None if runs is None else _int("runs", runs),
+        iters=None if iters is None else _int("iters", iters),
+        budget=budget,
+        seed=_int("seed", seed),
     )
     if executor is None:
         executor = "dask" if scheduler else "process"

@@ -20,7 +20,7 @@ import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 
@@ -101,14 +101,15 @@ class Experiment:
         self,
         runs: int | None = None,
         iters: int | None = None,
-        budget: Budget = "iterations",
+        budget: str = "iterations",
         seed: int = 0,
     ) -> Settings:
-        """Settings with this experiment's defaults for the options left as ``None``."""
+        """Settings with this experiment's defaults for the options left as ``None``; a bad
+        value is an InputError."""
         return Settings(
             runs=self.default_runs if runs is None else runs,
             iters=self.default_iters if iters is None else iters,
-            budget=budget,
+            budget=cast(Budget, budget),
             seed=seed,
         )
 
