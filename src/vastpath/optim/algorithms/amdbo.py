@@ -79,6 +79,10 @@ class AdaptiveRoles:
         self.previous_diver = diver
         self.varied_since: int | None = None
 
+    def reorder(self, perm: np.ndarray) -> None:
+        """Follow the beetles when the caller permutes its population arrays."""
+        self.roles = self.roles[perm]
+
     def effective(self) -> np.ndarray:
         """The role each beetle plays in the next iteration."""
         if self.varied_since is None:

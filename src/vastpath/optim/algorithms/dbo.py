@@ -19,6 +19,7 @@ Departures from the reference, all deliberate:
   (docs/notes/optim.md).
 - Breeding, foraging and stealing beetles are evaluated in one call: none of their moves reads
   another's new value, so this equals the reference's three calls.
+- Greedy replacement keeps a personal best on ties (strict ``<``), as the reference.
 """
 
 from functools import partial
@@ -118,8 +119,19 @@ def steal(
     return global_best + s * g * (np.abs(x - global_best) + np.abs(x - local_best))
 
 
-def _groups(roles: np.ndarray) -> tuple[np.ndarray, ...]:
-    return tuple(np.flatnonzero(roles == role) for role in (ROLL, BREED, FORAGE, STEAL))
+#: storage position of each role: rollers, breeders, thieves, foragers (breeders and thieves
+#: side by side, so that reverse learning reads one slice)
+_STORAGE_RANK = np.array([0, 1, 3, 2])
+
+
+def _storage(roles: np.ndarray) -> tuple[np.ndarray, tuple[slice, slice, slice, slice]]:
+    """The permutation that stores beetles group by group, and the slices of the rollers,
+    breeders, thieves and foragers in that order."""
+    perm = np.argsort(_STORAGE_RANK[roles], kind="stable")
+    counts = np.bincount(roles, minlength=4)
+    ends = np.cumsum(counts[[ROLL, BREED, STEAL, FORAGE]])
+    starts = np.r_[0, ends[:-1]]
+    return perm, tuple(slice(int(a), int(b)) for a, b in zip(starts, ends, strict=True))
 
 
 def run_dbo(
@@ -145,6 +157,9 @@ def run_dbo(
     ``rotate_every``, ``similarity_threshold``, ``variation_limit``: see ``AdaptiveRoles``.
     Reverse learning (Eq. 30) is applied to the new positions of breeding and stealing beetles,
     in one extra evaluation call, before greedy replacement.
+
+    Beetles are stored group by group, so every group is a slice of the population arrays;
+    when roles change, all per-beetle arrays are permuted together.
     """
     problem, evaluate, rng = run.problem, run.evaluate, run.rng
     lower, upper = problem.bounds
@@ -154,8 +169,6 @@ def run_dbo(
     else:
         x = run.initial_population()
     fit = evaluate(x)
-    p_x, p_fit = x.copy(), fit.copy()
-    prev_p_x = p_x.copy()
     i = fit.argmin()
     best_x, best_f = x[i].copy(), fit[i]
     roles = initial_roles(n)
@@ -170,49 +183,61 @@ def run_dbo(
             switched=(BREED, FORAGE),
             diver=cosine_similarity(x, best_x),
         )
-    rollers, breeders, foragers, stealers = _groups(roles)
+    perm, (rs, bs, ss, fs) = _storage(roles)
+    x, fit = x[perm], fit[perm]
+    p_x, p_fit = x.copy(), fit.copy()
+    prev_p_x = p_x.copy()
+    if schedule is not None:
+        schedule.reorder(perm)
+    centres = np.empty((2, d))
     for t in range(1, run.n_iter + 1):
-        worst = x[fit.argmax()]
-        if rng.random() < roll_prob:
-            sign = np.where(rng.random(rollers.size) > 0.1, 1.0, -1.0)
-            moved = roll(p_x[rollers], prev_p_x[rollers], worst, k, b, sign)
-        else:
-            moved = dance(p_x[rollers], prev_p_x[rollers], rng.integers(1, 181, rollers.size))
-        x[rollers] = problem.clip(moved)
-        fit[rollers] = evaluate(x[rollers])
-
-        local_best = x[fit.argmin()].copy()
-        r = 1.0 - t / run.n_iter
-        spawn_lo, spawn_hi = area_bounds(local_best, r, lower, upper)
-        food_lo, food_hi = area_bounds(best_x, r, lower, upper)
-        nb, nf, ns = breeders.size, foragers.size, stealers.size
-        moved = np.concatenate(
-            [
-                breed(local_best, p_x[breeders], spawn_lo, spawn_hi, *rng.random((2, nb, d))),
-                forage(
-                    p_x[foragers], food_lo, food_hi, rng.standard_normal(nf), rng.random((nf, d))
-                ),
-                steal(best_x, local_best, p_x[stealers], rng.standard_normal((ns, d)), s),
-            ]
+        nr, nb, ns, nf = (
+            rs.stop - rs.start,
+            bs.stop - bs.start,
+            ss.stop - ss.start,
+            fs.stop - fs.start,
         )
-        rest = np.concatenate([breeders, foragers, stealers])
-        moved = problem.clip(moved)
-        moved_fit = evaluate(moved)
-        if reverse:
-            bs = np.r_[0:nb, nb + nf : nb + nf + ns]
-            x_rev = problem.clip(reverse_point(moved[bs], lower, upper, rng.random((bs.size, d))))
-            moved[bs], moved_fit[bs] = keep_better(moved[bs], moved_fit[bs], x_rev, evaluate(x_rev))
-        x[rest], fit[rest] = moved, moved_fit
+        worst = x[fit.argmax()].copy()
+        if rng.random() < roll_prob:
+            sign = np.where(rng.random(nr) > 0.1, 1.0, -1.0)
+            moved = roll(p_x[rs], prev_p_x[rs], worst, k, b, sign)
+        else:
+            moved = dance(p_x[rs], prev_p_x[rs], rng.integers(1, 181, nr))
+        x[rs] = problem.clip(moved)
+        fit[rs] = evaluate(x[rs])
 
-        prev_p_x = p_x.copy()
-        improved = fit < p_fit
-        p_x[improved], p_fit[improved] = x[improved], fit[improved]
+        centres[0], centres[1] = x[fit.argmin()], best_x
+        local_best = centres[0]
+        (spawn_lo, food_lo), (spawn_hi, food_hi) = area_bounds(
+            centres, 1.0 - t / run.n_iter, lower, upper
+        )
+        x[bs] = breed(local_best, p_x[bs], spawn_lo, spawn_hi, *rng.random((2, nb, d)))
+        x[fs] = forage(p_x[fs], food_lo, food_hi, rng.standard_normal(nf), rng.random((nf, d)))
+        x[ss] = steal(best_x, local_best, p_x[ss], rng.standard_normal((ns, d)), s)
+        x[ss.start :] = problem.clip(x[ss.start :])
+        fit[bs.start :] = evaluate(x[bs.start :])
+        if reverse:
+            rev = slice(bs.start, ss.stop)
+            x_rev = problem.clip(reverse_point(x[rev], lower, upper, rng.random((nb + ns, d))))
+            x[rev], fit[rev] = keep_better(x[rev], fit[rev], x_rev, evaluate(x_rev))
+
+        prev_p_x[...] = p_x
+        np.copyto(p_x, x, where=(fit < p_fit)[:, None])
+        np.minimum(p_fit, fit, out=p_fit)
         i = p_fit.argmin()
         new_best = p_fit[i] < best_f
         if new_best:
             best_x, best_f = p_x[i].copy(), p_fit[i]
         if schedule is not None and schedule.update(t, cosine_similarity(x, best_x), new_best):
-            rollers, breeders, foragers, stealers = _groups(schedule.effective())
+            perm, (rs, bs, ss, fs) = _storage(schedule.effective())
+            x, fit, p_x, p_fit, prev_p_x = (
+                x[perm],
+                fit[perm],
+                p_x[perm],
+                p_fit[perm],
+                prev_p_x[perm],
+            )
+            schedule.reorder(perm)
         yield
 
 
