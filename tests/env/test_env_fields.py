@@ -46,6 +46,7 @@ def test_gaussian_field_correlation_follows_exp_minus_r2_over_2l2():
     rng = np.random.default_rng(0)
     n, spacing, ell = 600, 1.0, 6.0
     g = gaussian_random_field((n, n), spacing, ell, rng).astype(float)
+    assert g.dtype == float and abs(g.mean()) < 0.1  # unit variance by Parseval, no pass
     for lag in (0, 3, 6, 12):
         along_x = np.mean(g[:, : n - lag] * g[:, lag:])
         along_y = np.mean(g[: n - lag, :] * g[lag:, :])

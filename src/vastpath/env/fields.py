@@ -34,65 +34,87 @@ THRESHOLD_MARGIN = 1e-5
 RIDGE_OCTAVES = (0.5, 0.25, 0.125)
 """Terrain ridge scales as fractions of ``correlation_km``; octave ``k`` has weight ``2^-k``."""
 
-RIDGE_WEIGHT = 0.8
-"""Ridged noise relative to the smooth large-scale terrain (both of unit std)."""
+RIDGE_WEIGHT = 1.0
+"""Largest weight of the (unit-std) ridged noise against the unit-std large-scale terrain."""
+
+
+def _gaussian_transfer(n: int, spacing_km: float, correlation_km: float, half: bool) -> np.ndarray:
+    """1-D factor ``exp(-pi^2 l^2 f^2)`` of the separable transfer function (f in cycles/km)
+    on the FFT frequencies of ``n`` points (the non-negative half for a real FFT axis)."""
+    f = (fft.rfftfreq if half else fft.fftfreq)(n, d=spacing_km)
+    return np.exp(-((np.pi * correlation_km * f) ** 2))
 
 
 def gaussian_random_field(
     shape: tuple[int, int], spacing_km: float, correlation_km: float, rng: np.random.Generator
 ) -> np.ndarray:
-    """Zero-mean, unit-std (over the grid) field with covariance ``exp(-r^2 / (2 l^2))``.
+    """Zero-mean, unit-variance stationary field with covariance ``exp(-r^2 / (2 l^2))``.
 
-    White noise is low-pass filtered by the Gaussian transfer function
-    ``exp(-pi^2 l^2 |f|^2)`` (f in cycles/km), i.e. convolved with a Gaussian kernel of
-    std ``l / sqrt(2)``. The noise grid is padded by three kernel stds so the periodic
-    wrap-around of the FFT does not tie opposite edges together.
+    Unit white noise is low-pass filtered by the Gaussian transfer function
+    ``H(f) = exp(-pi^2 l^2 |f|^2)`` (f in cycles/km), i.e. convolved with a Gaussian kernel of
+    std ``l / sqrt(2)``, and divided by the exact output std ``sqrt(mean |H|^2)`` (Parseval),
+    so no pass over the data is needed. The noise grid is padded by three kernel stds so the
+    FFT's periodic wrap-around does not tie opposite edges together. float32 throughout.
     """
-    kernel_cells = correlation_km / np.sqrt(2.0) / spacing_km
-    pad = int(np.ceil(3.0 * kernel_cells))
+    pad = int(np.ceil(3.0 * correlation_km / np.sqrt(2.0) / spacing_km))
     ny, nx = (fft.next_fast_len(n + pad, real=True) for n in shape)
-    noise = rng.standard_normal((ny, nx), dtype=np.float32)
-    fy = fft.fftfreq(ny, d=spacing_km).astype(np.float32)
-    fx = fft.rfftfreq(nx, d=spacing_km).astype(np.float32)
-    c = np.float32(-((np.pi * correlation_km) ** 2))
-    transfer = np.exp(c * fy[:, None] ** 2) * np.exp(c * fx[None, :] ** 2)
-    field = fft.irfft2(fft.rfft2(noise, workers=-1) * transfer, s=(ny, nx), workers=-1)
-    return _standardise(field[: shape[0], : shape[1]])
+    hy = _gaussian_transfer(ny, spacing_km, correlation_km, half=False)
+    hx_full = _gaussian_transfer(nx, spacing_km, correlation_km, half=False)
+    hx = _gaussian_transfer(nx, spacing_km, correlation_km, half=True)
+    scale = 1.0 / np.sqrt(np.mean(hy**2) * np.mean(hx_full**2))
+    spectrum = fft.rfft2(rng.standard_normal((ny, nx), dtype=np.float32), workers=-1)
+    spectrum *= (scale * hy).astype(np.float32)[:, None]
+    spectrum *= hx.astype(np.float32)[None, :]
+    field = fft.irfft2(spectrum, s=(ny, nx), workers=-1, overwrite_x=True)
+    return np.ascontiguousarray(field[: shape[0], : shape[1]])
 
 
-def _standardise(a: np.ndarray) -> np.ndarray:
-    a = a - a.mean(dtype=np.float64)
-    std = a.std(dtype=np.float64)
-    return (a / std if std > 0 else a).astype(np.float32)
+def standardise(a: np.ndarray) -> np.ndarray:
+    """``a`` shifted and scaled in place to zero mean and unit std over its cells."""
+    a -= a.mean()
+    std = a.std()
+    if std > 0:
+        a /= std
+    return a
 
 
 def ridged_terrain(
     shape: tuple[int, int], spacing_km: float, correlation_km: float, rng: np.random.Generator
 ) -> np.ndarray:
-    """Unit-std terrain texture: a smooth large-scale field plus ridged noise at finer scales.
+    """Terrain texture: a smooth large-scale field plus ridged noise that is strong where the
+    large-scale field is high (rugged mountains) and weak where it is low (smooth plains).
 
     Ridged noise ``(1 - |g|)^2`` of a unit Gaussian field g has sharp crests along the zero
     lines of g, like mountain chains; octaves at :data:`RIDGE_OCTAVES` of the correlation
-    length are summed with halving weights (:data:`RIDGE_WEIGHT` in total, relative).
+    length are summed with halving weights, standardised, and added with the weight
+    ``RIDGE_WEIGHT (1 + tanh(base)) / 2``. Neither mean nor std is fixed here.
     """
-    terrain = gaussian_random_field(shape, spacing_km, correlation_km, rng)
+    base = gaussian_random_field(shape, spacing_km, correlation_km, rng)
     ridges = np.zeros(shape, dtype=np.float32)
     for k, fraction in enumerate(RIDGE_OCTAVES):
         g = gaussian_random_field(shape, spacing_km, fraction * correlation_km, rng)
-        ridges += np.float32(0.5**k) * (1.0 - np.abs(g)) ** 2
-    return _standardise(terrain + np.float32(RIDGE_WEIGHT) * _standardise(ridges))
+        np.abs(g, out=g)
+        np.subtract(1.0, g, out=g)
+        np.square(g, out=g)
+        g *= np.float32(0.5**k)
+        ridges += g
+    ridges = standardise(ridges)
+    ridges *= np.float32(0.5 * RIDGE_WEIGHT) * (1.0 + np.tanh(base))
+    base += ridges
+    return base
 
 
 def soft_limit(values: np.ndarray, knee: float, limit: float) -> np.ndarray:
     """Compress values past ``knee`` (towards ``limit``) so they approach ``limit`` but never
     cross it: ``knee + (limit - knee) tanh(u)`` with ``u`` the overshoot in units of
     ``limit - knee``. Identity on the other side of the knee, continuous slope at the knee,
-    increasing; float32 rounding onto the far side of ``limit`` is clamped."""
+    increasing; float32 rounding onto the far side of ``limit`` is clamped. In place."""
     span = np.float32(limit - knee)
-    u = (values - np.float32(knee)) / span
+    past = values > knee if span > 0 else values < knee
+    u = (values[past] - np.float32(knee)) / span
     capped = np.float32(knee) + span * np.tanh(u)
-    capped = (np.minimum if span > 0 else np.maximum)(capped, np.float32(limit))
-    return np.where(u > 0, capped, values)
+    values[past] = (np.minimum if span > 0 else np.maximum)(capped, np.float32(limit))
+    return values
 
 
 def arc_distance_km(x_km: np.ndarray, y_km: np.ndarray, feature: Feature) -> np.ndarray:
@@ -166,9 +188,9 @@ def synthetic_field(
     shape = (len(y_km), len(x_km))
     spacing = float(x_km[1] - x_km[0]) if len(x_km) > 1 else 1.0
     make = ridged_terrain if terrain else gaussian_random_field
-    field = np.float32(spec.mean) + np.float32(spec.std) * make(
-        shape, spacing, spec.correlation_km, rng
-    )
+    field = standardise(make(shape, spacing, spec.correlation_km, rng))
+    field *= np.float32(spec.std)
+    field += np.float32(spec.mean)
     sign = 1.0 if obstacle_above else -1.0
     limit = threshold - sign * THRESHOLD_MARGIN * max(abs(threshold), 1.0)
     field = soft_limit(field, spec.mean + KNEE_FRACTION * (limit - spec.mean), limit)

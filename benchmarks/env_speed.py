@@ -1,0 +1,91 @@
+"""Environment build, cylinder cover and clearance throughput: wall time and peak memory.
+
+    .venv/bin/python benchmarks/env_speed.py [--repeats N] [--no-large]
+
+Part 1 builds the built-in ``paper`` scenario at its own resolution (1.5 km, 934 x 934 cells)
+and at resolutions that give about 1e6 and 1e7 cells over the same 1400 km square; for each it
+prints the best-of-N wall time of ``build_environment`` and of ``cylinders_from_mask``, the
+peak traced memory of one build (tracemalloc, numpy allocations included), the obstacle
+cells and the cylinder count. Part 2 times ``segment_clearance_km`` for a layer-2 sized batch
+(30 candidates x 24 segments x the paper scene's cylinders).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+import tracemalloc
+
+import numpy as np
+
+from vastpath.env.build import build_environment
+from vastpath.env.obstacles import cylinders_from_mask, segment_clearance_km
+from vastpath.scenario import builtin
+
+
+def best_time(fn, repeats: int) -> tuple[float, float, object]:
+    """Best wall time and best CPU time (s, all threads) of ``repeats`` calls, last result.
+
+    CPU time is the steadier figure on a machine shared with other jobs."""
+    wall = cpu = math.inf
+    result = None
+    for _ in range(repeats):
+        start, start_cpu = time.perf_counter(), time.process_time()
+        result = fn()
+        wall = min(wall, time.perf_counter() - start)
+        cpu = min(cpu, time.process_time() - start_cpu)
+    return wall, cpu, result
+
+
+def peak_mib(fn) -> float:
+    """Peak traced memory (MiB) of one call."""
+    tracemalloc.start()
+    fn()
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return peak / 2**20
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--no-large", action="store_true", help="skip the 1e7-cell grid")
+    args = parser.parse_args()
+    scenario = builtin("paper")
+    side = 2 * scenario.airspace.radius_km
+    resolutions = {"paper 1.5 km": 1.5, "1e6 cells": side / 1000, "1e7 cells": side / 3163}
+    if args.no_large:
+        resolutions.pop("1e7 cells")
+    print(
+        f"{'grid':<14}{'cells':>11}{'build s':>9}{'peak MiB':>10}{'obst.':>8}{'cyl s':>8}{'cyl':>6}"
+    )
+    paper_cylinders = None
+    for name, res in resolutions.items():
+        scenario.environment.resolution_km = res
+        build_s, build_cpu, ds = best_time(lambda: build_environment(scenario), args.repeats)
+        peak = peak_mib(lambda: build_environment(scenario))
+        cyl_s, _, cyl = best_time(lambda ds=ds: cylinders_from_mask(ds), args.repeats)
+        paper_cylinders = cyl if paper_cylinders is None else paper_cylinders
+        cells = ds["obstacle"].size
+        obstacles = int(ds["obstacle"].values.sum())
+        print(
+            f"{name:<14}{cells:>11,}{build_s:>9.3f}{build_cpu:>8.3f}{peak:>10.0f}{obstacles:>9,}"
+            f"{cyl_s:>8.3f}{len(cyl):>6}"
+        )
+        del ds
+    rng = np.random.default_rng(0)
+    nodes = rng.uniform(-700, 700, (30, 25, 3))
+    nodes[..., 2] = rng.uniform(0, 8000, (30, 25))
+    seconds, _, d = best_time(
+        lambda: segment_clearance_km(nodes[:, :-1], nodes[:, 1:], paper_cylinders), args.repeats
+    )
+    print(
+        f"segment_clearance_km: {d.size:,} segment-cylinder pairs "
+        f"({d.shape[0]} x {d.shape[1]} x {d.shape[2]}) in {seconds * 1e3:.1f} ms "
+        f"({d.size / seconds / 1e6:.0f} M pairs/s)"
+    )
+
+
+if __name__ == "__main__":
+    main()
