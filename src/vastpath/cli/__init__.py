@@ -21,7 +21,9 @@ from vastpath.cli import (  # noqa: E402
     experiment_cmd,  # noqa: F401
     export_cmd,  # noqa: F401
     map_cmd,  # noqa: F401
+    plan_cmd,  # noqa: F401
     scenario_cmd,  # noqa: F401
+    scenario_new,  # noqa: F401
 )
 
 

@@ -72,18 +72,25 @@ def band_excess_m(
     return np.maximum(lo - alt, 0.0), np.maximum(alt - hi, 0.0)
 
 
-def band_violation_km(
-    routes: np.ndarray, terrain: Terrain, band: AltitudeBand, step_km: float
+def band_violation(
+    routes: np.ndarray, terrain: Terrain, band: AltitudeBand, step_km: float, unit_km: float
 ) -> np.ndarray:
-    """Eq. 28 violation of every route: integral of the excess (km) over horizontal distance (km).
+    """Eq. 28 violation of every route: raster cells flown outside the band plus the excess.
 
-    The terrain is sampled along every segment with a step no longer than ``step_km``; the
-    integral is the mean excess of each segment's samples times its horizontal length (km^2).
+    The terrain is sampled along every segment with a step no longer than ``step_km``. The
+    measure is ``outside / step_km + integral(excess) / unit_km``: the horizontal length flown
+    outside the band counted in cells (so leaving the band over one cell weighs like entering
+    one obstacle, Eq. 25), plus the integral of the excess altitude (km) over horizontal
+    distance (km), divided by ``unit_km`` (the straight start -> target distance), which
+    grades how far outside the route is.
     """
     s = sample_segments(routes, step_km)
     below, above = band_excess_m(s.points, terrain, band)
-    mean_excess_km = s.segment_mean(below + above) * 1e-3
-    return (mean_excess_km * horizontal_lengths_km(routes)).sum(axis=-1)
+    excess = below + above
+    length = horizontal_lengths_km(routes)
+    outside_km = (s.segment_mean((excess > 0).astype(float)) * length).sum(axis=-1)
+    excess_km2 = (s.segment_mean(excess * 1e-3) * length).sum(axis=-1)
+    return outside_km / step_km + excess_km2 / unit_km
 
 
 # --------------------------------------------------------------------------- exact report

@@ -19,7 +19,7 @@ import numpy as np
 
 from vastpath.layer2.constraints import (
     Limits,
-    band_violation_km,
+    band_violation,
     obstacle_clearance_km,
     pitch_excess,
     yaw_excess,
@@ -109,8 +109,9 @@ class PathCost:
             "penetration": penetration,
             "pitch_excess": pitch_excess(routes, lim.max_pitch_rad),
             "yaw_excess": yaw_excess(routes, lim.max_yaw_rad),
-            "band_violation": band_violation_km(routes, lim.terrain, lim.band, lim.step_km)
-            / self.straight_km,
+            "band_violation": band_violation(
+                routes, lim.terrain, lim.band, lim.step_km, self.straight_km
+            ),
         }
         terms["F"] = objective(terms, self.weights)
         return terms

@@ -1,0 +1,187 @@
+"""Figures of 3D routes: over the probability map (Fig. 13b), over the terrain in 2D (Fig. 14a,
+15) and in 3D (Fig. 14b), and convergence curves (Fig. 16).
+
+Routes are ``(N, 3)`` arrays of ``(x_km, y_km, alt_m)`` in the target-centred frame; several
+routes are passed as a ``{label: route}`` mapping and drawn in one colour each.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+
+from vastpath.env.obstacles import Cylinders
+from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.viz.environment import CAUSE_COLOURS, LAND
+from vastpath.viz.headings import sequence_overlay
+from vastpath.viz.maps import Overlay, plot_probability, save_figure
+
+ROUTE_COLOURS = {"two-layer": "#d10fbf", "direct-amdbo": "#1f3fbf", "direct-dbo": "#e67e22"}
+CAUSE_COLOUR = dict(zip(("elevation", "visibility", "wind"), CAUSE_COLOURS[1:], strict=True))
+
+
+def _colour(label: str, i: int) -> str:
+    return ROUTE_COLOURS.get(label, f"C{i}")
+
+
+def route_overlay(route: np.ndarray, label: str = "3D route", color: str = "#d10fbf") -> Overlay:
+    """An overlay for the polar map: the route's ground track, straight legs kept straight."""
+
+    def draw(ax: Axes, prob_map: ProbabilityMap) -> None:
+        xy = np.asarray(route)[:, :2]
+        t = np.linspace(0.0, 1.0, 24, endpoint=False)[:, None, None]
+        dense = (xy[:-1] + t * (xy[1:] - xy[:-1])).transpose(1, 0, 2).reshape(-1, 2)
+        dense = np.vstack([dense, xy[-1:]])
+        angle = np.unwrap(np.arctan2(dense[:, 1], dense[:, 0]))
+        ax.plot(angle, np.hypot(dense[:, 0], dense[:, 1]), "-", color=color, lw=1.6, label=label,
+                zorder=8)  # fmt: skip
+        ax.legend(loc="upper right", bbox_to_anchor=(1.12, 1.12), fontsize=8)
+
+    return draw
+
+
+def plot_route_on_map(
+    prob_map: ProbabilityMap,
+    sequence: np.ndarray,
+    route: np.ndarray,
+    path: str | os.PathLike[str],
+) -> Path:
+    """Fig. 13b: the heading sequence (IACO course) and the 3D route's track on the P map."""
+    overlays = [sequence_overlay(sequence, "heading sequence"), route_overlay(route)]
+    return plot_probability(
+        prob_map, path, overlays=overlays, title="(b) Heading sequence and 3D route"
+    )
+
+
+def _near_route(cylinders: Cylinders, routes: Mapping[str, np.ndarray], km: float) -> Cylinders:
+    pts = np.vstack([r[:, :2] for r in routes.values()])
+    return cylinders.near_box(pts.min(axis=0), pts.max(axis=0), margin_km=km)
+
+
+def plot_route_2d(
+    ds: xr.Dataset,
+    routes: Mapping[str, np.ndarray],
+    cylinders: Cylinders,
+    path: str | os.PathLike[str],
+    title: str = "Route over the terrain",
+) -> Path:
+    """Fig. 14a / 15: routes over the elevation map with the obstacle cylinders outlined."""
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    x, y = ds["x"].values, ds["y"].values
+    half = 0.5 * float(ds.attrs["resolution_km"])
+    fig = Figure(figsize=(8.5, 7.5))
+    fig.subplots_adjust(left=0.1, right=0.95, bottom=0.08, top=0.94)
+    ax = fig.add_subplot()
+    step = max(1, len(x) // 500)  # a display raster of at most ~500 px a side
+    image = ax.imshow(
+        ds["elevation"].values[::step, ::step],
+        origin="lower",
+        extent=(x[0] - half, x[-1] + half, y[0] - half, y[-1] + half),
+        cmap=LAND,
+        interpolation="nearest",
+    )
+    fig.colorbar(image, ax=ax, shrink=0.8, label="elevation (m)")
+    xy, radius = cylinders.xy_km, cylinders.radius_km
+    circles = [Circle(tuple(c), r) for c, r in zip(xy, radius, strict=True)]
+    colours = [CAUSE_COLOUR.get(str(c), "k") for c in cylinders.cause]
+    ax.add_collection(
+        PatchCollection(circles, facecolors="none", edgecolors=colours, linewidths=0.6)
+    )
+    handles = [Line2D([], [], color=c, lw=1, label=f"{k} cylinder")
+               for k, c in CAUSE_COLOUR.items()]  # fmt: skip
+    for i, (label, route) in enumerate(routes.items()):
+        (line,) = ax.plot(route[:, 0], route[:, 1], ".-", color=_colour(label, i), lw=1.6, ms=4,
+                          label=label)  # fmt: skip
+        handles.append(line)
+    ax.plot(ds.attrs["start_x_km"], ds.attrs["start_y_km"], "^", ms=10, mfc="#2ecc71", mec="k")
+    ax.plot(0, 0, "*", ms=14, mfc="#f1c40f", mec="k")
+    ax.legend(handles=handles, loc="lower left", fontsize=8, framealpha=0.9)
+    ax.set_xlabel("x east of target (km)")
+    ax.set_ylabel("y north of target (km)")
+    ax.set_aspect("equal")
+    ax.set_title(title, loc="left", fontsize=11)
+    return save_figure(fig, path)
+
+
+def plot_route_3d(
+    ds: xr.Dataset,
+    routes: Mapping[str, np.ndarray],
+    cylinders: Cylinders,
+    path: str | os.PathLike[str],
+    title: str = "Route in 3D",
+    cells: int = 110,
+) -> Path:
+    """Fig. 14b / 15: routes over the terrain surface in 3D, with the cylinders near them.
+
+    The terrain is drawn on about ``cells`` x ``cells`` points around the routes; weather
+    cylinders (top +inf) are drawn up to the highest route altitude.
+    """
+    pts = np.vstack([r for r in routes.values()])
+    pad = 40.0
+    lo, hi = pts[:, :2].min(axis=0) - pad, pts[:, :2].max(axis=0) + pad
+    sub = ds["elevation"].sel(x=slice(lo[0], hi[0]), y=slice(lo[1], hi[1]))
+    stride = max(1, int(np.ceil(max(sub.shape) / cells)))
+    sub = sub[::stride, ::stride]
+    X, Y = np.meshgrid(sub["x"].values, sub["y"].values)
+    fig = Figure(figsize=(10, 7.5))
+    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.02, top=0.95)
+    ax = fig.add_subplot(projection="3d")
+    ax.plot_surface(X, Y, sub.values, cmap=LAND, linewidth=0, antialiased=False, alpha=0.75,
+                    rcount=cells, ccount=cells)  # fmt: skip
+    near = _near_route(cylinders, routes, 10.0)
+    z_top = float(pts[:, 2].max()) * 1.05
+    phi = np.linspace(0, 2 * np.pi, 13)
+    for (cx, cy), r, top, cause in zip(near.xy_km, near.radius_km, near.top_m, near.cause,
+                                       strict=True):  # fmt: skip
+        h = min(top, z_top)
+        ax.plot(cx + r * np.cos(phi), cy + r * np.sin(phi), np.full_like(phi, h),
+                color=CAUSE_COLOUR.get(str(cause), "k"), lw=0.6)  # fmt: skip
+    for i, (label, route) in enumerate(routes.items()):
+        ax.plot(route[:, 0], route[:, 1], route[:, 2], "-", color=_colour(label, i), lw=2.0,
+                label=label)  # fmt: skip
+    ax.set_xlabel("x (km)")
+    ax.set_ylabel("y (km)")
+    ax.set_zlabel("altitude (m)")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(title, loc="left", fontsize=11)
+    ax.view_init(elev=35, azim=-115)
+    return save_figure(fig, path)
+
+
+def plot_convergence(
+    curves: Mapping[str, tuple[np.ndarray, np.ndarray]],
+    path: str | os.PathLike[str],
+    xlabel: str = "iteration",
+    title: str = "Convergence of the layer-2 cost (Fig. 16)",
+    spreads: Mapping[str, tuple[np.ndarray, np.ndarray]] | None = None,
+) -> Path:
+    """Fig. 16: best-so-far cost against iterations (or evaluations), one curve per method.
+
+    ``curves[label] = (x, cost)``; ``spreads[label] = (low, high)`` shades a band if given.
+    The cost axis is logarithmic, since penalised and feasible costs differ by decades.
+    """
+    fig = Figure(figsize=(7.5, 5))
+    fig.subplots_adjust(left=0.12, right=0.97, bottom=0.11, top=0.92)
+    ax = fig.add_subplot()
+    for i, (label, (x, f)) in enumerate(curves.items()):
+        colour = _colour(label, i)
+        ax.plot(x, f, "-", color=colour, lw=1.8, label=label)
+        if spreads is not None and label in spreads:
+            low, high = spreads[label]
+            ax.fill_between(x, low, high, color=colour, alpha=0.15, lw=0)
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("best cost F (Eq. 20 + penalties)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    ax.set_title(title, loc="left", fontsize=11)
+    return save_figure(fig, path)
