@@ -103,7 +103,7 @@ def summarize(
     paths = [write_text(out / "fig6.csv", buffer.getvalue())]
 
     fig = Figure(figsize=(13, 7), layout="constrained")
-    axes = fig.subplots(2, len(VALUES))
+    axes = fig.subplots(2, len(VALUES), squeeze=False)
     for col, parameter in enumerate(VALUES):
         mine = [r for r in rows if r["parameter"] == parameter]
         x = [float(r["value"]) for r in mine]
