@@ -8,17 +8,23 @@ from collections.abc import Callable
 
 import pytest
 
+from vastpath.cli import main
+
 
 @pytest.fixture
-def run_cli() -> Callable[..., subprocess.CompletedProcess]:
-    """Run ``vastpath ARGS...`` in a fresh interpreter."""
+def run_cli(capsys, monkeypatch) -> Callable[..., subprocess.CompletedProcess]:
+    """Run ``vastpath ARGS...`` through the real entry point, in this process (fast: imports
+    are shared); returns the exit status and the captured stdout / stderr."""
 
-    def run(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
-        return subprocess.run(
-            [sys.executable, "-m", "vastpath", *args],
-            capture_output=True,
-            text=True,
-            timeout=timeout,
-        )
+    def run(*args: str) -> subprocess.CompletedProcess:
+        monkeypatch.setattr(sys, "argv", ["vastpath", *args])
+        capsys.readouterr()
+        try:
+            main()
+            code = 0
+        except SystemExit as exit_:
+            code = exit_.code if isinstance(exit_.code, int) else 1
+        captured = capsys.readouterr()
+        return subprocess.CompletedProcess(args, code, captured.out, captured.err)
 
     return run
