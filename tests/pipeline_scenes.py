@@ -1,0 +1,18 @@
+"""A small scenario (95 km airspace, few iterations) for the end-to-end tests."""
+
+from vastpath import scenario as sc
+
+
+def small_scenario(**airspace) -> sc.Scenario:
+    """The paper's scene shrunk eightfold, on a 2 km grid, with short searches."""
+    d = sc.builtin("paper").model_dump(mode="json", exclude_none=True)
+    d["airspace"] = {"start_km": [-90.0, 20.0], "radius_km": 95.0} | airspace
+    d["environment"]["resolution_km"] = 2.0
+    for kind in ("elevation", "visibility", "wind"):
+        for feature in d["environment"][kind].get("features", []):
+            feature["range_km"] /= 8
+            feature["width_km"] = 4.0
+    d["decomposition"] = {"sectors": [8, 16], "min_ring_km": 15.0, "max_ring_km": 40.0}
+    d["planner"]["heading"].update(ants=10, iterations=10)
+    d["planner"]["path"].update(population=10, iterations=15, waypoints_direct=6)
+    return sc.from_dict(d)

@@ -1,0 +1,108 @@
+"""plan(): seeded, complete, checked end to end on a small scenario."""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+from pipeline_scenes import small_scenario
+from vastpath.errors import InputError
+from vastpath.pipeline import plan
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return small_scenario()
+
+
+@pytest.fixture(scope="module")
+def two_layer(scene):
+    return plan(scene, "two-layer", rng=3)
+
+
+def test_plan_is_seeded_deterministic(scene, two_layer):
+    again = plan(scene, "two-layer", rng=3)
+    assert np.array_equal(again.route, two_layer.route)
+    assert np.array_equal(again.optimisation.history, two_layer.optimisation.history)
+    assert again.heading.sequence.tolist() == two_layer.heading.sequence.tolist()
+    other = plan(scene, "two-layer", rng=4)
+    assert not np.array_equal(other.optimisation.history, two_layer.optimisation.history)
+
+
+def test_route_runs_from_start_to_target_through_the_corridor(scene, two_layer):
+    r = two_layer.route
+    assert np.allclose(r[0, :2], [-90.0, 20.0]) and np.allclose(r[-1, :2], [0.0, 0.0])
+    assert two_layer.decision_waypoints == len(two_layer.corridor) * 2
+    assert len(r) == two_layer.decision_waypoints + 2 + two_layer.inserted_nodes
+    # the decision waypoints lie in the corridor's sub-regions, in order
+    located = two_layer.prob_map.locate(r[1:-1, :2])
+    assert set(located.tolist()) <= set(two_layer.corridor.subregions.tolist())
+
+
+def test_history_and_terms_agree_with_the_optimiser(two_layer):
+    opt = two_layer.optimisation
+    assert len(opt.history) == opt.nit == 15
+    assert np.all(np.diff(opt.history) <= 0)
+    assert np.all(np.diff(opt.history_nfev) > 0)
+    assert opt.history[-1] == opt.f
+    assert two_layer.inserted_nodes > 0 or two_layer.terms["F"] == pytest.approx(opt.f)
+
+
+def test_no_route_dips_below_the_band(two_layer):
+    assert not [v for v in two_layer.violations if v.kind == "band" and "below" in v.detail]
+
+
+def test_plan_json_layout(two_layer):
+    data = json.loads(json.dumps(two_layer.to_json_dict()))
+    assert data["method"] == "two-layer" and data["seed"] == 3
+    assert set(data["waypoints"][0]) == {"x_km", "y_km", "alt_m"}
+    assert set(data["metrics"]) >= {"L_km", "H_m", "T", "Df_km", "cost"}
+    assert set(data["timings_s"]) >= {"layer1", "layer2", "total"}
+    assert isinstance(data["violations"], list)
+    assert len(data["history"]["best_cost"]) == 15
+    assert data["heading"]["sequence"] == two_layer.heading.sequence.tolist()
+
+
+@pytest.mark.parametrize("method", ["direct-amdbo", "direct-dbo"])
+def test_direct_baselines(scene, method):
+    res = plan(scene, method, rng=1)
+    assert res.optimiser == method.removeprefix("direct-")
+    assert res.decision_waypoints == 6 and res.heading is None
+    assert res.optimisation.nit == 15
+
+
+def test_equal_evaluations_budget(scene):
+    res = plan(scene, "direct-dbo", rng=1, max_evals=100)
+    assert res.optimisation.nfev <= 100
+
+
+def test_geo_referenced_plan_has_lat_lon():
+    res = plan(small_scenario(target_latlon=[30.0, 90.0]), "direct-dbo", rng=0)
+    wp = res.to_json_dict()["waypoints"]
+    assert wp[-1]["lat"] == pytest.approx(30.0) and wp[-1]["lon"] == pytest.approx(90.0)
+
+
+def test_start_below_the_terrain_is_an_input_error():
+    with pytest.raises(InputError, match="below the terrain") as err:
+        plan(small_scenario(start_alt_m=-50.0), "direct-dbo", rng=0)
+    assert err.value.field == "airspace.start_alt_m"
+
+
+def test_start_inside_an_obstacle_is_an_input_error():
+    s = small_scenario()
+    d = s.model_dump(mode="json", exclude_none=True)
+    # a visibility hole of 0.1 km right on the start
+    d["environment"]["visibility"]["features"] = [
+        {"range_km": 92.2, "bearing_deg": 282.5, "arc_deg": 10.0, "width_km": 6.0, "value": 0.1}
+    ]
+    with pytest.raises(InputError, match="inside an obstacle") as err:
+        plan(type(s).model_validate(d), "two-layer", rng=0)
+    assert err.value.field == "airspace.start_km"
+
+
+def test_unknown_method_is_an_input_error(scene):
+    with pytest.raises(InputError, match="unknown planner"):
+        plan(scene, "straight-line")

@@ -1,0 +1,53 @@
+"""`vastpath plan`: the files it writes, and exit status 2 on bad input."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+from pipeline_scenes import small_scenario
+
+
+def run(*args, cwd):
+    return subprocess.run(
+        [sys.executable, "-m", "vastpath", "plan", *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=120,
+    )
+
+
+def test_plan_writes_the_plan_the_route_and_the_figures(tmp_path):
+    scene = tmp_path / "small.toml"
+    scene.write_text(small_scenario(target_latlon=[30.0, 90.0]).to_toml())
+    proc = run(str(scene), "--out", "out", "--seed", "5", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    out = tmp_path / "out"
+    names = {p.name for p in out.iterdir()}
+    assert names >= {
+        "plan.json",
+        "route.geojson",
+        "map.json",
+        "fig13b_route_map.png",
+        "fig14a_route_2d.png",
+        "fig14b_route_3d.png",
+        "fig16_convergence.png",
+    }
+    plan = json.loads((out / "plan.json").read_text())
+    assert plan["seed"] == 5 and plan["method"] == "two-layer"
+    geo = json.loads((out / "route.geojson").read_text())
+    assert geo["type"] == "FeatureCollection"
+    assert "L (km)" in proc.stdout and "violations" in proc.stdout
+
+
+def test_bad_input_exits_with_2_and_one_line(tmp_path):
+    scene = tmp_path / "low.toml"
+    scene.write_text(small_scenario(start_alt_m=-50.0).to_toml())
+    proc = run(str(scene), "--out", "out", "--no-figures", cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "airspace.start_alt_m" in proc.stderr and "below the terrain" in proc.stderr
+    assert not (tmp_path / "out" / "plan.json").exists()
+    proc = run("paper", "--method", "nope", cwd=tmp_path)
+    assert proc.returncode == 2 and "--method" in proc.stderr
