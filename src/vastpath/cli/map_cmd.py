@@ -25,6 +25,8 @@ MAP_FILES = (
     "fig11_environment.png",
     "fig12_subregions.png",
     "fig13a_probability.png",
+    "corridor.json",
+    "fig13b_headings.png",
 )
 
 
@@ -33,12 +35,14 @@ def map_command(
     scenario: Annotated[str, typer.Argument(help="Built-in name or TOML path.")] = "paper",
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("out"),
 ) -> None:
-    """Build the environment and the layer-1 probability map; write map.json, environment.nc
-    and Figs. 11, 12 and 13a."""
+    """Build the environment and the layer-1 probability map; write map.json, environment.nc,
+    Figs. 11, 12 and 13a, then plan the heading sequence: corridor.json and Fig. 13b."""
     from vastpath.atomic import write_text
     from vastpath.env.build import build_environment, write_environment
     from vastpath.layer1.decomposition import build_map
+    from vastpath.layer1.planners import plan_headings
     from vastpath.viz.environment import plot_environment
+    from vastpath.viz.headings import plot_heading_sequence
     from vastpath.viz.maps import plot_probability, plot_subregions
 
     s = sc.resolve(scenario)
@@ -62,6 +66,17 @@ def map_command(
         step("Fig. 11", lambda: plot_environment(ds, out / MAP_FILES[2]))
         step("Fig. 12", lambda: plot_subregions(prob_map, out / MAP_FILES[3]))
         step("Fig. 13a", lambda: plot_probability(prob_map, out / MAP_FILES[4]))
+        heading = step(
+            "headings", lambda: plan_headings(prob_map, s.planner.heading, s.planner.seed)
+        )
+        corridor = json.dumps(heading.corridor(prob_map).to_json_dict(), indent=1) + "\n"
+        step("corridor.json", lambda: write_text(out / MAP_FILES[5], corridor))
+        step(
+            "Fig. 13b",
+            lambda: plot_heading_sequence(
+                prob_map, heading.sequence, out / MAP_FILES[6], heading.method
+            ),
+        )
     _summary(s.name, prob_map, timings, out)
 
 

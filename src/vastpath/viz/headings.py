@@ -71,12 +71,14 @@ def plot_heading_sequence(
     prob_map: ProbabilityMap,
     sequence: np.ndarray,
     path: str | os.PathLike[str],
-    label: str = "IACO",
-    title: str = "(b) IACO heading sequence",
+    method: str = "iaco",
 ) -> Path:
-    """Fig. 13b: one heading sequence on the P map."""
-    overlay = sequence_overlay(sequence, label, COLORS.get(label.lower(), "#1f3fbf"))
-    return plot_probability(prob_map, path, overlays=[overlay], title=title)
+    """Fig. 13b: the heading sequence that planner ``method`` chose, on the P map."""
+    label = LABELS.get(method, method)
+    overlay = sequence_overlay(sequence, label, COLORS.get(method, "#1f3fbf"))
+    return plot_probability(
+        prob_map, path, overlays=[overlay], title=f"(b) {label} heading sequence"
+    )
 
 
 def plot_heading_panels(
