@@ -122,21 +122,28 @@ def subregion_labels(
 ) -> np.ndarray:
     """Flat sub-region index of each point (broadcast ``x_km`` against ``y_km``); -1 outside.
 
-    Same conventions as :meth:`ProbabilityMap.locate`; the outer boundary belongs to the
-    outermost ring.
+    Same conventions as :meth:`ProbabilityMap.locate`; ``edges_km`` runs from 0 (the target)
+    to R, and R itself belongs to the outermost ring. Each point gets a ring (``searchsorted``
+    on its radius) and an angular bin at the finest sector count ``N``; a ``(ring, bin)``
+    lookup table gives the label. Every count divides ``N`` by a power of two (Eq. 11 counts
+    keep or double), so a ring's sector is exactly the bin's ``N / n``-th part.
     """
     edges = np.asarray(edges_km, dtype=float)
     sectors = np.asarray(sectors, dtype=np.int64)
     offsets = np.concatenate([[0], np.cumsum(sectors)])
+    n_bins = int(np.lcm.reduce(sectors))
+    table = np.full((len(sectors) + 1, n_bins), -1, dtype=np.int64)  # last row: outside
+    table[:-1] = offsets[:-1, None] + np.arange(n_bins) // (n_bins // sectors)[:, None]
     rho = np.hypot(x_km, y_km)
+    ring = np.searchsorted(edges[1:-1], rho, side="right")
+    ring[rho > edges[-1]] = len(sectors)
     phi = np.mod(np.arctan2(y_km, x_km), 2 * np.pi)
-    ring = np.searchsorted(edges, rho, side="right") - 1
-    ring = np.where(rho == edges[-1], len(sectors) - 1, ring)
-    inside = (ring >= 0) & (ring < len(sectors))
-    ring = np.clip(ring, 0, len(sectors) - 1)
-    n = sectors[ring]
-    sector = np.minimum((phi * (n / (2 * np.pi))).astype(np.int64), n - 1)
-    return np.where(inside, offsets[ring] + sector, -1)
+    phi *= n_bins / (2 * np.pi)
+    angular = phi.astype(np.int64)
+    np.minimum(angular, n_bins - 1, out=angular)
+    ring *= n_bins
+    ring += angular
+    return table.ravel()[ring]
 
 
 def subregion_sums(
