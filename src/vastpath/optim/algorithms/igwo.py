@@ -6,6 +6,7 @@ improves it. Out-of-box coordinates go halfway between the old position and the 
 the reference implementation."""
 
 import numpy as np
+from scipy.spatial.distance import cdist
 
 from vastpath.optim.algorithm import Run, Steps, register
 from vastpath.optim.algorithms.gwo import hunt, three_best
@@ -21,9 +22,8 @@ def halfway_repair(v: np.ndarray, x: np.ndarray, lower: np.ndarray, upper: np.nd
 def neighbourhood(x: np.ndarray, x_gwo: np.ndarray) -> np.ndarray:
     """IGWO Eq. 10-11: wolf ``j`` neighbours wolf ``i`` when ``|x_i - x_j| <= R_i``, with
     ``R_i = |x_i - x_gwo_i|``; returns the boolean matrix (every wolf neighbours itself)."""
-    radius = np.linalg.norm(x - x_gwo, axis=1)
-    dist = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2)
-    return dist <= radius[:, None]
+    radius = np.sqrt(np.einsum("ij,ij->i", x - x_gwo, x - x_gwo))
+    return cdist(x, x) <= radius[:, None]
 
 
 def dlh(x: np.ndarray, neighbour: np.ndarray, partner: np.ndarray, r: np.ndarray) -> np.ndarray:
