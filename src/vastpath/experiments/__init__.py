@@ -9,7 +9,18 @@ import importlib
 from vastpath.experiments.experiment import EXPERIMENTS, Experiment, Settings, register
 from vastpath.experiments.runner import run_experiment
 
-MODULES: list[str] = ["table3", "table4", "table5", "fig10", "table2", "fig6", "fig78", "fig9", "table6", "fig16"]
+MODULES: list[str] = [
+    "table3",
+    "table4",
+    "table5",
+    "fig10",
+    "table2",
+    "fig6",
+    "fig78",
+    "fig9",
+    "table6",
+    "fig16",
+]
 
 for _module in MODULES:
     importlib.import_module(f"{__name__}.{_module}")
