@@ -1,0 +1,54 @@
+"""Table 6 metrics by hand, and terrain following that removes dips below the band."""
+
+import math
+
+import numpy as np
+import pytest
+from layer2_scenes import cylinders, limits
+
+from vastpath.layer2.constraints import check_route
+from vastpath.layer2.metrics import mean_altitude_m, table6_metrics
+from vastpath.layer2.repair import follow_terrain
+
+
+def ridge(x, y):
+    return 2000.0 * np.exp(-(((np.asarray(x) - 5.0) / 1.0) ** 2)) + 0 * np.asarray(y)
+
+
+def test_table6_metrics_of_a_hand_route():
+    route = np.array([[0, 0, 1000], [3, 0, 1000], [3, 4, 2000]], dtype=float)
+    m = table6_metrics(route, cylinders((6.0, 0.0, 1.0, np.inf)))
+    seg2 = math.sqrt(16 + 1)
+    assert m["L_km"] == pytest.approx(3 + seg2)
+    assert m["H_m"] == pytest.approx((3 * 1000 + seg2 * 1500) / (3 + seg2))
+    assert m["T"] == pytest.approx(math.pi / 2)
+    assert m["Df_km"] == pytest.approx(2.0)  # node (3, 0) is 3 km from the axis, radius 1
+
+
+def test_df_is_none_when_no_cylinder_is_below_the_route():
+    route = np.array([[0, 0, 7000], [10, 0, 7000]], dtype=float)
+    assert table6_metrics(route, cylinders((5.0, 0.0, 1.0, 6000.0)))["Df_km"] is None
+
+
+def test_mean_altitude_is_vectorised():
+    routes = np.array([[[0, 0, 0], [1, 0, 1000]], [[0, 0, 500], [2, 0, 500]]], dtype=float)
+    assert mean_altitude_m(routes) == pytest.approx([500.0, 500.0])
+
+
+def test_follow_terrain_climbs_over_a_ridge_between_two_nodes():
+    lim = limits(terrain=ridge, step_km=0.25)
+    route = np.array([[0, 0, 500], [10, 0, 500], [20, 0, 500]], dtype=float)
+    assert [v.kind for v in check_route(route, lim)] == ["band"]
+    fixed = follow_terrain(route, lim)
+    assert check_route(fixed, lim) == []
+    assert len(fixed) > len(route)
+    # inserted nodes lie on the original horizontal track and only ever climb
+    assert np.allclose(fixed[:, 1], 0.0) and np.all(np.diff(fixed[:, 0]) > 0)
+    assert np.all(fixed[:, 2] >= 500.0)
+    assert fixed[:, 2].max() <= ridge(5.0, 0.0) + 200.0 + 50.0 + 1e-9
+
+
+def test_follow_terrain_leaves_a_clean_route_alone():
+    lim = limits(terrain=ridge, step_km=0.25)
+    route = np.array([[0, 0, 2500], [10, 0, 2500]], dtype=float)
+    assert np.array_equal(follow_terrain(route, lim), route)

@@ -1,0 +1,57 @@
+"""Table 6 / Fig. 16 summary helpers on hand-made records."""
+
+import numpy as np
+import pytest
+
+from vastpath.experiments import table6
+from vastpath.experiments.experiment import Settings
+
+
+def test_iterations_to_converge_is_the_first_within_one_percent():
+    assert table6.iterations_to_converge(np.array([300.0, 150.0, 101.0, 100.5, 100.0])) == 3
+    assert table6.iterations_to_converge(np.array([5.0])) == 1
+
+
+def test_first_reaching():
+    h = np.array([9.0, 7.0, 4.0, 4.0])
+    assert table6.first_reaching(h, 7.0) == 2
+    assert table6.first_reaching(h, 3.0) is None
+
+
+def record(best_f, history, nit=4):
+    return {
+        "metrics": {"L_km": 1.0, "H_m": 2.0, "T": 3.0, "Df_km": None},
+        "cost": best_f,
+        "best_f": best_f,
+        "nit": nit,
+        "nfev": 10,
+        "converged_at": 1,
+        "violations": {"penetration": 0, "band": 0},
+        "timings_s": {"total": 1.0},
+        "history": history,
+        "history_nfev": [3, 6, 8, 10],
+    }
+
+
+def test_claim_and_outputs(tmp_path):
+    results = [
+        (table6.PlanRun("two-layer", 0), record(50.0, [80.0, 60.0, 55.0, 50.0])),
+        (table6.PlanRun("two-layer", 1), record(70.0, [120.0, 90.0, 70.0, 70.0])),
+        (table6.PlanRun("direct-amdbo", 0), record(100.0, [200, 150, 100, 100])),
+        (table6.PlanRun("direct-amdbo", 1), record(100.0, [200, 150, 100, 100])),
+        (table6.PlanRun("direct-dbo", 0), record(200.0, [300, 250, 200, 200])),
+        (table6.PlanRun("direct-dbo", 1), record(100.0, [300, 250, 100, 100])),
+    ]
+    m = table6.claim(table6.by_method(results))
+    assert m["reduction_vs_direct-amdbo_mean"] == pytest.approx(0.4)  # 50% and 30%
+    assert m["reduction_vs_direct-dbo_mean"] == pytest.approx((0.75 + 0.3) / 2)
+    assert m["reduction_of_means_vs_direct-dbo"] == pytest.approx(1 - 60 / 150)
+    # AMDBO's mean final 100 is reached at iterations 1 and 2 of 4
+    assert m["two_layer_reaching_amdbo_final"] == 2
+    assert m["iteration_fraction_to_reach_amdbo_mean"] == pytest.approx((1 / 4 + 2 / 4) / 2)
+    paths = table6.summarize(Settings(runs=2, iters=4), results, tmp_path)
+    assert [p.name for p in paths] == ["table6.csv", "table6.md"]
+    text = paths[1].read_text()
+    assert "[3753]" in text and "40.00%" in text
+    evals = table6.summarize(Settings(runs=2, iters=4, budget="evals"), results, tmp_path)
+    assert evals[0].name == "table6_evals.csv"
