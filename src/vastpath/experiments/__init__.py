@@ -18,6 +18,7 @@ MODULES: list[str] = [
     "fig6",
     "fig78",
     "fig9",
+    "fig1",
     "table6",
     "fig16",
 ]
