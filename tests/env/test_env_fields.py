@@ -5,7 +5,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from vastpath.env.build import FACTORS, build_environment, factor_masks, grid_axis_km
+from vastpath.env.build import build_environment, grid_axis_km
+from vastpath.env.factors import FACTORS, factor_masks
 from vastpath.env.fields import (
     arc_distance_km,
     feature_weight,
@@ -20,9 +21,10 @@ from vastpath.scenario import Feature, RasterField, SyntheticField
 def test_same_spec_same_field_bit_for_bit_and_seed_matters():
     x = grid_axis_km(100.0, 2.0)
     spec = SyntheticField(seed=3, mean=2000.0, std=800.0, correlation_km=20.0)
-    a = synthetic_field(spec, x, x, 5200.0, True, terrain=True)
-    b = synthetic_field(spec, x, x, 5200.0, True, terrain=True)
-    c = synthetic_field(spec.model_copy(update={"seed": 4}), x, x, 5200.0, True, terrain=True)
+    elevation = FACTORS["elevation"]
+    a = synthetic_field(spec, elevation, 5200.0, x, x)
+    b = synthetic_field(spec, elevation, 5200.0, x, x)
+    c = synthetic_field(spec.model_copy(update={"seed": 4}), elevation, 5200.0, x, x)
     assert a.dtype == np.float32 and a.shape == (len(x), len(x))
     assert np.array_equal(a, b)
     assert not np.allclose(a, c)
@@ -35,10 +37,10 @@ def test_build_environment_is_deterministic(paper_scenario, paper_env):
 
 def test_background_has_the_requested_mean_and_std_when_the_threshold_is_far():
     x = grid_axis_km(150.0, 1.5)
-    for terrain in (False, True):
-        spec = SyntheticField(seed=1, mean=9.0, std=4.0, correlation_km=15.0)
-        f = synthetic_field(spec, x, x, 1e6, True, terrain=terrain).astype(float)
-        assert f.mean() == pytest.approx(9.0, abs=1e-4)
+    for factor in (FACTORS["wind"], FACTORS["elevation"]):  # Gaussian and ridged backgrounds
+        spec = SyntheticField(seed=1, mean=90.0, std=4.0, correlation_km=15.0)
+        f = synthetic_field(spec, factor, 1e6, x, x).astype(float)
+        assert f.mean() == pytest.approx(90.0, abs=1e-4)
         assert f.std() == pytest.approx(4.0, abs=1e-4)
 
 
@@ -107,7 +109,7 @@ def test_background_alone_never_makes_an_obstacle():
     ):
         spec = SyntheticField(seed=5, mean=mean, std=std, correlation_km=20.0)
         th = {"elevation": 5200.0, "visibility": 0.8, "wind": 25.0}[kind]
-        f = synthetic_field(spec, x, x, th, factor.obstacle_above, terrain=kind == "elevation")
+        f = synthetic_field(spec, factor, th, x, x)
         assert not np.any(f > th if factor.obstacle_above else f < th), kind
         assert not np.any(f.astype(float) > th if factor.obstacle_above else f.astype(float) < th)
 
@@ -161,12 +163,15 @@ def test_a_free_feature_value_makes_no_obstacle(make_scenario):
     assert not factor_masks(ds)["elevation"].any()
 
 
-def test_clip_to_min_and_max():
+def test_clip_to_min_and_max_and_the_physical_floor():
     x = grid_axis_km(100.0, 2.0)
-    feature = Feature(range_km=50.0, bearing_deg=0.0, arc_deg=360.0, width_km=10.0, value=40.0)
-    spec = SyntheticField(seed=2, mean=9.0, std=6.0, min=0.0, max=30.0, features=[feature])
-    f = synthetic_field(spec, x, x, 25.0, True)
-    assert f.min() == 0.0 and f.max() == 30.0
+    feature = Feature(range_km=50.0, bearing_deg=0.0, arc_deg=360.0, width_km=10.0, value=24.0)
+    spec = SyntheticField(seed=2, mean=9.0, std=6.0, max=20.0, features=[feature])
+    with pytest.raises(InputError, match=r"^environment\.wind\.features\[0\]\.value: "):
+        synthetic_field(spec, FACTORS["wind"], 25.0, x, x)
+    spec.max = 24.0
+    f = synthetic_field(spec, FACTORS["wind"], 25.0, x, x)
+    assert f.min() == 0.0 and f.max() == 24.0  # no negative wind speed without a min
 
 
 def test_background_beyond_the_threshold_is_an_input_error(make_scenario):
@@ -180,7 +185,7 @@ def test_background_beyond_the_threshold_is_an_input_error(make_scenario):
         build_environment(s)
     s = make_scenario()
     s.environment.wind.min, s.environment.wind.max = 10.0, 5.0
-    with pytest.raises(InputError, match=r"^environment\.wind\.min: "):
+    with pytest.raises(InputError, match=r"^environment\.wind\.max: "):
         build_environment(s)
 
 

@@ -162,14 +162,14 @@ def test_segment_clearance_by_hand():
 def _oracle(p0, p1, cyl, n=4001):
     """Dense sampling: min over samples at or below each top of axis distance - radius."""
     t = np.linspace(0.0, 1.0, n)[:, None]
-    pts = p0 + t * (p1 - p0)
+    pts = (1.0 - t) * p0 + t * p1  # the end samples are the end points exactly
     d = np.hypot(pts[:, None, 0] - cyl.xy_km[:, 0], pts[:, None, 1] - cyl.xy_km[:, 1])
     d = np.where(pts[:, None, 2] <= cyl.top_m, d - cyl.radius_km, np.inf)
     return d.min(axis=0), np.hypot(*(p1 - p0)[:2]) / (n - 1)
 
 
-coord = st.floats(-50.0, 50.0)
-alt = st.floats(0.0, 8000.0)
+coord = st.floats(-50.0, 50.0, allow_subnormal=False)
+alt = st.floats(0.0, 8000.0, allow_subnormal=False)
 
 
 @settings(max_examples=150, deadline=None)

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
 from vastpath.atomic import atomic_path
+from vastpath.env.factors import FACTORS, factor_masks
 from vastpath.env.fields import synthetic_field
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
@@ -25,48 +25,11 @@ from vastpath.scenario import Obstacles, Scenario, SyntheticField
 FRAME = "local km, target at origin, x east, y north"
 
 
-@dataclass(frozen=True)
-class Factor:
-    """One environmental factor: data variable, units, threshold field of ``Obstacles``, and
-    whether obstacles lie above (elevation, wind) or below (visibility) the threshold."""
-
-    name: str
-    units: str
-    threshold_field: str
-    obstacle_above: bool
-    long_name: str
-
-    @property
-    def threshold_attr(self) -> str:
-        """The dataset attribute holding the threshold (``elevation_threshold_m``)."""
-        return f"{self.name}_threshold_{self.threshold_field.split('_')[-1]}"
-
-
-FACTORS = {
-    f.name: f
-    for f in (
-        Factor("elevation", "m", "elevation_m", True, "terrain elevation"),
-        Factor("visibility", "km", "visibility_km", False, "visibility"),
-        Factor("wind", "m/s", "wind_ms", True, "wind speed"),
-    )
-}
-
-
 def grid_axis_km(radius_km: float, resolution_km: float) -> np.ndarray:
     """Ascending cell centres, symmetric about 0, whose cells cover ``[-R, R]``:
     ``n = ceil(2 R / resolution)`` cells of width ``resolution``."""
     n = max(1, math.ceil(2.0 * radius_km / resolution_km - 1e-9))
     return (np.arange(n) - 0.5 * (n - 1)) * resolution_km
-
-
-def factor_masks(ds: xr.Dataset) -> dict[str, np.ndarray]:
-    """Per-factor obstacle masks from the thresholds stored in ``ds.attrs`` (Sec. 3.2.1)."""
-    masks = {}
-    for kind, factor in FACTORS.items():
-        threshold = ds.attrs[factor.threshold_attr]
-        values = ds[kind].values
-        masks[kind] = values > threshold if factor.obstacle_above else values < threshold
-    return masks
 
 
 def _start_and_frame(scenario: Scenario) -> tuple[np.ndarray, Frame | None]:
@@ -83,17 +46,9 @@ def _field(
 ) -> np.ndarray:
     src = getattr(scenario.environment, kind)
     factor = FACTORS[kind]
-    threshold = getattr(scenario.obstacles, factor.threshold_field)
     if isinstance(src, SyntheticField):
-        return synthetic_field(
-            src,
-            x_km,
-            y_km,
-            threshold,
-            factor.obstacle_above,
-            name=f"environment.{kind}",
-            terrain=kind == "elevation",
-        )
+        threshold = getattr(scenario.obstacles, factor.threshold_field)
+        return synthetic_field(src, factor, threshold, x_km, y_km)
     try:
         from vastpath.env.io import read_field
     except ImportError as err:

@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import fft
 
+from vastpath.env.factors import Factor
 from vastpath.errors import InputError
 from vastpath.scenario import Feature, SyntheticField
 
@@ -169,55 +170,66 @@ def plant_features(
 
 def synthetic_field(
     spec: SyntheticField,
+    factor: Factor,
+    threshold: float,
     x_km: np.ndarray,
     y_km: np.ndarray,
-    threshold: float,
-    obstacle_above: bool,
-    name: str = "field",
-    terrain: bool = False,
 ) -> np.ndarray:
-    """The grid (len(y), len(x)) float32 of a synthetic field on cell centres ``x_km, y_km``.
+    """The grid (len(y), len(x)) float32 of a synthetic ``factor`` on cell centres
+    ``x_km, y_km`` (regular, ascending), by the four steps of the module docstring.
 
-    ``threshold`` is the obstacle threshold of this factor (obstacle above it when
-    ``obstacle_above``, else below it); the background stays on the free side, so only the
-    features make obstacle cells. ``terrain`` selects the ridged background. ``name`` is the
-    scenario field named in errors (``environment.elevation``).
+    ``threshold`` is the factor's obstacle threshold; the background stays on its free side,
+    so only the features make obstacle cells. Terrain (elevation) gets the ridged background.
+    The result is clipped to ``[min, max]`` and to the factor's physical floor.
     """
-    _check_free_background(spec, threshold, obstacle_above, name)
+    name = f"environment.{factor.name}"
+    _check_spec(spec, factor, threshold, name)
     rng = np.random.default_rng(spec.seed)
     shape = (len(y_km), len(x_km))
     spacing = float(x_km[1] - x_km[0]) if len(x_km) > 1 else 1.0
-    make = ridged_terrain if terrain else gaussian_random_field
+    make = ridged_terrain if factor.name == "elevation" else gaussian_random_field
     field = standardise(make(shape, spacing, spec.correlation_km, rng))
     field *= np.float32(spec.std)
     field += np.float32(spec.mean)
-    sign = 1.0 if obstacle_above else -1.0
-    limit = threshold - sign * THRESHOLD_MARGIN * max(abs(threshold), 1.0)
+    limit = _free_limit(factor, threshold)
     field = soft_limit(field, spec.mean + KNEE_FRACTION * (limit - spec.mean), limit)
     field = plant_features(field, spec.features, x_km, y_km)
-    lo = -np.inf if spec.min is None else spec.min
+    lo = max(v for v in (spec.min, factor.floor, -np.inf) if v is not None)
     hi = np.inf if spec.max is None else spec.max
-    return np.clip(field, lo, hi).astype(np.float32, copy=False)
+    return np.clip(field, lo, hi, out=field)
 
 
-def _check_free_background(
-    spec: SyntheticField, threshold: float, obstacle_above: bool, name: str
-) -> None:
-    """The background must lie on the free side of the obstacle threshold."""
-    side = "below" if obstacle_above else "above"
-    beyond = spec.mean >= threshold if obstacle_above else spec.mean <= threshold
-    if beyond:
+def _free_limit(factor: Factor, threshold: float) -> float:
+    """The bound the background approaches: the threshold moved by a hair to the free side."""
+    margin = THRESHOLD_MARGIN * max(abs(threshold), 1.0)
+    return threshold - margin if factor.obstacle_above else threshold + margin
+
+
+def _check_spec(spec: SyntheticField, factor: Factor, threshold: float, name: str) -> None:
+    """The background must lie on the free side of the obstacle threshold, and the features
+    inside ``[min, max]`` (a clipped feature would not reach its value)."""
+    above = factor.obstacle_above
+    side = "below" if above else "above"
+    limit = _free_limit(factor, threshold)
+    if not factor.breaks(np.float64(limit), spec.mean):  # mean not strictly on the free side
         raise InputError(
             f"{name}.mean",
             f"{spec.mean} is not {side} the obstacle threshold {threshold}: the whole "
             "background would be an obstacle",
         )
-    bound = spec.min if obstacle_above else spec.max
-    if bound is not None and (bound >= threshold if obstacle_above else bound <= threshold):
+    bound, key = (spec.min, "min") if above else (spec.max, "max")
+    if bound is not None and not factor.breaks(np.float64(limit), bound):
         raise InputError(
-            f"{name}.{'min' if obstacle_above else 'max'}",
+            f"{name}.{key}",
             f"{bound} is not {side} the obstacle threshold {threshold}: every cell would be "
             "an obstacle",
         )
-    if spec.min is not None and spec.max is not None and spec.min > spec.max:
-        raise InputError(f"{name}.min", f"{spec.min} is larger than max {spec.max}")
+    lo = max(v for v in (spec.min, factor.floor, -np.inf) if v is not None)
+    hi = np.inf if spec.max is None else spec.max
+    if lo > hi:
+        raise InputError(f"{name}.max", f"{hi} is below the lower bound {lo}")
+    for i, feature in enumerate(spec.features):
+        if not lo <= feature.value <= hi:
+            raise InputError(
+                f"{name}.features[{i}].value", f"{feature.value} lies outside [{lo}, {hi}]"
+            )

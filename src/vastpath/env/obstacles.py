@@ -16,7 +16,7 @@ import numpy as np
 import xarray as xr
 from scipy import ndimage
 
-from vastpath.env.build import factor_masks
+from vastpath.env.factors import factor_masks
 from vastpath.errors import InputError
 
 CAUSES = ("elevation", "visibility", "wind")
@@ -147,27 +147,26 @@ def segment_clearance_km(p0: np.ndarray, p1: np.ndarray, cyl: Cylinders) -> np.n
     """Horizontal clearance (km) from 3D segments ``p0 -> p1`` (..., 3) to each cylinder,
     shape (..., m), in closed form (Eq. 25's d_k along a whole segment).
 
-    Altitude is linear along the segment, so the part at or below a cylinder's top is a
-    parameter interval ``[t0, t1]`` of ``p(t) = p0 + t (p1 - p0)``; the clearance is the 2D
-    distance from the cylinder's axis to that sub-segment minus the radius (negative =
-    penetration), or +inf when the segment passes wholly above the top.
+    Altitude is linear along ``p(t) = p0 + t (p1 - p0)``, so the part at or below a
+    cylinder's top is the parameter interval ``[t0, t1]`` that runs from the lower end point
+    to where the altitude crosses the top (the whole segment if both ends are below it).
+    The clearance is the 2D distance from the cylinder's axis to that sub-segment minus the
+    radius (negative = penetration), or +inf when both ends, hence the segment, are above.
     """
     a = np.asarray(p0, dtype=float)[..., None, :]
     b = np.asarray(p1, dtype=float)[..., None, :]
-    z0, dz = a[..., 2], b[..., 2] - a[..., 2]
     top = cyl.top_m
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t_top = (top - z0) / dz  # where altitude crosses the top; +-inf for a level segment
-    level = dz == 0
-    climbing = dz > 0
-    t0 = np.where(climbing | level, 0.0, np.maximum(t_top, 0.0))
-    t1 = np.where(climbing, np.minimum(t_top, 1.0), 1.0)
-    empty = np.where(level, z0 > top, t0 > t1)
+    below0, below1 = a[..., 2] <= top, b[..., 2] <= top
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # only used where exactly one end is below the top, so the altitudes differ there
+        t_top = np.clip((top - a[..., 2]) / (b[..., 2] - a[..., 2]), 0.0, 1.0)
+    t0 = np.where(below0, 0.0, t_top)
+    t1 = np.where(below1, 1.0, t_top)
     ax, ay = a[..., 0] - cyl.xy_km[:, 0], a[..., 1] - cyl.xy_km[:, 1]
     ux, uy = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
     uu = ux * ux + uy * uy
     with np.errstate(divide="ignore", invalid="ignore"):
-        t_axis = np.where(uu > 0, -(ax * ux + ay * uy) / uu, 0.0)
-    t = np.clip(t_axis, t0, np.maximum(t0, t1))
+        t_axis = np.where(uu > 0, -(ax * ux + ay * uy) / uu, 0.0)  # foot of the axis
+    t = np.clip(t_axis, t0, t1)
     d = np.hypot(ax + t * ux, ay + t * uy) - cyl.radius_km
-    return np.where(empty, np.inf, d)
+    return np.where(below0 | below1, d, np.inf)

@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Patch
 
 from vastpath.atomic import atomic_path
-from vastpath.env.build import factor_masks
+from vastpath.env.factors import factor_masks
 from vastpath.env.obstacles import Cylinders
 
 CAUSE_COLOURS = ("#f4f4f0", "#8c5a2b", "#5b6f9e", "#c0392b")
