@@ -75,7 +75,7 @@ def test_planted_corridor_is_the_brute_force_optimum():
 @st.composite
 def small_maps(draw):
     n_rings = draw(st.integers(1, 4))
-    sectors = [draw(st.sampled_from([3, 4, 6, 8]))]
+    sectors = [draw(st.sampled_from([1, 2, 3, 4, 6, 8]))]
     for _ in range(n_rings - 1):
         sectors.append(sectors[-1] * draw(st.sampled_from([1, 2])))
     widths = draw(st.lists(st.floats(20, 200), min_size=n_rings, max_size=n_rings))
