@@ -106,7 +106,7 @@ def draw_polar_map(
         ax.legend(
             handles=[Patch(facecolor="0.82", edgecolor="0.35", hatch="////", label="blocked")],
             loc="lower left",
-            bbox_to_anchor=(-0.12, -0.12),
+            bbox_to_anchor=(-0.04, -0.06),
             fontsize=8,
         )
     ax.set_ylim(0, prob_map.edges_km[-1])
@@ -138,8 +138,13 @@ FIG12_PANELS = (
 
 def plot_subregions(prob_map: ProbabilityMap, path: str | os.PathLike[str]) -> Path:
     """Fig. 12: mean elevation, visibility, wind and free fraction of every sub-region."""
-    fig = Figure(figsize=(12, 11), layout="constrained")
-    axes = fig.subplots(2, 2, subplot_kw={"projection": "polar"})
+    fig = Figure(figsize=(12, 11))  # fixed margins: a layout engine costs more than the plot
+    axes = fig.subplots(
+        2,
+        2,
+        subplot_kw={"projection": "polar"},
+        gridspec_kw={"left": 0.04, "right": 0.97, "bottom": 0.04, "top": 0.91, "hspace": 0.3},
+    )
     for ax, (key, title, cmap, units) in zip(axes.flat, FIG12_PANELS, strict=True):
         norm = Normalize(0, 1) if key == "free_fraction" else None
         draw_polar_map(ax, prob_map, prob_map.stats[key], cmap=cmap, label=units, norm=norm)
@@ -155,8 +160,9 @@ def plot_probability(
     title: str = "(a) Heading selection probability P (Eq. 12)",
 ) -> Path:
     """Fig. 13a: P of every sub-region, blocked sub-regions hatched; optional overlays."""
-    fig = Figure(figsize=(7.5, 6.5), layout="constrained")
+    fig = Figure(figsize=(7.5, 6.5))
     ax = fig.add_subplot(projection="polar")
+    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.08, top=0.9)
     draw_polar_map(
         ax,
         prob_map,
