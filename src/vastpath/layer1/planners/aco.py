@@ -1,4 +1,10 @@
-"""Classic ACO (Eqs. 1-3): heuristic P alone, positive feedback only."""
+"""Classic ACO (Eqs. 1-3): heuristic P alone, positive feedback only.
+
+The heuristic of Eq. 3 is the P of the candidate sub-region (not 1 / distance: within a ring
+every candidate is equally far from the target). Each ant that reaches the target deposits
+``Q J`` (J of Eq. 13: the quality-proportional deposit of an ant system that maximises);
+dead-end ants deposit nothing; there is no pheromone floor.
+"""
 
 from __future__ import annotations
 
@@ -16,8 +22,7 @@ def evaporate_and_deposit(tau: np.ndarray, gain: np.ndarray, rho: float) -> np.n
 
 @PLANNERS.register("aco")
 class ACOPlanner(AntColony):
-    """Ant colony of Sec. 2.1: eta = P of the next sub-region; each ant that reaches the
-    target deposits ``Q J`` on its sub-regions (dead-end ants deposit nothing)."""
+    """Ant colony of Sec. 2.1 on the sub-region graph."""
 
     method = "aco"
 

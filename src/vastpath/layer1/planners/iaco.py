@@ -1,4 +1,19 @@
-"""IACO (Sec. 3.3.2): Eq. 15-16 heuristic, Eq. 17-18 positive and Eq. 19 negative feedback."""
+"""IACO (Sec. 3.3.2): Eq. 15-16 heuristic, Eq. 17-18 positive and Eq. 19 negative feedback.
+
+How vastpath reads the update, once per iteration after all ants have walked:
+
+- every sub-region evaporates once, ``(1 - rho) tau`` (step (4) of Sec. 3.3: delta tau is 0
+  where no ant passed, so Eq. 17 then reduces to evaporation, as Eq. 1 does);
+- several ants on one sub-region add up, as in Eq. 2: the ``rho delta tau`` of Eq. 17 is
+  ``rho`` times the sum of the Eq. 18 deposits of the ants that reached the target through it;
+- Eq. 19 subtracts ``rho P_d`` from every sub-region a dead-end ant entered, P_d (Eq. 16) of
+  the sub-region where that ant got stuck; dead-end ants add up the same way;
+- tau is floored at ``tau_min`` after both.
+
+All sub-regions of one ring have the same centroid distance to the target, so P_d is the same
+for the three candidates of every move: in Eq. 15 it adds a per-ring constant to w1 P rather
+than ranking the candidates.
+"""
 
 from __future__ import annotations
 
