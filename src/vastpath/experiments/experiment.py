@@ -24,6 +24,7 @@ from typing import Any, Literal, cast
 
 import numpy as np
 
+from vastpath import __version__
 from vastpath.errors import InputError
 from vastpath.registry import Registry
 
@@ -52,8 +53,11 @@ class Settings:
             raise InputError("seed", f"must be a non-negative integer, got {self.seed!r}")
 
     def identity(self) -> str:
-        """JSON of the settings a record depends on (``runs`` only says how many there are)."""
-        return json.dumps({"iters": self.iters, "budget": self.budget, "seed": self.seed})
+        """JSON of what a record depends on besides its run: these settings (``runs`` only says
+        how many there are) and the vastpath version. Stored runs do not follow unreleased
+        code changes: after changing an algorithm, use a new output folder."""
+        fixed = {"iters": self.iters, "budget": self.budget, "seed": self.seed}
+        return json.dumps({**fixed, "vastpath": __version__})
 
     def fingerprint(self) -> str:
         """Short hash of :meth:`identity`: the settings part of a stored run's key."""

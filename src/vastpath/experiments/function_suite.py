@@ -111,9 +111,9 @@ class Row:
     @property
     def verdict(self) -> str:
         """How the reference algorithm compares with this one (two-sided rank-sum test)."""
-        if self.p_value is None:
+        if self.p_value is None or self.statistic is None:
             return "reference"
-        if self.p_value >= ALPHA or self.statistic is None:
+        if self.p_value >= ALPHA:
             return "no significant difference"
         return f"{REFERENCE.upper()} better" if self.statistic < 0 else f"{REFERENCE.upper()} worse"
 
@@ -201,6 +201,14 @@ def rows_markdown(title: str, rows: Sequence[Row], settings: Settings) -> str:
             f"| {_g(row.best)} | {row.paper[1]} | {_g(row.std)} | {row.paper[2]} | {p_value} "
             f"| {row.verdict} | {row.nfev:.0f} | {row.nit:.0f} |"
         )
+    lines += ["", f"## {REFERENCE.upper()} against each algorithm", ""]
+    for algorithm in dict.fromkeys(row.algorithm for row in rows if row.p_value is not None):
+        verdicts: dict[str, list[str]] = {}
+        for row in rows:
+            if row.algorithm == algorithm:
+                verdicts.setdefault(row.verdict, []).append(row.function)
+        said = "; ".join(f"{v} on {', '.join(fs)}" for v, fs in verdicts.items())
+        lines.append(f"- vs {algorithm.upper()}: {said}.")
     return "\n".join(lines) + "\n"
 
 
