@@ -1,6 +1,7 @@
 """Layer-1 map speed: ``vastpath map`` wall time, and build_map time and memory vs raster size.
 
 Run: ``.venv/bin/python benchmarks/map_speed.py [--cells 1e6 1e7] [--repeat 3] [--no-cli]``.
+CPU time is printed beside wall time because the machine may be shared.
 
 The scaling rasters are planted by formula (three obstacle arcs, smooth fields) so that only
 the decomposition and the statistics pass are timed, not a field generator. Peak memory is the
@@ -53,20 +54,21 @@ def planted_environment(cells: float) -> xr.Dataset:
     )
 
 
-def time_build_map(cells: float, repeat: int) -> tuple[float, float, int]:
-    """Best wall time (s) and peak extra memory (MB) of build_map, and the raster size."""
+def time_build_map(cells: float, repeat: int) -> tuple[float, float, float, int]:
+    """Best wall and CPU time (s), peak extra memory (MB) of build_map, and the raster size."""
     ds = planted_environment(cells)
     scenario = builtin("paper")
-    best = np.inf
+    wall = cpu = np.inf
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         build_map(ds, scenario)
-        best = min(best, time.perf_counter() - t0)
+        wall = min(wall, time.perf_counter() - t0)
+        cpu = min(cpu, time.process_time() - c0)
     tracemalloc.start()
     build_map(ds, scenario)
     peak = tracemalloc.get_traced_memory()[1] / 2**20
     tracemalloc.stop()
-    return best, peak, ds.sizes["x"] * ds.sizes["y"]
+    return wall, cpu, peak, ds.sizes["x"] * ds.sizes["y"]
 
 
 def time_cli(repeat: int) -> float:
@@ -92,13 +94,16 @@ def main() -> None:
     args = parser.parse_args()
     if not args.no_cli:
         print(f"vastpath map (paper, default): {time_cli(args.repeat):.2f} s wall (target < 5 s)")
-    rows = [(c, *time_build_map(c, args.repeat)) for c in args.cells]
-    print(f"{'cells':>12} {'build_map s':>12} {'peak MB':>9} {'s per 1e6 cells':>16}")
-    for _, t, mb, n in rows:
-        print(f"{n:>12,d} {t:>12.3f} {mb:>9.1f} {t / n * 1e6:>16.3f}")
+    rows = [time_build_map(c, args.repeat) for c in args.cells]
+    print(f"{'cells':>12} {'wall s':>8} {'CPU s':>8} {'peak MB':>8} {'CPU s per 1e6':>14}")
+    for wall, cpu, mb, n in rows:
+        print(f"{n:>12,d} {wall:>8.3f} {cpu:>8.3f} {mb:>8.1f} {cpu / n * 1e6:>14.3f}")
     if len(rows) > 1:
-        (_, t0, m0, n0), (_, t1, m1, n1) = rows[0], rows[-1]
-        print(f"time ratio {t1 / t0:.2f} for {n1 / n0:.2f}x cells; peak memory ratio {m1 / m0:.2f}")
+        (w0, c0, m0, n0), (w1, c1, m1, n1) = rows[0], rows[-1]
+        print(
+            f"for {n1 / n0:.2f}x cells: wall ratio {w1 / w0:.2f}, CPU ratio {c1 / c0:.2f}, "
+            f"peak memory ratio {m1 / m0:.2f}"
+        )
 
 
 if __name__ == "__main__":
