@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from vastpath.env.build import build_environment, grid_axis_km
@@ -123,23 +123,26 @@ def _footprints(scenario, x, y):
     return out
 
 
-def test_planted_features_make_obstacles_along_their_core_and_nowhere_else(
-    paper_scenario, paper_env
-):
-    x, y = paper_env["x"].values, paper_env["y"].values
-    masks = factor_masks(paper_env)
-    footprint_any = np.zeros(paper_env["obstacle"].shape, dtype=bool)
-    for kind, features in _footprints(paper_scenario, x, y).items():
+@pytest.mark.parametrize("name", ["paper", "m1", "m2"])
+def test_planted_features_make_obstacles_along_their_core_and_nowhere_else(name, make_scenario):
+    scenario = make_scenario(name)
+    ds = build_environment(scenario)
+    x, y = ds["x"].values, ds["y"].values
+    masks = factor_masks(ds)
+    footprint_any = np.zeros(ds["obstacle"].shape, dtype=bool)
+    for kind, features in _footprints(scenario, x, y).items():
         footprint = np.zeros_like(footprint_any)
+        factor = FACTORS[kind]
         for feature, d in features:
             core = d <= 0.5 * feature.width_km
             assert core.sum() > 0
-            assert np.all(masks[kind][core]), (kind, feature)
-            footprint |= d < 1.5 * feature.width_km
+            if factor.breaks(np.float64(feature.value), ds.attrs[factor.threshold_attr]):
+                assert np.all(masks[kind][core]), (kind, feature)
+                footprint |= d < 1.5 * feature.width_km
         assert not np.any(masks[kind] & ~footprint), kind
         footprint_any |= footprint
-    assert paper_env["obstacle"].values.sum() > 0
-    assert not np.any(paper_env["obstacle"].values & ~footprint_any)
+    assert ds["obstacle"].values.sum() > 0
+    assert not np.any(ds["obstacle"].values & ~footprint_any)
 
 
 def test_feature_cores_take_the_feature_value(paper_scenario, paper_env):
@@ -196,3 +199,30 @@ def test_file_source_fails_with_a_one_line_input_error(make_scenario, tmp_path):
     with pytest.raises(InputError) as err:
         build_environment(s)
     assert "\n" not in str(err.value)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.sampled_from(["elevation", "visibility", "wind"]),
+    st.floats(0.0, 180.0),
+    st.floats(-360.0, 360.0),
+    st.floats(5.0, 360.0),
+    st.floats(8.0, 40.0),
+    st.integers(0, 2**16),
+)
+def test_any_planted_obstacle_feature_blocks_its_core_and_stays_in_its_footprint(
+    kind, range_km, bearing, arc, width, seed
+):
+    value = {"elevation": 7000.0, "visibility": 0.2, "wind": 35.0}[kind]
+    feature = Feature(
+        range_km=range_km, bearing_deg=bearing, arc_deg=arc, width_km=width, value=value
+    )
+    mean, std = {"elevation": (2600.0, 1500.0), "visibility": (6.0, 4.0), "wind": (12, 8)}[kind]
+    spec = SyntheticField(seed=seed, mean=mean, std=std, correlation_km=30.0, features=[feature])
+    x = grid_axis_km(250.0, 4.0)
+    factor = FACTORS[kind]
+    threshold = {"elevation": 5200.0, "visibility": 0.8, "wind": 25.0}[kind]
+    blocked = factor.breaks(synthetic_field(spec, factor, threshold, x, x), threshold)
+    d = arc_distance_km(x[None, :], x[:, None], feature)
+    assert np.all(blocked[d <= 0.5 * width])
+    assert not np.any(blocked[d >= 1.5 * width])
