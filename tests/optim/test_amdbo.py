@@ -105,3 +105,33 @@ def test_adaptive_switch_changes_the_search_but_not_the_cost():
     adaptive = minimize(problem, "dbo3", max_iter=60, rng=3, rotate_every=5)
     assert plain.nfev == adaptive.nfev == 30 + 60 * 30
     assert not np.array_equal(plain.history, adaptive.history)
+
+
+def roller_counts(rec: Recorder) -> list[int]:
+    """Sizes of the rolling calls: every iteration's first call (for dbo3: no reverse calls)."""
+    return [len(c) for c in rec.calls[1::2]]
+
+
+def test_adaptive_loop_without_changes_is_dbo():
+    problem = Problem(lambda x: np.sum((x - 0.3) ** 2, axis=1), -np.ones(4), np.ones(4))
+    plain = minimize(problem, "dbo", max_iter=30, rng=9)
+    idle = minimize(
+        problem, "dbo3", max_iter=30, rng=9, rotate_every=1000, similarity_threshold=2.0
+    )
+    np.testing.assert_array_equal(plain.history, idle.history)
+    np.testing.assert_array_equal(plain.x, idle.x)
+
+
+def test_roles_rotate_in_the_loop():
+    rec = Recorder()
+    minimize(Problem(rec, -np.ones(3), np.ones(3)), "dbo3", max_iter=6, rng=0, rotate_every=1,
+             similarity_threshold=2.0)  # fmt: skip
+    # rollers are in turn the original rollers, thieves, foragers, breeders (6/11/7/6 at 30)
+    assert roller_counts(rec) == [6, 11, 7, 6, 6, 11]
+
+
+def test_similarity_crossing_turns_breeders_and_foragers_into_rollers():
+    rec = Recorder()
+    minimize(Problem(rec, -np.ones(3), np.ones(3)), "dbo3", max_iter=100, rng=0, rotate_every=1000)
+    counts = roller_counts(rec)
+    assert counts[0] == 6 and 6 + 6 + 7 in counts and set(counts) == {6, 19}

@@ -12,7 +12,7 @@ from vastpath.rng import RngLike, as_generator
 Objective = Callable[[np.ndarray], np.ndarray]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Problem:
     """Minimise ``func`` over the box ``[lower, upper]``.
 
