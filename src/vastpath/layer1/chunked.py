@@ -1,0 +1,127 @@
+"""Layer-1 statistics of rasters larger than memory: the additive pass over dask chunks.
+
+:mod:`vastpath.layer1.decomposition` computes ring profiles (:func:`radial_counts`) and
+sub-region sums (:func:`subregion_sums`) block by block and adds the blocks up. Here the
+blocks are the chunks of a dask-backed raster (``rioxarray.open_rasterio(..., chunks=...)``):
+each chunk is read, reduced to its small partial-sum array and dropped, so memory stays at a few
+chunks whatever the raster size; with a ``distributed.Client`` the chunks run on its workers.
+
+The raster must be on the local frame: a GeoTIFF in the target-centred azimuthal-equidistant
+CRS (:attr:`Frame.crs`, metres), each pixel one cell. Reproject other rasters onto that frame
+first (``gdalwarp -t_srs "<Frame.crs proj string>"``, itself chunked).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import os
+from collections.abc import Callable
+
+import dask
+import numpy as np
+import xarray as xr
+
+from vastpath.env.frame import Frame
+from vastpath.errors import InputError
+from vastpath.layer1.decomposition import (
+    BAND_FRACTION,
+    band_boundaries,
+    merge_boundaries,
+    radial_counts,
+    sector_counts,
+    subregion_statistics,
+    subregion_sums,
+)
+from vastpath.layer1.probability import is_blocked, selection_probability
+from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.scenario import Scenario
+
+CHUNK = 2048
+"""Pixels per side of a chunk: about 16 MB of float32 plus the pass's temporaries."""
+
+BlockFn = Callable[[xr.Dataset], np.ndarray]
+
+
+def open_local_dem(path: str | os.PathLike[str], frame: Frame, chunk: int = CHUNK) -> xr.Dataset:
+    """A DEM GeoTIFF on the local frame as a lazy Dataset: ``elevation`` (m) on ``(y, x)`` km."""
+    import rioxarray
+
+    try:
+        da = rioxarray.open_rasterio(path, masked=True, chunks={"band": 1, "y": chunk, "x": chunk})
+    except Exception as err:
+        raise InputError(str(path), f"cannot be read as a GeoTIFF ({err})") from None
+    if da.rio.crs is None or not frame.crs.equals(da.rio.crs.to_wkt(), ignore_axis_order=True):
+        raise InputError(str(path), "is not on the target-centred frame (reproject it first)")
+    da = da.isel(band=0, drop=True)
+    for dim in ("x", "y"):  # ascending axes (north-up rasters store y descending)
+        if da[dim][0] > da[dim][-1]:
+            da = da.isel({dim: slice(None, None, -1)})
+    da = da.assign_coords(x=da["x"] / 1e3, y=da["y"] / 1e3)
+    return da.to_dataset(name="elevation").drop_vars("spatial_ref", errors="ignore")
+
+
+def with_weather(
+    ds: xr.Dataset, scenario: Scenario, visibility_km: float, wind_ms: float
+) -> xr.Dataset:
+    """Add constant ``visibility`` and ``wind`` and the lazy obstacle factor (Sec. 3.2.1)."""
+    th = scenario.obstacles
+    ds = ds.assign(
+        visibility=xr.full_like(ds["elevation"], visibility_km),
+        wind=xr.full_like(ds["elevation"], wind_ms),
+    )
+    return ds.assign(
+        obstacle=(ds["elevation"] > th.elevation_m)
+        | (ds["visibility"] < th.visibility_km)
+        | (ds["wind"] > th.wind_ms)
+    )
+
+
+def chunk_blocks(ds: xr.Dataset) -> list[xr.Dataset]:
+    """Lazy sub-Datasets, one per chunk of the (y, x) chunk grid."""
+    chunks = ds["elevation"].chunksizes
+    ys = np.cumsum((0, *chunks["y"]))
+    xs = np.cumsum((0, *chunks["x"]))
+    return [
+        ds.isel(y=slice(y0, y1), x=slice(x0, x1))
+        for y0, y1 in itertools.pairwise(ys)
+        for x0, x1 in itertools.pairwise(xs)
+    ]
+
+
+def additive_pass(ds: xr.Dataset, fn: BlockFn, client: object | None = None) -> np.ndarray:
+    """``sum(fn(block))`` over the chunks of ``ds``; a chunk is read by the task that reduces
+    it, so only the chunks in flight are ever in memory."""
+    parts = [dask.delayed(fn)(block) for block in chunk_blocks(ds)]
+    while len(parts) > 1:  # pairwise tree sum keeps the partials few
+        parts = [dask.delayed(np.add)(*parts[i : i + 2]) if i + 1 < len(parts) else parts[i]
+                 for i in range(0, len(parts), 2)]  # fmt: skip
+    if client is not None:
+        return np.asarray(client.compute(parts[0]).result())
+    return np.asarray(parts[0].compute())
+
+
+def chunked_map(
+    ds: xr.Dataset,
+    scenario: Scenario,
+    start_km: tuple[float, float],
+    radius_km: float,
+    client: object | None = None,
+) -> ProbabilityMap:
+    """The layer-1 map of a chunked environment (``elevation``, ``visibility``, ``wind``,
+    ``obstacle`` on ``(y, x)`` km): the rules and passes of
+    :func:`vastpath.layer1.decomposition.build_map`, run chunk by chunk."""
+    dec, prob = scenario.decomposition, scenario.probability
+    bin_km = float(abs(ds["x"][1] - ds["x"][0]))
+    n_bins = math.ceil(radius_km / bin_km)
+    counts = additive_pass(ds, lambda b: radial_counts(b, bin_km, n_bins), client)
+    fraction = np.divide(counts[1], counts[0], out=np.zeros(n_bins), where=counts[0] > 0)
+    candidates = band_boundaries(fraction, bin_km, BAND_FRACTION)
+    edges = merge_boundaries(candidates, radius_km, dec.min_ring_km, dec.max_ring_km)
+    sectors = sector_counts(len(edges) - 1, dec.sectors)
+    sums = additive_pass(ds, lambda b: subregion_sums(b, edges, sectors, prob), client)
+    stats = subregion_statistics(sums)
+    P = selection_probability(
+        stats["free_fraction"], stats["Pe"], stats["Pv"], stats["Pw"], prob.weights
+    )
+    return ProbabilityMap(edges, sectors, P, is_blocked(P, prob.blocked_below), start_km, stats)
