@@ -231,6 +231,8 @@ class HeadingPlanner(Strict):
     heuristic_weights: tuple[NonNegative, NonNegative] = (0.5, 0.5)
     theta_max_rad: Positive = 2 * math.pi
     delta_km: Positive = 1.0
+    # IACO, Eq. 17-19 with several ants on one sub-region: sum their terms (Eq. 2) or average
+    pooling: Literal["sum", "mean"] = "sum"
 
     @model_validator(mode="after")
     def _check(self) -> HeadingPlanner:
