@@ -5,8 +5,9 @@
 Part 1 times every planner (default settings: 50 ants / population, 100 iterations) on a
 random paper-sized map and on the map built from the built-in ``paper`` scenario (when that
 map has a feasible route), all in this one process, and prints each median beside IACO's.
-Part 2 runs IACO, ACO and GA with their defaults on ``--maps`` random paper-sized maps
-(``ProbabilityMap.random(seed)``, seeds 0..N-1) and compares them with the exact DP optimum.
+Part 2 runs IACO, ACO and GA with their defaults, and IACO with ``pooling="mean"``, on
+``--maps`` random paper-sized maps (``ProbabilityMap.random(seed)``, seeds 0..N-1, planner
+seed = map index) and compares them with the exact DP optimum.
 """
 
 from __future__ import annotations
@@ -72,17 +73,20 @@ def main() -> None:
             for i in range(args.maps)
         ]
     )
-    print(f"{'method':8} {'hit %':>6} {'mean gap %':>11} {'max gap %':>10}")
-    for m in ("iaco", "aco", "ga"):
+    print(f"{'method':10} {'hit %':>6} {'mean gap %':>11} {'max gap %':>10}")
+    variants = {
+        "iaco": HeadingPlanner(method="iaco"),
+        "iaco mean": HeadingPlanner(method="iaco", pooling="mean"),
+        "aco": HeadingPlanner(method="aco"),
+        "ga": HeadingPlanner(method="ga"),
+    }
+    for m, settings in variants.items():
         J = np.array(
-            [
-                plan_headings(ProbabilityMap.random(i), HeadingPlanner(method=m), i).J
-                for i in range(args.maps)
-            ]
+            [plan_headings(ProbabilityMap.random(i), settings, i).J for i in range(args.maps)]
         )
         gap = 100 * (exact - J) / exact
         hit = 100 * np.mean(gap < 1e-9)
-        print(f"{m:8} {hit:6.0f} {gap.mean():11.3f} {gap.max():10.3f}")
+        print(f"{m:10} {hit:6.0f} {gap.mean():11.3f} {gap.max():10.3f}")
 
 
 if __name__ == "__main__":

@@ -14,7 +14,7 @@ from vastpath.layer1.graph import successor_table
 from vastpath.layer1.objective import HeadingObjective
 from vastpath.layer1.planners import PLANNERS, HeadingResult, plan_headings
 from vastpath.layer1.planners.aco import evaporate_and_deposit
-from vastpath.layer1.planners.ants import walk_ants
+from vastpath.layer1.planners.ants import pool, walk_ants
 from vastpath.layer1.planners.dstar_lite import edge_costs
 from vastpath.layer1.planners.ga import decode
 from vastpath.layer1.planners.iaco import deposit, feedback_update
@@ -64,6 +64,21 @@ def test_each_planner_finds_the_planted_corridor(method):
     np.testing.assert_array_equal(res.sequence, corridor)
     assert res.method == method
     assert res.J == pytest.approx(HeadingObjective.from_settings(m, HeadingPlanner())(corridor)[0])
+
+
+def test_iaco_with_mean_pooling_finds_the_planted_corridor_reproducibly():
+    m, corridor = planted_map()
+    s = HeadingPlanner(pooling="mean")
+    a, b = plan_headings(m, s, 3), plan_headings(m, s, 3)
+    np.testing.assert_array_equal(a.sequence, corridor)
+    np.testing.assert_array_equal(a.history, b.history)
+
+
+def test_pooling_sums_or_averages_the_ants_on_each_sub_region():
+    paths = np.array([[0, 2, 3], [0, 1, -1], [0, 2, 4]])
+    amounts = np.array([1.0, 2.0, 4.0])
+    np.testing.assert_allclose(pool(paths, amounts, 6, "sum"), [7, 2, 5, 1, 4, 0])
+    np.testing.assert_allclose(pool(paths, amounts, 6, "mean"), [7 / 3, 2, 2.5, 1, 4, 0])
 
 
 def test_planted_corridor_is_the_brute_force_optimum():

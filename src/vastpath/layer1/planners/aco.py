@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from vastpath.layer1.objective import HeadingObjective
-from vastpath.layer1.planners.ants import AntColony, Walk
+from vastpath.layer1.planners.ants import AntColony, Walk, pool
 from vastpath.layer1.planners.base import PLANNERS
 
 
@@ -32,7 +32,6 @@ class ACOPlanner(AntColony):
     def update(
         self, tau: np.ndarray, walk: Walk, J: np.ndarray, objective: HeadingObjective
     ) -> np.ndarray:
-        paths = walk.paths[walk.complete]
-        d_tau = np.repeat(self.settings.q * J[walk.complete], paths.shape[1])
-        gain = np.bincount(paths.ravel(), d_tau, minlength=len(tau))
+        ok = walk.complete
+        gain = pool(walk.paths[ok], self.settings.q * J[ok], len(tau), "sum")
         return evaporate_and_deposit(tau, gain, self.settings.rho)

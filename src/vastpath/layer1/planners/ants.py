@@ -36,6 +36,17 @@ def transition_weights(tau: np.ndarray, eta: np.ndarray, alpha: float, beta: flo
     return tau**alpha * eta**beta
 
 
+def pool(subregions: np.ndarray, amounts: np.ndarray, n: int, pooling: str) -> np.ndarray:
+    """Per sub-region total (``"sum"``) or mean (``"mean"``) of ``amounts`` of the ants whose
+    ``(ants, N)`` paths (-1 = not entered) pass it; 0 where none does."""
+    entered = subregions >= 0
+    k = subregions[entered]
+    total = np.bincount(k, np.broadcast_to(amounts[:, None], subregions.shape)[entered], n)
+    if pooling == "sum":
+        return total
+    return total / np.maximum(np.bincount(k, minlength=n), 1)
+
+
 def walk_ants(
     weights: np.ndarray,
     successors: np.ndarray,

@@ -4,10 +4,12 @@ How vastpath reads the update, once per iteration after all ants have walked:
 
 - every sub-region evaporates once, ``(1 - rho) tau`` (step (4) of Sec. 3.3: delta tau is 0
   where no ant passed, so Eq. 17 then reduces to evaporation, as Eq. 1 does);
-- several ants on one sub-region add up, as in Eq. 2: the ``rho delta tau`` of Eq. 17 is
-  ``rho`` times the sum of the Eq. 18 deposits of the ants that reached the target through it;
-- Eq. 19 subtracts ``rho P_d`` from every sub-region a dead-end ant entered, P_d (Eq. 16) of
-  the sub-region where that ant got stuck; dead-end ants add up the same way;
+- Eq. 17's ``rho delta tau`` takes the Eq. 18 deposits of the ants that reached the target
+  through the sub-region; Eq. 19 subtracts ``rho P_d`` for every dead-end ant that entered
+  it, P_d (Eq. 16) of the sub-region where that ant got stuck;
+- several ants on one sub-region are pooled by ``settings.pooling``: ``"sum"`` (default, as
+  Eq. 2 sums the ants of Eq. 1) or ``"mean"`` (one delta tau per sub-region, as Eq. 17-18
+  write it, which keeps tau between tau_min and Q);
 - tau is floored at ``tau_min`` after both.
 
 All sub-regions of one ring have the same centroid distance to the target, so P_d is the same
@@ -20,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from vastpath.layer1.objective import HeadingObjective
-from vastpath.layer1.planners.ants import AntColony, Walk
+from vastpath.layer1.planners.ants import AntColony, Walk, pool
 from vastpath.layer1.planners.base import PLANNERS
 
 #: Floor of the Eq. 16 distance term, so that no sub-region gets a zero heuristic.
@@ -52,8 +54,8 @@ def feedback_update(
 ) -> np.ndarray:
     """Eq. 17 and Eq. 19 in one step: ``tau <- (1 - rho) tau + rho gain - rho loss``, >= tau_min.
 
-    ``gain`` sums Eq. 18 over the ants that reached the target through a sub-region (0 where
-    none did), ``loss`` sums P_d of the last sub-region of every dead-end ant through it.
+    ``gain`` pools Eq. 18 over the ants that reached the target through a sub-region (0 where
+    none did), ``loss`` pools P_d of the last sub-region of the dead-end ants through it.
     Evaporation thus applies once per iteration to every sub-region.
     """
     return np.maximum((1.0 - rho) * tau + rho * gain - rho * loss, tau_min)
@@ -77,17 +79,10 @@ class IACOPlanner(AntColony):
     def update(
         self, tau: np.ndarray, walk: Walk, J: np.ndarray, objective: HeadingObjective
     ) -> np.ndarray:
-        n = len(tau)
-        ok = walk.complete
+        n, ok, pooling = len(tau), walk.complete, self.settings.pooling
         gain = np.zeros(n)
         if ok.any():
             d_tau = deposit(J[ok], float(J[ok].max()), self.settings.q)
-            paths = walk.paths[ok]
-            gain = np.bincount(paths.ravel(), np.repeat(d_tau, paths.shape[1]), minlength=n)
-        dead = walk.paths[~ok]
-        p_d_last = self._p_d(objective)[walk.last[~ok]]
-        visited = dead >= 0
-        loss = np.bincount(
-            dead[visited], np.broadcast_to(p_d_last[:, None], dead.shape)[visited], minlength=n
-        )
+            gain = pool(walk.paths[ok], d_tau, n, pooling)
+        loss = pool(walk.paths[~ok], self._p_d(objective)[walk.last[~ok]], n, pooling)
         return feedback_update(tau, gain, loss, self.settings.rho, self.settings.tau_min)
