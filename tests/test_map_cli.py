@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 from typer.testing import CliRunner
 
 from vastpath import scenario as sc
@@ -12,6 +13,7 @@ from vastpath.cli import app
 from vastpath.env.build import build_environment, read_environment
 from vastpath.layer1.decomposition import build_map
 from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.viz.maps import polar_grid
 
 SMALL = """
 name = "small"
@@ -96,3 +98,18 @@ def test_map_reports_a_blocked_start_in_one_line_with_exit_2(tmp_path):
     errors = [ln for ln in proc.stderr.splitlines() if ln.startswith("error:")]
     assert errors and errors[0].startswith("error: airspace.start_km"), proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_polar_grid_repeats_each_sector_over_its_columns():
+    m = ProbabilityMap(
+        np.array([0.0, 10.0, 20.0]),
+        np.array([2, 4]),
+        np.arange(6) / 10,
+        np.zeros(6, bool),
+        (-15, 0),
+    )
+    theta, grid = polar_grid(m, m.P)
+    assert len(theta) == grid.shape[1] + 1 == 257 and theta[-1] == pytest.approx(2 * np.pi)
+    # column c at angle theta[c] lies in sector floor(c * n / 256) of a ring with n sectors
+    assert grid[0].tolist() == [0.0] * 128 + [0.1] * 128
+    assert grid[1].tolist() == [0.2] * 64 + [0.3] * 64 + [0.4] * 64 + [0.5] * 64
