@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from vastpath.errors import InputError
 from vastpath.optim import Problem, minimize
 from vastpath.optim.algorithms.amdbo import (
     AdaptiveRoles,
@@ -12,6 +13,7 @@ from vastpath.optim.algorithms.amdbo import (
     tent_map,
     tent_population,
 )
+from vastpath.optim.functions import sphere
 
 from .conftest import Recorder
 
@@ -135,3 +137,12 @@ def test_similarity_crossing_turns_breeders_and_foragers_into_rollers():
     minimize(Problem(rec, -np.ones(3), np.ones(3)), "dbo3", max_iter=100, rng=0, rotate_every=1000)
     counts = roller_counts(rec)
     assert counts[0] == 6 and 6 + 6 + 7 in counts and set(counts) == {6, 19}
+
+
+@pytest.mark.parametrize(
+    ("method", "option"),
+    [("amdbo", {"alpha": 1.0}), ("dbo1", {"alpha": 0.0}), ("dbo3", {"rotate_every": 0})],
+)
+def test_bad_strategy_options(method, option):
+    with pytest.raises(InputError):
+        minimize(Problem(sphere, -np.ones(2), np.ones(2)), method, max_iter=2, **option)

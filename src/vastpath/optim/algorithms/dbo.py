@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from vastpath.errors import InputError
 from vastpath.optim.algorithm import Run, Steps, register
 from vastpath.optim.algorithms.amdbo import (
     AdaptiveRoles,
@@ -161,6 +162,10 @@ def run_dbo(
     Beetles are stored group by group, so every group is a slice of the population arrays;
     when roles change, all per-beetle arrays are permuted together.
     """
+    if not 0.0 < alpha < 1.0:
+        raise InputError("alpha", f"the Tent break point must lie in (0, 1), got {alpha}")
+    if rotate_every < 1 or variation_limit < 1:
+        raise InputError("rotate_every", "rotate_every and variation_limit must be >= 1")
     problem, evaluate, rng = run.problem, run.evaluate, run.rng
     lower, upper = problem.bounds
     n, d = run.pop_size, problem.dim
