@@ -85,7 +85,7 @@ def test_table2_end_to_end_and_figures_reuse_its_runs(tmp_path):
         assert tuple(reader.fieldnames) == table2.CSV_COLUMNS
         rows = list(reader)
     assert [(r["map"], r["method"]) for r in rows] == [
-        (m, k) for m in ("m1", "m2") for k in (*table2.METHODS, "exact")
+        (m, k) for m in ("m1", "m2") for k in (*table2.METHODS, "iaco-mean", "exact")
     ]
     for r in rows:
         assert float(r["J"]) <= float(r["J_exact"]) + 1e-12
@@ -95,7 +95,7 @@ def test_table2_end_to_end_and_figures_reuse_its_runs(tmp_path):
         (png,) = run_experiment(fig, s, tmp_path, NoExecutor(), progress=False)
         assert png.read_bytes()[:8] == PNG
     with ResultStore(tmp_path, table2.NAMESPACE, s) as store:
-        assert len(store.done_keys()) == 2 * 4 * 2
+        assert len(store.done_keys()) == 2 * 5 * 2
 
 
 def test_fig6_varies_one_parameter_at_a_time(tmp_path, monkeypatch):

@@ -1,7 +1,7 @@
 """Fig. 9: mean best-so-far J per iteration of GA, ACO and IACO on m1 and m2.
 
-Declares Table 2's runs of those three methods (same store); the exact optimum is drawn as a
-dashed line.
+Declares Table 2's runs of those methods and of IACO with mean pooling (same store); the
+exact optimum is drawn as a dashed line.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from vastpath.experiments import table2
 from vastpath.experiments.experiment import Experiment, Record, Settings, register
 from vastpath.experiments.table2 import HeadingRun
 
-METHODS = ("ga", "aco", "iaco")
+METHODS = ("ga", "aco", "iaco", "iaco-mean")
 
 
 def runs(settings: Settings) -> list[HeadingRun]:

@@ -6,6 +6,9 @@ mean and standard deviation of HL, HT, HP and J, the exact optimum J (the ``exac
 planner) beside them, and the paper's Table 2 values as printed. Fig. 7-8 and Fig. 9 declare
 the same runs, so they are computed once.
 
+Beyond the paper, ``iaco-mean`` is IACO with the other reading of Eq. 17 (several ants on a
+sub-region averaged rather than summed, ``pooling = "mean"``).
+
 The budget option changes nothing here: ACO, IACO and GA all get ``ants x iters`` sequence
 evaluations at most (ants that dead-end are not evaluated), D* Lite and the DP are searches.
 """
@@ -31,6 +34,8 @@ from vastpath.scenario import HeadingPlanner
 NAMESPACE = "headings"
 MAPS = ("m1", "m2")
 METHODS = ("aco", "ga", "iaco", "dstar")
+VARIANTS = {"iaco-mean": {"method": "iaco", "pooling": "mean"}}
+"""Beyond the paper: IACO with the other reading of Eq. 17 (``pooling = "mean"``)."""
 DDOF = 1
 """Standard deviations are sample standard deviations over the runs."""
 
@@ -85,16 +90,18 @@ def scenario_map(name: str) -> ProbabilityMap:
 
 
 def heading_settings(name: str, method: str, iterations: int) -> HeadingPlanner:
-    """The scenario's heading settings with ``method`` and ``iterations``."""
+    """The scenario's heading settings with ``method`` (a planner or a variant's name) and
+    ``iterations``."""
     base = sc.builtin(name).planner.heading
-    return base.model_copy(update={"method": method, "iterations": iterations})
+    update = VARIANTS.get(method, {"method": method})
+    return base.model_copy(update={**update, "iterations": iterations})
 
 
 def runs(settings: Settings) -> list[HeadingRun]:
     return [
         HeadingRun(name, method, index)
         for name in MAPS
-        for method in METHODS
+        for method in (*METHODS, *VARIANTS)
         for index in range(settings.runs)
     ]
 
@@ -141,7 +148,7 @@ def table_rows(results: Sequence[tuple[HeadingRun, Record]]) -> list[dict]:
     rows = []
     for name in MAPS:
         exact = exact_record(name)
-        for method in (*METHODS, "exact"):
+        for method in (*METHODS, *VARIANTS, "exact"):
             records = groups.get((name, method), [exact] if method == "exact" else [])
             if not records:
                 continue

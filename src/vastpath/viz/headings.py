@@ -23,12 +23,20 @@ from vastpath.viz.maps import Overlay, draw_polar_map, plot_probability, save_fi
 
 COLORS = {
     "iaco": "#1f3fbf",
+    "iaco-mean": "#27ae60",
     "aco": "#8e44ad",
     "ga": "#d35400",
     "dstar": "#111111",
     "exact": "#00a0a0",
 }
-LABELS = {"iaco": "IACO", "aco": "ACO", "ga": "GA", "dstar": "D* Lite", "exact": "exact (DP)"}
+LABELS = {
+    "iaco": "IACO",
+    "iaco-mean": "IACO (mean pooling)",
+    "aco": "ACO",
+    "ga": "GA",
+    "dstar": "D* Lite",
+    "exact": "exact (DP)",
+}
 
 
 def course_polar(prob_map: ProbabilityMap, sequence: np.ndarray, per_leg: int = 24) -> np.ndarray:
