@@ -30,7 +30,8 @@ from vastpath.cli import (  # noqa: E402
 def main() -> None:
     """Entry point: bad input prints one line ``error: field: problem`` and exits with 2."""
     try:
-        app(standalone_mode=False)
+        if app(standalone_mode=False) == 130:  # not standalone, typer returns Ctrl-C as 130
+            raise KeyboardInterrupt
     except InputError as err:
         console.print(f"[bold red]error:[/] {err}", highlight=False, soft_wrap=True)
         sys.exit(2)
