@@ -13,7 +13,6 @@ first (``gdalwarp -t_srs "<Frame.crs proj string>"``, itself chunked).
 
 from __future__ import annotations
 
-import itertools
 import math
 import os
 from collections.abc import Callable
@@ -37,8 +36,8 @@ from vastpath.layer1.probability import is_blocked, selection_probability
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.scenario import Scenario
 
-CHUNK = 2048
-"""Pixels per side of a chunk: about 16 MB of float32 plus the pass's temporaries."""
+CHUNK = 1024
+"""Pixels per side of a chunk: 4 MB of float32, about 170 MB with the pass's temporaries."""
 
 BlockFn = Callable[[xr.Dataset], np.ndarray]
 
@@ -77,25 +76,34 @@ def with_weather(
     )
 
 
-def chunk_blocks(ds: xr.Dataset) -> list[xr.Dataset]:
-    """Lazy sub-Datasets, one per chunk of the (y, x) chunk grid."""
-    chunks = ds["elevation"].chunksizes
-    ys = np.cumsum((0, *chunks["y"]))
-    xs = np.cumsum((0, *chunks["x"]))
-    return [
-        ds.isel(y=slice(y0, y1), x=slice(x0, x1))
-        for y0, y1 in itertools.pairwise(ys)
-        for x0, x1 in itertools.pairwise(xs)
-    ]
-
-
 def additive_pass(ds: xr.Dataset, fn: BlockFn, client: object | None = None) -> np.ndarray:
-    """``sum(fn(block))`` over the chunks of ``ds``; a chunk is read by the task that reduces
-    it, so only the chunks in flight are ever in memory."""
-    parts = [dask.delayed(fn)(block) for block in chunk_blocks(ds)]
+    """``sum(fn(block))`` over the chunks of ``ds`` (dask-backed, dims ``(y, x)``).
+
+    Each task gets one chunk of every variable (``to_delayed``), wraps it as a small Dataset
+    with its coordinates and reduces it, so only the chunks in flight are in memory; the
+    partial sums are added pairwise.
+    """
+    ds = ds.unify_chunks()
+    ds = ds.chunk(dict(ds.chunks))  # every variable dask-backed on the same chunks
+    names = list(ds.data_vars)
+    grids = [ds[n].transpose("y", "x").data.to_delayed() for n in names]
+    ys = np.cumsum((0, *ds.chunks["y"]))
+    xs = np.cumsum((0, *ds.chunks["x"]))
+    x, y = ds["x"].values, ds["y"].values
+
+    def reduce_block(i: int, j: int, *blocks: np.ndarray) -> np.ndarray:
+        coords = {"x": x[xs[j] : xs[j + 1]], "y": y[ys[i] : ys[i + 1]]}
+        data = {n: (("y", "x"), b) for n, b in zip(names, blocks, strict=True)}
+        return fn(xr.Dataset(data, coords=coords))
+
+    parts = [
+        dask.delayed(reduce_block)(i, j, *(g[i, j] for g in grids))
+        for i in range(len(ys) - 1)
+        for j in range(len(xs) - 1)
+    ]
     while len(parts) > 1:  # pairwise tree sum keeps the partials few
-        parts = [dask.delayed(np.add)(*parts[i : i + 2]) if i + 1 < len(parts) else parts[i]
-                 for i in range(0, len(parts), 2)]  # fmt: skip
+        parts = [dask.delayed(np.add)(*parts[k : k + 2]) if k + 1 < len(parts) else parts[k]
+                 for k in range(0, len(parts), 2)]  # fmt: skip
     if client is not None:
         return np.asarray(client.compute(parts[0]).result())
     return np.asarray(parts[0].compute())
