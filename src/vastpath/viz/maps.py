@@ -87,7 +87,7 @@ def draw_polar_map(
     ax.pcolormesh(theta, prob_map.edges_km, grid, cmap=colormap, norm=norm, shading="flat")
     b = prob_map.bounds
     spokes = [[(p, r0), (p, r1)] for r0, r1, p in b[:, [0, 1, 2]]]
-    ax.add_collection(LineCollection(spokes, colors="white", linewidths=0.5))
+    ax.add_collection(LineCollection(spokes, colors="white", linewidths=0.5), autolim=False)
     for r in prob_map.edges_km[1:-1]:
         ax.plot(theta, np.full_like(theta, r), color="white", lw=0.5)
     if hatch_blocked and prob_map.blocked.any():
