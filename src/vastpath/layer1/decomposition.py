@@ -48,19 +48,18 @@ BLOCK_CELLS = 1 << 20
 # --------------------------------------------------------------------------- rings
 
 
-def radial_counts(block: xr.Dataset, bin_km: float, n_bins: int) -> np.ndarray:
-    """Cells and obstacle cells per radial bin ``[b bin_km, (b + 1) bin_km)``, shape (2, n_bins).
+def radial_counts(block: xr.Dataset, bin_km: float, radius_km: float) -> np.ndarray:
+    """Cells and obstacle cells per radial bin ``[b bin_km, (b + 1) bin_km)`` within the radius.
 
-    Additive over blocks; cells beyond ``n_bins * bin_km`` are left out.
+    Shape ``(2, ceil(radius_km / bin_km))``; a centre exactly on the radius counts in the last
+    bin. Additive over blocks.
     """
+    n_bins = math.ceil(radius_km / bin_km)
     rho = np.hypot(block["x"].values[None, :], block["y"].values[:, None]).ravel()
-    b = (rho / bin_km).astype(np.int64)
-    inside = b < n_bins
-    b = b[inside]
+    inside = rho <= radius_km
+    b = np.minimum((rho[inside] / bin_km).astype(np.int64), n_bins - 1)
     obstacle = block["obstacle"].values.ravel()[inside]
-    return np.stack(
-        [np.bincount(b, minlength=n_bins), np.bincount(b[obstacle], minlength=n_bins)]
-    ).astype(float)
+    return np.stack([np.bincount(b, minlength=n_bins), np.bincount(b[obstacle], minlength=n_bins)])
 
 
 def band_boundaries(fraction: np.ndarray, bin_km: float, band_fraction: float) -> np.ndarray:
@@ -102,9 +101,8 @@ def adaptive_ring_edges(
     """Sec. 3.2.1 adaptive rings: edges (km, from 0 to the airspace radius) of the environment."""
     radius = float(ds.attrs["radius_km"])
     bin_km = float(ds.attrs["resolution_km"])
-    n_bins = math.ceil(radius / bin_km)
-    counts = sum(radial_counts(b, bin_km, n_bins) for b in row_blocks(ds))
-    fraction = np.divide(counts[1], counts[0], out=np.zeros(n_bins), where=counts[0] > 0)
+    counts = sum(radial_counts(b, bin_km, radius) for b in row_blocks(ds))
+    fraction = np.divide(counts[1], counts[0], out=np.zeros(counts.shape[1]), where=counts[0] > 0)
     candidates = band_boundaries(fraction, bin_km, band_fraction)
     return merge_boundaries(candidates, radius, min_ring_km, max_ring_km)
 
@@ -171,7 +169,7 @@ def subregion_sums(
         [total(lab), total(lab_free)]
         + [total(lab_free, g) for g in grades]
         + [total(lab, f) for f in fields]
-    ).astype(float)
+    )
 
 
 def subregion_statistics(sums: np.ndarray) -> dict[str, np.ndarray]:
@@ -220,7 +218,7 @@ def _start_km(ds: xr.Dataset, scenario: Scenario) -> tuple[float, float]:
 
 
 def build_map(ds: xr.Dataset, scenario: Scenario) -> ProbabilityMap:
-    """The layer-1 probability map of an environment: adaptive rings, sectors, Eq. 12 per cell.
+    """The layer-1 map of an environment: adaptive rings, sectors, Table 1 and Eq. 12 (Sec. 3.2).
 
     ``ds`` holds ``elevation`` (m), ``visibility`` (km), ``wind`` (m/s) and ``obstacle`` on
     dims ``(y, x)`` with km coordinates centred on the target, and attrs ``radius_km`` and
