@@ -4,7 +4,9 @@ One parameter varies at a time, the others stay at the section's base values (al
 beta 3, rho 0.2); 50 ants, Q 20 and ``iters`` iterations. Map ``i`` is
 ``ProbabilityMap.random(i)``, the same for every parameter value, so the values are compared
 on paired maps. Writes ``fig6.png`` (mean final J per value, mean convergence curves) and
-``fig6.csv`` (mean and std of the final J, mean gap to the exact optimum, optimum hits).
+``fig6.csv`` (mean and std of the final J, mean gap to the exact optimum, optimum hits). The
+std is over maps, whose optima differ; the paired gap to each map's optimum is the sharper
+comparison.
 """
 
 from __future__ import annotations
@@ -77,6 +79,7 @@ def summary_rows(results: Sequence[tuple[SensitivityRun, Record]]) -> list[dict]
                     "mean_J": float(J.mean()),
                     "std_J": float(J.std(ddof=1)) if len(J) > 1 else float("nan"),
                     "mean_gap_pct": float(np.mean(100 * (exact - J) / exact)),
+                    "mean_exact": float(exact.mean()),
                     "hits": int(np.sum(J >= exact - 1e-12)),
                     "maps": len(J),
                     "curve": np.mean([r["history"] for r in recs], axis=0),
@@ -108,9 +111,9 @@ def summarize(
         mine = [r for r in rows if r["parameter"] == parameter]
         x = [float(r["value"]) for r in mine]
         top, bottom = axes[0, col], axes[1, col]
-        top.errorbar(
-            x, [r["mean_J"] for r in mine], yerr=[r["std_J"] for r in mine], marker="o", capsize=3
-        )
+        top.plot(x, [r["mean_J"] for r in mine], marker="o", label="IACO")
+        top.axhline(mine[0]["mean_exact"], color="0.4", ls="--", label="exact optimum")
+        top.legend(fontsize=8)
         top.set_title(
             f"{parameter} (others: "
             + ", ".join(f"{k} {v:g}" for k, v in BASE.items() if k != parameter)
