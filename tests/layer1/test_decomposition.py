@@ -9,7 +9,6 @@ from hypothesis import strategies as st
 from vastpath.env.build import build_environment
 from vastpath.errors import InputError
 from vastpath.layer1.decomposition import (
-    adaptive_ring_edges,
     band_boundaries,
     build_map,
     merge_boundaries,
@@ -126,7 +125,7 @@ def test_rings_start_and_end_at_planted_bands():
         return noise | ((rho >= 200) & (rho < 300)) | ((rho >= 450) & (rho < 470) & (deg < 60))
 
     ds = planted(600.0, cell, obstacles)
-    edges = adaptive_ring_edges(ds, min_ring_km=60, max_ring_km=200)
+    edges = build_map(ds, scenario_for(ds, min_ring_km=60, max_ring_km=200)).edges_km
     assert len(edges) == 5
     assert edges[[0, -1]].tolist() == [0, 600]
     assert np.abs(edges[1:-1] - [200, 300, 460]).max() <= cell
@@ -134,7 +133,8 @@ def test_rings_start_and_end_at_planted_bands():
 
 def test_wide_airspace_without_obstacles_is_split_evenly():
     ds = planted(500.0, 5.0, lambda rho, deg: np.zeros(rho.shape, bool))
-    assert adaptive_ring_edges(ds, 60, 200).tolist() == pytest.approx([0, 500 / 3, 1000 / 3, 500])
+    edges = build_map(ds, scenario_for(ds, min_ring_km=60, max_ring_km=200)).edges_km
+    assert edges.tolist() == pytest.approx([0, 500 / 3, 1000 / 3, 500])
 
 
 # ------------------------------------------------------------------ vectorised pass vs slow loop

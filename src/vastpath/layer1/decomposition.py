@@ -48,16 +48,15 @@ BLOCK_CELLS = 1 << 20
 # --------------------------------------------------------------------------- rings
 
 
-def radial_counts(block: xr.Dataset, bin_km: float, radius_km: float) -> np.ndarray:
-    """Cells and obstacle cells per radial bin ``[b bin_km, (b + 1) bin_km)`` within the radius.
+def radial_counts(block: xr.Dataset, bin_km: float, n_bins: int) -> np.ndarray:
+    """Cells and obstacle cells per radial bin ``[b bin_km, (b + 1) bin_km)``, shape (2, n_bins).
 
-    Shape ``(2, ceil(radius_km / bin_km))``; a centre exactly on the radius counts in the last
-    bin. Additive over blocks.
+    Additive over blocks; cells beyond ``n_bins * bin_km`` are left out.
     """
-    n_bins = math.ceil(radius_km / bin_km)
     rho = np.hypot(block["x"].values[None, :], block["y"].values[:, None]).ravel()
-    inside = rho <= radius_km
-    b = np.minimum((rho[inside] / bin_km).astype(np.int64), n_bins - 1)
+    b = (rho / bin_km).astype(np.int64)
+    inside = b < n_bins
+    b = b[inside]
     obstacle = block["obstacle"].values.ravel()[inside]
     return np.stack([np.bincount(b, minlength=n_bins), np.bincount(b[obstacle], minlength=n_bins)])
 
@@ -93,18 +92,18 @@ def merge_boundaries(
 
 
 def adaptive_ring_edges(
-    ds: xr.Dataset,
+    counts: np.ndarray,
+    bin_km: float,
+    radius_km: float,
     min_ring_km: float,
     max_ring_km: float,
     band_fraction: float = BAND_FRACTION,
 ) -> np.ndarray:
-    """Sec. 3.2.1 adaptive rings: edges (km, from 0 to the airspace radius) of the environment."""
-    radius = float(ds.attrs["radius_km"])
-    bin_km = float(ds.attrs["resolution_km"])
-    counts = sum(radial_counts(b, bin_km, radius) for b in row_blocks(ds))
+    """Sec. 3.2.1 adaptive rings: edges (km, 0 to R) from the summed :func:`radial_counts`."""
+    counts = np.asarray(counts)
     fraction = np.divide(counts[1], counts[0], out=np.zeros(counts.shape[1]), where=counts[0] > 0)
     candidates = band_boundaries(fraction, bin_km, band_fraction)
-    return merge_boundaries(candidates, radius, min_ring_km, max_ring_km)
+    return merge_boundaries(candidates, radius_km, min_ring_km, max_ring_km)
 
 
 def sector_counts(n_rings: int, sectors: list[int]) -> np.ndarray:
@@ -217,29 +216,48 @@ def _start_km(ds: xr.Dataset, scenario: Scenario) -> tuple[float, float]:
     return float(ds.attrs["start_x_km"]), float(ds.attrs["start_y_km"])
 
 
-def build_map(ds: xr.Dataset, scenario: Scenario) -> ProbabilityMap:
-    """The layer-1 map of an environment: adaptive rings, sectors, Table 1 and Eq. 12 (Sec. 3.2).
+def map_from_sums(
+    edges_km: np.ndarray,
+    sectors: np.ndarray,
+    sums: np.ndarray,
+    start_km: tuple[float, float],
+    settings: Probability,
+) -> ProbabilityMap:
+    """Finish the map from the summed :func:`subregion_sums`: statistics, Eq. 12, blocking.
 
-    ``ds`` holds ``elevation`` (m), ``visibility`` (km), ``wind`` (m/s) and ``obstacle`` on
-    dims ``(y, x)`` with km coordinates centred on the target, and attrs ``radius_km`` and
-    ``resolution_km``. Raises :class:`InputError` if the start's sub-region is blocked.
+    Raises :class:`InputError` if the start's sub-region is blocked.
     """
-    dec, prob = scenario.decomposition, scenario.probability
-    edges = adaptive_ring_edges(ds, dec.min_ring_km, dec.max_ring_km)
-    sectors = sector_counts(len(edges) - 1, dec.sectors)
-    sums = sum(subregion_sums(b, edges, sectors, prob) for b in row_blocks(ds))
     stats = subregion_statistics(sums)
     P = selection_probability(
-        stats["free_fraction"], stats["Pe"], stats["Pv"], stats["Pw"], prob.weights
+        stats["free_fraction"], stats["Pe"], stats["Pv"], stats["Pw"], settings.weights
     )
     prob_map = ProbabilityMap(
-        edges, sectors, P, is_blocked(P, prob.blocked_below), _start_km(ds, scenario), stats
+        edges_km, sectors, P, is_blocked(P, settings.blocked_below), start_km, stats
     )
     k = prob_map.start_subregion
     if prob_map.blocked[k]:
         raise InputError(
             "airspace.start_km",
             f"the start's sub-region (ring {prob_map.ring_of[k]}, sector {prob_map.sector_of[k]}) "
-            f"is blocked (P = {P[k]:.3f} <= {prob.blocked_below}); move the start or the obstacles",
+            f"is blocked (P = {P[k]:.3f} <= {settings.blocked_below}); move the start or the "
+            "obstacles",
         )
     return prob_map
+
+
+def build_map(ds: xr.Dataset, scenario: Scenario) -> ProbabilityMap:
+    """The layer-1 map of an environment: adaptive rings, sectors, Table 1 and Eq. 12 (Sec. 3.2).
+
+    ``ds`` holds ``elevation`` (m), ``visibility`` (km), ``wind`` (m/s) and ``obstacle`` on
+    dims ``(y, x)`` with km coordinates centred on the target, and attrs ``radius_km`` and
+    ``resolution_km``. Both passes (radial profile, sub-region sums) run over row blocks.
+    Raises :class:`InputError` if the start's sub-region is blocked.
+    """
+    dec = scenario.decomposition
+    radius, bin_km = float(ds.attrs["radius_km"]), float(ds.attrs["resolution_km"])
+    n_bins = math.ceil(radius / bin_km)
+    counts = sum(radial_counts(b, bin_km, n_bins) for b in row_blocks(ds))
+    edges = adaptive_ring_edges(counts, bin_km, radius, dec.min_ring_km, dec.max_ring_km)
+    sectors = sector_counts(len(edges) - 1, dec.sectors)
+    sums = sum(subregion_sums(b, edges, sectors, scenario.probability) for b in row_blocks(ds))
+    return map_from_sums(edges, sectors, sums, _start_km(ds, scenario), scenario.probability)
