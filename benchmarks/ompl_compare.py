@@ -74,7 +74,7 @@ def scene(name: str):
     return s, ds, limits, start, target
 
 
-def ompl_route(planner: str, seed: int, budget_s: float, ds, limits, start, target):
+def ompl_route(planner: str, budget_s: float, ds, limits, start, target):
     """One OMPL plan: the route (N, 3) in (x_km, y_km, alt_m), or None if none was found."""
     from ompl import base as ob
     from ompl import geometric as og
@@ -83,7 +83,6 @@ def ompl_route(planner: str, seed: int, budget_s: float, ds, limits, start, targ
     from vastpath.env.obstacles import point_clearance_km
 
     ou.setLogLevel(ou.LOG_WARN)
-    ou.RNG.setSeed(seed + 1)
     radius = float(ds.attrs["radius_km"])
     space = ob.RealVectorStateSpace(3)
     bounds = ob.RealVectorBounds(3)
@@ -134,9 +133,16 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--budget", type=float, default=10.0, help="seconds per OMPL run")
     parser.add_argument("--scenario", default="paper")
+    parser.add_argument("--ompl-seed", type=int, default=1)
     args = parser.parse_args()
     ensure_ompl()
+    from ompl import util as ou
+
     from vastpath.pipeline import plan
+
+    # OMPL takes one seed per process, before its first draw; the runs then follow in a fixed
+    # order. Time-bounded runs still depend on the machine's speed, so they are not replayable.
+    ou.RNG.setSeed(args.ompl_seed)
 
     s, ds, limits, start, target = scene(args.scenario)
     rows = []
@@ -146,7 +152,7 @@ def main() -> None:
                      measure(res.route, limits)))  # fmt: skip
         for planner in PLANNERS:
             t = time.perf_counter()
-            route = ompl_route(planner, seed, args.budget, ds, limits, start, target)
+            route = ompl_route(planner, args.budget, ds, limits, start, target)
             elapsed = time.perf_counter() - t
             rows.append((f"OMPL {planner}", seed, elapsed,
                          None if route is None else measure(route, limits)))  # fmt: skip
