@@ -48,7 +48,7 @@ class Evaluator:
             return np.empty(0)
         if self.max_evals is not None and self.nfev + n > self.max_evals:
             raise RuntimeError(f"{self.nfev} + {n} evaluations exceed max_evals={self.max_evals}")
-        f = np.fmin(np.asarray(self.problem.func(x), dtype=float), np.inf)
+        f = np.fmin(self.problem.func(x), np.inf)  # also turns NaN into inf
         if f.shape != (n,):
             raise InputError("func", f"must return shape ({n},) for {n} points, got {f.shape}")
         self.nfev += n

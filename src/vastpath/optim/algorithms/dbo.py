@@ -202,7 +202,7 @@ def run_dbo(
             ss.stop - ss.start,
             fs.stop - fs.start,
         )
-        worst = x[fit.argmax()].copy()
+        worst = x[fit.argmax()]  # a view: read before x[rs] is written
         if rng.random() < roll_prob:
             sign = np.where(rng.random(nr) > 0.1, 1.0, -1.0)
             moved = roll(p_x[rs], prev_p_x[rs], worst, k, b, sign)
