@@ -4,10 +4,10 @@
 
 Part 1 builds the built-in ``paper`` scenario at its own resolution (1.5 km, 934 x 934 cells)
 and at resolutions that give about 1e6 and 1e7 cells over the same 1400 km square; for each it
-prints the best-of-N wall time of ``build_environment`` and of ``cylinders_from_mask``, the
-peak traced memory of one build (tracemalloc, numpy allocations included), the obstacle
-cells and the cylinder count. Part 2 times ``segment_clearance_km`` for a layer-2 sized batch
-(30 candidates x 24 segments x the paper scene's cylinders).
+prints the best-of-N wall and CPU time of ``build_environment``, the wall time of
+``cylinders_from_mask``, the peak traced memory of one build (tracemalloc, numpy allocations
+included), the obstacle cells and the cylinder count. Part 2 times ``segment_clearance_km``
+for a layer-2 sized batch (30 candidates x 24 segments x the paper scene's cylinders).
 """
 
 from __future__ import annotations
@@ -58,7 +58,8 @@ def main() -> None:
     if args.no_large:
         resolutions.pop("1e7 cells")
     print(
-        f"{'grid':<14}{'cells':>11}{'build s':>9}{'peak MiB':>10}{'obst.':>8}{'cyl s':>8}{'cyl':>6}"
+        f"{'grid':<14}{'cells':>11}{'build s':>9}{'cpu s':>8}{'peak MiB':>10}"
+        f"{'obst.':>9}{'cyl s':>8}{'cyl':>6}"
     )
     paper_cylinders = None
     for name, res in resolutions.items():
