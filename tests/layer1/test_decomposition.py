@@ -269,3 +269,10 @@ def test_builtin_scenarios_rings_free_start_and_open_route(name, edges):
     assert not ds.obstacle.values[i, j]
     assert open_route(m)
     assert not any(m.blocked[m.ring_of == r].all() for r in range(m.n_rings))
+
+
+def test_build_map_rejects_missing_values_inside_the_airspace():
+    ds = planted(50.0, 2.0, lambda rho, deg: np.zeros(rho.shape, bool))
+    ds["visibility"][10, 20] = np.nan
+    with pytest.raises(InputError, match=r"environment\.visibility"):
+        build_map(ds, scenario_for(ds, sectors=[4], min_ring_km=10, max_ring_km=50))

@@ -184,6 +184,11 @@ def subregion_statistics(sums: np.ndarray) -> dict[str, np.ndarray]:
             f"{int(np.sum(cells == 0))} sub-regions hold no raster cell; use a finer raster "
             "or fewer sectors",
         )
+    for name in ("elevation", "visibility", "wind"):
+        if not np.all(np.isfinite(s[name])):
+            raise InputError(
+                f"environment.{name}", "has missing (NaN) or infinite cells inside the airspace"
+            )
 
     def per_free(v: np.ndarray) -> np.ndarray:
         return np.divide(v, free, out=np.zeros_like(v), where=free > 0)
