@@ -112,3 +112,81 @@ def test_ga_sbx():
 def test_ga_polynomial_mutation(u, delta):
     out = polynomial_mutation(np.array([[1.0]]), np.array([[u]]), 1.0, np.array([10.0]))
     np.testing.assert_allclose(out, [[1.0 + 10 * delta]], atol=1e-12)
+
+
+def reference_ssa(func, lower, upper, n, t_max, rng):
+    """The reference SSA (PD = 20 %, SD = 10 %, ST = 0.8), one sparrow at a time, drawing the
+    same numbers in the same order as the vectorised loop. The history is the best value ever
+    evaluated, as ``minimize`` reports it: a vigilant sparrow's first move of an iteration is
+    evaluated, then overwritten (as in the reference), and can be the best point seen."""
+    d = lower.size
+    n_prod, n_watch = round(0.2 * n), round(0.1 * n)
+    seen = [np.inf, None]
+
+    def f(point):
+        value = func(point[None])[0]
+        if value < seen[0]:
+            seen[:] = value, point.copy()
+        return value
+
+    x = lower + rng.random((n, d)) * (upper - lower)
+    fit = np.array([f(row) for row in x])
+    p_fit, p_x = fit.copy(), x.copy()
+    f_min, best_x = fit.min(), x[fit.argmin()].copy()
+    history = []
+    for _ in range(t_max):
+        order = np.argsort(p_fit, kind="stable")
+        worst, f_max = x[p_fit.argmax()].copy(), p_fit.max()
+        safe = rng.random() < 0.8
+        draws = 1.0 - rng.random(n_prod) if safe else rng.standard_normal(n_prod)
+        for i in range(n_prod):
+            j = order[i]
+            if safe:
+                x[j] = p_x[j] * np.exp(-(i + 1) / (draws[i] * t_max))
+            else:
+                x[j] = p_x[j] + draws[i] * np.ones(d)
+            x[j] = np.clip(x[j], lower, upper)
+            fit[j] = f(x[j])
+        best_xx = x[fit.argmin()].copy()
+        ranks = np.arange(n_prod + 1, n + 1)
+        n_fed = int(np.sum(ranks <= n / 2))
+        signs = rng.choice([-1.0, 1.0], (n_fed, d))
+        q = rng.standard_normal(n - n_prod - n_fed)
+        for i in range(n_prod, n):
+            j = order[i]
+            if i + 1 > n / 2:
+                x[j] = q[i - n_prod - n_fed] * np.exp((worst - p_x[j]) / (i + 1) ** 2)
+            else:
+                a = signs[i - n_prod]
+                x[j] = best_xx + (np.abs(p_x[j] - best_xx) @ (a / d)) * np.ones(d)
+            x[j] = np.clip(x[j], lower, upper)
+        fit[order[n_prod:]] = [f(x[j]) for j in order[n_prod:]]
+        vigilant = rng.permutation(n)[:n_watch]
+        beta, k = rng.standard_normal((n_watch, d)), 2.0 * rng.random(n_watch) - 1.0
+        for m, j in enumerate(vigilant):
+            if p_fit[j] > f_min:
+                x[j] = best_x + beta[m] * np.abs(p_x[j] - best_x)
+            else:
+                x[j] = p_x[j] + k[m] * np.abs(p_x[j] - worst) / (p_fit[j] - f_max + 1e-50)
+            x[j] = np.clip(x[j], lower, upper)
+            fit[j] = f(x[j])
+        for i in range(n):
+            if fit[i] < p_fit[i]:
+                p_fit[i], p_x[i] = fit[i], x[i].copy()
+            if p_fit[i] < f_min:
+                f_min, best_x = p_fit[i], p_x[i].copy()
+        assert seen[0] <= f_min
+        history.append(seen[0])
+    return seen[1], np.array(history)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_vectorised_ssa_equals_per_sparrow_reference(seed):
+    from vastpath.optim import Problem, minimize
+    from vastpath.optim.functions import rosenbrock
+
+    lower, upper = np.full(5, -5.0), np.full(5, 10.0)
+    best_x, history = reference_ssa(rosenbrock, lower, upper, 20, 30, np.random.default_rng(seed))
+    res = minimize(Problem(rosenbrock, lower, upper), "ssa", pop_size=20, max_iter=30, rng=seed)
+    np.testing.assert_allclose(res.history, history, rtol=1e-12)
+    np.testing.assert_allclose(res.x, best_x, rtol=1e-12)
