@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import sqlite3
 import subprocess
 import sys
@@ -151,6 +153,18 @@ def test_duplicate_runs_are_refused(tmp_path):
         run_experiment(twice, exp.settings(), tmp_path, SerialExecutor(), progress=False)
 
 
+def workers_end(group: int, within: float) -> bool:
+    """Whether every process of ``group`` is gone within ``within`` seconds."""
+    deadline = time.monotonic() + within
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(group, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
 def test_killed_runner_resumes_without_losing_or_recomputing_runs(tmp_path):
     runs, total = 30, 60
     out, log1, log2 = tmp_path / "out", tmp_path / "log1", tmp_path / "log2"
@@ -176,8 +190,12 @@ def test_killed_runner_resumes_without_losing_or_recomputing_runs(tmp_path):
                 except sqlite3.OperationalError:  # schema not created yet
                     rows = 0
         assert proc.poll() is None, "the runner finished before it could be killed"
-        os.killpg(proc.pid, 9)
+        proc.kill()  # the runner only: its workers must notice and end on their own
+        proc.wait()
+        assert workers_end(proc.pid, within=10), "worker processes outlived the killed runner"
     finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
     exp = toy(log=str(log2))
     s = exp.settings(runs=runs)

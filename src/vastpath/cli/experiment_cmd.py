@@ -1,5 +1,6 @@
 """``vastpath experiment``: run a paper table or figure, resumably, and list the experiments."""
 
+import signal
 from pathlib import Path
 from typing import Annotated
 
@@ -15,6 +16,10 @@ def _int(field: str, text: str) -> int:
         return int(text)
     except ValueError:
         raise InputError(field, f"must be an integer, got {text!r}") from None
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
 
 
 @app.command("experiment")
@@ -65,5 +70,6 @@ def experiment(
     if executor is None:
         executor = "dask" if scheduler else "process"
     pool = make_executor(executor, scheduler)
+    signal.signal(signal.SIGTERM, _interrupt)  # stop workers cleanly, as on Ctrl-C
     for path in run_experiment(chosen, settings, out, pool):
         typer.echo(path)

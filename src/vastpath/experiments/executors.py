@@ -8,10 +8,13 @@ tasks; the results do not depend on the executor.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import logging
 import multiprocessing
 import os
+import threading
 from collections.abc import Callable, Iterator, Sequence
+from multiprocessing.connection import Connection
 from types import TracebackType
 from typing import Any, Protocol
 
@@ -64,22 +67,42 @@ class ProcessExecutor:
     def __init__(self, workers: int | None = None) -> None:
         self.workers = workers or os.cpu_count() or 1
         self._pool: cf.ProcessPoolExecutor | None = None
+        self._lifeline: Connection | None = None
 
     def __enter__(self) -> ProcessExecutor:
         context = multiprocessing.get_context("forkserver")
         context.set_forkserver_preload(["vastpath.experiments"])
-        self._pool = cf.ProcessPoolExecutor(self.workers, mp_context=context)
+        lifeline, self._lifeline = context.Pipe(duplex=False)
+        self._pool = cf.ProcessPoolExecutor(
+            self.workers, mp_context=context, initializer=_exit_with, initargs=(lifeline,)
+        )
         return self
 
     def __exit__(self, exc_type: type[BaseException] | None, *exc: object) -> None:
-        assert self._pool is not None
+        assert self._pool is not None and self._lifeline is not None
         self._pool.shutdown(wait=True, cancel_futures=exc_type is not None)
+        self._lifeline.close()
 
     def map_unordered(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> Iterator[Any]:
         assert self._pool is not None, "use the executor as a context manager"
         futures = [self._pool.submit(fn, item) for item in items]
         for future in cf.as_completed(futures):
             yield future.result()
+
+
+def _exit_with(lifeline: Connection) -> None:
+    """Worker initialiser: end this worker once the runner is gone, even if it was killed.
+
+    Only the runner holds the pipe's write end, and a dead process's pipes close at once, so
+    the read below returns (EOF) exactly when the runner stops.
+    """
+
+    def watch() -> None:
+        with contextlib.suppress(EOFError, OSError):
+            lifeline.recv_bytes()
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
 
 
 class DaskExecutor:
