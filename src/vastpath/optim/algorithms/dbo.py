@@ -40,7 +40,7 @@ from vastpath.optim.algorithms.amdbo import (
 ROLL, BREED, FORAGE, STEAL = range(4)
 
 
-def _round_half_up(v: float) -> int:
+def round_half_up(v: float) -> int:
     """MATLAB's ``round`` for positive numbers (Python's rounds half to even)."""
     return int(np.floor(v + 0.5))
 
@@ -48,7 +48,7 @@ def _round_half_up(v: float) -> int:
 def group_sizes(n: int) -> tuple[int, int, int, int]:
     """Beetles per behaviour in the reference: ``round(0.2 n)`` roll, breeding up to index
     ``round(0.4 n)``, foraging up to ``round(0.63 n)``, the rest steal (6/6/7/11 at n = 30)."""
-    ends = [_round_half_up(n * share) for share in (0.2, 0.4, 0.63)]
+    ends = [round_half_up(n * share) for share in (0.2, 0.4, 0.63)]
     return ends[0], ends[1] - ends[0], ends[2] - ends[1], n - ends[2]
 
 

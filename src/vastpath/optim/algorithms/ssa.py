@@ -12,7 +12,7 @@ of 100).
 import numpy as np
 
 from vastpath.optim.algorithm import Run, Steps, register
-from vastpath.optim.algorithms.dbo import _round_half_up
+from vastpath.optim.algorithms.dbo import round_half_up
 
 
 def produce_safe(x: np.ndarray, rank: np.ndarray, r: np.ndarray, t_max: int) -> np.ndarray:
@@ -63,7 +63,7 @@ def run_ssa(run: Run, *, st: float, pd: float, sd: float) -> Steps:
     vigilant), ``pop_size + round(sd pop_size)`` evaluations per iteration."""
     problem, evaluate, rng = run.problem, run.evaluate, run.rng
     n, d, t_max = run.pop_size, problem.dim, run.n_iter
-    n_prod, n_watch = _round_half_up(pd * n), _round_half_up(sd * n)
+    n_prod, n_watch = round_half_up(pd * n), round_half_up(sd * n)
     x = run.initial_population()
     fit = evaluate(x)
     p_x, p_fit = x.copy(), fit.copy()
@@ -121,7 +121,7 @@ def run_ssa(run: Run, *, st: float, pd: float, sd: float) -> Steps:
 
 
 def _evals_per_iter(pop_size: int, *, sd: float, **_: float) -> int:
-    return pop_size + _round_half_up(sd * pop_size)
+    return pop_size + round_half_up(sd * pop_size)
 
 
 register("ssa", run_ssa, _evals_per_iter, st=0.8, pd=0.2, sd=0.1)
