@@ -84,8 +84,9 @@ def run_ssa(run: Run, *, st: float, pd: float, sd: float) -> Steps:
         fit[prod] = evaluate(x[prod])
 
         local_best = x[fit.argmin()].copy()
+        scroungers = order[n_prod:]  # the fed first, then the hungry (rank > n / 2)
         hungry = ranks[n_prod:] > n / 2
-        fed, starving = order[n_prod:][~hungry], order[n_prod:][hungry]
+        fed, starving = scroungers[~hungry], scroungers[hungry]
         moved = np.concatenate(
             [
                 follow(p_x[fed], local_best, rng.choice([-1.0, 1.0], (fed.size, d))),
@@ -94,7 +95,6 @@ def run_ssa(run: Run, *, st: float, pd: float, sd: float) -> Steps:
                 ),
             ]
         )
-        scroungers = np.concatenate([fed, starving])
         x[scroungers] = problem.clip(moved)
         fit[scroungers] = evaluate(x[scroungers])
 
