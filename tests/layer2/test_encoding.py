@@ -47,9 +47,10 @@ def test_corridor_decoding_lands_inside_the_corridor(seed, per_region, n, data):
     rho = np.hypot(wp[..., 0], wp[..., 1])
     phi = np.mod(np.arctan2(wp[..., 1], wp[..., 0]), 2 * np.pi)
     assert np.all(rho >= b[:, 0] - EPS) and np.all(rho <= b[:, 1] + EPS)
-    # the sector [phi0, phi1] may end at 2 pi, where arctan2 wraps to 0
+    # the sector [phi0, phi1] may end at 2 pi, where arctan2 wraps to 0; a waypoint on the
+    # target itself (innermost ring, radial fraction 1) has no angle
     dphi = np.mod(phi - b[:, 2] + EPS, 2 * np.pi)
-    assert np.all(dphi <= b[:, 3] - b[:, 2] + 2 * EPS)
+    assert np.all((dphi <= b[:, 3] - b[:, 2] + 2 * EPS) | (rho < EPS))
     # inward order: never farther out than the waypoint before, never behind the start
     assert np.all(np.diff(rho, axis=1) <= EPS)
     assert np.all(rho <= pm.start_distance_km + EPS)
