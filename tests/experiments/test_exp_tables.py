@@ -194,3 +194,5 @@ def test_evaluation_budget_is_equal_and_never_exceeded(tmp_path):
     assert all(r["nfev"] <= POP_SIZE * 12 for r in records.values())
     nit = {re.search("algorithm=(\\w+)", k)[1]: r["nit"] for k, r in records.items()}
     assert nit["dbo1"] > nit["dbo2"]  # reverse learning pays for its extra evaluations
+    assert "360 function evaluations per run" in (tmp_path / "table5_evals.md").read_text()
+    assert not (tmp_path / "table5.md").exists()  # the iteration-budget table keeps its name

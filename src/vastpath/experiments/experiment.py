@@ -52,6 +52,12 @@ class Settings:
         if not isinstance(self.seed, int) or self.seed < 0:
             raise InputError("seed", f"must be a non-negative integer, got {self.seed!r}")
 
+    @property
+    def budget_suffix(self) -> str:
+        """Output-name suffix, so both budgets' tables can share a folder: ``""`` under the
+        paper's iteration budget, ``"_evals"`` under the evaluation budget."""
+        return "" if self.budget == "iterations" else "_evals"
+
     def identity(self) -> str:
         """JSON of what a record depends on besides its run: these settings (``runs`` only says
         how many there are) and the vastpath version. Stored runs do not follow unreleased

@@ -53,7 +53,7 @@ def runs(settings: Settings) -> list[OptimRun]:
 def summarize(
     settings: Settings, results: Sequence[tuple[OptimRun, Record]], out: Path
 ) -> list[Path]:
-    """Draw ``fig10.png``."""
+    """Draw ``fig10.png`` (``fig10_evals.png`` under the evaluation budget)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -84,7 +84,7 @@ def summarize(
         f"Mean best-so-far over {settings.runs} runs: population {POP_SIZE}, {budget} per run, "
         f"base seed {settings.seed}"
     )
-    path = out / "fig10.png"
+    path = out / f"fig10{settings.budget_suffix}.png"
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=120, format="png")
     plt.close(fig)

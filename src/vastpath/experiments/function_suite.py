@@ -220,7 +220,8 @@ def comparison_experiment(
     algorithms: Sequence[str],
     paper: Mapping[str, Mapping[str, tuple[str, str, str]]],
 ) -> Experiment:
-    """A table like Table 4 or 5: ``<name>.csv`` and ``<name>.md`` from the shared runs."""
+    """A table like Table 4 or 5: ``<name>.csv`` and ``<name>.md`` from the shared runs
+    (``<name>_evals.*`` under the evaluation budget)."""
 
     def runs(settings: Settings) -> list[OptimRun]:
         return optim_runs(functions, algorithms, settings)
@@ -230,8 +231,10 @@ def comparison_experiment(
     ) -> list[Path]:
         rows = comparison_rows(results, functions, algorithms, paper)
         return [
-            write_text(out / f"{name}.csv", rows_csv(rows)),
-            write_text(out / f"{name}.md", rows_markdown(title, rows, settings)),
+            write_text(out / f"{name}{settings.budget_suffix}.csv", rows_csv(rows)),
+            write_text(
+                out / f"{name}{settings.budget_suffix}.md", rows_markdown(title, rows, settings)
+            ),
         ]
 
     return Experiment(
