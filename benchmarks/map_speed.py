@@ -11,6 +11,7 @@ largest traced allocation during ``build_map`` beyond the input Dataset (``trace
 from __future__ import annotations
 
 import argparse
+import resource
 import subprocess
 import sys
 import tempfile
@@ -71,19 +72,24 @@ def time_build_map(cells: float, repeat: int) -> tuple[float, float, float, int]
     return wall, cpu, peak, ds.sizes["x"] * ds.sizes["y"]
 
 
-def time_cli(repeat: int) -> float:
-    """Best wall time (s) of ``vastpath map`` on the default scenario, imports included."""
-    best = np.inf
+def time_cli(repeat: int) -> tuple[float, float]:
+    """Best wall and CPU time (s, user + sys of the child) of ``vastpath map`` on the default
+    scenario, imports included."""
+    wall = cpu = np.inf
     with tempfile.TemporaryDirectory() as out:
         for _ in range(repeat):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
             t0 = time.perf_counter()
             subprocess.run(
                 [sys.executable, "-m", "vastpath", "map", "--out", out],
                 check=True,
                 capture_output=True,
             )
-            best = min(best, time.perf_counter() - t0)
-    return best
+            wall = min(wall, time.perf_counter() - t0)
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            used = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+            cpu = min(cpu, used)
+    return wall, cpu
 
 
 def main() -> None:
@@ -93,7 +99,8 @@ def main() -> None:
     parser.add_argument("--no-cli", action="store_true")
     args = parser.parse_args()
     if not args.no_cli:
-        print(f"vastpath map (paper, default): {time_cli(args.repeat):.2f} s wall (target < 5 s)")
+        wall, cpu = time_cli(args.repeat)
+        print(f"vastpath map (paper, default): {wall:.2f} s wall, {cpu:.2f} s CPU (target < 5 s)")
     rows = [time_build_map(c, args.repeat) for c in args.cells]
     print(f"{'cells':>12} {'wall s':>8} {'CPU s':>8} {'peak MB':>8} {'CPU s per 1e6':>14}")
     for wall, cpu, mb, n in rows:
