@@ -6,7 +6,8 @@ Part 1 builds the built-in ``paper`` scenario at its own resolution (1.5 km, 934
 and at resolutions that give about 1e6 and 1e7 cells over the same 1400 km square; for each it
 prints the best-of-N wall and CPU time of ``build_environment``, the wall time of
 ``cylinders_from_mask``, the peak traced memory of one build (tracemalloc, numpy allocations
-included), the obstacle cells and the cylinder count. Part 2 times ``segment_clearance_km``
+included), the growth of the peak RSS over one build in a fresh process, the obstacle cells
+and the cylinder count. Part 2 times ``segment_clearance_km``
 for a layer-2 sized batch (30 candidates x 24 segments x the paper scene's cylinders).
 """
 
@@ -14,6 +15,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import subprocess
+import sys
 import time
 import tracemalloc
 
@@ -39,12 +42,41 @@ def best_time(fn, repeats: int) -> tuple[float, float, object]:
 
 
 def peak_mib(fn) -> float:
-    """Peak traced memory (MiB) of one call."""
+    """Peak traced memory (MiB) of one call (Python and numpy allocations)."""
     tracemalloc.start()
     fn()
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     return peak / 2**20
+
+
+RSS_PROBE = """
+import sys
+from vastpath.env.build import build_environment
+from vastpath.scenario import builtin
+
+def high_water_kib():  # VmHWM is this process's own; ru_maxrss carries the parent's over exec
+    with open("/proc/self/status") as f:
+        return next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
+
+s = builtin("paper")
+s.environment.resolution_km = float(sys.argv[1])
+base = high_water_kib()
+build_environment(s)
+print((high_water_kib() - base) / 1024)
+"""
+
+
+def peak_rss_mib(resolution_km: float) -> float:
+    """Growth of the peak resident set (MiB, Linux VmHWM) over a build in a fresh process: it
+    also sees memory that tracemalloc misses (the FFT library's own buffers)."""
+    out = subprocess.run(
+        [sys.executable, "-c", RSS_PROBE, str(resolution_km)],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return float(out.stdout)
 
 
 def main() -> None:
@@ -58,20 +90,22 @@ def main() -> None:
     if args.no_large:
         resolutions.pop("1e7 cells")
     print(
-        f"{'grid':<14}{'cells':>11}{'build s':>9}{'cpu s':>8}{'peak MiB':>10}"
-        f"{'obst.':>9}{'cyl s':>8}{'cyl':>6}"
+        f"{'grid':<14}{'cells':>11}{'build s':>9}{'cpu s':>8}{'traced MiB':>11}"
+        f"{'rss MiB':>9}{'obst.':>9}{'cyl s':>8}{'cyl':>6}"
     )
     paper_cylinders = None
     for name, res in resolutions.items():
         scenario.environment.resolution_km = res
         build_s, build_cpu, ds = best_time(lambda: build_environment(scenario), args.repeats)
         peak = peak_mib(lambda: build_environment(scenario))
+        rss = peak_rss_mib(res)
         cyl_s, _, cyl = best_time(lambda ds=ds: cylinders_from_mask(ds), args.repeats)
         paper_cylinders = cyl if paper_cylinders is None else paper_cylinders
         cells = ds["obstacle"].size
         obstacles = int(ds["obstacle"].values.sum())
         print(
-            f"{name:<14}{cells:>11,}{build_s:>9.3f}{build_cpu:>8.3f}{peak:>10.0f}{obstacles:>9,}"
+            f"{name:<14}{cells:>11,}{build_s:>9.3f}{build_cpu:>8.3f}{peak:>11.0f}"
+            f"{rss:>9.0f}{obstacles:>9,}"
             f"{cyl_s:>8.3f}{len(cyl):>6}"
         )
         del ds
