@@ -29,18 +29,25 @@ def random_corridor(seed: int) -> tuple[ProbabilityMap, Corridor]:
     return pm, Corridor.from_sequence(pm, np.asarray(seq))
 
 
+def unit_population(seed: int, n: int, dim: int) -> np.ndarray:
+    """Uniform points of [0, 1]^dim with about a third of the entries pinned to 0 or 1."""
+    rng = np.random.default_rng(seed)
+    X = rng.random((n, dim))
+    pick = rng.integers(0, 6, size=X.shape)
+    return np.where(pick == 0, 0.0, np.where(pick == 1, 1.0, X))
+
+
 @settings(max_examples=40, deadline=None)
 @given(
     seed=st.integers(0, 10_000),
     per_region=st.integers(1, 4),
     n=st.integers(1, 6),
-    data=st.data(),
+    x_seed=st.integers(0, 2**32 - 1),
 )
-def test_corridor_decoding_lands_inside_the_corridor(seed, per_region, n, data):
+def test_corridor_decoding_lands_inside_the_corridor(seed, per_region, n, x_seed):
     pm, corridor = random_corridor(seed)
     enc = CorridorEncoding(corridor, per_region, hilly, BAND)
-    values = data.draw(st.lists(st.floats(0.0, 1.0), min_size=n * enc.dim, max_size=n * enc.dim))
-    wp = enc.decode(np.asarray(values).reshape(n, enc.dim))
+    wp = enc.decode(unit_population(x_seed, n, enc.dim))
     assert wp.shape == (n, len(corridor) * per_region, 3)
 
     b = np.repeat(corridor.bounds, per_region, axis=0)
@@ -72,11 +79,11 @@ def test_corridor_decoding_of_the_unit_corners():
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.lists(st.floats(0.0, 1.0), min_size=3 * 5 * 4, max_size=3 * 5 * 4))
-def test_direct_decoding_stays_in_the_box_in_axis_order(values):
+@given(st.integers(0, 2**32 - 1))
+def test_direct_decoding_stays_in_the_box_in_axis_order(x_seed):
     start, target = np.array([-674.0, 156.0]), np.zeros(2)
     enc = DirectEncoding(5, 700.0, start, target, hilly, BAND)
-    wp = enc.decode(np.asarray(values).reshape(4, enc.dim))
+    wp = enc.decode(unit_population(x_seed, 4, enc.dim))
     assert np.all(np.abs(wp[..., :2]) <= 700.0 + EPS)
     progress = (wp[..., :2] - start) @ (target - start)
     assert np.all(np.diff(progress, axis=1) >= -EPS)
