@@ -8,6 +8,7 @@ optimiser budget, but waypoints anywhere in the airspace.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable
@@ -266,7 +267,7 @@ def plan(
     result = _minimize(problem, optimiser, scenario, gen_l2, max_evals, progress)
     searched = problem.routes(result.x[None])[0]
     route = follow_terrain(searched, limits)
-    final = Limits(**{**limits.__dict__, "cylinders": cylinders})
+    final = dataclasses.replace(limits, cylinders=cylinders)  # checks see every cylinder
     final_terms = PathCost(start, target, final, weights).terms(route[None])
     terms = {k: float(v[0]) for k, v in final_terms.items()}
     violations = check_route(route, final)
