@@ -17,7 +17,7 @@ from vastpath.layer1.planners.aco import evaporate_and_deposit
 from vastpath.layer1.planners.ants import pool, walk_ants
 from vastpath.layer1.planners.dstar_lite import edge_costs
 from vastpath.layer1.planners.ga import decode
-from vastpath.layer1.planners.iaco import deposit, feedback_update
+from vastpath.layer1.planners.iaco import PD_FLOOR, deposit, distance_term, feedback_update
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.scenario import HeadingPlanner
 
@@ -211,6 +211,13 @@ def test_dead_end_ants_stop_and_are_flagged():
     assert np.all(walk.paths[dead, 1] == first[0]) and np.all(walk.paths[dead, 2:] == -1)
     assert np.all(walk.last[dead] == first[0])
     assert np.all(walk.paths[~dead] >= 0) and not blocked[walk.paths[~dead]].any()
+
+
+def test_distance_term_by_hand():
+    np.testing.assert_allclose(
+        distance_term(np.array([0.0, 350.0, 700.0, 800.0]), 700.0, 1.0),
+        [700 / 701, 350 / 701, PD_FLOOR, PD_FLOOR],
+    )
 
 
 def test_iaco_feedback_by_hand():
