@@ -113,3 +113,15 @@ def test_polar_grid_repeats_each_sector_over_its_columns():
     # column c at angle theta[c] lies in sector floor(c * n / 256) of a ring with n sectors
     assert grid[0].tolist() == [0.0] * 128 + [0.1] * 128
     assert grid[1].tolist() == [0.2] * 64 + [0.3] * 64 + [0.4] * 64 + [0.5] * 64
+
+
+def test_map_rejects_an_out_path_that_is_a_file(tmp_path, monkeypatch, capsys):
+    from vastpath.cli import main
+
+    target = tmp_path / "taken"
+    target.write_text("")
+    monkeypatch.setattr(sys, "argv", ["vastpath", "map", "m1", "--out", str(target)])
+    with pytest.raises(SystemExit) as exit_info:
+        main()
+    assert exit_info.value.code == 2
+    assert capsys.readouterr().err.strip().startswith("error: --out:")

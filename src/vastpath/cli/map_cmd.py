@@ -15,6 +15,7 @@ from rich.table import Table
 
 from vastpath import scenario as sc
 from vastpath.cli import app, console
+from vastpath.errors import InputError
 from vastpath.layer1.probmap import ProbabilityMap
 
 T = TypeVar("T")
@@ -46,6 +47,8 @@ def map_command(
     from vastpath.viz.maps import plot_probability, plot_subregions
 
     s = sc.resolve(scenario)
+    if out.exists() and not out.is_dir():
+        raise InputError("--out", f"{out} exists and is not a folder")
     timings: dict[str, float] = {}
     with Progress(
         SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=console
