@@ -28,7 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-from vastpath.optim import FUNCTIONS, minimize
+from vastpath.optim import FUNCTIONS, Problem, minimize
+from vastpath.optim.functions import sphere
 
 HERE = Path(__file__).resolve().parent
 PEER_VENV = HERE / ".venv-peers"
@@ -64,9 +65,9 @@ def time_peers(runs: int) -> dict[str, np.ndarray]:
     return {name: np.median(times, axis=0) for name, times in json.loads(out).items()}
 
 
-def time_ours(method: str, runs: int) -> np.ndarray:
-    """Median (wall, CPU) seconds of one run of ours."""
-    problem = FUNCTIONS.get("F1")
+def time_ours(method: str, runs: int, problem: Problem | None = None) -> np.ndarray:
+    """Median (wall, CPU) seconds of one run of ours (on F1 unless ``problem`` is given)."""
+    problem = problem or FUNCTIONS.get("F1")
     minimize(problem, method, pop_size=POP, max_iter=ITERS, rng=0)  # warm-up
     times = []
     for seed in range(runs):
@@ -111,6 +112,12 @@ def main() -> None:
             vs_dbo = f"{wall / dbo[0]:.0f}x/{cpu / dbo[1]:.0f}x"
             print(f"{name:<12}{wall * 1e3:>9.0f}{cpu * 1e3:>9.0f}{same:>14}{vs_dbo:>14}")
         print("(speed-ups wall/CPU, against the slower of our two medians)")
+    print("\nDBO on the sphere by dimension (pop 30, 500 iterations): the d = 1 time is the")
+    print("fixed per-call overhead of the loop")
+    for d in (1, 30, 100):
+        box = Problem(sphere, np.full(d, -100.0), np.full(d, 100.0))
+        wall, cpu = time_ours("dbo", args.runs, box) * 1e3
+        print(f"  d = {d:<4} wall {wall:6.1f} ms   CPU {cpu:6.1f} ms")
     if args.profile:
         print("\ncProfile of one DBO run (tottime):")
         print(profile_dbo())
