@@ -28,7 +28,7 @@ MODES = np.array([[1.0, 1.0], [1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
 
 
 def best_sequence(objective: HeadingObjective, viable: np.ndarray) -> tuple[np.ndarray, int]:
-    """The sequence of maximum J and the number of DP relaxations.
+    """The sequence of maximum J and the number of DP relaxations (summed over the modes).
 
     Layer ``i`` holds the states (previous, current) of the moves into the ``i``-th
     sub-region of the sequence; the start point and the target are two extra vertices.
