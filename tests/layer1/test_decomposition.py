@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from vastpath.env.build import build_environment
 from vastpath.errors import InputError
 from vastpath.layer1.decomposition import (
+    SUMS,
     band_boundaries,
     build_map,
     merge_boundaries,
@@ -19,7 +20,7 @@ from vastpath.layer1.decomposition import (
     subregion_sums,
 )
 from vastpath.layer1.graph import successor_table
-from vastpath.layer1.probability import grade
+from vastpath.layer1.probability import grade, selection_probability
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.scenario import Probability, builtin
 
@@ -276,3 +277,28 @@ def test_build_map_rejects_missing_values_inside_the_airspace():
     ds["visibility"][10, 20] = np.nan
     with pytest.raises(InputError, match=r"environment\.visibility"):
         build_map(ds, scenario_for(ds, sectors=[4], min_ring_km=10, max_ring_km=50))
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    st.integers(0, 2**32 - 1),
+    st.floats(0.0, 0.9),
+    st.integers(40, 800),
+    st.sampled_from(["crisp", "fuzzy"]),
+)
+def test_statistics_invariants_on_random_rasters(seed, obstacle_share, block_cells, grading):
+    rng = np.random.default_rng(seed)
+    ds = planted(20.0, 1.0, lambda rho, deg: rng.random(rho.shape) < obstacle_share, seed=seed)
+    edges, sectors = np.array([0.0, 8.0, 20.0]), np.array([4, 8])
+    settings_ = Probability(grading=grading)
+    sums = sum(subregion_sums(b, edges, sectors, settings_) for b in row_blocks(ds, block_cells))
+    np.testing.assert_allclose(sums, subregion_sums(ds, edges, sectors, settings_))
+    X, Y = np.meshgrid(ds.x.values, ds.y.values)
+    assert sums[SUMS.index("cells")].sum() == np.sum(np.hypot(X, Y) <= 20.0)
+    stats = subregion_statistics(sums)
+    P = selection_probability(stats["free_fraction"], stats["Pe"], stats["Pv"], stats["Pw"])
+    assert np.all((stats["free_fraction"] >= 0) & (stats["free_fraction"] <= 1))
+    for key in ("Pe", "Pv", "Pw"):
+        g = stats[key]
+        assert np.all((g == 0) | ((g >= 0.2 - 1e-12) & (g <= 0.8 + 1e-12)))
+    assert np.all((P >= 0) & (P <= 0.8 * stats["free_fraction"] + 1e-12))
