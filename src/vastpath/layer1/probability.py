@@ -3,9 +3,10 @@
 Table 1 splits each factor into four classes by three edges. Crisp grading (the default) gives
 a cell its class's grade. The outer classes are strict ("< 600 m", "> 4800 m"), so a value on an
 outer edge belongs to the inner class beside it; a value on the middle edge belongs to the class
-above it. Fuzzy grading interpolates linearly between class centres:
-the inner classes are centred between their edges, the two open-ended classes are "centred" on
-their finite edge, so fuzzy and crisp agree beyond the outer edges and at the inner centres.
+above it. Fuzzy grading gives each class a triangular membership centred on the class centre
+and weights the class grades by it, i.e. interpolates linearly between the centres. The inner
+classes are centred between their edges, the two open-ended classes on their finite edge, so
+fuzzy and crisp agree beyond the outer edges and at the inner centres.
 """
 
 from __future__ import annotations
