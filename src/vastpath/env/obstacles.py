@@ -157,16 +157,19 @@ def segment_clearance_km(p0: np.ndarray, p1: np.ndarray, cyl: Cylinders) -> np.n
     b = np.asarray(p1, dtype=float)[..., None, :]
     top = cyl.top_m
     below0, below1 = a[..., 2] <= top, b[..., 2] <= top
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        # only used where exactly one end is below the top, so the altitudes differ there
-        t_top = np.clip((top - a[..., 2]) / (b[..., 2] - a[..., 2]), 0.0, 1.0)
-    t0 = np.where(below0, 0.0, t_top)
-    t1 = np.where(below1, 1.0, t_top)
     ax, ay = a[..., 0] - cyl.xy_km[:, 0], a[..., 1] - cyl.xy_km[:, 1]
     ux, uy = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
     uu = ux * ux + uy * uy
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t_axis = np.where(uu > 0, -(ax * ux + ay * uy) / uu, 0.0)  # foot of the axis
-    t = np.clip(t_axis, t0, t1)
-    d = np.hypot(ax + t * ux, ay + t * uy) - cyl.radius_km
+    inv_uu = np.divide(1.0, uu, out=np.zeros_like(uu), where=uu > 0)
+    foot = -(ax * ux + ay * uy) * inv_uu  # parameter of the point nearest the axis
+    t = np.clip(foot, 0.0, 1.0)
+    cut = below0 != below1  # the top crosses the segment: clip to the part below it
+    if cut.any():
+        z0 = np.broadcast_to(a[..., 2], cut.shape)[cut]
+        z1 = np.broadcast_to(b[..., 2], cut.shape)[cut]
+        t_top = np.clip((np.broadcast_to(top, cut.shape)[cut] - z0) / (z1 - z0), 0.0, 1.0)
+        t0 = np.where(below0[cut], 0.0, t_top)
+        t1 = np.where(below1[cut], 1.0, t_top)
+        t[cut] = np.clip(foot[cut], t0, t1)
+    d = np.sqrt((ax + t * ux) ** 2 + (ay + t * uy) ** 2) - cyl.radius_km
     return np.where(below0 | below1, d, np.inf)
