@@ -162,3 +162,14 @@ def test_bad_problem_input():
         Problem(sphere, 0.0, 1.0)
     with pytest.raises(InputError):
         minimize(lambda x: x[:, :1], "dbo", bounds=([-1, -1], [1, 1]), max_iter=1)
+
+
+@pytest.mark.filterwarnings("ignore:invalid value:RuntimeWarning")  # SSA: inf - inf, then clipped
+@pytest.mark.parametrize("method", METHODS)
+def test_infinite_everywhere_still_returns_an_evaluated_point(method):
+    rec = Recorder(lambda x: np.full(len(x), np.inf))
+    res = minimize(Problem(rec, -np.ones(3), np.ones(3)), method, pop_size=10, max_iter=20, rng=0)
+    pts = rec.points
+    assert res.f == np.inf and not np.isnan(pts).any()
+    assert np.all(pts >= -1) and np.all(pts <= 1)
+    assert any(np.array_equal(res.x, p) for p in pts)

@@ -55,8 +55,9 @@ class Problem:
         return self.lower, self.upper
 
     def clip(self, x: np.ndarray) -> np.ndarray:
-        """``x`` with every coordinate clipped into the box."""
-        return np.minimum(np.maximum(x, self.lower), self.upper)
+        """``x`` with every coordinate clipped into the box; a NaN coordinate (an update rule's
+        ``inf - inf`` when every value is infinite) goes to the lower bound."""
+        return np.fmin(np.fmax(x, self.lower), self.upper)
 
 
 def as_problem(problem_or_func: Problem | Objective, bounds: tuple | None) -> Problem:

@@ -39,7 +39,7 @@ class Evaluator:
         self.problem = problem
         self.max_evals = max_evals
         self.nfev = 0
-        self.best_x = np.full(problem.dim, np.nan)
+        self.best_x: np.ndarray | None = None
         self.best_f = np.inf
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
@@ -53,7 +53,7 @@ class Evaluator:
             raise InputError("func", f"must return shape ({n},) for {n} points, got {f.shape}")
         self.nfev += n
         i = f.argmin()
-        if f[i] < self.best_f:
+        if f[i] < self.best_f or self.best_x is None:
             self.best_f = float(f[i])
             self.best_x = x[i].copy()
         return f
