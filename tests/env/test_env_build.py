@@ -13,6 +13,7 @@ from vastpath.env.build import (
     read_environment,
     write_environment,
 )
+from vastpath.env.factors import cause_masks, factor_masks
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
 from vastpath.scenario import Airspace
@@ -134,3 +135,12 @@ def test_reading_a_non_environment_file_is_an_input_error(tmp_path):
     bad.write_text("not netcdf")
     with pytest.raises(InputError, match=r"bad\.nc: "):
         read_environment(bad)
+
+
+def test_cause_masks_partition_the_obstacle_factor(paper_env):
+    masks = cause_masks(paper_env)
+    stacked = np.stack(list(masks.values()))
+    assert np.array_equal(stacked.any(axis=0), paper_env["obstacle"].values)
+    assert stacked.sum(axis=0).max() == 1  # disjoint
+    both = factor_masks(paper_env)["elevation"] & factor_masks(paper_env)["wind"]
+    assert not masks["elevation"][both].any()  # weather wins

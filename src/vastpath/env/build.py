@@ -16,11 +16,21 @@ import numpy as np
 import xarray as xr
 
 from vastpath.atomic import atomic_path
-from vastpath.env.factors import FACTORS, factor_masks
+from vastpath.env.factors import FACTORS, factor_masks, obstacle_factor
 from vastpath.env.fields import synthetic_field
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
 from vastpath.scenario import Obstacles, Scenario, SyntheticField
+
+__all__ = [
+    "FRAME",
+    "build_environment",
+    "environment_dataset",
+    "factor_masks",
+    "grid_axis_km",
+    "read_environment",
+    "write_environment",
+]
 
 FRAME = "local km, target at origin, x east, y north"
 
@@ -100,10 +110,9 @@ def environment_dataset(
         },
         attrs=all_attrs,
     )
-    masks = factor_masks(ds)
     ds["obstacle"] = (
         ("y", "x"),
-        masks["elevation"] | masks["visibility"] | masks["wind"],
+        obstacle_factor(ds),
         {"long_name": "obstacle factor (Sec. 3.2.1)", "units": "1"},
     )
     return ds

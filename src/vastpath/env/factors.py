@@ -51,3 +51,24 @@ def factor_masks(ds: xr.Dataset) -> dict[str, np.ndarray]:
     return {
         name: f.breaks(ds[name].values, ds.attrs[f.threshold_attr]) for name, f in FACTORS.items()
     }
+
+
+def obstacle_factor(ds: xr.Dataset) -> np.ndarray:
+    """The obstacle factor of Sec. 3.2.1: a cell is an obstacle where any factor breaks its
+    threshold (elevation > th, visibility < th or wind > th)."""
+    masks = factor_masks(ds)
+    return masks["elevation"] | masks["visibility"] | masks["wind"]
+
+
+def cause_masks(ds: xr.Dataset) -> dict[str, np.ndarray]:
+    """Disjoint masks that split the obstacle factor by cause, weather first (visibility, then
+    wind, then terrain): a cell that is both terrain and weather obstacle counts as weather,
+    whose obstacle fills the whole column."""
+    masks = factor_masks(ds)
+    visibility = masks["visibility"]
+    wind = masks["wind"] & ~visibility
+    return {
+        "elevation": masks["elevation"] & ~visibility & ~wind,
+        "visibility": visibility,
+        "wind": wind,
+    }

@@ -16,10 +16,10 @@ import numpy as np
 import xarray as xr
 from scipy import ndimage
 
-from vastpath.env.factors import factor_masks
+from vastpath.env.factors import FACTORS, cause_masks
 from vastpath.errors import InputError
 
-CAUSES = ("elevation", "visibility", "wind")
+CAUSES = tuple(FACTORS)
 """Cause of a cylinder: which threshold its cells break (weather causes fill the column)."""
 
 DEFAULT_MAX_RADIUS_KM = 8.0
@@ -73,15 +73,6 @@ class Cylinders:
 # --------------------------------------------------------------------------- mask -> cylinders
 
 
-def _cause_masks(ds: xr.Dataset) -> list[np.ndarray]:
-    """Disjoint masks of cells per cause; weather first, so a cell that is both terrain and
-    weather obstacle goes to the full-column (weather) cylinder."""
-    masks = factor_masks(ds)
-    visibility = masks["visibility"]
-    wind = masks["wind"] & ~visibility
-    return [masks["elevation"] & ~visibility & ~wind, visibility, wind]
-
-
 def cylinders_from_mask(ds: xr.Dataset, max_radius_km: float = DEFAULT_MAX_RADIUS_KM) -> Cylinders:
     """Cover every obstacle cell of ``ds`` (its full square) with vertical cylinders.
 
@@ -102,7 +93,7 @@ def cylinders_from_mask(ds: xr.Dataset, max_radius_km: float = DEFAULT_MAX_RADIU
     y = ds["y"].values
     elevation = ds["elevation"].values
     parts = []
-    for code, mask in enumerate(_cause_masks(ds)):
+    for cause, mask in cause_masks(ds).items():
         labels, _ = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
         iy, ix = np.nonzero(labels)
         if len(iy) == 0:
@@ -120,11 +111,11 @@ def cylinders_from_mask(ds: xr.Dataset, max_radius_km: float = DEFAULT_MAX_RADIU
             np.abs(x[ix] - cx[group]) + 0.5 * res, np.abs(y[iy] - cy[group]) + 0.5 * res
         )
         radius = np.maximum.reduceat(corner, start)
-        if CAUSES[code] == "elevation":
+        if cause == "elevation":
             top = np.maximum.reduceat(elevation[iy, ix].astype(float), start)
         else:
             top = np.full(len(start), np.inf)
-        parts.append((np.stack([cx, cy], axis=-1), radius, top, np.full(len(start), CAUSES[code])))
+        parts.append((np.stack([cx, cy], axis=-1), radius, top, np.full(len(start), cause)))
     if not parts:
         return Cylinders(np.zeros((0, 2)), np.zeros(0), np.zeros(0), np.zeros(0, dtype=str))
     xy, radius, top, cause = (np.concatenate(p) for p in zip(*parts, strict=True))

@@ -11,34 +11,36 @@ from matplotlib import colormaps
 from matplotlib.axes import Axes
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
 
 from vastpath.atomic import atomic_path
-from vastpath.env.factors import factor_masks
+from vastpath.env.factors import cause_masks
 from vastpath.env.obstacles import Cylinders
 
 CAUSE_COLOURS = ("#f4f4f0", "#8c5a2b", "#5b6f9e", "#c0392b")
 """Free, elevation, visibility and wind obstacle cells in panel (d)."""
+
+START_COLOUR, TARGET_COLOUR = "#2ecc71", "#f1c40f"
 
 LAND = ListedColormap(colormaps["terrain"](np.linspace(0.22, 1.0, 256)), name="land")
 """The 'terrain' colour map without its sea blues: every elevation here is land."""
 
 
 def obstacle_cause_grid(ds: xr.Dataset) -> np.ndarray:
-    """Per cell 0 = free, 1 = elevation, 2 = visibility, 3 = wind (weather drawn on top)."""
-    masks = factor_masks(ds)
+    """Per cell 0 = free, 1 = elevation, 2 = visibility, 3 = wind, by the cause the obstacle
+    cylinders use (:func:`vastpath.env.factors.cause_masks`)."""
     grid = np.zeros(ds["obstacle"].shape, dtype=np.int8)
-    grid[masks["elevation"]] = 1
-    grid[masks["visibility"]] = 2
-    grid[masks["wind"]] = 3
+    for code, mask in enumerate(cause_masks(ds).values(), start=1):
+        grid[mask] = code
     return grid
 
 
 def _decorate(ax: Axes, ds: xr.Dataset, title: str) -> None:
     radius = float(ds.attrs["radius_km"])
     ax.add_patch(Circle((0, 0), radius, fill=False, lw=1.0, ls="--", color="k"))
-    ax.plot(ds.attrs["start_x_km"], ds.attrs["start_y_km"], "^", ms=9, mfc="#2ecc71", mec="k")
-    ax.plot(0, 0, "*", ms=13, mfc="#f1c40f", mec="k")
+    ax.plot(ds.attrs["start_x_km"], ds.attrs["start_y_km"], "^", ms=9, mfc=START_COLOUR, mec="k")
+    ax.plot(0, 0, "*", ms=13, mfc=TARGET_COLOUR, mec="k")
     ax.set_title(title, fontsize=11, loc="left")
     ax.set_xlabel("x east of target (km)")
     ax.set_ylabel("y north of target (km)")
@@ -91,9 +93,19 @@ def plot_environment(
         Patch(color=CAUSE_COLOURS[1], label=f"elevation > {a['elevation_threshold_m']:g} m"),
         Patch(color=CAUSE_COLOURS[2], label=f"visibility < {a['visibility_threshold_km']:g} km"),
         Patch(color=CAUSE_COLOURS[3], label=f"wind > {a['wind_threshold_ms']:g} m/s"),
+        Line2D([], [], ls="", marker="^", ms=8, mfc=START_COLOUR, mec="k", label="start"),
+        Line2D([], [], ls="", marker="*", ms=11, mfc=TARGET_COLOUR, mec="k", label="target"),
+        Line2D([], [], ls="--", lw=1.0, color="k", label="airspace"),
     ]
     _decorate(ax, ds, "(d) Obstacle factor")
-    ax.legend(handles=legend, loc="lower left", fontsize=8, framealpha=0.9)
+    ny, nx = ds["obstacle"].shape
+    name = ds.attrs.get("scenario", "")
+    fig.suptitle(
+        f"Environment{f' of {name!r}' if name else ''}: {nx} x {ny} cells at "
+        f"{ds.attrs['resolution_km']:g} km, {int(ds['obstacle'].values.sum()):,} obstacle cells",
+        fontsize=12,
+    )
+    ax.legend(handles=legend, loc="lower right", fontsize=8, framealpha=0.9)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="png", dpi=110)
     return Path(path)
