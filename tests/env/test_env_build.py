@@ -130,11 +130,15 @@ def test_failed_write_leaves_the_old_file(paper_env, tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["env.nc"]
 
 
-def test_reading_a_non_environment_file_is_an_input_error(tmp_path):
+def test_reading_a_non_environment_file_is_an_input_error(paper_env, tmp_path):
     bad = tmp_path / "bad.nc"
     bad.write_text("not netcdf")
     with pytest.raises(InputError, match=r"bad\.nc: "):
         read_environment(bad)
+    other = tmp_path / "other.nc"
+    paper_env.drop_vars("obstacle").to_netcdf(other, engine="h5netcdf")
+    with pytest.raises(InputError, match=r"other\.nc: is not an environment file \(no obstacle\)"):
+        read_environment(other)
 
 
 def test_cause_masks_partition_the_obstacle_factor(paper_env):

@@ -106,9 +106,10 @@ def test_no_obstacles_gives_no_cylinders():
     assert segment_clearance_km(p, p, cyl).shape == (3, 0)
 
 
-def test_max_radius_below_half_a_cell_diagonal_is_an_input_error(paper_env):
+@pytest.mark.parametrize("bad", [3.0, 0.0, -1.0, np.inf, np.nan])
+def test_max_radius_below_half_a_cell_diagonal_is_an_input_error(paper_env, bad):
     with pytest.raises(InputError, match=r"^max_radius_km: "):
-        cylinders_from_mask(paper_env, max_radius_km=3.0)  # cells are 5 km
+        cylinders_from_mask(paper_env, max_radius_km=bad)  # cells are 5 km
 
 
 def test_paper_scene_cylinder_count_is_modest(paper_env):

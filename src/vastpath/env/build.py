@@ -158,6 +158,9 @@ def read_environment(path: str | os.PathLike[str]) -> xr.Dataset:
             ds = f.load()
     except (OSError, ValueError) as err:
         raise InputError(str(path), f"cannot be read as an environment ({err})") from None
+    missing = sorted({*FACTORS, "obstacle"} - set(ds.data_vars))
+    if missing:
+        raise InputError(str(path), f"is not an environment file (no {', '.join(missing)})")
     flags = ds["obstacle"]
     attrs = {k: v for k, v in flags.attrs.items() if k not in ("flag_values", "flag_meanings")}
     ds["obstacle"] = (flags.dims, flags.values != 0, attrs)

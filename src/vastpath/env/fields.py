@@ -12,7 +12,8 @@ A :class:`~vastpath.scenario.SyntheticField` becomes a grid in four steps, all w
    ``f <- (1 - w) f + w value`` with the weight ``w`` of :func:`feature_weight` (1 on the
    core, a smooth fall to 0 over a further ``width_km``), so later features win where
    features overlap;
-4. the result is clipped to ``[min, max]``.
+4. the result is clipped to ``[min, max]`` and to the factor's physical floor (visibility and
+   wind speed are never negative).
 
 The same spec on the same grid gives the same field bit for bit.
 """
@@ -194,9 +195,13 @@ def synthetic_field(
     limit = _free_limit(factor, threshold)
     field = soft_limit(field, spec.mean + KNEE_FRACTION * (limit - spec.mean), limit)
     field = plant_features(field, spec.features, x_km, y_km)
+    return np.clip(field, *_bounds(spec, factor), out=field)
+
+
+def _bounds(spec: SyntheticField, factor: Factor) -> tuple[float, float]:
+    """The clip range: ``[min, max]`` of the spec within the factor's physical floor."""
     lo = max(v for v in (spec.min, factor.floor, -np.inf) if v is not None)
-    hi = np.inf if spec.max is None else spec.max
-    return np.clip(field, lo, hi, out=field)
+    return lo, np.inf if spec.max is None else spec.max
 
 
 def _free_limit(factor: Factor, threshold: float) -> float:
@@ -224,8 +229,7 @@ def _check_spec(spec: SyntheticField, factor: Factor, threshold: float, name: st
             f"{bound} is not {side} the obstacle threshold {threshold}: every cell would be "
             "an obstacle",
         )
-    lo = max(v for v in (spec.min, factor.floor, -np.inf) if v is not None)
-    hi = np.inf if spec.max is None else spec.max
+    lo, hi = _bounds(spec, factor)
     if lo > hi:
         raise InputError(f"{name}.max", f"{hi} is below the lower bound {lo}")
     for i, feature in enumerate(spec.features):

@@ -27,7 +27,8 @@ DEFAULT_MAX_RADIUS_KM = 8.0
 
 @dataclass(frozen=True)
 class Cylinders:
-    """``m`` vertical cylinders: axis ``xy_km`` (m, 2), ``radius_km`` (m,), ``top_m`` (m,).
+    """``m`` vertical cylinders: axis ``xy_km`` (m, 2), ``radius_km`` (m,), ``top_m`` (m,);
+    obstacle k of Fig. 5 with centre O_k and radius R_k, plus the altitude it reaches.
 
     ``top_m`` is the altitude of the cylinder's top; ``+inf`` for weather (the whole column).
     ``cause`` (m,) names the broken threshold, one of :data:`CAUSES`.
@@ -83,12 +84,13 @@ def cylinders_from_mask(ds: xr.Dataset, max_radius_km: float = DEFAULT_MAX_RADIU
     Terrain cylinders reach the highest elevation of their cells; weather ones have top +inf.
     """
     res = float(ds.attrs["resolution_km"])
-    tile = int(np.floor(np.sqrt(2.0) * max_radius_km / res + 1e-9))
-    if not np.isfinite(max_radius_km) or tile < 1:
+    if not np.isfinite(max_radius_km) or max_radius_km < res / np.sqrt(2.0) - 1e-9:
         raise InputError(
             "max_radius_km",
-            f"{max_radius_km} km is below half a cell's diagonal ({res / np.sqrt(2):.3g} km)",
+            f"{max_radius_km} km is not a finite radius of at least half a cell's diagonal "
+            f"({res / np.sqrt(2):.3g} km)",
         )
+    tile = max(1, int(np.floor(np.sqrt(2.0) * max_radius_km / res + 1e-9)))
     x = ds["x"].values
     y = ds["y"].values
     elevation = ds["elevation"].values
