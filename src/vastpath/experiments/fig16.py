@@ -46,7 +46,7 @@ def summarize(
         spreads[method] = _envelope(records, x, settings.budget)
     xlabel = "iteration" if settings.budget == "iterations" else "cost evaluations"
     title = f"Mean best cost over {settings.runs} runs (band: min to max), Fig. 16"
-    path = out / f"fig16{table6.suffix(settings)}.png"
+    path = out / f"fig16{settings.budget_suffix}.png"
     return [plot_convergence(curves, path, xlabel=xlabel, title=title, spreads=spreads)]
 
 

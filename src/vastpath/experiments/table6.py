@@ -232,11 +232,6 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
     return "\n".join(lines)
 
 
-def suffix(settings: Settings) -> str:
-    """Output-name suffix: none under the paper's iteration budget, ``_evals`` otherwise."""
-    return "" if settings.budget == "iterations" else "_evals"
-
-
 def summarize(
     settings: Settings, results: Sequence[tuple[PlanRun, Record]], out: Path
 ) -> list[Path]:
@@ -244,7 +239,7 @@ def summarize(
     groups = by_method(results)
     rows = table_rows(groups)
     measured = claim(groups)
-    name = f"table6{suffix(settings)}"
+    name = f"table6{settings.budget_suffix}"
     return [
         write_text(out / f"{name}.csv", _csv([r | measured for r in rows])),
         write_text(out / f"{name}.md", _markdown(rows, measured, settings)),
