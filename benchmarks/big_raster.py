@@ -122,8 +122,10 @@ def main() -> None:
         gen = time.perf_counter() - t0
         out = subprocess.run(
             [sys.executable, __file__, "--measure", str(path), "--chunk", str(args.chunk)],
-            capture_output=True, text=True, check=True,
+            capture_output=True, text=True,
         )  # fmt: skip
+        if out.returncode != 0:
+            sys.exit(f"measuring {path} failed (exit {out.returncode}):\n{out.stderr}")
         row = json.loads(out.stdout.strip().splitlines()[-1]) | {"generate_s": gen}
         rows.append(row)
         print(

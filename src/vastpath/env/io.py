@@ -92,6 +92,21 @@ NETCDF_SUFFIXES = {".nc", ".nc4", ".cdf", ".netcdf"}
 GRIB_SUFFIXES = {".grib", ".grib2", ".grb", ".grb2", ".gb2"}
 
 
+GDAL_CACHE_MB = 64
+"""Upper bound of GDAL's raster block cache (its default is 5% of RAM, which a chunked read of
+a large GeoTIFF fills: the cache, not the chunks, would then set the peak memory)."""
+
+
+def bound_gdal_cache() -> None:
+    """Lower GDAL's block cache to :data:`GDAL_CACHE_MB` in this process (never raise it)."""
+    from rasterio.env import get_gdal_config, set_gdal_config
+
+    current = int(get_gdal_config("GDAL_CACHEMAX") or 0)
+    limit = GDAL_CACHE_MB * 2**20 if current > 100_000 else GDAL_CACHE_MB  # bytes or MB
+    if current == 0 or current > limit:
+        set_gdal_config("GDAL_CACHEMAX", GDAL_CACHE_MB)
+
+
 class DataWarning(UserWarning):
     """A data file lacks something and a stated default was used instead."""
 
@@ -114,6 +129,7 @@ def open_raster(path: Path, field: str) -> xr.Dataset:
             )  # fmt: skip
         import rioxarray
 
+        bound_gdal_cache()
         da = rioxarray.open_rasterio(path, masked=True, chunks={"band": 1, "y": CHUNK, "x": CHUNK})
         return da.to_dataset(name="band_data")
     except InputError:

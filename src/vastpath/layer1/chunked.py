@@ -13,6 +13,7 @@ first (``gdalwarp -t_srs "<Frame.crs proj string>"``, itself chunked).
 
 from __future__ import annotations
 
+import itertools
 import math
 import os
 from collections.abc import Callable
@@ -22,6 +23,7 @@ import numpy as np
 import xarray as xr
 
 from vastpath.env.frame import Frame
+from vastpath.env.io import bound_gdal_cache
 from vastpath.errors import InputError
 from vastpath.layer1.decomposition import (
     BAND_FRACTION,
@@ -77,29 +79,26 @@ def with_weather(
 
 
 def additive_pass(ds: xr.Dataset, fn: BlockFn, client: object | None = None) -> np.ndarray:
-    """``sum(fn(block))`` over the chunks of ``ds`` (dask-backed, dims ``(y, x)``).
+    """``sum(fn(block))`` over the chunks of ``ds`` (dims ``(y, x)``, dask-backed or not).
 
-    Each task gets one chunk of every variable (``to_delayed``), wraps it as a small Dataset
-    with its coordinates and reduces it, so only the chunks in flight are in memory; the
-    partial sums are added pairwise.
+    One task per chunk window: it computes its window of every variable (synchronously, inside
+    the task), reduces it with ``fn`` and drops it, so memory holds only the windows in flight
+    (one per thread or worker) whatever the raster size; the partial sums add up pairwise.
+    GDAL's block cache is bounded too (:func:`vastpath.env.io.bound_gdal_cache`).
     """
-    ds = ds.unify_chunks()
-    ds = ds.chunk(dict(ds.chunks))  # every variable dask-backed on the same chunks
-    names = list(ds.data_vars)
-    grids = [ds[n].transpose("y", "x").data.to_delayed() for n in names]
-    ys = np.cumsum((0, *ds.chunks["y"]))
-    xs = np.cumsum((0, *ds.chunks["x"]))
-    x, y = ds["x"].values, ds["y"].values
+    chunks = ds.unify_chunks().chunks
+    ys = np.cumsum((0, *chunks.get("y", (ds.sizes["y"],))))
+    xs = np.cumsum((0, *chunks.get("x", (ds.sizes["x"],))))
 
-    def reduce_block(i: int, j: int, *blocks: np.ndarray) -> np.ndarray:
-        coords = {"x": x[xs[j] : xs[j + 1]], "y": y[ys[i] : ys[i + 1]]}
-        data = {n: (("y", "x"), b) for n, b in zip(names, blocks, strict=True)}
-        return fn(xr.Dataset(data, coords=coords))
+    def reduce_window(y0: int, y1: int, x0: int, x1: int) -> np.ndarray:
+        bound_gdal_cache()  # in whichever process (worker) reads the window
+        window = ds.isel(y=slice(y0, y1), x=slice(x0, x1))
+        return fn(window.compute(scheduler="synchronous"))
 
     parts = [
-        dask.delayed(reduce_block)(i, j, *(g[i, j] for g in grids))
-        for i in range(len(ys) - 1)
-        for j in range(len(xs) - 1)
+        dask.delayed(reduce_window)(int(y0), int(y1), int(x0), int(x1))
+        for y0, y1 in itertools.pairwise(ys)
+        for x0, x1 in itertools.pairwise(xs)
     ]
     while len(parts) > 1:  # pairwise tree sum keeps the partials few
         parts = [dask.delayed(np.add)(*parts[k : k + 2]) if k + 1 < len(parts) else parts[k]
