@@ -60,6 +60,21 @@ def test_comparison_rows_match_hand_statistics_and_ranksums():
     assert worse[0].verdict == "AMDBO worse"
 
 
+def test_round_off_differences_are_ties_but_tiny_values_are_not():
+    camel = -1.031628453489877
+    paper = {"F": {"dbo": ("", "", ""), "amdbo": ("", "", "")}}
+    cases = [
+        ([camel] * 6, [camel + 2e-16] * 6, "equal within round-off"),  # p < 0.05 all the same
+        ([0.0] * 6, [0.0] * 6, "equal within round-off"),
+        ([0.0] * 6, [1e-84] * 6, "AMDBO better"),  # F1-like: tiny is not round-off
+    ]
+    for amdbo, dbo, verdict in cases:
+        results = fake_results({("F", "dbo"): dbo, ("F", "amdbo"): amdbo})
+        row = comparison_rows(results, ["F"], ["dbo", "amdbo"], paper)[0]
+        assert row.verdict == verdict
+        assert (row.p_value < 0.05) == (dbo != amdbo)
+
+
 def test_csv_has_exactly_the_columns_and_markdown_names_budget_and_ddof():
     results = fake_results({("F1", "dbo"): [1.0, 2.0], ("F1", "amdbo"): [0.5, 0.25]})
     paper = {"F1": {"dbo": ("1.59E-109", "b", "c"), "amdbo": ("d", "e", "f")}}

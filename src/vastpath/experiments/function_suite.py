@@ -26,6 +26,9 @@ DDOF = 1
 """STD is the sample standard deviation of the final values."""
 ALPHA = 0.05
 """Significance level of the verdict column."""
+TIE_RTOL = 1e-9
+"""Two samples whose pooled values all lie within this relative spread are called equal: the
+rank-sum test would only rank round-off."""
 
 CSV_COLUMNS = (
     "function",
@@ -105,6 +108,7 @@ class Row:
     paper: tuple[str, str, str]
     p_value: float | None
     statistic: float | None
+    tied: bool
     nfev: float
     nit: float
 
@@ -113,6 +117,8 @@ class Row:
         """How the reference algorithm compares with this one (two-sided rank-sum test)."""
         if self.p_value is None or self.statistic is None:
             return "reference"
+        if self.tied:
+            return "equal within round-off"
         if self.p_value >= ALPHA:
             return "no significant difference"
         return f"{REFERENCE.upper()} better" if self.statistic < 0 else f"{REFERENCE.upper()} worse"
@@ -138,6 +144,8 @@ def comparison_rows(
             if algorithm != REFERENCE:
                 test = ranksums(reference, finals)
                 p_value, statistic = float(test.pvalue), float(test.statistic)
+            pooled = np.concatenate([reference, finals])
+            tied = bool(np.ptp(pooled) <= TIE_RTOL * np.max(np.abs(pooled)))
             rows.append(
                 Row(
                     function=function,
@@ -148,6 +156,7 @@ def comparison_rows(
                     paper=paper[function][algorithm],
                     p_value=p_value,
                     statistic=statistic,
+                    tied=tied,
                     nfev=float(np.mean([r["nfev"] for r in records])),
                     nit=float(np.mean([r["nit"] for r in records])),
                 )
@@ -186,7 +195,9 @@ def rows_markdown(title: str, rows: Sequence[Row], settings: Settings) -> str:
         f"AVE = mean, BEST = minimum, STD = standard deviation with ddof={DDOF} (sample) of the "
         "final best values. p = two-sided Wilcoxon rank-sum test (scipy.stats.ranksums) of "
         f"{REFERENCE.upper()}'s final values against that algorithm's; the verdict uses "
-        f"p < {ALPHA} and the sign of the statistic (minimisation). evals and iters are the "
+        f"p < {ALPHA} and the sign of the statistic (minimisation), except that two samples "
+        f"spread over less than {TIE_RTOL:g} (relative) are called equal within round-off "
+        "whatever p says. evals and iters are the "
         "mean spent per run. A run is keyed by (function, algorithm, population, index) and "
         "seeded by that key, so Tables 4 and 5 and Fig. 10 share the runs they have in common.",
         "",
