@@ -20,7 +20,7 @@ from vastpath.scenario import Airspace
 
 
 @pytest.mark.parametrize(
-    ("radius", "res", "n"), [(700.0, 1.5, 934), (10.0, 2.0, 10), (1.0, 5.0, 1)]
+    ("radius", "res", "n"), [(700.0, 1.5, 934), (10.0, 2.0, 10), (10.0, 3.0, 7), (1.0, 5.0, 1)]
 )
 def test_grid_axis_covers_the_square_symmetrically(radius, res, n):
     x = grid_axis_km(radius, res)
@@ -29,13 +29,6 @@ def test_grid_axis_covers_the_square_symmetrically(radius, res, n):
     assert np.allclose(x, -x[::-1])
     assert x[0] - res / 2 <= -radius and x[-1] + res / 2 >= radius
     assert x[0] + res / 2 > -radius  # no cell wholly outside the square
-
-
-def test_paper_grid_size_and_layout():
-    from vastpath.scenario import builtin
-
-    s = builtin("paper")
-    assert len(grid_axis_km(s.airspace.radius_km, s.environment.resolution_km)) == 934
 
 
 def test_dataset_layout(paper_env):
@@ -62,20 +55,22 @@ def test_obstacle_is_the_or_of_the_three_thresholds(paper_env):
         | (ds["wind"].values > 25.0)
     )
     assert np.array_equal(ds["obstacle"].values, expected)
-    for kind in ("elevation", "visibility", "wind"):  # each factor contributes in this scene
-        assert (expected & (ds[kind].values > 5200.0 if kind == "elevation" else True)).any()
+    # each factor contributes in this scene
+    assert (ds["elevation"].values > 5200.0).any()
+    assert (ds["visibility"].values < 0.8).any()
+    assert (ds["wind"].values > 25.0).any()
 
 
 def test_thresholds_come_from_the_scenario(make_scenario):
     s = make_scenario()
-    s.obstacles.elevation_m = 6300.0  # above both terrain features (6200, 6500 m)
+    s.obstacles.elevation_m = 6300.0  # above the 6200 m terrain feature, below the 8000 m one
     ds = build_environment(s)
     assert ds.attrs["elevation_threshold_m"] == 6300.0
     high = ds["elevation"].values > 6300.0
     assert np.array_equal(
         ds["obstacle"].values, high | (ds["visibility"].values < 0.8) | (ds["wind"].values > 25.0)
     )
-    assert high.any()  # the 6500 m feature still blocks, the 6200 m one no longer does
+    assert high.any()  # the 8000 m feature still blocks, the 6200 m one no longer does
     assert not high[ds["elevation"].values == np.float32(6200.0)].any()
 
 

@@ -48,7 +48,7 @@ def test_gaussian_field_correlation_follows_exp_minus_r2_over_2l2():
     rng = np.random.default_rng(0)
     n, spacing, ell = 600, 1.0, 6.0
     g = gaussian_random_field((n, n), spacing, ell, rng).astype(float)
-    assert g.dtype == float and abs(g.mean()) < 0.1  # unit variance by Parseval, no pass
+    assert abs(g.mean()) < 0.1  # lag 0 below checks the unit variance set by Parseval
     for lag in (0, 3, 6, 12):
         along_x = np.mean(g[:, : n - lag] * g[:, lag:])
         along_y = np.mean(g[: n - lag, :] * g[lag:, :])
@@ -226,3 +226,22 @@ def test_any_planted_obstacle_feature_blocks_its_core_and_stays_in_its_footprint
     d = arc_distance_km(x[None, :], x[:, None], feature)
     assert np.all(blocked[d <= 0.5 * width])
     assert not np.any(blocked[d >= 1.5 * width])
+
+
+def test_pinned_values_of_a_seeded_field():
+    """Pins the generator: a change of recipe (noise order, filter, ridges) must be deliberate.
+    Tolerance covers ulp differences of float32 exp/tanh between CPUs, not a new field."""
+    x = grid_axis_km(200.0, 4.0)
+    feature = Feature(range_km=120, bearing_deg=45, arc_deg=90, width_km=20, value=6500)
+    spec = SyntheticField(
+        seed=7, mean=2600.0, std=1100.0, correlation_km=40.0, min=0.0, features=[feature]
+    )
+    e = synthetic_field(spec, FACTORS["elevation"], 5200.0, x, x)
+    cells = ((0, 0), (50, 50), (99, 10), (80, 80))
+    assert [e[c] for c in cells] == pytest.approx(
+        [1255.924, 2755.253, 4649.757, 4367.986], rel=1e-4
+    )
+    assert int((e > 5200.0).sum()) == 478
+    spec = SyntheticField(seed=8, mean=8.0, std=3.0, correlation_km=60.0)
+    v = synthetic_field(spec, FACTORS["visibility"], 0.8, x, x)
+    assert [v[c] for c in cells] == pytest.approx([9.520, 13.2497, 10.5015, 7.0404], rel=1e-4)
