@@ -7,8 +7,9 @@ and at resolutions that give about 1e6 and 1e7 cells over the same 1400 km squar
 prints the best-of-N wall and CPU time of ``build_environment``, the wall time of
 ``cylinders_from_mask``, the peak traced memory of one build (tracemalloc, numpy allocations
 included), the growth of the peak RSS over one build in a fresh process, the obstacle cells
-and the cylinder count. Part 2 times ``segment_clearance_km``
-for a layer-2 sized batch (30 candidates x 24 segments x the paper scene's cylinders).
+and the cylinder count. Part 2 times ``segment_clearance_km`` for a layer-2 sized batch
+(30 candidates x 24 segments x the paper scene's cylinders) and ``bilinear`` at a million
+random points of the paper elevation grid.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ import numpy as np
 
 from vastpath.env.build import build_environment
 from vastpath.env.obstacles import cylinders_from_mask, segment_clearance_km
+from vastpath.env.sampling import bilinear
 from vastpath.scenario import builtin
 
 
@@ -93,7 +95,7 @@ def main() -> None:
         f"{'grid':<14}{'cells':>11}{'build s':>9}{'cpu s':>8}{'traced MiB':>11}"
         f"{'rss MiB':>9}{'obst.':>9}{'cyl s':>8}{'cyl':>6}"
     )
-    paper_cylinders = None
+    paper_cylinders = paper_env = None
     for name, res in resolutions.items():
         scenario.environment.resolution_km = res
         build_s, build_cpu, ds = best_time(lambda: build_environment(scenario), args.repeats)
@@ -101,6 +103,7 @@ def main() -> None:
         rss = peak_rss_mib(res)
         cyl_s, _, cyl = best_time(lambda ds=ds: cylinders_from_mask(ds), args.repeats)
         paper_cylinders = cyl if paper_cylinders is None else paper_cylinders
+        paper_env = ds if paper_env is None else paper_env
         cells = ds["obstacle"].size
         obstacles = int(ds["obstacle"].values.sum())
         print(
@@ -108,7 +111,6 @@ def main() -> None:
             f"{rss:>9.0f}{obstacles:>9,}"
             f"{cyl_s:>8.3f}{len(cyl):>6}"
         )
-        del ds
     rng = np.random.default_rng(0)
     nodes = rng.uniform(-700, 700, (30, 25, 3))
     nodes[..., 2] = rng.uniform(0, 8000, (30, 25))
@@ -120,6 +122,9 @@ def main() -> None:
         f"({d.shape[0]} x {d.shape[1]} x {d.shape[2]}) in {seconds * 1e3:.1f} ms "
         f"({d.size / seconds / 1e6:.0f} M pairs/s)"
     )
+    xy = rng.uniform(-700, 700, (2, 1_000_000))
+    seconds, _, _ = best_time(lambda: bilinear(paper_env["elevation"], *xy), args.repeats)
+    print(f"bilinear: 1,000,000 points on the paper elevation grid in {seconds * 1e3:.1f} ms")
 
 
 if __name__ == "__main__":
