@@ -143,3 +143,9 @@ def test_cause_masks_partition_the_obstacle_factor(paper_env):
     assert stacked.sum(axis=0).max() == 1  # disjoint
     both = factor_masks(paper_env)["elevation"] & factor_masks(paper_env)["wind"]
     assert not masks["elevation"][both].any()  # weather wins
+
+
+def test_a_grid_too_large_to_build_is_an_input_error(make_scenario):
+    s = make_scenario(resolution_km=0.1)  # 14,000 x 14,000 cells
+    with pytest.raises(InputError, match=r"^environment\.resolution_km: .*coarser"):
+        build_environment(s)

@@ -34,6 +34,9 @@ __all__ = [
 
 FRAME = "local km, target at origin, x east, y north"
 
+MAX_CELLS = 100_000_000
+"""Largest grid built: about 2.5 GB peak (the build needs ~25 bytes per cell, measured)."""
+
 
 def grid_axis_km(radius_km: float, resolution_km: float) -> np.ndarray:
     """Ascending cell centres, symmetric about 0, whose cells cover ``[-R, R]``:
@@ -132,6 +135,12 @@ def build_environment(scenario: Scenario) -> xr.Dataset:
         raise InputError("airspace.start_latlon", f"start lies outside radius_km {radius}")
     res = scenario.environment.resolution_km
     x = grid_axis_km(radius, res)
+    if len(x) ** 2 > MAX_CELLS:
+        raise InputError(
+            "environment.resolution_km",
+            f"{res} km gives {len(x)} x {len(x)} cells, more than {MAX_CELLS:,}; "
+            "use a coarser resolution",
+        )
     attrs: dict[str, float | str] = {"resolution_km": res, "scenario": scenario.name}
     if frame is not None:
         attrs["target_lat"], attrs["target_lon"] = frame.target_lat, frame.target_lon
