@@ -3,7 +3,9 @@ improved grey wolf optimizer for solving engineering problems", Expert Systems w
 Applications 166): each wolf builds a GWO candidate and a dimension learning-based hunting
 (DLH) candidate from its neighbours, keeps the better, and replaces its position only if that
 improves it. Out-of-box coordinates go halfway between the old position and the bound, as in
-the reference implementation."""
+the reference implementation. Alpha, beta and delta are the three best wolves of the current
+pack (which only improves), where the reference updates them one wolf at a time without ever
+demoting alpha to beta."""
 
 import numpy as np
 from scipy.spatial.distance import cdist
