@@ -73,7 +73,7 @@ def screenshot_std(png: bytes) -> float:
 
 @pytest.mark.skipif(
     not browser.available(), reason="chromium not installed (apt-get install -y chromium)"
-)  # noqa: E501
+)
 def test_report_loads_in_chromium_without_console_errors_and_is_not_blank(report, tmp_path):
     errors, png = browser.load_page(report)
     assert errors == []

@@ -26,7 +26,7 @@ def export_command(
         typer.Option(help="amsl (above mean sea level) | relative (above home; qgc, wpl)."),
     ] = "amsl",
     home_alt: Annotated[
-        float | None, typer.Option(help="Ground altitude at home, m AMSL (for --altitude relative).")
+        float | None, typer.Option(help="Ground altitude at home, m AMSL (--altitude relative).")
     ] = None,
     origin: Annotated[
         str | None, typer.Option(help="LAT,LON of the target, for a plan without lat/lon.")

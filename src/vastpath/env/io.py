@@ -101,9 +101,9 @@ def bound_gdal_cache() -> None:
     """Lower GDAL's block cache to :data:`GDAL_CACHE_MB` in this process (never raise it)."""
     from rasterio.env import get_gdal_config, set_gdal_config
 
-    current = int(get_gdal_config("GDAL_CACHEMAX") or 0)
-    limit = GDAL_CACHE_MB * 2**20 if current > 100_000 else GDAL_CACHE_MB  # bytes or MB
-    if current == 0 or current > limit:
+    value = int(get_gdal_config("GDAL_CACHEMAX") or 0)
+    current = value * 2**20 if value < 100_000 else value  # GDAL: small values are MB
+    if current == 0 or current > GDAL_CACHE_MB * 2**20:
         set_gdal_config("GDAL_CACHEMAX", GDAL_CACHE_MB)
 
 
@@ -135,8 +135,11 @@ def open_raster(path: Path, field: str) -> xr.Dataset:
     except InputError:
         raise
     except Exception as err:  # every reader has its own error types; all mean "unreadable"
-        what = "GRIB" if suffix in GRIB_SUFFIXES else "NetCDF"
-        what = what if suffix in NETCDF_SUFFIXES | GRIB_SUFFIXES else "raster (GeoTIFF)"
+        what = (
+            "NetCDF" if suffix in NETCDF_SUFFIXES
+            else "GRIB" if suffix in GRIB_SUFFIXES
+            else "a raster (GeoTIFF)"
+        )  # fmt: skip
         detail = str(err).splitlines()[0] if str(err) else err.__class__.__name__
         raise InputError(field, f"{path} cannot be read as {what}: {detail}") from None
 
