@@ -9,6 +9,7 @@ import numpy as np
 import xarray as xr
 from matplotlib import colormaps
 from matplotlib.axes import Axes
+from matplotlib.collections import EllipseCollection
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -69,7 +70,7 @@ def plot_environment(
         ("visibility", "(b) Visibility", "cividis", "km"),
         ("wind", "(c) Wind speed", "YlOrRd", "m/s"),
     )
-    for ax, (name, title, cmap, units) in zip(axes.flat, panels, strict=False):
+    for ax, (name, title, cmap, units) in zip(axes.flat[:3], panels, strict=True):
         image = ax.imshow(
             ds[name].values, origin="lower", extent=extent, cmap=cmap, interpolation="nearest"
         )
@@ -86,8 +87,20 @@ def plot_environment(
         interpolation="nearest",
     )
     if cylinders is not None:
-        for (cx, cy), r in zip(cylinders.xy_km, cylinders.radius_km, strict=True):
-            ax.add_patch(Circle((cx, cy), r, fill=False, lw=0.3, color="0.35"))
+        diameters = 2.0 * cylinders.radius_km
+        ax.add_collection(
+            EllipseCollection(
+                diameters,
+                diameters,
+                np.zeros(len(cylinders)),
+                units="xy",
+                offsets=cylinders.xy_km,
+                offset_transform=ax.transData,
+                facecolors="none",
+                edgecolors="0.35",
+                linewidths=0.3,
+            )
+        )
     a = ds.attrs
     legend = [
         Patch(color=CAUSE_COLOURS[1], label=f"elevation > {a['elevation_threshold_m']:g} m"),
@@ -99,10 +112,9 @@ def plot_environment(
     ]
     _decorate(ax, ds, "(d) Obstacle factor")
     ny, nx = ds["obstacle"].shape
-    name = ds.attrs.get("scenario", "")
     fig.suptitle(
-        f"Environment{f' of {name!r}' if name else ''}: {nx} x {ny} cells at "
-        f"{ds.attrs['resolution_km']:g} km, {int(ds['obstacle'].values.sum()):,} obstacle cells",
+        f"Environment {a.get('scenario', '')}: {nx} x {ny} cells at {a['resolution_km']:g} km, "
+        f"{int(ds['obstacle'].values.sum()):,} obstacle cells",
         fontsize=12,
     )
     ax.legend(handles=legend, loc="lower right", fontsize=8, framealpha=0.9)
