@@ -202,3 +202,13 @@ def test_start_outside_the_raster_is_named(tmp_path):
     check_points(src, "elevation", FRAME, {"target": (49.0, -124.0), "start": (49.5, -124.5)})
     expect("start: .*lies outside", check_points, src, "elevation", FRAME,
            {"target": (49.0, -124.0), "start": (49.0, -126.5)})  # fmt: skip
+
+
+def test_reading_bounds_gdals_block_cache(tmp_path):
+    from rasterio.env import get_gdal_config, set_gdal_config
+
+    from vastpath.env.io import GDAL_CACHE_MB
+
+    set_gdal_config("GDAL_CACHEMAX", 4096)  # MB, GDAL's kind of default on a big machine
+    read(dem(tmp_path))
+    assert int(get_gdal_config("GDAL_CACHEMAX")) == GDAL_CACHE_MB
