@@ -8,9 +8,10 @@ For each size it writes a float32 GeoTIFF of that many cells on the target-centr
 never holds the raster), then, in a fresh process, runs :func:`vastpath.layer1.chunked.chunked_map`
 on it (ring profile pass + sub-region sums pass, paper scenario settings, constant weather) and
 reports the wall time, CPU time and the process's peak resident memory (psutil sampling every
-20 ms, and ``getrusage`` max RSS). The last lines give seconds per 1e8 cells and the time ratio
-against the cell ratio (1.0 = linear), for wall and CPU time (CPU time is the steadier
-figure on a shared machine).
+20 ms, and ``getrusage`` max RSS). The last lines fit time = offset + slope x cells and give
+seconds per 1e8 cells and the time ratio against the cell ratio (1.0 = linear; below 1 when
+the fixed offset matters), for wall and CPU time (CPU time is the steadier figure on a shared
+machine).
 """
 
 from __future__ import annotations
@@ -137,6 +138,15 @@ def main() -> None:
         )
         if not args.keep:
             path.unlink()
+    cells = np.array([r["cells"] for r in rows], dtype=float)
+    for clock in ("wall_s", "cpu_s"):
+        t = np.array([r[clock] for r in rows])
+        slope, offset = np.polyfit(cells, t, 1)
+        worst = np.max(np.abs(offset + slope * cells - t) / t)
+        print(
+            f"fit {clock[:-2]} time = {offset:.2f} s + {slope * 1e8:.1f} s per 1e8 cells "
+            f"(largest relative residual {worst:.0%})"
+        )
     base = rows[0]
     for row in rows:
         cell_ratio = row["cells"] / base["cells"]
