@@ -29,7 +29,7 @@ def utm_dem(tmp_path):
                    crs="EPSG:32632", units="m")  # fmt: skip
 
 
-def test_scenario_new_writes_a_scenario_that_vastpath_map_takes(tmp_path, run_cli):
+def test_scenario_new_writes_a_scenario_that_vastpath_map_and_plan_take(tmp_path, run_cli):
     lon, lat = lonlat_grid(9.5, 12.0, 46.0, 48.0, 0.25)
     gust = np.full((len(lat), len(lon)), 30.0)  # km/h
     wind = netcdf(tmp_path / "wind.nc", {"wind_speed": (gust, {"units": "km/h"})}, lon, lat)
@@ -52,6 +52,12 @@ def test_scenario_new_writes_a_scenario_that_vastpath_map_takes(tmp_path, run_cl
     ds = read_environment(out / "environment.nc")
     np.testing.assert_allclose(ds["wind"].values, 30.0 / 3.6, rtol=1e-6)
     assert float(ds["elevation"].max()) > 3000.0  # the ridge crosses the airspace
+    proc = run_cli("plan", str(toml), "--out", str(out), "--no-figures")
+    assert proc.returncode == 0, proc.stderr
+    wps = json.loads((out / "plan.json").read_text())["waypoints"]
+    assert (wps[0]["lat"], wps[0]["lon"]) == pytest.approx((47.3, 10.4), abs=1e-9)
+    assert (wps[-1]["lat"], wps[-1]["lon"]) == pytest.approx((47.0, 11.0), abs=1e-9)
+    assert json.loads((out / "route.geojson").read_text())["type"] == "FeatureCollection"
 
 
 @pytest.mark.parametrize(
