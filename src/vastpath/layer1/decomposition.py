@@ -3,7 +3,7 @@
 Ring rule (READINGS.md: ring boundaries follow the radial distribution of obstacle cells):
 
 1. profile: the obstacle-cell fraction in radial bins one raster cell wide, from the target out
-   to the airspace radius R (cells whose centre lies within R);
+   to the airspace radius R (``ceil(R / cell)`` bins);
 2. bands: maximal runs of bins whose fraction is at least ``band_fraction``; a band gives two
    candidate boundaries, where it starts (inner edge of its first bin) and where it ends (outer
    edge of its last bin);
