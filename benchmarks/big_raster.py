@@ -1,17 +1,22 @@
-"""Layer-1 statistics of DEMs larger than memory: wall time and peak memory per raster size.
+"""DEMs larger than memory: wall time and peak memory per raster size, for the two chunked paths.
 
     .venv/bin/python benchmarks/big_raster.py [--sizes 1e7,1e8,4e8] [--dir /tmp/vastpath-big]
                                               [--chunk 1024] [--keep]
 
 For each size it writes a float32 GeoTIFF of that many cells on the target-centred frame
 (square covering the paper's 700 km airspace, tiled, generated window by window so the writer
-never holds the raster), then, in a fresh process, runs :func:`vastpath.layer1.chunked.chunked_map`
-on it (ring profile pass + sub-region sums pass, paper scenario settings, constant weather) and
-reports the wall time, CPU time and the process's peak resident memory (psutil sampling every
-20 ms, and ``getrusage`` max RSS). The last lines fit time = offset + slope x cells and give
-seconds per 1e8 cells and the time ratio against the cell ratio (1.0 = linear; below 1 when
-the fixed offset matters), for wall and CPU time (CPU time is the steadier figure on a shared
-machine).
+never holds the raster), then measures two jobs, each in a fresh process:
+
+- ``map``: :func:`vastpath.layer1.chunked.chunked_map` on the raster at full resolution (ring
+  profile pass + sub-region sums pass, paper scenario settings, constant weather);
+- ``read``: :func:`vastpath.env.io.read_field` of the raster onto the paper's 1.5 km grid
+  (934 x 934 cells; block mean over the raster's dask chunks, then bilinear).
+
+Each reports wall time, CPU time and the process's peak resident memory (psutil sampling
+every 20 ms, and ``getrusage`` max RSS). The last lines fit time = offset + slope x cells and
+give seconds per 1e8 cells and the time ratio against the cell ratio (1.0 = linear; below 1
+when the fixed offset matters), for wall and CPU time (CPU time is the steadier figure on a
+shared machine).
 """
 
 from __future__ import annotations
@@ -65,13 +70,45 @@ def write_dem(path: Path, cells: int, window: int = 2048) -> int:
     return side * side
 
 
-def measure(path: Path, chunk: int) -> dict[str, float]:
-    """Run the chunked map on ``path`` in this process; time and peak memory."""
-    import psutil
-
+def run_map(path: Path, chunk: int) -> dict[str, int]:
+    """The chunked layer-1 map of the raster at full resolution."""
     from vastpath.env.frame import Frame
     from vastpath.layer1.chunked import chunked_map, open_local_dem, with_weather
     from vastpath.scenario import builtin
+
+    scenario = builtin("paper")
+    ds = open_local_dem(path, Frame(*TARGET), chunk=chunk)
+    ds = with_weather(ds, scenario, visibility_km=10.0, wind_ms=5.0)
+    prob_map = chunked_map(ds, scenario, scenario.airspace.start_km, RADIUS_KM)
+    return {
+        "cells": int(ds.sizes["x"] * ds.sizes["y"]),
+        "rings": int(prob_map.n_rings),
+        "subregions": int(prob_map.n_subregions),
+    }
+
+
+def run_read(path: Path, chunk: int) -> dict[str, int]:
+    """The raster read onto the paper's 1.5 km grid (``chunk`` unused: the reader's own)."""
+    import rasterio
+
+    from vastpath.env.build import grid_axis_km
+    from vastpath.env.frame import Frame
+    from vastpath.env.io import read_field
+    from vastpath.scenario import RasterField
+
+    axis = grid_axis_km(RADIUS_KM, 1.5)
+    grid = read_field(RasterField(path=path), "elevation", axis, axis, Frame(*TARGET))
+    with rasterio.open(path) as f:
+        cells = f.width * f.height
+    return {"cells": cells, "grid": int(grid.size)}
+
+
+JOBS = {"map": run_map, "read": run_read}
+
+
+def measure(path: Path, job: str, chunk: int) -> dict[str, float]:
+    """Run ``job`` on ``path`` in this process; time and peak memory."""
+    import psutil
 
     proc = psutil.Process()
     peak = [proc.memory_info().rss]
@@ -83,24 +120,41 @@ def measure(path: Path, chunk: int) -> dict[str, float]:
 
     sampler = threading.Thread(target=sample, daemon=True)
     sampler.start()
-    scenario = builtin("paper")
     t0, c0 = time.perf_counter(), time.process_time()
-    ds = open_local_dem(path, Frame(*TARGET), chunk=chunk)
-    ds = with_weather(ds, scenario, visibility_km=10.0, wind_ms=5.0)
-    prob_map = chunked_map(ds, scenario, scenario.airspace.start_km, RADIUS_KM)
+    result = JOBS[job](path, chunk)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     done.set()
     sampler.join()
-    return {
-        "cells": int(ds.sizes["x"] * ds.sizes["y"]),
+    return result | {
+        "job": job,
         "wall_s": wall,
         "cpu_s": cpu,
         "peak_rss_mb": max(peak[0], proc.memory_info().rss) / 2**20,
         "maxrss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-        "rings": int(prob_map.n_rings),
-        "subregions": int(prob_map.n_subregions),
-        "blocked": int(prob_map.blocked.sum()),
     }
+
+
+def report_linearity(job: str, rows: list[dict[str, float]]) -> None:
+    """Fit time = offset + slope x cells; per-size cost and time ratio against cell ratio."""
+    cells = np.array([r["cells"] for r in rows], dtype=float)
+    for clock in ("wall_s", "cpu_s"):
+        t = np.array([r[clock] for r in rows])
+        slope, offset = np.polyfit(cells, t, 1)
+        worst = np.max(np.abs(offset + slope * cells - t) / t)
+        print(
+            f"{job}: fit {clock[:-2]} time = {offset:.2f} s + {slope * 1e8:.1f} s per 1e8 cells "
+            f"(largest relative residual {worst:.0%})"
+        )
+    base = rows[0]
+    for row in rows:
+        cell_ratio = row["cells"] / base["cells"]
+        for clock in ("wall_s", "cpu_s"):
+            ratio = row[clock] / base[clock]
+            print(
+                f"{job}: {row['cells']:.2e} cells, {clock[:-2]}: "
+                f"{row[clock] / row['cells'] * 1e8:.1f} s per 1e8 cells; time ratio "
+                f"{ratio:.2f} for cell ratio {cell_ratio:.1f} (linearity {ratio / cell_ratio:.2f})"
+            )
 
 
 def main() -> None:
@@ -110,53 +164,40 @@ def main() -> None:
     parser.add_argument("--chunk", type=int, default=1024)
     parser.add_argument("--keep", action="store_true", help="Keep the generated GeoTIFFs.")
     parser.add_argument("--measure", type=Path, help=argparse.SUPPRESS)
+    parser.add_argument("--job", choices=sorted(JOBS), default="map", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.measure:
-        print(json.dumps(measure(args.measure, args.chunk)))
+        print(json.dumps(measure(args.measure, args.job, args.chunk)))
         return
     args.dir.mkdir(parents=True, exist_ok=True)
-    rows = []
+    rows: dict[str, list[dict[str, float]]] = {job: [] for job in JOBS}
     for size in (int(float(s)) for s in args.sizes.split(",")):
         path = args.dir / f"dem_{size:.0e}.tif"
         t0 = time.perf_counter()
         cells = write_dem(path, size)
         gen = time.perf_counter() - t0
-        out = subprocess.run(
-            [sys.executable, __file__, "--measure", str(path), "--chunk", str(args.chunk)],
-            capture_output=True, text=True,
-        )  # fmt: skip
-        if out.returncode != 0:
-            sys.exit(f"measuring {path} failed (exit {out.returncode}):\n{out.stderr}")
-        row = json.loads(out.stdout.strip().splitlines()[-1]) | {"generate_s": gen}
-        rows.append(row)
-        print(
-            f"{cells:.2e} cells ({path.stat().st_size / 2**30:.2f} GiB file, written in "
-            f"{gen:.1f} s): map {row['wall_s']:.1f} s wall, {row['cpu_s']:.1f} s CPU, "
-            f"peak RSS {row['peak_rss_mb']:.0f} MB (getrusage {row['maxrss_mb']:.0f} MB); "
-            f"{row['rings']} rings, {row['subregions']} sub-regions, {row['blocked']} blocked",
-            flush=True,
-        )
+        print(f"{cells:.2e} cells: {path.stat().st_size / 2**30:.2f} GiB GeoTIFF written in "
+              f"{gen:.1f} s", flush=True)  # fmt: skip
+        for job in JOBS:
+            out = subprocess.run(
+                [sys.executable, __file__, "--measure", str(path), "--job", job,
+                 "--chunk", str(args.chunk)],
+                capture_output=True, text=True,
+            )  # fmt: skip
+            if out.returncode != 0:
+                sys.exit(f"{job} on {path} failed (exit {out.returncode}):\n{out.stderr}")
+            row = json.loads(out.stdout.strip().splitlines()[-1])
+            rows[job].append(row)
+            detail = {k: v for k, v in row.items() if k in ("rings", "subregions", "grid")}
+            print(
+                f"  {job}: {row['wall_s']:.1f} s wall, {row['cpu_s']:.1f} s CPU, peak RSS "
+                f"{row['peak_rss_mb']:.0f} MB (getrusage {row['maxrss_mb']:.0f} MB) {detail}",
+                flush=True,
+            )
         if not args.keep:
             path.unlink()
-    cells = np.array([r["cells"] for r in rows], dtype=float)
-    for clock in ("wall_s", "cpu_s"):
-        t = np.array([r[clock] for r in rows])
-        slope, offset = np.polyfit(cells, t, 1)
-        worst = np.max(np.abs(offset + slope * cells - t) / t)
-        print(
-            f"fit {clock[:-2]} time = {offset:.2f} s + {slope * 1e8:.1f} s per 1e8 cells "
-            f"(largest relative residual {worst:.0%})"
-        )
-    base = rows[0]
-    for row in rows:
-        cell_ratio = row["cells"] / base["cells"]
-        for clock in ("wall_s", "cpu_s"):
-            ratio = row[clock] / base[clock]
-            print(
-                f"{row['cells']:.2e} cells, {clock[:-2]}: {row[clock] / row['cells'] * 1e8:.1f} s "
-                f"per 1e8 cells; time ratio {ratio:.2f} for cell ratio {cell_ratio:.1f} "
-                f"(linearity {ratio / cell_ratio:.2f})"
-            )
+    for job, job_rows in rows.items():
+        report_linearity(job, job_rows)
 
 
 if __name__ == "__main__":

@@ -85,7 +85,7 @@ STANDARD_NAMES = {
 }
 UV_NAMES = (("u10", "v10"), ("u", "v"), ("uas", "vas"), ("ugrd", "vgrd"), ("u100", "v100"))
 
-CHUNK = 4096
+CHUNK = 2048
 """Pixels per side of the dask chunks a GeoTIFF is read in."""
 
 NETCDF_SUFFIXES = {".nc", ".nc4", ".cdf", ".netcdf"}
