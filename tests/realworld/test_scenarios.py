@@ -102,3 +102,44 @@ def test_salish_environment_has_terrain_obstacles_only():
     assert 0.01 < masks["elevation"].mean() < 0.2  # high ground above 1000 m
     assert not masks["visibility"].any() and not masks["wind"].any()
     assert float(ds["elevation"].min()) == 0.0  # the sea surface, not the sea floor
+
+
+def bad_dems(tmp_path):
+    """DEM files that must each stop `vastpath map` with one line and exit 2."""
+    lon, lat = lonlat_grid(10.0, 12.0, 46.3, 47.8, 0.01)
+    ones = np.ones((len(lat), len(lon)))
+
+    def tif(name, values, **kw):
+        return geotiff(tmp_path / name, values, west=10.0, north=47.8, step=0.01, **kw)
+
+    corrupt = tmp_path / "corrupt.tif"
+    corrupt.write_bytes(b"II*\x00" + b"\xff" * 200)
+    return {
+        "corrupt": (corrupt, "cannot be read as"),
+        "no crs": (tif("nocrs.tif", ones, crs=None), "has no CRS"),
+        "not covering": (tif("small.tif", ones[:40, :40]), "does not cover"),
+        "feet as metres": (tif("ft.tif", ones * 29000.0, units="m"), "the unit is wrong"),
+    }
+
+
+@pytest.mark.parametrize("case", ["corrupt", "no crs", "not covering", "feet as metres"])
+def test_vastpath_map_stops_on_a_bad_dem_with_one_line(tmp_path, run_cli, case):
+    path, words = bad_dems(tmp_path)[case]
+    s = sc.from_dict(
+        {
+            "airspace": {"target_latlon": [47.0, 11.0], "start_latlon": [47.3, 10.4]},
+            "environment": {
+                "resolution_km": 1.0,
+                "elevation": {"source": "file", "path": str(path)},
+                "visibility": {"source": "synthetic", "mean": 10.0, "std": 0.0},
+                "wind": {"source": "synthetic", "mean": 5.0, "std": 0.0},
+            },
+        }
+    )
+    toml = tmp_path / "bad.toml"
+    toml.write_text(s.to_toml())
+    proc = run_cli("map", str(toml), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 2
+    lines = [ln for ln in proc.stderr.strip().splitlines() if ln.startswith("error:")]
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert lines[0].startswith("error: environment.elevation") and words in lines[0]
