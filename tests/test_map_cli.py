@@ -27,12 +27,6 @@ source = "synthetic"
 mean = 2000.0
 std = 600.0
 correlation_km = 20.0
-[[environment.elevation.features]]
-range_km = {range_km}
-bearing_deg = 300.0
-arc_deg = {arc_deg}
-width_km = {width_km}
-value = 8000.0
 [environment.visibility]
 source = "synthetic"
 mean = 8.0
@@ -51,12 +45,21 @@ min_ring_km = 20.0
 max_ring_km = 60.0
 [probability]
 blocked_below = 0.05
+[[environment.{kind}.features]]
+range_km = {range_km}
+bearing_deg = 300.0
+arc_deg = {arc_deg}
+width_km = {width_km}
+value = {value}
 """
 
 
-def small(tmp_path, range_km=60.0, arc_deg=90.0, width_km=6.0):
+def small(tmp_path, kind="elevation", range_km=60.0, arc_deg=90.0, width_km=6.0, value=8000.0):
+    """A 120 km scenario with one planted feature of factor ``kind``."""
     path = tmp_path / "small.toml"
-    path.write_text(SMALL.format(range_km=range_km, arc_deg=arc_deg, width_km=width_km))
+    path.write_text(
+        SMALL.format(kind=kind, range_km=range_km, arc_deg=arc_deg, width_km=width_km, value=value)
+    )
     return path
 
 
@@ -86,8 +89,10 @@ def test_map_writes_files_with_the_public_map_json_keys(tmp_path):
 
 
 def test_map_reports_a_blocked_start_in_one_line_with_exit_2(tmp_path):
-    # a plateau all around the start's distance obstructs the whole outer ring
-    scenario = small(tmp_path, range_km=104.0, arc_deg=360.0, width_km=30.0)
+    # a fog bank all around the start's distance obstructs the whole outer ring
+    scenario = small(
+        tmp_path, "visibility", range_km=104.0, arc_deg=360.0, width_km=40.0, value=0.3
+    )
     proc = subprocess.run(
         [sys.executable, "-m", "vastpath", "map", str(scenario), "--out", str(tmp_path / "o")],
         capture_output=True,
