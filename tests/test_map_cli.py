@@ -44,7 +44,7 @@ sectors = [4, 8]
 min_ring_km = 20.0
 max_ring_km = 60.0
 [probability]
-blocked_below = 0.05
+blocked_below = 0.1
 [[environment.{kind}.features]]
 range_km = {range_km}
 bearing_deg = 300.0
