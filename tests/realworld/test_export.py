@@ -58,6 +58,7 @@ def test_wpl_round_trips_through_pymavlink(tmp_path, altitude, frame, offset):
     for k, (item, wp) in enumerate(zip(items[1:], wps, strict=True), start=1):
         assert item.seq == k and item.frame == frame and item.autocontinue == 1
         assert item.command == (22 if k == 1 else 16)
+        assert np.isnan(item.param4)  # yaw: keep the current heading
         assert abs(item.x - wp["lat"]) < 1e-7 and abs(item.y - wp["lon"]) < 1e-7
         assert abs(item.z - (wp["alt_m"] - offset)) < 0.01
 

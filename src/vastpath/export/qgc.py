@@ -65,17 +65,17 @@ def to_qgc_plan(
     }
 
 
+def _wpl_line(seq: int, current: int, frame: int, command: int, params: list) -> str:
+    """One tab-separated WPL item; a ``None`` param (yaw: keep the current one) is ``nan``."""
+    head = "\t".join(f"{float('nan') if v is None else v:.6f}" for v in params[:4])
+    lat, lon, alt = params[4:]
+    return f"{seq}\t{current}\t{frame}\t{command}\t{head}\t{lat:.10f}\t{lon:.10f}\t{alt:.4f}\t1"
+
+
 def to_wpl(mission: Mission, altitude: AltitudeFrame = "amsl") -> str:
     """The mission as ``QGC WPL 110`` text: line 0 is home (AMSL), then the mission items."""
-    lat, lon, alt = mission.planned_home
-    rows = [[0, 1, 0, MAV_CMD_NAV_WAYPOINT, 0.0, 0.0, 0.0, 0.0, lat, lon, alt, 1]]
+    home = [0.0, 0.0, 0.0, 0.0, *mission.planned_home]
+    lines = ["QGC WPL 110", _wpl_line(0, 1, MAV_FRAME["amsl"], MAV_CMD_NAV_WAYPOINT, home)]
     for item in mission_items(mission, altitude):
-        p = [0.0 if v is None else v for v in item["params"]]
-        rows.append([item["seq"], 0, item["frame"], item["command"], *p, 1])
-    lines = ["QGC WPL 110"]
-    for r in rows:
-        params = "\t".join(f"{v:.6f}" for v in r[4:8])
-        lines.append(
-            f"{r[0]}\t{r[1]}\t{r[2]}\t{r[3]}\t{params}\t{r[8]:.10f}\t{r[9]:.10f}\t{r[10]:.4f}\t{r[11]}"
-        )
+        lines.append(_wpl_line(item["seq"], 0, item["frame"], item["command"], item["params"]))
     return "\n".join(lines) + "\n"
