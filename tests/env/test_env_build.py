@@ -16,7 +16,7 @@ from vastpath.env.build import (
 from vastpath.env.factors import cause_masks, factor_masks
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.scenario import Airspace
+from vastpath.scenario import Airspace, Feature
 
 
 @pytest.mark.parametrize(
@@ -63,7 +63,11 @@ def test_obstacle_is_the_or_of_the_three_thresholds(paper_env):
 
 def test_thresholds_come_from_the_scenario(make_scenario):
     s = make_scenario()
-    s.obstacles.elevation_m = 6300.0  # above the 6200 m terrain feature, below the 8000 m one
+    s.environment.elevation.features = [
+        Feature(range_km=200.0, bearing_deg=0.0, arc_deg=90.0, width_km=30.0, value=6200.0),
+        Feature(range_km=400.0, bearing_deg=180.0, arc_deg=90.0, width_km=30.0, value=8000.0),
+    ]
+    s.obstacles.elevation_m = 6300.0  # above the 6200 m feature, below the 8000 m one
     ds = build_environment(s)
     assert ds.attrs["elevation_threshold_m"] == 6300.0
     high = ds["elevation"].values > 6300.0
@@ -72,6 +76,7 @@ def test_thresholds_come_from_the_scenario(make_scenario):
     )
     assert high.any()  # the 8000 m feature still blocks, the 6200 m one no longer does
     assert not high[ds["elevation"].values == np.float32(6200.0)].any()
+    assert (ds["elevation"].values == np.float32(6200.0)).sum() > 10
 
 
 def test_radius_defaults_to_the_start_distance(make_scenario):

@@ -11,6 +11,7 @@ from vastpath.env.fields import (
     arc_distance_km,
     feature_weight,
     gaussian_random_field,
+    lattice_noise,
     soft_limit,
     synthetic_field,
 )
@@ -45,9 +46,9 @@ def test_background_has_the_requested_mean_and_std_when_the_threshold_is_far():
 
 
 def test_gaussian_field_correlation_follows_exp_minus_r2_over_2l2():
-    rng = np.random.default_rng(0)
-    n, spacing, ell = 600, 1.0, 6.0
-    g = gaussian_random_field((n, n), spacing, ell, rng).astype(float)
+    n, ell = 600, 6.0
+    axis = np.arange(n, dtype=float)  # 1 km spacing
+    g = gaussian_random_field(axis, axis, ell, seed=0).astype(float)
     assert abs(g.mean()) < 0.1  # lag 0 below checks the unit variance set by Parseval
     for lag in (0, 3, 6, 12):
         along_x = np.mean(g[:, : n - lag] * g[:, lag:])
@@ -56,12 +57,37 @@ def test_gaussian_field_correlation_follows_exp_minus_r2_over_2l2():
         assert 0.5 * (along_x + along_y) == pytest.approx(expected, abs=0.05), lag
 
 
-def test_gaussian_field_does_not_wrap_opposite_edges_together():
-    rng = np.random.default_rng(1)
-    g = gaussian_random_field((400, 400), 1.0, 8.0, rng).astype(float)
-    # adjacent cells correlate strongly, the two edge columns (400 cells apart) do not
-    assert np.corrcoef(g[:, 0], g[:, 1])[0, 1] > 0.9
-    assert abs(np.corrcoef(g[:, 0], g[:, -1])[0, 1]) < 0.3
+def test_gaussian_field_is_the_same_at_a_point_whatever_the_grid():
+    small = np.arange(-100.0, 100.0, 1.0)
+    big = np.arange(-300.0, 250.0, 0.5)  # other extent, other resolution, same points inside
+    a = gaussian_random_field(small, small, 10.0, seed=3)
+    b = gaussian_random_field(big, big, 10.0, seed=3)
+    i = np.searchsorted(big, small)
+    assert np.array_equal(big[i], small)
+    assert np.abs(a - b[np.ix_(i, i)]).max() < 1e-3
+    # and a different seed or stream is a different field
+    other = gaussian_random_field(small, small, 10.0, seed=3, stream=1)
+    assert abs(np.corrcoef(a.ravel(), other.ravel())[0, 1]) < 0.2
+
+
+def test_lattice_noise_is_standard_normal_and_position_determined():
+    iy, ix = np.arange(-200, 200), np.arange(50, 450)
+    z = lattice_noise(5, 0, iy, ix)
+    assert abs(z.mean()) < 0.01 and abs(z.std() - 1.0) < 0.01
+    assert abs(np.mean(z[:, :-1] * z[:, 1:])) < 0.01  # white: neighbours uncorrelated
+    assert np.array_equal(lattice_noise(5, 0, iy[10:20], ix[::7]), z[10:20, ::7])
+
+
+def test_paper_scene_is_the_same_landscape_at_two_resolutions(make_scenario):
+    coarse = build_environment(make_scenario(resolution_km=10.0))
+    fine = build_environment(make_scenario(resolution_km=5.0))
+    # the 10 km centres lie on cell corners of the 5 km grid: average the four cells around
+    f = fine["elevation"].values.astype(float)
+    quad = 0.25 * (f[:-1, :-1] + f[1:, :-1] + f[:-1, 1:] + f[1:, 1:])
+    i = np.searchsorted(0.5 * (fine["x"].values[:-1] + fine["x"].values[1:]), coarse["x"].values)
+    c = coarse["elevation"].values.astype(float)
+    # 0.997 measured; another elevation seed (same features) gives 0.42
+    assert np.corrcoef(c.ravel(), quad[np.ix_(i, i)].ravel())[0, 1] > 0.99
 
 
 def test_arc_distance_hand_computed():
@@ -124,33 +150,58 @@ def _footprints(scenario, x, y):
 
 
 @pytest.mark.parametrize("name", ["paper", "m1", "m2"])
-def test_planted_features_make_obstacles_along_their_core_and_nowhere_else(name, make_scenario):
+def test_obstacle_cells_are_exactly_the_cores_of_the_walls(name, make_scenario):
     scenario = make_scenario(name)
     ds = build_environment(scenario)
     x, y = ds["x"].values, ds["y"].values
     masks = factor_masks(ds)
-    footprint_any = np.zeros(ds["obstacle"].shape, dtype=bool)
+    walls_any = np.zeros(ds["obstacle"].shape, dtype=bool)
     for kind, features in _footprints(scenario, x, y).items():
-        footprint = np.zeros_like(footprint_any)
         factor = FACTORS[kind]
+        cores = np.zeros_like(walls_any)
         for feature, d in features:
-            core = d <= 0.5 * feature.width_km
-            assert core.sum() > 0
             if factor.breaks(np.float64(feature.value), ds.attrs[factor.threshold_attr]):
-                assert np.all(masks[kind][core]), (kind, feature)
-                footprint |= d < 1.5 * feature.width_km
-        assert not np.any(masks[kind] & ~footprint), kind
-        footprint_any |= footprint
+                cores |= d <= 0.5 * feature.width_km
+        assert np.array_equal(masks[kind], cores), kind
+        walls_any |= cores
     assert ds["obstacle"].values.sum() > 0
-    assert not np.any(ds["obstacle"].values & ~footprint_any)
+    assert np.array_equal(ds["obstacle"].values, walls_any)
 
 
-def test_feature_cores_take_the_feature_value(paper_scenario, paper_env):
-    x, y = paper_env["x"].values, paper_env["y"].values
-    for kind, features in _footprints(paper_scenario, x, y).items():
-        for feature, d in features:
-            core = paper_env[kind].values[d <= 0.5 * feature.width_km]
-            assert np.all(core == np.float32(feature.value)), (kind, feature)
+def test_a_wall_runs_from_the_threshold_at_its_core_edge_to_its_value_on_the_centre_line():
+    x = grid_axis_km(150.0, 0.5)
+    wall = Feature(range_km=60.0, bearing_deg=90.0, arc_deg=120.0, width_km=20.0, value=7000.0)
+    spec = SyntheticField(seed=1, mean=2600.0, std=1200.0, correlation_km=30.0, features=[wall])
+    e = synthetic_field(spec, FACTORS["elevation"], 5200.0, x, x).astype(float)
+    d = arc_distance_km(x[None, :], x[:, None], wall)
+    core = d <= 10.0
+    expected = 5200.0 + (7000.0 - 5200.0) * (1.0 - (d[core] / 10.0) ** 2)
+    assert np.allclose(e[core], expected, atol=0.1)  # the hair past the threshold: 0.052 m
+    assert e[core].min() > 5200.0 and e[core].max() == pytest.approx(7000.0, abs=5.0)
+    ring = (d > 10.0) & (d < 30.0)  # the foothills rise towards the threshold, never past it
+    assert e[ring].max() < 5200.0 and e[ring].max() > 5150.0
+
+
+def test_overlapping_walls_make_the_union_of_their_cores():
+    x = grid_axis_km(150.0, 1.0)
+    walls = [
+        Feature(range_km=r, bearing_deg=0.0, arc_deg=360.0, width_km=20.0, value=0.3)
+        for r in (60.0, 75.0)  # cores 50-70 and 65-85 km: one band 50-85 km
+    ]
+    spec = SyntheticField(seed=2, mean=8.0, std=3.0, correlation_km=30.0, features=walls)
+    blocked = synthetic_field(spec, FACTORS["visibility"], 0.8, x, x) < 0.8
+    rho = np.hypot(x[None, :], x[:, None])
+    assert np.array_equal(blocked, (rho >= 50.0) & (rho <= 85.0))
+
+
+def test_a_later_free_feature_overrides_an_earlier_one():
+    x = grid_axis_km(100.0, 1.0)
+    first = Feature(range_km=40.0, bearing_deg=0.0, arc_deg=360.0, width_km=20.0, value=1000.0)
+    later = first.model_copy(update={"value": 3000.0})
+    spec = SyntheticField(seed=2, mean=2600.0, std=500.0, features=[first, later])
+    e = synthetic_field(spec, FACTORS["elevation"], 5200.0, x, x)
+    d = arc_distance_km(x[None, :], x[:, None], first)
+    assert np.all(e[d <= 10.0] == np.float32(3000.0))
 
 
 def test_a_free_feature_value_makes_no_obstacle(make_scenario):
@@ -210,9 +261,7 @@ def test_file_source_fails_with_a_one_line_input_error(make_scenario, tmp_path):
     st.floats(8.0, 40.0),
     st.integers(0, 2**16),
 )
-def test_any_planted_obstacle_feature_blocks_its_core_and_stays_in_its_footprint(
-    kind, range_km, bearing, arc, width, seed
-):
+def test_any_planted_wall_blocks_exactly_its_core(kind, range_km, bearing, arc, width, seed):
     value = {"elevation": 7000.0, "visibility": 0.2, "wind": 35.0}[kind]
     feature = Feature(
         range_km=range_km, bearing_deg=bearing, arc_deg=arc, width_km=width, value=value
@@ -224,8 +273,7 @@ def test_any_planted_obstacle_feature_blocks_its_core_and_stays_in_its_footprint
     threshold = {"elevation": 5200.0, "visibility": 0.8, "wind": 25.0}[kind]
     blocked = factor.breaks(synthetic_field(spec, factor, threshold, x, x), threshold)
     d = arc_distance_km(x[None, :], x[:, None], feature)
-    assert np.all(blocked[d <= 0.5 * width])
-    assert not np.any(blocked[d >= 1.5 * width])
+    assert np.array_equal(blocked, d <= 0.5 * width)
 
 
 def test_pinned_values_of_a_seeded_field():
@@ -238,10 +286,20 @@ def test_pinned_values_of_a_seeded_field():
     )
     e = synthetic_field(spec, FACTORS["elevation"], 5200.0, x, x)
     cells = ((0, 0), (50, 50), (99, 10), (80, 80))
-    assert [e[c] for c in cells] == pytest.approx(
-        [1255.924, 2755.253, 4649.757, 4367.986], rel=1e-4
-    )
-    assert int((e > 5200.0).sum()) == 478
+    assert [e[c] for c in cells] == pytest.approx([232.49, 2981.114, 1455.552, 359.702], rel=1e-4)
+    assert int((e > 5200.0).sum()) == 254  # exactly the wall's core cells
     spec = SyntheticField(seed=8, mean=8.0, std=3.0, correlation_km=60.0)
     v = synthetic_field(spec, FACTORS["visibility"], 0.8, x, x)
-    assert [v[c] for c in cells] == pytest.approx([9.520, 13.2497, 10.5015, 7.0404], rel=1e-4)
+    assert [v[c] for c in cells] == pytest.approx([5.643, 2.6364, 8.653, 6.5069], rel=1e-4)
+
+
+def test_catmull_rom_weights_reproduce_quadratics():
+    from vastpath.env.fields import _cubic_weights
+
+    spacing, first, n = 2.5, -10, 30
+    lattice = (first + np.arange(n)) * spacing
+    at = np.random.default_rng(4).uniform(lattice[1], lattice[-3], 200)
+    w = _cubic_weights(at, first, spacing, n)
+    assert np.allclose(w.sum(axis=1), 1.0)
+    for f in (lambda t: 3.0 - 2.0 * t, lambda t: 0.3 * t**2 - t):
+        assert np.allclose(w @ f(lattice), f(at), atol=1e-9)

@@ -4,7 +4,9 @@ A :class:`~vastpath.scenario.SyntheticField` becomes a grid in four steps, all w
 
 1. background: a Gaussian random field (white noise filtered in Fourier space) with the
    covariance ``exp(-r^2 / (2 correlation_km^2))``; terrain adds ridged noise at three finer
-   scales. The background is standardised to exactly ``mean`` and ``std`` over the grid;
+   scales. The noise is attached to a lattice anchored at the target, so the field at a place
+   is the same whatever the grid's resolution or extent. The background is standardised to
+   exactly ``mean`` and ``std`` over the grid;
 2. the background is kept on the free side of the obstacle threshold: values past a knee
    two thirds of the way from ``mean`` to the threshold are compressed smoothly (tanh) so
    they approach the threshold but never reach it. Only planted features make obstacles;
@@ -15,13 +17,14 @@ A :class:`~vastpath.scenario.SyntheticField` becomes a grid in four steps, all w
 4. the result is clipped to ``[min, max]`` and to the factor's physical floor (visibility and
    wind speed are never negative).
 
-The same spec on the same grid gives the same field bit for bit.
+The same spec on the same grid gives the same field bit for bit; on another grid, the same
+landscape (up to the interpolation and the grid's own standardisation).
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy import fft
+from scipy import fft, sparse
 
 from vastpath.env.factors import Factor
 from vastpath.errors import InputError
@@ -36,8 +39,36 @@ THRESHOLD_MARGIN = 1e-5
 RIDGE_OCTAVES = (0.5, 0.25, 0.125)
 """Terrain ridge scales as fractions of ``correlation_km``; octave ``k`` has weight ``2^-k``."""
 
+LATTICE_PER_CORRELATION = 6
+"""Noise lattice points per correlation length (the field is band-limited far below that)."""
+
+KERNEL_REACH = 4.0
+"""Lattice margin beyond the grid, in kernel stds: the kernel's weight beyond is < 1e-7."""
+
 RIDGE_WEIGHT = 1.0
 """Largest weight of the (unit-std) ridged noise against the unit-std large-scale terrain."""
+
+
+_SPLITMIX = np.array([0x9E3779B97F4A7C15, 0xBF58476D1CE4E5B9, 0x94D049BB133111EB], np.uint64)
+
+
+def _mix(z: np.ndarray) -> np.ndarray:
+    """SplitMix64 finaliser: a bijective 64-bit hash (uint64 arrays wrap modulo 2^64)."""
+    z = z + _SPLITMIX[0]
+    z = (z ^ (z >> np.uint64(30))) * _SPLITMIX[1]
+    z = (z ^ (z >> np.uint64(27))) * _SPLITMIX[2]
+    return z ^ (z >> np.uint64(31))
+
+
+def lattice_noise(seed: int, stream: int, iy: np.ndarray, ix: np.ndarray) -> np.ndarray:
+    """Standard normal white noise on lattice points ``(iy[:, None], ix[None, :])``, a pure
+    function of ``(seed, stream, iy, ix)``: counter-based (SplitMix64 hash of the indices,
+    Box-Muller), so a point's value does not depend on which part of the lattice is drawn."""
+    key = _mix(np.array([seed % 2**64], np.uint64) ^ _mix(np.array([stream], np.uint64)))
+    h = _mix(_mix(key ^ iy.astype(np.uint64)[:, None]) ^ ix.astype(np.uint64)[None, :])
+    u1 = ((h >> np.uint64(11)).astype(np.float64) + 0.5) / 2.0**53
+    u2 = (_mix(h) >> np.uint64(11)).astype(np.float64) / 2.0**53
+    return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
 
 
 def _gaussian_transfer(n: int, spacing_km: float, correlation_km: float, half: bool) -> np.ndarray:
@@ -47,28 +78,55 @@ def _gaussian_transfer(n: int, spacing_km: float, correlation_km: float, half: b
     return np.exp(-((np.pi * correlation_km * f) ** 2))
 
 
-def gaussian_random_field(
-    shape: tuple[int, int], spacing_km: float, correlation_km: float, rng: np.random.Generator
-) -> np.ndarray:
-    """Zero-mean, unit-variance stationary field with covariance ``exp(-r^2 / (2 l^2))``.
+def _lattice_span(coord_km: np.ndarray, spacing_km: float, reach_km: float) -> tuple[int, int]:
+    """First lattice index and FFT-friendly point count covering ``coord_km +- reach_km``."""
+    first = int(np.floor((coord_km.min() - reach_km) / spacing_km))
+    last = int(np.ceil((coord_km.max() + reach_km) / spacing_km))
+    return first, fft.next_fast_len(last - first + 1, real=True)
 
-    Unit white noise is low-pass filtered by the Gaussian transfer function
-    ``H(f) = exp(-pi^2 l^2 |f|^2)`` (f in cycles/km), i.e. convolved with a Gaussian kernel of
-    std ``l / sqrt(2)``, and divided by the exact output std ``sqrt(mean |H|^2)`` (Parseval),
-    so no pass over the data is needed. The noise grid is padded by three kernel stds so the
-    FFT's periodic wrap-around does not tie opposite edges together. float32 throughout.
+
+def _cubic_weights(coord_km: np.ndarray, first: int, spacing_km: float, n: int) -> sparse.csr_array:
+    """Sparse (len(coord), n) Catmull-Rom weights from lattice points ``(first + k) spacing``
+    (k = 0 .. n-1) to the positions ``coord_km``: cubic, interpolating, C1."""
+    u = coord_km / spacing_km - first
+    i = np.floor(u).astype(np.int64)
+    taps = np.arange(-1, 3)
+    d = np.abs((u - i)[:, None] - taps)  # distance to the four nearest lattice points
+    w = np.where(d <= 1, (1.5 * d - 2.5) * d * d + 1, ((-0.5 * d + 2.5) * d - 4) * d + 2)
+    rows = np.repeat(np.arange(len(coord_km)), 4)
+    return sparse.csr_array((w.ravel(), (rows, (i[:, None] + taps).ravel())), shape=(len(u), n))
+
+
+def gaussian_random_field(
+    x_km: np.ndarray, y_km: np.ndarray, correlation_km: float, seed: int, stream: int = 0
+) -> np.ndarray:
+    """Zero-mean, unit-variance stationary field with covariance ``exp(-r^2 / (2 l^2))`` at
+    the grid ``(y_km[:, None], x_km[None, :])``, float32, the same at a point whatever grid.
+
+    Counter-based white noise (:func:`lattice_noise`) on a lattice anchored at the origin
+    with spacing ``l / LATTICE_PER_CORRELATION`` is low-pass filtered by the Gaussian transfer
+    function ``H(f) = exp(-pi^2 l^2 |f|^2)`` (f in cycles/km), i.e. convolved with a Gaussian
+    kernel of std ``l / sqrt(2)``, and divided by the exact output std ``sqrt(mean |H|^2)``
+    (Parseval). The lattice reaches :data:`KERNEL_REACH` kernel stds beyond the grid on every
+    side, so the FFT's wrap-around adds nothing and a point's value depends only on the noise
+    around it: the field does not change with the grid's resolution or extent. H is below
+    1e-30 at the lattice's Nyquist frequency, so the Catmull-Rom interpolation onto the grid
+    is the last step.
     """
-    pad = int(np.ceil(3.0 * correlation_km / np.sqrt(2.0) / spacing_km))
-    ny, nx = (fft.next_fast_len(n + pad, real=True) for n in shape)
-    hy = _gaussian_transfer(ny, spacing_km, correlation_km, half=False)
-    hx_full = _gaussian_transfer(nx, spacing_km, correlation_km, half=False)
-    hx = _gaussian_transfer(nx, spacing_km, correlation_km, half=True)
-    scale = 1.0 / np.sqrt(np.mean(hy**2) * np.mean(hx_full**2))
-    spectrum = fft.rfft2(rng.standard_normal((ny, nx), dtype=np.float32), workers=-1)
-    spectrum *= (scale * hy).astype(np.float32)[:, None]
-    spectrum *= hx.astype(np.float32)[None, :]
-    field = fft.irfft2(spectrum, s=(ny, nx), workers=-1, overwrite_x=True)
-    return np.ascontiguousarray(field[: shape[0], : shape[1]])
+    spacing = correlation_km / LATTICE_PER_CORRELATION
+    reach = KERNEL_REACH * correlation_km / np.sqrt(2.0) + 2.0 * spacing
+    (fy0, ny), (fx0, nx) = (_lattice_span(c, spacing, reach) for c in (y_km, x_km))
+    noise = lattice_noise(seed, stream, np.arange(fy0, fy0 + ny), np.arange(fx0, fx0 + nx))
+    hy = _gaussian_transfer(ny, spacing, correlation_km, half=False)
+    hx_full = _gaussian_transfer(nx, spacing, correlation_km, half=False)
+    hx = _gaussian_transfer(nx, spacing, correlation_km, half=True)
+    spectrum = fft.rfft2(noise, workers=-1)
+    spectrum *= (hy / np.sqrt(np.mean(hy**2) * np.mean(hx_full**2)))[:, None]
+    spectrum *= hx[None, :]
+    lattice = fft.irfft2(spectrum, s=(ny, nx), workers=-1, overwrite_x=True)
+    wy = _cubic_weights(y_km, fy0, spacing, ny)
+    wx = _cubic_weights(x_km, fx0, spacing, nx)
+    return np.asarray((wx @ (wy @ lattice).T).T, dtype=np.float32)
 
 
 def standardise(a: np.ndarray) -> np.ndarray:
@@ -81,20 +139,21 @@ def standardise(a: np.ndarray) -> np.ndarray:
 
 
 def ridged_terrain(
-    shape: tuple[int, int], spacing_km: float, correlation_km: float, rng: np.random.Generator
+    x_km: np.ndarray, y_km: np.ndarray, correlation_km: float, seed: int
 ) -> np.ndarray:
     """Terrain texture: a smooth large-scale field plus ridged noise that is strong where the
     large-scale field is high (rugged mountains) and weak where it is low (smooth plains).
 
     Ridged noise ``(1 - |g|)^2`` of a unit Gaussian field g has sharp crests along the zero
     lines of g, like mountain chains; octaves at :data:`RIDGE_OCTAVES` of the correlation
-    length are summed with halving weights, standardised, and added with the weight
-    ``RIDGE_WEIGHT (1 + tanh(base)) / 2``. Neither mean nor std is fixed here.
+    length (independent noise streams) are summed with halving weights, standardised, and
+    added with the weight ``RIDGE_WEIGHT (1 + tanh(base)) / 2``. Neither mean nor std is
+    fixed here.
     """
-    base = gaussian_random_field(shape, spacing_km, correlation_km, rng)
-    ridges = np.zeros(shape, dtype=np.float32)
+    base = gaussian_random_field(x_km, y_km, correlation_km, seed)
+    ridges = np.zeros_like(base)
     for k, fraction in enumerate(RIDGE_OCTAVES):
-        g = gaussian_random_field(shape, spacing_km, fraction * correlation_km, rng)
+        g = gaussian_random_field(x_km, y_km, fraction * correlation_km, seed, stream=k + 1)
         np.abs(g, out=g)
         np.subtract(1.0, g, out=g)
         np.square(g, out=g)
@@ -157,15 +216,39 @@ def _footprint_window(feature: Feature, x_km: np.ndarray, y_km: np.ndarray) -> t
 
 
 def plant_features(
-    field: np.ndarray, features: list[Feature], x_km: np.ndarray, y_km: np.ndarray
+    field: np.ndarray,
+    features: list[Feature],
+    x_km: np.ndarray,
+    y_km: np.ndarray,
+    factor: Factor,
+    threshold: float,
 ) -> np.ndarray:
-    """Blend each feature into ``field`` in order: ``f <- (1 - w) f + w value`` (in place)."""
+    """Blend each feature into ``field`` in order (in place).
+
+    A feature whose value breaks the threshold is a wall: on its core (``d <= width / 2``
+    from the centre curve) the field runs from just past the threshold at the core's edge to
+    ``value`` on the centre line (``1 - (2 d / width)^2``), so exactly the core cells are
+    obstacles; around it the field rises (weight :func:`feature_weight`) to just short of
+    the threshold at the core's edge. A wall is combined with the field by max (min for
+    visibility), so it only adds obstacle: walls form a union of their cores. Any other
+    feature blends as ``f <- (1 - w) f + w value`` (the later feature wins).
+    """
+    wall, free = _wall_limit(factor, threshold), _free_limit(factor, threshold)
     for feature in features:
         rows, cols = _footprint_window(feature, x_km, y_km)
         d = arc_distance_km(x_km[None, cols], y_km[rows, None], feature)
         w = feature_weight(d, feature.width_km).astype(np.float32)
         window = field[rows, cols]
-        window[...] = (1.0 - w) * window + w * np.float32(feature.value)
+        value = np.float32(feature.value)
+        if factor.breaks(np.float64(feature.value), threshold):
+            t = np.minimum(d / (0.5 * feature.width_km), 1.0).astype(np.float32)
+            crest = np.float32(wall) + (value - np.float32(wall)) * (1.0 - t * t)
+            foot = (1.0 - w) * window + w * np.float32(free)
+            wall_field = np.where(d <= 0.5 * feature.width_km, crest, foot)
+            # a wall only adds obstacle: it never lowers an earlier wall's core
+            (np.maximum if factor.obstacle_above else np.minimum)(window, wall_field, out=window)
+        else:
+            window[...] = (1.0 - w) * window + w * value
     return field
 
 
@@ -185,16 +268,13 @@ def synthetic_field(
     """
     name = f"environment.{factor.name}"
     _check_spec(spec, factor, threshold, name)
-    rng = np.random.default_rng(spec.seed)
-    shape = (len(y_km), len(x_km))
-    spacing = float(x_km[1] - x_km[0]) if len(x_km) > 1 else 1.0
     make = ridged_terrain if factor.name == "elevation" else gaussian_random_field
-    field = standardise(make(shape, spacing, spec.correlation_km, rng))
+    field = standardise(make(x_km, y_km, spec.correlation_km, spec.seed))
     field *= np.float32(spec.std)
     field += np.float32(spec.mean)
     limit = _free_limit(factor, threshold)
     field = soft_limit(field, spec.mean + KNEE_FRACTION * (limit - spec.mean), limit)
-    field = plant_features(field, spec.features, x_km, y_km)
+    field = plant_features(field, spec.features, x_km, y_km, factor, threshold)
     return np.clip(field, *_bounds(spec, factor), out=field)
 
 
@@ -208,6 +288,11 @@ def _free_limit(factor: Factor, threshold: float) -> float:
     """The bound the background approaches: the threshold moved by a hair to the free side."""
     margin = THRESHOLD_MARGIN * max(abs(threshold), 1.0)
     return threshold - margin if factor.obstacle_above else threshold + margin
+
+
+def _wall_limit(factor: Factor, threshold: float) -> float:
+    """The threshold moved by a hair to the obstacle side: a wall's value at its core's edge."""
+    return 2.0 * threshold - _free_limit(factor, threshold)
 
 
 def _check_spec(spec: SyntheticField, factor: Factor, threshold: float, name: str) -> None:
