@@ -85,3 +85,12 @@ def test_report_loads_in_chromium_without_console_errors_and_is_not_blank(report
     errors, png = browser.load_page(bad, settle_s=0.2)
     assert any("boom" in e for e in errors)
     assert screenshot_std(png) < 5.0
+
+
+def test_report_of_a_direct_plan_has_no_map(salish_result, tmp_path):
+    r = salish_result
+    path = write_report(tmp_path / "direct.html", env=r.environment, prob_map=None,
+                        corridor=None, cylinders=None, plan=r.to_json_dict(),
+                        histories={"a": [3.0, 2.0], "b": [4.0, 1.0]})  # fmt: skip
+    text = path.read_text(encoding="utf-8")
+    assert text.count('class="plotly-graph-div"') == 2
