@@ -62,24 +62,25 @@ def netcdf(path: Path, variables: dict[str, tuple[np.ndarray, dict]], lon, lat, 
     return path
 
 
-def grib(path: Path, short_name: str, values: np.ndarray, lon, lat) -> Path:
-    """A GRIB2 message on a regular lat/lon grid (north first) written with ecCodes."""
+def grib(path: Path, fields: dict[str, np.ndarray], lon, lat) -> Path:
+    """GRIB2 messages (short name -> values, north first) on a regular lat/lon grid, ecCodes."""
     import eccodes
 
-    h = eccodes.codes_grib_new_from_samples("regular_ll_sfc_grib2")
-    try:
-        eccodes.codes_set(h, "Ni", len(lon))
-        eccodes.codes_set(h, "Nj", len(lat))
-        eccodes.codes_set(h, "latitudeOfFirstGridPointInDegrees", float(lat[0]))
-        eccodes.codes_set(h, "latitudeOfLastGridPointInDegrees", float(lat[-1]))
-        eccodes.codes_set(h, "longitudeOfFirstGridPointInDegrees", float(lon[0]) % 360)
-        eccodes.codes_set(h, "longitudeOfLastGridPointInDegrees", float(lon[-1]) % 360)
-        eccodes.codes_set(h, "iDirectionIncrementInDegrees", float(lon[1] - lon[0]))
-        eccodes.codes_set(h, "jDirectionIncrementInDegrees", float(lat[0] - lat[1]))
-        eccodes.codes_set(h, "shortName", short_name)
-        eccodes.codes_set_values(h, values.astype(float).ravel())
-        with open(path, "wb") as f:
-            eccodes.codes_write(h, f)
-    finally:
-        eccodes.codes_release(h)
+    with open(path, "wb") as f:
+        for short_name, values in fields.items():
+            h = eccodes.codes_grib_new_from_samples("regular_ll_sfc_grib2")
+            try:
+                eccodes.codes_set(h, "Ni", len(lon))
+                eccodes.codes_set(h, "Nj", len(lat))
+                eccodes.codes_set(h, "latitudeOfFirstGridPointInDegrees", float(lat[0]))
+                eccodes.codes_set(h, "latitudeOfLastGridPointInDegrees", float(lat[-1]))
+                eccodes.codes_set(h, "longitudeOfFirstGridPointInDegrees", float(lon[0]) % 360)
+                eccodes.codes_set(h, "longitudeOfLastGridPointInDegrees", float(lon[-1]) % 360)
+                eccodes.codes_set(h, "iDirectionIncrementInDegrees", float(lon[1] - lon[0]))
+                eccodes.codes_set(h, "jDirectionIncrementInDegrees", float(lat[0] - lat[1]))
+                eccodes.codes_set(h, "shortName", short_name)
+                eccodes.codes_set_values(h, values.astype(float).ravel())
+                eccodes.codes_write(h, f)
+            finally:
+                eccodes.codes_release(h)
     return path

@@ -101,9 +101,17 @@ def test_weather_over_several_times_takes_the_worst_case(tmp_path):
 def test_grib_wind_speed_through_cfgrib(tmp_path):
     lon, lat = lonlat_grid(-125.0, -123.0, 48.0, 50.0, 0.1)
     values = 2.0 + 0.5 * (lon[None, :] + 124.0) + 0 * lat[:, None]
-    path = grib(tmp_path / "wind.grib2", "10si", values, lon, lat)
+    path = grib(tmp_path / "wind.grib2", {"10si": values}, lon, lat)
     lon_c, _ = cell_lonlat()
     np.testing.assert_allclose(read(path, "wind"), 2.0 + 0.5 * (lon_c + 124.0), rtol=1e-4)
+
+
+def test_grib_wind_components(tmp_path):
+    lon, lat = lonlat_grid(-125.0, -123.0, 48.0, 50.0, 0.1)
+    shape = (len(lat), len(lon))
+    path = grib(tmp_path / "uv.grib2", {"10u": np.full(shape, -6.0), "10v": np.full(shape, 8.0)},
+                lon, lat)  # fmt: skip
+    np.testing.assert_allclose(read(path, "wind"), 10.0, rtol=1e-4)
 
 
 def test_a_weather_file_without_the_field_falls_back_with_a_warning(tmp_path):
