@@ -16,7 +16,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
 
 from vastpath.atomic import atomic_path
-from vastpath.env.factors import cause_masks
+from vastpath.env.factors import FACTORS, cause_masks
 from vastpath.env.obstacles import Cylinders
 
 CAUSE_COLOURS = ("#f4f4f0", "#8c5a2b", "#5b6f9e", "#c0392b")
@@ -56,8 +56,9 @@ def plot_environment(
 ) -> Path:
     """Draw the four panels of Fig. 11 to a PNG at ``path`` (atomically, no pyplot state).
 
-    (a) elevation, (b) visibility, (c) wind speed, (d) obstacle factor by cause; km axes,
-    the airspace circle (dashed), start (triangle) and target (star). ``cylinders``, if
+    (a) elevation, (b) visibility, (c) wind speed, each with its obstacle threshold marked
+    on the colour bar, (d) obstacle factor by cause; km axes, the airspace circle (dashed),
+    start (triangle) and target (star). ``cylinders``, if
     given, are outlined on panel (d).
     """
     x, y = ds["x"].values, ds["y"].values
@@ -74,7 +75,10 @@ def plot_environment(
         image = ax.imshow(
             ds[name].values, origin="lower", extent=extent, cmap=cmap, interpolation="nearest"
         )
-        fig.colorbar(image, ax=ax, shrink=0.85, label=f"{ds[name].attrs['long_name']} ({units})")
+        bar = fig.colorbar(
+            image, ax=ax, shrink=0.85, label=f"{ds[name].attrs['long_name']} ({units})"
+        )
+        bar.ax.axhline(ds.attrs[FACTORS[name].threshold_attr], color="k", lw=2.0)  # threshold
         _decorate(ax, ds, title)
     ax = axes.flat[3]
     cmap = ListedColormap(CAUSE_COLOURS)
