@@ -10,10 +10,11 @@ A :class:`~vastpath.scenario.SyntheticField` becomes a grid in four steps, all w
 2. the background is kept on the free side of the obstacle threshold: values past a knee
    two thirds of the way from ``mean`` to the threshold are compressed smoothly (tanh) so
    they approach the threshold but never reach it. Only planted features make obstacles;
-3. each :class:`~vastpath.scenario.Feature` is blended in, in the order listed, as
-   ``f <- (1 - w) f + w value`` with the weight ``w`` of :func:`feature_weight` (1 on the
-   core, a smooth fall to 0 over a further ``width_km``), so later features win where
-   features overlap;
+3. each :class:`~vastpath.scenario.Feature` is planted, in the order listed
+   (:func:`plant_features`): a wall (a value past the threshold) makes exactly its core
+   (``width_km / 2`` around its arc) obstacle, rising from the threshold at the core's edge
+   to ``value`` on the arc, with foothills that stay free; any other feature blends to
+   ``value`` on its core and fades out over a further ``width_km``;
 4. the result is clipped to ``[min, max]`` and to the factor's physical floor (visibility and
    wind speed are never negative).
 
