@@ -47,8 +47,8 @@ def test_dataset_layout(paper_env):
     assert "target_lat" not in a
 
 
-def test_obstacle_is_the_or_of_the_three_thresholds(paper_env):
-    ds = paper_env
+def test_obstacle_is_the_or_of_the_three_thresholds(planted_env):
+    ds = planted_env
     expected = (
         (ds["elevation"].values > 5200.0)
         | (ds["visibility"].values < 0.8)
@@ -141,13 +141,14 @@ def test_reading_a_non_environment_file_is_an_input_error(paper_env, tmp_path):
         read_environment(other)
 
 
-def test_cause_masks_partition_the_obstacle_factor(paper_env):
-    masks = cause_masks(paper_env)
+def test_cause_masks_partition_the_obstacle_factor(planted_env):
+    masks = cause_masks(planted_env)
     stacked = np.stack(list(masks.values()))
-    assert np.array_equal(stacked.any(axis=0), paper_env["obstacle"].values)
+    assert np.array_equal(stacked.any(axis=0), planted_env["obstacle"].values)
     assert stacked.sum(axis=0).max() == 1  # disjoint
-    both = factor_masks(paper_env)["elevation"] & factor_masks(paper_env)["wind"]
-    assert not masks["elevation"][both].any()  # weather wins
+    both = factor_masks(planted_env)["elevation"] & factor_masks(planted_env)["wind"]
+    assert both.any()
+    assert np.all(masks["wind"][both]) and not masks["elevation"][both].any()  # weather wins
 
 
 def test_a_grid_too_large_to_build_is_an_input_error(make_scenario):

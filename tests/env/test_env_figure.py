@@ -2,17 +2,19 @@
 
 import numpy as np
 
-from vastpath.env.build import factor_masks
+from vastpath.env.factors import factor_masks
 from vastpath.env.obstacles import cylinders_from_mask
 from vastpath.viz.environment import obstacle_cause_grid, plot_environment
 
 
-def test_cause_grid_marks_each_factor(paper_env):
-    grid = obstacle_cause_grid(paper_env)
-    masks = factor_masks(paper_env)
-    assert np.array_equal(grid > 0, paper_env["obstacle"].values)
-    assert np.all(grid[masks["wind"]] == 3)
-    assert np.all(grid[masks["visibility"] & ~masks["wind"]] == 2)
+def test_cause_grid_marks_each_factor(planted_env):
+    grid = obstacle_cause_grid(planted_env)
+    masks = factor_masks(planted_env)
+    assert np.array_equal(grid > 0, planted_env["obstacle"].values)
+    vis, wind = masks["visibility"], masks["wind"]
+    assert np.all(grid[vis] == 2)  # the cylinders' priority: visibility, wind, terrain
+    assert np.all(grid[wind & ~vis] == 3)
+    assert np.all(grid[masks["elevation"] & ~vis & ~wind] == 1)
     assert set(np.unique(grid)) == {0, 1, 2, 3}
 
 

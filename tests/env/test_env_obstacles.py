@@ -44,13 +44,17 @@ def _check_cover(ds, cyl, max_radius):
 
 
 @pytest.mark.parametrize("max_radius", [8.0, 20.0, 3.6])
-def test_cylinders_cover_every_obstacle_cell_of_the_paper_scene(paper_env, max_radius):
-    cyl = cylinders_from_mask(paper_env, max_radius_km=max_radius)
-    _check_cover(paper_env, cyl, max_radius)
+def test_cylinders_cover_every_obstacle_cell_of_a_planted_scene(planted_env, max_radius):
+    cyl = cylinders_from_mask(planted_env, max_radius_km=max_radius)
+    _check_cover(planted_env, cyl, max_radius)
     assert set(np.unique(cyl.cause)) == {"elevation", "visibility", "wind"}
     assert np.all(np.isinf(cyl.top_m[cyl.cause != "elevation"]))
     terrain = cyl.top_m[cyl.cause == "elevation"]
-    assert np.all((terrain > 5200.0) & (terrain <= paper_env["elevation"].values.max()))
+    assert np.all((terrain > 5200.0) & (terrain <= planted_env["elevation"].values.max()))
+
+
+def test_cylinders_cover_every_obstacle_cell_of_the_paper_scene(paper_env):
+    _check_cover(paper_env, cylinders_from_mask(paper_env), 8.0)
 
 
 def _dataset(elevation, visibility, wind, res):
