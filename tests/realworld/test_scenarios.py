@@ -66,10 +66,11 @@ def test_scenario_new_writes_a_scenario_that_vastpath_map_and_plan_take(tmp_path
         (["--start", "49.0,10.4"], "error: --start"),
         (["--target", "45.0,11.0"], "error: --target"),
         (["--start", "47.3,1000"], "error: --start"),
+        (["--radius-km", "20"], "error: --radius-km"),
     ],
 )
 def test_scenario_new_rejects_points_outside_the_dem(tmp_path, run_cli, args, field):
-    base = {"--target": TARGET, "--start": START}
+    base = {"--target": TARGET, "--start": START}  # 55 km apart
     base.update(dict(zip(args[::2], args[1::2], strict=True)))
     flat = [v for kv in base.items() for v in kv]
     proc = run_cli("scenario", "new", *flat, "--dem", str(utm_dem(tmp_path)))

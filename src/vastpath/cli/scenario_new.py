@@ -13,6 +13,7 @@ import typer
 from vastpath import scenario as sc
 from vastpath.cli import console
 from vastpath.cli.scenario_cmd import scenario_app
+from vastpath.errors import InputError
 
 CELLS_ACROSS = 400
 """Grid cells across the airspace diameter that the default resolution aims at."""
@@ -48,6 +49,9 @@ def new_scenario(
     x, y = frame.from_latlon(np.array(start[0]), np.array(start[1]))
     distance = float(np.hypot(x, y))
     radius = radius_km or math.ceil(distance * 10) / 10
+    if radius < distance:
+        raise InputError("--radius-km", f"{radius:g} km is less than the start distance "
+                         f"{distance:.1f} km")  # fmt: skip
     fields: dict[str, dict] = {"elevation": {"source": "file", "path": str(dem.resolve())}}
     for kind, path in (("visibility", visibility), ("wind", wind)):
         if path is None:
