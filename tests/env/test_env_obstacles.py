@@ -241,3 +241,10 @@ def test_near_box_keeps_every_cylinder_within_the_margin():
     close = (point_clearance_km(pts, cyl) < margin - 0.3).any(axis=0)
     kept = {tuple(xy) for xy in near.xy_km}
     assert all(tuple(xy) in kept for xy in cyl.xy_km[close])
+
+
+def test_a_vanishingly_short_segment_is_its_point():
+    p0 = np.array([0.0, 0.0, 0.0])
+    p1 = np.array([0.0, 1.1626711214392174e-160, 0.0])  # once gave 0 * inf = nan
+    for a, b in ((p0, p1), (p1, p0)):
+        assert np.allclose(segment_clearance_km(a, b, CYL), point_clearance_km(p0, CYL))

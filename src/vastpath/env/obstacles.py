@@ -153,7 +153,8 @@ def segment_clearance_km(p0: np.ndarray, p1: np.ndarray, cyl: Cylinders) -> np.n
     ax, ay = a[..., 0] - cyl.xy_km[:, 0], a[..., 1] - cyl.xy_km[:, 1]
     ux, uy = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
     uu = ux * ux + uy * uy
-    inv_uu = np.divide(1.0, uu, out=np.zeros_like(uu), where=uu > 0)
+    # a segment shorter than 1e-12 km horizontally is a point (no overflow of 1 / uu)
+    inv_uu = np.divide(1.0, uu, out=np.zeros_like(uu), where=uu > 1e-24)
     foot = -(ax * ux + ay * uy) * inv_uu  # parameter of the point nearest the axis
     t = np.clip(foot, 0.0, 1.0)
     cut = below0 != below1  # the top crosses the segment: clip to the part below it
