@@ -26,7 +26,7 @@ def record(best_f, history, nit=4):
         "nit": nit,
         "nfev": 10,
         "converged_at": 1,
-        "violations": {"penetration": 0, "band": 0},
+        "violations": {"penetration": 0, "clearance": 2, "band": 0, "pitch": 0, "yaw": 0},
         "timings_s": {"total": 1.0},
         "history": history,
         "history_nfev": [3, 6, 8, 10],
@@ -53,5 +53,6 @@ def test_claim_and_outputs(tmp_path):
     assert [p.name for p in paths] == ["table6.csv", "table6.md"]
     text = paths[1].read_text()
     assert "[3753]" in text and "40.00%" in text
+    assert "| 2 of 2 |" in text  # clearance records are no violation of a hard limit
     evals = table6.summarize(Settings(runs=2, iters=4, budget="evals"), results, tmp_path)
     assert evals[0].name == "table6_evals.csv"

@@ -136,6 +136,11 @@ def table_rows(groups: dict[str, list[Record]]) -> list[dict[str, object]]:
             paper = PAPER_TABLE6.get(name)
             if paper is not None:
                 row[f"{name}_paper"] = paper[PAPER_COLUMN[method]]
+        row["best_f_median"] = float(np.median([r["best_f"] for r in records]))
+        kinds = ("penetration", "band", "pitch", "yaw")
+        row["runs_without_violation"] = sum(
+            all(r["violations"][k] == 0 for k in kinds) for r in records
+        )
         rows.append(row)
     return rows
 
@@ -194,11 +199,13 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
         f"{s.seed}. Mean ± sample std over runs; the paper's value in brackets. "
         "T is the sum of yaw turns in radians (the paper gives no unit). cost is Eq. 20 plus "
         "penalties of the returned route (after terrain-following nodes); best F is the "
-        "optimiser's best cost; converged: first iteration within 1% of the run's final best F.",
+        "optimiser's best cost; converged: first iteration within 1% of the run's final best F. "
+        "A run without violation has no penetration, band, pitch or yaw record (a clearance "
+        "below S is scored by F_s but is no violation of a hard limit).",
         "",
         "| method | L (km) | H (m) | T (rad) | Df (km) | cost | best F | converged (it) | nfev "
-        "| time (s) | penetrations | band viol. |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| time (s) | penetrations | band viol. | median best F | runs w/o violation |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
         cells = [str(row["method"])]
@@ -208,6 +215,8 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
             cells.append(_pm(row, name))
         cells.append(_pm(row, "penetrations", ".2g"))
         cells.append(_pm(row, "band_violations", ".2g"))
+        cells.append(f"{row['best_f_median']:.4g}")
+        cells.append(f"{row['runs_without_violation']} of {row['runs']}")
         lines.append("| " + " | ".join(cells) + " |")
     m = measured
     lines += [
