@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from pyproj import Transformer
 from tests.realworld.rasters import geotiff, grib, lonlat_grid, netcdf
 
@@ -220,3 +222,16 @@ def test_reading_bounds_gdals_block_cache(tmp_path):
     set_gdal_config("GDAL_CACHEMAX", 4096)  # MB, GDAL's kind of default on a big machine
     read(dem(tmp_path))
     assert int(get_gdal_config("GDAL_CACHEMAX")) == GDAL_CACHE_MB
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.floats(48.3, 49.7), st.floats(-124.6, -123.4), st.floats(0.5, 3.0))
+def test_any_target_and_resolution_reproduce_a_linear_field(tmp_path_factory, lat, lon, res):
+    path = tmp_path_factory.getbasetemp() / "linear_dem.tif"
+    if not path.exists():
+        dem(tmp_path_factory.getbasetemp(), name="linear_dem.tif")
+    frame = Frame(lat, lon)
+    axis = (np.arange(20) - 9.5) * res
+    got = read_field(RasterField(path=path), "elevation", axis, axis, frame)
+    clat, clon = frame.to_latlon(*np.meshgrid(axis, axis))
+    np.testing.assert_allclose(got, linear(clon, clat), rtol=1e-5)
