@@ -290,7 +290,7 @@ def test_pinned_values_of_a_seeded_field():
     assert int((e > 5200.0).sum()) == 254  # exactly the wall's core cells
     spec = SyntheticField(seed=8, mean=8.0, std=3.0, correlation_km=60.0)
     v = synthetic_field(spec, FACTORS["visibility"], 0.8, x, x)
-    assert [v[c] for c in cells] == pytest.approx([5.643, 2.6364, 8.653, 6.5069], rel=1e-4)
+    assert [v[c] for c in cells] == pytest.approx([6.9421, 6.849, 9.0702, 13.9159], rel=1e-4)
 
 
 def test_catmull_rom_weights_reproduce_quadratics():
@@ -303,3 +303,11 @@ def test_catmull_rom_weights_reproduce_quadratics():
     assert np.allclose(w.sum(axis=1), 1.0)
     for f in (lambda t: 3.0 - 2.0 * t, lambda t: 0.3 * t**2 - t):
         assert np.allclose(w @ f(lattice), f(at), atol=1e-9)
+
+
+def test_equal_seeds_still_give_independent_factors():
+    x = grid_axis_km(200.0, 4.0)
+    spec = SyntheticField(seed=0, mean=10.0, std=3.0, correlation_km=60.0)
+    vis = synthetic_field(spec, FACTORS["visibility"], 0.8, x, x)
+    wind = synthetic_field(spec, FACTORS["wind"], 25.0, x, x)
+    assert abs(np.corrcoef(vis.ravel(), wind.ravel())[0, 1]) < 0.3

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import fft, sparse
 
-from vastpath.env.factors import Factor
+from vastpath.env.factors import FACTORS, Factor
 from vastpath.errors import InputError
 from vastpath.scenario import Feature, SyntheticField
 
@@ -45,6 +45,9 @@ LATTICE_PER_CORRELATION = 6
 
 KERNEL_REACH = 4.0
 """Lattice margin beyond the grid, in kernel stds: the kernel's weight beyond is < 1e-7."""
+
+STREAMS_PER_FACTOR = 16
+"""Noise streams reserved per factor, so equal seeds still give independent factors."""
 
 RIDGE_WEIGHT = 1.0
 """Largest weight of the (unit-std) ridged noise against the unit-std large-scale terrain."""
@@ -140,7 +143,7 @@ def standardise(a: np.ndarray) -> np.ndarray:
 
 
 def ridged_terrain(
-    x_km: np.ndarray, y_km: np.ndarray, correlation_km: float, seed: int
+    x_km: np.ndarray, y_km: np.ndarray, correlation_km: float, seed: int, stream: int = 0
 ) -> np.ndarray:
     """Terrain texture: a smooth large-scale field plus ridged noise that is strong where the
     large-scale field is high (rugged mountains) and weak where it is low (smooth plains).
@@ -151,10 +154,10 @@ def ridged_terrain(
     added with the weight ``RIDGE_WEIGHT (1 + tanh(base)) / 2``. Neither mean nor std is
     fixed here.
     """
-    base = gaussian_random_field(x_km, y_km, correlation_km, seed)
+    base = gaussian_random_field(x_km, y_km, correlation_km, seed, stream)
     ridges = np.zeros_like(base)
     for k, fraction in enumerate(RIDGE_OCTAVES):
-        g = gaussian_random_field(x_km, y_km, fraction * correlation_km, seed, stream=k + 1)
+        g = gaussian_random_field(x_km, y_km, fraction * correlation_km, seed, stream + k + 1)
         np.abs(g, out=g)
         np.subtract(1.0, g, out=g)
         np.square(g, out=g)
@@ -270,7 +273,8 @@ def synthetic_field(
     name = f"environment.{factor.name}"
     _check_spec(spec, factor, threshold, name)
     make = ridged_terrain if factor.name == "elevation" else gaussian_random_field
-    field = standardise(make(x_km, y_km, spec.correlation_km, spec.seed))
+    stream = STREAMS_PER_FACTOR * list(FACTORS).index(factor.name)
+    field = standardise(make(x_km, y_km, spec.correlation_km, spec.seed, stream))
     field *= np.float32(spec.std)
     field += np.float32(spec.mean)
     limit = _free_limit(factor, threshold)
