@@ -227,7 +227,7 @@ def plant_features(
     factor: Factor,
     threshold: float,
 ) -> np.ndarray:
-    """Blend each feature into ``field`` in order (in place).
+    """Plant each feature into ``field`` in order (in place).
 
     A feature whose value breaks the threshold is a wall: on its core (``d <= width / 2``
     from the centre curve) the field runs from just past the threshold at the core's edge to
