@@ -4,9 +4,12 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from layer2_scenes import WEIGHTS, cost_for, cylinders
 
 from vastpath.layer2.cost import objective, safety_cost, smoothness_cost
+from vastpath.layer2.encoding import full_route
 from vastpath.layer2.geometry import path_length_km, pitch_angles, yaw_angles
 
 
@@ -112,3 +115,28 @@ def test_yaw_ignores_pitch_and_vertical_segments_do_not_turn():
     vertical = np.array([[[0, 0, 0], [0, 0, 500], [1, 0, 500]]], dtype=float)
     assert yaw_angles(vertical)[0] == pytest.approx([0.0])
     assert pitch_angles(vertical)[0, 0] == pytest.approx(math.pi / 2)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_cost_invariants_on_random_routes(seed):
+    """Length ratio >= 1 (triangle inequality), every term >= 0, angles within their ranges,
+    and F rises with each penalty measure (Eq. 20 is a positive combination)."""
+    rng = np.random.default_rng(seed)
+    inner = np.stack(
+        [rng.uniform(-5, 15, (8, 4)), rng.uniform(-5, 5, (8, 4)), rng.uniform(300, 3000, (8, 4))],
+        axis=-1,
+    )
+    routes = full_route(inner, np.array([0.0, 0.0, 500.0]), np.array([10.0, 0.0, 500.0]))
+    cyl = cylinders((5, 0, 0.5, np.inf), (3, 2, 1.0, 1500.0))
+    t = cost_for(routes[0], cyl=cyl).terms(routes)
+    assert np.all(t["F_l"] >= 1 - 1e-12)
+    for name, values in t.items():
+        assert np.all(values >= 0), name
+    yaw = yaw_angles(routes)
+    assert np.all((yaw >= 0) & (yaw <= math.pi))
+    assert np.all(np.abs(pitch_angles(routes)) <= math.pi / 2)
+    base = objective(t, WEIGHTS)
+    for name in ("penetration", "pitch_excess", "yaw_excess", "band_violation", "F_s", "F_e"):
+        bumped = objective(t | {name: t[name] + 1.0}, WEIGHTS)
+        assert np.all(bumped > base), name
