@@ -25,6 +25,7 @@ from vastpath.env.sampling import bilinear
 from vastpath.errors import InputError
 from vastpath.layer1.corridor import Corridor
 from vastpath.layer1.decomposition import build_map
+from vastpath.layer1.passability import PassabilityGrid, passable_headings
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.layer2.constraints import Limits, Violation, check_route
@@ -66,6 +67,7 @@ class PlanResult:
     timings_s: dict[str, float]
     heading: HeadingResult | None = None
     corridor: Corridor | None = None
+    blocked_impassable: tuple[int, ...] = ()
     prob_map: ProbabilityMap | None = field(default=None, repr=False)
     environment: xr.Dataset | None = field(default=None, repr=False)
     cylinders: Cylinders | None = field(default=None, repr=False)
@@ -115,6 +117,7 @@ class PlanResult:
                 "J": float(h.J),
                 "terms": {k: float(v) for k, v in h.terms.items()},
                 "evaluations": int(h.evaluations),
+                "blocked_impassable": [int(k) for k in self.blocked_impassable],
             }
             data["corridor"] = self.corridor.to_json_dict()
         return data
@@ -233,10 +236,17 @@ def plan(
     t_env = time.perf_counter()
 
     heading = corridor = prob_map = None
+    blocked: list[int] = []
     safety_km = uav.safety_distance_m / 1e3
     if method == "two-layer":
         prob_map = build_map(ds, scenario)
-        heading = plan_headings(prob_map, scenario.planner.heading, gen_l1)
+        if scenario.planner.passable_corridor:
+            band_top = band.limits(ds["elevation"].values)[1]
+            grid = PassabilityGrid.build(ds, prob_map, cylinders, safety_km, band_top)
+            found = passable_headings(prob_map, grid, scenario.planner.heading, gen_l1)
+            heading, prob_map, blocked = found.heading, found.prob_map, found.blocked
+        else:
+            heading = plan_headings(prob_map, scenario.planner.heading, gen_l1)
         corridor = heading.corridor(prob_map)
         encoding: CorridorEncoding | DirectEncoding = CorridorEncoding(
             corridor, path.waypoints_per_ring, terrain, band
@@ -299,6 +309,7 @@ def plan(
         },
         heading=heading,
         corridor=corridor,
+        blocked_impassable=tuple(blocked),
         prob_map=prob_map,
         environment=ds,
         cylinders=cylinders,

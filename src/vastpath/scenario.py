@@ -261,6 +261,8 @@ class Planner(Strict):
     """Planner settings for both layers and the run's seed."""
 
     seed: int = 0
+    # replan headings until the corridor's open cells join start and target (vastpath addition)
+    passable_corridor: bool = True
     heading: HeadingPlanner = Field(default_factory=HeadingPlanner)
     path: PathPlanner = Field(default_factory=PathPlanner)
 

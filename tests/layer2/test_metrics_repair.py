@@ -52,3 +52,31 @@ def test_follow_terrain_leaves_a_clean_route_alone():
     lim = limits(terrain=ridge, step_km=0.25)
     route = np.array([[0, 0, 2500], [10, 0, 2500]], dtype=float)
     assert np.array_equal(follow_terrain(route, lim), route)
+
+
+def test_follow_terrain_climbs_over_a_terrain_obstacle_it_would_clip():
+    # a 2500 m obstacle (top below the 3000 m band top over flat ground) on a route at 1000 m
+    lim = limits(cyl=cylinders((10.0, 0.0, 2.0, 2500.0)), step_km=0.25)
+    route = np.array([[0, 0, 1000], [20, 0, 1000]], dtype=float)
+    assert "penetration" in [v.kind for v in check_route(route, lim)]
+    fixed = follow_terrain(route, lim)
+    assert check_route(fixed, lim) == []
+    assert np.allclose(fixed[:, 1], 0.0) and np.all(np.diff(fixed[:, 0]) > 0)
+
+
+def test_follow_terrain_comes_down_into_the_band_behind_a_ridge():
+    # nodes inside the band, but the straight segment stays above the band over the valley
+    def slope(x, y):  # 4000 m up to x = 2 km, down to 0 m at x = 12 km
+        return np.clip(4000.0 - 400.0 * (np.asarray(x) - 2.0), 0.0, 4000.0) + 0 * np.asarray(y)
+
+    lim = limits(terrain=slope, step_km=0.25)
+    route = np.array([[0, 0, 4500], [1.5, 0, 4500], [30, 0, 2000]], dtype=float)
+    assert [v.kind for v in check_route(route, lim)] == ["band"]
+    fixed = follow_terrain(route, lim)
+    assert check_route(fixed, lim) == []
+
+
+def test_follow_terrain_cannot_lift_a_route_over_weather():
+    lim = limits(cyl=cylinders((10.0, 0.0, 2.0, np.inf)), step_km=0.25)
+    route = np.array([[0, 0, 1000], [20, 0, 1000]], dtype=float)
+    assert np.array_equal(follow_terrain(route, lim), route)

@@ -1,6 +1,7 @@
 """The ``vastpath`` command. Each sub-command lives in its own module and registers on ``app``."""
 
 import sys
+import warnings
 
 import typer
 from rich.console import Console
@@ -27,8 +28,14 @@ from vastpath.cli import (  # noqa: E402
 )
 
 
+def _warn_one_line(message, category, filename, lineno, file=None, line=None) -> None:
+    console.print(f"[bold yellow]warning:[/] {message}", highlight=False, soft_wrap=True)
+
+
 def main() -> None:
-    """Entry point: bad input prints one line ``error: field: problem`` and exits with 2."""
+    """Entry point: bad input prints one line ``error: field: problem`` and exits with 2;
+    warnings print as one line ``warning: message``."""
+    warnings.showwarning = _warn_one_line
     try:
         if app(standalone_mode=False) == 130:  # not standalone, typer returns Ctrl-C as 130
             raise KeyboardInterrupt

@@ -1,44 +1,62 @@
-"""Terrain following: extra nodes where a straight segment would dip below the Eq. 28 band.
+"""Altitude repair: extra nodes where a straight segment leaves the feasible altitude envelope.
 
-The optimiser places the decision waypoints inside the band, but a straight segment between two
-of them can cut into a ridge. :func:`follow_terrain` inserts a node at the lowest-clearance
-sample of every such segment, raised just inside the band, and repeats until no segment dips
-below it. Inserted nodes lie on the segment's horizontal track, so they change no heading (yaw)
-and only bend the altitude profile. Only climbs are inserted: raising a node never brings the
-route closer to an obstacle's top, whereas lowering one (to fix flying above the band) could
-take it into an obstacle, so stretches above the band are left to the exact checks to report.
+The optimiser places the decision waypoints inside the Eq. 28 band, but a straight segment
+between two of them can cut into a ridge, clip a terrain obstacle below its top, or stay high
+over the valley behind a ridge. Along the ground track the feasible altitudes form an envelope:
+at least the band's floor and, within ``S`` (plus one sample step) of a terrain cylinder, above
+its top (Eq. 25's clearance is infinite there); at most the band's top. :func:`follow_terrain`
+inserts a node at the sample that leaves the envelope the most, moved just inside it, and
+repeats until no segment leaves it. Inserted nodes lie on the segment's ground track, so they
+change no heading (yaw) and only bend the altitude profile. Where the envelope is empty (a
+weather cylinder, whose top is infinite, or an obstacle higher than the band allows) nothing
+can be done by altitude, and the exact checks report it.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from vastpath.layer2.constraints import Limits, band_excess_m
+from vastpath.layer2.constraints import Limits
 from vastpath.layer2.geometry import sample_segments
 
 MARGIN_M = 50.0
-"""How far inside the band an inserted node sits (capped at a quarter of the band there)."""
+"""How far inside the envelope an inserted node sits (capped at a quarter of its width)."""
+
+
+def altitude_envelope(points: np.ndarray, limits: Limits) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest and highest feasible altitude (m) over points ``(P, 3)``: the Eq. 28 band, raised
+    above the top of every cylinder within ``S + step_km`` (empty, lo > hi, where none fits)."""
+    lo, hi = limits.band.limits(limits.terrain(points[:, 0], points[:, 1]))
+    cyl = limits.cylinders
+    if len(cyl):
+        d = np.hypot(points[:, None, 0] - cyl.xy_km[:, 0], points[:, None, 1] - cyl.xy_km[:, 1])
+        near = d < cyl.radius_km + limits.safety_km + limits.step_km
+        top = np.where(near, cyl.top_m, -np.inf).max(axis=1)
+        lo = np.maximum(lo, top + MARGIN_M)
+    return lo, hi
 
 
 def follow_terrain(route: np.ndarray, limits: Limits, max_nodes: int = 2000) -> np.ndarray:
-    """``route (N, 3)`` with terrain-following nodes inserted until no segment dips below the band.
-
-    Stops after ``max_nodes`` insertions; the exact checks then report what is left.
-    """
+    """``route (N, 3)`` with nodes inserted until no segment leaves the altitude envelope where
+    the envelope is not empty. Stops after ``max_nodes`` insertions; the exact checks report
+    what is left."""
     route = np.asarray(route, dtype=float)
     inserted = 0
     while inserted < max_nodes:
         s = sample_segments(route[None], limits.step_km)
-        below, _ = band_excess_m(s.points, limits.terrain, limits.band)
-        excess = np.where((s.t > 0) & (s.t < 1), below, 0.0)  # the nodes sit in the band
+        lo, hi = altitude_envelope(s.points, limits)
+        alt = s.points[:, 2]
+        inner = (s.t > 0) & (s.t < 1) & (lo <= hi)  # nodes stay; empty envelope cannot be fixed
+        excess = np.where(inner, np.maximum(lo - alt, alt - hi), 0.0)
+        excess = np.maximum(excess, 0.0)
         bad = np.flatnonzero(s.segment_mean(excess)[0] > 0)[: max_nodes - inserted]
         if len(bad) == 0:
             break
         first = np.cumsum(s.counts.ravel()) - s.counts.ravel()
-        worst = s.points[[first[k] + np.argmax(excess[s.segment == k]) for k in bad]]
-        lo, hi = limits.band.limits(limits.terrain(worst[:, 0], worst[:, 1]))
-        margin = np.minimum(MARGIN_M, 0.25 * (hi - lo))
-        worst[:, 2] = np.maximum(worst[:, 2], lo + margin)
+        worst_i = np.array([first[k] + np.argmax(excess[s.segment == k]) for k in bad])
+        worst = s.points[worst_i]
+        margin = np.minimum(MARGIN_M, 0.25 * (hi[worst_i] - lo[worst_i]))
+        worst[:, 2] = np.clip(worst[:, 2], lo[worst_i] + margin, hi[worst_i] - margin)
         route = np.insert(route, bad + 1, worst, axis=0)
         inserted += len(bad)
     return route
