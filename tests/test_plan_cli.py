@@ -34,11 +34,13 @@ def test_plan_writes_the_plan_the_route_and_the_figures(tmp_path):
         "fig14a_route_2d.png",
         "fig14b_route_3d.png",
         "fig16_convergence.png",
+        "report.html",
     }
     plan = json.loads((out / "plan.json").read_text())
     assert plan["seed"] == 5 and plan["method"] == "two-layer"
     geo = json.loads((out / "route.geojson").read_text())
     assert geo["type"] == "FeatureCollection"
+    assert (out / "report.html").read_text().startswith("<!DOCTYPE html>")
     assert "L (km)" in proc.stdout and "violations" in proc.stdout
 
 

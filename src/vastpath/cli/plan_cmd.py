@@ -34,10 +34,12 @@ def plan_command(
         str | None,
         typer.Option(help="LAT,LON of the target, to geo-reference route.geojson of a local plan."),
     ] = None,
-    figures: Annotated[bool, typer.Option(help="Draw the PNG figures.")] = True,
+    figures: Annotated[
+        bool, typer.Option(help="Draw the PNG figures and the interactive report.html.")
+    ] = True,
 ) -> None:
-    """Plan a 3D route (layer 1 + layer 2) and write plan.json, route.geojson, map.json and
-    Figs. 13b, 14, 15 (2D and 3D route) and 16 (convergence)."""
+    """Plan a 3D route (layer 1 + layer 2) and write plan.json, route.geojson, map.json,
+    Figs. 13b, 14, 15 (2D and 3D route) and 16 (convergence) and report.html."""
     from vastpath.atomic import write_text
     from vastpath.export import export_plan
     from vastpath.export.mission import parse_latlon
@@ -69,6 +71,7 @@ def plan_command(
         written.append(write_text(out / "map.json", text))
     if figures:
         written += _figures(result, out)
+        written.append(_report(result, data, out))
     t_out = time.perf_counter() - t0
     _summary(s.name, result, t_out, written)
 
@@ -95,6 +98,20 @@ def _figures(result: PlanResult, out: Path) -> list[Path]:
     x = range(1, len(opt.history) + 1)
     paths.append(plot_convergence({result.method: (x, opt.history)}, out / "fig16_convergence.png"))
     return paths
+
+
+def _report(result: PlanResult, data: dict, out: Path) -> Path:
+    from vastpath.viz.report import write_report
+
+    return write_report(
+        out / "report.html",
+        env=result.environment,
+        prob_map=result.prob_map,
+        corridor=result.corridor,
+        cylinders=result.cylinders,
+        plan=data,
+        histories={result.method: data["history"]["best_cost"]},
+    )
 
 
 def _summary(name: str, result: PlanResult, t_out: float, written: list[Path]) -> None:
