@@ -32,7 +32,7 @@ from vastpath.layer2.constraints import Limits, Violation, check_route
 from vastpath.layer2.cost import PathCost, PathProblem, Weights
 from vastpath.layer2.encoding import AltitudeBand, CorridorEncoding, DirectEncoding, Terrain
 from vastpath.layer2.metrics import table6_metrics
-from vastpath.layer2.repair import follow_terrain
+from vastpath.layer2.repair import repair_route
 from vastpath.optim import OptimizeResult, minimize
 from vastpath.rng import RngLike, as_generator
 from vastpath.scenario import Scenario
@@ -49,8 +49,9 @@ class PlanResult:
     """Everything a plan produced; :meth:`to_json_dict` is the public ``plan.json``.
 
     ``route`` ``(N, 3)`` holds the nodes ``(x_km, y_km, alt_m)`` from start to target: the
-    decision waypoints plus the terrain-following nodes (``inserted_nodes``) added after the
-    search. ``terms`` are the cost terms of that route; ``best_f`` the optimiser's best cost.
+    decision waypoints after the search, repaired by :func:`repair_route` (``inserted_nodes``
+    more: altitude-envelope nodes, corner cuts). ``terms`` are the cost terms of that route;
+    ``best_f`` the optimiser's best cost.
     """
 
     method: str
@@ -276,7 +277,7 @@ def plan(
     problem = PathProblem(encoding, PathCost(start, target, limits, weights))
     result = _minimize(problem, optimiser, scenario, gen_l2, max_evals, progress)
     searched = problem.routes(result.x[None])[0]
-    route = follow_terrain(searched, limits)
+    route = repair_route(searched, limits)
     final = dataclasses.replace(limits, cylinders=cylinders)  # checks see every cylinder
     final_terms = PathCost(start, target, final, weights).terms(route[None])
     terms = {k: float(v[0]) for k, v in final_terms.items()}

@@ -1,4 +1,4 @@
-"""Table 6 metrics by hand, and terrain following that removes dips below the band."""
+"""Table 6 metrics by hand; the altitude-envelope and corner repairs of a route."""
 
 import math
 
@@ -7,8 +7,9 @@ import pytest
 from layer2_scenes import cylinders, limits
 
 from vastpath.layer2.constraints import check_route
+from vastpath.layer2.geometry import yaw_angles
 from vastpath.layer2.metrics import mean_altitude_m, table6_metrics
-from vastpath.layer2.repair import follow_terrain
+from vastpath.layer2.repair import follow_terrain, repair_route, round_turns
 
 
 def ridge(x, y):
@@ -80,3 +81,37 @@ def test_follow_terrain_cannot_lift_a_route_over_weather():
     lim = limits(cyl=cylinders((10.0, 0.0, 2.0, np.inf)), step_km=0.25)
     route = np.array([[0, 0, 1000], [20, 0, 1000]], dtype=float)
     assert np.array_equal(follow_terrain(route, lim), route)
+
+
+def test_round_turns_halves_a_sharp_corner_until_it_is_within_the_limit():
+    route = np.array([[0, 0, 1000], [10, 0, 1000], [0, 1, 1000]], dtype=float)  # ~174 deg
+    lim = limits()
+    assert [v.kind for v in check_route(route, lim)] == ["yaw"]
+    rounded = round_turns(route, lim.max_yaw_rad)
+    yaw = yaw_angles(rounded[None])[0]
+    assert np.all(yaw <= lim.max_yaw_rad + 1e-12)
+    assert check_route(rounded, lim) == []
+    assert np.array_equal(rounded[[0, -1]], route[[0, -1]])
+    # one chamfer of a 90 degree corner: two 45 degree turns, nodes 2 km back on each segment
+    square = np.array([[0, 0, 0], [10, 0, 0], [10, 10, 0]], dtype=float)
+    once = round_turns(square, np.radians(60))
+    assert np.allclose(once, [[0, 0, 0], [8, 0, 0], [10, 2, 0], [10, 10, 0]])
+    assert np.allclose(yaw_angles(once[None])[0], np.radians([45, 45]))
+
+
+def test_repair_keeps_the_corner_when_cutting_it_would_come_closer_than_s():
+    # a right-angle corner wrapping a weather cylinder at 1 km clearance on both legs;
+    # the 2 km chamfer would pass 0.62 km from it (closer than S = 0.8 km)
+    lim = limits(cyl=cylinders((9.0, 0.0, 1.5, np.inf)))
+    route = np.array([[0, -2.5, 1000], [11.5, -2.5, 1000], [11.5, 10, 1000]], dtype=float)
+    assert [v.kind for v in check_route(route, lim)] == ["yaw"]
+    rounded = round_turns(route, lim.max_yaw_rad)
+    assert [v.kind for v in check_route(rounded, lim)] == ["clearance"]
+    assert np.array_equal(repair_route(route, lim), route)
+
+
+def test_repair_cuts_the_corner_in_open_space():
+    lim = limits(cyl=cylinders((9.0, 0.0, 1.5, np.inf)))
+    route = np.array([[0, -5, 1000], [14, -5, 1000], [14, 10, 1000]], dtype=float)
+    fixed = repair_route(route, lim)
+    assert len(fixed) == 4 and check_route(fixed, lim) == []

@@ -10,17 +10,24 @@ repeats until no segment leaves it. Inserted nodes lie on the segment's ground t
 change no heading (yaw) and only bend the altitude profile. Where the envelope is empty (a
 weather cylinder, whose top is infinite, or an obstacle higher than the band allows) nothing
 can be done by altitude, and the exact checks report it.
+
+:func:`round_turns` cuts corners sharper than the Eq. 27 yaw limit; :func:`repair_route` keeps
+it only when the exact checks find the result better.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from vastpath.layer2.constraints import Limits
-from vastpath.layer2.geometry import sample_segments
+from vastpath.layer2.constraints import Limits, Violation, check_route
+from vastpath.layer2.geometry import horizontal_lengths_km, sample_segments, yaw_angles
 
 MARGIN_M = 50.0
 """How far inside the envelope an inserted node sits (capped at a quarter of its width)."""
+
+CUT_KM = 2.0
+"""How far back along each segment :func:`round_turns` cuts a sharp corner (at most a quarter
+of the shorter segment)."""
 
 
 def altitude_envelope(points: np.ndarray, limits: Limits) -> tuple[np.ndarray, np.ndarray]:
@@ -60,3 +67,42 @@ def follow_terrain(route: np.ndarray, limits: Limits, max_nodes: int = 2000) -> 
         route = np.insert(route, bad + 1, worst, axis=0)
         inserted += len(bad)
     return route
+
+
+def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> np.ndarray:
+    """``route (N, 3)`` with every inner node that turns by more than ``max_yaw_rad`` (Eq. 27)
+    replaced by two nodes on its two segments, ``CUT_KM`` from it (a symmetric chamfer halves
+    the turn), repeated until no node turns too sharply or after ``max_rounds``."""
+    route = np.asarray(route, dtype=float)
+    for _ in range(max_rounds):
+        yaw = yaw_angles(route[None])[0]
+        sharp = np.flatnonzero(yaw > max_yaw_rad) + 1  # node indices
+        if len(sharp) == 0:
+            break
+        length = horizontal_lengths_km(route[None])[0]
+        cut = np.minimum(CUT_KM, 0.25 * np.minimum(length[sharp - 1], length[sharp]))
+        node = route[sharp]
+        before = node + (cut / length[sharp - 1])[:, None] * (route[sharp - 1] - node)
+        after = node + (cut / length[sharp])[:, None] * (route[sharp + 1] - node)
+        counts = np.ones(len(route), dtype=np.int64)
+        counts[sharp] = 2
+        first = np.cumsum(counts) - counts
+        route = np.repeat(route, counts, axis=0)
+        route[first[sharp]], route[first[sharp] + 1] = before, after
+    return route
+
+
+def _severity(violations: list[Violation]) -> tuple[int, int, int, int]:
+    kinds = [v.kind for v in violations]
+    hard = kinds.count("penetration") + kinds.count("band")
+    return hard, kinds.count("clearance"), kinds.count("yaw"), kinds.count("pitch")
+
+
+def repair_route(route: np.ndarray, limits: Limits) -> np.ndarray:
+    """The better of ``follow_terrain(route)`` and ``follow_terrain(round_turns(route))``, by
+    the exact checks: fewer penetrations and band violations, then clearance, yaw, pitch."""
+    plain = follow_terrain(route, limits)
+    rounded = follow_terrain(round_turns(route, limits.max_yaw_rad), limits)
+    if _severity(check_route(rounded, limits)) < _severity(check_route(plain, limits)):
+        return rounded
+    return plain
