@@ -44,7 +44,7 @@ def test_dataset_layout(paper_env):
     assert a["resolution_km"] == 5.0 and a["radius_km"] == 700.0
     assert (a["start_x_km"], a["start_y_km"]) == (-674.0, 156.0)
     assert a["frame"] == FRAME
-    assert "target_lat" not in a
+    assert (a["target_lat"], a["target_lon"]) == (31.0, 88.0)  # the nominal geo-reference
 
 
 def test_obstacle_is_the_or_of_the_three_thresholds(planted_env):

@@ -31,7 +31,7 @@ import xarray as xr
 
 from vastpath.errors import InputError
 from vastpath.layer1.probability import factor_grades, is_blocked, selection_probability
-from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
 from vastpath.scenario import Probability, Scenario
 
 BAND_FRACTION = 0.05
@@ -112,35 +112,6 @@ def sector_counts(n_rings: int, sectors: list[int]) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------- statistics
-
-
-def subregion_labels(
-    x_km: np.ndarray, y_km: np.ndarray, edges_km: np.ndarray, sectors: np.ndarray
-) -> np.ndarray:
-    """Flat sub-region index of each point (broadcast ``x_km`` against ``y_km``); -1 outside.
-
-    Same conventions as :meth:`ProbabilityMap.locate`; ``edges_km`` runs from 0 (the target)
-    to R, and R itself belongs to the outermost ring. Each point gets a ring (``searchsorted``
-    on its radius) and an angular bin at the finest sector count ``N``; a ``(ring, bin)``
-    lookup table gives the label. Every count divides ``N`` by a power of two (Eq. 11 counts
-    keep or double), so a ring's sector is exactly the bin's ``N / n``-th part.
-    """
-    edges = np.asarray(edges_km, dtype=float)
-    sectors = np.asarray(sectors, dtype=np.int64)
-    offsets = np.concatenate([[0], np.cumsum(sectors)])
-    n_bins = int(np.lcm.reduce(sectors))
-    table = np.full((len(sectors) + 1, n_bins), -1, dtype=np.int64)  # last row: outside
-    table[:-1] = offsets[:-1, None] + np.arange(n_bins) // (n_bins // sectors)[:, None]
-    rho = np.hypot(x_km, y_km)
-    ring = np.searchsorted(edges[1:-1], rho, side="right")
-    ring[rho > edges[-1]] = len(sectors)
-    phi = np.mod(np.arctan2(y_km, x_km), 2 * np.pi)
-    phi *= n_bins / (2 * np.pi)
-    angular = phi.astype(np.int64)
-    np.minimum(angular, n_bins - 1, out=angular)
-    ring *= n_bins
-    ring += angular
-    return table.ravel()[ring]
 
 
 def subregion_sums(

@@ -25,9 +25,8 @@ from scipy import ndimage
 
 from vastpath.env.obstacles import Cylinders
 from vastpath.errors import InputError
-from vastpath.layer1.decomposition import subregion_labels
 from vastpath.layer1.planners import HeadingResult, plan_headings
-from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
 from vastpath.scenario import HeadingPlanner
 
 FOUR_CONNECTED = ndimage.generate_binary_structure(2, 1)

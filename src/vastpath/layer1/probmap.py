@@ -20,6 +20,34 @@ import numpy as np
 from vastpath.rng import RngLike, as_generator
 
 
+def subregion_labels(
+    x_km: np.ndarray, y_km: np.ndarray, edges_km: np.ndarray, sectors: np.ndarray
+) -> np.ndarray:
+    """Flat sub-region index of each point (broadcast ``x_km`` against ``y_km``); -1 outside.
+
+    Conventions of this module; ``edges_km`` runs from 0 (the target)
+    to R, and R itself belongs to the outermost ring. Each point gets a ring (``searchsorted``
+    on its radius) and an angular bin at the finest sector count ``N``; a ``(ring, bin)``
+    lookup table gives the label. Every count divides ``N`` by a power of two (Eq. 11 counts
+    keep or double), so a ring's sector is exactly the bin's ``N / n``-th part.
+    """
+    edges = np.asarray(edges_km, dtype=float)
+    sectors = np.asarray(sectors, dtype=np.int64)
+    offsets = np.concatenate([[0], np.cumsum(sectors)])
+    n_bins = int(np.lcm.reduce(sectors))
+    table = np.full((len(sectors) + 1, n_bins), -1, dtype=np.int64)  # last row: outside
+    table[:-1] = offsets[:-1, None] + np.arange(n_bins) // (n_bins // sectors)[:, None]
+    rho = np.hypot(x_km, y_km)
+    ring = np.searchsorted(edges[1:-1], rho, side="right")
+    ring = np.where(rho > edges[-1], len(sectors), ring)
+    phi = np.mod(np.arctan2(y_km, x_km), 2 * np.pi)
+    phi *= n_bins / (2 * np.pi)
+    angular = np.minimum(phi.astype(np.int64), n_bins - 1)
+    ring *= n_bins
+    ring += angular
+    return table.ravel()[ring]
+
+
 def annular_sector_geometry(
     r_in: np.ndarray, r_out: np.ndarray, phi0: np.ndarray, phi1: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -103,16 +131,7 @@ class ProbabilityMap:
     def locate(self, points_km: np.ndarray) -> np.ndarray:
         """Flat sub-region index of each point ``(..., 2)``; -1 outside the rings."""
         pts = np.asarray(points_km, dtype=float)
-        rho = np.hypot(pts[..., 0], pts[..., 1])
-        phi = np.mod(np.arctan2(pts[..., 1], pts[..., 0]), 2 * np.pi)
-        ring = np.searchsorted(self.edges_km, rho, side="right") - 1
-        # the outer boundary itself belongs to the outermost ring
-        ring = np.where(np.isclose(rho, self.edges_km[-1]), self.n_rings - 1, ring)
-        inside = (ring >= 0) & (ring < self.n_rings)
-        ring_c = np.clip(ring, 0, self.n_rings - 1)
-        n = self.sectors[ring_c]
-        sector = np.minimum((phi / (2 * np.pi) * n).astype(np.int64), n - 1)
-        return np.where(inside, self.offsets[ring_c] + sector, -1)
+        return subregion_labels(pts[..., 0], pts[..., 1], self.edges_km, self.sectors)
 
     @property
     def start_subregion(self) -> int:
