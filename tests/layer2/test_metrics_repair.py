@@ -115,3 +115,17 @@ def test_repair_cuts_the_corner_in_open_space():
     route = np.array([[0, -5, 1000], [14, -5, 1000], [14, 10, 1000]], dtype=float)
     fixed = repair_route(route, lim)
     assert len(fixed) == 4 and check_route(fixed, lim) == []
+
+
+def test_follow_terrain_prefers_the_band_to_the_safety_distance():
+    # a valley between two plateaus; beside the valley floor a 3100 m obstacle that the band
+    # (3000 m over the floor) cannot overfly: the route must come down into the band and pass
+    # closer than S (a scored clearance record), not stay above the band
+    def valley(x, y):
+        return 300.0 * np.abs(np.asarray(x) - 10.0) + 0 * np.asarray(y)
+
+    lim = limits(terrain=valley, cyl=cylinders((10.0, 0.0, 1.0, 3100.0)), step_km=0.25)
+    route = np.array([[0, -1.5, 3500], [20, -1.5, 3500]], dtype=float)
+    assert "band" in [v.kind for v in check_route(route, lim)]
+    fixed = follow_terrain(route, lim)
+    assert {v.kind for v in check_route(fixed, lim)} == {"clearance"}

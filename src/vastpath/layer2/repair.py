@@ -1,15 +1,18 @@
-"""Altitude repair: extra nodes where a straight segment leaves the feasible altitude envelope.
+"""Route repair after the search: altitude-envelope nodes and corner cuts.
 
 The optimiser places the decision waypoints inside the Eq. 28 band, but a straight segment
 between two of them can cut into a ridge, clip a terrain obstacle below its top, or stay high
 over the valley behind a ridge. Along the ground track the feasible altitudes form an envelope:
-at least the band's floor and, within ``S`` (plus one sample step) of a terrain cylinder, above
-its top (Eq. 25's clearance is infinite there); at most the band's top. :func:`follow_terrain`
-inserts a node at the sample that leaves the envelope the most, moved just inside it, and
-repeats until no segment leaves it. Inserted nodes lie on the segment's ground track, so they
-change no heading (yaw) and only bend the altitude profile. Where the envelope is empty (a
-weather cylinder, whose top is infinite, or an obstacle higher than the band allows) nothing
-can be done by altitude, and the exact checks report it.
+at least the band's floor and, within S (plus one sample step) of a terrain cylinder, above its
+top (Eq. 25's clearance is infinite there) or, where the band's top does not reach that high,
+above the tops of the cylinders the point is (within a step) inside; at most the band's top.
+The band and the obstacles are hard limits, the clearance S is scored (Eq. 25).
+
+:func:`follow_terrain` inserts a node at the sample that leaves the envelope the most, moved
+just inside it, and repeats until no segment leaves it. Inserted nodes lie on the segment's
+ground track, so they change no heading (yaw) and only bend the altitude profile. Where the
+envelope is empty (a weather cylinder, whose top is infinite, or an obstacle higher than the
+band allows) nothing can be done by altitude, and the exact checks report it.
 
 :func:`round_turns` cuts corners sharper than the Eq. 27 yaw limit; :func:`repair_route` keeps
 it only when the exact checks find the result better.
@@ -32,14 +35,17 @@ of the shorter segment)."""
 
 def altitude_envelope(points: np.ndarray, limits: Limits) -> tuple[np.ndarray, np.ndarray]:
     """Lowest and highest feasible altitude (m) over points ``(P, 3)``: the Eq. 28 band, raised
-    above the top of every cylinder within ``S + step_km`` (empty, lo > hi, where none fits)."""
+    above the top of every cylinder within ``S + step_km``; where that leaves nothing of the
+    band, above the tops within ``step_km`` only (closer than S, but not inside); empty
+    (lo > hi) where even that does not fit."""
     lo, hi = limits.band.limits(limits.terrain(points[:, 0], points[:, 1]))
     cyl = limits.cylinders
     if len(cyl):
         d = np.hypot(points[:, None, 0] - cyl.xy_km[:, 0], points[:, None, 1] - cyl.xy_km[:, 1])
-        near = d < cyl.radius_km + limits.safety_km + limits.step_km
-        top = np.where(near, cyl.top_m, -np.inf).max(axis=1)
-        lo = np.maximum(lo, top + MARGIN_M)
+        d -= cyl.radius_km + limits.step_km
+        safe = np.where(d < limits.safety_km, cyl.top_m, -np.inf).max(axis=1) + MARGIN_M
+        outside = np.where(d < 0.0, cyl.top_m, -np.inf).max(axis=1) + MARGIN_M
+        lo = np.maximum(lo, np.where(safe <= hi, safe, outside))
     return lo, hi
 
 
