@@ -209,3 +209,14 @@ def test_killed_runner_resumes_without_losing_or_recomputing_runs(tmp_path):
     run_experiment(exp, s, tmp_path / "whole", SerialExecutor(), progress=False)
     assert (out / "toy.csv").read_bytes() == (tmp_path / "whole/toy.csv").read_bytes()
     assert stored(out, exp, s) == stored(tmp_path / "whole", exp, s)
+
+
+def test_runs_stored_by_other_code_are_not_reused(tmp_path, monkeypatch):
+    log = tmp_path / "log"
+    exp = toy(log=str(log))
+    s = exp.settings(runs=1)
+    run_experiment(exp, s, tmp_path, SerialExecutor(), progress=False)
+    assert len(executions(log)) == 2
+    monkeypatch.setattr("vastpath.experiments.experiment.code_fingerprint", lambda: "edited")
+    run_experiment(exp, s, tmp_path, SerialExecutor(), progress=False)
+    assert len(executions(log)) == 4  # the edited code recomputes its runs

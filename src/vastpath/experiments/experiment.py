@@ -15,6 +15,7 @@ order of the runs or on how many there are.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 from collections.abc import Callable, Sequence
@@ -60,14 +61,24 @@ class Settings:
 
     def identity(self) -> str:
         """JSON of what a record depends on besides its run: these settings (``runs`` only says
-        how many there are) and the vastpath version. Stored runs do not follow unreleased
-        code changes: after changing an algorithm, use a new output folder."""
+        how many there are), the vastpath version and :func:`code_fingerprint`, so runs stored
+        by other code (an edited algorithm or built-in scenario) are never reused."""
         fixed = {"iters": self.iters, "budget": self.budget, "seed": self.seed}
-        return json.dumps({**fixed, "vastpath": __version__})
+        return json.dumps({**fixed, "vastpath": __version__, "code": code_fingerprint()})
 
     def fingerprint(self) -> str:
         """Short hash of :meth:`identity`: the settings part of a stored run's key."""
         return hashlib.sha256(self.identity().encode()).hexdigest()[:16]
+
+
+@functools.cache
+def code_fingerprint() -> str:
+    """Short hash of every ``.py`` and ``.toml`` file of the installed vastpath package."""
+    root = Path(__file__).resolve().parents[1]
+    digest = hashlib.sha256()
+    for path in sorted(p for p in root.rglob("*") if p.suffix in (".py", ".toml")):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
 
 
 def run_key(spec: Any) -> str:
