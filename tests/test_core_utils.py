@@ -48,6 +48,8 @@ def test_rng_helpers_are_deterministic():
     a, b = spawn_seeds(7, 2)
     assert as_generator(a).random() != as_generator(b).random()
     assert as_generator(spawn_seeds(7, 2)[1]).random() == as_generator(b).random()
+    with pytest.raises(InputError, match="seed: must be a non-negative integer, got -3"):
+        as_generator(-3)
 
 
 def test_frame_round_trip_and_equidistance():

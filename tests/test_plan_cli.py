@@ -53,3 +53,12 @@ def test_bad_input_exits_with_2_and_one_line(tmp_path):
     assert not (tmp_path / "out" / "plan.json").exists()
     proc = run("paper", "--method", "nope", cwd=tmp_path)
     assert proc.returncode == 2 and "--method" in proc.stderr
+    proc = run("paper", "--seed", "-3", cwd=tmp_path)
+    assert proc.returncode == 2 and "--seed" in proc.stderr and "Traceback" not in proc.stderr
+    (tmp_path / "taken").write_text("a file, not a folder")
+    proc = run("paper", "--out", "taken", cwd=tmp_path)
+    assert (
+        proc.returncode == 2
+        and proc.stderr.strip() == "error: --out: taken exists and is not a folder"
+    )
+    assert (tmp_path / "taken").read_text() == "a file, not a folder"

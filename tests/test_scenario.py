@@ -53,6 +53,7 @@ BAD = [
     (("environment", "elevation", "mean"), KeyError, "environment.elevation.mean", "missing"),
     (("environment", "elevation", "colour"), "red", "environment.elevation.colour", "unknown"),
     (("bogus",), 1, "bogus", "unknown field"),
+    (("environment", "wind", "seed"), -1, "environment.wind.seed", "greater than or equal"),
 ]
 
 

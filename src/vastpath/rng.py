@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from vastpath.errors import InputError
+
 RngLike = np.random.Generator | int | np.random.SeedSequence | None
 
 
@@ -9,6 +11,8 @@ def as_generator(rng: RngLike) -> np.random.Generator:
     """Return a ``numpy.random.Generator`` for a seed, a SeedSequence or a Generator."""
     if isinstance(rng, np.random.Generator):
         return rng
+    if isinstance(rng, int | np.integer) and rng < 0:
+        raise InputError("seed", f"must be a non-negative integer, got {rng}")
     return np.random.default_rng(rng)
 
 

@@ -21,6 +21,7 @@ from vastpath.errors import InputError
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Seed = Annotated[int, Field(ge=0)]
 Fraction = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
 Point2 = tuple[Finite, Finite]
 
@@ -91,7 +92,7 @@ class SyntheticField(Strict):
     """Seeded synthetic field: spatially correlated background plus planted features."""
 
     source: Literal["synthetic"] = "synthetic"
-    seed: int = 0
+    seed: Seed = 0
     mean: Finite
     std: NonNegative
     correlation_km: Positive = 50.0
@@ -260,7 +261,7 @@ class PathPlanner(Strict):
 class Planner(Strict):
     """Planner settings for both layers and the run's seed."""
 
-    seed: int = 0
+    seed: Seed = 0
     # replan headings until the corridor's open cells join start and target (vastpath addition)
     passable_corridor: bool = True
     heading: HeadingPlanner = Field(default_factory=HeadingPlanner)

@@ -2,6 +2,7 @@
 
 import sys
 import warnings
+from pathlib import Path
 
 import typer
 from rich.console import Console
@@ -16,6 +17,13 @@ app = typer.Typer(
     add_completion=False,
 )
 console = Console(stderr=True)
+
+
+def check_output_folder(out: Path) -> None:
+    """Refuse ``--out`` up front when it exists and is not a folder (before any long work)."""
+    if out.exists() and not out.is_dir():
+        raise InputError("--out", f"{out} exists and is not a folder")
+
 
 # Sub-command modules register themselves on ``app`` when imported.
 from vastpath.cli import (  # noqa: E402
@@ -33,14 +41,20 @@ def _warn_one_line(message, category, filename, lineno, file=None, line=None) ->
 
 
 def main() -> None:
-    """Entry point: bad input prints one line ``error: field: problem`` and exits with 2;
-    warnings print as one line ``warning: message``."""
+    """Entry point: bad input (or an OS error such as an output folder that is a file) prints
+    one line ``error: field: problem`` and exits with 2; warnings print as one line
+    ``warning: message``."""
     warnings.showwarning = _warn_one_line
     try:
         if app(standalone_mode=False) == 130:  # not standalone, typer returns Ctrl-C as 130
             raise KeyboardInterrupt
     except InputError as err:
         console.print(f"[bold red]error:[/] {err}", highlight=False, soft_wrap=True)
+        sys.exit(2)
+    except OSError as err:  # an output folder that is a file, no permission, disk full, ...
+        where = f"{err.filename}: " if err.filename else ""
+        console.print(f"[bold red]error:[/] {where}{err.strerror or err}", highlight=False,
+                      soft_wrap=True)  # fmt: skip
         sys.exit(2)
     except (typer.Abort, KeyboardInterrupt):
         console.print("aborted")

@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from vastpath.cli import app
+from vastpath.cli import app, check_output_folder
 from vastpath.errors import InputError
 
 
@@ -61,6 +61,7 @@ def experiment(
     if name is None:
         raise InputError("name", "give an experiment name, or --list to see them")
     chosen = EXPERIMENTS.get(name)
+    check_output_folder(out)
     settings = chosen.settings(
         runs=None if runs is None else _int("runs", runs),
         iters=None if iters is None else _int("iters", iters),

@@ -14,8 +14,7 @@ from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from vastpath import scenario as sc
-from vastpath.cli import app, console
-from vastpath.errors import InputError
+from vastpath.cli import app, check_output_folder, console
 from vastpath.layer1.probmap import ProbabilityMap
 
 T = TypeVar("T")
@@ -47,8 +46,7 @@ def map_command(
     from vastpath.viz.maps import plot_probability, plot_subregions
 
     s = sc.resolve(scenario)
-    if out.exists() and not out.is_dir():
-        raise InputError("--out", f"{out} exists and is not a folder")
+    check_output_folder(out)
     timings: dict[str, float] = {}
     with Progress(
         SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=console

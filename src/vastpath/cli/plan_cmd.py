@@ -13,7 +13,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from vastpath import scenario as sc
-from vastpath.cli import app, console
+from vastpath.cli import app, check_output_folder, console
 from vastpath.errors import InputError
 
 if TYPE_CHECKING:
@@ -28,7 +28,8 @@ def plan_command(
         str, typer.Option(help="two-layer | direct-amdbo | direct-dbo.")
     ] = "two-layer",
     seed: Annotated[
-        int | None, typer.Option(help="Seed of the run (default: the scenario's planner.seed).")
+        int | None,
+        typer.Option(min=0, help="Seed of the run (default: the scenario's planner.seed)."),
     ] = None,
     origin: Annotated[
         str | None,
@@ -47,6 +48,7 @@ def plan_command(
 
     if method not in METHODS:
         raise InputError("--method", f"unknown planner {method!r} (known: {', '.join(METHODS)})")
+    check_output_folder(out)
     s = sc.resolve(scenario)
     geo_origin = parse_latlon(origin, "--origin") if origin else None
     columns = (TextColumn("layer 2 ({task.fields[best]})"), BarColumn(), MofNCompleteColumn(),
