@@ -198,8 +198,9 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
         f"Scenario `{SCENARIO}`; budget: {budget}; {s.runs} runs per method; base seed "
         f"{s.seed}. Mean ± sample std over runs; the paper's value in brackets. "
         "T is the sum of yaw turns in radians (the paper gives no unit). cost is Eq. 20 plus "
-        "penalties of the returned route (after terrain-following nodes); best F is the "
-        "optimiser's best cost; converged: first iteration within 1% of the run's final best F. "
+        "penalties of the returned route (after the repair: altitude-envelope nodes, corner "
+        "cuts); best F is the optimiser's best cost; converged: first iteration within 1% of "
+        "the run's final best F. "
         "A run without violation has no penetration, band, pitch or yaw record (a clearance "
         "below S is scored by F_s but is no violation of a hard limit).",
         "",
