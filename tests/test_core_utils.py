@@ -48,6 +48,9 @@ def test_rng_helpers_are_deterministic():
     a, b = spawn_seeds(7, 2)
     assert as_generator(a).random() != as_generator(b).random()
     assert as_generator(spawn_seeds(7, 2)[1]).random() == as_generator(b).random()
+    ss = np.random.SeedSequence(11)
+    first = [g.random() for g in as_generator(ss).spawn(2)]
+    assert [g.random() for g in as_generator(ss).spawn(2)] == first  # ss itself is not advanced
     with pytest.raises(InputError, match="seed: must be a non-negative integer, got -3"):
         as_generator(-3)
 

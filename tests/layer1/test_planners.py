@@ -14,10 +14,17 @@ from vastpath.layer1.graph import successor_table
 from vastpath.layer1.objective import HeadingObjective
 from vastpath.layer1.planners import PLANNERS, HeadingResult, plan_headings
 from vastpath.layer1.planners.aco import evaporate_and_deposit
-from vastpath.layer1.planners.ants import pool, walk_ants
+from vastpath.layer1.planners.ants import Walk, pool, walk_ants
 from vastpath.layer1.planners.dstar_lite import edge_costs
 from vastpath.layer1.planners.ga import decode
-from vastpath.layer1.planners.iaco import PD_FLOOR, deposit, distance_term, feedback_update
+from vastpath.layer1.planners.iaco import (
+    PD_FLOOR,
+    IACOPlanner,
+    deposit,
+    distance_term,
+    feedback_update,
+    iaco_heuristic,
+)
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.scenario import HeadingPlanner
 
@@ -261,3 +268,32 @@ def test_dstar_lite_path_cost_equals_dijkstra():
         path = [*res.sequence.tolist(), k]
         cost = sum(succ[u][v] for u, v in itertools.pairwise(path))
         assert cost == pytest.approx(best, rel=1e-12)
+
+
+def test_iaco_heuristic_eq15_by_hand():
+    eta = iaco_heuristic(np.array([0.5, 0.2]), np.array([0.4, 0.9]), (0.3, 0.7))
+    assert np.allclose(eta, [0.3 * 0.5 + 0.7 * 0.4, 0.3 * 0.2 + 0.7 * 0.9])
+
+
+@pytest.mark.parametrize("pooling", ["sum", "mean"])
+def test_iaco_update_applies_eq17_to_19_per_sub_region(pooling):
+    pm = ProbabilityMap(np.array([0.0, 50.0, 100.0]), np.array([4, 4]), np.full(8, 0.5),
+                        np.zeros(8, dtype=bool), np.array([90.0, 5.0]))  # fmt: skip
+    heading = HeadingPlanner(pooling=pooling)  # rho 0.3, Q 20, tau_min 1e-3
+    objective = HeadingObjective.from_settings(pm, heading)
+    # ants 0 and 1 reach the target through (4, 0) and (4, 1); ant 2 dead-ends in 5; ant 3 in 4
+    walk = Walk(np.array([[4, 0], [4, 1], [5, -1], [4, -1]]), np.array([True, True, False, False]),
+                np.array([0, 1, 5, 4]))  # fmt: skip
+    J = np.array([0.6, 0.3, 0.0, 0.0])
+    tau = np.ones(8)
+    got = IACOPlanner(heading).update(tau, walk, J, objective)
+    d0, d1 = 20 * 0.6 ** (0.6 / 0.6), 20 * 0.3 ** (0.3 / 0.6)  # Eq. 18
+    p_d = distance_term(np.linalg.norm(pm.centroid_km, axis=1), pm.start_distance_km, 1.0)
+    mean = pooling == "mean"
+    gain = np.zeros(8)
+    gain[[4, 0, 1]] = [(d0 + d1) / (2 if mean else 1), d0, d1]
+    loss = np.zeros(8)
+    loss[5] = p_d[5]
+    loss[4] = p_d[4]  # ant 3 only: the dead end of ant 3 is sub-region 4
+    want = np.maximum(0.7 * tau + 0.3 * gain - 0.3 * loss, 1e-3)
+    assert np.allclose(got, want)

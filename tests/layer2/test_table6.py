@@ -56,3 +56,23 @@ def test_claim_and_outputs(tmp_path):
     assert "| 2 of 2 |" in text  # clearance records are no violation of a hard limit
     evals = table6.summarize(Settings(runs=2, iters=4, budget="evals"), results, tmp_path)
     assert evals[0].name == "table6_evals.csv"
+
+
+@pytest.mark.parametrize("budget", ["iterations", "evals"])
+def test_execute_plans_the_paper_scene_under_either_budget(budget):
+    s = Settings(runs=1, iters=3, budget=budget)
+    seed = np.random.SeedSequence(0)
+    rec = table6.execute(table6.PlanRun("two-layer", 0), s, seed)
+    assert rec["timings_s"].pop("total") > 0
+    again = table6.execute(table6.PlanRun("two-layer", 0), s, seed)
+    again["timings_s"].pop("total")
+    assert {k: v for k, v in rec.items() if k != "timings_s"} == {
+        k: v for k, v in again.items() if k != "timings_s"
+    }  # seeded
+    assert len(rec["history"]) == rec["nit"]
+    if budget == "iterations":
+        assert rec["nit"] == 3
+    else:
+        assert rec["nfev"] <= 30 * 3
+    assert rec["history"][-1] == rec["best_f"] and rec["metrics"]["L_km"] > 690.0
+    assert set(rec["violations"]) == {"penetration", "clearance", "band", "pitch", "yaw"}
