@@ -117,3 +117,14 @@ def test_cli_show_and_list():
     listed = run_cli("scenario", "list")
     assert all(name in listed.stdout for name in sc.builtin_names())
     assert run_cli("scenario", "show", "nope").returncode == 2
+
+
+def test_defaults_are_the_papers():
+    # Sec. 3.2.1 thresholds, Sec. 4.1.1 colony (50 ants, 100 iterations, Q 20; alpha 2, beta 5,
+    # rho 0.3 as chosen from Fig. 6), the Eq. 25 safety distance S = 800 m
+    o, h, u = sc.Obstacles(), sc.HeadingPlanner(), sc.UAV()
+    assert (o.elevation_m, o.visibility_km, o.wind_ms) == (5200.0, 0.8, 25.0)
+    assert (h.method, h.ants, h.iterations, h.q) == ("iaco", 50, 100, 20.0)
+    assert (h.alpha, h.beta, h.rho) == (2.0, 5.0, 0.3)
+    assert u.safety_distance_m == 800.0
+    assert sc.PathPlanner().method == "amdbo" and sc.Planner().passable_corridor
