@@ -36,9 +36,11 @@ def test_route_runs_from_start_to_target_through_the_corridor(scene, two_layer):
     r = two_layer.route
     assert np.allclose(r[0, :2], [-90.0, 20.0]) and np.allclose(r[-1, :2], [0.0, 0.0])
     assert two_layer.decision_waypoints == len(two_layer.corridor) * 2
-    assert len(r) == two_layer.decision_waypoints + 2 + two_layer.inserted_nodes
+    searched = two_layer.searched
+    assert len(searched) == two_layer.decision_waypoints + 2
+    assert np.array_equal(searched[[0, -1]], r[[0, -1]])
     # the decision waypoints lie in the corridor's sub-regions, in order
-    located = two_layer.prob_map.locate(r[1:-1, :2])
+    located = two_layer.prob_map.locate(searched[1:-1, :2])
     assert set(located.tolist()) <= set(two_layer.corridor.subregions.tolist())
 
 
@@ -48,7 +50,7 @@ def test_history_and_terms_agree_with_the_optimiser(two_layer):
     assert np.all(np.diff(opt.history) <= 0)
     assert np.all(np.diff(opt.history_nfev) > 0)
     assert opt.history[-1] == opt.f
-    assert two_layer.inserted_nodes > 0 or two_layer.terms["F"] == pytest.approx(opt.f)
+    assert two_layer.repaired or two_layer.terms["F"] == pytest.approx(opt.f)
 
 
 def test_no_route_dips_below_the_band(two_layer):

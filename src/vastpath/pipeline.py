@@ -48,10 +48,11 @@ Progress = Callable[[int, int, float], None]
 class PlanResult:
     """Everything a plan produced; :meth:`to_json_dict` is the public ``plan.json``.
 
-    ``route`` ``(N, 3)`` holds the nodes ``(x_km, y_km, alt_m)`` from start to target: the
-    decision waypoints after the search, repaired by :func:`repair_route` (``inserted_nodes``
-    more: altitude-envelope nodes, corner cuts). ``terms`` are the cost terms of that route;
-    ``best_f`` the optimiser's best cost.
+    ``route`` ``(N, 3)`` holds the nodes ``(x_km, y_km, alt_m)`` from start to target;
+    ``searched`` the route as the optimiser left it (start, the decision waypoints, target),
+    which :func:`repair_route` turned into ``route`` (nodes pruned while the cost falls,
+    corners cut, altitude-envelope nodes). ``terms`` are the cost terms of ``route``; the
+    optimiser's best cost is ``optimisation.f``.
     """
 
     method: str
@@ -60,7 +61,7 @@ class PlanResult:
     route: np.ndarray
     latlon: np.ndarray | None
     decision_waypoints: int
-    inserted_nodes: int
+    searched: np.ndarray
     terms: dict[str, float]
     metrics: dict[str, float | None]
     violations: list[Violation]
@@ -72,6 +73,11 @@ class PlanResult:
     prob_map: ProbabilityMap | None = field(default=None, repr=False)
     environment: xr.Dataset | None = field(default=None, repr=False)
     cylinders: Cylinders | None = field(default=None, repr=False)
+
+    @property
+    def repaired(self) -> bool:
+        """Whether the repair changed the searched route."""
+        return not np.array_equal(self.route, self.searched)
 
     @property
     def penetrations(self) -> int:
@@ -97,7 +103,7 @@ class PlanResult:
             "frame": "local, target at origin, x east / y north (km), altitude above sea level (m)",
             "waypoints": waypoints,
             "decision_waypoints": self.decision_waypoints,
-            "inserted_nodes": self.inserted_nodes,
+            "searched_route": [[float(v) for v in node] for node in self.searched],
             "metrics": self.metrics | {"cost": self.terms["F"], "T_unit": "rad"},
             "cost_terms": self.terms,
             "violations": [v.to_json_dict() for v in self.violations],
@@ -277,7 +283,7 @@ def plan(
     problem = PathProblem(encoding, PathCost(start, target, limits, weights))
     result = _minimize(problem, optimiser, scenario, gen_l2, max_evals, progress)
     searched = problem.routes(result.x[None])[0]
-    route = repair_route(searched, limits)
+    route = repair_route(searched, limits, problem.cost)
     final = dataclasses.replace(limits, cylinders=cylinders)  # checks see every cylinder
     final_terms = PathCost(start, target, final, weights).terms(route[None])
     terms = {k: float(v[0]) for k, v in final_terms.items()}
@@ -297,7 +303,7 @@ def plan(
         route=route,
         latlon=latlon,
         decision_waypoints=encoding.n_waypoints,
-        inserted_nodes=len(route) - len(searched),
+        searched=searched,
         terms=terms,
         metrics=metrics,
         violations=violations,

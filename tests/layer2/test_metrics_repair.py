@@ -4,12 +4,12 @@ import math
 
 import numpy as np
 import pytest
-from layer2_scenes import cylinders, limits
+from layer2_scenes import cost_for, cylinders, limits
 
 from vastpath.layer2.constraints import check_route
 from vastpath.layer2.geometry import yaw_angles
 from vastpath.layer2.metrics import mean_altitude_m, table6_metrics
-from vastpath.layer2.repair import follow_terrain, repair_route, round_turns
+from vastpath.layer2.repair import follow_terrain, prune_nodes, repair_route, round_turns
 
 
 def ridge(x, y):
@@ -129,3 +129,31 @@ def test_follow_terrain_prefers_the_band_to_the_safety_distance():
     assert "band" in [v.kind for v in check_route(route, lim)]
     fixed = follow_terrain(route, lim)
     assert {v.kind for v in check_route(fixed, lim)} == {"clearance"}
+
+
+def test_prune_nodes_drops_a_detour_in_open_space_and_keeps_the_bend_around_an_obstacle():
+    # open space: the detour node only adds length and turns
+    detour = np.array([[0, 0, 1000], [10, 4, 1000], [20, 0, 1000]], dtype=float)
+    pruned = prune_nodes(detour, cost_for(detour))
+    assert np.array_equal(pruned, detour[[0, 2]])
+    # a weather cylinder on the straight line: the bend around it must stay
+    cyl = cylinders((10.0, 0.0, 2.0, np.inf))
+    bend = np.array([[0, 0, 1000], [10, 4, 1000], [20, 0, 1000]], dtype=float)
+    kept = prune_nodes(bend, cost_for(bend, cyl=cyl))
+    assert np.array_equal(kept, bend)
+    assert "penetration" in [v.kind for v in check_route(bend[[0, 2]], limits(cyl=cyl))]
+
+
+def test_prune_nodes_removes_the_node_that_lowers_f_most_first():
+    route = np.array([[0, 0, 1000], [5, 0.2, 1000], [10, 3, 1000], [20, 0, 1000]], dtype=float)
+    cost = cost_for(route)
+    f = cost.terms(route[None])["F"][0]
+    pruned = prune_nodes(route, cost)
+    assert cost.terms(pruned[None])["F"][0] < f
+    assert np.array_equal(pruned, route[[0, 3]])
+
+
+def test_repair_with_a_cost_returns_the_pruned_route_when_it_is_as_safe_and_cheaper():
+    detour = np.array([[0, 0, 1000], [10, 4, 1000], [20, 0, 1000]], dtype=float)
+    assert np.array_equal(repair_route(detour, limits(), cost_for(detour)), detour[[0, 2]])
+    assert np.array_equal(repair_route(detour, limits()), detour)  # without a cost: no pruning

@@ -130,8 +130,7 @@ def _summary(name: str, result: PlanResult, t_out: float, written: list[Path]) -
         ("Df (km)", df),
         ("cost F", f"{result.terms['F']:.4g}"),
         ("optimiser best F", f"{result.optimisation.f:.4g}"),
-        ("nodes (decision + repair)",
-         f"{result.decision_waypoints} + {result.inserted_nodes}"),
+        ("nodes (searched -> returned)", f"{len(result.searched)} -> {len(result.route)}"),
         ("iterations / evaluations", f"{result.optimisation.nit} / {result.optimisation.nfev}"),
     ]  # fmt: skip
     kinds = ("penetration", "clearance", "band", "pitch", "yaw")

@@ -88,7 +88,7 @@ def execute(spec: PlanRun, settings: Settings, seed: np.random.SeedSequence) -> 
         "nfev": int(opt.nfev),
         "converged_at": iterations_to_converge(opt.history),
         "violations": {k: sum(v.kind == k for v in res.violations) for k in kinds},
-        "inserted_nodes": res.inserted_nodes,
+        "nodes": [len(res.searched), len(res.route)],
         "timings_s": res.timings_s,
         "history": [float(v) for v in opt.history],
         "history_nfev": [int(v) for v in opt.history_nfev],

@@ -14,8 +14,9 @@ ground track, so they change no heading (yaw) and only bend the altitude profile
 envelope is empty (a weather cylinder, whose top is infinite, or an obstacle higher than the
 band allows) nothing can be done by altitude, and the exact checks report it.
 
-:func:`round_turns` cuts corners sharper than the Eq. 27 yaw limit; :func:`repair_route` keeps
-it only when the exact checks find the result better.
+:func:`round_turns` cuts corners sharper than the Eq. 27 yaw limit; :func:`prune_nodes` drops
+nodes while the cost F falls (shortcutting); :func:`repair_route` tries the combinations and keeps
+the one the exact checks, then F, find best.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from vastpath.layer2.constraints import Limits, Violation, check_route
+from vastpath.layer2.cost import PathCost
 from vastpath.layer2.geometry import horizontal_lengths_km, sample_segments, yaw_angles
 
 MARGIN_M = 50.0
@@ -98,17 +100,46 @@ def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> n
     return route
 
 
+def prune_nodes(route: np.ndarray, cost: PathCost) -> np.ndarray:
+    """Greedy shortcutting: drop the inner node whose removal lowers the cost F (Eq. 20 with
+    penalties) the most, as long as F falls. Each round costs every single-node removal as one
+    population."""
+    route = np.asarray(route, dtype=float)
+    f = cost.terms(route[None])["F"][0]
+    while len(route) > 2:
+        inner = np.arange(1, len(route) - 1)
+        keep = np.arange(len(route))[None, :] != inner[:, None]
+        candidates = np.broadcast_to(route, (len(inner), *route.shape))[keep].reshape(
+            len(inner), len(route) - 1, 3
+        )
+        fc = cost.terms(candidates)["F"]
+        k = int(np.argmin(fc))
+        if not fc[k] < f:
+            break
+        route, f = candidates[k], fc[k]
+    return route
+
+
 def _severity(violations: list[Violation]) -> tuple[int, int, int, int]:
     kinds = [v.kind for v in violations]
     hard = kinds.count("penetration") + kinds.count("band")
     return hard, kinds.count("clearance"), kinds.count("yaw"), kinds.count("pitch")
 
 
-def repair_route(route: np.ndarray, limits: Limits) -> np.ndarray:
-    """The better of ``follow_terrain(route)`` and ``follow_terrain(round_turns(route))``, by
-    the exact checks: fewer penetrations and band violations, then clearance, yaw, pitch."""
-    plain = follow_terrain(route, limits)
-    rounded = follow_terrain(round_turns(route, limits.max_yaw_rad), limits)
-    if _severity(check_route(rounded, limits)) < _severity(check_route(plain, limits)):
-        return rounded
-    return plain
+def repair_route(route: np.ndarray, limits: Limits, cost: PathCost | None = None) -> np.ndarray:
+    """The best repair of ``route``: starting from the route as searched and, given ``cost``,
+    from its :func:`prune_nodes` shortcut, each with and without :func:`round_turns`, then
+    :func:`follow_terrain`; ranked by the exact checks (penetrations + band violations, then
+    clearance, yaw, pitch records), then by F; ties keep the earlier (less changed) route."""
+    starts = [route] if cost is None else [route, prune_nodes(route, cost)]
+    candidates = [
+        follow_terrain(r, limits)
+        for start in starts
+        for r in (start, round_turns(start, limits.max_yaw_rad))
+    ]
+
+    def rank(r: np.ndarray) -> tuple[tuple[int, int, int, int], float]:
+        f = 0.0 if cost is None else float(cost.terms(r[None])["F"][0])
+        return _severity(check_route(r, limits)), f
+
+    return min(candidates, key=rank)
