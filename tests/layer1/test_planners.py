@@ -108,7 +108,7 @@ def small_maps(draw):
     blocked &= np.asarray(draw(st.lists(st.booleans(), min_size=n, max_size=n)))  # ~25%
     P[blocked] = 0.0
     angle = draw(st.floats(0, 2 * np.pi))
-    dist = edges[-1] * draw(st.floats(0.3, 1.0))
+    dist = edges[-1] * draw(st.floats(0.3, 0.999))  # at 1.0, cos and sin can round past R
     start = dist * np.array([np.cos(angle), np.sin(angle)])
     w = np.asarray(draw(st.lists(st.floats(0.01, 1.0), min_size=3, max_size=3)))
     s = HeadingPlanner(
