@@ -25,11 +25,12 @@ from pathlib import Path
 
 import numpy as np
 
+from vastpath.layer2.constraints import KINDS, count_kinds
+
 HERE = Path(__file__).resolve().parent
 VENV = HERE / ".venv-ompl"
 PYTHON = VENV / "bin" / "python"
 PLANNERS = ("RRTstar", "InformedRRTstar", "BITstar")
-KINDS = ("penetration", "clearance", "band", "pitch", "yaw")
 
 
 def ensure_ompl() -> None:
@@ -123,9 +124,8 @@ def measure(route, limits) -> dict[str, object]:
     from vastpath.layer2.constraints import check_route
     from vastpath.layer2.metrics import table6_metrics
 
-    records = check_route(route, limits)
     m = table6_metrics(route, limits.cylinders)
-    return m | {k: sum(r.kind == k for r in records) for k in KINDS} | {"nodes": len(route)}
+    return m | count_kinds(check_route(route, limits)) | {"nodes": len(route)}
 
 
 def main() -> None:

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from vastpath.env.build import grid_axis_km
-from vastpath.env.sampling import bilinear
+from vastpath.env.sampling import bilinear, nearest_index
 
 X = grid_axis_km(30.0, 1.5)
 Y = grid_axis_km(20.0, 1.5)
@@ -62,3 +62,9 @@ def test_float32_grid_and_transposed_dims():
     assert np.allclose(
         bilinear(da, np.array([1.1]), np.array([-2.3])), _linear(1.1, -2.3), atol=1e-4
     )
+
+
+def test_nearest_index_rounds_half_up_and_clamps_to_the_axis():
+    axis = np.array([-1.5, 0.0, 1.5])
+    got = nearest_index(axis, np.array([-9.0, -0.8, -0.75, 0.7, 1.5, 9.0]))
+    assert got.tolist() == [0, 0, 1, 1, 2, 2]

@@ -117,6 +117,8 @@ def _report(result: PlanResult, data: dict, out: Path) -> Path:
 
 
 def _summary(name: str, result: PlanResult, t_out: float, written: list[Path]) -> None:
+    from vastpath.layer2.constraints import count_kinds
+
     stdout = Console()
     m = result.metrics
     table = Table(title=f"{name}: {result.method} ({result.optimiser}, seed {result.seed})")
@@ -133,8 +135,7 @@ def _summary(name: str, result: PlanResult, t_out: float, written: list[Path]) -
         ("nodes (searched -> returned)", f"{len(result.searched)} -> {len(result.route)}"),
         ("iterations / evaluations", f"{result.optimisation.nit} / {result.optimisation.nfev}"),
     ]  # fmt: skip
-    kinds = ("penetration", "clearance", "band", "pitch", "yaw")
-    counts = {k: sum(v.kind == k for v in result.violations) for k in kinds}
+    counts = count_kinds(result.violations)
     rows.append(("violations", ", ".join(f"{k} {n}" for k, n in counts.items())))
     timings = result.timings_s | {"outputs": t_out}
     rows.append(("timings (s)", ", ".join(f"{k} {v:.2f}" for k, v in timings.items())))

@@ -17,6 +17,12 @@ def _fractional_index(coord: np.ndarray, value: np.ndarray) -> tuple[np.ndarray,
     return i, f - i
 
 
+def nearest_index(coord: np.ndarray, value: np.ndarray) -> np.ndarray:
+    """Index of the nearest cell centre on a regular ascending axis (clamped to the axis)."""
+    i, w = _fractional_index(coord, np.asarray(value, dtype=float))
+    return i + (w >= 0.5)
+
+
 def bilinear(da: xr.DataArray, x_km: np.ndarray, y_km: np.ndarray) -> np.ndarray:
     """Bilinear interpolation of a ``(y, x)`` grid with regular ascending coordinates.
 

@@ -72,6 +72,7 @@ def first_reaching(history: np.ndarray, level: float) -> int | None:
 def execute(spec: PlanRun, settings: Settings, seed: np.random.SeedSequence) -> Record:
     """Plan once; the record holds the Table 6 metrics, costs, violations and the history."""
     from vastpath import scenario as sc
+    from vastpath.layer2.constraints import count_kinds
     from vastpath.pipeline import plan
 
     s = sc.builtin(SCENARIO)
@@ -79,7 +80,6 @@ def execute(spec: PlanRun, settings: Settings, seed: np.random.SeedSequence) -> 
     evals = s.planner.path.population * settings.iters if settings.budget == "evals" else None
     res = plan(s, spec.method, rng=seed, max_evals=evals)
     opt = res.optimisation
-    kinds = ("penetration", "clearance", "band", "pitch", "yaw")
     return {
         "metrics": res.metrics,
         "cost": res.terms["F"],
@@ -87,7 +87,7 @@ def execute(spec: PlanRun, settings: Settings, seed: np.random.SeedSequence) -> 
         "nit": int(opt.nit),
         "nfev": int(opt.nfev),
         "converged_at": iterations_to_converge(opt.history),
-        "violations": {k: sum(v.kind == k for v in res.violations) for k in kinds},
+        "violations": count_kinds(res.violations),
         "nodes": [len(res.searched), len(res.route)],
         "timings_s": res.timings_s,
         "history": [float(v) for v in opt.history],

@@ -24,6 +24,7 @@ import xarray as xr
 from scipy import ndimage
 
 from vastpath.env.obstacles import Cylinders
+from vastpath.env.sampling import nearest_index
 from vastpath.errors import InputError
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
@@ -35,11 +36,6 @@ EIGHT_CONNECTED = ndimage.generate_binary_structure(2, 2)
 
 class PassabilityWarning(UserWarning):
     """No passable corridor was found; the first planned one is kept and layer 2 reports."""
-
-
-def _axis_index(axis: np.ndarray, values: np.ndarray) -> np.ndarray:
-    step = axis[1] - axis[0] if len(axis) > 1 else 1.0
-    return np.rint((np.asarray(values, dtype=float) - axis[0]) / step).astype(np.int64)
 
 
 def open_cells(
@@ -62,8 +58,8 @@ def open_cells(
     size = side**2
     k = np.repeat(np.arange(len(reach)), size)
     local = np.arange(int(size.sum())) - np.repeat(np.cumsum(size) - size, size)
-    iy = _axis_index(y, cylinders.xy_km[:, 1])[k] + local // side[k] - half[k]
-    ix = _axis_index(x, cylinders.xy_km[:, 0])[k] + local % side[k] - half[k]
+    iy = nearest_index(y, cylinders.xy_km[:, 1])[k] + local // side[k] - half[k]
+    ix = nearest_index(x, cylinders.xy_km[:, 0])[k] + local % side[k] - half[k]
     inside = (iy >= 0) & (iy < len(y)) & (ix >= 0) & (ix < len(x))
     k, iy, ix = k[inside], iy[inside], ix[inside]
     d = np.hypot(x[ix] - cylinders.xy_km[k, 0], y[iy] - cylinders.xy_km[k, 1])
@@ -110,7 +106,7 @@ class PassabilityGrid:
         labels = subregion_labels(x[None, :], y[:, None], prob_map.edges_km, prob_map.sectors)
 
         def cell(px: float, py: float) -> tuple[int, int]:
-            return int(_axis_index(y, py)), int(_axis_index(x, px))
+            return int(nearest_index(y, py)), int(nearest_index(x, px))
 
         is_open = open_cells(ds, cylinders, safety_km, band_top_m) | ends
         return cls(is_open, labels, ends, cell(*prob_map.start_km), cell(0.0, 0.0))

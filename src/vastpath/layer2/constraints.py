@@ -190,6 +190,16 @@ def _angle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
     return records
 
 
+KINDS = ("penetration", "clearance", "band", "pitch", "yaw")
+"""Every kind of :class:`Violation`, in report order."""
+
+
+def count_kinds(violations: list[Violation]) -> dict[str, int]:
+    """Number of violations of each kind in :data:`KINDS` (zeros included)."""
+    kinds = [v.kind for v in violations]
+    return {k: kinds.count(k) for k in KINDS}
+
+
 def check_route(route: np.ndarray, limits: Limits) -> list[Violation]:
     """Every violation of one route ``(N, 3)`` by the exact checks: each segment against each
     cylinder, the band along each segment at ``limits.step_km``, pitch and yaw at each node."""

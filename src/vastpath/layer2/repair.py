@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vastpath.layer2.constraints import Limits, Violation, check_route
+from vastpath.layer2.constraints import Limits, check_route, count_kinds
 from vastpath.layer2.cost import PathCost
 from vastpath.layer2.geometry import horizontal_lengths_km, sample_segments, yaw_angles
 
@@ -62,13 +62,13 @@ def follow_terrain(route: np.ndarray, limits: Limits, max_nodes: int = 2000) -> 
         lo, hi = altitude_envelope(s.points, limits)
         alt = s.points[:, 2]
         inner = (s.t > 0) & (s.t < 1) & (lo <= hi)  # nodes stay; empty envelope cannot be fixed
-        excess = np.where(inner, np.maximum(lo - alt, alt - hi), 0.0)
-        excess = np.maximum(excess, 0.0)
+        excess = np.where(inner, np.maximum(np.maximum(lo - alt, alt - hi), 0.0), 0.0)
         bad = np.flatnonzero(s.segment_mean(excess)[0] > 0)[: max_nodes - inserted]
         if len(bad) == 0:
             break
+        # per segment, the first sample of largest excess (samples are stored segment by segment)
         first = np.cumsum(s.counts.ravel()) - s.counts.ravel()
-        worst_i = np.array([first[k] + np.argmax(excess[s.segment == k]) for k in bad])
+        worst_i = np.lexsort((-excess, s.segment))[first[bad]]
         worst = s.points[worst_i]
         margin = np.minimum(MARGIN_M, 0.25 * (hi[worst_i] - lo[worst_i]))
         worst[:, 2] = np.clip(worst[:, 2], lo[worst_i] + margin, hi[worst_i] - margin)
@@ -120,10 +120,9 @@ def prune_nodes(route: np.ndarray, cost: PathCost) -> np.ndarray:
     return route
 
 
-def _severity(violations: list[Violation]) -> tuple[int, int, int, int]:
-    kinds = [v.kind for v in violations]
-    hard = kinds.count("penetration") + kinds.count("band")
-    return hard, kinds.count("clearance"), kinds.count("yaw"), kinds.count("pitch")
+def _severity(route: np.ndarray, limits: Limits) -> tuple[int, int, int, int]:
+    n = count_kinds(check_route(route, limits))
+    return n["penetration"] + n["band"], n["clearance"], n["yaw"], n["pitch"]
 
 
 def repair_route(route: np.ndarray, limits: Limits, cost: PathCost | None = None) -> np.ndarray:
@@ -132,14 +131,14 @@ def repair_route(route: np.ndarray, limits: Limits, cost: PathCost | None = None
     :func:`follow_terrain`; ranked by the exact checks (penetrations + band violations, then
     clearance, yaw, pitch records), then by F; ties keep the earlier (less changed) route."""
     starts = [route] if cost is None else [route, prune_nodes(route, cost)]
-    candidates = [
-        follow_terrain(r, limits)
-        for start in starts
-        for r in (start, round_turns(start, limits.max_yaw_rad))
-    ]
+    variants: list[np.ndarray] = []
+    for r in (r for start in starts for r in (start, round_turns(start, limits.max_yaw_rad))):
+        if not any(np.array_equal(r, v) for v in variants):  # an unchanged variant: once
+            variants.append(r)
+    candidates = [follow_terrain(r, limits) for r in variants]
 
     def rank(r: np.ndarray) -> tuple[tuple[int, int, int, int], float]:
         f = 0.0 if cost is None else float(cost.terms(r[None])["F"][0])
-        return _severity(check_route(r, limits)), f
+        return _severity(r, limits), f
 
     return min(candidates, key=rank)
