@@ -1,10 +1,21 @@
-"""Write files whole or not at all: to a temporary file beside the target, then rename."""
+"""Write files whole or not at all: to a temporary file beside the target, then rename.
+
+JSON is written strictly (:func:`write_json`, :func:`json_text`): JSON has no NaN or Infinity,
+so a non-finite float (a cost of ``inf`` from ``penalty = 1e308``, a NaN metric) is written as
+``null``, never as the bare ``NaN`` / ``Infinity`` that Python's ``json`` emits by default and
+that strict parsers reject. numpy scalars and arrays are written as numbers and lists.
+"""
 
 import contextlib
+import json
+import math
 import os
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
@@ -37,8 +48,31 @@ def write_text(path: str | os.PathLike[str], text: str) -> Path:
     return Path(path)
 
 
-def write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically."""
-    with atomic_path(path) as tmp:
-        tmp.write_bytes(data)
-    return Path(path)
+def finite_json(value: Any) -> Any:
+    """``value`` with every non-finite float replaced by ``None`` and numpy types made plain."""
+    if isinstance(value, bool | str | None):
+        return value
+    if isinstance(value, float | np.floating):
+        f = float(value)
+        return f if math.isfinite(f) else None
+    if isinstance(value, int | np.integer):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.ndarray):
+        return finite_json(value.tolist())
+    if isinstance(value, Mapping):
+        return {k: finite_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [finite_json(v) for v in value]
+    return value  # json.dumps raises TypeError on anything else
+
+
+def json_text(data: Any, indent: int | None = 1) -> str:
+    """Strict JSON text of ``data`` (non-finite floats as ``null``), newline-terminated."""
+    return json.dumps(finite_json(data), indent=indent, allow_nan=False) + "\n"
+
+
+def write_json(path: str | os.PathLike[str], data: Any, indent: int | None = 1) -> Path:
+    """Write ``data`` as strict JSON (see the module docstring) to ``path`` atomically."""
+    return write_text(path, json_text(data, indent))

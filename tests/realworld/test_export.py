@@ -29,7 +29,8 @@ def geo_plan(n: int = 6) -> dict:
         {"x_km": float(a), "y_km": float(b), "alt_m": float(c), "lat": float(d), "lon": float(e)}
         for a, b, c, d, e in zip(x, y, alt, lat, lon, strict=True)
     ]
-    return {"method": "two-layer", "seed": 0, "waypoints": wps, "metrics": {}}
+    return {"method": "two-layer", "seed": 0, "status": "safe", "status_reason": "",
+            "waypoints": wps, "metrics": {}, "violations": []}  # fmt: skip
 
 
 def local_plan() -> dict:
@@ -73,7 +74,8 @@ def test_wpl_round_trips_through_pymavlink(tmp_path, altitude, frame, offset):
 )
 def test_wpl_round_trip_holds_for_any_waypoints(tmp_path_factory, points):
     wps = [{"x_km": 0.0, "y_km": 0.0, "alt_m": a, "lat": la, "lon": lo} for la, lo, a in points]
-    path = export_plan({"waypoints": wps}, "wpl", tmp_path_factory.mktemp("w") / "m.waypoints")
+    plan = {"waypoints": wps, "violations": []}
+    path = export_plan(plan, "wpl", tmp_path_factory.mktemp("w") / "m.waypoints")
     for item, (la, lo, a) in zip(wpl_items(path)[1:], points, strict=True):
         assert abs(item.x - la) < 1e-7 and abs(item.y - lo) < 1e-7 and abs(item.z - a) < 0.01
 

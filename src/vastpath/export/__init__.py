@@ -1,31 +1,55 @@
-"""Mission exports of a plan: GeoJSON, KML, QGroundControl ``.plan`` and ``QGC WPL 110``."""
+"""Mission exports of a plan: GeoJSON, KML, QGroundControl ``.plan`` and ``QGC WPL 110``.
+
+Safety: ``export_plan(..., allow_violations=False)`` (what ``vastpath export`` does unless
+``--allow-violations``) refuses a plan whose status is not ``safe`` with :class:`ExportRefused`
+(exit 3). An ``infeasible`` plan has no route and is always refused. With violations allowed,
+the mission file is marked: GeoJSON ``status`` / ``status_reason`` / ``violations`` properties on
+the route, a KML document name ending in ``[UNSAFE]`` and a description that starts with
+``UNSAFE ROUTE``, a QGC ``.plan`` top-level ``vastpath`` object (QGroundControl ignores
+unknown keys). ``QGC WPL 110`` has no field for a comment (QGroundControl rejects extra lines),
+and a mark in the file name would not survive a rename, so a WPL export of a plan that is not
+safe is refused even with violations allowed: export ``qgc`` instead.
+"""
 
 from __future__ import annotations
 
-import json
 import os
 from pathlib import Path
 from typing import Any
 
-from vastpath.atomic import write_text
+from vastpath.atomic import json_text, write_text
 from vastpath.errors import InputError
 from vastpath.export.geojson import to_geojson
 from vastpath.export.kml import to_kml
-from vastpath.export.mission import ALTITUDE_FRAMES, AltitudeFrame, Mission, mission_from_plan
+from vastpath.export.mission import (
+    ALTITUDE_FRAMES,
+    AltitudeFrame,
+    Mission,
+    check_home_alt,
+    mission_from_plan,
+    plan_status,
+)
 from vastpath.export.qgc import to_qgc_plan, to_wpl
 
 SUFFIXES = {"geojson": ".geojson", "kml": ".kml", "qgc": ".plan", "wpl": ".waypoints"}
 """Export format -> file suffix."""
 
 
+class ExportRefused(InputError):
+    """The plan is not safe and may not be exported so (``vastpath export`` exits 3)."""
+
+    def __init__(self, problem: str) -> None:
+        super().__init__("plan.status", problem)
+
+
 def render(mission: Mission, fmt: str, altitude: AltitudeFrame = "amsl") -> str:
     """The mission as text in ``fmt``; GeoJSON and KML are always above mean sea level."""
     if fmt == "geojson":
-        return json.dumps(to_geojson(mission), indent=1) + "\n"
+        return json_text(to_geojson(mission))
     if fmt == "kml":
         return to_kml(mission)
     if fmt == "qgc":
-        return json.dumps(to_qgc_plan(mission, altitude), indent=1) + "\n"
+        return json_text(to_qgc_plan(mission, altitude))
     if fmt == "wpl":
         return to_wpl(mission, altitude)
     raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
@@ -39,11 +63,33 @@ def export_plan(
     altitude: AltitudeFrame = "amsl",
     origin: tuple[float, float] | None = None,
     home_alt_m: float | None = None,
+    allow_violations: bool = True,
 ) -> Path:
-    """Write ``plan`` (a plan.json dict) as ``fmt`` to ``path``, atomically."""
+    """Write ``plan`` (a plan.json dict) as ``fmt`` to ``path``, atomically.
+
+    A plan that is not safe is written marked when ``allow_violations``, else refused (see
+    the module docstring); nothing is written when anything is refused.
+    """
+    if fmt not in SUFFIXES:
+        raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
     if altitude not in ALTITUDE_FRAMES:
         raise InputError("--altitude", f"{altitude!r} is not one of {', '.join(ALTITUDE_FRAMES)}")
     if fmt in ("geojson", "kml") and altitude != "amsl":
         raise InputError("--altitude", f"{fmt} altitudes are above mean sea level only")
+    if home_alt_m is not None:
+        check_home_alt(home_alt_m)
+    status = plan_status(plan)
+    if status.status == "infeasible":
+        raise ExportRefused(f"the plan has {status.describe()}: there is no route to export")
+    if not status.safe and not allow_violations:
+        raise ExportRefused(
+            f"the plan has {status.describe()}: not exported (--allow-violations exports it, "
+            "marked as unsafe)"
+        )
+    if not status.safe and fmt == "wpl":
+        raise ExportRefused(
+            f"the plan has {status.describe()}: QGC WPL 110 cannot carry the unsafe mark, "
+            "export --format qgc instead"
+        )
     mission = mission_from_plan(plan, origin=origin, home_alt_m=home_alt_m)
     return write_text(path, render(mission, fmt, altitude))

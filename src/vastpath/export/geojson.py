@@ -2,7 +2,9 @@
 
 Positions are ``[lon, lat, alt]``. The third coordinate is the altitude above mean sea level
 (the DEM's datum); RFC 7946 reads it as height above the WGS 84 ellipsoid, which differs by the
-local geoid undulation (tens of metres) and is not applied. Each feature says so.
+local geoid undulation (tens of metres) and is not applied. Each feature says so. The route's
+properties hold the plan's ``status``, ``status_reason``, ``violations`` (count) and, for a plan
+that is not safe, a ``warning``.
 """
 
 from __future__ import annotations
@@ -12,6 +14,18 @@ from typing import Any
 from vastpath.export.mission import Mission
 
 ALTITUDE_NOTE = "metres above mean sea level (DEM datum); no geoid correction"
+
+
+def _status(mission: Mission) -> dict[str, Any]:
+    """The route's status properties (none when the status is unknown)."""
+    if mission.status is None:
+        return {}
+    return {
+        "status": mission.status.status,
+        "status_reason": mission.status.reason,
+        "violations": mission.status.violations,
+        "warning": mission.status_line() if mission.marked else None,
+    }
 
 
 def to_geojson(mission: Mission) -> dict[str, Any]:
@@ -37,6 +51,6 @@ def to_geojson(mission: Mission) -> dict[str, Any]:
     route = {
         "type": "Feature",
         "geometry": {"type": "LineString", "coordinates": positions},
-        "properties": {"name": mission.name, "altitude": ALTITUDE_NOTE},
+        "properties": {"name": mission.name, "altitude": ALTITUDE_NOTE, **_status(mission)},
     }
     return {"type": "FeatureCollection", "features": [route, *points]}

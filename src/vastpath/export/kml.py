@@ -1,13 +1,16 @@
 """KML 2.2 export: the route as a LineString and the waypoints as Points.
 
 ``altitudeMode`` is ``absolute``: altitudes are metres above mean sea level, as in plan.json.
+Text from the plan is reduced to characters XML 1.0 can hold (:func:`clean_text`), so the file
+is always well-formed. The document's description states the plan's status; the name of a
+mission from a plan that is not safe ends in ``[UNSAFE]``.
 """
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
-from vastpath.export.mission import Mission
+from vastpath.export.mission import Mission, clean_text
 
 KML_NS = "http://www.opengis.net/kml/2.2"
 
@@ -28,8 +31,9 @@ def to_kml(mission: Mission) -> str:
     ]
     root = ET.Element(f"{{{KML_NS}}}kml")
     doc = sub(root, "Document")
-    sub(doc, "name", mission.name)
-    sub(doc, "description", "altitudeMode absolute: metres above mean sea level (DEM datum)")
+    sub(doc, "name", clean_text(mission.name + (" [UNSAFE]" if mission.marked else "")))
+    frame_note = "altitudeMode absolute: metres above mean sea level (DEM datum)"
+    sub(doc, "description", clean_text(f"{mission.status_line()}. {frame_note}", 1000))
     route = sub(doc, "Placemark")
     sub(route, "name", "route")
     line = sub(route, "LineString")

@@ -3,10 +3,19 @@
 Altitudes in ``plan.json`` are metres above mean sea level, the vertical datum of the DEM
 (``alt_m``). Exports state their altitude frame: ``"amsl"`` (those values) or ``"relative"``
 (above the home position, the ground under the start: ``alt_m - home_alt_m``).
+
+A plan's safety ``status`` (``safe``, ``unsafe``, ``infeasible``; derived from ``violations``
+for older files) travels with the mission: every format but WPL records it, and a mission of a
+plan that is not safe says so (see :mod:`vastpath.export`). Every waypoint value must be a
+finite JSON number: a bool (``"alt_m": true``), a string, ``null`` or a nested value is an
+error naming the waypoint index and the field. Text from the plan (the method name, the status
+reason) is reduced to one line of characters that XML 1.0 can hold.
 """
 
 from __future__ import annotations
 
+import math
+import re
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -29,6 +38,7 @@ class Mission:
     alt_m: np.ndarray
     home_alt_m: float | None = None
     name: str = "vastpath route"
+    status: PlanStatus | None = None
 
     def __len__(self) -> int:
         return len(self.lat)
@@ -44,10 +54,120 @@ class Mission:
         return self.alt_m - self.home_alt_m
 
     @property
+    def marked(self) -> bool:
+        """Whether the mission must carry a warning: its plan is not known to be safe."""
+        return self.status is not None and not self.status.safe
+
+    def status_line(self) -> str:
+        """One line for the mission file: the plan's status, and a warning if not safe."""
+        if self.status is None:
+            return "status unknown"
+        if self.status.safe:
+            return f"vastpath plan {self.status.describe()}"
+        return f"UNSAFE ROUTE, exported with --allow-violations: plan {self.status.describe()}"
+
+    @property
     def planned_home(self) -> tuple[float, float, float]:
         """(lat, lon, alt AMSL) of home: the start, at the ground if known, else its altitude."""
         alt = self.alt_m[0] if self.home_alt_m is None else self.home_alt_m
         return float(self.lat[0]), float(self.lon[0]), float(alt)
+
+
+MAX_WAYPOINTS = 100_000
+"""Most waypoints an exported plan may hold (a mission of more is not a route we wrote)."""
+
+STATUSES = ("safe", "unsafe", "infeasible")
+"""plan.json ``status`` values: a route with no violation, a route with violations, no route."""
+
+HOME_ALT_RANGE_M = (-500.0, 9000.0)
+"""Plausible ground altitude at home (m AMSL): the Dead Sea shore to above Everest's summit."""
+
+_NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+
+
+def clean_text(text: object, limit: int = 200) -> str:
+    """``text`` as one printable line for a mission file or a message: characters XML 1.0
+    cannot hold (control characters, lone surrogates) and line breaks become spaces; at most
+    ``limit`` characters."""
+    line = _NOT_XML.sub(" ", str(text)).replace("\n", " ").replace("\r", " ").replace("\t", " ")
+    line = " ".join(line.split())
+    return line if len(line) <= limit else line[: limit - 3] + "..."
+
+
+@dataclass(frozen=True)
+class PlanStatus:
+    """A plan's safety outcome: ``status`` (one of :data:`STATUSES`), why, violation count."""
+
+    status: str
+    reason: str
+    violations: int
+
+    @property
+    def safe(self) -> bool:
+        return self.status == "safe"
+
+    def describe(self) -> str:
+        """One line: status, violation count and reason."""
+        count = f"{self.violations} violation{'s' * (self.violations != 1)}"
+        return f"status {self.status!r}, {count}" + (f" ({self.reason})" if self.reason else "")
+
+
+def plan_status(plan: dict[str, Any]) -> PlanStatus:
+    """The plan's ``status``; a plan without one (older files) is ``safe`` when its
+    ``violations`` list is empty and ``unsafe`` otherwise (also when that list is missing)."""
+    if not isinstance(plan, dict):
+        raise InputError("plan", "must be a JSON object")
+    violations = plan.get("violations")
+    if violations is not None and not isinstance(violations, list):
+        raise InputError("plan.violations", f"must be a list, got {_kind(violations)}")
+    count = len(violations or [])
+    reason = plan.get("status_reason", "")
+    if not isinstance(reason, str):
+        raise InputError("plan.status_reason", f"must be a string, got {_kind(reason)}")
+    reason = clean_text(reason)
+    if "status" not in plan:
+        if violations is None:
+            return PlanStatus("unsafe", "the plan records no status and no violations list", 0)
+        derived = "safe" if count == 0 else "unsafe"
+        return PlanStatus(derived, reason or "derived from the violations list (no status)", count)
+    status = plan["status"]
+    if not isinstance(status, str) or status not in STATUSES:
+        shown = clean_text(status if isinstance(status, str) else _kind(status), 40)
+        raise InputError("plan.status", f"{shown!r} is not one of {', '.join(STATUSES)}")
+    if status == "safe" and count:
+        raise InputError("plan.status", f"says 'safe' but the plan lists {count} violations")
+    return PlanStatus(status, reason, count)
+
+
+def _kind(value: object) -> str:
+    """How a JSON value is named in a message: ``true``, ``a list``, ``the string '7'``, ..."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if value is None:
+        return "null"
+    if isinstance(value, str):
+        return f"the string {clean_text(value, 20)!r}"
+    if isinstance(value, list | dict):
+        return "a list" if isinstance(value, list) else "an object"
+    return clean_text(repr(value), 30)
+
+
+def _number(wp: dict[str, Any], key: str, index: int) -> float:
+    """``wp[key]`` as a finite float; a bool, string, null, list, object or non-finite
+    number is an error naming the waypoint and the field."""
+    field = f"plan.waypoints[{index}].{key}"
+    if key not in wp:
+        raise InputError(field, "is missing (a waypoint needs numbers x_km, y_km and alt_m)")
+    value = wp[key]
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InputError(field, f"must be a number, got {_kind(value)}")
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        raise InputError(field, f"must be a finite number, got {clean_text(value, 30)}")
+    return number
 
 
 def mission_from_plan(
@@ -60,36 +180,53 @@ def mission_from_plan(
 
     Waypoints with ``lat``/``lon`` are used as they are. A local-frame plan (no lat/lon) is
     placed with its target at ``origin`` (lat, lon) on the target-centred azimuthal-equidistant
-    frame; without ``origin`` that is an error.
+    frame; without ``origin`` that is an error. Every waypoint value must be a finite JSON
+    number (not a bool, string or nested value); ``home_alt_m`` must be finite and plausible.
     """
+    if home_alt_m is not None:
+        check_home_alt(home_alt_m)
     waypoints = plan.get("waypoints") if isinstance(plan, dict) else None
     if not isinstance(waypoints, list) or len(waypoints) < 2:
         raise InputError("plan.waypoints", "needs a list of at least two waypoints")
+    if len(waypoints) > MAX_WAYPOINTS:
+        raise InputError("plan.waypoints", f"{len(waypoints)} waypoints, more than {MAX_WAYPOINTS}")
     for i, wp in enumerate(waypoints):
-        if not isinstance(wp, dict) or not all(
-            isinstance(wp.get(k), int | float) for k in ("x_km", "y_km", "alt_m")
-        ):
-            raise InputError(f"plan.waypoints[{i}]", "needs numbers x_km, y_km and alt_m")
-    alt = np.array([wp["alt_m"] for wp in waypoints], dtype=float)
+        if not isinstance(wp, dict):
+            raise InputError(f"plan.waypoints[{i}]", f"must be an object, got {_kind(wp)}")
     geo = all("lat" in wp and "lon" in wp for wp in waypoints)
+    keys = ("x_km", "y_km", "alt_m", *(("lat", "lon") if geo else ()))
+    values = {k: np.array([_number(wp, k, i) for i, wp in enumerate(waypoints)]) for k in keys}
+    alt = values["alt_m"]
     if geo and origin is not None:
         raise InputError("--origin", "the plan has lat/lon already; --origin is for local plans")
     if geo:
-        lat = np.array([wp["lat"] for wp in waypoints], dtype=float)
-        lon = np.array([wp["lon"] for wp in waypoints], dtype=float)
+        lat, lon = values["lat"], values["lon"]
+        bad = np.flatnonzero(np.abs(lat) > 90)
+        if bad.size:
+            i = int(bad[0])
+            raise InputError(f"plan.waypoints[{i}].lat", f"{lat[i]:g} is beyond +-90 degrees")
     elif origin is None:
         raise InputError(
             "plan.waypoints",
             "have no lat/lon (local-frame scenario): pass --origin LAT,LON to put the target there",
         )
     else:
-        x = np.array([wp["x_km"] for wp in waypoints], dtype=float)
-        y = np.array([wp["y_km"] for wp in waypoints], dtype=float)
-        lat, lon = Frame(*origin).to_latlon(x, y)
-    if not (np.all(np.abs(lat) <= 90) and np.all(np.isfinite(lon)) and np.all(np.isfinite(alt))):
-        raise InputError("plan.waypoints", "hold a latitude beyond +-90 or a non-finite value")
-    name = f"vastpath {plan.get('method', 'route')}"
-    return Mission(lat, (lon + 180.0) % 360.0 - 180.0, alt, home_alt_m, name)
+        lat, lon = Frame(*origin).to_latlon(values["x_km"], values["y_km"])
+        if not (np.all(np.isfinite(lat)) and np.all(np.isfinite(lon))):
+            raise InputError("plan.waypoints", "x_km / y_km too far from --origin to place")
+    method = plan.get("method", "route")
+    name = f"vastpath {clean_text(method, 60) if isinstance(method, str) else 'route'}"
+    return Mission(lat, (lon + 180.0) % 360.0 - 180.0, alt, home_alt_m, name, plan_status(plan))
+
+
+def check_home_alt(home_alt_m: float) -> float:
+    """``home_alt_m`` if it is a finite, plausible ground altitude (m AMSL), else an error."""
+    lo, hi = HOME_ALT_RANGE_M
+    if not math.isfinite(home_alt_m):
+        raise InputError("--home-alt", f"must be a finite altitude in m, got {home_alt_m}")
+    if not lo <= home_alt_m <= hi:
+        raise InputError("--home-alt", f"{home_alt_m:g} m is outside {lo:g}..{hi:g} m AMSL")
+    return home_alt_m
 
 
 def parse_latlon(text: str, option: str) -> tuple[float, float]:

@@ -3,6 +3,8 @@
 The mission is a takeoff (MAV_CMD_NAV_TAKEOFF, 22) at the start to the start's altitude, then one
 MAV_CMD_NAV_WAYPOINT (16) per further waypoint, the last at the target. The altitude frame is
 MAV_FRAME_GLOBAL (0, above mean sea level) or MAV_FRAME_GLOBAL_RELATIVE_ALT (3, above home).
+A ``.plan`` records the plan's status in a top-level ``vastpath`` object; WPL cannot hold it
+(so :func:`vastpath.export.export_plan` refuses a WPL export of a plan that is not safe).
 """
 
 from __future__ import annotations
@@ -62,6 +64,22 @@ def to_qgc_plan(
         },
         "geoFence": {"circles": [], "polygons": [], "version": 2},
         "rallyPoints": {"points": [], "version": 2},
+        **_status(mission),
+    }
+
+
+def _status(mission: Mission) -> dict[str, Any]:
+    """The top-level ``vastpath`` object of a .plan: the plan's status (QGC ignores it)."""
+    if mission.status is None:
+        return {}
+    status = mission.status
+    return {
+        "vastpath": {
+            "status": status.status,
+            "status_reason": status.reason,
+            "violations": status.violations,
+            "warning": mission.status_line() if mission.marked else None,
+        }
     }
 
 
