@@ -101,24 +101,31 @@ def environment_dataset(
     for factor in FACTORS.values():
         all_attrs[factor.threshold_attr] = getattr(obstacles, factor.threshold_field)
     all_attrs.update(attrs or {})
+    # Variables built with fastpath from plain ndarrays: xarray's generic path asks for
+    # dask.array's type on every raw array, importing dask (~0.6 s) though nothing is chunked.
     data = {
-        kind: (("y", "x"), grids[kind], {"units": f.units, "long_name": f.long_name})
+        kind: _variable(("y", "x"), grids[kind], {"units": f.units, "long_name": f.long_name})
         for kind, f in FACTORS.items()
     }
     ds = xr.Dataset(
         data,
         coords={
-            "x": ("x", x_km, {"units": "km", "long_name": "east of target"}),
-            "y": ("y", y_km, {"units": "km", "long_name": "north of target"}),
+            "x": _variable(("x",), x_km, {"units": "km", "long_name": "east of target"}),
+            "y": _variable(("y",), y_km, {"units": "km", "long_name": "north of target"}),
         },
         attrs=all_attrs,
     )
-    ds["obstacle"] = (
+    ds["obstacle"] = _variable(
         ("y", "x"),
         obstacle_factor(ds),
         {"long_name": "obstacle factor (Sec. 3.2.1)", "units": "1"},
     )
     return ds
+
+
+def _variable(dims: tuple[str, ...], values: np.ndarray, attrs: dict[str, str]) -> xr.Variable:
+    """An in-memory variable of ``values`` (as an ndarray) without xarray's duck-array probe."""
+    return xr.Variable(dims, np.asarray(values), attrs, fastpath=True)
 
 
 def build_environment(scenario: Scenario) -> xr.Dataset:
