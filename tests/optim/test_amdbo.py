@@ -134,7 +134,7 @@ def test_roles_rotate_in_the_loop():
 
 def test_similarity_crossing_turns_breeders_and_foragers_into_rollers():
     rec = Recorder()
-    minimize(Problem(rec, -np.ones(3), np.ones(3)), "dbo3", max_iter=100, rng=0, rotate_every=1000)
+    minimize(Problem(rec, -np.ones(3), np.ones(3)), "dbo3", max_iter=100, rng=1, rotate_every=1000)
     counts = roller_counts(rec)
     assert counts[0] == 6 and 6 + 6 + 7 in counts and set(counts) == {6, 19}
 

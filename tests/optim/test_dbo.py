@@ -1,11 +1,13 @@
 """DBO update rules (Eq. 4-10) by hand, and the vectorised loop against a per-beetle port of
-the reference implementation that consumes the same random draws."""
+the reference code, ``DBO.m`` of Xue and Shen (repository Lancephil/Dung-Beetle-Optimizer,
+file ``DBO.m``), that consumes the same random draws."""
 
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from vastpath.errors import InputError
 from vastpath.optim import Problem, minimize
 from vastpath.optim.algorithms.dbo import (
     area_bounds,
@@ -52,14 +54,32 @@ def test_area_bounds_eq6_eq8_clip_to_box_and_stay_unordered():
     np.testing.assert_allclose(hi, [3.0, -3.0, 100.0])
 
 
-def test_breed_eq7_clips_to_ordered_spawning_area():
-    out = breed(np.array([2.0, -2.0]), np.array([[0.0, 0.0]]), np.array([1.0, -1.0]),
-                np.array([3.0, -3.0]), np.full((1, 2), 0.5), np.full((1, 2), 0.5))  # fmt: skip
-    # unclipped: 2 - 0.5 - 1.5 = 0 -> [1, 3] gives 1;  -2 + 0.5 + 1.5 = 0 -> [-3, -1] gives -1
-    np.testing.assert_allclose(out, [[1.0, -1.0]])
+def test_breed_eq7_clips_like_the_reference_bounds():
+    args = (np.array([2.0, -2.0]), np.array([[0.0, 0.0]]), np.array([1.0, -1.0]),
+            np.array([3.0, -3.0]), np.full((1, 2), 0.5), np.full((1, 2), 0.5))  # fmt: skip
+    # unclipped: 2 - 0.5 - 1.5 = 0 and -2 + 0.5 + 1.5 = 0. Reference (Lb* = -1 > Ub* = -3 on
+    # the second coordinate): raise to Lb*, then lower to Ub*, so Ub* = -3.
+    np.testing.assert_array_equal(breed(*args), [[1.0, -3.0]])
+    # ordered: clip to [-3, -1] gives -1
+    np.testing.assert_array_equal(breed(*args, clip="ordered"), [[1.0, -1.0]])
     inside = breed(np.array([2.0]), np.array([[2.2]]), np.array([1.0]), np.array([3.0]),
                    np.array([[0.5]]), np.array([[0.5]]))  # fmt: skip
-    np.testing.assert_allclose(inside, [[2.0 + 0.6 - 0.4]])
+    np.testing.assert_allclose(inside, [[2.0 + (0.6 - 0.4)]])
+
+
+@given(st.floats(-50, 50), st.floats(-50, 50), st.floats(-50, 50))
+def test_breed_reference_clip_is_bounds_of_dbo_m(v, lo, hi):
+    """``Bounds(s, Lb, Ub)``: ``s < Lb`` -> ``Lb``, then ``> Ub`` -> ``Ub``; never outside the
+    ordered pair, and exactly ``Ub`` whenever ``Lb > Ub``."""
+    # b1 = b2 = 0: the unclipped ball is the local best v
+    out = breed(np.array([v]), np.zeros((1, 1)), np.array([lo]), np.array([hi]),
+                np.zeros((1, 1)), np.zeros((1, 1)))[0, 0]  # fmt: skip
+    expected = lo if v < lo else v
+    expected = hi if expected > hi else expected
+    assert out == expected
+    assert min(lo, hi) <= out <= max(lo, hi)
+    if lo > hi:
+        assert out == hi
 
 
 def test_forage_eq9_one_normal_per_beetle():
@@ -73,61 +93,158 @@ def test_steal_eq10():
     np.testing.assert_allclose(out, [[0.5 * 1 * (2 + 1), 0.5 * -2 * (1 + 2)]])
 
 
-def reference_dbo(func, lower, upper, t_max, rng):
-    """The reference DBO for 30 beetles, one beetle at a time, drawing the same numbers in the
-    same order as the vectorised loop (one block per group and iteration)."""
-    n, d = 30, lower.size
-    x = lower + rng.random((n, d)) * (upper - lower)
-    fit = np.array([func(row[None])[0] for row in x])
+class ReferenceDraws:
+    """The random numbers of ``DBO.m``, taken from a numpy Generator in the order the
+    vectorised loop takes them (one block per group and iteration). The mapping, per iteration:
+
+    - ``r2 = rand(1)``: one ``rng.random()``.
+    - rollers (``r2 < 0.9``): the reference draws ``r1 = rand(1)`` (never used) and then
+      ``a = rand(1, 1)`` per roller; here one block ``rng.random(n_roll)``, entry ``i`` is
+      roller ``i``'s ``a`` and ``r1`` has no counterpart. Dancers (``r2 >= 0.9``):
+      ``randperm(180, 1)`` per roller is entry ``i`` of ``rng.integers(1, 181, n_roll)``.
+    - breeders: the reference draws ``rand(1, dim)`` twice per beetle (``b1`` then ``b2``);
+      here ``rng.random((2, n_breed, dim))``: ``[0, j]`` is breeder ``j``'s ``b1``, ``[1, j]``
+      its ``b2`` (all ``b1`` rows come first).
+    - foragers: ``randn(1)`` then ``rand(1, dim)`` per beetle; here ``rng.standard_normal(n_f)``
+      then ``rng.random((n_f, dim))``, row ``j`` of each for forager ``j``.
+    - thieves: ``randn(1, dim)`` per beetle; row ``j`` of ``rng.standard_normal((n_s, dim))``
+      (the same order as the reference's loop).
+    - initial population: ``rand(1, dim)`` per beetle = row ``i`` of ``rng.random((pop, dim))``
+      (the same order).
+    """
+
+    def __init__(self, rng, n_roll, n_breed, n_forage, n_steal, dim):
+        self.rng = rng
+        self.sizes = n_roll, n_breed, n_forage, n_steal
+        self.dim = dim
+
+    def roll(self):
+        r2 = self.rng.random()
+        n_roll = self.sizes[0]
+        draws = self.rng.random(n_roll) if r2 < 0.9 else self.rng.integers(1, 181, n_roll)
+        return r2, draws
+
+    def breed_forage_steal(self):
+        _, n_breed, n_forage, n_steal = self.sizes
+        b = self.rng.random((2, n_breed, self.dim))
+        c1, c2 = self.rng.standard_normal(n_forage), self.rng.random((n_forage, self.dim))
+        g = self.rng.standard_normal((n_steal, self.dim))
+        return b, c1, c2, g
+
+
+def bounds(s, lb, ub):
+    """``Bounds`` of DBO.m: ``temp(temp < Lb) = Lb``, then ``temp(temp > Ub) = Ub``."""
+    temp = s.copy()
+    below = temp < lb
+    temp[below] = lb[below]
+    above = temp > ub
+    temp[above] = ub[above]
+    return temp
+
+
+def reference_dbo(func, c, d, dim, t_max, rng, *, ordered=False):
+    """``DBO.m`` for ``pop = 30`` (its loops hard-code 6/12/19), line by line, one beetle at a
+    time, 0-based. Returns ``bestX`` and ``Convergence_curve``.
+
+    ``ordered`` replaces ``Bounds(x, Xnew1, Xnew2)`` of the breeders by a clip to the ordered
+    pair (the implementation's ``brood_clip="ordered"``).
+
+    A dancer at 90 or 180 degrees is moved as ``DBO.m`` is written (``x = pX``, then overwritten
+    by ``pX + tan(theta) |pX - XX|``); the implementation keeps it at ``pX``. The two agree
+    whenever ``pX = XX`` (the roller did not improve in the previous iteration). Of the seeds
+    below, seed 1 draws one such angle (iteration and roller are the same for both functions,
+    since the draws do not depend on the values), and the histories still agree bit for bit.
+    """
+    pop = 30
+    p_num = round(pop * 0.2)
+    lb, ub = np.full(dim, float(c)), np.full(dim, float(d))
+    draws = ReferenceDraws(rng, p_num, 12 - p_num, 19 - 12, pop - 19, dim)
+    x = np.empty((pop, dim))
+    fit = np.empty(pop)
+    init = rng.random((pop, dim))
+    for i in range(pop):
+        x[i] = lb + (ub - lb) * init[i]
+        fit[i] = func(x[i][None])[0]
     p_fit, p_x = fit.copy(), x.copy()
     xx = p_x.copy()
-    f_min, best_x = fit.min(), x[fit.argmin()].copy()
-    history = []
+    b_i = int(np.argmin(fit))
+    f_min, best_x = fit[b_i], x[b_i].copy()
+    curve = []
     for t in range(1, t_max + 1):
-        worse = x[fit.argmax()].copy()
-        r2 = rng.random()
-        draws = rng.random(6) if r2 < 0.9 else rng.integers(1, 181, 6)
-        for i in range(6):
+        worse = x[int(np.argmax(fit))].copy()
+        r2, roll_draws = draws.roll()
+        for i in range(p_num):
             if r2 < 0.9:
-                a = 1 if draws[i] > 0.1 else -1
+                a = 1.0 if roll_draws[i] > 0.1 else -1.0
                 x[i] = p_x[i] + 0.3 * np.abs(p_x[i] - worse) + a * 0.1 * xx[i]
-            elif draws[i] in (90, 180):
-                x[i] = p_x[i]
             else:
-                x[i] = p_x[i] + np.tan(np.deg2rad(draws[i])) * np.abs(p_x[i] - xx[i])
-            x[i] = np.clip(x[i], lower, upper)
+                aaa = int(roll_draws[i])
+                if aaa in (0, 90, 180):
+                    x[i] = p_x[i]
+                theta = aaa * np.pi / 180
+                x[i] = p_x[i] + np.tan(theta) * np.abs(p_x[i] - xx[i])
+            x[i] = bounds(x[i], lb, ub)
             fit[i] = func(x[i][None])[0]
-        best_xx = x[fit.argmin()].copy()
+        best_xx = x[int(np.argmin(fit))].copy()
         r = 1 - t / t_max
-        x1, x2 = np.clip(best_xx * (1 - r), lower, upper), np.clip(best_xx * (1 + r), lower, upper)
-        x11, x22 = np.clip(best_x * (1 - r), lower, upper), np.clip(best_x * (1 + r), lower, upper)
-        b = rng.random((2, 6, d))
-        c1, c2 = rng.standard_normal(7), rng.random((7, d))
-        g = rng.standard_normal((11, d))
-        for j, i in enumerate(range(6, 12)):
-            x[i] = best_xx + b[0, j] * (p_x[i] - x1) + b[1, j] * (p_x[i] - x2)
-            x[i] = np.clip(x[i], np.minimum(x1, x2), np.maximum(x1, x2))
+        x_new1 = bounds(best_xx * (1 - r), lb, ub)
+        x_new2 = bounds(best_xx * (1 + r), lb, ub)
+        x_new11 = bounds(best_x * (1 - r), lb, ub)
+        x_new22 = bounds(best_x * (1 + r), lb, ub)
+        b, c1, c2, g = draws.breed_forage_steal()
+        for j, i in enumerate(range(p_num, 12)):
+            x[i] = best_xx + (b[0, j] * (p_x[i] - x_new1) + b[1, j] * (p_x[i] - x_new2))
+            if ordered:
+                lo, hi = np.minimum(x_new1, x_new2), np.maximum(x_new1, x_new2)
+                x[i] = bounds(x[i], lo, hi)
+            else:
+                x[i] = bounds(x[i], x_new1, x_new2)
+            fit[i] = func(x[i][None])[0]
         for j, i in enumerate(range(12, 19)):
-            x[i] = np.clip(p_x[i] + c1[j] * (p_x[i] - x11) + c2[j] * (p_x[i] - x22), lower, upper)
-        for j, i in enumerate(range(19, 30)):
-            dist = np.abs(p_x[i] - best_xx) + np.abs(p_x[i] - best_x)
-            x[i] = np.clip(best_x + g[j] * dist / 2, lower, upper)
-        fit[6:] = [func(row[None])[0] for row in x[6:]]
+            x[i] = p_x[i] + (c1[j] * (p_x[i] - x_new11) + c2[j] * (p_x[i] - x_new22))
+            x[i] = bounds(x[i], lb, ub)
+            fit[i] = func(x[i][None])[0]
+        for j, i in enumerate(range(19, pop)):
+            x[i] = best_x + g[j] * (np.abs(p_x[i] - best_xx) + np.abs(p_x[i] - best_x)) / 2
+            x[i] = bounds(x[i], lb, ub)
+            fit[i] = func(x[i][None])[0]
         xx = p_x.copy()
-        for i in range(n):
+        for i in range(pop):
             if fit[i] < p_fit[i]:
-                p_fit[i], p_x[i] = fit[i], x[i].copy()
+                p_fit[i] = fit[i]
+                p_x[i] = x[i].copy()
             if p_fit[i] < f_min:
-                f_min, best_x = p_fit[i], p_x[i].copy()
-        history.append(f_min)
-    return best_x, np.array(history)
+                f_min = p_fit[i]
+                best_x = p_x[i].copy()
+        curve.append(f_min)
+    return best_x, np.array(curve)
 
 
 @pytest.mark.parametrize("func", [sphere, rosenbrock])
-@pytest.mark.parametrize("seed", [0, 1])
-def test_vectorised_dbo_equals_per_beetle_reference(func, seed):
-    lower, upper = np.full(6, -5.0), np.full(6, 10.0)
-    best_x, history = reference_dbo(func, lower, upper, 40, np.random.default_rng(seed))
-    res = minimize(Problem(func, lower, upper), "dbo", max_iter=40, rng=seed)
-    np.testing.assert_allclose(res.history, history, rtol=1e-12)
-    np.testing.assert_allclose(res.x, best_x, rtol=1e-12)
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_vectorised_dbo_is_bit_identical_to_dbo_m(func, seed):
+    """Box [-5, 10]: local bests with negative coordinates make ``Lb* > Ub*`` in Eq. 7."""
+    best_x, curve = reference_dbo(func, -5, 10, 6, 40, np.random.default_rng(seed))
+    res = minimize(Problem(func, np.full(6, -5.0), np.full(6, 10.0)), "dbo", max_iter=40,
+                   rng=seed)  # fmt: skip
+    np.testing.assert_array_equal(res.history, curve)
+    np.testing.assert_array_equal(res.x, best_x)
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_ordered_brood_clip_is_the_ordered_port(seed):
+    best_x, curve = reference_dbo(sphere, -5, 10, 6, 40, np.random.default_rng(seed),
+                                  ordered=True)  # fmt: skip
+    res = minimize(Problem(sphere, np.full(6, -5.0), np.full(6, 10.0)), "dbo", max_iter=40,
+                   rng=seed, brood_clip="ordered")  # fmt: skip
+    np.testing.assert_array_equal(res.history, curve)
+    np.testing.assert_array_equal(res.x, best_x)
+    reference = minimize(Problem(sphere, np.full(6, -5.0), np.full(6, 10.0)), "dbo",
+                         max_iter=40, rng=seed)  # fmt: skip
+    assert not np.array_equal(reference.history, res.history)  # the option changes the run
+
+
+def test_unknown_brood_clip_is_an_input_error():
+    with pytest.raises(InputError):
+        minimize(Problem(sphere, np.full(2, -1.0), np.ones(2)), "dbo", max_iter=2,
+                 brood_clip="sorted")  # fmt: skip

@@ -9,17 +9,24 @@ the box, with greedy replacement of personal bests. One loop serves all five reg
     dbo2   + reverse learning (Eq. 30)    dbo3  + adaptive behaviour variation (Eq. 31)
     amdbo  all three
 
-Departures from the reference, all deliberate:
-- Eq. 5 at 90 or 180 degrees leaves the beetle where it is (the reference means to, but then
+The reference is ``DBO.m`` of Xue and Shen (repository Lancephil/Dung-Beetle-Optimizer, file
+``DBO.m``); ``tests/optim/test_dbo.py`` ports it beetle by beetle and requires bit-identical
+histories. Arithmetic follows the reference's order of operations.
+
+Departures from the reference:
+- Eq. 5 at 90 or 180 degrees leaves the beetle where it is (the reference sets it so, but then
   applies tan(90 deg) ~ 1.6e16 anyway, which throws the beetle onto the box boundary).
-- Eq. 7 keeps brood balls inside the spawning area of Eq. 6 with its bounds ordered per
-  coordinate (``Lb* > Ub*`` where the local best is negative; the reference then clips every
-  such coordinate onto ``Ub*``). The foraging area of Eq. 8 stays unordered, as in the
-  reference: ordering it too changes Eq. 9 and was measured to wreck convergence on F1
-  (docs/notes/optim.md).
 - Breeding, foraging and stealing beetles are evaluated in one call: none of their moves reads
   another's new value, so this equals the reference's three calls.
-- Greedy replacement keeps a personal best on ties (strict ``<``), as the reference.
+- Group sizes ``round(0.2 n)``, ``round(0.4 n)``, ``round(0.63 n)`` generalise the reference's
+  hard-coded 6/12/19 at n = 30.
+
+Option ``brood_clip`` (Eq. 7): ``"reference"`` (default) clips brood balls as ``Bounds`` of the
+reference does, first up to ``Lb*``, then down to ``Ub*``: where ``Lb* > Ub*`` (a negative local
+best) every such coordinate lands on ``Ub*``. ``"ordered"`` clips to
+``[min(Lb*, Ub*), max(Lb*, Ub*)]``, keeping the ball inside the spawning area (docs/notes/optim.md
+gives the measured effect). The foraging area of Eq. 8 is unordered in both, as in the reference.
+Greedy replacement keeps a personal best on ties (strict ``<``), as the reference.
 """
 
 from functools import partial
@@ -38,6 +45,9 @@ from vastpath.optim.algorithms.amdbo import (
 )
 
 ROLL, BREED, FORAGE, STEAL = range(4)
+
+#: values of the ``brood_clip`` option
+BROOD_CLIPS = ("reference", "ordered")
 
 
 def round_half_up(v: float) -> int:
@@ -65,9 +75,10 @@ def roll(
 
 
 def dance(x: np.ndarray, x_prev: np.ndarray, degrees: np.ndarray) -> np.ndarray:
-    """Eq. 5: dancing, ``x + tan(theta) |x - x_prev|`` with ``theta`` in whole degrees per row;
-    at 90 and 180 degrees the beetle stays."""
-    slope = np.where(degrees % 90 == 0, 0.0, np.tan(np.deg2rad(degrees)))
+    """Eq. 5: dancing, ``x + tan(theta) |x - x_prev|`` with ``theta`` in whole degrees per row
+    (``theta = degrees pi / 180`` as the reference computes it); at 90 and 180 degrees the
+    beetle stays."""
+    slope = np.where(degrees % 90 == 0, 0.0, np.tan(degrees * np.pi / 180.0))
     return x + slope[:, None] * np.abs(x - x_prev)
 
 
@@ -91,33 +102,41 @@ def breed(
     hi: np.ndarray,
     b1: np.ndarray,
     b2: np.ndarray,
+    clip: str = "reference",
 ) -> np.ndarray:
-    """Eq. 7: brood balls ``x_lbest + b1 (x - Lb*) + b2 (x - Ub*)``, kept inside the spawning
-    area with its bounds ordered per coordinate (the reference clips to the unordered pair,
-    which puts every negative coordinate on ``Ub*``)."""
-    moved = local_best + b1 * (x - lo) + b2 * (x - hi)
-    return np.minimum(np.maximum(moved, np.minimum(lo, hi)), np.maximum(lo, hi))
+    """Eq. 7: brood balls ``x_lbest + (b1 (x - Lb*) + b2 (x - Ub*))``, clipped to the spawning
+    area of Eq. 6.
+
+    ``clip="reference"``: raise to ``Lb*``, then lower to ``Ub*`` (``Bounds`` of the reference:
+    where ``Lb* > Ub*`` the result is ``Ub*``). ``clip="ordered"``: clip to
+    ``[min(Lb*, Ub*), max(Lb*, Ub*)]``.
+    """
+    moved = local_best + (b1 * (x - lo) + b2 * (x - hi))
+    if clip == "ordered":
+        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+    return np.minimum(np.maximum(moved, lo), hi)
 
 
 def forage(
     x: np.ndarray, lo: np.ndarray, hi: np.ndarray, c1: np.ndarray, c2: np.ndarray
 ) -> np.ndarray:
-    """Eq. 9: small beetles foraging, ``x + C1 (x - Lb**) + C2 (x - Ub**)``.
+    """Eq. 9: small beetles foraging, ``x + (C1 (x - Lb**) + C2 (x - Ub**))``.
 
     ``c1`` is one normal draw per beetle, as in the reference (the paper says a D-vector);
     ``c2`` is uniform per coordinate.
     """
-    return x + c1[:, None] * (x - lo) + c2 * (x - hi)
+    return x + (c1[:, None] * (x - lo) + c2 * (x - hi))
 
 
 def steal(
     global_best: np.ndarray, local_best: np.ndarray, x: np.ndarray, g: np.ndarray, s: float
 ) -> np.ndarray:
-    """Eq. 10: thieves, ``x_gbest + S g (|x - x_gbest| + |x - x_lbest|)`` with ``g`` normal.
+    """Eq. 10: thieves, ``x_gbest + g (|x - x_lbest| + |x - x_gbest|) S`` with ``g`` normal.
 
-    Both distances are absolute, as in the reference (the paper drops the first ``| |``).
+    Both distances are absolute, as in the reference (the paper drops the first ``| |``); the
+    reference's ``./ 2`` is ``S = 0.5`` (the same bits).
     """
-    return global_best + s * g * (np.abs(x - global_best) + np.abs(x - local_best))
+    return global_best + g * (np.abs(x - local_best) + np.abs(x - global_best)) * s
 
 
 #: storage position of each role: rollers, breeders, thieves, foragers (breeders and thieves
@@ -145,6 +164,7 @@ def run_dbo(
     b: float,
     s: float,
     roll_prob: float,
+    brood_clip: str = "reference",
     alpha: float = 0.7,
     rotate_every: int = 50,
     similarity_threshold: float = 0.5,
@@ -154,7 +174,8 @@ def run_dbo(
 
     ``roll_prob`` (0.9) is the chance that the rollers roll (Eq. 4) rather than dance
     (Eq. 5); as in the reference it is drawn once per iteration for all rollers. ``R`` of
-    Eq. 6 and 8 is ``1 - t / run.n_iter``. ``alpha``: Tent break point (Eq. 29);
+    Eq. 6 and 8 is ``1 - t / run.n_iter``. ``brood_clip``: how Eq. 7 clips (see ``breed``).
+    ``alpha``: Tent break point (Eq. 29);
     ``rotate_every``, ``similarity_threshold``, ``variation_limit``: see ``AdaptiveRoles``.
     Reverse learning (Eq. 30) is applied to the new positions of breeding and stealing beetles,
     in one extra evaluation call, before greedy replacement.
@@ -162,6 +183,8 @@ def run_dbo(
     Beetles are stored group by group, so every group is a slice of the population arrays;
     when roles change, all per-beetle arrays are permuted together.
     """
+    if brood_clip not in BROOD_CLIPS:
+        raise InputError("brood_clip", f"must be one of {BROOD_CLIPS}, got {brood_clip!r}")
     if not 0.0 < alpha < 1.0:
         raise InputError("alpha", f"the Tent break point must lie in (0, 1), got {alpha}")
     if rotate_every < 1 or variation_limit < 1:
@@ -216,7 +239,9 @@ def run_dbo(
         (spawn_lo, food_lo), (spawn_hi, food_hi) = area_bounds(
             centres, 1.0 - t / run.n_iter, lower, upper
         )
-        x[bs] = breed(local_best, p_x[bs], spawn_lo, spawn_hi, *rng.random((2, nb, d)))
+        x[bs] = breed(
+            local_best, p_x[bs], spawn_lo, spawn_hi, *rng.random((2, nb, d)), clip=brood_clip
+        )
         x[fs] = forage(p_x[fs], food_lo, food_hi, rng.standard_normal(nf), rng.random((nf, d)))
         x[ss] = steal(best_x, local_best, p_x[ss], rng.standard_normal((ns, d)), s)
         x[ss.start :] = problem.clip(x[ss.start :])
@@ -257,7 +282,7 @@ def _evals_per_iter(pop_size: int, *, reverse: bool, adaptive: bool, **_: Any) -
     return pop_size + (_reverse_evals(pop_size, adaptive) if reverse else 0)
 
 
-_DBO_OPTIONS = {"k": 0.1, "b": 0.3, "s": 0.5, "roll_prob": 0.9}
+_DBO_OPTIONS = {"k": 0.1, "b": 0.3, "s": 0.5, "roll_prob": 0.9, "brood_clip": "reference"}
 _TENT_OPTIONS = {"alpha": 0.7}
 _ADAPTIVE_OPTIONS = {"rotate_every": 50, "similarity_threshold": 0.5, "variation_limit": 10}
 
