@@ -3,15 +3,24 @@ improved grey wolf optimizer for solving engineering problems", Expert Systems w
 Applications 166): each wolf builds a GWO candidate and a dimension learning-based hunting
 (DLH) candidate from its neighbours, keeps the better, and replaces its position only if that
 improves it. Out-of-box coordinates go halfway between the old position and the bound, as in
-the reference implementation. Alpha, beta and delta are the three best wolves of the current
-pack (which only improves), where the reference updates them one wolf at a time without ever
-demoting alpha to beta."""
+the reference implementation.
+
+The reference is ``I-GWO.m`` (source codes version 1.0 of the authors, distributed as
+``I-GWO.zip``; read here as the copy in repository
+arthuranthony2000/earthquake-location-algorithms-initial-version,
+``synthetic_data/GWO/IGWO.m``, whose main loop is the authors').
+
+Option ``leaders`` (see ``gwo.py``): ``"reference"`` (default) keeps alpha, beta, delta across
+iterations and updates them from the pack one wolf at a time at the start of each iteration, as
+``I-GWO.m`` does; ``"top3"`` takes the three best wolves of the current pack (which only
+improves).
+"""
 
 import numpy as np
 from scipy.spatial.distance import cdist
 
 from vastpath.optim.algorithm import Run, Steps, register
-from vastpath.optim.algorithms.gwo import hunt, three_best
+from vastpath.optim.algorithms.gwo import Leaders, hunt
 
 
 def halfway_repair(v: np.ndarray, x: np.ndarray, lower: np.ndarray, upper: np.ndarray):
@@ -42,17 +51,18 @@ def pick_neighbours(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
     return order[np.arange(mask.shape[0])[:, None], k]
 
 
-def run_igwo(run: Run) -> Steps:
+def run_igwo(run: Run, *, leaders: str) -> Steps:
     """IGWO: two evaluation calls per iteration (GWO and DLH candidates), 2 n evaluations."""
     problem, evaluate, rng = run.problem, run.evaluate, run.rng
     lower, upper = problem.bounds
     n, d = run.pop_size, problem.dim
+    pack = Leaders(leaders, d)
     x = run.initial_population()
     fit = evaluate(x)
     for t in range(run.n_iter):
-        a = 2.0 - 2.0 * t / run.n_iter
-        leaders, _ = three_best(x, fit)
-        x_gwo = halfway_repair(hunt(x, leaders, a, *rng.random((2, 3, n, d))), x, lower, upper)
+        a = 2.0 - t * (2.0 / run.n_iter)  # as the reference computes it
+        lead = pack.update(x, fit, keep=False)
+        x_gwo = halfway_repair(hunt(x, lead, a, *rng.random((2, 3, n, d))), x, lower, upper)
         f_gwo = evaluate(x_gwo)
         neighbour = pick_neighbours(neighbourhood(x, x_gwo), rng.random((n, d)))
         x_dlh = halfway_repair(
@@ -68,4 +78,4 @@ def run_igwo(run: Run) -> Steps:
         yield
 
 
-register("igwo", run_igwo, lambda pop_size, **_: 2 * pop_size)
+register("igwo", run_igwo, lambda pop_size, **_: 2 * pop_size, leaders="reference")
