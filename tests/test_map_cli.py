@@ -11,8 +11,8 @@ from typer.testing import CliRunner
 from vastpath import scenario as sc
 from vastpath.cli import app
 from vastpath.env.build import build_environment, read_environment
-from vastpath.layer1.decomposition import build_map
 from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.pipeline import plan, plan_corridor, prepare_environment, stage_generators
 from vastpath.viz.maps import polar_grid
 
 SMALL = """
@@ -76,16 +76,30 @@ def test_map_writes_files_with_the_public_map_json_keys(tmp_path):
     assert len(data["subregions"]) == len(data["connectivity"]) == n
     keys = {"ring", "sector", "P", "blocked", "centroid_km", "area_km2", "free_fraction"}
     assert keys | {"Pe", "Pv", "Pw", "mean_elevation_m"} <= set(data["subregions"][0])
-    # the file holds the map that build_map computes, and the planted band makes a boundary
+    # the file holds the map of the layer-1 stage, and the planted band makes a boundary
     s = sc.load(scenario)
     ds = build_environment(s)
-    want = build_map(ds, s)
+    want = plan_corridor(prepare_environment(s, ds), stage_generators(s)[0]).prob_map
     got = ProbabilityMap.from_json_dict(data)
     np.testing.assert_allclose(got.P, want.P)
     np.testing.assert_allclose(got.edges_km, want.edges_km)
     assert np.min(np.abs(got.edges_km - 60.0)) < 6.0
     assert read_environment(out / "environment.nc").sizes == ds.sizes
     assert f"{len(data['rings'])} rings" in result.output
+
+
+def test_map_and_plan_give_the_same_corridor(tmp_path):
+    scenario = small(tmp_path)
+    out = tmp_path / "out"
+    assert CliRunner().invoke(app, ["map", str(scenario), "--out", str(out)]).exit_code == 0
+    s = sc.load(scenario)
+    s.planner.path.iterations = 2
+    planned = plan(s, "two-layer")
+    assert json.loads((out / "corridor.json").read_text()) == json.loads(
+        json.dumps(planned.corridor.to_json_dict())
+    )
+    other = plan(s, "two-layer", rng=s.planner.seed + 1)
+    assert other.heading.sequence.tolist() != [] and planned.env.scenario == s
 
 
 def test_map_reports_a_blocked_start_in_one_line_with_exit_2(tmp_path):

@@ -39,9 +39,16 @@ def test_route_runs_from_start_to_target_through_the_corridor(scene, two_layer):
     searched = two_layer.searched
     assert len(searched) == two_layer.decision_waypoints + 2
     assert np.array_equal(searched[[0, -1]], r[[0, -1]])
-    # the decision waypoints lie in the corridor's sub-regions, in order
-    located = two_layer.prob_map.locate(searched[1:-1, :2])
-    assert set(located.tolist()) <= set(two_layer.corridor.subregions.tolist())
+    # each decision waypoint lies in its corridor slice (closed bounds), slices in order
+    bounds = np.repeat(two_layer.corridor.bounds, 2, axis=0)
+    xy = searched[1:-1, :2]
+    rho = np.hypot(xy[:, 0], xy[:, 1])
+    phi = np.mod(np.arctan2(xy[:, 1], xy[:, 0]), 2 * np.pi)
+    assert np.all((bounds[:, 0] - 1e-9 <= rho) & (rho <= bounds[:, 1] + 1e-9))
+    assert np.all((bounds[:, 2] - 1e-9 <= phi) & (phi <= bounds[:, 3] + 1e-9))
+    assert np.all(np.diff(rho) < 0)
+    # no decision waypoint within the approach radius of the target
+    assert rho[-1] >= min(two_layer.env.vehicle.approach_km, 0.5 * bounds[-1, 1]) - 1e-9
 
 
 def test_history_and_terms_agree_with_the_optimiser(two_layer):
@@ -60,6 +67,8 @@ def test_no_route_dips_below_the_band(two_layer):
 def test_plan_json_layout(two_layer):
     data = json.loads(json.dumps(two_layer.to_json_dict()))
     assert data["method"] == "two-layer" and data["seed"] == 3
+    assert data["status"] == ("safe" if not two_layer.violations else "unsafe")
+    assert data["status"] == two_layer.status and data["status_reason"]
     assert set(data["waypoints"][0]) == {"x_km", "y_km", "alt_m"}
     assert set(data["metrics"]) >= {"L_km", "H_m", "T", "Df_km", "cost"}
     assert set(data["timings_s"]) >= {"layer1", "layer2", "total"}

@@ -8,3 +8,11 @@ class InputError(ValueError):
         self.field = field
         self.problem = problem
         super().__init__(f"{field}: {problem}")
+
+
+class PlanInfeasible(RuntimeError):
+    """No route at all: the plan's status is ``infeasible``, with ``reason`` (one line)."""
+
+    def __init__(self, reason: str) -> None:
+        self.reason = reason
+        super().__init__(reason)

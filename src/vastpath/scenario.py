@@ -208,6 +208,8 @@ class UAV(Strict):
     max_pitch_deg: Annotated[float, Field(gt=0, lt=90)] = 30.0
     max_yaw_deg: Annotated[float, Field(gt=0, le=180)] = 60.0
     safety_distance_m: Positive = 800.0
+    # no decision waypoint closer to the target than this (m); unset: (max - min) / tan(pitch)
+    approach_radius_m: NonNegative | None = None
 
     @model_validator(mode="after")
     def _check(self) -> UAV:
@@ -264,6 +266,8 @@ class Planner(Strict):
     seed: Seed = 0
     # replan headings until the corridor's open cells join start and target (vastpath addition)
     passable_corridor: bool = True
+    # when no corridor passes, try finer rings and coarser outer sectors (vastpath addition)
+    adapt_corridor: bool = True
     heading: HeadingPlanner = Field(default_factory=HeadingPlanner)
     path: PathPlanner = Field(default_factory=PathPlanner)
 

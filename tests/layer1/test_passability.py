@@ -2,19 +2,18 @@
 unreached sub-region, and replanning around a walled sub-region."""
 
 import numpy as np
-import pytest
 import xarray as xr
 
 from vastpath.env.obstacles import Cylinders
 from vastpath.layer1.passability import (
     PassabilityGrid,
-    PassabilityWarning,
+    adapted_decompositions,
     open_cells,
     passable_headings,
 )
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import as_generator
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import Decomposition, HeadingPlanner
 
 RES = 1.0
 AXIS = np.arange(-110.0, 110.0 + RES / 2, RES)
@@ -72,7 +71,7 @@ def two_ring_map() -> ProbabilityMap:
 
 def grid_with(cyl: Cylinders, pm: ProbabilityMap) -> PassabilityGrid:
     band_top = np.full((len(AXIS), len(AXIS)), 3000.0)
-    return PassabilityGrid.build(grid_ds(), pm, cyl, 0.8, band_top)
+    return PassabilityGrid.build(grid_ds(), pm, open_cells(grid_ds(), cyl, 0.8, band_top), 0.8)
 
 
 def test_an_open_corridor_passes_and_a_walled_one_names_its_sub_region():
@@ -101,9 +100,22 @@ def test_replanning_blocks_the_walled_sub_region_and_returns_a_passing_corridor(
     assert np.array_equal(again.heading.sequence, found.heading.sequence)
 
 
-def test_no_passable_corridor_keeps_the_first_plan_with_a_warning():
+def test_no_passable_corridor_keeps_the_first_plan_and_says_so():
     pm = two_ring_map()
     grid = grid_with(arc_wall(70.0, -0.3, 2 * np.pi - 0.3), pm)  # a ring wall all round
-    with pytest.warns(PassabilityWarning, match="no passable corridor"):
-        found = passable_headings(pm, grid, HeadingPlanner(ants=10, iterations=5), as_generator(0))
+    found = passable_headings(pm, grid, HeadingPlanner(ants=10, iterations=5), as_generator(0))
     assert not found.passable and found.blocked == [] and found.prob_map is pm
+
+
+def test_the_adaptations_halve_the_rings_and_drop_the_outermost_sector_count():
+    dec = Decomposition(sectors=[8, 16, 32], min_ring_km=40.0, max_ring_km=200.0)
+    names = [name for name, _ in adapted_decompositions(dec)]
+    assert names[0] == "as configured" and len(names) == 4
+    variants = dict(adapted_decompositions(dec))
+    assert variants["as configured"] == dec
+    assert (variants["finer rings"].min_ring_km, variants["finer rings"].max_ring_km) == (20, 100)
+    assert variants["coarser outer sectors"].sectors == [8, 16]
+    both = variants["finer rings, coarser outer sectors"]
+    assert both.sectors == [8, 16] and both.max_ring_km == 100
+    assert [n for n, _ in adapted_decompositions(Decomposition(sectors=[8]))] == [
+        "as configured", "finer rings"]

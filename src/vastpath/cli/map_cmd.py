@@ -10,6 +10,7 @@ from typing import Annotated, TypeVar
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
@@ -38,9 +39,8 @@ def map_command(
     """Build the environment and the layer-1 probability map; write map.json, environment.nc,
     Figs. 11, 12 and 13a, then plan the heading sequence: corridor.json and Fig. 13b."""
     from vastpath.atomic import write_text
-    from vastpath.env.build import build_environment, write_environment
-    from vastpath.layer1.decomposition import build_map
-    from vastpath.layer1.planners import plan_headings
+    from vastpath.env.build import write_environment
+    from vastpath.pipeline import plan_corridor, prepare_environment, stage_generators
     from vastpath.viz.environment import plot_environment
     from vastpath.viz.headings import plot_heading_sequence
     from vastpath.viz.maps import plot_probability, plot_subregions
@@ -60,17 +60,17 @@ def map_command(
             progress.update(task, completed=1)
             return result
 
-        ds = step("environment", lambda: build_environment(s))
-        prob_map = step("map", lambda: build_map(ds, s))
+        env = step("environment", lambda: prepare_environment(s))
+        ds = env.dataset
+        # the same stage and layer-1 stream as `vastpath plan`, so the corridor is the same
+        found = step("map and headings", lambda: plan_corridor(env, stage_generators(s)[0]))
+        prob_map, heading = found.prob_map, found.heading
         step("map.json", lambda: write_text(out / MAP_FILES[0], _json(prob_map)))
         step("environment.nc", lambda: write_environment(ds, out / MAP_FILES[1]))
         step("Fig. 11", lambda: plot_environment(ds, out / MAP_FILES[2]))
         step("Fig. 12", lambda: plot_subregions(prob_map, out / MAP_FILES[3]))
         step("Fig. 13a", lambda: plot_probability(prob_map, out / MAP_FILES[4]))
-        heading = step(
-            "headings", lambda: plan_headings(prob_map, s.planner.heading, s.planner.seed)
-        )
-        corridor = json.dumps(heading.corridor(prob_map).to_json_dict(), indent=1) + "\n"
+        corridor = json.dumps(found.corridor.to_json_dict(), indent=1) + "\n"
         step("corridor.json", lambda: write_text(out / MAP_FILES[5], corridor))
         step(
             "Fig. 13b",
@@ -79,6 +79,11 @@ def map_command(
             ),
         )
     _summary(s.name, prob_map, timings, out)
+    if found.passable is False:
+        console.print(
+            "[bold yellow]warning:[/] no passable corridor: every sequence tried crosses a "
+            "closed raster cell", highlight=False,
+        )  # fmt: skip
 
 
 def _json(prob_map: ProbabilityMap) -> str:
@@ -100,11 +105,13 @@ def _summary(name: str, prob_map: ProbabilityMap, timings: dict[str, float], out
             f"{prob_map.P[sel].max():.2f}",
         )
     stdout = Console()
-    stdout.print(f"[bold]{name}[/]: {prob_map.n_rings} rings, {prob_map.n_subregions} sub-regions")
+    stdout.print(
+        f"[bold]{escape(name)}[/]: {prob_map.n_rings} rings, {prob_map.n_subregions} sub-regions"
+    )
     stdout.print(table)
     stdout.print(
         f"blocked sub-regions: {int(prob_map.blocked.sum())} of {prob_map.n_subregions}; "
         f"start in ring {prob_map.start_ring}"
     )
     stdout.print("timings: " + ", ".join(f"{k} {v:.2f} s" for k, v in timings.items()))
-    stdout.print(f"wrote {', '.join(MAP_FILES)} to {out}")
+    stdout.print(escape(f"wrote {', '.join(MAP_FILES)} to {out}"))

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
@@ -42,9 +43,10 @@ def plan_command(
     """Plan a 3D route (layer 1 + layer 2) and write plan.json, route.geojson, map.json,
     Figs. 13b, 14, 15 (2D and 3D route) and 16 (convergence) and report.html."""
     from vastpath.atomic import write_text
+    from vastpath.errors import PlanInfeasible
     from vastpath.export import export_plan
     from vastpath.export.mission import parse_latlon
-    from vastpath.pipeline import METHODS, plan
+    from vastpath.pipeline import METHODS, infeasible_json, plan
 
     if method not in METHODS:
         raise InputError("--method", f"unknown planner {method!r} (known: {', '.join(METHODS)})")
@@ -59,7 +61,13 @@ def plan_command(
         def progress(nit: int, total: int, best: float) -> None:
             bar.update(task, completed=nit, total=total, best=f"best F {best:.4g}")
 
-        result = plan(s, method, rng=seed, progress=progress)
+        try:
+            result = plan(s, method, rng=seed, progress=progress)
+        except PlanInfeasible as err:
+            run_seed = s.planner.seed if seed is None else seed
+            data = infeasible_json(s, method, run_seed, err.reason)
+            write_text(out / "plan.json", json.dumps(data, indent=1) + "\n")
+            _exit_unsafe("infeasible", err.reason)
 
     t0 = time.perf_counter()
     data = result.to_json_dict()
@@ -76,6 +84,14 @@ def plan_command(
         written.append(_report(result, data, out))
     t_out = time.perf_counter() - t0
     _summary(s.name, result, t_out, written)
+    if result.status != "safe":
+        _exit_unsafe(result.status, result.status_reason)
+
+
+def _exit_unsafe(status: str, reason: str) -> None:
+    """One line on stderr, exit status 3: the plan is not ``safe``."""
+    console.print(f"[bold red]{status}:[/] {escape(reason)}", highlight=False, soft_wrap=True)
+    raise typer.Exit(3)
 
 
 def _figures(result: PlanResult, out: Path) -> list[Path]:
@@ -121,17 +137,20 @@ def _summary(name: str, result: PlanResult, t_out: float, written: list[Path]) -
 
     stdout = Console()
     m = result.metrics
-    table = Table(title=f"{name}: {result.method} ({result.optimiser}, seed {result.seed})")
+    title = f"{name}: {result.method} ({result.optimiser}, seed {result.seed})"
+    table = Table(title=escape(title))
     table.add_column("metric")
     table.add_column("value", justify="right")
     df = "none below" if m["Df_km"] is None else f"{m['Df_km']:.2f}"
+    style = "green" if result.status == "safe" else "bold red"
     rows = [
+        ("status", f"[{style}]{result.status}[/]: {escape(result.status_reason)}"),
         ("L (km)", f"{m['L_km']:.1f}"),
         ("H (m)", f"{m['H_m']:.0f}"),
         ("T (rad)", f"{m['T']:.3f}"),
         ("Df (km)", df),
-        ("cost F", f"{result.terms['F']:.4g}"),
-        ("optimiser best F", f"{result.optimisation.f:.4g}"),
+        ("cost F of the returned route", f"{result.terms['F']:.4g}"),
+        ("optimiser best F (before repair)", f"{result.optimisation.f:.4g}"),
         ("nodes (searched -> returned)", f"{len(result.searched)} -> {len(result.route)}"),
         ("iterations / evaluations", f"{result.optimisation.nit} / {result.optimisation.nfev}"),
     ]  # fmt: skip
@@ -143,7 +162,7 @@ def _summary(name: str, result: PlanResult, t_out: float, written: list[Path]) -
         table.add_row(*row)
     stdout.print(table)
     for v in result.violations[:5]:
-        stdout.print(f"  [red]{v}[/]")
+        stdout.print(f"  [red]{escape(str(v))}[/]")
     if len(result.violations) > 5:
         stdout.print(f"  ... {len(result.violations) - 5} more in plan.json")
-    stdout.print(f"wrote {', '.join(p.name for p in written)} to {written[0].parent}")
+    stdout.print(escape(f"wrote {', '.join(p.name for p in written)} to {written[0].parent}"))

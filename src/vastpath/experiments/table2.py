@@ -1,10 +1,10 @@
 """Table 2: ACO, GA, IACO and D* Lite heading sequences on the m1 and m2 maps.
 
-Each method runs ``runs`` times (seeded) on the map that ``build_map`` makes of the built-in
-scenario, with that scenario's heading settings and ``iters`` iterations. The table gives the
-mean and standard deviation of HL, HT, HP and J, the exact optimum J (the ``exact`` DP
-planner) beside them, and the paper's Table 2 values as printed. Fig. 7-8 and Fig. 9 declare
-the same runs, so they are computed once.
+Each method runs ``runs`` times (seeded) on the map that the layer-1 stage of ``vastpath
+plan`` makes of the built-in scenario (:func:`scenario_map`), with that scenario's heading
+settings and ``iters`` iterations. The table gives the mean and standard deviation of HL, HT,
+HP and J, the exact optimum J (the ``exact`` DP planner) beside them, and the paper's Table 2
+values as printed. Fig. 7-8 and Fig. 9 declare the same runs, so they are computed once.
 
 Beyond the paper, ``iaco-mean`` is IACO with the other reading of Eq. 17 (several ants on a
 sub-region averaged rather than summed, ``pooling = "mean"``).
@@ -81,12 +81,13 @@ class HeadingRun:
 
 @functools.cache
 def scenario_map(name: str) -> ProbabilityMap:
-    """The layer-1 map of a built-in scenario (built once per process)."""
-    from vastpath.env.build import build_environment
-    from vastpath.layer1.decomposition import build_map
+    """The layer-1 map of a built-in scenario as the layer-1 stage leaves it for
+    ``vastpath plan`` (its rings, sectors and the sub-regions the passability check blocked,
+    planned from the scenario's own seed), built once per process."""
+    from vastpath.pipeline import plan_corridor, prepare_environment, stage_generators
 
     scenario = sc.builtin(name)
-    return build_map(build_environment(scenario), scenario)
+    return plan_corridor(prepare_environment(scenario), stage_generators(scenario)[0]).prob_map
 
 
 def heading_settings(name: str, method: str, iterations: int) -> HeadingPlanner:

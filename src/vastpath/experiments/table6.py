@@ -87,6 +87,7 @@ def execute(spec: PlanRun, settings: Settings, seed: np.random.SeedSequence) -> 
         "nit": int(opt.nit),
         "nfev": int(opt.nfev),
         "converged_at": iterations_to_converge(opt.history),
+        "status": res.status,
         "violations": count_kinds(res.violations),
         "nodes": [len(res.searched), len(res.route)],
         "timings_s": res.timings_s,

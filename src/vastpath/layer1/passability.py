@@ -16,26 +16,24 @@ the paper; ``planner.passable_corridor = false`` turns it off).
 from __future__ import annotations
 
 import dataclasses
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 from scipy import ndimage
 
+from vastpath.env.environment import Environment
 from vastpath.env.obstacles import Cylinders
 from vastpath.env.sampling import nearest_index
-from vastpath.errors import InputError
+from vastpath.errors import InputError, PlanInfeasible
+from vastpath.layer1.corridor import Corridor
+from vastpath.layer1.decomposition import build_map
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import Decomposition, HeadingPlanner
 
 FOUR_CONNECTED = ndimage.generate_binary_structure(2, 1)
 EIGHT_CONNECTED = ndimage.generate_binary_structure(2, 2)
-
-
-class PassabilityWarning(UserWarning):
-    """No passable corridor was found; the first planned one is kept and layer 2 reports."""
 
 
 def open_cells(
@@ -88,12 +86,11 @@ class PassabilityGrid:
         cls,
         ds: xr.Dataset,
         prob_map: ProbabilityMap,
-        cylinders: Cylinders,
+        is_open: np.ndarray,
         safety_km: float,
-        band_top_m: np.ndarray,
     ) -> PassabilityGrid:
-        """Open cells of ``ds`` (S = ``safety_km``, ``band_top_m`` per cell as in
-        :func:`open_cells`) labelled with ``prob_map``'s sub-regions.
+        """The open cells ``is_open`` of ``ds`` (:func:`open_cells`) labelled with
+        ``prob_map``'s sub-regions.
 
         The cells within S + one cell of the start and of the target stay open: the route must
         leave and reach them, and the exact checks of layer 2 judge how it does.
@@ -108,8 +105,7 @@ class PassabilityGrid:
         def cell(px: float, py: float) -> tuple[int, int]:
             return int(nearest_index(y, py)), int(nearest_index(x, px))
 
-        is_open = open_cells(ds, cylinders, safety_km, band_top_m) | ends
-        return cls(is_open, labels, ends, cell(*prob_map.start_km), cell(0.0, 0.0))
+        return cls(is_open | ends, labels, ends, cell(*prob_map.start_km), cell(0.0, 0.0))
 
     def first_unreached(self, sequence: np.ndarray) -> int | None:
         """Position in ``sequence`` of the first sub-region the start cannot reach through open
@@ -127,8 +123,8 @@ class PassabilityGrid:
 
 @dataclass(frozen=True)
 class PassableHeadings:
-    """The heading plan, the map it was planned on and the sub-regions blocked to get it
-    (none when no corridor passed and the first plan was kept)."""
+    """The heading plan, the map it was planned on, the sub-regions blocked to get it, and
+    whether its corridor passes."""
 
     heading: HeadingResult
     prob_map: ProbabilityMap
@@ -145,7 +141,7 @@ def passable_headings(
 ) -> PassableHeadings:
     """Plan headings, blocking the first unreachable sub-region and replanning until the
     corridor passes; after ``max_replans`` or when no route is left, the first plan is kept
-    (with a :class:`PassabilityWarning`)."""
+    with ``passable = False``."""
     first = heading = plan_headings(prob_map, settings, rng)
     current, blocked = prob_map, []
     for _ in range(max_replans):
@@ -161,10 +157,78 @@ def passable_headings(
             heading = plan_headings(current, settings, rng)
         except InputError:
             break
-    warnings.warn(
-        f"no passable corridor after blocking {len(blocked)} sub-regions; "
-        "keeping the first heading plan",
-        PassabilityWarning,
-        stacklevel=2,
-    )
     return PassableHeadings(first, prob_map, [], False)
+
+
+# --------------------------------------------------------------------------- the layer-1 stage
+
+
+@dataclass(frozen=True)
+class CorridorPlan:
+    """What layer 1 hands to layer 2: the heading plan, the map it was planned on (blocked
+    sub-regions included), its corridor, the sub-regions blocked by the passability check,
+    whether the corridor passes (None: not checked) and the adaptation that made it pass."""
+
+    heading: HeadingResult
+    prob_map: ProbabilityMap
+    corridor: Corridor
+    blocked: tuple[int, ...]
+    passable: bool | None
+    adaptation: str
+
+
+def adapted_decompositions(dec: Decomposition) -> list[tuple[str, Decomposition]]:
+    """The ring/sector settings tried in turn when no corridor passes (vastpath deviations
+    from the paper, ``planner.adapt_corridor``): as configured; rings half as wide, so that a
+    narrow band cannot hide on a ring edge; the outermost sector count dropped, so that one
+    move of Eq. 11 turns twice as far; both."""
+    finer = dec.model_copy(
+        update={"min_ring_km": dec.min_ring_km / 2, "max_ring_km": dec.max_ring_km / 2}
+    )
+    variants = [("as configured", dec), ("finer rings", finer)]
+    if len(dec.sectors) > 1:
+        coarse = dec.sectors[:-1]
+        variants.append(("coarser outer sectors", dec.model_copy(update={"sectors": coarse})))
+        variants.append(
+            ("finer rings, coarser outer sectors", finer.model_copy(update={"sectors": coarse}))
+        )
+    return variants
+
+
+def find_corridor(env: Environment, rng: np.random.Generator) -> CorridorPlan:
+    """The layer-1 stage: map, headings and, with ``planner.passable_corridor``, the
+    passability replanning; when no corridor passes and ``planner.adapt_corridor`` is on, the
+    :func:`adapted_decompositions` in turn. Without any passable corridor the first plan is
+    kept (``passable = False``) and layer 2's exact checks judge the route.
+
+    Raises :class:`~vastpath.errors.PlanInfeasible` when no heading sequence exists at all.
+    """
+    scenario, planner = env.scenario, env.scenario.planner
+    try:
+        if not planner.passable_corridor:
+            prob_map = build_map(env.dataset, scenario)
+            heading = plan_headings(prob_map, planner.heading, rng)
+            return CorridorPlan(heading, prob_map, heading.corridor(prob_map), (), None, "off")
+        band_top = env.vehicle.band.limits(env.terrain.values)[1]
+        is_open = open_cells(env.dataset, env.cylinders, env.vehicle.safety_km, band_top)
+        variants = adapted_decompositions(scenario.decomposition)
+        first: CorridorPlan | None = None
+        for name, dec in variants if planner.adapt_corridor else variants[:1]:
+            prob_map = build_map(env.dataset, scenario.model_copy(update={"decomposition": dec}))
+            grid = PassabilityGrid.build(
+                env.dataset, prob_map, is_open, env.vehicle.safety_km
+            )
+            found = passable_headings(prob_map, grid, planner.heading, rng)
+            plan = CorridorPlan(
+                found.heading, found.prob_map, found.heading.corridor(found.prob_map),
+                tuple(found.blocked), found.passable, name,
+            )  # fmt: skip
+            if found.passable:
+                return plan
+            first = first or plan
+        assert first is not None
+        return first
+    except InputError as err:
+        if err.field != "map":
+            raise
+        raise PlanInfeasible(f"layer 1: {err.problem}") from None

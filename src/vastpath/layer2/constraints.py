@@ -13,20 +13,16 @@ from typing import Any
 import numpy as np
 
 from vastpath.env.obstacles import Cylinders, segment_clearance_km
-from vastpath.layer2.encoding import AltitudeBand, Terrain
-from vastpath.layer2.geometry import (
-    horizontal_lengths_km,
-    pitch_angles,
-    sample_segments,
-    yaw_angles,
-)
+from vastpath.env.terrain import Pieces, TerrainGrid
+from vastpath.layer2.encoding import AltitudeBand
+from vastpath.layer2.geometry import pitch_angles, yaw_angles
 
 
 @dataclass(frozen=True)
 class Limits:
     """Everything a route is checked against (angles in radians, lengths in km)."""
 
-    terrain: Terrain
+    terrain: TerrainGrid
     band: AltitudeBand
     cylinders: Cylinders
     safety_km: float
@@ -63,34 +59,102 @@ def yaw_excess(routes: np.ndarray, max_yaw_rad: float) -> np.ndarray:
     return np.maximum(yaw_angles(routes) - max_yaw_rad, 0.0).sum(axis=-1)
 
 
-def band_excess_m(
-    samples: np.ndarray, terrain: Terrain, band: AltitudeBand
-) -> tuple[np.ndarray, np.ndarray]:
-    """Eq. 28 at sample points ``(..., 3)``: metres below the band and metres above it."""
-    lo, hi = band.limits(terrain(samples[..., 0], samples[..., 1]))
-    alt = samples[..., 2]
-    return np.maximum(lo - alt, 0.0), np.maximum(alt - hi, 0.0)
+@dataclass(frozen=True)
+class BandProfile:
+    """Eq. 28 along every segment of a route batch ``(n, N, 3)``, exactly: per terrain piece
+    (:meth:`TerrainGrid.pieces`, flat segment index ``route * (N - 1) + segment``) the largest
+    metres below and above the band, and where along the segment (``t`` in [0, 1]) they occur."""
+
+    pieces: Pieces
+    below_m: np.ndarray
+    above_m: np.ndarray
+    t_below: np.ndarray
+    t_above: np.ndarray
+    segment_km: np.ndarray
+    shape: tuple[int, int]
+
+    @property
+    def excess_m(self) -> np.ndarray:
+        return self.below_m + self.above_m
+
+    def route_of_piece(self) -> np.ndarray:
+        return self.pieces.segment // self.shape[1]
 
 
-def band_violation(
-    routes: np.ndarray, terrain: Terrain, band: AltitudeBand, step_km: float, unit_km: float
-) -> np.ndarray:
-    """Eq. 28 violation of every route: raster cells flown outside the band plus the excess.
+def _quadratic_roots(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Real roots of ``a s^2 + b s + c = 0`` (linear where ``a == 0``); NaN where none."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        disc = np.sqrt(b * b - 4 * a * c)
+        quad = a != 0
+        r1 = np.where(quad, (-b + disc) / (2 * a), -c / b)
+        r2 = np.where(quad, (-b - disc) / (2 * a), np.nan)
+    return r1, r2
 
-    The terrain is sampled along every segment with a step no longer than ``step_km``. The
-    measure is ``outside / step_km + integral(excess) / unit_km``: the horizontal length flown
-    outside the band counted in cells (so leaving the band over one cell weighs like entering
-    one obstacle, Eq. 25), plus the integral of the excess altitude (km) over horizontal
-    distance (km), divided by ``unit_km`` (the straight start -> target distance), which
-    grades how far outside the route is.
+
+def band_profile(routes: np.ndarray, terrain: TerrainGrid, band: AltitudeBand) -> BandProfile:
+    """Eq. 28 in closed form along every segment of ``routes (n, N, 3)`` (altitude linear
+    along a segment, as flown).
+
+    On a terrain piece the clearance ``z - h`` is a quadratic, the band's floor ``h + h_min``
+    and top ``min(h + h_max, ceiling)`` switch only where ``h`` crosses a level; so the largest
+    excess lies at a piece end, at the quadratic's vertex, or where ``h = ceiling - h_max``
+    or ``h = ceiling - h_min`` (only looked for when the terrain reaches that high). The excess
+    is evaluated at these candidates, so no peak and no dip between them can be missed.
     """
-    s = sample_segments(routes, step_km)
-    below, above = band_excess_m(s.points, terrain, band)
-    excess = below + above
-    length = horizontal_lengths_km(routes)
-    outside_km = (s.segment_mean((excess > 0).astype(float)) * length).sum(axis=-1)
-    excess_km2 = (s.segment_mean(excess * 1e-3) * length).sum(axis=-1)
-    return outside_km / step_km + excess_km2 / unit_km
+    routes = np.asarray(routes, dtype=float)
+    n, N = routes.shape[:2]
+    p0 = routes[:, :-1].reshape(-1, 3)
+    p1 = routes[:, 1:].reshape(-1, 3)
+    pc = terrain.pieces(p0[:, :2], p1[:, :2])
+    seg = pc.segment
+    z0, dz = p0[seg, 2], p1[seg, 2] - p0[seg, 2]
+    za, zb = z0 + pc.t0 * dz, z0 + pc.t1 * dz
+    dzp = zb - za
+    with np.errstate(divide="ignore", invalid="ignore"):
+        vertex = np.where(pc.h2 != 0, (dzp - pc.h1) / (2 * pc.h2), np.nan)
+    candidates = [np.zeros_like(za), np.ones_like(za), vertex]
+    for level_above in (band.h_max_m, band.h_min_m):
+        level = band.ceiling_m - level_above
+        if terrain.max_m >= level:
+            candidates += _quadratic_roots(pc.h2, pc.h1, pc.h0 - level)
+    s = np.stack(candidates)
+    s = np.where((s >= 0) & (s <= 1), s, 0.0)  # NaN or outside: the piece's start
+    h = pc.elevation(s)
+    z = za + s * dzp
+    lo, hi = band.limits(h)
+    below, above = np.maximum(lo - z, 0.0), np.maximum(z - hi, 0.0)
+    ib, ia = below.argmax(axis=0), above.argmax(axis=0)
+    cols = np.arange(len(za))
+    span = pc.t1 - pc.t0
+    return BandProfile(
+        pieces=pc,
+        below_m=below[ib, cols],
+        above_m=above[ia, cols],
+        t_below=pc.t0 + s[ib, cols] * span,
+        t_above=pc.t0 + s[ia, cols] * span,
+        segment_km=np.hypot(*(p1[:, :2] - p0[:, :2]).T),
+        shape=(n, N - 1),
+    )
+
+
+def band_violation(profile: BandProfile, cell_km: float, unit_km: float) -> np.ndarray:
+    """Eq. 28 violation of every route ``(n,)``: cells flown outside the band plus the excess.
+
+    From the exact :func:`band_profile`: ``outside / cell_km + excess / unit_km``, where
+    ``outside`` is the horizontal length (km) of the terrain pieces on which the route leaves
+    the band (counted in raster cells, so leaving the band over one cell weighs like entering
+    one obstacle, Eq. 25) and ``excess`` sums each such piece's length times its largest
+    excess (km), which grades how far outside the route is (``unit_km``: the straight start ->
+    target distance). Zero exactly when the exact check finds no band violation.
+    """
+    pc = profile.pieces
+    length = (pc.t1 - pc.t0) * profile.segment_km[pc.segment]
+    excess = profile.excess_m
+    route = profile.route_of_piece()
+    n = profile.shape[0]
+    outside = np.bincount(route, weights=length * (excess > 0), minlength=n)
+    graded = np.bincount(route, weights=length * excess * 1e-3, minlength=n)
+    return outside / cell_km + graded / unit_km
 
 
 # --------------------------------------------------------------------------- exact report
@@ -150,27 +214,32 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _band_records(route: np.ndarray, limits: Limits) -> list[Violation]:
-    s = sample_segments(route[None], limits.step_km)
-    below, above = band_excess_m(s.points, limits.terrain, limits.band)
-    seg_len = horizontal_lengths_km(route[None])[0]
+    prof = band_profile(route[None], limits.terrain, limits.band)
+    seg = prof.pieces.segment
     records = []
-    for seg in range(len(route) - 1):
-        on = s.segment == seg
-        along = s.t[on] * seg_len[seg]
-        for side, excess in (("below", below[on]), ("above", above[on])):
-            for a, b in _runs(excess > 0):
+    for side, excess, t_worst in (
+        ("below", prof.below_m, prof.t_below),
+        ("above", prof.above_m, prof.t_above),
+    ):
+        for a, b in _runs(excess > 0):
+            for k in np.unique(seg[a : b + 1]):  # a run may span a node: one record a segment
+                on = np.arange(a, b + 1)[seg[a : b + 1] == k]
+                worst = on[np.argmax(excess[on])]
+                length = prof.segment_km[k]
                 records.append(
                     Violation(
                         kind="band",
-                        segment=seg,
-                        value=float(excess[a : b + 1].max()),
+                        segment=int(k),
+                        value=float(excess[worst]),
                         limit=0.0,
                         unit="m",
-                        detail=f"{side} the altitude band from {along[a]:.1f} to "
-                        f"{along[b]:.1f} km along the segment",
+                        detail=f"{side} the altitude band from "
+                        f"{prof.pieces.t0[on[0]] * length:.3f} to "
+                        f"{prof.pieces.t1[on[-1]] * length:.3f} km along the segment "
+                        f"(worst at {t_worst[worst] * length:.3f} km)",
                     )
                 )
-    return records
+    return sorted(records, key=lambda r: r.segment)
 
 
 def _angle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
@@ -201,8 +270,10 @@ def count_kinds(violations: list[Violation]) -> dict[str, int]:
 
 
 def check_route(route: np.ndarray, limits: Limits) -> list[Violation]:
-    """Every violation of one route ``(N, 3)`` by the exact checks: each segment against each
-    cylinder, the band along each segment at ``limits.step_km``, pitch and yaw at each node."""
+    """Every violation of one route ``(N, 3)`` by the exact checks, all in closed form: each
+    segment against each cylinder, the band along each segment on the bilinear terrain
+    (:func:`band_profile`), pitch of each segment and the turn at each node (segments of no
+    horizontal extent skipped, :func:`~vastpath.layer2.geometry.yaw_angles`)."""
     route = np.asarray(route, dtype=float)
     return (
         _obstacle_records(route, limits)

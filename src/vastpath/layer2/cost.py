@@ -19,13 +19,14 @@ import numpy as np
 
 from vastpath.layer2.constraints import (
     Limits,
+    band_profile,
     band_violation,
     obstacle_clearance_km,
     pitch_excess,
     yaw_excess,
 )
 from vastpath.layer2.encoding import Encoding, full_route
-from vastpath.layer2.geometry import path_length_km, pitch_angles, yaw_angles
+from vastpath.layer2.geometry import path_length_km, pitch_changes, yaw_angles
 
 Terms = dict[str, np.ndarray]
 
@@ -44,11 +45,10 @@ def smoothness_cost(routes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 24: sum of yaw changes (Eq. 22) and sum of absolute pitch changes (Eq. 23), rad.
 
     Returns the two sums separately, each ``(n,)``; ``F_e`` is their sum. The paper's
-    ``phi_i - phi_{i-1}`` is taken in absolute value, as the reading of the task fixes.
+    ``phi_i - phi_{i-1}`` is taken in absolute value, as the reading of the task fixes;
+    segments of no length are skipped (:func:`~vastpath.layer2.geometry.pitch_changes`).
     """
-    yaw = yaw_angles(routes).sum(axis=-1)
-    pitch_change = np.abs(np.diff(pitch_angles(routes), axis=-1)).sum(axis=-1)
-    return yaw, pitch_change
+    return yaw_angles(routes).sum(axis=-1), pitch_changes(routes).sum(axis=-1)
 
 
 def safety_cost(clearance_km: np.ndarray, safety_km: float) -> tuple[np.ndarray, np.ndarray]:
@@ -110,7 +110,7 @@ class PathCost:
             "pitch_excess": pitch_excess(routes, lim.max_pitch_rad),
             "yaw_excess": yaw_excess(routes, lim.max_yaw_rad),
             "band_violation": band_violation(
-                routes, lim.terrain, lim.band, lim.step_km, self.straight_km
+                band_profile(routes, lim.terrain, lim.band), lim.step_km, self.straight_km
             ),
         }
         terms["F"] = objective(terms, self.weights)

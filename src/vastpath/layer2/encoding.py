@@ -14,7 +14,8 @@ sub-regions in corridor order (start's ring first). Inside a sub-region the ring
 so the route visits the slices in order and always moves inward. The first number is the radial
 position inside the slice (0 = outer edge), the second the angular position inside the sector
 (0 = ``phi0``). In the start's sub-region the outer edge is the start's distance, so no waypoint
-lies behind the start.
+lies behind the start; in the innermost sub-region the inner edge is the approach radius (at
+most half the ring), so no waypoint sits on or over the target.
 
 Direct mode (the direct DBO / AMDBO baselines): ``waypoints_direct`` waypoints anywhere in the
 box ``[-R, R]^2`` (R = airspace radius); the first two numbers are ``x`` and ``y`` as fractions of
@@ -24,34 +25,13 @@ that box. Waypoints are flown in the order of their projection on the start -> t
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from vastpath.env.terrain import TerrainGrid
 from vastpath.layer1.corridor import Corridor
-
-Terrain = Callable[[np.ndarray, np.ndarray], np.ndarray]
-"""Terrain elevation (m) at local points ``(x_km, y_km)``, vectorised over any shape."""
-
-
-@dataclass(frozen=True)
-class AltitudeBand:
-    """Eq. 28 band: ``h_min + h_f <= h <= min(h_max + h_f, ceiling)`` (metres)."""
-
-    h_min_m: float
-    h_max_m: float
-    ceiling_m: float
-
-    def limits(self, h_f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Lowest and highest allowed altitude above terrain heights ``h_f``."""
-        lo = h_f + self.h_min_m
-        return lo, np.maximum(lo, np.minimum(h_f + self.h_max_m, self.ceiling_m))
-
-    def altitude(self, h_f: np.ndarray, u: np.ndarray) -> np.ndarray:
-        """Altitude at fraction ``u`` in [0, 1] of the band above ``h_f``."""
-        lo, hi = self.limits(h_f)
-        return lo + np.clip(u, 0.0, 1.0) * (hi - lo)
+from vastpath.vehicle import AltitudeBand
 
 
 def _population(X: np.ndarray, n_waypoints: int) -> np.ndarray:
@@ -67,8 +47,9 @@ class CorridorEncoding:
 
     corridor: Corridor
     per_region: int
-    terrain: Terrain
+    terrain: TerrainGrid
     band: AltitudeBand
+    approach_km: float = 0.0
 
     @property
     def n_waypoints(self) -> int:
@@ -83,6 +64,7 @@ class CorridorEncoding:
         b = np.asarray(self.corridor.bounds, dtype=float).copy()
         start_rho = float(np.hypot(*self.corridor.start_km))
         b[0, 1] = min(b[0, 1], start_rho)
+        b[-1, 0] = max(b[-1, 0], min(self.approach_km, 0.5 * b[-1, 1]))  # keep off the target
         k = np.arange(self.per_region)
         width = (b[:, 1] - b[:, 0])[:, None] / self.per_region
         outer = b[:, 1, None] - k * width
@@ -109,17 +91,22 @@ class DirectEncoding:
     radius_km: float
     start_km: np.ndarray
     target_km: np.ndarray
-    terrain: Terrain
+    terrain: TerrainGrid
     band: AltitudeBand
+    approach_km: float = 0.0
 
     @property
     def dim(self) -> int:
         return 3 * self.n_waypoints
 
     def decode(self, X: np.ndarray) -> np.ndarray:
-        """Waypoints ``(n, W, 3)``, ordered along the start -> target axis."""
+        """Waypoints ``(n, W, 3)``, ordered along the start -> target axis; a waypoint closer
+        to the target than ``approach_km`` is pushed radially out to that distance."""
         U = _population(X, self.n_waypoints)
         xy = (2.0 * U[..., :2] - 1.0) * self.radius_km
+        rho = np.hypot(xy[..., 0], xy[..., 1])
+        push = np.divide(self.approach_km, rho, out=np.ones_like(rho), where=rho > 0)
+        xy = np.where((rho < self.approach_km)[..., None], xy * push[..., None], xy)
         axis = np.asarray(self.target_km, float) - np.asarray(self.start_km, float)
         order = np.argsort((xy - self.start_km) @ axis, axis=1, kind="stable")
         xy = np.take_along_axis(xy, order[..., None], axis=1)

@@ -22,25 +22,59 @@ def path_length_km(routes: np.ndarray) -> np.ndarray:
     return np.linalg.norm(segment_vectors_km(routes), axis=-1).sum(axis=-1)
 
 
-def yaw_angles(routes: np.ndarray) -> np.ndarray:
-    """Eq. 22: turn angle between consecutive segments, ``(n, N - 2)`` radians in [0, pi].
+DEGENERATE_KM = 1e-9
+"""A segment shorter than this (km) has no direction: the angle checks skip it."""
 
-    Read as the yaw (heading) change, so the angle is taken between the horizontal projections
-    of ``l_i`` and ``l_{i+1}``; pitch changes are counted separately by Eq. 24. A segment with
-    no horizontal extent turns by 0.
-    """
-    h = segment_vectors_km(routes)[..., :2]
-    a, b = h[..., :-1, :], h[..., 1:, :]
+
+def _last_valid(valid: np.ndarray) -> np.ndarray:
+    """Per position along the last axis, the index of the last True at or before it (-1: none)."""
+    idx = np.where(valid, np.arange(valid.shape[-1]), -1)
+    return np.maximum.accumulate(idx, axis=-1)
+
+
+def _turns(vectors: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Angle (rad, [0, pi]) between each valid vector ``i >= 1`` and the last valid one before
+    it, ``(n, M - 1)``, and where such a pair exists (elsewhere the angle is 0)."""
+    prev = _last_valid(valid)[..., :-1]
+    a = np.take_along_axis(vectors, np.maximum(prev, 0)[..., None], axis=-2)
+    b = vectors[..., 1:, :]
+    ok = valid[..., 1:] & (prev >= 0)
     norm = np.linalg.norm(a, axis=-1) * np.linalg.norm(b, axis=-1)
     dot = np.einsum("...k,...k->...", a, b)
-    cos = np.divide(dot, norm, out=np.ones_like(dot), where=norm > 0)
-    return np.arccos(np.clip(cos, -1.0, 1.0))
+    cos = np.divide(dot, norm, out=np.ones_like(dot), where=ok & (norm > 0))
+    return np.arccos(np.clip(cos, -1.0, 1.0)), ok
+
+
+def yaw_angles(routes: np.ndarray) -> np.ndarray:
+    """Eq. 22: turn angle at every inner node, ``(n, N - 2)`` radians in [0, pi].
+
+    Read as the yaw (heading) change, so the angle is taken between the horizontal projections
+    of the segments; pitch changes are counted separately by Eq. 24. Segments without
+    horizontal extent (stacked waypoints, vertical climbs) are skipped: the turn at node ``i``
+    is measured from the last segment with a heading before it to segment ``i``, so a turn can
+    never hide behind a zero-length segment. Nodes that start no such segment turn by 0.
+    """
+    h = segment_vectors_km(routes)[..., :2]
+    return _turns(h, np.linalg.norm(h, axis=-1) > DEGENERATE_KM)[0]
 
 
 def pitch_angles(routes: np.ndarray) -> np.ndarray:
-    """Eq. 23: pitch of every segment, ``arctan(dz / horizontal length)``, ``(n, N - 1)`` rad."""
+    """Eq. 23: pitch of every segment, ``arctan(dz / horizontal length)``, ``(n, N - 1)`` rad;
+    a vertical segment pitches by +-pi/2, a segment of no 3D length by 0."""
     v = segment_vectors_km(routes)
     return np.arctan2(v[..., 2], np.hypot(v[..., 0], v[..., 1]))
+
+
+def pitch_changes(routes: np.ndarray) -> np.ndarray:
+    """Eq. 23-24: ``|pitch_i - pitch_prev|`` at every inner node, ``(n, N - 2)`` rad, where
+    ``prev`` is the last segment of non-zero 3D length before segment ``i`` (0 elsewhere)."""
+    v = segment_vectors_km(routes)
+    pitch = np.arctan2(v[..., 2], np.hypot(v[..., 0], v[..., 1]))
+    valid = np.linalg.norm(v, axis=-1) > DEGENERATE_KM
+    prev = _last_valid(valid)[..., :-1]
+    before = np.take_along_axis(pitch, np.maximum(prev, 0), axis=-1)
+    ok = valid[..., 1:] & (prev >= 0)
+    return np.where(ok, np.abs(pitch[..., 1:] - before), 0.0)
 
 
 def horizontal_lengths_km(routes: np.ndarray) -> np.ndarray:

@@ -23,9 +23,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from vastpath.layer2.constraints import Limits, check_route, count_kinds
+from vastpath.layer2.constraints import Limits, band_profile, check_route, count_kinds
 from vastpath.layer2.cost import PathCost
-from vastpath.layer2.geometry import horizontal_lengths_km, sample_segments, yaw_angles
+from vastpath.layer2.geometry import (
+    DEGENERATE_KM,
+    horizontal_lengths_km,
+    sample_segments,
+    yaw_angles,
+)
 
 MARGIN_M = 50.0
 """How far inside the envelope an inserted node sits (capped at a quarter of its width)."""
@@ -51,6 +56,20 @@ def altitude_envelope(points: np.ndarray, limits: Limits) -> tuple[np.ndarray, n
     return lo, hi
 
 
+def _envelope_candidates(route: np.ndarray, limits: Limits) -> tuple[np.ndarray, ...]:
+    """Points ``(P, 3)`` where a segment may leave the envelope, with their segment and ``t``:
+    samples every ``step_km`` (for the cylinder tops) and the exact worst point of every
+    terrain piece that leaves the band (:func:`band_profile`)."""
+    s = sample_segments(route[None], limits.step_km)
+    prof = band_profile(route[None], limits.terrain, limits.band)
+    bad = prof.excess_m > 0
+    seg = prof.pieces.segment[bad]
+    t = np.where(prof.below_m >= prof.above_m, prof.t_below, prof.t_above)[bad]
+    worst = route[seg] + t[:, None] * (route[seg + 1] - route[seg])
+    return (np.concatenate([s.points, worst]), np.concatenate([s.segment, seg]),
+            np.concatenate([s.t, t]))  # fmt: skip
+
+
 def follow_terrain(route: np.ndarray, limits: Limits, max_nodes: int = 2000) -> np.ndarray:
     """``route (N, 3)`` with nodes inserted until no segment leaves the altitude envelope where
     the envelope is not empty. Stops after ``max_nodes`` insertions; the exact checks report
@@ -58,23 +77,36 @@ def follow_terrain(route: np.ndarray, limits: Limits, max_nodes: int = 2000) -> 
     route = np.asarray(route, dtype=float)
     inserted = 0
     while inserted < max_nodes:
-        s = sample_segments(route[None], limits.step_km)
-        lo, hi = altitude_envelope(s.points, limits)
-        alt = s.points[:, 2]
-        inner = (s.t > 0) & (s.t < 1) & (lo <= hi)  # nodes stay; empty envelope cannot be fixed
+        points, segment, t = _envelope_candidates(route, limits)
+        lo, hi = altitude_envelope(points, limits)
+        alt = points[:, 2]
+        inner = (t > 0) & (t < 1) & (lo <= hi)  # nodes stay; empty envelope cannot be fixed
         excess = np.where(inner, np.maximum(np.maximum(lo - alt, alt - hi), 0.0), 0.0)
-        bad = np.flatnonzero(s.segment_mean(excess)[0] > 0)[: max_nodes - inserted]
+        order = np.lexsort((-excess, segment))  # per segment, the largest excess first
+        segs, first = np.unique(segment[order], return_index=True)
+        worst_i = order[first]
+        keep = excess[worst_i] > 0
+        bad, worst_i = segs[keep][: max_nodes - inserted], worst_i[keep][: max_nodes - inserted]
         if len(bad) == 0:
             break
-        # per segment, the first sample of largest excess (samples are stored segment by segment)
-        first = np.cumsum(s.counts.ravel()) - s.counts.ravel()
-        worst_i = np.lexsort((-excess, s.segment))[first[bad]]
-        worst = s.points[worst_i]
+        worst = points[worst_i]
         margin = np.minimum(MARGIN_M, 0.25 * (hi[worst_i] - lo[worst_i]))
         worst[:, 2] = np.clip(worst[:, 2], lo[worst_i] + margin, hi[worst_i] - margin)
         route = np.insert(route, bad + 1, worst, axis=0)
         inserted += len(bad)
     return route
+
+
+def drop_stacked(route: np.ndarray) -> np.ndarray:
+    """``route (N, 3)`` without inner nodes stacked on the node before them (no horizontal
+    extent between them); a node stacked on the target gives way to the target."""
+    route = np.asarray(route, dtype=float)
+    flat = horizontal_lengths_km(route[None])[0] <= DEGENERATE_KM
+    keep = np.concatenate([[True], ~flat])
+    if flat[-1] and len(route) > 2:  # the target stays; the node stacked before it goes
+        keep[-2], keep[-1] = False, True
+    keep[0] = True
+    return route[keep]
 
 
 def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> np.ndarray:
@@ -126,10 +158,12 @@ def _severity(route: np.ndarray, limits: Limits) -> tuple[int, int, int, int]:
 
 
 def repair_route(route: np.ndarray, limits: Limits, cost: PathCost | None = None) -> np.ndarray:
-    """The best repair of ``route``: starting from the route as searched and, given ``cost``,
+    """The best repair of ``route`` (stacked nodes dropped first, :func:`drop_stacked`):
+    starting from the route as searched and, given ``cost``,
     from its :func:`prune_nodes` shortcut, each with and without :func:`round_turns`, then
     :func:`follow_terrain`; ranked by the exact checks (penetrations + band violations, then
     clearance, yaw, pitch records), then by F; ties keep the earlier (less changed) route."""
+    route = drop_stacked(route)
     starts = [route] if cost is None else [route, prune_nodes(route, cost)]
     variants: list[np.ndarray] = []
     for r in (r for start in starts for r in (start, round_turns(start, limits.max_yaw_rad))):
