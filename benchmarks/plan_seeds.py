@@ -37,9 +37,11 @@ def main() -> None:
             n = count_kinds(r.violations)
             cp = r.corridor_plan
             rows.append((r.metrics["L_km"], r.metrics["T"], r.status == "safe"))
-            print(f"{name:<9}{seed:>5} {r.status:<7}{r.metrics['L_km']:>8.1f}{r.metrics['T']:>7.2f} "
+            m = r.metrics
+            print(f"{name:<9}{seed:>5} {r.status:<7}{m['L_km']:>8.1f}{m['T']:>7.2f} "
                   + " ".join(f"{n[k]:>5}" for k in KINDS)
-                  + f"  {len(cp.blocked):>7} {cp.passable!s:>8} {cp.adaptation}", flush=True)  # fmt: skip
+                  + f"  {len(cp.blocked):>7} {cp.passable!s:>8} {cp.adaptation}",
+                  flush=True)  # fmt: skip
         a = np.array(rows, dtype=float)
         safe = int(a[:, 2].sum())
         safe_total, total = safe_total + safe, total + len(a)
