@@ -114,13 +114,31 @@ def test_ga_polynomial_mutation(u, delta):
     np.testing.assert_allclose(out, [[1.0 + 10 * delta]], atol=1e-12)
 
 
-def reference_ssa(func, lower, upper, n, t_max, rng):
-    """The reference SSA (PD = 20 %, SD = 10 %, ST = 0.8), one sparrow at a time, drawing the
-    same numbers in the same order as the vectorised loop. The history is the best value ever
-    evaluated, as ``minimize`` reports it: a vigilant sparrow's first move of an iteration is
-    evaluated, then overwritten (as in the reference), and can be the best point seen."""
+def reference_ssa(func, lower, upper, n, t_max, rng, sd=20):
+    """``SSA.m`` of Xue and Shen (PD = 20 %, ST = 0.8, SD = 20 vigilant sparrows; the copy
+    read is in repository reinshift/ADOS, ``SSA.m``), one sparrow at a time, 0-based; ``sd`` a
+    count, or a share if a float. Draws, per iteration, in the vectorised loop's order:
+
+    - ``r2 = rand(1)``: one ``rng.random()``.
+    - producers: ``r1 = rand(1)`` per producer is ``1 - u`` with ``u`` entry ``i`` of
+      ``rng.random(n_prod)`` (numpy's [0, 1) turned into MATLAB's (0, 1)); alarm:
+      ``randn(1)`` per producer is entry ``i`` of ``rng.standard_normal(n_prod)``.
+    - scroungers: ``SSA.m`` draws ``A = floor(rand(1, dim) * 2) * 2 - 1`` for every scrounger
+      (the hungry ones never use it) and ``randn(1)`` for the hungry; here one block
+      ``rng.random((n_fed, d))`` gives the fed scroungers' ``A`` (row by rank), then
+      ``rng.standard_normal(n_hungry)`` the hungry ones' ``randn``.
+    - vigilant: ``c = randperm(pop)`` is ``rng.permutation(n)``; ``SSA.m`` draws
+      ``randn(1, dim)`` for an edge sparrow and ``rand(1)`` for a centre one; here blocks
+      ``rng.standard_normal((SD, d))`` and ``rng.random(SD)``, row/entry ``m`` for the ``m``-th
+      vigilant sparrow, whichever branch it takes.
+
+    The dot product ``|pX - bestXX| (A' (A A')^-1)`` is summed as numpy sums a row. The
+    history is the best value ever evaluated, as ``minimize`` reports it: a vigilant sparrow's
+    first move of an iteration is evaluated, then overwritten (as in SSA.m), and can be the
+    best point seen."""
     d = lower.size
-    n_prod, n_watch = round(0.2 * n), round(0.1 * n)
+    p_num = round(0.2 * n)
+    n_watch = min(sd, n) if isinstance(sd, int) else int(np.floor(sd * n + 0.5))
     seen = [np.inf, None]
 
     def f(point):
@@ -129,46 +147,58 @@ def reference_ssa(func, lower, upper, n, t_max, rng):
             seen[:] = value, point.copy()
         return value
 
+    def bounds(s):
+        s = np.where(s < lower, lower, s)
+        return np.where(s > upper, upper, s)
+
     x = lower + rng.random((n, d)) * (upper - lower)
     fit = np.array([f(row) for row in x])
     p_fit, p_x = fit.copy(), x.copy()
     f_min, best_x = fit.min(), x[fit.argmin()].copy()
     history = []
     for _ in range(t_max):
-        order = np.argsort(p_fit, kind="stable")
-        worst, f_max = x[p_fit.argmax()].copy(), p_fit.max()
-        safe = rng.random() < 0.8
-        draws = 1.0 - rng.random(n_prod) if safe else rng.standard_normal(n_prod)
-        for i in range(n_prod):
-            j = order[i]
-            if safe:
-                x[j] = p_x[j] * np.exp(-(i + 1) / (draws[i] * t_max))
-            else:
-                x[j] = p_x[j] + draws[i] * np.ones(d)
-            x[j] = np.clip(x[j], lower, upper)
-            fit[j] = f(x[j])
-        best_xx = x[fit.argmin()].copy()
-        ranks = np.arange(n_prod + 1, n + 1)
-        n_fed = int(np.sum(ranks <= n / 2))
-        signs = rng.choice([-1.0, 1.0], (n_fed, d))
-        q = rng.standard_normal(n - n_prod - n_fed)
-        for i in range(n_prod, n):
-            j = order[i]
+        sort_index = np.argsort(p_fit, kind="stable")
+        b_worst = int(np.argmax(p_fit))
+        f_max, worse = p_fit[b_worst], x[b_worst].copy()
+        r2 = rng.random()
+        if r2 < 0.8:
+            r1 = 1.0 - rng.random(p_num)
+            for i in range(p_num):
+                j = sort_index[i]
+                x[j] = p_x[j] * np.exp(-(i + 1) / (r1[i] * t_max))
+                x[j] = bounds(x[j])
+                fit[j] = f(x[j])
+        else:
+            q = rng.standard_normal(p_num)
+            for i in range(p_num):
+                j = sort_index[i]
+                x[j] = p_x[j] + q[i] * np.ones(d)
+                x[j] = bounds(x[j])
+                fit[j] = f(x[j])
+        best_xx = x[int(np.argmin(fit))].copy()
+        n_fed = sum(1 for i in range(p_num, n) if not i + 1 > n / 2)
+        a_draws = rng.random((n_fed, d))
+        q = rng.standard_normal(n - p_num - n_fed)
+        for i in range(p_num, n):
+            j = sort_index[i]
             if i + 1 > n / 2:
-                x[j] = q[i - n_prod - n_fed] * np.exp((worst - p_x[j]) / (i + 1) ** 2)
+                x[j] = q[i - p_num - n_fed] * np.exp((worse - p_x[j]) / (i + 1) ** 2)
             else:
-                a = signs[i - n_prod]
-                x[j] = best_xx + (np.abs(p_x[j] - best_xx) @ (a / d)) * np.ones(d)
-            x[j] = np.clip(x[j], lower, upper)
-        fit[order[n_prod:]] = [f(x[j]) for j in order[n_prod:]]
-        vigilant = rng.permutation(n)[:n_watch]
-        beta, k = rng.standard_normal((n_watch, d)), 2.0 * rng.random(n_watch) - 1.0
-        for m, j in enumerate(vigilant):
+                a = np.floor(a_draws[i - p_num] * 2) * 2 - 1
+                pinv = a * (1.0 / (a @ a))  # A' (A A')^-1
+                x[j] = best_xx + np.sum(np.abs(p_x[j] - best_xx) * pinv) * np.ones(d)
+            x[j] = bounds(x[j])
+            fit[j] = f(x[j])
+        c = rng.permutation(n)
+        b = sort_index[c[:n_watch]]
+        beta, k = rng.standard_normal((n_watch, d)), rng.random(n_watch)
+        for m in range(len(b)):
+            j = sort_index[b[m]]
             if p_fit[j] > f_min:
                 x[j] = best_x + beta[m] * np.abs(p_x[j] - best_x)
             else:
-                x[j] = p_x[j] + k[m] * np.abs(p_x[j] - worst) / (p_fit[j] - f_max + 1e-50)
-            x[j] = np.clip(x[j], lower, upper)
+                x[j] = p_x[j] + (2 * k[m] - 1) * np.abs(p_x[j] - worse) / (p_fit[j] - f_max + 1e-50)
+            x[j] = bounds(x[j])
             fit[j] = f(x[j])
         for i in range(n):
             if fit[i] < p_fit[i]:
@@ -180,13 +210,32 @@ def reference_ssa(func, lower, upper, n, t_max, rng):
     return seen[1], np.array(history)
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2])
-def test_vectorised_ssa_equals_per_sparrow_reference(seed):
+@pytest.mark.parametrize(("seed", "n", "sd"), [(0, 30, 20), (1, 30, 20), (2, 24, 20), (3, 30, 0.1)])
+def test_vectorised_ssa_is_bit_identical_to_ssa_m(seed, n, sd):
     from vastpath.optim import Problem, minimize
     from vastpath.optim.functions import rosenbrock
 
     lower, upper = np.full(5, -5.0), np.full(5, 10.0)
-    best_x, history = reference_ssa(rosenbrock, lower, upper, 20, 30, np.random.default_rng(seed))
-    res = minimize(Problem(rosenbrock, lower, upper), "ssa", pop_size=20, max_iter=30, rng=seed)
-    np.testing.assert_allclose(res.history, history, rtol=1e-12)
-    np.testing.assert_allclose(res.x, best_x, rtol=1e-12)
+    best_x, history = reference_ssa(
+        rosenbrock, lower, upper, n, 30, np.random.default_rng(seed), sd=sd
+    )
+    res = minimize(Problem(rosenbrock, lower, upper), "ssa", pop_size=n, max_iter=30, rng=seed,
+                   sd=sd)  # fmt: skip
+    np.testing.assert_array_equal(res.history, history)
+    np.testing.assert_array_equal(res.x, best_x)
+
+
+def test_ssa_vigilant_count_and_share():
+    from vastpath.errors import InputError
+    from vastpath.optim import ALGORITHMS, Problem, minimize
+    from vastpath.optim.algorithms.ssa import vigilant_count
+    from vastpath.optim.functions import sphere
+
+    assert ALGORITHMS.get("ssa").options["sd"] == 20
+    assert [vigilant_count(20, 30), vigilant_count(20, 12), vigilant_count(0.1, 30)] == [20, 12, 3]
+    problem = Problem(sphere, np.full(3, -1.0), np.ones(3))
+    assert minimize(problem, "ssa", max_iter=4, rng=0).nfev == 30 + 4 * 50
+    assert minimize(problem, "ssa", max_iter=4, rng=0, sd=0.1).nfev == 30 + 4 * 33
+    for bad in (0, 1.5, True, "20"):
+        with pytest.raises(InputError):
+            minimize(problem, "ssa", max_iter=2, sd=bad)

@@ -1,16 +1,24 @@
 """Sparrow Search Algorithm (SSA) of Xue and Shen (2020, "A novel swarm intelligence
 optimization approach: sparrow search algorithm", Systems Science & Control Engineering 8(1)),
-after their reference implementation: producers (PD = 20 %, alarm value ST = 0.8), scroungers,
-and a random SD share of vigilant sparrows; greedy replacement of personal bests.
+after their reference code ``SSA.m`` (the copy read is in repository reinshift/ADOS, ``SSA.m``,
+whose update loop is the authors'; only its initialisation is replaced there): producers
+(PD = 20 %, alarm value ST = 0.8), scroungers, and SD vigilant sparrows chosen at random;
+greedy replacement of personal bests.
 
-Differences from the reference: the vigilant sparrows compare their own personal best with
-the global best (the reference indexes ``pFit(sortIndex(b(j)))``, a different sparrow); the
-vigilance share is the SD option (the reference hard-codes 20 sparrows for its population
-of 100).
+Option ``sd``, the vigilant sparrows: an ``int`` is a count, a ``float`` in (0, 1) a share of
+the population. The default, 20, is ``SSA.m``'s fixed count (``b = sortIndex(c(1:20))``, two
+thirds of a population of 30, a fifth of the paper's 100); ``sd=0.1`` gives the 10 % share the
+code used before. A count above the population is capped at it (``SSA.m`` would fail).
+
+``SSA.m`` picks the vigilant sparrows as ``sortIndex(b(j))`` with ``b = sortIndex(c(1:SD))``,
+``c`` a random permutation: a double look-up, but every use (position, personal best, fitness)
+goes through the same index, so each vigilant sparrow is compared with its own fitness. The
+implementation takes the same sparrows, ``order[order[perm[:SD]]]``.
 """
 
 import numpy as np
 
+from vastpath.errors import InputError
 from vastpath.optim.algorithm import Run, Steps, register
 from vastpath.optim.algorithms.dbo import round_half_up
 
@@ -33,11 +41,30 @@ def starve(x: np.ndarray, worst: np.ndarray, rank: np.ndarray, q: np.ndarray) ->
 def follow(x: np.ndarray, local_best: np.ndarray, a: np.ndarray) -> np.ndarray:
     """SSA Eq. 4 (rank ``i <= n/2``): ``x_P + |x - x_P| A+ L`` with ``A`` in {-1, 1}^d.
 
-    ``A+ = A^T (A A^T)^-1 = A / d``, so every coordinate moves by the same scalar
-    ``sum_j |x_j - x_Pj| A_j / d``, as in the reference.
+    ``A+ = A^T (A A^T)^-1 = A (1 / d)``, so every coordinate moves by the same scalar
+    ``sum_j |x_j - x_Pj| (A_j / d)``, as in the reference.
     """
-    shift = np.sum(np.abs(x - local_best) * a, axis=1) / x.shape[1]
+    shift = np.sum(np.abs(x - local_best) * (a * (1.0 / x.shape[1])), axis=1)
     return local_best + shift[:, None]
+
+
+def signs(u: np.ndarray) -> np.ndarray:
+    """``A = floor(2 u) 2 - 1`` of the reference: -1 for ``u < 0.5``, else 1."""
+    return np.floor(u * 2.0) * 2.0 - 1.0
+
+
+def vigilant_count(sd: float, n: int) -> int:
+    """Number of vigilant sparrows: ``sd`` itself if an int (at most ``n``), else
+    ``round(sd n)`` for a share ``sd`` in (0, 1)."""
+    if isinstance(sd, bool) or not isinstance(sd, int | float):
+        raise InputError("sd", f"give a count (int) or a share (float in (0, 1)), got {sd!r}")
+    if isinstance(sd, int):
+        if sd < 1:
+            raise InputError("sd", f"a count of vigilant sparrows must be >= 1, got {sd}")
+        return min(sd, n)
+    if not 0.0 < sd < 1.0:
+        raise InputError("sd", f"a share of vigilant sparrows must lie in (0, 1), got {sd}")
+    return round_half_up(sd * n)
 
 
 def watch(
@@ -60,10 +87,10 @@ def watch(
 
 def run_ssa(run: Run, *, st: float, pd: float, sd: float) -> Steps:
     """SSA after the reference; one evaluation call per group (producers, scroungers,
-    vigilant), ``pop_size + round(sd pop_size)`` evaluations per iteration."""
+    vigilant), ``pop_size + vigilant_count(sd, pop_size)`` evaluations per iteration."""
     problem, evaluate, rng = run.problem, run.evaluate, run.rng
     n, d, t_max = run.pop_size, problem.dim, run.n_iter
-    n_prod, n_watch = round_half_up(pd * n), round_half_up(sd * n)
+    n_prod, n_watch = round_half_up(pd * n), vigilant_count(sd, n)
     x = run.initial_population()
     fit = evaluate(x)
     p_x, p_fit = x.copy(), fit.copy()
@@ -89,7 +116,7 @@ def run_ssa(run: Run, *, st: float, pd: float, sd: float) -> Steps:
         fed, starving = scroungers[~hungry], scroungers[hungry]
         moved = np.concatenate(
             [
-                follow(p_x[fed], local_best, rng.choice([-1.0, 1.0], (fed.size, d))),
+                follow(p_x[fed], local_best, signs(rng.random((fed.size, d)))),
                 starve(
                     p_x[starving], worst, ranks[n_prod:][hungry], rng.standard_normal(starving.size)
                 ),
@@ -98,7 +125,7 @@ def run_ssa(run: Run, *, st: float, pd: float, sd: float) -> Steps:
         x[scroungers] = problem.clip(moved)
         fit[scroungers] = evaluate(x[scroungers])
 
-        vigilant = rng.permutation(n)[:n_watch]
+        vigilant = order[order[rng.permutation(n)[:n_watch]]]  # sortIndex(b(j)) of SSA.m
         moved = watch(
             p_x[vigilant],
             p_fit[vigilant],
@@ -121,7 +148,7 @@ def run_ssa(run: Run, *, st: float, pd: float, sd: float) -> Steps:
 
 
 def _evals_per_iter(pop_size: int, *, sd: float, **_: float) -> int:
-    return pop_size + round_half_up(sd * pop_size)
+    return pop_size + vigilant_count(sd, pop_size)
 
 
-register("ssa", run_ssa, _evals_per_iter, st=0.8, pd=0.2, sd=0.1)
+register("ssa", run_ssa, _evals_per_iter, st=0.8, pd=0.2, sd=20)
