@@ -82,13 +82,12 @@ class BandProfile:
 
 
 def _quadratic_roots(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Real roots of ``a s^2 + b s + c = 0`` (linear where ``a == 0``); NaN where none."""
+    """Real roots of ``a s^2 + b s + c = 0`` (NaN where none), in the cancellation-free form
+    ``q = -(b + sign(b) sqrt(b^2 - 4ac)) / 2``, roots ``q / a`` and ``c / q``: exact also for
+    the nearly linear pieces (``a`` tiny) that the textbook formula gets wrong."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        disc = np.sqrt(b * b - 4 * a * c)
-        quad = a != 0
-        r1 = np.where(quad, (-b + disc) / (2 * a), -c / b)
-        r2 = np.where(quad, (-b - disc) / (2 * a), np.nan)
-    return r1, r2
+        q = -0.5 * (b + np.copysign(np.sqrt(b * b - 4 * a * c), b))
+        return q / a, c / q
 
 
 def band_profile(routes: np.ndarray, terrain: TerrainGrid, band: AltitudeBand) -> BandProfile:

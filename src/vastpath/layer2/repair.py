@@ -113,7 +113,7 @@ def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> n
     """``route (N, 3)`` with every inner node that turns by more than ``max_yaw_rad`` (Eq. 27)
     replaced by two nodes on its two segments, ``CUT_KM`` from it (a symmetric chamfer halves
     the turn), repeated until no node turns too sharply or after ``max_rounds``."""
-    route = np.asarray(route, dtype=float)
+    route = drop_stacked(route)
     for _ in range(max_rounds):
         yaw = yaw_angles(route[None])[0]
         sharp = np.flatnonzero(yaw > max_yaw_rad) + 1  # node indices
@@ -129,6 +129,7 @@ def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> n
         first = np.cumsum(counts) - counts
         route = np.repeat(route, counts, axis=0)
         route[first[sharp]], route[first[sharp] + 1] = before, after
+        route = drop_stacked(route)  # a reversal's two cuts coincide
     return route
 
 
