@@ -62,3 +62,46 @@ def test_bad_input_exits_with_2_and_one_line(tmp_path):
         and proc.stderr.strip() == "error: --out: taken exists and is not a folder"
     )
     assert (tmp_path / "taken").read_text() == "a file, not a folder"
+
+
+def test_a_safe_plan_exits_0_and_says_so(tmp_path):
+    scene = tmp_path / "small.toml"
+    scene.write_text(small_scenario().to_toml())
+    proc = run(str(scene), "--out", "out", "--seed", "5", "--no-figures", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    plan = json.loads((tmp_path / "out" / "plan.json").read_text())
+    assert plan["status"] == "safe" and plan["violations"] == []
+    assert "safe" in proc.stdout
+
+
+def test_an_unsafe_plan_exits_3_with_one_line_and_keeps_its_violations(tmp_path):
+    # a 1 degree pitch limit over rugged terrain: no route keeps it
+    s = small_scenario()
+    s.uav.max_pitch_deg = 1.0
+    scene = tmp_path / "steep.toml"
+    scene.write_text(s.to_toml())
+    proc = run(str(scene), "--out", "out", "--no-figures", cwd=tmp_path)
+    assert proc.returncode == 3, proc.stderr
+    lines = [ln for ln in proc.stderr.splitlines() if ln.startswith("unsafe: ")]
+    assert len(lines) == 1 and proc.stderr.strip().endswith(lines[0]) and "pitch" in lines[0]
+    plan = json.loads((tmp_path / "out" / "plan.json").read_text())
+    assert plan["status"] == "unsafe" and plan["violations"]
+    assert plan["status_reason"] == lines[0].removeprefix("unsafe: ")
+    assert {v["kind"] for v in plan["violations"]} >= {"pitch"}
+
+
+def test_no_route_at_all_is_infeasible_exit_3(tmp_path):
+    # a fog ring all round the target, between the start's ring and the target: every heading
+    # sequence dies there
+    d = small_scenario().model_dump(mode="json", exclude_none=True)
+    d["environment"]["visibility"]["features"] = [
+        {"range_km": 45.0, "bearing_deg": 0.0, "arc_deg": 360.0, "width_km": 30.0, "value": 0.1}
+    ]
+    scene = tmp_path / "ring.toml"
+    scene.write_text(type(small_scenario()).model_validate(d).to_toml())
+    proc = run(str(scene), "--out", "out", "--no-figures", cwd=tmp_path)
+    assert proc.returncode == 3, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("infeasible: layer 1:"), proc.stderr
+    plan = json.loads((tmp_path / "out" / "plan.json").read_text())
+    assert plan["status"] == "infeasible" and plan["waypoints"] == []

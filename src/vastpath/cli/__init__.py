@@ -6,6 +6,7 @@ from pathlib import Path
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from vastpath.errors import InputError
 
@@ -37,7 +38,8 @@ from vastpath.cli import (  # noqa: E402
 
 
 def _warn_one_line(message, category, filename, lineno, file=None, line=None) -> None:
-    console.print(f"[bold yellow]warning:[/] {message}", highlight=False, soft_wrap=True)
+    console.print(f"[bold yellow]warning:[/] {escape(str(message))}", highlight=False,
+                  soft_wrap=True)  # fmt: skip
 
 
 def main() -> None:
@@ -46,15 +48,18 @@ def main() -> None:
     ``warning: message``."""
     warnings.showwarning = _warn_one_line
     try:
-        if app(standalone_mode=False) == 130:  # not standalone, typer returns Ctrl-C as 130
+        code = app(standalone_mode=False)  # not standalone: typer returns typer.Exit's code
+        if code == 130:  # Ctrl-C
             raise KeyboardInterrupt
+        if isinstance(code, int) and code:
+            sys.exit(code)
     except InputError as err:
-        console.print(f"[bold red]error:[/] {err}", highlight=False, soft_wrap=True)
+        console.print(f"[bold red]error:[/] {escape(str(err))}", highlight=False, soft_wrap=True)
         sys.exit(2)
     except OSError as err:  # an output folder that is a file, no permission, disk full, ...
         where = f"{err.filename}: " if err.filename else ""
-        console.print(f"[bold red]error:[/] {where}{err.strerror or err}", highlight=False,
-                      soft_wrap=True)  # fmt: skip
+        console.print(f"[bold red]error:[/] {escape(f'{where}{err.strerror or err}')}",
+                      highlight=False, soft_wrap=True)  # fmt: skip
         sys.exit(2)
     except (typer.Abort, KeyboardInterrupt):
         console.print("aborted")
