@@ -283,8 +283,8 @@ def plan_route(
     problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
     result = _minimize(problem, optimiser, env.scenario, as_generator(rng), max_evals, progress)
     searched = problem.routes(result.x[None])[0]
-    route = repair_route(searched, limits, problem.cost)
     final = dataclasses.replace(limits, cylinders=env.cylinders)  # every cylinder
+    route = repair_route(searched, final, problem.cost)
     final_terms = PathCost(env.start, env.target, final, weights).terms(route[None])
     return PlanResult(
         method=method,

@@ -9,7 +9,13 @@ from layer2_scenes import cost_for, cylinders, limits
 from vastpath.layer2.constraints import check_route
 from vastpath.layer2.geometry import yaw_angles
 from vastpath.layer2.metrics import mean_altitude_m, table6_metrics
-from vastpath.layer2.repair import follow_terrain, prune_nodes, repair_route, round_turns
+from vastpath.layer2.repair import (
+    follow_terrain,
+    prune_nodes,
+    repair_route,
+    round_turns,
+    steer_clear,
+)
 
 
 def ridge(x, y):
@@ -99,15 +105,16 @@ def test_round_turns_halves_a_sharp_corner_until_it_is_within_the_limit():
     assert np.allclose(yaw_angles(once[None])[0], np.radians([45, 45]))
 
 
-def test_repair_keeps_the_corner_when_cutting_it_would_come_closer_than_s():
+def test_repair_cuts_a_corner_by_an_obstacle_and_then_steers_clear_of_it():
     # a right-angle corner wrapping a weather cylinder at 1 km clearance on both legs;
-    # the 2 km chamfer would pass 0.62 km from it (closer than S = 0.8 km)
+    # the 2 km chamfer alone would pass 0.62 km from it (closer than S = 0.8 km)
     lim = limits(cyl=cylinders((9.0, 0.0, 1.5, np.inf)))
     route = np.array([[0, -2.5, 1000], [11.5, -2.5, 1000], [11.5, 10, 1000]], dtype=float)
     assert [v.kind for v in check_route(route, lim)] == ["yaw"]
     rounded = round_turns(route, lim.max_yaw_rad)
     assert [v.kind for v in check_route(rounded, lim)] == ["clearance"]
-    assert np.array_equal(repair_route(route, lim), route)
+    assert check_route(steer_clear(rounded, lim), lim) == []
+    assert check_route(repair_route(route, lim), lim) == []
 
 
 def test_repair_cuts_the_corner_in_open_space():
@@ -157,3 +164,18 @@ def test_repair_with_a_cost_returns_the_pruned_route_when_it_is_as_safe_and_chea
     detour = np.array([[0, 0, 1000], [10, 4, 1000], [20, 0, 1000]], dtype=float)
     assert np.array_equal(repair_route(detour, limits(), cost_for(detour)), detour[[0, 2]])
     assert np.array_equal(repair_route(detour, limits()), detour)  # without a cost: no pruning
+
+
+def test_steer_clear_bends_a_close_pass_out_to_the_safety_distance():
+    # a weather cylinder (radius 1 km) whose surface the segment passes 0.5 km from (S = 0.8)
+    lim = limits(cyl=cylinders((10.0, 1.5, 1.0, np.inf)))
+    route = np.array([[0, 0, 1000], [20, 0, 1000]], dtype=float)
+    assert [v.kind for v in check_route(route, lim)] == ["clearance"]
+    bent = steer_clear(route, lim)
+    assert check_route(bent, lim) == []
+    node = bent[1]  # pushed straight away from the axis: below it, at radius + S (+2 %)
+    assert node[0] == pytest.approx(10.0) and node[1] == pytest.approx(1.5 - 1.8 * 1.02)
+    assert np.all(bent[:, 2] == 1000.0)
+    # a segment straight through the axis steps aside too
+    through = steer_clear(np.array([[0, 1.5, 1000], [20, 1.5, 1000]], dtype=float), lim)
+    assert check_route(through, lim) == [] and len(through) > 2

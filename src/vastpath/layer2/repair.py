@@ -14,6 +14,7 @@ ground track, so they change no heading (yaw) and only bend the altitude profile
 envelope is empty (a weather cylinder, whose top is infinite, or an obstacle higher than the
 band allows) nothing can be done by altitude, and the exact checks report it.
 
+:func:`steer_clear` bends a segment that passes closer than S to an obstacle out around it;
 :func:`round_turns` cuts corners sharper than the Eq. 27 yaw limit; :func:`prune_nodes` drops
 nodes while the cost F falls (shortcutting); :func:`repair_route` tries the combinations and keeps
 the one the exact checks, then F, find best.
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from vastpath.env.obstacles import segment_clearance_km
 from vastpath.layer2.constraints import Limits, band_profile, check_route, count_kinds
 from vastpath.layer2.cost import PathCost
 from vastpath.layer2.geometry import (
@@ -34,6 +36,9 @@ from vastpath.layer2.geometry import (
 
 MARGIN_M = 50.0
 """How far inside the envelope an inserted node sits (capped at a quarter of its width)."""
+
+CLEAR_MARGIN = 0.02
+"""How far beyond ``radius + S`` (as a fraction of it) :func:`steer_clear` places a node."""
 
 CUT_KM = 2.0
 """How far back along each segment :func:`round_turns` cuts a sharp corner (at most a quarter
@@ -109,6 +114,39 @@ def drop_stacked(route: np.ndarray) -> np.ndarray:
     return route[keep]
 
 
+def steer_clear(route: np.ndarray, limits: Limits, max_rounds: int = 12) -> np.ndarray:
+    """``route (N, 3)`` with a node inserted beside every segment that passes closer than S to
+    a cylinder it does not overfly (the closest cylinder of each such segment), at the point
+    of closest approach pushed out radially to ``radius + S`` (plus ``CLEAR_MARGIN``), until no
+    segment passes that close or after ``max_rounds`` (nodes around a cylinder then trace its
+    grown circle). The inserted node keeps the segment's altitude there."""
+    route = np.asarray(route, dtype=float)
+    cyl = limits.cylinders
+    if len(cyl) == 0:
+        return route
+    for _ in range(max_rounds):
+        d = segment_clearance_km(route[:-1], route[1:], cyl)  # (N - 1, m)
+        seg = np.flatnonzero((d < limits.safety_km).any(axis=1))
+        if len(seg) == 0:
+            break
+        k = np.argmin(d[seg], axis=1)
+        a, b = route[seg], route[seg + 1]
+        axis = cyl.xy_km[k]
+        u = b[:, :2] - a[:, :2]
+        uu = np.einsum("ij,ij->i", u, u)
+        t = np.clip(np.einsum("ij,ij->i", axis - a[:, :2], u) / np.maximum(uu, 1e-24), 0, 1)
+        foot = a + t[:, None] * (b - a)
+        out = foot[:, :2] - axis
+        norm = np.hypot(out[:, 0], out[:, 1])
+        side = np.stack([-u[:, 1], u[:, 0]], axis=-1)  # through the axis: step aside
+        out = np.where((norm > 1e-9)[:, None], out, side)
+        out /= np.hypot(out[:, 0], out[:, 1])[:, None]
+        reach = (cyl.radius_km[k] + limits.safety_km) * (1 + CLEAR_MARGIN)
+        node = np.column_stack([axis + reach[:, None] * out, foot[:, 2]])
+        route = np.insert(route, seg + 1, node, axis=0)
+    return route
+
+
 def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> np.ndarray:
     """``route (N, 3)`` with every inner node that turns by more than ``max_yaw_rad`` (Eq. 27)
     replaced by two nodes on its two segments, ``CUT_KM`` from it (a symmetric chamfer halves
@@ -162,7 +200,8 @@ def repair_route(route: np.ndarray, limits: Limits, cost: PathCost | None = None
     """The best repair of ``route`` (stacked nodes dropped first, :func:`drop_stacked`):
     starting from the route as searched and, given ``cost``,
     from its :func:`prune_nodes` shortcut, each with and without :func:`round_turns`, then
-    :func:`follow_terrain`; ranked by the exact checks (penetrations + band violations, then
+    :func:`follow_terrain`, and each of these once more after :func:`steer_clear`; ranked by
+    the exact checks (penetrations + band violations, then
     clearance, yaw, pitch records), then by F; ties keep the earlier (less changed) route."""
     route = drop_stacked(route)
     starts = [route] if cost is None else [route, prune_nodes(route, cost)]
@@ -171,6 +210,7 @@ def repair_route(route: np.ndarray, limits: Limits, cost: PathCost | None = None
         if not any(np.array_equal(r, v) for v in variants):  # an unchanged variant: once
             variants.append(r)
     candidates = [follow_terrain(r, limits) for r in variants]
+    candidates += [follow_terrain(steer_clear(r, limits), limits) for r in candidates]
 
     def rank(r: np.ndarray) -> tuple[tuple[int, int, int, int], float]:
         f = 0.0 if cost is None else float(cost.terms(r[None])["F"][0])
