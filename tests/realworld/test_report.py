@@ -1,22 +1,40 @@
-"""The HTML report: figure contents, self-containment, and a real load in headless Chromium."""
+"""The HTML report: figure contents, a light self-contained page (the gl3d plotly.js bundle,
+trace types it holds), and a real load in headless Chromium with the network off."""
 
 from __future__ import annotations
 
+import http.server
 import io
+import json
 import re
+import threading
 
 import numpy as np
 import pytest
 from PIL import Image
+from plotly.offline import get_plotlyjs_version
 from tests.realworld import browser
 
 from vastpath.viz.report import (
+    BUNDLE_TRACES,
     CYLINDER_SIDES,
-    cylinder_mesh,
+    CYLINDER_STRUTS,
+    P_LEVELS,
+    cylinder_lines,
+    cylinder_wireframe,
+    p_level,
+    plotly_bundle,
     probability_figure,
     scene_figure,
     write_report,
 )
+
+OFFLINE = (
+    "--proxy-server=http://127.0.0.1:9",  # nothing listens there: every fetch fails
+    "--proxy-bypass-list=<-loopback>",
+    "--host-resolver-rules=MAP * ~NOTFOUND",  # and no host name resolves
+)
+"""Chromium flags that take the network away from the page."""
 
 
 @pytest.fixture(scope="module")
@@ -37,34 +55,100 @@ def test_scene_holds_terrain_obstacles_corridor_and_the_route(salish_result):
     route = fig.data[-1]
     np.testing.assert_array_equal(np.c_[route.x, route.y, route.z], r.route)
     assert max(np.shape(fig.data[0].z)) <= 120  # downsampled surface
+    assert {t.type for t in fig.data} <= BUNDLE_TRACES
 
 
-def test_cylinder_mesh_is_a_closed_wall_per_cylinder(salish_result):
+def test_cylinders_are_one_wireframe_trace_of_rings_and_struts(salish_result):
     cyl = salish_result.cylinders
-    mesh = cylinder_mesh(cyl, ceiling_m=5000.0)
-    assert len(mesh.x) == 2 * CYLINDER_SIDES * len(cyl)
-    assert len(mesh.i) == 2 * CYLINDER_SIDES * len(cyl)
-    assert max(max(mesh.i), max(mesh.j), max(mesh.k)) < len(mesh.x)
-    radius = np.hypot(np.asarray(mesh.x).reshape(len(cyl), -1) - cyl.xy_km[:, :1],
-                      np.asarray(mesh.y).reshape(len(cyl), -1) - cyl.xy_km[:, 1:])  # fmt: skip
-    np.testing.assert_allclose(radius, np.repeat(cyl.radius_km[:, None], 2 * CYLINDER_SIDES, 1))
+    ceiling = 5000.0
+    pts = cylinder_wireframe(cyl, ceiling)
+    per = CYLINDER_SIDES + 2 + 3 * CYLINDER_STRUTS
+    assert pts.shape == (len(cyl), per, 3)
+    ring = pts[:, : CYLINDER_SIDES + 1]
+    radius = np.hypot(ring[..., 0] - cyl.xy_km[:, :1], ring[..., 1] - cyl.xy_km[:, 1:])
+    np.testing.assert_allclose(radius, np.repeat(cyl.radius_km[:, None], CYLINDER_SIDES + 1, 1))
+    np.testing.assert_allclose(ring[:, 0], ring[:, -1], atol=1e-9)  # closed
+    top = np.minimum(cyl.top_m, ceiling)
+    np.testing.assert_allclose(ring[..., 2], np.repeat(top[:, None], CYLINDER_SIDES + 1, 1))
+    struts = pts[:, CYLINDER_SIDES + 2 :].reshape(len(cyl), CYLINDER_STRUTS, 3, 3)
+    np.testing.assert_allclose(struts[:, :, 0, 2], 0.0)  # from the ground ...
+    np.testing.assert_allclose(struts[:, :, 1, 2], np.repeat(top[:, None], CYLINDER_STRUTS, 1))
+    np.testing.assert_allclose(struts[:, :, 0, :2], struts[:, :, 1, :2])  # ... straight up
+    assert np.isnan(pts[:, CYLINDER_SIDES + 1]).all() and np.isnan(struts[:, :, 2]).all()
+    trace = cylinder_lines(cyl, ceiling)
+    assert trace.type == "scatter3d" and len(trace.x) == len(cyl) * per
+    assert np.isnan(np.asarray(trace.x, dtype=float)).sum() == len(cyl) * (1 + CYLINDER_STRUTS)
 
 
-def test_probability_map_has_one_sector_per_subregion(salish_result):
-    pm = salish_result.prob_map
-    bars = probability_figure(pm, salish_result.corridor).data[0]
-    base = np.asarray(bars.base, dtype=float)  # plotly keeps ``base`` as an object array
-    np.testing.assert_allclose(base, pm.edges_km[pm.ring_of])
-    np.testing.assert_allclose(base + bars.r, pm.edges_km[pm.ring_of + 1])
-    np.testing.assert_allclose(bars.marker.color, pm.P)
-    assert sum(w == 3 for w in bars.marker.line.width) == len(salish_result.corridor)
+def _polygons(trace) -> list[np.ndarray]:
+    """The NaN-separated polygons ``(k, 2)`` of a 2D line trace."""
+    xy = np.c_[np.asarray(trace.x, dtype=float), np.asarray(trace.y, dtype=float)]
+    pieces = np.split(xy, np.flatnonzero(np.isnan(xy[:, 0])))
+    return [p[~np.isnan(p[:, 0])] for p in pieces if (~np.isnan(p[:, 0])).any()]
 
 
-def test_report_is_self_contained(report):
+def _subregion_of(pm, poly: np.ndarray) -> int:
+    """The one sub-region whose outline ``poly`` is (radii and the first corner's angle)."""
+    r = np.hypot(poly[:, 0], poly[:, 1])
+    phi0 = np.arctan2(poly[0, 1], poly[0, 0]) % (2 * np.pi)
+    b = pm.bounds
+    d_phi = np.abs((b[:, 2] - phi0 + np.pi) % (2 * np.pi) - np.pi)
+    hits = np.flatnonzero(
+        np.isclose(b[:, 0], r.min()) & np.isclose(b[:, 1], r.max()) & (d_phi < 1e-6)
+    )
+    assert len(hits) == 1
+    return int(hits[0])
+
+
+def test_probability_map_fills_every_subregion_once_in_its_colour_level(salish_result):
+    pm, corridor = salish_result.prob_map, salish_result.corridor
+    fig = probability_figure(pm, corridor)
+    fills = [t for t in fig.data if t.fill == "toself"]
+    assert 1 <= len(fills) <= P_LEVELS  # one trace per colour level, not one per sub-region
+    assert len({t.fillcolor for t in fills}) == len(fills)
+    seen = np.zeros(pm.n_subregions, dtype=int)
+    for trace in fills:
+        low, high = (float(v) for v in trace.name.removeprefix("P ").split("-"))
+        for poly in _polygons(trace):
+            i = _subregion_of(pm, poly)
+            seen[i] += 1
+            assert low <= pm.P[i] <= high  # in the level the trace is filled with
+    assert np.all(seen == 1)
+    hover = next(t for t in fig.data if t.name == "sub-regions")
+    np.testing.assert_allclose(np.c_[hover.x, hover.y], pm.centroid_km)
+    np.testing.assert_allclose(hover.marker.color, pm.P)
+    edge = next(t for t in fig.data if t.name == "corridor")
+    assert sorted(_subregion_of(pm, p) for p in _polygons(edge)) == sorted(corridor.subregions)
+    assert {t.type for t in fig.data} <= BUNDLE_TRACES
+
+
+def test_colour_levels_split_the_unit_interval():
+    np.testing.assert_array_equal(p_level(np.array([0.0, 0.05, 0.1, 0.55, 0.999, 1.0])),
+                                  [0, 0, 1, 5, P_LEVELS - 1, P_LEVELS - 1])  # fmt: skip
+
+
+def page_data(text: str) -> list[list[dict]]:
+    """The trace lists passed to ``Plotly.newPlot`` in a page."""
+    decoder = json.JSONDecoder()
+    calls = re.finditer(r'Plotly\.newPlot\(\s*"[^"]+",\s*', text)
+    return [decoder.raw_decode(text, call.end())[0] for call in calls]
+
+
+def test_report_is_self_contained_and_light(report):
     text = report.read_text(encoding="utf-8")
     assert not re.search(r"<script[^>]+src=", text)  # nothing fetched: plotly.js is inlined
-    assert "plotly.js v" in text or "plotly.js" in text
+    assert f"plotly.js (gl3d - minified) v{get_plotlyjs_version()}" in text
     assert text.count('class="plotly-graph-div"') == 3
+    assert len(text.encode()) < 3_000_000  # was 6.7 MB with the full bundle and a mesh
+    types = {trace["type"] for data in page_data(text) for trace in data}
+    assert types and types <= BUNDLE_TRACES  # every trace can be drawn by the gl3d bundle
+
+
+def test_the_bundle_is_the_vendored_gl3d_one_of_plotlys_version():
+    name, source = plotly_bundle()
+    assert name == "gl3d"
+    assert get_plotlyjs_version() in source[:200]
+    assert 1_000_000 < len(source) < 2_500_000
 
 
 def screenshot_std(png: bytes) -> float:
@@ -74,7 +158,8 @@ def screenshot_std(png: bytes) -> float:
 @pytest.mark.skipif(
     not browser.available(), reason="chromium not installed (apt-get install -y chromium)"
 )
-def test_report_loads_in_chromium_without_console_errors_and_is_not_blank(report, tmp_path):
+def test_report_renders_in_chromium_with_the_network_off(report, tmp_path, monkeypatch):
+    monkeypatch.setattr(browser, "FLAGS", browser.FLAGS + OFFLINE)
     errors, png = browser.load_page(report)
     assert errors == []
     (tmp_path / "report.png").write_bytes(png)
@@ -85,6 +170,38 @@ def test_report_loads_in_chromium_without_console_errors_and_is_not_blank(report
     errors, png = browser.load_page(bad, settle_s=0.2)
     assert any("boom" in e for e in errors)
     assert screenshot_std(png) < 5.0
+
+
+@pytest.mark.skipif(
+    not browser.available(), reason="chromium not installed (apt-get install -y chromium)"
+)
+def test_the_offline_flags_cut_even_a_local_server_off(tmp_path, monkeypatch):
+    class Script(http.server.BaseHTTPRequestHandler):
+        def do_GET(self) -> None:
+            self.send_response(200)
+            self.send_header("Content-Type", "text/javascript")
+            self.end_headers()
+            self.wfile.write(b"window.fetched = 1;")
+
+        def log_message(self, *args: object) -> None:
+            pass
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Script)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    page = tmp_path / "fetch.html"
+    page.write_text(
+        f'<html><head><script src="http://127.0.0.1:{server.server_port}/s.js"></script>'
+        "</head><body><script>if (!window.fetched) throw new Error('no network')</script>"
+        "</body></html>"
+    )
+    try:
+        errors, _ = browser.load_page(page, settle_s=0.2)
+        assert not any("no network" in e for e in errors)  # the page does fetch when it can
+        monkeypatch.setattr(browser, "FLAGS", browser.FLAGS + OFFLINE)
+        errors, _ = browser.load_page(page, settle_s=0.2)
+        assert any("no network" in e for e in errors)
+    finally:
+        server.shutdown()
 
 
 def test_report_of_a_direct_plan_has_no_map(salish_result, tmp_path):

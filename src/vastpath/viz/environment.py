@@ -3,29 +3,34 @@
 from __future__ import annotations
 
 import os
+from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
-from matplotlib import colormaps
-from matplotlib.axes import Axes
-from matplotlib.collections import EllipseCollection
-from matplotlib.colors import BoundaryNorm, ListedColormap
-from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
-from matplotlib.patches import Circle, Patch
 
 from vastpath.atomic import atomic_path
 from vastpath.env.factors import FACTORS, cause_masks
 from vastpath.env.obstacles import Cylinders
+
+if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by this module
+    from matplotlib.axes import Axes
+    from matplotlib.colors import Colormap
 
 CAUSE_COLOURS = ("#f4f4f0", "#8c5a2b", "#5b6f9e", "#c0392b")
 """Free, elevation, visibility and wind obstacle cells in panel (d)."""
 
 START_COLOUR, TARGET_COLOUR = "#2ecc71", "#f1c40f"
 
-LAND = ListedColormap(colormaps["terrain"](np.linspace(0.22, 1.0, 256)), name="land")
-"""The 'terrain' colour map without its sea blues: every elevation here is land."""
+
+@cache
+def land_cmap() -> Colormap:
+    """The 'terrain' colour map without its sea blues: every elevation here is land."""
+    from matplotlib import colormaps
+    from matplotlib.colors import ListedColormap
+
+    return ListedColormap(colormaps["terrain"](np.linspace(0.22, 1.0, 256)), name="land")
 
 
 def obstacle_cause_grid(ds: xr.Dataset) -> np.ndarray:
@@ -39,6 +44,8 @@ def obstacle_cause_grid(ds: xr.Dataset) -> np.ndarray:
 
 def _decorate(ax: Axes, ds: xr.Dataset, title: str) -> None:
     radius = float(ds.attrs["radius_km"])
+    from matplotlib.patches import Circle
+
     ax.add_patch(Circle((0, 0), radius, fill=False, lw=1.0, ls="--", color="k"))
     ax.plot(ds.attrs["start_x_km"], ds.attrs["start_y_km"], "^", ms=9, mfc=START_COLOUR, mec="k")
     ax.plot(0, 0, "*", ms=13, mfc=TARGET_COLOUR, mec="k")
@@ -61,13 +68,19 @@ def plot_environment(
     start (triangle) and target (star). ``cylinders``, if
     given, are outlined on panel (d).
     """
+    from matplotlib.collections import EllipseCollection
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
     x, y = ds["x"].values, ds["y"].values
     half = 0.5 * float(ds.attrs["resolution_km"])
     extent = (x[0] - half, x[-1] + half, y[0] - half, y[-1] + half)
     fig = Figure(figsize=(12, 10.5), layout="constrained")
     axes = fig.subplots(2, 2)
     panels = (
-        ("elevation", "(a) Elevation", LAND, "m"),
+        ("elevation", "(a) Elevation", land_cmap(), "m"),
         ("visibility", "(b) Visibility", "cividis", "km"),
         ("wind", "(c) Wind speed", "YlOrRd", "m/s"),
     )

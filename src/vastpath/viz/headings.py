@@ -11,15 +11,16 @@ import math
 import os
 from collections.abc import Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.axes import Axes
-from matplotlib.colors import Normalize
-from matplotlib.figure import Figure
 
 from vastpath.layer1.objective import course_points
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.viz.maps import Overlay, draw_polar_map, plot_probability, save_figure
+
+if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by this module
+    from matplotlib.axes import Axes
 
 COLORS = {
     "iaco": "#1f3fbf",
@@ -96,6 +97,9 @@ def plot_heading_panels(
     title: str,
 ) -> Path:
     """Fig. 7 / 8: one polar P panel per method (keys are planner names) with its sequence."""
+    from matplotlib.colors import Normalize
+    from matplotlib.figure import Figure
+
     n = len(sequences)
     cols = min(n, 2)
     rows = math.ceil(n / cols)

@@ -12,20 +12,22 @@ import math
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib import colormaps
-from matplotlib.axes import Axes
-from matplotlib.cm import ScalarMappable
-from matplotlib.collections import LineCollection
-from matplotlib.colors import Normalize
-from matplotlib.figure import Figure
-from matplotlib.patches import Patch
 
 from vastpath.atomic import atomic_path
 from vastpath.layer1.probmap import ProbabilityMap
 
-Overlay = Callable[[Axes, ProbabilityMap], None]
+if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by this module
+    from matplotlib.axes import Axes
+    from matplotlib.colors import Normalize
+    from matplotlib.figure import Figure
+
+Overlay = Callable[["Axes", ProbabilityMap], None]
+
+PNG_COMPRESSION = 3
+"""zlib level of the PNGs (pixels are the same at every level; 3 encodes ~3x faster than 6)."""
 
 
 def mark_start_and_target(ax: Axes, prob_map: ProbabilityMap) -> None:
@@ -78,6 +80,12 @@ def draw_polar_map(
     Adds a colour bar labelled ``label``; ``hatch_blocked`` greys and hatches blocked
     sub-regions; sub-region outlines, start, target and then ``overlays`` are drawn on top.
     """
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import Normalize
+    from matplotlib.patches import Patch
+
     values = np.asarray(values, dtype=float)
     if hatch_blocked:
         values = np.where(prob_map.blocked, np.nan, values)
@@ -124,7 +132,7 @@ def draw_polar_map(
 def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110) -> Path:
     """Write ``fig`` as PNG to ``path``, atomically."""
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=dpi)
+        fig.savefig(tmp, format="png", dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESSION})
     return Path(path)
 
 
@@ -138,6 +146,9 @@ FIG12_PANELS = (
 
 def plot_subregions(prob_map: ProbabilityMap, path: str | os.PathLike[str]) -> Path:
     """Fig. 12: mean elevation, visibility, wind and free fraction of every sub-region."""
+    from matplotlib.colors import Normalize
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=(12, 11))  # fixed margins: a layout engine costs more than the plot
     axes = fig.subplots(
         2,
@@ -160,6 +171,9 @@ def plot_probability(
     title: str = "(a) Heading selection probability P (Eq. 12)",
 ) -> Path:
     """Fig. 13a: P of every sub-region, blocked sub-regions hatched; optional overlays."""
+    from matplotlib.colors import Normalize
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=(7.5, 6.5))
     ax = fig.add_subplot(projection="polar")
     fig.subplots_adjust(left=0.06, right=0.98, bottom=0.08, top=0.9)

@@ -1,22 +1,32 @@
 """The interactive report: one self-contained HTML page (plotly.js inlined, works offline).
 
-Three figures: the 3D scene (downsampled terrain surface, obstacle cylinders, corridor outline,
-route), the layer-1 probability map (one annular sector per sub-region, coloured by P), and the
-convergence curves of the runs.
+Three figures: the 3D scene (downsampled terrain surface, obstacle cylinders as one wireframe
+trace, corridor outline, route), the layer-1 probability map (one filled annular sector per
+sub-region, coloured by P) and the convergence curves of the runs.
+
+The page inlines plotly.js's *gl3d* partial bundle (1.75 MB instead of the 4.8 MB full bundle),
+shipped gzipped beside this module (``plotly-gl3d.min.js.gz``, the npm package
+``plotly.js-gl3d-dist-min`` at the plotly.js version of the installed plotly, MIT licence in
+``plotly-gl3d.LICENSE``). Every trace drawn here is of a type in :data:`BUNDLE_TRACES`; if the
+file is missing or of another plotly.js version the full bundle of plotly is inlined instead.
 """
 
 from __future__ import annotations
 
+import gzip
 import html
 import os
+import re
 from collections.abc import Mapping, Sequence
+from functools import cache
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import plotly.graph_objects as go
 import xarray as xr
-from plotly.offline import get_plotlyjs
+from plotly.colors import sample_colorscale
+from plotly.offline import get_plotlyjs, get_plotlyjs_version
 
 from vastpath.atomic import write_text
 from vastpath.env.obstacles import Cylinders
@@ -26,18 +36,43 @@ from vastpath.layer1.probmap import ProbabilityMap
 SURFACE_CELLS = 120
 """Largest terrain surface side drawn in 3D (the grid is strided down to it)."""
 
-CYLINDER_SIDES = 24
+CYLINDER_SIDES = 12
+"""Sides of each cylinder's top ring in the 3D scene."""
+
+CYLINDER_STRUTS = 4
+"""Vertical edges drawn per cylinder, from 0 m to its top."""
+
+P_LEVELS = 10
+"""Colour levels of the probability map: sub-regions are filled in one trace per level."""
+
+BUNDLE = Path(__file__).with_name("plotly-gl3d.min.js.gz")
+BUNDLE_TRACES = frozenset(
+    {"cone", "isosurface", "mesh3d", "scatter", "scatter3d", "streamtube", "surface", "volume"}
+)
+"""Trace types of the gl3d bundle (its README)."""
+
+
+@cache
+def plotly_bundle() -> tuple[str, str]:
+    """``(name, source)`` of the plotly.js to inline: the vendored gl3d bundle when it is there
+    and of the installed plotly's plotly.js version, else plotly's full bundle."""
+    if BUNDLE.is_file():
+        source = gzip.decompress(BUNDLE.read_bytes()).decode("utf-8")
+        found = re.search(r"plotly\.js \(gl3d[^)]*\) v(\S+)", source[:300])
+        if found and found.group(1) == get_plotlyjs_version():
+            return "gl3d", source
+    return "full", get_plotlyjs()
 
 
 def terrain_surface(env: xr.Dataset) -> go.Surface:
-    """The elevation grid, strided to at most SURFACE_CELLS per side."""
-    elev = env["elevation"].transpose("y", "x")
+    """The elevation grid, strided to at most SURFACE_CELLS per side (float32 in the page)."""
+    elev = env["elevation"].transpose("y", "x").values
+    x, y = env["x"].values, env["y"].values
     step = max(1, int(np.ceil(max(elev.shape) / SURFACE_CELLS)))
-    sub = elev.isel(x=slice(None, None, step), y=slice(None, None, step))
     return go.Surface(
-        x=sub["x"].values,
-        y=sub["y"].values,
-        z=sub.values,
+        x=x[::step].astype(np.float32),
+        y=y[::step].astype(np.float32),
+        z=elev[::step, ::step].astype(np.float32),
         colorscale="Earth",
         showscale=False,
         opacity=0.9,
@@ -46,25 +81,38 @@ def terrain_surface(env: xr.Dataset) -> go.Surface:
     )
 
 
-def cylinder_mesh(cylinders: Cylinders, ceiling_m: float) -> go.Mesh3d:
-    """All cylinder walls as one triangle mesh, from 0 m to the top (capped at the ceiling)."""
-    k = CYLINDER_SIDES
-    phi = np.linspace(0, 2 * np.pi, k, endpoint=False)
-    ring_x = cylinders.xy_km[:, :1] + cylinders.radius_km[:, None] * np.cos(phi)
-    ring_y = cylinders.xy_km[:, 1:] + cylinders.radius_km[:, None] * np.sin(phi)
-    top = np.minimum(cylinders.top_m, ceiling_m)[:, None] * np.ones(k)
-    x = np.concatenate([ring_x, ring_x], axis=1).ravel()  # per cylinder: k bottom, k top
-    y = np.concatenate([ring_y, ring_y], axis=1).ravel()
-    z = np.concatenate([np.zeros_like(top), top], axis=1).ravel()
-    base = (np.arange(len(cylinders)) * 2 * k)[:, None]
-    a = np.arange(k)
-    b = (a + 1) % k
-    i = np.concatenate([base + a, base + b], axis=1).ravel()
-    j = np.concatenate([base + b, base + k + b], axis=1).ravel()
-    kk = np.concatenate([base + k + a, base + k + a], axis=1).ravel()
-    return go.Mesh3d(
-        x=x, y=y, z=z, i=i, j=j, k=kk, color="firebrick", opacity=0.35, name="obstacles",
-        hoverinfo="name", showlegend=True,
+def cylinder_wireframe(
+    cylinders: Cylinders, ceiling_m: float, sides: int = CYLINDER_SIDES
+) -> np.ndarray:
+    """``(n, sides + 2 + 3 * CYLINDER_STRUTS, 3)`` points of every cylinder: its closed top
+    ring at the top (capped at ``ceiling_m``), then vertical edges from 0 m up to it, each
+    piece followed by a NaN gap, so that all cylinders are one line trace."""
+    n = len(cylinders)
+    phi = np.linspace(0, 2 * np.pi, sides + 1)
+    r = cylinders.radius_km[:, None]
+    ring_x = cylinders.xy_km[:, :1] + r * np.cos(phi)
+    ring_y = cylinders.xy_km[:, 1:] + r * np.sin(phi)
+    top = np.minimum(cylinders.top_m, ceiling_m)[:, None]
+    gap = np.full((n, 1), np.nan)
+    at = np.arange(CYLINDER_STRUTS) * sides // CYLINDER_STRUTS
+
+    def struts(low: np.ndarray, high: np.ndarray) -> np.ndarray:
+        shape = (n, CYLINDER_STRUTS)
+        pieces = (np.broadcast_to(low, shape), np.broadcast_to(high, shape), np.full(shape, np.nan))
+        return np.stack(pieces, axis=2).reshape(n, -1)
+
+    x = np.hstack([ring_x, gap, struts(ring_x[:, at], ring_x[:, at])])
+    y = np.hstack([ring_y, gap, struts(ring_y[:, at], ring_y[:, at])])
+    z = np.hstack([np.broadcast_to(top, ring_x.shape), gap, struts(np.zeros((n, 1)), top)])
+    return np.stack([x, y, z], axis=2)
+
+
+def cylinder_lines(cylinders: Cylinders, ceiling_m: float) -> go.Scatter3d:
+    """All obstacle cylinders as one wireframe line trace (:func:`cylinder_wireframe`)."""
+    pts = cylinder_wireframe(cylinders, ceiling_m).reshape(-1, 3).astype(np.float32)
+    return go.Scatter3d(
+        x=pts[:, 0], y=pts[:, 1], z=pts[:, 2], mode="lines", connectgaps=False,
+        line={"color": "firebrick", "width": 2}, name="obstacles", hoverinfo="name",
     )  # fmt: skip
 
 
@@ -77,15 +125,21 @@ def sector_outline(bounds: np.ndarray, n: int = 16) -> tuple[np.ndarray, np.ndar
     return r * np.cos(phi), r * np.sin(phi)
 
 
+def _outlines(bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The outlines of several sectors, one after another, each followed by a NaN gap."""
+    xs, ys = [], []
+    for b in bounds:
+        x, y = sector_outline(b)
+        xs += [x, [np.nan]]
+        ys += [y, [np.nan]]
+    return np.concatenate(xs or [[]]), np.concatenate(ys or [[]])
+
+
 def corridor_lines(corridor: Corridor, z_m: float) -> go.Scatter3d:
     """The corridor's sub-region outlines at altitude ``z_m``, as one line trace."""
-    xs, ys = [], []
-    for b in corridor.bounds:
-        x, y = sector_outline(b)
-        xs += [*x, None]
-        ys += [*y, None]
+    x, y = _outlines(corridor.bounds)
     return go.Scatter3d(
-        x=xs, y=ys, z=[z_m if v is not None else None for v in xs], mode="lines",
+        x=x, y=y, z=np.where(np.isnan(x), np.nan, z_m), mode="lines", connectgaps=False,
         line={"color": "royalblue", "width": 3}, name="corridor",
     )  # fmt: skip
 
@@ -99,10 +153,10 @@ def scene_figure(
     env: xr.Dataset, cylinders: Cylinders | None, corridor: Corridor | None, route: np.ndarray
 ) -> go.Figure:
     """Terrain, obstacle cylinders, corridor and route in 3D (x, y km; altitude m)."""
-    ceiling = 1.15 * max(float(env["elevation"].max()), float(route[:, 2].max()))
+    ceiling = 1.15 * max(float(env["elevation"].values.max()), float(route[:, 2].max()))
     fig = go.Figure(terrain_surface(env))
     if cylinders is not None and len(cylinders):
-        fig.add_trace(cylinder_mesh(cylinders, ceiling))
+        fig.add_trace(cylinder_lines(cylinders, ceiling))
     if corridor is not None and len(corridor):
         fig.add_trace(corridor_lines(corridor, float(route[:, 2].max())))
     route_trace = go.Scatter3d(
@@ -125,40 +179,52 @@ def scene_figure(
     return fig
 
 
+def p_level(P: np.ndarray) -> np.ndarray:
+    """The colour level (0 .. P_LEVELS - 1) of each probability in [0, 1]."""
+    return np.clip((np.asarray(P) * P_LEVELS).astype(int), 0, P_LEVELS - 1)
+
+
 def probability_figure(prob_map: ProbabilityMap, corridor: Corridor | None) -> go.Figure:
-    """Sub-regions as polar bars coloured by P (blocked ones have P = 0); the corridor outlined."""
+    """Sub-regions as filled annular sectors coloured by P in :data:`P_LEVELS` levels (blocked
+    ones have P = 0), one trace per level; the corridor outlined in red; hovering a sub-region's
+    centroid shows its ring, sector and P."""
     b = prob_map.bounds
-    theta = np.degrees(0.5 * (b[:, 2] + b[:, 3]))
-    width = np.degrees(b[:, 3] - b[:, 2])
+    levels = p_level(prob_map.P)
+    colours = sample_colorscale("Viridis", (np.arange(P_LEVELS) + 0.5) / P_LEVELS)
+    fig = go.Figure()
+    for level in np.unique(levels):
+        x, y = _outlines(b[levels == level])
+        fig.add_trace(go.Scatter(
+            x=x, y=y, mode="lines", fill="toself", fillcolor=colours[level],
+            line={"color": "white", "width": 0.5}, hoverinfo="skip", showlegend=False,
+            name=f"P {level / P_LEVELS:.1f}-{(level + 1) / P_LEVELS:.1f}",
+        ))  # fmt: skip
+    if corridor is not None and len(corridor):
+        x, y = _outlines(corridor.bounds)
+        fig.add_trace(go.Scatter(x=x, y=y, mode="lines", line={"color": "red", "width": 3},
+                                 hoverinfo="skip", name="corridor"))  # fmt: skip
     text = [
         f"ring {r}, sector {s}<br>P {p:.3f}{' (blocked)' if bl else ''}"
         for r, s, p, bl in zip(
             prob_map.ring_of, prob_map.sector_of, prob_map.P, prob_map.blocked, strict=True
         )
     ]
-    in_corridor = np.zeros(prob_map.n_subregions, dtype=bool)
-    if corridor is not None:
-        in_corridor[corridor.subregions] = True
-    bars = go.Barpolar(
-        r=b[:, 1] - b[:, 0], base=b[:, 0], theta=theta, width=width,
-        marker={
-            "color": prob_map.P, "colorscale": "Viridis", "cmin": 0, "cmax": 1,
-            "colorbar": {"title": "P"},
-            "line": {"color": np.where(in_corridor, "red", "white"),
-                     "width": np.where(in_corridor, 3, 0.5)},
-        },
-        hovertext=text, hoverinfo="text", name="sub-regions",
-    )  # fmt: skip
-    fig = go.Figure(bars)
+    c = prob_map.centroid_km
+    fig.add_trace(go.Scatter(
+        x=c[:, 0], y=c[:, 1], mode="markers", name="sub-regions", hovertext=text,
+        hoverinfo="text", showlegend=False,
+        marker={"size": 6, "opacity": 0, "color": prob_map.P, "colorscale": "Viridis",
+                "cmin": 0, "cmax": 1, "colorbar": {"title": {"text": "P"}}, "showscale": True},
+    ))  # fmt: skip
     fig.update_layout(
         title="Layer-1 probability map (Eq. 12); corridor outlined in red",
-        polar={
-            "angularaxis": {"rotation": 0, "direction": "counterclockwise"},
-            "radialaxis": {"title": "km from target"},
-            "bgcolor": "lightgrey",
-        },
+        xaxis={"title": {"text": "x east of target (km)"}, "zeroline": False},
+        yaxis={"title": {"text": "y north of target (km)"}, "zeroline": False,
+               "scaleanchor": "x", "scaleratio": 1},
+        plot_bgcolor="lightgrey",
         height=650,
-    )
+        legend={"x": 0, "y": 1},
+    )  # fmt: skip
     return fig
 
 
@@ -191,7 +257,7 @@ def write_report(
     histories: Mapping[str, Sequence[float]],
 ) -> Path:
     """Write ``report.html``: the 3D scene, the probability map (if any) and the convergence
-    curves, with plotly.js inlined; atomically."""
+    curves, with plotly.js (:func:`plotly_bundle`) inlined; atomically."""
     route = route_array(plan)
     figures = [scene_figure(env, cylinders, corridor, route)]
     if prob_map is not None:
@@ -209,7 +275,7 @@ def write_report(
 <head>
 <meta charset="utf-8">
 <title>{html.escape(title)}</title>
-<script type="text/javascript">{get_plotlyjs()}</script>
+<script type="text/javascript">{plotly_bundle()[1]}</script>
 <style>body {{ font-family: sans-serif; margin: 1em 2em; }}</style>
 </head>
 <body>

@@ -9,19 +9,21 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import xarray as xr
-from matplotlib.axes import Axes
-from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
 
 from vastpath.env.obstacles import Cylinders
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.viz.environment import CAUSE_COLOURS, LAND
+from vastpath.viz.environment import CAUSE_COLOURS, land_cmap
 from vastpath.viz.headings import sequence_overlay
 from vastpath.viz.maps import Overlay, plot_probability, save_figure
+
+if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by this module
+    from matplotlib.axes import Axes
 
 ROUTE_COLOURS = {"two-layer": "#d10fbf", "direct-amdbo": "#1f3fbf", "direct-dbo": "#e67e22"}
 CAUSE_COLOUR = dict(zip(("elevation", "visibility", "wind"), CAUSE_COLOURS[1:], strict=True))
@@ -73,8 +75,9 @@ def plot_route_2d(
     title: str = "Route over the terrain",
 ) -> Path:
     """Fig. 14a / 15: routes over the elevation map with the obstacle cylinders outlined."""
-    from matplotlib.collections import PatchCollection
-    from matplotlib.patches import Circle
+    from matplotlib.collections import EllipseCollection
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
 
     x, y = ds["x"].values, ds["y"].values
     half = 0.5 * float(ds.attrs["resolution_km"])
@@ -86,16 +89,17 @@ def plot_route_2d(
         ds["elevation"].values[::step, ::step],
         origin="lower",
         extent=(x[0] - half, x[-1] + half, y[0] - half, y[-1] + half),
-        cmap=LAND,
+        cmap=land_cmap(),
         interpolation="nearest",
     )
     fig.colorbar(image, ax=ax, shrink=0.8, label="elevation (m)")
     xy, radius = cylinders.xy_km, cylinders.radius_km
-    circles = [Circle(tuple(c), r) for c, r in zip(xy, radius, strict=True)]
     colours = [CAUSE_COLOUR.get(str(c), "k") for c in cylinders.cause]
-    ax.add_collection(
-        PatchCollection(circles, facecolors="none", edgecolors=colours, linewidths=0.6)
-    )
+    ax.add_collection(  # one collection of circles in data units, not a patch per cylinder
+        EllipseCollection(2 * radius, 2 * radius, np.zeros(len(radius)), units="xy",
+                          offsets=xy, offset_transform=ax.transData, facecolors="none",
+                          edgecolors=colours, linewidths=0.6)
+    )  # fmt: skip
     handles = [Line2D([], [], color=c, lw=1, label=f"{k} cylinder")
                for k, c in CAUSE_COLOUR.items()]  # fmt: skip
     for i, (label, route) in enumerate(routes.items()):
@@ -112,6 +116,17 @@ def plot_route_2d(
     return save_figure(fig, path)
 
 
+def cylinder_rings(cylinders: Cylinders, z_top_m: float, sides: int = 12) -> np.ndarray:
+    """``(n, sides + 1, 3)`` closed top rings of the cylinders, each at its top capped at
+    ``z_top_m`` (weather cylinders reach +inf), for one line collection."""
+    phi = np.linspace(0, 2 * np.pi, sides + 1)
+    r = cylinders.radius_km[:, None]
+    x = cylinders.xy_km[:, :1] + r * np.cos(phi)
+    y = cylinders.xy_km[:, 1:] + r * np.sin(phi)
+    z = np.broadcast_to(np.minimum(cylinders.top_m, z_top_m)[:, None], x.shape)
+    return np.stack([x, y, z], axis=-1)
+
+
 def plot_route_3d(
     ds: xr.Dataset,
     routes: Mapping[str, np.ndarray],
@@ -125,6 +140,9 @@ def plot_route_3d(
     The terrain is drawn on about ``cells`` x ``cells`` points around the routes; weather
     cylinders (top +inf) are drawn up to the highest route altitude.
     """
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
     pts = np.vstack([r for r in routes.values()])
     pad = 40.0
     lo, hi = pts[:, :2].min(axis=0) - pad, pts[:, :2].max(axis=0) + pad
@@ -135,16 +153,21 @@ def plot_route_3d(
     fig = Figure(figsize=(10, 7.5))
     fig.subplots_adjust(left=0.02, right=0.98, bottom=0.02, top=0.95)
     ax = fig.add_subplot(projection="3d")
-    ax.plot_surface(X, Y, sub.values, cmap=LAND, linewidth=0, antialiased=False, alpha=0.75,
-                    rcount=cells, ccount=cells)  # fmt: skip
+    ax.plot_surface(X, Y, sub.values, cmap=land_cmap(), linewidth=0, antialiased=False,
+                    alpha=0.75, rcount=cells, ccount=cells)  # fmt: skip
     near = _near_route(cylinders, routes, 10.0)
-    z_top = float(pts[:, 2].max()) * 1.05
-    phi = np.linspace(0, 2 * np.pi, 13)
-    for (cx, cy), r, top, cause in zip(near.xy_km, near.radius_km, near.top_m, near.cause,
-                                       strict=True):  # fmt: skip
-        h = min(top, z_top)
-        ax.plot(cx + r * np.cos(phi), cy + r * np.sin(phi), np.full_like(phi, h),
-                color=CAUSE_COLOUR.get(str(cause), "k"), lw=0.6)  # fmt: skip
+    rings = cylinder_rings(near, float(pts[:, 2].max()) * 1.05)
+    colours = [CAUSE_COLOUR.get(str(c), "k") for c in near.cause]
+
+    class RingsBehind(Line3DCollection):
+        """Sorted behind every other collection, i.e. drawn before the terrain surface,
+        where the separate ring lines used to be drawn (lines are not depth-sorted)."""
+
+        def do_3d_projection(self) -> float:
+            super().do_3d_projection()
+            return np.inf
+
+    ax.add_collection3d(RingsBehind(rings, colors=colours, linewidths=0.6))
     for i, (label, route) in enumerate(routes.items()):
         ax.plot(route[:, 0], route[:, 1], route[:, 2], "-", color=_colour(label, i), lw=2.0,
                 label=label)  # fmt: skip
@@ -169,6 +192,8 @@ def plot_convergence(
     ``curves[label] = (x, cost)``; ``spreads[label] = (low, high)`` shades a band if given.
     The cost axis is logarithmic, since penalised and feasible costs differ by decades.
     """
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=(7.5, 5))
     fig.subplots_adjust(left=0.12, right=0.97, bottom=0.11, top=0.92)
     ax = fig.add_subplot()
@@ -179,9 +204,38 @@ def plot_convergence(
             low, high = spreads[label]
             ax.fill_between(x, low, high, color=colour, alpha=0.15, lw=0)
     ax.set_yscale("log")
+    # plain-text labels ("100", "0.5"): the default 10^k labels go through mathtext, which
+    # costs more than the rest of the figure
+    plain = plain_log_formatter()
+    ax.yaxis.set_major_formatter(plain())
+    ax.yaxis.set_minor_formatter(plain(labelOnlyBase=False))
     ax.set_xlabel(xlabel)
     ax.set_ylabel("best cost F (Eq. 20 + penalties)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     ax.set_title(title, loc="left", fontsize=11)
     return save_figure(fig, path)
+
+
+def plain_number(value: float) -> str:
+    """A short tick label without mathtext: ``0.05``, ``20``, ``1000``, ``100k``, ``3M``."""
+    if abs(value) >= 1e15:
+        return f"{value:.0e}"
+    for scale, suffix in ((1e12, "T"), (1e9, "G"), (1e6, "M"), (1e4, "k")):
+        if abs(value) >= scale:
+            factor = 1e3 if suffix == "k" else scale
+            return f"{value / factor:.3g}{suffix}"
+    return f"{value:.4g}"
+
+
+@cache
+def plain_log_formatter() -> type:
+    """matplotlib's ``LogFormatter`` (which ticks get a label: decades, and minor ticks when
+    the axis spans under a decade) writing :func:`plain_number` labels."""
+    from matplotlib.ticker import LogFormatter
+
+    class PlainLogFormatter(LogFormatter):
+        def __call__(self, x: float, pos: int | None = None) -> str:
+            return plain_number(x) if super().__call__(x, pos) else ""
+
+    return PlainLogFormatter
