@@ -161,8 +161,6 @@ def _summary(name: str, result: PlanResult, t_out: float, written: list[Path]) -
     for row in rows:
         table.add_row(*row)
     stdout.print(table)
-    for v in result.violations[:5]:
+    for v in result.violations:
         stdout.print(f"  [red]{escape(str(v))}[/]")
-    if len(result.violations) > 5:
-        stdout.print(f"  ... {len(result.violations) - 5} more in plan.json")
     stdout.print(escape(f"wrote {', '.join(p.name for p in written)} to {written[0].parent}"))
