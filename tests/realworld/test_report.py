@@ -3,6 +3,7 @@ trace types it holds), and a real load in headless Chromium with the network off
 
 from __future__ import annotations
 
+import base64
 import http.server
 import io
 import json
@@ -10,6 +11,7 @@ import re
 import threading
 
 import numpy as np
+import plotly.graph_objects as go
 import pytest
 from PIL import Image
 from plotly.offline import get_plotlyjs_version
@@ -20,12 +22,14 @@ from vastpath.viz.report import (
     CYLINDER_SIDES,
     CYLINDER_STRUTS,
     P_LEVELS,
+    convergence_figure,
     cylinder_lines,
     cylinder_wireframe,
     p_level,
     plotly_bundle,
     probability_figure,
     scene_figure,
+    typed,
     write_report,
 )
 
@@ -35,6 +39,21 @@ OFFLINE = (
     "--host-resolver-rules=MAP * ~NOTFOUND",  # and no host name resolves
 )
 """Chromium flags that take the network away from the page."""
+
+
+def values(spec) -> np.ndarray:
+    """A plotly.js typed-array spec (or a plain list) as an ndarray."""
+    if not isinstance(spec, dict):
+        return np.asarray(spec)
+    a = np.frombuffer(base64.b64decode(spec["bdata"]), dtype=np.dtype(spec["dtype"]))
+    return a.reshape([int(n) for n in spec["shape"].split(",")]) if "shape" in spec else a
+
+
+def test_typed_arrays_round_trip():
+    a = np.array([[1.5, np.nan], [3.0, -4.25]])
+    for dtype in ("float64", "float32"):
+        np.testing.assert_array_equal(values(typed(a, dtype)), a.astype(dtype))
+    assert typed(a)["shape"] == "2, 2" and "shape" not in typed(a[0])
 
 
 @pytest.fixture(scope="module")
@@ -51,11 +70,23 @@ def report(salish_result, tmp_path_factory):
 def test_scene_holds_terrain_obstacles_corridor_and_the_route(salish_result):
     r = salish_result
     fig = scene_figure(r.environment, r.cylinders, r.corridor, r.route)
-    assert [t.name for t in fig.data] == ["terrain", "obstacles", "corridor", "route"]
-    route = fig.data[-1]
-    np.testing.assert_array_equal(np.c_[route.x, route.y, route.z], r.route)
-    assert max(np.shape(fig.data[0].z)) <= 120  # downsampled surface
-    assert {t.type for t in fig.data} <= BUNDLE_TRACES
+    assert [t["name"] for t in fig["data"]] == ["terrain", "obstacles", "corridor", "route"]
+    route = fig["data"][-1]
+    np.testing.assert_array_equal(np.c_[values(route["x"]), values(route["y"]),
+                                        values(route["z"])], r.route)  # fmt: skip
+    assert max(values(fig["data"][0]["z"]).shape) <= 120  # downsampled surface
+    assert {t["type"] for t in fig["data"]} <= BUNDLE_TRACES
+
+
+def test_the_figures_are_valid_plotly_figures(salish_result):
+    r = salish_result
+    figures = [scene_figure(r.environment, r.cylinders, r.corridor, r.route),
+               probability_figure(r.prob_map, r.corridor),
+               convergence_figure({"a": [3.0, 2.0], "b": [4.0, 1.0]})]  # fmt: skip
+    for fig in figures:
+        go.Figure(fig)  # plotly's validators: raises on an unknown property or a bad value
+    with pytest.raises(ValueError):
+        go.Figure({"data": [{"type": "scatter", "x": [1.0], "colour": "red"}]})
 
 
 def test_cylinders_are_one_wireframe_trace_of_rings_and_struts(salish_result):
@@ -76,13 +107,14 @@ def test_cylinders_are_one_wireframe_trace_of_rings_and_struts(salish_result):
     np.testing.assert_allclose(struts[:, :, 0, :2], struts[:, :, 1, :2])  # ... straight up
     assert np.isnan(pts[:, CYLINDER_SIDES + 1]).all() and np.isnan(struts[:, :, 2]).all()
     trace = cylinder_lines(cyl, ceiling)
-    assert trace.type == "scatter3d" and len(trace.x) == len(cyl) * per
-    assert np.isnan(np.asarray(trace.x, dtype=float)).sum() == len(cyl) * (1 + CYLINDER_STRUTS)
+    x = values(trace["x"])
+    assert trace["type"] == "scatter3d" and len(x) == len(cyl) * per
+    assert np.isnan(x).sum() == len(cyl) * (1 + CYLINDER_STRUTS)
 
 
 def _polygons(trace) -> list[np.ndarray]:
     """The NaN-separated polygons ``(k, 2)`` of a 2D line trace."""
-    xy = np.c_[np.asarray(trace.x, dtype=float), np.asarray(trace.y, dtype=float)]
+    xy = np.c_[values(trace["x"]), values(trace["y"])]
     pieces = np.split(xy, np.flatnonzero(np.isnan(xy[:, 0])))
     return [p[~np.isnan(p[:, 0])] for p in pieces if (~np.isnan(p[:, 0])).any()]
 
@@ -103,23 +135,23 @@ def _subregion_of(pm, poly: np.ndarray) -> int:
 def test_probability_map_fills_every_subregion_once_in_its_colour_level(salish_result):
     pm, corridor = salish_result.prob_map, salish_result.corridor
     fig = probability_figure(pm, corridor)
-    fills = [t for t in fig.data if t.fill == "toself"]
+    fills = [t for t in fig["data"] if t.get("fill") == "toself"]
     assert 1 <= len(fills) <= P_LEVELS  # one trace per colour level, not one per sub-region
-    assert len({t.fillcolor for t in fills}) == len(fills)
+    assert len({t["fillcolor"] for t in fills}) == len(fills)
     seen = np.zeros(pm.n_subregions, dtype=int)
     for trace in fills:
-        low, high = (float(v) for v in trace.name.removeprefix("P ").split("-"))
+        low, high = (float(v) for v in trace["name"].removeprefix("P ").split("-"))
         for poly in _polygons(trace):
             i = _subregion_of(pm, poly)
             seen[i] += 1
             assert low <= pm.P[i] <= high  # in the level the trace is filled with
     assert np.all(seen == 1)
-    hover = next(t for t in fig.data if t.name == "sub-regions")
-    np.testing.assert_allclose(np.c_[hover.x, hover.y], pm.centroid_km)
-    np.testing.assert_allclose(hover.marker.color, pm.P)
-    edge = next(t for t in fig.data if t.name == "corridor")
+    hover = next(t for t in fig["data"] if t["name"] == "sub-regions")
+    np.testing.assert_allclose(np.c_[values(hover["x"]), values(hover["y"])], pm.centroid_km)
+    np.testing.assert_allclose(values(hover["marker"]["color"]), pm.P)
+    edge = next(t for t in fig["data"] if t["name"] == "corridor")
     assert sorted(_subregion_of(pm, p) for p in _polygons(edge)) == sorted(corridor.subregions)
-    assert {t.type for t in fig.data} <= BUNDLE_TRACES
+    assert {t["type"] for t in fig["data"]} <= BUNDLE_TRACES
 
 
 def test_colour_levels_split_the_unit_interval():

@@ -9,12 +9,19 @@ shipped gzipped beside this module (``plotly-gl3d.min.js.gz``, the npm package
 ``plotly.js-gl3d-dist-min`` at the plotly.js version of the installed plotly, MIT licence in
 ``plotly-gl3d.LICENSE``). Every trace drawn here is of a type in :data:`BUNDLE_TRACES`; if the
 file is missing or of another plotly.js version the full bundle of plotly is inlined instead.
+
+Figures are plain dicts in plotly.js's JSON schema (``{"data": [...], "layout": {...}}``, with
+plotly's default template), arrays as base64 typed arrays: building ``plotly.graph_objects``
+validated every property through a validator table that costs more than the page itself.
+``plotly.graph_objects.Figure(fig)`` validates one (the tests do).
 """
 
 from __future__ import annotations
 
+import base64
 import gzip
 import html
+import json
 import os
 import re
 from collections.abc import Mapping, Sequence
@@ -23,15 +30,18 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import plotly.graph_objects as go
+import plotly
 import xarray as xr
-from plotly.colors import sample_colorscale
+from plotly.colors import get_colorscale, sample_colorscale
 from plotly.offline import get_plotlyjs, get_plotlyjs_version
 
 from vastpath.atomic import write_text
 from vastpath.env.obstacles import Cylinders
 from vastpath.layer1.corridor import Corridor
 from vastpath.layer1.probmap import ProbabilityMap
+
+Figure = dict[str, Any]
+"""A plotly figure as JSON-ready dicts: ``{"data": [trace, ...], "layout": {...}}``."""
 
 SURFACE_CELLS = 120
 """Largest terrain surface side drawn in 3D (the grid is strided down to it)."""
@@ -51,6 +61,9 @@ BUNDLE_TRACES = frozenset(
 )
 """Trace types of the gl3d bundle (its README)."""
 
+TYPED = {"float32": "f4", "float64": "f8", "int32": "i4", "int8": "i1", "uint8": "u1"}
+"""numpy dtypes -> plotly.js typed-array codes."""
+
 
 @cache
 def plotly_bundle() -> tuple[str, str]:
@@ -64,21 +77,42 @@ def plotly_bundle() -> tuple[str, str]:
     return "full", get_plotlyjs()
 
 
-def terrain_surface(env: xr.Dataset) -> go.Surface:
+@cache
+def plotly_template() -> dict[str, Any]:
+    """plotly's default ('plotly') template, as plotly.py would embed it (empty if missing)."""
+    path = Path(plotly.__file__).parent / "package_data" / "templates" / "plotly.json"
+    return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else {}
+
+
+def typed(values: Any, dtype: str = "float64") -> dict[str, str]:
+    """``values`` as a plotly.js typed array spec (base64 of the raw bytes; NaN is a gap)."""
+    a = np.ascontiguousarray(values, dtype=dtype)
+    spec = {"dtype": TYPED[a.dtype.name], "bdata": base64.b64encode(a.tobytes()).decode("ascii")}
+    if a.ndim > 1:
+        spec["shape"] = ", ".join(str(n) for n in a.shape)
+    return spec
+
+
+def _title(text: str) -> dict[str, str]:
+    return {"text": text}
+
+
+def terrain_surface(env: xr.Dataset) -> dict[str, Any]:
     """The elevation grid, strided to at most SURFACE_CELLS per side (float32 in the page)."""
     elev = env["elevation"].transpose("y", "x").values
     x, y = env["x"].values, env["y"].values
     step = max(1, int(np.ceil(max(elev.shape) / SURFACE_CELLS)))
-    return go.Surface(
-        x=x[::step].astype(np.float32),
-        y=y[::step].astype(np.float32),
-        z=elev[::step, ::step].astype(np.float32),
-        colorscale="Earth",
-        showscale=False,
-        opacity=0.9,
-        name="terrain",
-        hovertemplate="x %{x:.1f} km<br>y %{y:.1f} km<br>%{z:.0f} m<extra>terrain</extra>",
-    )
+    return {
+        "type": "surface",
+        "x": typed(x[::step], "float32"),
+        "y": typed(y[::step], "float32"),
+        "z": typed(elev[::step, ::step], "float32"),
+        "colorscale": get_colorscale("Earth"),
+        "showscale": False,
+        "opacity": 0.9,
+        "name": "terrain",
+        "hovertemplate": "x %{x:.1f} km<br>y %{y:.1f} km<br>%{z:.0f} m<extra>terrain</extra>",
+    }
 
 
 def cylinder_wireframe(
@@ -107,13 +141,15 @@ def cylinder_wireframe(
     return np.stack([x, y, z], axis=2)
 
 
-def cylinder_lines(cylinders: Cylinders, ceiling_m: float) -> go.Scatter3d:
+def cylinder_lines(cylinders: Cylinders, ceiling_m: float) -> dict[str, Any]:
     """All obstacle cylinders as one wireframe line trace (:func:`cylinder_wireframe`)."""
-    pts = cylinder_wireframe(cylinders, ceiling_m).reshape(-1, 3).astype(np.float32)
-    return go.Scatter3d(
-        x=pts[:, 0], y=pts[:, 1], z=pts[:, 2], mode="lines", connectgaps=False,
-        line={"color": "firebrick", "width": 2}, name="obstacles", hoverinfo="name",
-    )  # fmt: skip
+    pts = cylinder_wireframe(cylinders, ceiling_m).reshape(-1, 3)
+    return {
+        "type": "scatter3d", "mode": "lines", "name": "obstacles", "hoverinfo": "name",
+        "x": typed(pts[:, 0], "float32"), "y": typed(pts[:, 1], "float32"),
+        "z": typed(pts[:, 2], "float32"), "connectgaps": False,
+        "line": {"color": "firebrick", "width": 2},
+    }  # fmt: skip
 
 
 def sector_outline(bounds: np.ndarray, n: int = 16) -> tuple[np.ndarray, np.ndarray]:
@@ -125,7 +161,7 @@ def sector_outline(bounds: np.ndarray, n: int = 16) -> tuple[np.ndarray, np.ndar
     return r * np.cos(phi), r * np.sin(phi)
 
 
-def _outlines(bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def outlines(bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The outlines of several sectors, one after another, each followed by a NaN gap."""
     xs, ys = [], []
     for b in bounds:
@@ -135,13 +171,14 @@ def _outlines(bounds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(xs or [[]]), np.concatenate(ys or [[]])
 
 
-def corridor_lines(corridor: Corridor, z_m: float) -> go.Scatter3d:
+def corridor_lines(corridor: Corridor, z_m: float) -> dict[str, Any]:
     """The corridor's sub-region outlines at altitude ``z_m``, as one line trace."""
-    x, y = _outlines(corridor.bounds)
-    return go.Scatter3d(
-        x=x, y=y, z=np.where(np.isnan(x), np.nan, z_m), mode="lines", connectgaps=False,
-        line={"color": "royalblue", "width": 3}, name="corridor",
-    )  # fmt: skip
+    x, y = outlines(corridor.bounds)
+    return {
+        "type": "scatter3d", "mode": "lines", "name": "corridor", "connectgaps": False,
+        "x": typed(x), "y": typed(y), "z": typed(np.where(np.isnan(x), np.nan, z_m)),
+        "line": {"color": "royalblue", "width": 3},
+    }  # fmt: skip
 
 
 def route_array(plan: Mapping[str, Any]) -> np.ndarray:
@@ -151,32 +188,32 @@ def route_array(plan: Mapping[str, Any]) -> np.ndarray:
 
 def scene_figure(
     env: xr.Dataset, cylinders: Cylinders | None, corridor: Corridor | None, route: np.ndarray
-) -> go.Figure:
+) -> Figure:
     """Terrain, obstacle cylinders, corridor and route in 3D (x, y km; altitude m)."""
     ceiling = 1.15 * max(float(env["elevation"].values.max()), float(route[:, 2].max()))
-    fig = go.Figure(terrain_surface(env))
+    data = [terrain_surface(env)]
     if cylinders is not None and len(cylinders):
-        fig.add_trace(cylinder_lines(cylinders, ceiling))
+        data.append(cylinder_lines(cylinders, ceiling))
     if corridor is not None and len(corridor):
-        fig.add_trace(corridor_lines(corridor, float(route[:, 2].max())))
-    route_trace = go.Scatter3d(
-        x=route[:, 0], y=route[:, 1], z=route[:, 2], mode="lines+markers", name="route",
-        line={"color": "black", "width": 6}, marker={"size": 3, "color": "gold"},
-    )  # fmt: skip
-    fig.add_trace(route_trace)
-    fig.update_layout(
-        title="Route in 3D (x, y: km from the target; altitude: m above sea level)",
-        scene={
-            "xaxis_title": "x east (km)",
-            "yaxis_title": "y north (km)",
-            "zaxis_title": "altitude (m)",
+        data.append(corridor_lines(corridor, float(route[:, 2].max())))
+    data.append({
+        "type": "scatter3d", "mode": "lines+markers", "name": "route",
+        "x": typed(route[:, 0]), "y": typed(route[:, 1]), "z": typed(route[:, 2]),
+        "line": {"color": "black", "width": 6}, "marker": {"size": 3, "color": "gold"},
+    })  # fmt: skip
+    layout = {
+        "title": _title("Route in 3D (x, y: km from the target; altitude: m above sea level)"),
+        "scene": {
+            "xaxis": {"title": _title("x east (km)")},
+            "yaxis": {"title": _title("y north (km)")},
+            "zaxis": {"title": _title("altitude (m)")},
             "aspectmode": "manual",
             "aspectratio": {"x": 1, "y": 1, "z": 0.35},
         },
-        height=700,
-        margin={"l": 0, "r": 0, "t": 50, "b": 0},
-    )
-    return fig
+        "height": 700,
+        "margin": {"l": 0, "r": 0, "t": 50, "b": 0},
+    }
+    return {"data": data, "layout": layout}
 
 
 def p_level(P: np.ndarray) -> np.ndarray:
@@ -184,25 +221,27 @@ def p_level(P: np.ndarray) -> np.ndarray:
     return np.clip((np.asarray(P) * P_LEVELS).astype(int), 0, P_LEVELS - 1)
 
 
-def probability_figure(prob_map: ProbabilityMap, corridor: Corridor | None) -> go.Figure:
+def probability_figure(prob_map: ProbabilityMap, corridor: Corridor | None) -> Figure:
     """Sub-regions as filled annular sectors coloured by P in :data:`P_LEVELS` levels (blocked
     ones have P = 0), one trace per level; the corridor outlined in red; hovering a sub-region's
     centroid shows its ring, sector and P."""
     b = prob_map.bounds
     levels = p_level(prob_map.P)
     colours = sample_colorscale("Viridis", (np.arange(P_LEVELS) + 0.5) / P_LEVELS)
-    fig = go.Figure()
+    data: list[dict[str, Any]] = []
     for level in np.unique(levels):
-        x, y = _outlines(b[levels == level])
-        fig.add_trace(go.Scatter(
-            x=x, y=y, mode="lines", fill="toself", fillcolor=colours[level],
-            line={"color": "white", "width": 0.5}, hoverinfo="skip", showlegend=False,
-            name=f"P {level / P_LEVELS:.1f}-{(level + 1) / P_LEVELS:.1f}",
-        ))  # fmt: skip
+        x, y = outlines(b[levels == level])
+        data.append({
+            "type": "scatter", "mode": "lines", "x": typed(x), "y": typed(y),
+            "fill": "toself", "fillcolor": colours[level], "hoverinfo": "skip",
+            "line": {"color": "white", "width": 0.5}, "showlegend": False,
+            "name": f"P {level / P_LEVELS:.1f}-{(level + 1) / P_LEVELS:.1f}",
+        })  # fmt: skip
     if corridor is not None and len(corridor):
-        x, y = _outlines(corridor.bounds)
-        fig.add_trace(go.Scatter(x=x, y=y, mode="lines", line={"color": "red", "width": 3},
-                                 hoverinfo="skip", name="corridor"))  # fmt: skip
+        x, y = outlines(corridor.bounds)
+        data.append({"type": "scatter", "mode": "lines", "x": typed(x), "y": typed(y),
+                     "line": {"color": "red", "width": 3}, "hoverinfo": "skip",
+                     "name": "corridor"})  # fmt: skip
     text = [
         f"ring {r}, sector {s}<br>P {p:.3f}{' (blocked)' if bl else ''}"
         for r, s, p, bl in zip(
@@ -210,40 +249,56 @@ def probability_figure(prob_map: ProbabilityMap, corridor: Corridor | None) -> g
         )
     ]
     c = prob_map.centroid_km
-    fig.add_trace(go.Scatter(
-        x=c[:, 0], y=c[:, 1], mode="markers", name="sub-regions", hovertext=text,
-        hoverinfo="text", showlegend=False,
-        marker={"size": 6, "opacity": 0, "color": prob_map.P, "colorscale": "Viridis",
-                "cmin": 0, "cmax": 1, "colorbar": {"title": {"text": "P"}}, "showscale": True},
-    ))  # fmt: skip
-    fig.update_layout(
-        title="Layer-1 probability map (Eq. 12); corridor outlined in red",
-        xaxis={"title": {"text": "x east of target (km)"}, "zeroline": False},
-        yaxis={"title": {"text": "y north of target (km)"}, "zeroline": False,
-               "scaleanchor": "x", "scaleratio": 1},
-        plot_bgcolor="lightgrey",
-        height=650,
-        legend={"x": 0, "y": 1},
-    )  # fmt: skip
-    return fig
+    data.append({
+        "type": "scatter", "mode": "markers", "name": "sub-regions", "showlegend": False,
+        "x": typed(c[:, 0]), "y": typed(c[:, 1]), "hovertext": text, "hoverinfo": "text",
+        "marker": {"size": 6, "opacity": 0, "color": typed(prob_map.P),
+                   "colorscale": get_colorscale("Viridis"), "cmin": 0, "cmax": 1,
+                   "colorbar": {"title": _title("P")}, "showscale": True},
+    })  # fmt: skip
+    layout = {
+        "title": _title("Layer-1 probability map (Eq. 12); corridor outlined in red"),
+        "xaxis": {"title": _title("x east of target (km)"), "zeroline": False},
+        "yaxis": {"title": _title("y north of target (km)"), "zeroline": False,
+                  "scaleanchor": "x", "scaleratio": 1},
+        "plot_bgcolor": "lightgrey",
+        "height": 650,
+        "legend": {"x": 0, "y": 1},
+    }  # fmt: skip
+    return {"data": data, "layout": layout}
 
 
-def convergence_figure(histories: Mapping[str, Sequence[float]]) -> go.Figure:
+def convergence_figure(histories: Mapping[str, Sequence[float]]) -> Figure:
     """Best cost per iteration of each run (log scale when all values are positive)."""
-    fig = go.Figure()
+    data = []
     positive = True
     for name, values in histories.items():
         y = np.asarray(values, dtype=float)
         positive &= bool(np.all(y > 0))
-        fig.add_trace(go.Scatter(x=np.arange(1, len(y) + 1), y=y, mode="lines", name=name))
-    fig.update_layout(
-        title="Convergence",
-        xaxis_title="iteration",
-        yaxis_title="best cost F",
-        yaxis_type="log" if positive and histories else "linear",
-        height=450,
+        data.append({"type": "scatter", "mode": "lines", "name": name,
+                     "x": typed(np.arange(1, len(y) + 1), "int32"), "y": typed(y)})  # fmt: skip
+    layout = {
+        "title": _title("Convergence"),
+        "xaxis": {"title": _title("iteration")},
+        "yaxis": {"title": _title("best cost F"),
+                  "type": "log" if positive and histories else "linear"},
+        "height": 450,
+    }  # fmt: skip
+    return {"data": data, "layout": layout}
+
+
+def figure_html(fig: Figure, div_id: str) -> str:
+    """A ``<div>`` and the script that draws ``fig`` into it (plotly's template applied)."""
+    layout = {"template": plotly_template(), **fig["layout"]}
+    height = int(layout.get("height", 450))
+    args = ", ".join(  # "<\/" keeps any "</script>" in a string from closing the script
+        json.dumps(v, separators=(",", ":")).replace("</", "<\\/") for v in (fig["data"], layout)
     )
-    return fig
+    return (
+        f'<div id="{div_id}" class="plotly-graph-div" style="height:{height}px; width:100%;">'
+        f'</div>\n<script type="text/javascript">Plotly.newPlot("{div_id}", {args}, '
+        '{"responsive": true});</script>'
+    )
 
 
 def write_report(
@@ -266,10 +321,7 @@ def write_report(
     metrics = plan.get("metrics", {})
     summary = ", ".join(f"{k} {v:.4g}" for k, v in metrics.items() if isinstance(v, int | float))
     title = f"vastpath report: {plan.get('method', 'plan')}"
-    body = "\n".join(
-        f.to_html(full_html=False, include_plotlyjs=False, div_id=f"figure-{i}")
-        for i, f in enumerate(figures)
-    )
+    body = "\n".join(figure_html(f, f"figure-{i}") for i, f in enumerate(figures))
     page = f"""<!DOCTYPE html>
 <html lang="en">
 <head>
