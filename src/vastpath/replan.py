@@ -58,7 +58,7 @@ from vastpath.layer2.constraints import Limits, Violation, check_route
 from vastpath.layer2.cost import PathCost, PathProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding
 from vastpath.layer2.metrics import table6_metrics
-from vastpath.layer2.repair import repair_route
+from vastpath.layer2.repair import follow_terrain, repair_route, round_turns
 from vastpath.optim import minimize
 from vastpath.pipeline import PlanResult, corridor_box
 from vastpath.rng import RngLike, as_generator
@@ -515,15 +515,50 @@ def _check_position(env: Environment, p: np.ndarray) -> None:
         )
 
 
+def lead_out(
+    route: np.ndarray, prev: np.ndarray, limits: Limits, max_rounds: int = 8
+) -> np.ndarray:
+    """``route (N, 3)`` from the current position with nodes inserted after it while the turn
+    there, from the flown heading ``prev -> route[0]``, exceeds the yaw limit (Eq. 27): each
+    node lies on the heading turned by 0.9 of the limit toward the next node, a third of the
+    way to it, at the altitude of the straight segment; then the later turns are rounded
+    (:func:`round_turns`, which keeps the first segment's heading) and the altitudes follow
+    the terrain (:func:`follow_terrain`)."""
+    route = np.asarray(route, dtype=float)
+    heading_in = route[0, :2] - prev[:2]
+    i = 0
+    for _ in range(max_rounds):
+        if i + 1 >= len(route) or np.hypot(*heading_in) < 1e-9:
+            break
+        out = route[i + 1, :2] - route[i, :2]
+        a_in, a_out = np.arctan2(heading_in[1], heading_in[0]), np.arctan2(out[1], out[0])
+        turn = np.angle(np.exp(1j * (a_out - a_in)))
+        if abs(turn) <= limits.max_yaw_rad:
+            break
+        a = a_in + np.sign(turn) * 0.9 * limits.max_yaw_rad
+        d = np.hypot(*out) / 3.0
+        q_xy = route[i, :2] + d * np.array([np.cos(a), np.sin(a)])
+        q = np.array([*q_xy, route[i, 2] + (route[i + 1, 2] - route[i, 2]) / 3.0])
+        route = np.insert(route, i + 1, q, axis=0)
+        heading_in = q_xy - route[i, :2]
+        i += 1
+    if i:
+        route = round_turns(route, limits.max_yaw_rad)
+    return follow_terrain(route, limits)
+
+
 def warm_route(
     env: Environment,
     corridor_plan: CorridorPlan,
     remaining_old: np.ndarray,
     rng: np.random.Generator,
     iterations: int | None = None,
+    prev: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, Any, PathCost, Limits]:
     """Layer 2 from ``env.start`` as :func:`vastpath.pipeline.plan_route` builds it, with the
-    population seeded around ``remaining_old``: ``(route, searched, result, cost, final)``."""
+    population seeded around ``remaining_old``: ``(route, searched, result, cost, final)``.
+    ``prev`` (the flown node before the current position) puts the turn at the current
+    position into the searched cost, and :func:`lead_out` fixes it after the repair."""
     path, veh = env.scenario.planner.path, env.vehicle
     corridor: Corridor = corridor_plan.corridor
     encoding = CorridorEncoding(corridor, path.waypoints_per_ring, env.terrain, veh.band,
@@ -537,13 +572,24 @@ def warm_route(
     )  # fmt: skip
     weights = Weights(path.weights, path.scale_smoothness, path.scale_safety, path.penalty)
     problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
+    objective = problem
+    if prev is not None:
+        prefixed = PathCost(prev, env.target, limits, weights)
+
+        def objective(X: np.ndarray) -> np.ndarray:
+            routes = problem.routes(X)
+            head = np.broadcast_to(prev, (len(routes), 1, 3))
+            return prefixed(np.concatenate([head, routes], axis=1))
+
     n_iter = iterations or max(1, path.iterations // WARM_FRACTION)
     init = seeded_population(seed_vector(encoding, remaining_old), path.population, rng)
-    result = minimize(problem, path.method, bounds=problem.bounds, pop_size=path.population,
+    result = minimize(objective, path.method, bounds=problem.bounds, pop_size=path.population,
                       max_iter=n_iter, rng=rng, init=init)  # fmt: skip
     searched = problem.routes(result.x[None])[0]
     final = dataclasses.replace(limits, cylinders=env.cylinders)
     route = repair_route(searched, final, problem.cost)
+    if prev is not None:
+        route = lead_out(route, prev, final)
     return route, searched, result, PathCost(env.start, env.target, final, weights), final
 
 
@@ -581,8 +627,9 @@ def replan(
     t_l1 = time.perf_counter()
     rest = result.route[len(flown) - (1 if isinstance(position, int | np.integer) else 2) + 1 :]
     remaining_old = np.vstack([here[None], rest])
+    prev = flown[-2] if len(flown) > 1 else None
     route_new, searched, opt, cost, final = warm_route(env, repair.plan, remaining_old, gen_l2,
-                                                       iterations)  # fmt: skip
+                                                       iterations, prev)  # fmt: skip
     full = np.vstack([flown[:-1], route_new])
     junction = len(flown) - 1
     violations: list[Violation] = [v for v in check_route(full, final) if v.segment >= junction]

@@ -1,0 +1,154 @@
+"""Online replanning: a new no-fly zone on the corridor, the flown part, the incremental map."""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+from pipeline_scenes import small_scenario
+from vastpath.env.obstacles import Cylinders, segment_clearance_km
+from vastpath.errors import InputError
+from vastpath.layer1.decomposition import map_from_sums, subregion_sums
+from vastpath.pipeline import plan
+from vastpath.replan import (
+    NoFlyZone,
+    Update,
+    apply_updates,
+    load_update,
+    repaired_map,
+    replan,
+    seed_vector,
+)
+
+
+@pytest.fixture(scope="module")
+def base():
+    result = plan(small_scenario(), rng=0)
+    assert result.status == "safe"
+    return result
+
+
+def zone_on(route: np.ndarray, i: int, radius_km: float = 4.0) -> NoFlyZone:
+    """A no-fly zone centred on the middle of segment ``i`` of ``route``."""
+    c = 0.5 * (route[i, :2] + route[i + 1, :2])
+    return NoFlyZone((float(c[0]), float(c[1])), radius_km)
+
+
+def zone_clearance(route: np.ndarray, zone: NoFlyZone) -> float:
+    cyl = Cylinders(np.array([zone.center_km]), np.array([zone.radius_km]),
+                    np.array([np.inf]), np.array(["no-fly"]))  # fmt: skip
+    return float(segment_clearance_km(route[:-1], route[1:], cyl).min())
+
+
+def crossed_segment(route: np.ndarray, after: int) -> int:
+    """A segment after node ``after`` long enough to hold a 4 km zone away from its ends."""
+    lengths = np.hypot(*np.diff(route[:, :2], axis=0).T)
+    return after + int(np.argmax(lengths[after:-1]))
+
+
+def test_new_no_fly_zone_gives_a_safe_plan_around_it(base) -> None:
+    k = 2
+    zone = zone_on(base.route, crossed_segment(base.route, k))
+    assert zone_clearance(base.route[k:], zone) < 0  # the old route flies through it
+    rr = replan(base, k, [Update(no_fly=(zone,), source="test")], rng=1)
+    assert rr.status == "safe", rr.plan.status_reason
+    remaining = rr.plan.route[k:]
+    assert zone_clearance(remaining, zone) >= base.env.vehicle.safety_km - 1e-9
+    assert rr.repair.action == "replanned"
+    assert np.array_equal(rr.plan.route[: k + 1], base.route[: k + 1])  # flown part unchanged
+    data = rr.to_json_dict()
+    assert data["status"] == "safe" and data["replan"]["flown_waypoints"] == k + 1
+    assert data["replan"]["updates"][0]["no_fly"][0]["top_m"] is None
+
+
+def test_flown_part_is_unchanged_from_a_point_mid_segment(base) -> None:
+    a, b = base.route[1], base.route[2]
+    here = a + 0.5 * (b - a)
+    rr = replan(base, here, [], rng=3)
+    assert np.array_equal(rr.plan.route[:2], base.route[:2])
+    assert np.array_equal(rr.plan.route[2], here)
+    assert np.array_equal(rr.flown[-1], here)
+
+
+def test_replan_is_deterministic(base) -> None:
+    zone = zone_on(base.route, crossed_segment(base.route, 1))
+    runs = [replan(base, 1, [Update(no_fly=(zone,))], rng=5).plan.route for _ in range(2)]
+    assert np.array_equal(runs[0], runs[1])
+
+
+def test_incremental_map_equals_a_full_rebuild(base) -> None:
+    """The P recomputed in the changed sub-regions only equals a whole pass on the same rings."""
+    env = base.env
+    ds = env.dataset
+    vis = ds["visibility"].values.copy()
+    x, y = ds["x"].values, ds["y"].values
+    vis[np.hypot(x[None, :] + 40, y[:, None] - 20) < 12] = 0.2  # a fog bank
+    new_env, changed = apply_updates(env, [Update(grids={"visibility": vis})])
+    assert changed.any() and not changed.all()
+    old_map = base.corridor_plan.prob_map
+    fresh, idx = repaired_map(new_env, old_map, changed, old_map.start_km)
+    sums = subregion_sums(new_env.dataset, old_map.edges_km, old_map.sectors,
+                          env.scenario.probability)  # fmt: skip
+    full = map_from_sums(old_map.edges_km, old_map.sectors, sums, tuple(old_map.start_km),
+                         env.scenario.probability)  # fmt: skip
+    np.testing.assert_allclose(fresh.P, full.P, rtol=0, atol=1e-12)
+    others = np.setdiff1d(np.arange(old_map.n_subregions), idx)
+    assert np.array_equal(fresh.P[others], old_map.P[others])
+    assert not np.array_equal(fresh.P[idx], old_map.P[idx])
+
+
+def test_change_off_the_corridor_keeps_the_sequence(base) -> None:
+    seq = base.corridor_plan.heading.sequence
+    pm = base.corridor_plan.prob_map
+    ring = pm.ring_of[seq[2]]
+    far = [k for k in range(pm.n_subregions) if k not in seq and pm.ring_of[k] == ring]
+    c = pm.centroid_km[far[len(far) // 2]]
+    zone = NoFlyZone((float(c[0]), float(c[1])), 1.0)
+    rr = replan(base, 1, [Update(no_fly=(zone,))], rng=2)
+    assert rr.repair.action == "kept"
+    assert np.array_equal(rr.repair.plan.heading.sequence, rr.repair.old_remaining)
+
+
+def test_seed_vector_decodes_onto_the_old_route(base) -> None:
+    """The seeded waypoints lie within one slice of the old route (here: the unchanged one)."""
+    rr = replan(base, 0, [], rng=0, iterations=1)
+    from vastpath.layer2.encoding import CorridorEncoding
+
+    veh = base.env.vehicle
+    enc = CorridorEncoding(rr.repair.plan.corridor, 2, base.env.terrain, veh.band,
+                           veh.approach_km)  # fmt: skip
+    wps = enc.decode(seed_vector(enc, base.route)[None])[0]
+    cyl = Cylinders(wps[:, :2], np.zeros(len(wps)), np.full(len(wps), np.inf),
+                    np.full(len(wps), "p"))  # fmt: skip
+    d = segment_clearance_km(base.route[:-1], base.route[1:], cyl).min(axis=0)
+    assert np.all(d < 10.0)
+
+
+def test_bad_inputs_name_the_field(base, tmp_path) -> None:
+    with pytest.raises(InputError, match="--from"):
+        replan(base, len(base.route) - 1, [])
+    bad = tmp_path / "u.toml"
+    bad.write_text("[[no_fly]]\ncenter_km = [1, 2]\n")
+    with pytest.raises(InputError, match="radius_km"):
+        load_update(bad, base.env)
+    frag = tmp_path / "v.toml"
+    frag.write_text("[[no_fly]]\ncenter_km = [-40.0, 20.0]\nradius_km = 3\ntop_m = 4000\n")
+    u = load_update(frag, base.env)
+    assert u.no_fly == (NoFlyZone((-40.0, 20.0), 3.0, 4000.0),)
+    with pytest.raises(InputError, match="--update"):
+        load_update(tmp_path / "missing.nc", base.env)
+
+
+def test_a_second_update_keeps_the_first_zone(base) -> None:
+    z1, z2 = NoFlyZone((-40.0, 20.0), 3.0), NoFlyZone((-20.0, -10.0), 2.0)
+    env1, _ = apply_updates(base.env, [Update(no_fly=(z1,))])
+    env2, changed = apply_updates(env1, [Update(no_fly=(z2,))])
+    assert list(env2.cylinders.cause).count("no-fly") == 2
+    gx, gy = np.meshgrid(env2.dataset["x"], env2.dataset["y"])
+    assert not changed[np.hypot(gx + 40, gy - 20) < 2].any()  # the first zone is no change
+    assert dataclasses.replace(env2).start is env2.start
