@@ -1,4 +1,9 @@
-"""Fig. 11: the four-panel environment figure is written whole, with the right categories."""
+"""Fig. 11: the four-panel environment figure is written whole, with the right categories;
+the figure modules load matplotlib only to draw, and the environment loads no dask.array."""
+
+import importlib.util
+import subprocess
+import sys
 
 import numpy as np
 
@@ -25,3 +30,47 @@ def test_plot_environment_writes_a_png_atomically(paper_env, tmp_path):
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert path.stat().st_size > 50_000
     assert sorted(p.name for p in tmp_path.iterdir()) == ["fig11.png"]
+
+
+def _in_fresh_python(code: str) -> str:
+    """Run ``code`` in a fresh interpreter; its last stdout line."""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True, timeout=300)  # fmt: skip
+    return done.stdout.strip().splitlines()[-1]
+
+
+def test_the_viz_modules_import_matplotlib_only_when_they_draw():
+    """`vastpath plan --no-figures` and the experiments' colour tables load no matplotlib."""
+    code = (
+        "import sys\n"
+        "import vastpath.viz.environment, vastpath.viz.headings, vastpath.viz.maps\n"
+        "import vastpath.viz.report, vastpath.viz.route\n"
+        "before = 'matplotlib' in sys.modules\n"
+        "from vastpath.layer1.probmap import ProbabilityMap\n"
+        "from vastpath.viz.maps import plot_probability\n"
+        "import tempfile, pathlib\n"
+        "plot_probability(ProbabilityMap.random(1), pathlib.Path(tempfile.mkdtemp()) / 'p.png')\n"
+        "print(before, 'matplotlib' in sys.modules)\n"
+    )
+    assert _in_fresh_python(code) == "False True"  # drawing does import it: the check can fail
+
+
+def test_building_the_environment_imports_no_dask_array():
+    """xarray imports dask.array for every Variable made from a raw array; the environment's
+    variables are made without that probe (nothing here is chunked)."""
+    code = (
+        "import sys\n"
+        "import numpy as np, xarray as xr\n"
+        "from vastpath.env.build import build_environment\n"
+        "from vastpath.scenario import builtin\n"
+        "s = builtin('paper')\n"
+        "s.environment.resolution_km = 20.0\n"
+        "build_environment(s)\n"
+        "before = 'dask.array' in sys.modules\n"
+        "xr.Variable(('x',), np.zeros(3))  # the generic path, for contrast\n"
+        "print(before, 'dask.array' in sys.modules)\n"
+    )
+    before, after = _in_fresh_python(code).split()
+    assert before == "False"
+    if importlib.util.find_spec("dask") is not None:
+        assert after == "True"  # the probe is real where dask is installed: the check can fail

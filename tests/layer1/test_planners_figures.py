@@ -1,11 +1,18 @@
-"""Heading-sequence figures: the drawn course follows the straight legs; the PNGs are written."""
+"""Heading-sequence figures: the drawn course follows the straight legs; the PNGs are written.
+Route figures of the planners' output: cylinders drawn as one collection, plain log labels."""
+
+import io
 
 import numpy as np
+import pytest
 
+from vastpath.env.build import build_environment
+from vastpath.env.obstacles import cylinders_from_mask
 from vastpath.layer1.objective import course_points
 from vastpath.layer1.planners import plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingPlanner, builtin
+from vastpath.viz import route as route_viz
 from vastpath.viz.headings import course_polar, plot_heading_panels, plot_heading_sequence
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -35,3 +42,92 @@ def test_heading_figures_are_written(tmp_path):
     one = plot_heading_sequence(m, seqs["iaco"], tmp_path / "b.png")
     panels = plot_heading_panels(m, seqs, tmp_path / "p.png", "three methods")
     assert one.read_bytes()[:8] == PNG and panels.read_bytes()[:8] == PNG
+
+
+@pytest.fixture(scope="module")
+def coarse_scene():
+    """The paper environment on a 10 km grid, its cylinders and a straight route at 6 km."""
+    s = builtin("paper")
+    s.environment.resolution_km = 10.0
+    env = build_environment(s)
+    start = np.array([env.attrs["start_x_km"], env.attrs["start_y_km"]])
+    xy = start + np.linspace(0, 1, 8)[:, None] * (0 - start)
+    return env, cylinders_from_mask(env), np.c_[xy, np.full(8, 6000.0)]
+
+
+def _captured(monkeypatch) -> list:
+    """The figures the route module saves (``save_figure`` still writes them)."""
+    figures = []
+    save = route_viz.save_figure
+
+    def keep(fig, path, *args, **kwargs):
+        figures.append(fig)
+        return save(fig, path, *args, **kwargs)
+
+    monkeypatch.setattr(route_viz, "save_figure", keep)
+    return figures
+
+
+def test_cylinder_rings_are_closed_circles_at_their_capped_tops(coarse_scene):
+    _, cyl, _ = coarse_scene
+    rings = route_viz.cylinder_rings(cyl, 5000.0, sides=12)
+    assert rings.shape == (len(cyl), 13, 3)
+    r = np.hypot(rings[..., 0] - cyl.xy_km[:, :1], rings[..., 1] - cyl.xy_km[:, 1:])
+    np.testing.assert_allclose(r, np.repeat(cyl.radius_km[:, None], 13, axis=1))
+    np.testing.assert_allclose(rings[:, 0, :2], rings[:, -1, :2], atol=1e-9)
+    np.testing.assert_allclose(rings[..., 2], np.minimum(cyl.top_m, 5000.0)[:, None] + 0 * r)
+
+
+def test_route_3d_draws_the_cylinders_as_one_collection(coarse_scene, tmp_path, monkeypatch):
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection
+
+    env, cyl, route = coarse_scene
+    figures = _captured(monkeypatch)
+    path = route_viz.plot_route_3d(env, {"two-layer": route}, cyl, tmp_path / "b.png")
+    assert path.read_bytes()[:8] == PNG
+    (ax,) = figures[0].axes
+    rings = [c for c in ax.collections if isinstance(c, Line3DCollection)]
+    assert len(rings) == 1
+    near = cyl.near_box(route[:, :2].min(0), route[:, :2].max(0), margin_km=10.0)
+    assert len(near) > 0 and len(rings[0].get_segments()) == len(near)
+    assert len(ax.lines) == 1  # the route only, no line per cylinder
+
+
+def test_route_2d_draws_the_cylinders_as_one_collection(coarse_scene, tmp_path, monkeypatch):
+    from matplotlib.collections import EllipseCollection
+
+    env, cyl, route = coarse_scene
+    figures = _captured(monkeypatch)
+    route_viz.plot_route_2d(env, {"two-layer": route}, cyl, tmp_path / "a.png")
+    ax = figures[0].axes[0]
+    (circles,) = [c for c in ax.collections if isinstance(c, EllipseCollection)]
+    np.testing.assert_allclose(circles.get_offsets(), cyl.xy_km)
+    assert not ax.patches  # no patch per cylinder
+
+
+@pytest.mark.parametrize(
+    ("value", "label"),
+    [(0.01, "0.01"), (0.5, "0.5"), (20, "20"), (1000, "1000"), (1e4, "10k"), (2e5, "200k"),
+     (1e6, "1M"), (3e7, "30M"), (1e9, "1G"), (1e15, "1e+15")],
+)  # fmt: skip
+def test_plain_numbers(value, label):
+    assert route_viz.plain_number(value) == label
+
+
+@pytest.mark.parametrize(("low", "high"), [(120.0, 3.3e5), (50.0, 80.0)])
+def test_convergence_labels_are_plain_text(low, high, tmp_path, monkeypatch):
+    figures = _captured(monkeypatch)
+    x = np.arange(1, 40)
+    route_viz.plot_convergence({"two-layer": (x, np.geomspace(high, low, len(x)))},
+                               tmp_path / "c.png")  # fmt: skip
+    ax = figures[0].axes[0]
+    figures[0].savefig(io.BytesIO(), format="png")  # lays the ticks out
+    labels = [t.get_text() for t in ax.get_yticklabels(minor=False)]
+    labels += [t.get_text() for t in ax.get_yticklabels(minor=True)]
+    labels = [t for t in labels if t]
+    assert labels and not any("$" in t for t in labels)  # no mathtext
+    assert ax.get_yscale() == "log"
+    if high / low > 100:
+        assert "100k" in labels and "1000" in labels
+    else:  # under a decade: the minor ticks are labelled, or the axis would have no number
+        assert len(labels) >= 2
