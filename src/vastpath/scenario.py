@@ -210,6 +210,8 @@ class UAV(Strict):
     safety_distance_m: Positive = 800.0
     # no decision waypoint closer to the target than this (m); unset: (max - min) / tan(pitch)
     approach_radius_m: NonNegative | None = None
+    # cruise ground speed (m/s): when the UAV is expected in each ring (forecast mode)
+    cruise_speed_ms: Positive | None = None
 
     @model_validator(mode="after")
     def _check(self) -> UAV:
@@ -272,6 +274,25 @@ class Planner(Strict):
     path: PathPlanner = Field(default_factory=PathPlanner)
 
 
+class Forecast(Strict):
+    """Forecast-aware weather (vastpath addition): a weather file with a time axis is read per
+    ring at the forecast valid when the UAV is expected there (``uav.cruise_speed_ms``), not
+    as the worst case over time. ``departure`` (ISO 8601) defaults to the file's first time."""
+
+    departure: str | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> Forecast:
+        if self.departure is not None:
+            import numpy as np
+
+            try:
+                np.datetime64(self.departure)
+            except ValueError:
+                raise ValueError(f"departure {self.departure!r} is not an ISO 8601 time") from None
+        return self
+
+
 # --------------------------------------------------------------------------- scenario
 
 
@@ -287,6 +308,7 @@ class Scenario(Strict):
     probability: Probability = Field(default_factory=Probability)
     uav: UAV = Field(default_factory=UAV)
     planner: Planner = Field(default_factory=Planner)
+    forecast: Forecast | None = None
 
     def to_toml(self) -> str:
         """The scenario as TOML text that :func:`loads` reads back to an equal scenario."""
