@@ -152,3 +152,32 @@ def test_a_second_update_keeps_the_first_zone(base) -> None:
     gx, gy = np.meshgrid(env2.dataset["x"], env2.dataset["y"])
     assert not changed[np.hypot(gx + 40, gy - 20) < 2].any()  # the first zone is no change
     assert dataclasses.replace(env2).start is env2.start
+
+
+def test_replan_cli_writes_the_plan_and_keeps_the_flown_part(base, tmp_path) -> None:
+    import json
+    import subprocess
+
+    from vastpath.atomic import json_text
+
+    (tmp_path / "small.toml").write_text(small_scenario().to_toml())
+    (tmp_path / "plan.json").write_text(json_text(base.to_json_dict()))
+    z = zone_on(base.route, crossed_segment(base.route, 2))
+    (tmp_path / "nofly.toml").write_text(
+        f"[[no_fly]]\ncenter_km = [{z.center_km[0]}, {z.center_km[1]}]\nradius_km = 4.0\n"
+    )
+
+    def run(*args: str) -> subprocess.CompletedProcess:
+        return subprocess.run(
+            [sys.executable, "-m", "vastpath", "replan", "plan.json", "--scenario", "small.toml",
+             *args], capture_output=True, text=True, cwd=tmp_path, timeout=120,
+        )  # fmt: skip
+
+    proc = run("--from", "2", "--update", "nofly.toml", "--out", "o", "--seed", "1")
+    data = json.loads((tmp_path / "o" / "plan.json").read_text())
+    assert proc.returncode == (0 if data["status"] == "safe" else 3), proc.stderr
+    old = base.to_json_dict()["waypoints"]
+    assert data["waypoints"][:3] == old[:3]
+    assert data["replan"]["flown_waypoints"] == 3 and data["replan"]["layer1"] == "replanned"
+    bad = run("--from", "1,2", "--out", "p")
+    assert bad.returncode == 2 and "--from" in bad.stderr and len(bad.stderr.splitlines()) == 1

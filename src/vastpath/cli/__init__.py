@@ -28,10 +28,12 @@ def check_output_folder(out: Path) -> None:
 
 # Sub-command modules register themselves on ``app`` when imported.
 from vastpath.cli import (  # noqa: E402
+    batch_cmd,  # noqa: F401
     experiment_cmd,  # noqa: F401
     export_cmd,  # noqa: F401
     map_cmd,  # noqa: F401
     plan_cmd,  # noqa: F401
+    replan_cmd,  # noqa: F401
     scenario_cmd,  # noqa: F401
     scenario_new,  # noqa: F401
 )

@@ -1,0 +1,143 @@
+"""``vastpath replan``: repair a plan in flight after a weather or airspace update."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+from vastpath import scenario as sc
+from vastpath.cli import app, check_output_folder, console
+from vastpath.errors import InputError
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from vastpath.env.environment import Environment
+
+
+def read_plan(path: Path) -> dict[str, Any]:
+    """A ``plan.json`` as data; one-line InputError when it is not one."""
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(str(path), f"cannot be read ({err.__class__.__name__})") from None
+    except (json.JSONDecodeError, RecursionError):
+        raise InputError(str(path), "is not JSON") from None
+    if not isinstance(data, dict) or "waypoints" not in data:
+        raise InputError(str(path), "is not a plan.json (no waypoints)")
+    return data
+
+
+def parse_position(text: str, env: Environment) -> int | np.ndarray:
+    """``INDEX`` (a waypoint of the plan) or ``LAT,LON,ALT`` -> local ``(x_km, y_km, alt_m)``."""
+    import numpy as np
+
+    text = text.strip()
+    if text.lstrip("-").isdigit():
+        return int(text)
+    parts = text.split(",")
+    try:
+        lat, lon, alt = (float(v) for v in parts)
+    except ValueError:
+        problem = f"{text!r} is neither a waypoint index nor LAT,LON,ALT"
+        raise InputError("--from", problem) from None
+    if not all(math.isfinite(v) for v in (lat, lon, alt)) or abs(lat) > 90 or abs(lon) > 180:
+        raise InputError("--from", f"{text!r} is not a finite LAT,LON,ALT in degrees and metres")
+    if env.frame is None:
+        raise InputError("--from", "LAT,LON,ALT needs a geo-referenced scenario (target_latlon)")
+    x, y = env.frame.from_latlon(np.array([lat]), np.array([lon]))
+    return np.array([float(x[0]), float(y[0]), alt])
+
+
+def _scenario(data: dict[str, Any], given: str | None) -> sc.Scenario:
+    """The plan's scenario (``--scenario``, else its built-in name), started where the plan
+    starts."""
+    name = given or str(data.get("scenario", ""))
+    if given is None and name not in sc.builtin_names():
+        raise InputError("--scenario", f"the plan's scenario {name!r} is not built in; pass it")
+    s = sc.resolve(name)
+    wp = data["waypoints"][0]
+    start = {
+        "start_km": (float(wp["x_km"]), float(wp["y_km"])),
+        "start_latlon": None,
+        "start_alt_m": float(wp["alt_m"]),
+    }
+    air = s.airspace.model_copy(update=start)
+    return s.model_copy(update={"airspace": air})
+
+
+@app.command("replan")
+def replan_command(
+    plan_file: Annotated[Path, typer.Argument(metavar="PLAN.JSON", help="The plan in flight.")],
+    start: Annotated[
+        str, typer.Option("--from", help="Waypoint INDEX the UAV is at, or LAT,LON,ALT.")
+    ],
+    update: Annotated[
+        list[Path] | None,
+        typer.Option(help="Weather raster or TOML fragment (repeat for several)."),
+    ] = None,
+    scenario: Annotated[
+        str | None, typer.Option(help="The plan's scenario (default: its built-in name).")
+    ] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("replan"),
+    seed: Annotated[
+        int | None, typer.Option(min=0, help="Seed of the replan (default: the plan's).")
+    ] = None,
+) -> None:
+    """Replan PLAN.JSON from where the UAV is, after the updates: the flown part stays, the
+    rest is repaired (layer 1 from the current ring, layer 2 warm-started). Writes OUT/plan.json
+    (with a ``replan`` section) and route.geojson; exits 3 unless the plan is safe."""
+    from vastpath.atomic import json_text, write_text
+    from vastpath.errors import PlanInfeasible
+    from vastpath.export import export_plan
+    from vastpath.pipeline import prepare_environment
+    from vastpath.replan import apply_updates, load_update, plan_from_json, replan
+
+    check_output_folder(out)
+    data = read_plan(plan_file)
+    if data.get("status") == "infeasible":
+        raise InputError(str(plan_file), "is an infeasible plan: there is no route to replan")
+    env = prepare_environment(_scenario(data, scenario))
+    earlier = [u["source"] for u in data.get("replan", {}).get("updates", []) if u.get("source")]
+    if earlier:  # a replanned plan: its environment had these updates
+        missing = [p for p in earlier if not Path(p).is_file()]
+        if missing:
+            raise InputError(str(plan_file), f"its earlier update {missing[0]} is gone")
+        env, _ = apply_updates(env, [load_update(p, env) for p in earlier])
+    previous = plan_from_json(env, data)
+    updates = [load_update(p, env) for p in update or []]
+    position = parse_position(start, env)
+    rng = seed if seed is not None else previous.seed
+    try:
+        result = replan(previous, position, updates, rng)
+    except PlanInfeasible as err:
+        console.print(f"[bold red]infeasible:[/] {escape(err.reason)}", highlight=False)
+        raise typer.Exit(3) from None
+    plan_json = result.to_json_dict()
+    plan_json["replan"]["updates"] = (
+        [{"source": p} for p in earlier] + plan_json["replan"]["updates"]
+    )
+    written = [write_text(out / "plan.json", json_text(plan_json))]
+    if "lat" in plan_json["waypoints"][0]:
+        written.append(export_plan(plan_json, "geojson", out / "route.geojson"))
+    r = result.repair
+    stdout = Console()
+    style = "green" if result.status == "safe" else "bold red"
+    stdout.print(
+        f"[{style}]{result.status}[/]: {escape(result.plan.status_reason)}; "
+        f"flown {len(result.flown)} waypoints kept; layer 1 {r.action} "
+        f"({len(r.changed_subregions)} sub-regions recomputed); remaining cost "
+        f"{result.remaining_terms['F']:.4g}; {result.timings_s['total']:.2f} s",
+        highlight=False,
+    )
+    stdout.print(escape(f"wrote {', '.join(p.name for p in written)} to {out}"))
+    if result.status != "safe":
+        console.print(f"[bold red]{result.status}:[/] {escape(result.plan.status_reason)}",
+                      highlight=False, soft_wrap=True)  # fmt: skip
+        raise typer.Exit(3)
