@@ -13,7 +13,9 @@ import os
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import xarray as xr
+from xarray.indexes import PandasIndex
 
 from vastpath.atomic import atomic_path
 from vastpath.env.factors import FACTORS, factor_masks, obstacle_factor
@@ -101,20 +103,19 @@ def environment_dataset(
     for factor in FACTORS.values():
         all_attrs[factor.threshold_attr] = getattr(obstacles, factor.threshold_field)
     all_attrs.update(attrs or {})
-    # Variables built with fastpath from plain ndarrays: xarray's generic path asks for
-    # dask.array's type on every raw array, importing dask (~0.6 s) though nothing is chunked.
+    # Variables built with fastpath from plain ndarrays and indexes from pandas indexes:
+    # xarray's generic path probes every raw array for dask.array, pint, ... types, importing
+    # them (~0.6 s) though nothing is chunked.
     data = {
         kind: _variable(("y", "x"), grids[kind], {"units": f.units, "long_name": f.long_name})
         for kind, f in FACTORS.items()
     }
-    ds = xr.Dataset(
-        data,
-        coords={
-            "x": _variable(("x",), x_km, {"units": "km", "long_name": "east of target"}),
-            "y": _variable(("y",), y_km, {"units": "km", "long_name": "north of target"}),
-        },
-        attrs=all_attrs,
-    )
+    axes = {
+        "x": _variable(("x",), x_km, {"units": "km", "long_name": "east of target"}),
+        "y": _variable(("y",), y_km, {"units": "km", "long_name": "north of target"}),
+    }
+    indexes = {k: PandasIndex(pd.Index(v.values), k) for k, v in axes.items()}
+    ds = xr.Dataset(data, coords=xr.Coordinates(axes, indexes=indexes), attrs=all_attrs)
     ds["obstacle"] = _variable(
         ("y", "x"),
         obstacle_factor(ds),
