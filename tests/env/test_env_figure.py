@@ -56,8 +56,9 @@ def test_the_viz_modules_import_matplotlib_only_when_they_draw():
 
 
 def test_building_the_environment_imports_no_dask_array():
-    """xarray imports dask.array for every Variable made from a raw array; the environment's
-    variables are made without that probe (nothing here is chunked)."""
+    """xarray imports dask.array (and pint) for every Variable made from a raw array, and dask
+    for every index made from one; the environment's are made without those probes (nothing
+    here is chunked)."""
     code = (
         "import sys\n"
         "import numpy as np, xarray as xr\n"
@@ -66,7 +67,7 @@ def test_building_the_environment_imports_no_dask_array():
         "s = builtin('paper')\n"
         "s.environment.resolution_km = 20.0\n"
         "build_environment(s)\n"
-        "before = 'dask.array' in sys.modules\n"
+        "before = 'dask' in sys.modules or 'pint' in sys.modules\n"
         "xr.Variable(('x',), np.zeros(3))  # the generic path, for contrast\n"
         "print(before, 'dask.array' in sys.modules)\n"
     )
