@@ -11,8 +11,9 @@ working tree, each in a fresh process as in ``vastpath plan``:
   the first viz import (so matplotlib's and plotly's imports count); the environment is built
   first in the same process, as the CLI does, so whatever that step imports is not counted;
 * **environment**: ``build_environment`` of the scenario in a fresh process, imports included
-  (where xarray imported dask.array before);
-* **imports**: whether ``vastpath plan --no-figures`` imports matplotlib or dask.array.
+  (where xarray imported dask, dask.array and pint before);
+* **imports**: which of matplotlib, plotly, dask, dask.array, pint the outputs and
+  ``vastpath plan --no-figures`` import.
 
 Prints medians over ``--repeats``, the ratios old / new, the report sizes and the commit.
 ``--keep DIR`` keeps both variants' outputs (``DIR/old``, ``DIR/new``) to compare the PNGs;
@@ -40,6 +41,8 @@ DEFAULT_BASELINE = "c6a5b0c"
 """The commit before the output speed-ups (the viz modules, env/build.py)."""
 
 PROFILE_VAR, PROFILE_TOP = "OUTPUT_SPEED_PROFILE", 25
+WATCHED = ("matplotlib", "plotly", "dask", "dask.array", "pint")
+"""Modules whose import the benchmark reports."""
 
 FIGURES = ("fig13b_route_map.png", "fig14a_route_2d.png", "fig14b_route_3d.png",
            "fig16_convergence.png")  # fmt: skip
@@ -69,7 +72,7 @@ def child_outputs(pickled: Path, out: Path) -> dict[str, object]:
     build_environment(sc.builtin("paper"))
     d = pickle.loads(pickled.read_bytes())
     out.mkdir(parents=True, exist_ok=True)
-    before = {m for m in ("matplotlib", "plotly", "dask.array") if m in sys.modules}
+    before = {m for m in WATCHED if m in sys.modules}
     profile = cProfile.Profile() if os.environ.get(PROFILE_VAR) else None
     if profile:
         profile.enable()
@@ -122,9 +125,7 @@ def child_outputs(pickled: Path, out: Path) -> dict[str, object]:
         "cpu": cpu,
         "profile": text,
         "report_bytes": (out / "report.html").stat().st_size,
-        "imported during outputs": sorted(
-            {m for m in ("matplotlib", "plotly", "dask.array") if m in sys.modules} - before
-        ),
+        "imported during outputs": sorted({m for m in WATCHED if m in sys.modules} - before),
     }
 
 
@@ -137,7 +138,7 @@ def child_environment() -> dict[str, object]:
     build_environment(sc.builtin("paper"))
     return {"times": {"environment": time.perf_counter() - t0},
             "cpu": {"environment": time.process_time() - c0},
-            "dask.array": "dask.array" in sys.modules}  # fmt: skip
+            "imported": [m for m in WATCHED if m in sys.modules]}  # fmt: skip
 
 
 def run_child(src: Path, *args: str, profile: bool = False) -> dict:
@@ -152,12 +153,12 @@ def run_child(src: Path, *args: str, profile: bool = False) -> dict:
 
 
 def no_figures_imports(src: Path, out: Path) -> list[str]:
-    """Which of matplotlib, plotly, dask.array ``vastpath plan --no-figures`` imports."""
+    """Which of :data:`WATCHED` ``vastpath plan --no-figures`` imports."""
     code = (
         "import sys, runpy; sys.argv = ['vastpath', 'plan', '--no-figures', '--out', "
         f"{str(out)!r}]\ntry:\n    runpy.run_module('vastpath', run_name='__main__')\n"
         "except SystemExit:\n    pass\n"
-        "print([m for m in ('matplotlib', 'plotly', 'dask.array') if m in sys.modules])"
+        f"print([m for m in {WATCHED!r} if m in sys.modules])"
     )
     env = dict(os.environ, PYTHONPATH=str(src))
     proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
@@ -233,9 +234,11 @@ def main() -> None:
         old_c, new_c = (median([r["cpu"][step] for r in rows[k]]) for k in ("old", "new"))
         print(f"{step:<14}{old:8.3f}{new:8.3f}{old / new:7.2f}   {old_c:8.3f}{new_c:8.3f}"
               f"{old_c / new_c:7.2f}")  # fmt: skip
-    print("(wall and CPU seconds; environment: a fresh process importing and building it; "
-          f"dask.array imported there: old {envs['old'][0]['dask.array']}, "
-          f"new {envs['new'][0]['dask.array']})")  # fmt: skip
+    print(
+        "(wall and CPU seconds; environment: a fresh process importing and building it; "
+        f"imported there: old {', '.join(envs['old'][0]['imported']) or 'none'}; "
+        f"new {', '.join(envs['new'][0]['imported']) or 'none'} of {', '.join(WATCHED)})"
+    )
     for name in ("old", "new"):
         r = runs[name][0]
         print(
