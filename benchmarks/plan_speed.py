@@ -1,12 +1,16 @@
-"""Speed of layer 2 on the ``paper`` scenario, measured side by side in one run.
+"""Speed of layer 2 on the ``paper`` scenario, against a baseline commit, side by side in one run.
 
-    .venv/bin/python benchmarks/plan_speed.py [--repeats 20] [--profile]
+    .venv/bin/python benchmarks/plan_speed.py [--repeats 30] [--rounds 3]
+        [--baseline c6a5b0c] [--end-to-end] [--profile]
 
-Prints, for one population of 30 random decision vectors: the time of one cost evaluation
-(corridor problem with the cylinders near the corridor, the same with all cylinders, the
-direct problem) and of its parts (decode, obstacle clearance, band sampling), as medians over
-``--repeats``; then the wall time of whole plans per method. ``--profile`` adds a cProfile of
-one two-layer plan. BLAS runs on one thread.
+Part 1: one cost evaluation of a population of 30 random decision vectors in the two-layer
+corridor (median CPU ms over ``--repeats``, and microseconds per route), with its parts
+(decoding, obstacle clearances, the exact band check). With ``--baseline REV`` (default: the
+last commit before the exact checks and the staged pipeline), a git worktree of REV runs its own
+``benchmarks/plan_speed.py`` in a subprocess, alternating with this one ``--rounds`` times, and
+the ratio of the medians is printed. Part 2 (``--end-to-end``): wall time of the whole default
+``vastpath plan --out DIR`` of this tree and of the baseline, alternating, and their ratio.
+``--profile`` adds a cProfile of one two-layer plan. BLAS runs on one thread.
 """
 
 import os
@@ -15,100 +19,159 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import argparse
+import contextlib
 import cProfile
 import io
 import pstats
+import re
+import subprocess
+import sys
+import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from pathlib import Path
 
 import numpy as np
 
 from vastpath import scenario as sc
-from vastpath.env.build import build_environment
-from vastpath.env.obstacles import cylinders_from_mask
-from vastpath.layer1.decomposition import build_map
-from vastpath.layer1.planners import plan_headings
-from vastpath.layer2.constraints import Limits, band_violation, obstacle_clearance_km
+from vastpath.layer2.constraints import Limits, band_profile, obstacle_clearance_km
 from vastpath.layer2.cost import PathCost, PathProblem, Weights
-from vastpath.layer2.encoding import AltitudeBand, CorridorEncoding, DirectEncoding
-from vastpath.pipeline import corridor_box, plan, terrain_of
+from vastpath.layer2.encoding import CorridorEncoding
+from vastpath.pipeline import (
+    corridor_box,
+    plan,
+    plan_corridor,
+    prepare_environment,
+    stage_generators,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+BASELINE = "c6a5b0c"
+"""The last commit before the exact checks and the staged pipeline."""
 
 
 def median_ms(fn: Callable[[], object], repeats: int) -> float:
+    """Median CPU time of ``fn`` in ms (after one warm-up call)."""
     fn()
     times = []
     for _ in range(repeats):
-        t = time.perf_counter()
+        t = time.process_time()
         fn()
-        times.append(time.perf_counter() - t)
+        times.append(time.process_time() - t)
     return 1e3 * float(np.median(times))
 
 
+def corridor_problem() -> tuple[PathProblem, np.ndarray]:
+    """The paper scenario's two-layer problem (seed 0) and 30 random decision vectors."""
+    s = sc.builtin("paper")
+    env = prepare_environment(s)
+    cp = plan_corridor(env, stage_generators(s, 0)[0])
+    veh, path = env.vehicle, s.planner.path
+    lo, hi = corridor_box(cp.corridor, env.start)
+    near = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
+    limits = Limits(env.terrain, veh.band, near, veh.safety_km, veh.max_pitch_rad,
+                    veh.max_yaw_rad, env.resolution_km)  # fmt: skip
+    weights = Weights(path.weights, path.scale_smoothness, path.scale_safety, path.penalty)
+    encoding = CorridorEncoding(cp.corridor, path.waypoints_per_ring, env.terrain, veh.band,
+                                veh.approach_km)  # fmt: skip
+    problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
+    return problem, np.random.default_rng(0).random((path.population, problem.dim))
+
+
+def cost_rows(repeats: int) -> list[tuple[str, float]]:
+    problem, X = corridor_problem()
+    routes = problem.routes(X)
+    lim = problem.cost.limits
+    return [
+        ("total", median_ms(lambda: problem(X), repeats)),
+        ("decode", median_ms(lambda: problem.routes(X), repeats)),
+        ("clearance", median_ms(
+            lambda: obstacle_clearance_km(routes, lim.cylinders, lim.safety_km), repeats)),
+        ("band", median_ms(lambda: band_profile(routes, lim.terrain, lim.band), repeats)),
+    ]  # fmt: skip
+
+
+@contextlib.contextmanager
+def worktree(rev: str) -> Iterator[Path]:
+    """A temporary detached git worktree of ``rev``."""
+    path = Path(tempfile.mkdtemp(prefix="vastpath-baseline-"))
+    subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(path), rev],
+                   check=True)  # fmt: skip
+    try:
+        yield path
+    finally:
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(path)],
+                       check=True)  # fmt: skip
+
+
+def baseline_total_ms(tree: Path, repeats: int) -> float:
+    """The baseline's own benchmark: its 'corridor, cylinders near it' total (ms)."""
+    env = os.environ | {"PYTHONPATH": str(tree / "src")}
+    out = subprocess.run([sys.executable, str(tree / "benchmarks" / "plan_speed.py"),
+                          "--repeats", str(repeats)], capture_output=True, text=True,
+                         env=env, cwd=tree, check=True).stdout  # fmt: skip
+    match = re.search(r"^corridor, cylinders near it\s+\d+\s+([\d.]+)", out, re.MULTILINE)
+    if match is None:
+        raise SystemExit(f"cannot read the baseline's output:\n{out}")
+    return float(match.group(1))
+
+
+def plan_wall_s(src: Path) -> float:
+    """Wall time of ``vastpath plan --out DIR`` (the default job) with the package in ``src``."""
+    with tempfile.TemporaryDirectory() as out:
+        env = os.environ | {"PYTHONPATH": str(src)}
+        t = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "vastpath", "plan", "--out", out],
+                              capture_output=True, text=True, env=env, cwd=out)  # fmt: skip
+        wall = time.perf_counter() - t
+    if proc.returncode not in (0, 3):
+        raise SystemExit(f"vastpath plan failed ({proc.returncode}):\n{proc.stderr}")
+    return wall
+
+
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--repeats", type=int, default=20)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=30)
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--baseline", default=BASELINE, help="git revision ('' to skip)")
+    parser.add_argument("--end-to-end", action="store_true")
     parser.add_argument("--profile", action="store_true")
     args = parser.parse_args()
 
-    s = sc.builtin("paper")
-    ds = build_environment(s)
-    uav, path = s.uav, s.planner.path
-    band = AltitudeBand(uav.altitude_min_m, uav.altitude_max_m, uav.ceiling_m)
-    terrain = terrain_of(ds)
-    cyl = cylinders_from_mask(ds)
-    prob_map = build_map(ds, s)
-    corridor = plan_headings(prob_map, s.planner.heading, 0).corridor(prob_map)
-    start_xy = np.array([ds.attrs["start_x_km"], ds.attrs["start_y_km"]])
-    start = np.array([*start_xy, float(terrain(*start_xy)) + uav.altitude_min_m])
-    target = np.array([0.0, 0.0, float(terrain(0.0, 0.0)) + uav.altitude_min_m])
-    lo, hi = corridor_box(corridor, start)
-    near = cyl.near_box(lo, hi, margin_km=uav.safety_distance_m / 1e3)
-    weights = Weights(path.weights, path.scale_smoothness, path.scale_safety, path.penalty)
+    with contextlib.ExitStack() as stack:
+        tree = stack.enter_context(worktree(args.baseline)) if args.baseline else None
+        totals, base = [], []
+        for _ in range(args.rounds):
+            rows = cost_rows(args.repeats)
+            totals.append(rows[0][1])
+            if tree is not None:
+                base.append(baseline_total_ms(tree, args.repeats))
+        print("one cost evaluation of 30 routes, paper two-layer corridor (median CPU ms):")
+        for name, ms in rows:
+            print(f"  {name:10s} {ms:8.3f}")
+        now = float(np.median(totals))
+        print(f"  total, median of {args.rounds} rounds: {now:.3f} ms = {1e3 * now / 30:.0f} us "
+              "per route")  # fmt: skip
+        if base:
+            old = float(np.median(base))
+            print(f"  baseline {args.baseline}: {old:.3f} ms = {1e3 * old / 30:.0f} us per route;"
+                  f" ratio {old / now:.2f}x fewer CPU seconds now")  # fmt: skip
 
-    def problem(encoding, cylinders) -> PathProblem:
-        limits = Limits(terrain, band, cylinders, uav.safety_distance_m / 1e3,
-                        np.radians(uav.max_pitch_deg), np.radians(uav.max_yaw_deg),
-                        float(ds.attrs["resolution_km"]))  # fmt: skip
-        return PathProblem(encoding, PathCost(start, target, limits, weights))
-
-    corr_enc = CorridorEncoding(corridor, path.waypoints_per_ring, terrain, band)
-    direct_enc = DirectEncoding(path.waypoints_direct, float(ds.attrs["radius_km"]),
-                                start[:2], target[:2], terrain, band)  # fmt: skip
-    rows = []
-    rng = np.random.default_rng(0)
-    for name, enc, cylinders in (
-        ("corridor, cylinders near it", corr_enc, near),
-        ("corridor, all cylinders", corr_enc, cyl),
-        ("direct, all cylinders", direct_enc, cyl),
-    ):
-        prob = problem(enc, cylinders)
-        X = rng.random((path.population, prob.dim))
-        routes = prob.routes(X)
-        lim = prob.cost.limits
-        rows.append((
-            name, len(cylinders),
-            median_ms(lambda p=prob, x=X: p(x), args.repeats),
-            median_ms(lambda p=prob, x=X: p.routes(x), args.repeats),
-            median_ms(lambda r=routes, c=cylinders: obstacle_clearance_km(r, c), args.repeats),
-            median_ms(lambda r=routes, li=lim: band_violation(r, li.terrain, li.band, li.step_km,
-                                                               1.0), args.repeats),
-        ))  # fmt: skip
-    print(f"one cost evaluation of {path.population} routes (median ms over {args.repeats}):")
-    print(f"{'problem':32s} {'cyl':>5s} {'total':>8s} {'decode':>8s} {'clear':>8s} {'band':>8s}")
-    for name, m, *ms in rows:
-        print(f"{name:32s} {m:5d} " + " ".join(f"{v:8.2f}" for v in ms))
-    print(f"ratio all/near cylinders (corridor): {rows[1][2] / rows[0][2]:.2f}x; "
-          f"direct/corridor: {rows[2][2] / rows[0][2]:.2f}x")  # fmt: skip
-
-    print("\nwhole plans (paper scenario, default settings, seed 0):")
-    for method in ("two-layer", "direct-amdbo", "direct-dbo"):
-        res = plan(s, method, rng=0, environment=ds)
-        t = res.timings_s
-        print(f"{method:14s} layer1 {t['layer1']:6.2f} s  layer2 {t['layer2']:6.2f} s  "
-              f"nfev {res.optimisation.nfev}  ms/eval-batch "
-              f"{1e3 * t['layer2'] / res.optimisation.nit:.1f}")  # fmt: skip
+        if args.end_to_end:
+            new_s, old_s = [], []
+            for _ in range(args.rounds):
+                new_s.append(plan_wall_s(ROOT / "src"))
+                if tree is not None:
+                    old_s.append(plan_wall_s(tree / "src"))
+            line = f"vastpath plan (default job), median wall of {args.rounds}: "
+            line += f"{np.median(new_s):.2f} s"
+            if old_s:
+                line += (f"; baseline {np.median(old_s):.2f} s; "
+                         f"ratio {np.median(old_s) / np.median(new_s):.2f}x")  # fmt: skip
+            print(line)
 
     if args.profile:
+        s = sc.builtin("paper")
         prof = cProfile.Profile()
         prof.runcall(plan, s, "two-layer", 0)
         buf = io.StringIO()

@@ -60,7 +60,7 @@ def test_the_vertex_of_a_quadratic_piece_inside_a_cell():
     grid = TerrainGrid(0.0, 0.0, 1.0, 1.0, np.array([[0.0, 0.0], [0.0, 1000.0]]))
     route = np.array([[[1.0, 0.0, 400.0], [0.0, 1.0, 400.0]]])
     prof = band_profile(route, grid, BAND)
-    assert len(prof.pieces.segment) == 1
+    assert len(prof.pieces.segment) == 1  # one cell; its bounds 0..1000 m do not clear 400 m
     assert prof.below_m.max() == np.float64(50.0)  # floor 250 + 200 = 450 at s = 0.5
     assert prof.t_below[0] == 0.5
     assert prof.above_m.max() == 0.0
@@ -88,8 +88,7 @@ def test_one_thousand_random_routes_match_dense_sampling():
         z = gen.uniform(0.0, 6000.0, (n, nodes, 1))
         routes = np.concatenate([xy, z], axis=-1)
         prof = band_profile(routes, grid, band)
-        seg_below = np.maximum.reduceat(prof.below_m, _starts(prof.pieces.segment))
-        seg_above = np.maximum.reduceat(prof.above_m, _starts(prof.pieces.segment))
+        seg_below, seg_above = (v.ravel() for v in prof.segment_max())
         slope = np.abs(np.diff(grid.values, axis=0)).max() + np.abs(np.diff(grid.values)).max()
         for k, (p0, p1) in enumerate(zip(routes[:, :-1].reshape(-1, 3),
                                          routes[:, 1:].reshape(-1, 3), strict=True)):  # fmt: skip
@@ -115,10 +114,6 @@ def test_one_thousand_random_routes_match_dense_sampling():
         measure = band_violation(prof, grid.dx, 1.0)
         assert np.array_equal(measure == 0, clean)
     assert worst_gap > 0  # the oracle does miss peaks between its samples, by little
-
-
-def _starts(segment: np.ndarray) -> np.ndarray:
-    return np.flatnonzero(np.concatenate([[True], segment[1:] != segment[:-1]]))
 
 
 @settings(max_examples=200, deadline=None, derandomize=True)

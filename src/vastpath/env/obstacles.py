@@ -10,11 +10,13 @@ Units: horizontal positions and clearances in km (local frame), altitudes and to
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
 from scipy import ndimage
+from scipy.spatial import cKDTree
 
 from vastpath.env.factors import FACTORS, cause_masks
 from vastpath.errors import InputError
@@ -61,6 +63,29 @@ class Cylinders:
         return Cylinders(
             self.xy_km[which], self.radius_km[which], self.top_m[which], self.cause[which]
         )
+
+    @functools.cached_property
+    def _tree(self) -> cKDTree:
+        return cKDTree(self.xy_km)
+
+    def near_segments(
+        self, p0: np.ndarray, p1: np.ndarray, reach_km: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Pairs ``(segment, cylinder)`` of the ground tracks ``p0 -> p1`` (``(S, 2+)``) that
+        may pass within ``reach_km`` of a cylinder's surface: every pair closer than that is
+        among them (the axis lies within half the track plus radius plus reach of its middle;
+        a k-d tree on the axes finds them)."""
+        a, b = np.asarray(p0, dtype=float)[:, :2], np.asarray(p1, dtype=float)[:, :2]
+        if len(self) == 0 or len(a) == 0:
+            return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
+        half = 0.5 * np.hypot(*(b - a).T)
+        hits = self._tree.query_ball_point(
+            0.5 * (a + b), half + self.radius_km.max() + reach_km, return_sorted=False
+        )
+        counts = np.fromiter((len(h) for h in hits), dtype=np.intp, count=len(hits))
+        if counts.sum() == 0:
+            return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
+        return np.repeat(np.arange(len(a)), counts), np.concatenate(hits).astype(np.intp)
 
     def near_box(self, lo_km: np.ndarray, hi_km: np.ndarray, margin_km: float = 0.0) -> Cylinders:
         """Coarse prefilter: the cylinders whose disc reaches the box ``[lo, hi]`` grown by
@@ -148,9 +173,25 @@ def segment_clearance_km(p0: np.ndarray, p1: np.ndarray, cyl: Cylinders) -> np.n
     """
     a = np.asarray(p0, dtype=float)[..., None, :]
     b = np.asarray(p1, dtype=float)[..., None, :]
-    top = cyl.top_m
+    return _clearance(a, b, cyl.xy_km, cyl.radius_km, cyl.top_m)
+
+
+def pair_clearance_km(
+    p0: np.ndarray, p1: np.ndarray, cyl: Cylinders, which: np.ndarray
+) -> np.ndarray:
+    """:func:`segment_clearance_km` of segment ``i`` to cylinder ``which[i]`` only, for
+    segments ``p0, p1 (P, 3)``: shape ``(P,)``."""
+    return _clearance(np.asarray(p0, dtype=float), np.asarray(p1, dtype=float),
+                      cyl.xy_km[which], cyl.radius_km[which], cyl.top_m[which])  # fmt: skip
+
+
+def _clearance(
+    a: np.ndarray, b: np.ndarray, axis: np.ndarray, radius: np.ndarray, top: np.ndarray
+) -> np.ndarray:
+    """The closed form of :func:`segment_clearance_km` on broadcast arrays: segment ends
+    ``a, b (..., 3)`` against axes ``(..., 2)``, radii and tops ``(...)``."""
     below0, below1 = a[..., 2] <= top, b[..., 2] <= top
-    ax, ay = a[..., 0] - cyl.xy_km[:, 0], a[..., 1] - cyl.xy_km[:, 1]
+    ax, ay = a[..., 0] - axis[..., 0], a[..., 1] - axis[..., 1]
     ux, uy = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
     uu = ux * ux + uy * uy
     # a segment shorter than 1e-12 km horizontally is a point (no overflow of 1 / uu)
@@ -165,5 +206,5 @@ def segment_clearance_km(p0: np.ndarray, p1: np.ndarray, cyl: Cylinders) -> np.n
         t0 = np.where(below0[cut], 0.0, t_top)
         t1 = np.where(below1[cut], 1.0, t_top)
         t[cut] = np.clip(foot[cut], t0, t1)
-    d = np.sqrt((ax + t * ux) ** 2 + (ay + t * uy) ** 2) - cyl.radius_km
+    d = np.sqrt((ax + t * ux) ** 2 + (ay + t * uy) ** 2) - radius
     return np.where(below0 | below1, d, np.inf)

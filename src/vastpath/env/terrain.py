@@ -11,18 +11,24 @@ form that the band check of layer 2 uses instead of samples that can miss a peak
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import xarray as xr
+
+BLOCK = 4
+"""Cells per side of the blocks whose terrain bounds let whole stretches of a segment pass
+unrefined (:meth:`TerrainGrid.blocks_along`)."""
 
 
 @dataclass(frozen=True)
 class Pieces:
     """Segment pieces inside one grid cell each: ``h(s) = h0 + h1 s + h2 s^2`` for ``s`` in
-    [0, 1] across a piece, which spans ``t0 .. t1`` of segment ``segment`` (flat index)."""
+    [0, 1] across a piece, which spans ``t0 .. t1`` of segment ``segment`` (flat index) and
+    lies in stretch ``stretch`` of the stretches it was cut from (the segment when none)."""
 
     segment: np.ndarray
+    stretch: np.ndarray
     t0: np.ndarray
     t1: np.ndarray
     h0: np.ndarray
@@ -46,6 +52,39 @@ def _crossings(fa: np.ndarray, fb: np.ndarray, n: int) -> tuple[np.ndarray, np.n
     return seg, (k - fa[seg]) / (fb[seg] - fa[seg])
 
 
+def _cut(fa: np.ndarray, fb: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray, ...]:
+    """Pieces ``(segment, t0, t1)`` of the tracks from fractional grid coordinates ``fa`` to
+    ``fb`` (``(2, S)``: x, y) between consecutive crossings of the lines of a ``(ny, nx)``
+    grid, in segment order and along each segment."""
+    ny, nx = shape
+    sx, tx = _crossings(fa[0], fb[0], nx)
+    sy, ty = _crossings(fa[1], fb[1], ny)
+    n = fa.shape[1]
+    ends = np.arange(n)
+    # one sort on the key 2 segment + t (t in [0, 1]) orders the cuts segment by segment
+    key = np.sort(np.concatenate([2.0 * ends, 2.0 * ends + 1.0, 2.0 * sx + tx, 2.0 * sy + ty]))
+    seg = (key // 2).astype(np.int64)
+    t = key - 2.0 * seg
+    pair = np.flatnonzero((seg[:-1] == seg[1:]) & (t[1:] > t[:-1]))
+    return seg[pair], t[pair], t[pair + 1]
+
+
+def _block_extremes(values: np.ndarray, block: int) -> tuple[np.ndarray, np.ndarray]:
+    """Lowest and highest node value over each block of ``block x block`` cells (its
+    ``block + 1`` nodes a side): bounds of the bilinear surface over the block."""
+    out = []
+    for reduce in (np.minimum, np.maximum):
+        v = values
+        for axis in (0, 1):
+            n = v.shape[axis]
+            starts = np.arange(0, n - 1, block)
+            r = reduce.reduceat(v, starts, axis=axis)
+            edge = np.take(v, np.minimum(starts + block, n - 1), axis=axis)
+            v = reduce(r, edge)
+        out.append(v)
+    return out[0], out[1]
+
+
 @dataclass(frozen=True)
 class TerrainGrid:
     """Elevation (m) on a regular ascending grid of cell centres ``x0 + i dx``, ``y0 + j dy``
@@ -56,6 +95,16 @@ class TerrainGrid:
     dx: float
     dy: float
     values: np.ndarray
+    block: int = BLOCK
+    block_min: np.ndarray = field(init=False, repr=False)
+    block_max: np.ndarray = field(init=False, repr=False)
+    max_m: float = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        lo, hi = _block_extremes(np.asarray(self.values, dtype=float), self.block)
+        object.__setattr__(self, "block_min", lo)
+        object.__setattr__(self, "block_max", hi)
+        object.__setattr__(self, "max_m", float(hi.max()))
 
     @classmethod
     def from_dataset(cls, ds: xr.Dataset) -> TerrainGrid:
@@ -72,10 +121,6 @@ class TerrainGrid:
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         values = np.broadcast_to(fn(x[None, :], y[:, None]), (len(y), len(x))).astype(float)
         return cls(float(x[0]), float(y[0]), float(x[1] - x[0]), float(y[1] - y[0]), values)
-
-    @property
-    def max_m(self) -> float:
-        return float(self.values.max())
 
     def _fractional(self, x_km: np.ndarray, y_km: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ny, nx = self.values.shape
@@ -101,34 +146,55 @@ class TerrainGrid:
         u, w = fx - i, fy - j
         return a + b * u + c * w + d * u * w
 
-    def pieces(self, p0: np.ndarray, p1: np.ndarray) -> Pieces:
-        """Every ground track ``p0[k] -> p1[k]`` (``(S, 2)`` km) cut at its grid-line crossings,
-        with the elevation along each piece in closed form (see the module docstring)."""
+    def _fractional_ends(
+        self, p0: np.ndarray, p1: np.ndarray, scale: float = 1.0
+    ) -> tuple[np.ndarray, np.ndarray]:
+        fa = np.stack([(p0[:, 0] - self.x0) / self.dx, (p0[:, 1] - self.y0) / self.dy]) / scale
+        fb = np.stack([(p1[:, 0] - self.x0) / self.dx, (p1[:, 1] - self.y0) / self.dy]) / scale
+        return fa, fb
+
+    def blocks_along(self, p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The tracks ``p0[k] -> p1[k]`` (``(S, 2)`` km) cut into stretches inside one block
+        each: ``(segment, t0, t1, h_low, h_high)``, the terrain along a stretch lying within
+        ``[h_low, h_high]`` (a bilinear cell never leaves the range of its corners)."""
         p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
+        fa, fb = self._fractional_ends(p0, p1, self.block)
+        seg, t0, t1 = _cut(fa, fb, tuple(n + 1 for n in self.block_max.shape))
+        mid = fa[:, seg] + 0.5 * (t0 + t1) * (fb[:, seg] - fa[:, seg])
+        ny, nx = self.block_max.shape
+        j = np.clip(mid[1].astype(np.intp), 0, ny - 1)
+        i = np.clip(mid[0].astype(np.intp), 0, nx - 1)
+        return seg, t0, t1, self.block_min[j, i], self.block_max[j, i]
+
+    def pieces(
+        self, p0: np.ndarray, p1: np.ndarray, stretches: tuple[np.ndarray, ...] | None = None
+    ) -> Pieces:
+        """Every ground track ``p0[k] -> p1[k]`` (``(S, 2)`` km) cut at its grid-line crossings,
+        with the elevation along each piece in closed form (see the module docstring); only
+        the ``stretches`` ``(segment, t0, t1)`` of the tracks when given."""
         ny, nx = self.values.shape
-        fa = np.stack([(p0[:, 0] - self.x0) / self.dx, (p0[:, 1] - self.y0) / self.dy])
-        fb = np.stack([(p1[:, 0] - self.x0) / self.dx, (p1[:, 1] - self.y0) / self.dy])
-        sx, tx = _crossings(fa[0], fb[0], nx)
-        sy, ty = _crossings(fa[1], fb[1], ny)
-        ends = np.arange(len(p0))
-        seg = np.concatenate([ends, ends, sx, sy])
-        t = np.concatenate([np.zeros(len(p0)), np.ones(len(p0)), tx, ty])
-        order = np.lexsort((t, seg))
-        seg, t = seg[order], t[order]
-        pair = np.flatnonzero(seg[:-1] == seg[1:])
-        seg, t0, t1 = seg[pair], t[pair], t[pair + 1]
-        d = p1[seg] - p0[seg]
-        ta = p0[seg] + t0[:, None] * d
-        tb = p0[seg] + t1[:, None] * d
-        fxa, fya = self._fractional(ta[:, 0], ta[:, 1])
-        fxb, fyb = self._fractional(tb[:, 0], tb[:, 1])
-        i = self._cell(0.5 * (fxa + fxb), nx)
-        j = self._cell(0.5 * (fya + fyb), ny)
+        fa, fb = self._fractional_ends(np.asarray(p0, dtype=float), np.asarray(p1, dtype=float))
+        if stretches is None:
+            seg, t0, t1 = _cut(fa, fb, (ny, nx))
+            sub = seg
+        else:
+            owner, s0, s1 = stretches
+            df = fb[:, owner] - fa[:, owner]
+            sub, u0, u1 = _cut(fa[:, owner] + s0 * df, fa[:, owner] + s1 * df, (ny, nx))
+            span = (s1 - s0)[sub]
+            seg, t0, t1 = owner[sub], s0[sub] + u0 * span, s0[sub] + u1 * span
+        df = fb[:, seg] - fa[:, seg]
+        top = np.array([[nx - 1], [ny - 1]], dtype=float)
+        ga = np.clip(fa[:, seg] + t0 * df, 0.0, top)  # clamped: the edge value beyond the grid
+        gb = np.clip(fa[:, seg] + t1 * df, 0.0, top)
+        i = self._cell(0.5 * (ga[0] + gb[0]), nx)
+        j = self._cell(0.5 * (ga[1] + gb[1]), ny)
         a, b, c, dd = self._corners(i, j)
-        u0, w0 = fxa - i, fya - j
-        du, dw = fxb - fxa, fyb - fya
+        u0, w0 = ga[0] - i, ga[1] - j
+        du, dw = gb[0] - ga[0], gb[1] - ga[1]
         return Pieces(
             segment=seg,
+            stretch=sub,
             t0=t0,
             t1=t1,
             h0=a + b * u0 + c * w0 + dd * u0 * w0,

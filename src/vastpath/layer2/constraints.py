@@ -7,12 +7,13 @@ The measures work on whole populations and feed the penalties of :mod:`vastpath.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
 
-from vastpath.env.obstacles import Cylinders, segment_clearance_km
+from vastpath.env.obstacles import Cylinders, pair_clearance_km, segment_clearance_km
 from vastpath.env.terrain import Pieces, TerrainGrid
 from vastpath.layer2.encoding import AltitudeBand
 from vastpath.layer2.geometry import pitch_angles, yaw_angles
@@ -34,29 +35,44 @@ class Limits:
 # --------------------------------------------------------------------------- population measures
 
 
-def obstacle_clearance_km(routes: np.ndarray, cylinders: Cylinders) -> np.ndarray:
+def obstacle_clearance_km(
+    routes: np.ndarray, cylinders: Cylinders, within_km: float | None = None
+) -> np.ndarray:
     """d_k of Eq. 25: clearance of every route to every cylinder, min over its segments.
 
     Shape ``(n, m)``; negative inside a cylinder, ``+inf`` where the route passes above its top.
+    With ``within_km`` only the segment-cylinder pairs that may come that close are computed
+    (:meth:`Cylinders.near_segments`); the others read ``+inf``, so every clearance below
+    ``within_km`` is exact and Eq. 25 (which only sees clearances below S) is unchanged.
     """
-    if len(cylinders.radius_km) == 0:
-        return np.full((len(routes), 0), np.inf)
-    d = segment_clearance_km(routes[:, :-1], routes[:, 1:], cylinders)
-    return d.min(axis=1)
+    n, m = len(routes), len(cylinders)
+    if m == 0:
+        return np.full((n, 0), np.inf)
+    if within_km is None:
+        return segment_clearance_km(routes[:, :-1], routes[:, 1:], cylinders).min(axis=1)
+    p0, p1 = routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3)
+    seg, k = cylinders.near_segments(p0, p1, within_km)
+    d = pair_clearance_km(p0[seg], p1[seg], cylinders, k)
+    out = np.full(n * m, np.inf)
+    np.minimum.at(out, seg // (routes.shape[1] - 1) * m + k, d)
+    return out.reshape(n, m)
 
 
-def pitch_excess(routes: np.ndarray, max_pitch_rad: float) -> np.ndarray:
-    """Eq. 26 violation: sum over segments of ``max(0, |pitch| - pitch_max)`` (rad), ``(n,)``.
+def pitch_excess(pitch_rad: np.ndarray, max_pitch_rad: float) -> np.ndarray:
+    """Eq. 26 violation from the segments' pitch angles ``(n, N - 1)``
+    (:func:`~vastpath.layer2.geometry.pitch_angles`): sum of ``max(0, |pitch| - pitch_max)``
+    (rad), ``(n,)``.
 
     The paper's ``0 <= pitch <= pitch_max`` is read as a limit on the magnitude, so a route may
     descend as steeply as it may climb.
     """
-    return np.maximum(np.abs(pitch_angles(routes)) - max_pitch_rad, 0.0).sum(axis=-1)
+    return np.maximum(np.abs(pitch_rad) - max_pitch_rad, 0.0).sum(axis=-1)
 
 
-def yaw_excess(routes: np.ndarray, max_yaw_rad: float) -> np.ndarray:
-    """Eq. 27 violation: sum over inner nodes of ``max(0, yaw - yaw_max)`` (rad), ``(n,)``."""
-    return np.maximum(yaw_angles(routes) - max_yaw_rad, 0.0).sum(axis=-1)
+def yaw_excess(yaw_rad: np.ndarray, max_yaw_rad: float) -> np.ndarray:
+    """Eq. 27 violation from the turn angles ``(n, N - 2)``
+    (:func:`~vastpath.layer2.geometry.yaw_angles`): sum of ``max(0, yaw - yaw_max)`` (rad)."""
+    return np.maximum(yaw_rad - max_yaw_rad, 0.0).sum(axis=-1)
 
 
 @dataclass(frozen=True)
@@ -80,6 +96,15 @@ class BandProfile:
     def route_of_piece(self) -> np.ndarray:
         return self.pieces.segment // self.shape[1]
 
+    def segment_max(self) -> tuple[np.ndarray, np.ndarray]:
+        """Largest metres below and above the band on every segment, each ``(n, N - 1)``."""
+        out = []
+        for values in (self.below_m, self.above_m):
+            worst = np.zeros(self.shape[0] * self.shape[1])
+            np.maximum.at(worst, self.pieces.segment, values)
+            out.append(worst.reshape(self.shape))
+        return out[0], out[1]
+
 
 def _quadratic_roots(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, ...]:
     """Real roots of ``a s^2 + b s + c = 0`` (NaN where none), in the cancellation-free form
@@ -90,47 +115,74 @@ def _quadratic_roots(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.nd
         return q / a, c / q
 
 
+def _worst_on_pieces(
+    s: np.ndarray, pc: Pieces, za: np.ndarray, dzp: np.ndarray, band: AltitudeBand
+) -> tuple[np.ndarray, ...]:
+    """Largest metres below and above the band over candidate parameters ``s (c, P)`` of the
+    pieces, and the candidates where they occur."""
+    s = np.where((s >= 0) & (s <= 1), s, 0.0)  # NaN or outside: the piece's start
+    lo, hi = band.limits(pc.elevation(s))
+    z = za + s * dzp
+    below, above = np.maximum(lo - z, 0.0), np.maximum(z - hi, 0.0)
+    ib, ia = below.argmax(axis=0), above.argmax(axis=0)
+    cols = np.arange(s.shape[1])
+    return below[ib, cols], above[ia, cols], s[ib, cols], s[ia, cols]
+
+
 def band_profile(routes: np.ndarray, terrain: TerrainGrid, band: AltitudeBand) -> BandProfile:
     """Eq. 28 in closed form along every segment of ``routes (n, N, 3)`` (altitude linear
     along a segment, as flown).
 
-    On a terrain piece the clearance ``z - h`` is a quadratic, the band's floor ``h + h_min``
-    and top ``min(h + h_max, ceiling)`` switch only where ``h`` crosses a level; so the largest
-    excess lies at a piece end, at the quadratic's vertex, or where ``h = ceiling - h_max``
-    or ``h = ceiling - h_min`` (only looked for when the terrain reaches that high). The excess
-    is evaluated at these candidates, so no peak and no dip between them can be missed.
+    On a terrain piece the clearance ``g = z - h`` is a quadratic, the band's floor
+    ``h + h_min`` and top ``min(h + h_max, ceiling)`` switch only where ``h`` crosses a level;
+    so the largest excess lies at a piece end, at the vertex of ``g``, or where
+    ``h = ceiling - h_max`` or ``h = ceiling - h_min`` (looked for only on pieces whose terrain
+    reaches that high). The excess is evaluated at these candidates, so no peak and no dip
+    between them can be missed. Stretches of a segment whose altitude lies inside the band over
+    the whole terrain range of their block (:meth:`TerrainGrid.blocks_along`) are proven clean
+    without being cut into pieces; the profile lists the pieces of the other stretches only.
     """
     routes = np.asarray(routes, dtype=float)
     n, N = routes.shape[:2]
     p0 = routes[:, :-1].reshape(-1, 3)
     p1 = routes[:, 1:].reshape(-1, 3)
-    pc = terrain.pieces(p0[:, :2], p1[:, :2])
+    # stretches whose altitude clears the block's terrain range cannot leave the band
+    seg, t0, t1, h_low, h_high = terrain.blocks_along(p0[:, :2], p1[:, :2])
+    za = p0[seg, 2] + t0 * (p1[seg, 2] - p0[seg, 2])
+    zb = p0[seg, 2] + t1 * (p1[seg, 2] - p0[seg, 2])
+    top = np.minimum(h_low + band.h_max_m, band.ceiling_m)
+    unsure = np.flatnonzero(
+        (np.minimum(za, zb) < h_high + band.h_min_m) | (np.maximum(za, zb) > top)
+    )
+    pc = terrain.pieces(p0[:, :2], p1[:, :2], (seg[unsure], t0[unsure], t1[unsure]))
     seg = pc.segment
     z0, dz = p0[seg, 2], p1[seg, 2] - p0[seg, 2]
-    za, zb = z0 + pc.t0 * dz, z0 + pc.t1 * dz
-    dzp = zb - za
+    za = z0 + pc.t0 * dz
+    dzp = (pc.t1 - pc.t0) * dz
     with np.errstate(divide="ignore", invalid="ignore"):
         vertex = np.where(pc.h2 != 0, (dzp - pc.h1) / (2 * pc.h2), np.nan)
-    candidates = [np.zeros_like(za), np.ones_like(za), vertex]
-    for level_above in (band.h_max_m, band.h_min_m):
-        level = band.ceiling_m - level_above
-        if terrain.max_m >= level:
-            candidates += _quadratic_roots(pc.h2, pc.h1, pc.h0 - level)
-    s = np.stack(candidates)
-    s = np.where((s >= 0) & (s <= 1), s, 0.0)  # NaN or outside: the piece's start
-    h = pc.elevation(s)
-    z = za + s * dzp
-    lo, hi = band.limits(h)
-    below, above = np.maximum(lo - z, 0.0), np.maximum(z - hi, 0.0)
-    ib, ia = below.argmax(axis=0), above.argmax(axis=0)
-    cols = np.arange(len(za))
+    ends = np.zeros_like(za), np.ones_like(za)
+    below, above, s_below, s_above = _worst_on_pieces(np.stack([*ends, vertex]), pc, za, dzp, band)
+    # where the ceiling may bind, also the points where the top switches
+    capped = np.flatnonzero(h_high[unsure][pc.stretch] + band.h_max_m > band.ceiling_m)
+    if len(capped):
+        sub = Pieces(*(np.asarray(f)[capped] for f in dataclasses.astuple(pc)))
+        roots = [
+            r
+            for level in (band.h_max_m, band.h_min_m)
+            for r in _quadratic_roots(sub.h2, sub.h1, sub.h0 - (band.ceiling_m - level))
+        ]
+        s_all = np.stack([ends[0][capped], ends[1][capped], vertex[capped], *roots])
+        worst = _worst_on_pieces(s_all, sub, za[capped], dzp[capped], band)
+        for out, value in zip((below, above, s_below, s_above), worst, strict=True):
+            out[capped] = value
     span = pc.t1 - pc.t0
     return BandProfile(
         pieces=pc,
-        below_m=below[ib, cols],
-        above_m=above[ia, cols],
-        t_below=pc.t0 + s[ib, cols] * span,
-        t_above=pc.t0 + s[ia, cols] * span,
+        below_m=below,
+        above_m=above,
+        t_below=pc.t0 + s_below * span,
+        t_above=pc.t0 + s_above * span,
         segment_km=np.hypot(*(p1[:, :2] - p0[:, :2]).T),
         shape=(n, N - 1),
     )
@@ -206,38 +258,36 @@ def _obstacle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
     return records
 
 
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    """``(first, last)`` index of every run of True in a 1-D mask."""
-    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
-    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1, strict=True))
-
-
 def _band_records(route: np.ndarray, limits: Limits) -> list[Violation]:
+    """One record per stretch of contiguous pieces outside the band, per side."""
     prof = band_profile(route[None], limits.terrain, limits.band)
-    seg = prof.pieces.segment
+    pc = prof.pieces
+    joined = (pc.segment[1:] == pc.segment[:-1]) & (pc.t0[1:] == pc.t1[:-1])
     records = []
     for side, excess, t_worst in (
         ("below", prof.below_m, prof.t_below),
         ("above", prof.above_m, prof.t_above),
     ):
-        for a, b in _runs(excess > 0):
-            for k in np.unique(seg[a : b + 1]):  # a run may span a node: one record a segment
-                on = np.arange(a, b + 1)[seg[a : b + 1] == k]
-                worst = on[np.argmax(excess[on])]
-                length = prof.segment_km[k]
-                records.append(
-                    Violation(
-                        kind="band",
-                        segment=int(k),
-                        value=float(excess[worst]),
-                        limit=0.0,
-                        unit="m",
-                        detail=f"{side} the altitude band from "
-                        f"{prof.pieces.t0[on[0]] * length:.3f} to "
-                        f"{prof.pieces.t1[on[-1]] * length:.3f} km along the segment "
-                        f"(worst at {t_worst[worst] * length:.3f} km)",
-                    )
+        bad = np.flatnonzero(excess > 0)
+        if len(bad) == 0:
+            continue
+        breaks = np.flatnonzero((np.diff(bad) != 1) | ~joined[bad[:-1]]) + 1
+        for run in np.split(bad, breaks):
+            k = int(pc.segment[run[0]])
+            worst = run[np.argmax(excess[run])]
+            length = prof.segment_km[k]
+            records.append(
+                Violation(
+                    kind="band",
+                    segment=k,
+                    value=float(excess[worst]),
+                    limit=0.0,
+                    unit="m",
+                    detail=f"{side} the altitude band from {pc.t0[run[0]] * length:.3f} to "
+                    f"{pc.t1[run[-1]] * length:.3f} km along the segment "
+                    f"(worst at {t_worst[worst] * length:.3f} km)",
                 )
+            )
     return sorted(records, key=lambda r: r.segment)
 
 

@@ -26,7 +26,7 @@ from vastpath.layer2.constraints import (
     yaw_excess,
 )
 from vastpath.layer2.encoding import Encoding, full_route
-from vastpath.layer2.geometry import path_length_km, pitch_changes, yaw_angles
+from vastpath.layer2.geometry import path_length_km, pitch_angles, pitch_changes, yaw_angles
 
 Terms = dict[str, np.ndarray]
 
@@ -41,14 +41,18 @@ class Weights:
     penalty: float
 
 
-def smoothness_cost(routes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def smoothness_cost(
+    routes: np.ndarray, yaw_rad: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 24: sum of yaw changes (Eq. 22) and sum of absolute pitch changes (Eq. 23), rad.
 
     Returns the two sums separately, each ``(n,)``; ``F_e`` is their sum. The paper's
     ``phi_i - phi_{i-1}`` is taken in absolute value, as the reading of the task fixes;
     segments of no length are skipped (:func:`~vastpath.layer2.geometry.pitch_changes`).
+    ``yaw_rad`` passes the routes' :func:`~vastpath.layer2.geometry.yaw_angles` if known.
     """
-    return yaw_angles(routes).sum(axis=-1), pitch_changes(routes).sum(axis=-1)
+    yaw_rad = yaw_angles(routes) if yaw_rad is None else yaw_rad
+    return yaw_rad.sum(axis=-1), pitch_changes(routes).sum(axis=-1)
 
 
 def safety_cost(clearance_km: np.ndarray, safety_km: float) -> tuple[np.ndarray, np.ndarray]:
@@ -97,8 +101,10 @@ class PathCost:
         """Every term of the cost of ``routes (n, N, 3)`` (start and target included), ``(n,)``."""
         lim = self.limits
         length = path_length_km(routes)
-        yaw, pitch_change = smoothness_cost(routes)
-        f_s, penetration = safety_cost(obstacle_clearance_km(routes, lim.cylinders), lim.safety_km)
+        yaw_rad = yaw_angles(routes)
+        yaw, pitch_change = smoothness_cost(routes, yaw_rad)
+        clearance = obstacle_clearance_km(routes, lim.cylinders, within_km=lim.safety_km)
+        f_s, penetration = safety_cost(clearance, lim.safety_km)
         terms = {
             "length_km": length,
             "F_l": length / self.straight_km,
@@ -107,8 +113,8 @@ class PathCost:
             "F_e": yaw + pitch_change,
             "F_s": f_s,
             "penetration": penetration,
-            "pitch_excess": pitch_excess(routes, lim.max_pitch_rad),
-            "yaw_excess": yaw_excess(routes, lim.max_yaw_rad),
+            "pitch_excess": pitch_excess(pitch_angles(routes), lim.max_pitch_rad),
+            "yaw_excess": yaw_excess(yaw_rad, lim.max_yaw_rad),
             "band_violation": band_violation(
                 band_profile(routes, lim.terrain, lim.band), lim.step_km, self.straight_km
             ),
