@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from pyproj import Transformer
 from tests.realworld.rasters import geotiff, grib, lonlat_grid, netcdf
@@ -131,8 +131,8 @@ def test_small_nodata_holes_are_filled_from_the_nearest_valid_cell(tmp_path):
     values[95:105, 60:70] = -9999.0  # a hole west of the target
     with warnings.catch_warnings():
         warnings.simplefilter("error", DataWarning)
-        got = read(dem(tmp_path, values=values, nodata=-9999.0))
-    assert set(np.unique(got)) == {300.0, 700.0}
+        got = read(dem(tmp_path, values=values, nodata=-9999.0, units="m"))
+    assert np.all(np.isclose(got, 300.0, rtol=1e-12) | np.isclose(got, 700.0, rtol=1e-12))
 
 
 # --------------------------------------------------------------------------- bad input
@@ -186,8 +186,9 @@ def test_scenario_unit_that_contradicts_the_file(tmp_path):
     expect("contradicts the file's 'ft'", read, dem(tmp_path, units="ft"), units="m")
 
 
-def test_unknown_unit(tmp_path):
-    expect("not a elevation unit|not an? elevation unit", read, dem(tmp_path), units="furlong")
+@pytest.mark.parametrize("unit", ["kelvin", "bananas", "m/s", "10**10**10", "m" * 50])
+def test_unknown_or_wrong_dimension_unit(tmp_path, unit):
+    expect("not an elevation unit", read, dem(tmp_path), units=unit)
 
 
 def test_too_much_nodata(tmp_path):
@@ -224,8 +225,13 @@ def test_reading_bounds_gdals_block_cache(tmp_path):
     assert int(get_gdal_config("GDAL_CACHEMAX")) == GDAL_CACHE_MB
 
 
-@settings(max_examples=20, deadline=None)
+@settings(max_examples=20, deadline=None, derandomize=True)
 @given(st.floats(48.3, 49.7), st.floats(-124.6, -123.4), st.floats(0.5, 3.0))
+# cells within one 4-pixel block of the raster's west / north edge: clamped by the old reader
+@example(lat=49.0, lon=-124.6, res=3.0)
+@example(lat=49.7, lon=-124.6, res=3.0)
+@example(lat=49.7, lon=-123.4, res=3.0)
+@example(lat=49.0, lon=-124.0, res=3.0)
 def test_any_target_and_resolution_reproduce_a_linear_field(tmp_path_factory, lat, lon, res):
     path = tmp_path_factory.getbasetemp() / "linear_dem.tif"
     if not path.exists():

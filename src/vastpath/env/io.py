@@ -2,38 +2,63 @@
 
 :func:`read_field` opens a raster lazily (dask-backed xarray), transforms the centres of the
 target grid from the target-centred azimuthal-equidistant frame to the raster's CRS with
-pyproj, and samples the raster there bilinearly. Rules, in order:
+pyproj, and interpolates the raster there with xarray's ``interp`` (linear, the one
+interpolator of this module). Rules, in order:
 
-- **format**: ``.nc``/``.nc4``/``.cdf`` through xarray (h5netcdf, then scipy for NetCDF-3),
-  ``.grib``/``.grib2``/``.grb``/``.grb2`` through xarray's cfgrib engine, anything else through
-  rioxarray (GDAL: GeoTIFF, ...). A GeoTIFF holds one field in one band.
+- **what a scenario may reach**: a raster path must name a local regular file (no ``/vsi...``
+  GDAL virtual path, no URL, no ``.vrt``). ``.nc``/``.nc4``/``.cdf`` are read through xarray
+  (h5netcdf, then scipy for NetCDF-3), ``.grib``/``.grib2``/``.grb``/``.grb2`` through cfgrib,
+  anything else through rioxarray with GDAL's **GTiff driver only** (:data:`GDAL_DRIVERS`), so a
+  VRT renamed ``.tif`` (which could point at any file or URL) is refused. GDAL runs with
+  :data:`GDAL_SAFE_CONFIG` (no directory listing, no ``/vsicurl/`` extension allowed, no HTTP
+  retries) and PROJ with its network off, so reading never makes a network request.
 - **variable**: ``variable`` (or ``u_variable`` + ``v_variable`` for wind components, speed =
   hypot(u, v) on the source grid) when given, else the first known name for the kind
   (:data:`NAMES`, :data:`UV_NAMES`). A weather file that lacks the field falls back to the
   constant :data:`DEFAULTS` with a :class:`DataWarning`; a DEM that lacks it is an error.
 - **CRS**: the file's CRS (GeoTIFF tags, CF ``grid_mapping``), or WGS 84 for grids whose axes are
-  latitude / longitude. None, or one pyproj cannot relate to WGS 84, is an error.
+  latitude / longitude. None, or one pyproj cannot relate to WGS 84, is an error. Of a compound
+  CRS (horizontal + vertical) the horizontal part places the pixels.
 - **extra dimensions** (time, level): a DEM must have one band; weather is reduced to its worst
   case per cell (minimum visibility, maximum wind).
 - **resolution**: a raster finer than the target grid by a factor k >= 2 is first block-averaged
-  over k x k pixels (NaN-aware) so a cell carries its area's mean, not one point's value.
-- **coverage**: every target cell within the airspace radius must lie inside the raster extent.
-- **nodata / NaN**: at most :data:`MAX_MISSING` of the airspace cells may be missing; they are
-  filled from the nearest valid cell (cells of the square grid outside the airspace that the
-  raster does not cover are filled the same way).
+  over k x k pixels (NaN-aware, xarray ``coarsen``; a partial block at the window's edge keeps
+  the mean of its pixels at the mean of their centres) so a cell carries its area's mean.
+- **coverage**: every target cell within the airspace radius must lie inside the raster extent
+  (within half a pixel of the outer pixel centres). Between the outer centres and the extent
+  the interpolation extends the edge gradient linearly (it never clamps), so a linear field is
+  reproduced exactly up to the raster's edge.
+- **nodata / NaN**: counted on the **source pixels** over the airspace (blocks whose centre lies
+  within the airspace radius): at most :data:`MAX_MISSING` of them may be missing. Missing
+  blocks are filled from the nearest valid block *before* interpolating, so one nodata pixel
+  never spreads to its neighbours' cells; cells of the square grid outside the airspace that
+  the raster does not cover are filled from the nearest cell.
 - **sea level**: elevation below 0 m (bathymetry, or land below sea level) is read as 0 m, the
   water surface; for dry land below sea level that errs on the safe (higher) side.
-- **units**: the file's ``units`` attribute, else the scenario's ``units``, else the kind's base
-  unit (m, km, m/s); both given and different is an error. Values are converted to the base
-  unit and must lie in :data:`PLAUSIBLE`, else the unit is wrong and that is an error.
+- **units** (pint): the file's unit tag (the band's ``units``, GDAL's reading of the GeoTIFF
+  vertical CRS, or a CF ``units`` attribute; feet ``ft`` and US survey feet ``US survey foot``
+  / ``ftUS`` included), else the scenario's ``units``, else the kind's base unit (m, km, m/s)
+  with a :class:`DataWarning` that says the unit was assumed; file and scenario both given and
+  different is an error. Values are converted to the base unit and must lie in
+  :data:`PLAUSIBLE`, else the unit is wrong and that is an error.
+- **errors**: every failure of a reader, also one that surfaces only when a lazy read runs
+  (a truncated GeoTIFF: "Read failed"), is one :class:`InputError` line naming the field and
+  the file; cfgrib's logged tracebacks are silenced (a corrupted GRIB message is an error,
+  not a skipped message).
 """
 
 from __future__ import annotations
 
+import contextlib
+import functools
+import logging
 import math
+import re
 import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -46,26 +71,31 @@ from vastpath.errors import InputError
 from vastpath.scenario import RasterField
 
 MAX_MISSING = 0.05
-"""Largest fraction of airspace cells that may be nodata / NaN (filled from the nearest)."""
+"""Largest fraction of the source pixels over the airspace that may be nodata / NaN."""
 
 BASE_UNITS = {"elevation": "m", "visibility": "km", "wind": "m/s"}
-
-UNIT_FACTORS: dict[str, dict[str, float]] = {
-    "elevation": {"m": 1.0, "km": 1e3, "ft": 0.3048},
-    "visibility": {"km": 1.0, "m": 1e-3},
-    "wind": {"m/s": 1.0, "km/h": 1 / 3.6, "kt": 1852 / 3600},
-}
-"""Factor to the base unit, by canonical unit name."""
+BASE_NAMES = {"elevation": "metres", "visibility": "kilometres", "wind": "metres per second"}
+DIMENSIONS = {"elevation": "[length]", "visibility": "[length]", "wind": "[length] / [time]"}
 
 UNIT_ALIASES = {
     "metre": "m", "metres": "m", "meter": "m", "meters": "m",
     "kilometre": "km", "kilometres": "km", "kilometer": "km", "kilometers": "km",
-    "feet": "ft", "foot": "ft", "international_foot": "ft",
-    "m s-1": "m/s", "m s**-1": "m/s", "m.s-1": "m/s", "ms-1": "m/s", "mps": "m/s",
-    "m/sec": "m/s", "meter/second": "m/s", "meters/second": "m/s",
-    "km h-1": "km/h", "kmh": "km/h", "kph": "km/h", "km/hr": "km/h",
-    "knot": "kt", "knots": "kt", "kn": "kt", "kts": "kt",
+    "ft": "foot", "feet": "foot", "international_foot": "foot", "international foot": "foot",
+    "ft_i": "foot",
+    "us survey foot": "survey_foot", "us survey feet": "survey_foot",
+    "us_survey_foot": "survey_foot", "us-ft": "survey_foot", "us ft": "survey_foot",
+    "ftus": "survey_foot", "us_ft": "survey_foot", "foot_us": "survey_foot",
+    "survey foot": "survey_foot", "us foot": "survey_foot",
+    "m s-1": "m/s", "m s**-1": "m/s", "m s^-1": "m/s", "m.s-1": "m/s", "ms-1": "m/s",
+    "mps": "m/s", "m/sec": "m/s", "meter/second": "m/s", "meters/second": "m/s",
+    "km h-1": "km/h", "km h**-1": "km/h", "kmh": "km/h", "kph": "km/h", "km/hr": "km/h",
+    "kt": "knot", "knots": "knot", "kn": "knot", "kts": "knot",
 }  # fmt: skip
+"""Spellings seen in raster files (lower case) -> a pint unit expression."""
+
+_UNIT_TEXT = re.compile(r"[A-Za-z_ /.-]{1,40}")
+"""What a unit may look like before pint parses it: no digits or operators, so no expression
+that pint would have to evaluate (``10**10**10`` would take minutes)."""
 
 PLAUSIBLE = {"elevation": (-11000.0, 9000.0), "visibility": (0.0, 500.0), "wind": (0.0, 150.0)}
 """Value range of each kind in its base unit; data outside it has the wrong unit."""
@@ -88,9 +118,26 @@ UV_NAMES = (("u10", "v10"), ("u", "v"), ("uas", "vas"), ("ugrd", "vgrd"), ("u100
 CHUNK = 2048
 """Pixels per side of the dask chunks a GeoTIFF is read in."""
 
+EAGER_PIXELS = 2**22
+"""A window of at most this many source pixels (32 MB as float64) is read at once; a larger
+one is block-averaged chunk by chunk (dask) so only the blocks are held."""
+
 NETCDF_SUFFIXES = {".nc", ".nc4", ".cdf", ".netcdf"}
 GRIB_SUFFIXES = {".grib", ".grib2", ".grb", ".grb2", ".gb2"}
+REFUSED_SUFFIXES = {".vrt", ".xml", ".ovr"}
+"""GDAL files that describe other files rather than hold data."""
 
+GDAL_DRIVERS = ("GTiff",)
+"""The only GDAL drivers a raster is opened with: local GeoTIFF files."""
+
+GDAL_SAFE_CONFIG = {
+    "GDAL_DISABLE_READDIR_ON_OPEN": "EMPTY_DIR",  # no directory listing for sidecar files
+    "CPL_VSIL_CURL_ALLOWED_EXTENSIONS": ".vastpath-no-network",  # /vsicurl/ opens nothing
+    "GDAL_HTTP_MAX_RETRY": "0",
+    "GDAL_HTTP_TIMEOUT": "1",
+    "CPL_VSIL_CURL_NON_CACHED": "/",
+}
+"""GDAL configuration set before every open (process-wide): local reads only."""
 
 GDAL_CACHE_MB = 64
 """Upper bound of GDAL's raster block cache (its default is 5% of RAM, which a chunked read of
@@ -107,6 +154,17 @@ def bound_gdal_cache() -> None:
         set_gdal_config("GDAL_CACHEMAX", GDAL_CACHE_MB)
 
 
+def restrict_gdal() -> None:
+    """Apply :data:`GDAL_SAFE_CONFIG` and the cache bound; switch PROJ's network off."""
+    import pyproj.network
+    from rasterio.env import set_gdal_config
+
+    for key, value in GDAL_SAFE_CONFIG.items():
+        set_gdal_config(key, value)
+    bound_gdal_cache()
+    pyproj.network.set_network_enabled(False)
+
+
 class DataWarning(UserWarning):
     """A data file lacks something and a stated default was used instead."""
 
@@ -114,34 +172,73 @@ class DataWarning(UserWarning):
 # --------------------------------------------------------------------------- opening
 
 
-def open_raster(path: Path, field: str) -> xr.Dataset:
-    """The file as a lazy, dask-chunked Dataset (a GeoTIFF's band as ``band_data``)."""
+def check_path(path: Path, field: str) -> None:
+    """Error unless ``path`` is a local regular file a scenario may name (module docstring)."""
+    text = str(path)
+    if text.startswith("/vsi") or "://" in text or text.lower().startswith(("http:", "https:")):
+        raise InputError(field, f"{text} is not a local file (GDAL virtual paths and URLs are "
+                         "not read)")  # fmt: skip
+    if path.suffix.lower() in REFUSED_SUFFIXES:
+        raise InputError(field, f"{text}: {path.suffix} files (which point at other files) "
+                         "are not read; convert it to a GeoTIFF")  # fmt: skip
     if not path.is_file():
-        raise InputError(field, f"{path} does not exist")
-    suffix = path.suffix.lower()
-    try:
-        if suffix in NETCDF_SUFFIXES:
-            return _open_netcdf(path)
-        if suffix in GRIB_SUFFIXES:
-            return xr.open_dataset(
-                path, engine="cfgrib", chunks={}, decode_timedelta=True,
-                backend_kwargs={"indexpath": ""},
-            )  # fmt: skip
-        import rioxarray
+        what = "is not a regular file" if path.exists() else "does not exist"
+        raise InputError(field, f"{text} {what}")
 
-        bound_gdal_cache()
-        da = rioxarray.open_rasterio(path, masked=True, chunks={"band": 1, "y": CHUNK, "x": CHUNK})
-        return da.to_dataset(name="band_data")
+
+@contextlib.contextmanager
+def reading(path: Path, field: str) -> Iterator[None]:
+    """Any reader's failure inside (also of a lazy read) as one line naming ``field`` and
+    ``path``; cfgrib's logged tracebacks are kept off the terminal meanwhile."""
+    cfgrib_log = logging.getLogger("cfgrib")
+    previous = cfgrib_log.disabled
+    cfgrib_log.disabled = True
+    try:
+        yield
     except InputError:
         raise
+    except MemoryError:
+        raise InputError(field, f"{path} is too large to read into memory here") from None
     except Exception as err:  # every reader has its own error types; all mean "unreadable"
+        suffix = path.suffix.lower()
         what = (
             "NetCDF" if suffix in NETCDF_SUFFIXES
             else "GRIB" if suffix in GRIB_SUFFIXES
             else "a raster (GeoTIFF)"
         )  # fmt: skip
-        detail = str(err).splitlines()[0] if str(err) else err.__class__.__name__
+        lines = [ln.strip() for ln in str(err).splitlines() if ln.strip()]
+        detail = lines[0] if lines else err.__class__.__name__
+        if "See previous exception" in detail and err.__cause__ is not None:
+            cause = str(err.__cause__).strip().splitlines()
+            detail = f"{detail.split('.')[0]}: {cause[0]}" if cause else detail
+        if "not recognized as being in a supported file format" in detail:
+            detail += f" (rasters other than NetCDF / GRIB are read with GDAL's {GDAL_DRIVERS[0]}"
+            detail += " driver only)"
         raise InputError(field, f"{path} cannot be read as {what}: {detail}") from None
+    finally:
+        cfgrib_log.disabled = previous
+
+
+def open_raster(path: Path, field: str) -> xr.Dataset:
+    """The file as a lazy, dask-chunked Dataset (a GeoTIFF's band as ``band_data``)."""
+    check_path(path, field)
+    suffix = path.suffix.lower()
+    with reading(path, field):
+        if suffix in NETCDF_SUFFIXES:
+            return _open_netcdf(path)
+        if suffix in GRIB_SUFFIXES:
+            return xr.open_dataset(
+                path, engine="cfgrib", chunks={}, decode_timedelta=True,
+                backend_kwargs={"indexpath": "", "errors": "raise"},
+            )  # fmt: skip
+        import rioxarray
+
+        restrict_gdal()
+        da = rioxarray.open_rasterio(
+            path, masked=True, chunks={"band": 1, "y": CHUNK, "x": CHUNK},
+            driver=GDAL_DRIVERS[0],
+        )  # fmt: skip
+        return da.to_dataset(name="band_data")
 
 
 def _open_netcdf(path: Path) -> xr.Dataset:
@@ -199,38 +296,80 @@ def raster_crs(da: xr.DataArray, path: Path, field: str) -> CRS:
         raise InputError(field, f"{path} has no CRS (no georeferencing tags or grid_mapping)")
     try:
         out = CRS.from_user_input(crs.to_wkt())
-        Transformer.from_crs(out, "EPSG:4326", always_xy=True).transform(0.0, 0.0, errcheck=True)
+        flat = horizontal(out)
+        Transformer.from_crs(flat, "EPSG:4326", always_xy=True).transform(0.0, 0.0, errcheck=True)
     except (CRSError, ProjError) as err:
         raise InputError(field, f"{path} has an unknown CRS ({crs}): {err}") from None
-    if out.is_engineering or not (out.is_geographic or out.is_projected):
+    if flat.is_engineering or not (flat.is_geographic or flat.is_projected):
         raise InputError(field, f"{path} has an unknown CRS ({out.name}), not tied to the Earth")
     return out
+
+
+def horizontal(crs: CRS) -> CRS:
+    """The horizontal part of a compound CRS (the CRS itself otherwise)."""
+    if crs.is_compound:
+        for sub in crs.sub_crs_list:
+            if not sub.is_vertical:
+                return sub
+    return crs
 
 
 # --------------------------------------------------------------------------- units
 
 
-def unit_factor(da: xr.DataArray, src: RasterField, kind: str, field: str) -> tuple[str, float]:
-    """(unit name, factor to the base unit) from the file's attribute or the scenario."""
-    file_unit = _canonical(da.attrs.get("units"))
-    user_unit = _canonical(src.units)
-    if file_unit and user_unit and file_unit != user_unit:
-        raise InputError(field, f"units {src.units!r} contradicts the file's {file_unit!r}")
-    unit = user_unit or file_unit or BASE_UNITS[kind]
-    if unit not in UNIT_FACTORS[kind]:
-        known = ", ".join(UNIT_FACTORS[kind])
-        raise InputError(field, f"unit {unit!r} is not a {kind} unit (known: {known})")
-    return unit, UNIT_FACTORS[kind][unit]
+@functools.cache
+def _registry() -> Any:  # pint.UnitRegistry; pint is imported only when a file is read
+    import pint
+
+    return pint.UnitRegistry()
 
 
-def _canonical(unit: object) -> str | None:
-    if unit is None or not str(unit).strip():
+def parse_unit(text: object, kind: str, field: str, where: str) -> tuple[str, float] | None:
+    """``(name, factor to the base unit)`` of a unit tag or scenario ``units``; None if empty.
+
+    Known spellings (:data:`UNIT_ALIASES`) first, then pint; a unit pint does not know, or
+    of another dimension than the kind's, is an error that starts with ``where``.
+    """
+    if text is None or not str(text).strip():
         return None
-    text = str(unit).strip().lower().replace("·", " ")
-    return UNIT_ALIASES.get(text, text)
+    raw = " ".join(str(text).strip().split())
+    expr = UNIT_ALIASES.get(raw.lower(), raw)
+    known = ", ".join(("m", "km", "ft", "US survey foot", "m/s", "km/h", "kt"))
+    article = "an" if kind[0] in "aeiou" else "a"
+    problem = f"{where} {raw[:40]!r} is not {article} {kind} unit (e.g. {known})"
+    if not _UNIT_TEXT.fullmatch(expr):
+        raise InputError(field, problem)
+    import pint
+
+    ureg = _registry()
+    try:
+        quantity = ureg.Quantity(1.0, ureg.parse_units(expr))
+        if not quantity.check(DIMENSIONS[kind]):
+            raise pint.DimensionalityError(quantity.units, DIMENSIONS[kind])
+        factor = float(quantity.to(BASE_UNITS[kind].replace("m/s", "m / s")).magnitude)
+    except (pint.errors.PintError, AttributeError, TypeError, ValueError, KeyError):
+        raise InputError(field, problem) from None
+    return raw, factor
 
 
-def check_range(values: np.ndarray, kind: str, unit: str, field: str) -> None:
+def unit_factor(
+    da: xr.DataArray, src: RasterField, kind: str, field: str
+) -> tuple[str, float, bool]:
+    """(unit name, factor to the base unit, assumed?) from the file's tag or the scenario;
+    neither: the base unit, assumed."""
+    file_unit = parse_unit(da.attrs.get("units"), kind, field, f"{src.path}: unit tag")
+    user_unit = parse_unit(src.units, kind, field, "units")
+    if file_unit and user_unit and not math.isclose(file_unit[1], user_unit[1], rel_tol=1e-9):
+        raise InputError(
+            field, f"units {src.units!r} contradicts the file's {file_unit[0]!r} ({src.path})"
+        )
+    chosen = user_unit or file_unit
+    if chosen is None:
+        return BASE_UNITS[kind], 1.0, True
+    return chosen[0], chosen[1], False
+
+
+def check_range(values: np.ndarray, kind: str, unit: str, field: str, path: object = "") -> None:
     """Error if valid ``values`` (base unit) leave the plausible range of the kind."""
     valid = values[np.isfinite(values)]
     if valid.size == 0:
@@ -241,7 +380,7 @@ def check_range(values: np.ndarray, kind: str, unit: str, field: str) -> None:
         base = BASE_UNITS[kind]
         raise InputError(
             field,
-            f"values span {vmin:.6g}..{vmax:.6g} {base} when read as {unit!r}, outside the "
+            f"{path}: values span {vmin:.6g}..{vmax:.6g} {base} when read as {unit!r}, outside the "
             f"plausible {lo:g}..{hi:g} {base}: the unit is wrong (set units = ...)",
         )
 
@@ -249,74 +388,121 @@ def check_range(values: np.ndarray, kind: str, unit: str, field: str) -> None:
 # --------------------------------------------------------------------------- sampling
 
 
-def _axis_index(coord: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Fractional pixel index of ``q`` on a monotonic axis of pixel centres; ``inside`` is
-    False beyond half a pixel from the outer centres."""
+@dataclass(frozen=True)
+class Sampled:
+    """Values at the query points (NaN outside the raster), whether each point is inside the
+    raster, and the share of nodata source pixels over the region (0 without a region)."""
+
+    values: np.ndarray
+    inside: np.ndarray
+    missing: float
+
+
+def _regular_axis(coord: np.ndarray) -> tuple[float, float]:
+    """(first centre, signed pixel step) of a 1D axis of pixel centres."""
     c = np.asarray(coord, dtype=float)
-    idx = np.arange(len(c), dtype=float)
-    if len(c) > 1 and c[0] > c[-1]:
-        c, idx = c[::-1], idx[::-1]
-    half = 0.5 * abs(c[-1] - c[0]) / max(len(c) - 1, 1)
-    inside = (q >= c[0] - half) & (q <= c[-1] + half)
-    return np.interp(q, c, idx), inside
-
-
-def _bilinear(values: np.ndarray, fi: np.ndarray, fj: np.ndarray) -> np.ndarray:
-    """Bilinear interpolation at fractional (row, column); NaN neighbours give NaN."""
-    rows, cols = values.shape
-    i0 = np.clip(np.floor(fi).astype(np.intp), 0, max(rows - 2, 0))
-    j0 = np.clip(np.floor(fj).astype(np.intp), 0, max(cols - 2, 0))
-    i1, j1 = np.minimum(i0 + 1, rows - 1), np.minimum(j0 + 1, cols - 1)
-    t, s = np.clip(fi - i0, 0, 1), np.clip(fj - j0, 0, 1)
-    top = values[i0, j0] * (1 - s) + values[i0, j1] * s
-    bottom = values[i1, j0] * (1 - s) + values[i1, j1] * s
-    return top * (1 - t) + bottom * t
+    return float(c[0]), float((c[-1] - c[0]) / max(len(c) - 1, 1))
 
 
 def sample(
-    da: xr.DataArray, crs: CRS, frame: Frame, x_km: np.ndarray, y_km: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """Values of the 2D raster ``da`` at local points (any shape) and whether each is inside.
+    da: xr.DataArray,
+    crs: CRS,
+    frame: Frame,
+    x_km: np.ndarray,
+    y_km: np.ndarray,
+    region_km: float | None = None,
+) -> Sampled:
+    """Values of the 2D raster ``da`` at local points (any shape), by the module's rules.
 
-    For a 2D grid of points the raster is block-averaged first when it is finer than the grid
-    (see the module docstring). Only the window around the points is read.
+    For a 2D grid of points the raster is block-averaged first when it is finer than the grid.
+    Only the window around the points is read. ``region_km``: radius of the airspace (local
+    frame) over which the share of nodata source pixels is counted.
     """
     xdim, ydim = da.rio.x_dim, da.rio.y_dim
-    transformer = Transformer.from_crs(frame.crs, crs, always_xy=True)
-    qx, qy = transformer.transform(np.asarray(x_km, float) * 1e3, np.asarray(y_km, float) * 1e3)
-    cx, cy = da[xdim].values.astype(float), da[ydim].values.astype(float)
-    if crs.is_geographic:  # longitudes into the raster's own range (0..360 or -180..180)
-        west = cx.min() - 0.5 * abs(cx[-1] - cx[0]) / max(len(cx) - 1, 1)
+    flat = horizontal(crs)
+    to_raster = Transformer.from_crs(frame.crs, flat, always_xy=True)
+    qx, qy = to_raster.transform(np.asarray(x_km, float) * 1e3, np.asarray(y_km, float) * 1e3)
+    qx, qy = np.asarray(qx, dtype=float), np.asarray(qy, dtype=float)
+    (x0, dx), (y0, dy) = _regular_axis(da[xdim].values), _regular_axis(da[ydim].values)
+    nx, ny = da.sizes[xdim], da.sizes[ydim]
+    if flat.is_geographic:  # longitudes into the raster's own range (0..360 or -180..180)
+        west = min(x0, x0 + dx * (nx - 1)) - 0.5 * abs(dx)
         qx = west + np.mod(qx - west, 360.0)
-    fj, in_x = _axis_index(cx, qx)
-    fi, in_y = _axis_index(cy, qy)
-    inside = in_x & in_y & np.isfinite(qx) & np.isfinite(qy)
+    with np.errstate(invalid="ignore"):
+        fj, fi = (qx - x0) / dx, (qy - y0) / dy  # fractional pixel index
+        inside = (fj >= -0.5) & (fj <= nx - 0.5) & (fi >= -0.5) & (fi <= ny - 0.5)
+    inside &= np.isfinite(qx) & np.isfinite(qy)
     if not inside.any():
-        return np.full(np.shape(qx), np.nan), inside
-    k = _coarsen_factor(fi, fj, min(len(cy), len(cx)))
-    pad = 2 * k  # the block-mean grid must still bracket every point
+        return Sampled(np.full(qx.shape, np.nan), inside, 0.0)
+    k = _coarsen_factor(fi, fj, min(nx, ny))
+    pad = k + 1  # the block grid must still bracket every point
     i0 = max(int(np.floor(fi[inside].min())) - pad, 0)
-    i1 = min(int(np.ceil(fi[inside].max())) + pad + 1, len(cy))
+    i1 = min(int(np.ceil(fi[inside].max())) + pad + 1, ny)
     j0 = max(int(np.floor(fj[inside].min())) - pad, 0)
-    j1 = min(int(np.ceil(fj[inside].max())) + pad + 1, len(cx))
+    j1 = min(int(np.ceil(fj[inside].max())) + pad + 1, nx)
     window = da.isel({ydim: slice(i0, i1), xdim: slice(j0, j1)})
-    k = min(k, (i1 - i0) // 2, (j1 - j0) // 2)
+    if window.size <= EAGER_PIXELS:
+        window = window.load()  # small: read now, reduce in numpy (dask's overhead dominates)
+    k = max(1, min(k, (i1 - i0) // 2, (j1 - j0) // 2))
+    blocks = xr.Dataset(
+        {
+            "value": window,
+            "nodata": window.isnull().astype(float),
+            "pixels": xr.ones_like(window, dtype=float),
+        }
+    )
     if k >= 2:
-        window = window.coarsen({ydim: k, xdim: k}, boundary="trim").mean()
-    values = np.asarray(window.transpose(ydim, xdim).values, dtype=float)
-    fj_w, _ = _axis_index(window[xdim].values.astype(float), qx)
-    fi_w, _ = _axis_index(window[ydim].values.astype(float), qy)
-    return np.where(inside, _bilinear(values, fi_w, fj_w), np.nan), inside
+        blocks = blocks.coarsen({ydim: k, xdim: k}, boundary="pad").sum()
+        blocks["value"] = blocks["value"] / (blocks["pixels"] - blocks["nodata"])
+    blocks = blocks.transpose(ydim, xdim).load()  # one read of the window
+    values = np.asarray(blocks["value"].values, dtype=float)
+    missing = _missing_share(blocks, flat, frame, region_km, xdim, ydim)
+    holes = ~np.isfinite(values)
+    if holes.all():
+        return Sampled(np.full(qx.shape, np.nan), inside, 1.0)
+    if holes.any():  # nearest valid block, on the source grid, before interpolating
+        _, (ii, jj) = ndimage.distance_transform_edt(holes, return_indices=True)
+        values = values[ii, jj]
+    grid = xr.DataArray(values, dims=(ydim, xdim),
+                        coords={ydim: blocks[ydim].values, xdim: blocks[xdim].values})  # fmt: skip
+    grid = grid.sortby([ydim, xdim])
+    where = inside & np.isfinite(qx) & np.isfinite(qy)
+    points = {
+        xdim: xr.DataArray(np.where(where, qx, grid[xdim].values[0]).ravel(), dims="p"),
+        ydim: xr.DataArray(np.where(where, qy, grid[ydim].values[0]).ravel(), dims="p"),
+    }
+    got = grid.interp(points, method="linear", kwargs={"fill_value": None})  # extends linearly
+    out = np.where(where, np.asarray(got.values, dtype=float).reshape(qx.shape), np.nan)
+    return Sampled(out, inside, missing)
+
+
+def _missing_share(
+    blocks: xr.Dataset, crs: CRS, frame: Frame, region_km: float | None, xdim: str, ydim: str
+) -> float:
+    """Share of nodata source pixels in the blocks whose centre lies within ``region_km``."""
+    if region_km is None:
+        return 0.0
+    bx, by = np.meshgrid(blocks[xdim].values, blocks[ydim].values)
+    lx, ly = Transformer.from_crs(crs, frame.crs, always_xy=True).transform(bx, by)
+    within = np.hypot(np.asarray(lx), np.asarray(ly)) <= region_km * 1e3
+    if not within.any():
+        within = np.ones_like(within)
+    pixels = float(blocks["pixels"].values[within].sum())
+    return float(blocks["nodata"].values[within].sum()) / max(pixels, 1.0)
 
 
 def _coarsen_factor(fi: np.ndarray, fj: np.ndarray, size: int) -> int:
     """Source pixels per target cell (the smaller of the two axes), floored; 1 if unknown."""
     if fi.ndim != 2 or min(fi.shape) < 2:
         return 1
-    steps = [
-        np.nanmedian(np.abs(np.diff(a, axis=ax))) for a in (fi, fj) for ax in (0, 1)
-    ]  # a grid rotated against the raster moves along both raster axes
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN rows far off the raster
+        steps = [
+            np.nanmedian(np.abs(np.diff(a, axis=ax))) for a in (fi, fj) for ax in (0, 1)
+        ]  # a grid rotated against the raster moves along both raster axes
     step = max(min(max(steps[0], steps[1]), max(steps[2], steps[3])), 1.0)
+    if not math.isfinite(step):
+        return 1
     return max(1, min(math.floor(step), size // 2))
 
 
@@ -325,11 +511,13 @@ def _coarsen_factor(fi: np.ndarray, fj: np.ndarray, size: int) -> int:
 
 @dataclass(frozen=True)
 class SourceField:
-    """A field on its source grid: lazy 2D array ``(y, x)`` in the base unit, CRS, file unit."""
+    """A field on its source grid: lazy 2D array ``(y, x)`` in the base unit, CRS, unit, and
+    whether the unit was assumed (no tag in the file, none in the scenario)."""
 
     data: xr.DataArray
     crs: CRS
     unit: str
+    assumed: bool = False
 
 
 def source_field(ds: xr.Dataset, src: RasterField, kind: str, field: str) -> SourceField | None:
@@ -340,8 +528,9 @@ def source_field(ds: xr.Dataset, src: RasterField, kind: str, field: str) -> Sou
     first = arrays[0]
     xdim, ydim = _spatial_dims(first, src.path, field)
     crs = raster_crs(first, src.path, field)
-    unit, factor = unit_factor(first, src, kind, field)
-    da = (np.hypot(*arrays) if len(arrays) == 2 else first) * factor
+    unit, factor, assumed = unit_factor(first, src, kind, field)
+    arrays = [a.astype(np.float64) for a in arrays]  # float32 * factor would round in float32
+    da = (np.hypot(*arrays) if len(arrays) == 2 else arrays[0]) * factor
     extra = [d for d in da.dims if d not in (xdim, ydim)]
     many = [d for d in extra if da.sizes[d] > 1]
     if many and kind == "elevation":
@@ -349,7 +538,7 @@ def source_field(ds: xr.Dataset, src: RasterField, kind: str, field: str) -> Sou
     if many:  # weather over several times / levels: the worst case per cell
         da = da.min(many) if kind == "visibility" else da.max(many)
     da = da.squeeze([d for d in extra if d not in many], drop=True).transpose(ydim, xdim)
-    return SourceField(da, crs, unit)
+    return SourceField(da, crs, unit, assumed)
 
 
 def _spatial_dims(da: xr.DataArray, path: Path, field: str) -> tuple[str, str]:
@@ -363,6 +552,13 @@ def _spatial_dims(da: xr.DataArray, path: Path, field: str) -> tuple[str, str]:
         raise InputError(field, f"{path} has a curvilinear grid; a regular grid is needed")
     if da.sizes[xdim] < 2 or da.sizes[ydim] < 2:
         raise InputError(field, f"{path} has fewer than 2 x 2 pixels")
+    for dim in (xdim, ydim):
+        c = np.asarray(da[dim].values, dtype=float)
+        steps = np.diff(c)
+        if not np.all(np.isfinite(c)) or not np.allclose(steps, steps[0], rtol=1e-4, atol=0):
+            raise InputError(field, f"{path} has an irregular {dim} axis; a regular grid is needed")
+        if steps[0] == 0:
+            raise InputError(field, f"{path} has a {dim} axis of zero spacing")
     return xdim, ydim
 
 
@@ -379,14 +575,23 @@ def read_field(
         )
     x_km, y_km = np.asarray(x_km, dtype=float), np.asarray(y_km, dtype=float)
     gx, gy = np.meshgrid(x_km, y_km)
-    with open_raster(Path(src.path), field) as ds:
+    half = 0.5 * (x_km[1] - x_km[0]) if len(x_km) > 1 else 0.0
+    radius = max(np.abs(x_km).max(), np.abs(y_km).max()) + half
+    path = Path(src.path)
+    with reading(path, field), open_raster(path, field) as ds:
         source = source_field(ds, src, kind, field)
         if source is None:
             return _default(ds, src, kind, field, gx.shape)
-        values, inside = sample(source.data, source.crs, frame, gx, gy)
-    half = 0.5 * (x_km[1] - x_km[0]) if len(x_km) > 1 else 0.0
-    airspace = np.hypot(gx, gy) <= max(np.abs(x_km).max(), np.abs(y_km).max()) + half
-    outside = airspace & ~inside
+        got = sample(source.data, source.crs, frame, gx, gy, region_km=radius)
+    if source.assumed:
+        warnings.warn(
+            f"{field}: {src.path} has no unit tag; assumed {BASE_NAMES[kind]} "
+            f"({BASE_UNITS[kind]}); set units = ... in the scenario if it is another unit",
+            DataWarning,
+            stacklevel=2,
+        )
+    airspace = np.hypot(gx, gy) <= radius
+    outside = airspace & ~got.inside
     if outside.any():
         lat, lon = frame.to_latlon(gx[outside], gy[outside])
         raise InputError(
@@ -395,8 +600,14 @@ def read_field(
             f"it lies outside the raster (uncovered cells span lat {lat.min():.3f}.."
             f"{lat.max():.3f}, lon {lon.min():.3f}..{lon.max():.3f})",
         )
-    check_range(values, kind, source.unit, field)
-    values = fill_missing(values, airspace, field, str(src.path))
+    if got.missing > MAX_MISSING:
+        raise InputError(
+            field,
+            f"{src.path}: {got.missing:.1%} of the raster's pixels over the airspace are "
+            f"nodata / NaN (at most {MAX_MISSING:.0%})",
+        )
+    check_range(got.values, kind, source.unit, field, src.path)
+    values = fill_missing(got.values)
     return np.maximum(values, 0.0) if kind == "elevation" else values
 
 
@@ -416,17 +627,11 @@ def _default(
     return np.full(shape, DEFAULTS[kind])
 
 
-def fill_missing(values: np.ndarray, airspace: np.ndarray, field: str, path: str) -> np.ndarray:
-    """Fill NaN cells from the nearest valid cell; error if more than MAX_MISSING of the
-    airspace is missing."""
+def fill_missing(values: np.ndarray) -> np.ndarray:
+    """Cells left NaN (square-grid corners outside the airspace and the raster) from the
+    nearest valid cell."""
     missing = ~np.isfinite(values)
-    share = (missing & airspace).sum() / max(airspace.sum(), 1)
-    if share > MAX_MISSING or missing.all():
-        raise InputError(
-            field,
-            f"{path}: {share:.1%} of the airspace is nodata / NaN (at most {MAX_MISSING:.0%})",
-        )
-    if not missing.any():
+    if not missing.any() or missing.all():
         return values
     _, (ii, jj) = ndimage.distance_transform_edt(missing, return_indices=True)
     return values[ii, jj]
@@ -437,12 +642,12 @@ def check_points(
 ) -> None:
     """Error naming the first of ``points`` (name -> (lat, lon)) outside the raster."""
     field = f"environment.{kind}"
-    with open_raster(Path(src.path), field) as ds:
+    path = Path(src.path)
+    with reading(path, field), open_raster(path, field) as ds:
         source = source_field(ds, src, kind, field)
         if source is None:
             return
         for name, (lat, lon) in points.items():
             x, y = frame.from_latlon(np.array([lat]), np.array([lon]))
-            _, inside = sample(source.data, source.crs, frame, x, y)
-            if not inside[0]:
+            if not sample(source.data, source.crs, frame, x, y).inside[0]:
                 raise InputError(name, f"({lat}, {lon}) lies outside {src.path}")
