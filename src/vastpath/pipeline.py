@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from vastpath.atomic import json_text
 from vastpath.env.environment import Environment, prepare_environment
 from vastpath.env.obstacles import Cylinders
 from vastpath.errors import InputError
@@ -129,6 +130,10 @@ class PlanResult:
     def repaired(self) -> bool:
         """Whether the repair changed the searched route."""
         return not np.array_equal(self.route, self.searched)
+
+    def to_json(self) -> str:
+        """The ``plan.json`` text (strict JSON: a non-finite number is written as null)."""
+        return json_text(self.to_json_dict())
 
     def to_json_dict(self) -> dict[str, Any]:
         """The plan as JSON-ready data (the ``plan.json`` layout)."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -38,7 +37,7 @@ def map_command(
 ) -> None:
     """Build the environment and the layer-1 probability map; write map.json, environment.nc,
     Figs. 11, 12 and 13a, then plan the heading sequence: corridor.json and Fig. 13b."""
-    from vastpath.atomic import write_text
+    from vastpath.atomic import write_json
     from vastpath.env.build import write_environment
     from vastpath.pipeline import plan_corridor, prepare_environment, stage_generators
     from vastpath.viz.environment import plot_environment
@@ -65,13 +64,13 @@ def map_command(
         # the same stage and layer-1 stream as `vastpath plan`, so the corridor is the same
         found = step("map and headings", lambda: plan_corridor(env, stage_generators(s)[0]))
         prob_map, heading = found.prob_map, found.heading
-        step("map.json", lambda: write_text(out / MAP_FILES[0], _json(prob_map)))
+        step("map.json", lambda: write_json(out / MAP_FILES[0], prob_map.to_json_dict()))
         step("environment.nc", lambda: write_environment(ds, out / MAP_FILES[1]))
         step("Fig. 11", lambda: plot_environment(ds, out / MAP_FILES[2]))
         step("Fig. 12", lambda: plot_subregions(prob_map, out / MAP_FILES[3]))
         step("Fig. 13a", lambda: plot_probability(prob_map, out / MAP_FILES[4]))
-        corridor = json.dumps(found.corridor.to_json_dict(), indent=1) + "\n"
-        step("corridor.json", lambda: write_text(out / MAP_FILES[5], corridor))
+        corridor = found.corridor.to_json_dict()
+        step("corridor.json", lambda: write_json(out / MAP_FILES[5], corridor))
         step(
             "Fig. 13b",
             lambda: plot_heading_sequence(
@@ -84,10 +83,6 @@ def map_command(
             "[bold yellow]warning:[/] no passable corridor: every sequence tried crosses a "
             "closed raster cell", highlight=False,
         )  # fmt: skip
-
-
-def _json(prob_map: ProbabilityMap) -> str:
-    return json.dumps(prob_map.to_json_dict(), indent=1) + "\n"
 
 
 def _summary(name: str, prob_map: ProbabilityMap, timings: dict[str, float], out: Path) -> None:

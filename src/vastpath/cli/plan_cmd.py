@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -42,7 +41,7 @@ def plan_command(
 ) -> None:
     """Plan a 3D route (layer 1 + layer 2) and write plan.json, route.geojson, map.json,
     Figs. 13b, 14, 15 (2D and 3D route) and 16 (convergence) and report.html."""
-    from vastpath.atomic import write_text
+    from vastpath.atomic import write_json
     from vastpath.errors import PlanInfeasible
     from vastpath.export import export_plan
     from vastpath.export.mission import parse_latlon
@@ -66,19 +65,18 @@ def plan_command(
         except PlanInfeasible as err:
             run_seed = s.planner.seed if seed is None else seed
             data = infeasible_json(s, method, run_seed, err.reason)
-            write_text(out / "plan.json", json.dumps(data, indent=1) + "\n")
+            write_json(out / "plan.json", data)
             _exit_unsafe("infeasible", err.reason)
 
     t0 = time.perf_counter()
     data = result.to_json_dict()
-    written = [write_text(out / "plan.json", json.dumps(data, indent=1) + "\n")]
+    written = [write_json(out / "plan.json", data)]
     if "lat" in data["waypoints"][0] or geo_origin is not None:
         written.append(export_plan(data, "geojson", out / "route.geojson", origin=geo_origin))
     else:
         console.print("route.geojson skipped: the scenario is not geo-referenced (pass --origin)")
     if result.prob_map is not None:
-        text = json.dumps(result.prob_map.to_json_dict(), indent=1) + "\n"
-        written.append(write_text(out / "map.json", text))
+        written.append(write_json(out / "map.json", result.prob_map.to_json_dict()))
     if figures:
         written += _figures(result, out)
         written.append(_report(result, data, out))
