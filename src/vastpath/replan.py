@@ -15,9 +15,11 @@ and the raster cells that changed.
   otherwise the exact DP planner (J's optimum on the new graph, the reference the issue
   names) plans the sequence again from the current ring, with the passability replanning;
 - layer 2 searches the remaining route with a population seeded around the remaining old
-  route (:func:`seed_vector`, Gaussian jitter, a share of uniform samples) and a fifth of the
+  route (:func:`seed_vector`, Gaussian jitter, a share of uniform samples) and a tenth of the
   iteration budget, then repairs it and checks the whole route exactly; violations on the
-  flown part cannot be acted on and are not counted.
+  flown part cannot be acted on and are not counted. The seed route is the old one bent
+  around the new obstacles (:func:`~vastpath.layer2.repair.steer_clear`); a warm result that
+  is not safe is searched once more with the whole budget, seeded by itself.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ from vastpath.env.build import build_environment, environment_dataset
 from vastpath.env.environment import Environment
 from vastpath.env.factors import FACTORS
 from vastpath.env.obstacles import Cylinders, cylinders_from_mask
+from vastpath.env.sampling import nearest_index
 from vastpath.env.terrain import TerrainGrid
 from vastpath.errors import InputError, PlanInfeasible
 from vastpath.layer1.corridor import Corridor
@@ -58,7 +61,7 @@ from vastpath.layer2.constraints import Limits, Violation, check_route
 from vastpath.layer2.cost import PathCost, PathProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding
 from vastpath.layer2.metrics import table6_metrics
-from vastpath.layer2.repair import follow_terrain, repair_route, round_turns
+from vastpath.layer2.repair import follow_terrain, repair_route, round_turns, steer_clear
 from vastpath.optim import minimize
 from vastpath.pipeline import PlanResult, corridor_box
 from vastpath.rng import RngLike, as_generator
@@ -79,8 +82,11 @@ WEATHER = ("visibility", "wind")
 NO_FLY_CAUSE = "no-fly"
 """``Cylinders.cause`` of a no-fly zone."""
 
-WARM_FRACTION = 5
-"""The warm start runs ``iterations // WARM_FRACTION`` layer-2 iterations."""
+WARM_FRACTION = 10
+"""The warm start runs ``iterations // WARM_FRACTION`` layer-2 iterations (a tenth), at least
+:data:`WARM_MIN` (or the whole budget when it is smaller)."""
+
+WARM_MIN = 10
 
 JITTER = 0.05
 """Standard deviation of the seeded population around the remaining route (unit box)."""
@@ -339,13 +345,19 @@ class CorridorRepair:
 
 
 def repaired_map(
-    env: Environment, old: ProbabilityMap, changed_cells: np.ndarray, position_km: np.ndarray
+    env: Environment,
+    old: ProbabilityMap,
+    changed_cells: np.ndarray,
+    position_km: np.ndarray,
+    labels: np.ndarray | None = None,
 ) -> tuple[ProbabilityMap, np.ndarray]:
     """``old``'s rings with the Eq. 12 probability recomputed in the sub-regions that hold a
-    changed cell, started at ``position_km``; blocking by ``probability.blocked_below``."""
+    changed cell, started at ``position_km``; blocking by ``probability.blocked_below``.
+    ``labels``: the cells' sub-regions on ``old``'s rings, if known."""
     ds, settings = env.dataset, env.scenario.probability
     x, y = ds["x"].values, ds["y"].values
-    labels = subregion_labels(x[None, :], y[:, None], old.edges_km, old.sectors)
+    if labels is None:
+        labels = subregion_labels(x[None, :], y[:, None], old.edges_km, old.sectors)
     changed = np.unique(labels[changed_cells & (labels >= 0)])
     P, stats = old.P.copy(), {k: v.copy() for k, v in old.stats.items()}
     if len(changed):
@@ -364,6 +376,23 @@ def repaired_map(
     return dataclasses.replace(prob_map, blocked=blocked), changed
 
 
+def _grid(
+    env: Environment, prob_map: ProbabilityMap, is_open: np.ndarray, labels: np.ndarray
+) -> PassabilityGrid:
+    """:meth:`PassabilityGrid.build` with the sub-region labels already computed."""
+    ds = env.dataset
+    x, y = ds["x"].values, ds["y"].values
+    reach = env.vehicle.safety_km + env.resolution_km
+    ends = np.zeros(labels.shape, dtype=bool)
+    for px, py in (prob_map.start_km, (0.0, 0.0)):
+        ends |= np.hypot(x[None, :] - px, y[:, None] - py) <= reach
+
+    def cell(px: float, py: float) -> tuple[int, int]:
+        return int(nearest_index(y, py)), int(nearest_index(x, px))
+
+    return PassabilityGrid(is_open | ends, labels, ends, cell(*prob_map.start_km), cell(0.0, 0.0))
+
+
 def repair_corridor(
     env: Environment,
     old: CorridorPlan,
@@ -373,14 +402,17 @@ def repair_corridor(
 ) -> CorridorRepair:
     """Layer 1 from the current ring (see the module docstring). Raises
     :class:`~vastpath.errors.PlanInfeasible` when no heading sequence is left."""
-    prob_map, changed = repaired_map(env, old.prob_map, changed_cells, position_km)
+    ds, pm_old = env.dataset, old.prob_map
+    x, y = ds["x"].values, ds["y"].values
+    labels = subregion_labels(x[None, :], y[:, None], pm_old.edges_km, pm_old.sectors)
+    prob_map, changed = repaired_map(env, pm_old, changed_cells, position_km, labels)
     seq = np.asarray(old.heading.sequence)
     here = np.flatnonzero(seq == prob_map.start_subregion)
     remaining = seq[int(here[0]) :] if len(here) else np.zeros(0, dtype=np.int64)
     settings = env.scenario.planner.heading
     band_top = env.vehicle.band.limits(env.terrain.values)[1]
     is_open = open_cells(env.dataset, env.cylinders, env.vehicle.safety_km, band_top)
-    grid = PassabilityGrid.build(env.dataset, prob_map, is_open, env.vehicle.safety_km)
+    grid = _grid(env, prob_map, is_open, labels)
     untouched = len(remaining) and not np.isin(remaining, changed).any()
     if untouched and not prob_map.blocked[remaining].any() and (
         grid.first_unreached(remaining) is None
@@ -462,6 +494,7 @@ class ReplanResult:
     repair: CorridorRepair
     updates: list[Update]
     timings_s: dict[str, float]
+    layer2: str = "warm"
 
     @property
     def status(self) -> str:
@@ -478,11 +511,21 @@ class ReplanResult:
             "updates": [u.describe() for u in self.updates],
             "changed_subregions": [int(k) for k in r.changed_subregions],
             "layer1": r.action,
+            "layer2": self.layer2,
             "old_remaining_sequence": [int(k) for k in r.old_remaining],
             "new_sequence": [int(k) for k in r.plan.heading.sequence],
             "remaining_cost_terms": self.remaining_terms,
         }
         return data
+
+
+def _plan_result(**fields: Any) -> PlanResult:
+    """A :class:`PlanResult` of ``fields``; fields given as callables are computed only when
+    the pipeline's PlanResult has them (it grows fields; this keeps the replan in step)."""
+    known = {f.name for f in dataclasses.fields(PlanResult)}
+    lazy = {k for k, v in fields.items() if callable(v)}
+    kwargs = {k: (v() if k in lazy else v) for k, v in fields.items() if k in known}
+    return PlanResult(**kwargs)
 
 
 def split_route(route: np.ndarray, position: int | np.ndarray) -> np.ndarray:
@@ -581,12 +624,13 @@ def warm_route(
             head = np.broadcast_to(prev, (len(routes), 1, 3))
             return prefixed(np.concatenate([head, routes], axis=1))
 
-    n_iter = iterations or max(1, path.iterations // WARM_FRACTION)
-    init = seeded_population(seed_vector(encoding, remaining_old), path.population, rng)
+    n_iter = iterations or max(min(WARM_MIN, path.iterations), path.iterations // WARM_FRACTION)
+    final = dataclasses.replace(limits, cylinders=env.cylinders)
+    around = steer_clear(remaining_old, final)  # the old route bent around new obstacles
+    init = seeded_population(seed_vector(encoding, around), path.population, rng)
     result = minimize(objective, path.method, bounds=problem.bounds, pop_size=path.population,
                       max_iter=n_iter, rng=rng, init=init)  # fmt: skip
     searched = problem.routes(result.x[None])[0]
-    final = dataclasses.replace(limits, cylinders=env.cylinders)
     route = repair_route(searched, final, problem.cost)
     if prev is not None:
         route = lead_out(route, prev, final)
@@ -628,24 +672,37 @@ def replan(
     rest = result.route[len(flown) - (1 if isinstance(position, int | np.integer) else 2) + 1 :]
     remaining_old = np.vstack([here[None], rest])
     prev = flown[-2] if len(flown) > 1 else None
-    route_new, searched, opt, cost, final = warm_route(env, repair.plan, remaining_old, gen_l2,
-                                                       iterations, prev)  # fmt: skip
-    full = np.vstack([flown[:-1], route_new])
     junction = len(flown) - 1
-    violations: list[Violation] = [v for v in check_route(full, final) if v.segment >= junction]
+    layer2 = "warm"
+    for budget in (iterations, env.scenario.planner.path.iterations):
+        route_new, searched, opt, cost, final = warm_route(env, repair.plan, remaining_old,
+                                                           gen_l2, budget, prev)  # fmt: skip
+        full = np.vstack([flown[:-1], route_new])
+        violations: list[Violation] = [
+            v for v in check_route(full, final) if v.segment >= junction
+        ]
+        if not violations or iterations is not None:
+            break
+        layer2 = "warm, then the whole budget"  # not safe: search again, seeded by this route
+        remaining_old = route_new
     remaining_terms = {k: float(v[0]) for k, v in cost.terms(route_new[None]).items()}
     full_cost = dataclasses.replace(cost, start=full[0])
     terms = {k: float(v[0]) for k, v in full_cost.terms(full[None]).items()}
     t_end = time.perf_counter()
     timings = {"environment": t_env - t0, "layer1": t_l1 - t_env, "layer2": t_end - t_l1,
                "total": t_end - t0}  # fmt: skip
-    plan = PlanResult(
+    searched_full = np.vstack([flown[:-1], searched])
+    plan = _plan_result(
         method="two-layer (replan)", optimiser=opt.method, seed=result.seed, route=full,
-        decision_waypoints=len(searched) - 2, searched=np.vstack([flown[:-1], searched]),
+        decision_waypoints=len(searched) - 2, searched=searched_full,
         terms=terms, metrics=table6_metrics(full, env.cylinders), violations=violations,
         optimisation=opt, timings_s=timings, env=env, corridor_plan=repair.plan,
+        searched_violations=lambda: [
+            v for v in check_route(searched_full, final) if v.segment >= junction
+        ],
     )  # fmt: skip
-    return ReplanResult(plan, flown, route_new, remaining_terms, repair, updates, timings)
+    return ReplanResult(plan, flown, route_new, remaining_terms, repair, updates, timings,
+                        layer2)  # fmt: skip
 
 
 # --------------------------------------------------------------------------- plan.json in
@@ -692,9 +749,10 @@ def plan_from_json(env: Environment, data: dict[str, Any]) -> PlanResult:
     opt = OptimizeResult(x=np.zeros(0), f=float("nan"), nfev=0, nit=0, history=np.zeros(0),
                          history_nfev=np.zeros(0, dtype=np.int64), method="")  # fmt: skip
     seed = data.get("seed")
-    return PlanResult(
+    return _plan_result(
         method=str(data.get("method", "two-layer")), optimiser=str(data.get("optimiser", "")),
         seed=seed if isinstance(seed, int) else None, route=route, decision_waypoints=0,
         searched=route, terms={}, metrics={}, violations=[], optimisation=opt, timings_s={},
         env=env, corridor_plan=corridor_plan_from_json(env, data),
+        searched_violations=lambda: [],
     )  # fmt: skip
