@@ -70,7 +70,8 @@ class PlanResult:
     which :func:`repair_route` turned into ``route`` (nodes pruned while the cost falls,
     corners cut, altitude-envelope nodes). ``terms`` are the cost terms of ``route``; the
     optimiser's best cost is ``optimisation.f``. ``status`` is ``safe`` exactly when the exact
-    checks find no violation of ``route``; ``status_reason`` says why in one line.
+    checks find no violation of ``route``; ``status_reason`` says why in one line;
+    ``searched_violations`` are those of the route before the repair.
     """
 
     method: str
@@ -82,6 +83,7 @@ class PlanResult:
     terms: dict[str, float]
     metrics: dict[str, float | None]
     violations: list[Violation]
+    searched_violations: list[Violation]
     optimisation: OptimizeResult
     timings_s: dict[str, float]
     env: Environment = field(repr=False)
@@ -159,6 +161,7 @@ class PlanResult:
             "metrics": self.metrics | {"cost": self.terms["F"], "T_unit": "rad"},
             "cost_terms": self.terms,
             "violations": [v.to_json_dict() for v in self.violations],
+            "searched_route_violations": count_kinds(self.searched_violations),
             "timings_s": self.timings_s,
             "history": {
                 "best_cost": [float(v) for v in opt.history],
@@ -229,9 +232,14 @@ def _minimize(
     max_evals: int | None,
     progress: Progress | None,
 ) -> OptimizeResult:
+    """The layer-2 search; the direct methods start around the straight line."""
     path = scenario.planner.path
     total = path.iterations
     callback = None if progress is None else (lambda nit, best: progress(nit, total, best))
+    encoding = problem.encoding
+    init = None
+    if isinstance(encoding, DirectEncoding):
+        init = encoding.straight_population(path.population, rng)
     return minimize(
         problem,
         optimiser,
@@ -241,6 +249,7 @@ def _minimize(
         max_evals=max_evals,
         rng=rng,
         callback=callback,
+        init=init,
     )
 
 
@@ -301,6 +310,7 @@ def plan_route(
         terms={k: float(v[0]) for k, v in final_terms.items()},
         metrics=table6_metrics(route, env.cylinders),
         violations=check_route(route, final),
+        searched_violations=check_route(searched, final),
         optimisation=result,
         timings_s={"layer2": time.perf_counter() - t0},
         env=env,

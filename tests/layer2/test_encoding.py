@@ -3,7 +3,7 @@
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from layer2_scenes import BAND
+from layer2_scenes import BAND, grid_of
 
 from vastpath.layer1.corridor import Corridor
 from vastpath.layer1.graph import successor_table
@@ -78,17 +78,37 @@ def test_corridor_decoding_of_the_unit_corners():
     assert np.allclose(wp[0, :, 2], h_f[0] + 200.0) and np.allclose(wp[1, :, 2], h_f[1] + 3000.0)
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=30, deadline=None, derandomize=True)
 @given(st.integers(0, 2**32 - 1))
-def test_direct_decoding_stays_in_the_box_in_axis_order(x_seed):
+def test_direct_decoding_stays_in_the_disc_in_axis_order_off_the_target(x_seed):
     start, target = np.array([-674.0, 156.0]), np.zeros(2)
-    enc = DirectEncoding(5, 700.0, start, target, hilly, BAND)
+    enc = DirectEncoding(5, 700.0, start, target, grid_of(hilly, 5.0, 720.0), BAND, 4.0)
     wp = enc.decode(unit_population(x_seed, 4, enc.dim))
-    assert np.all(np.abs(wp[..., :2]) <= 700.0 + EPS)
-    progress = (wp[..., :2] - start) @ (target - start)
+    assert np.all(np.hypot(wp[..., 0], wp[..., 1]) <= 700.0 + EPS)
+    assert np.all(np.hypot(wp[..., 0], wp[..., 1]) >= 4.0 - EPS)
+    progress = (wp[..., :2] - start) @ (target - start) / np.hypot(*(target - start))
     assert np.all(np.diff(progress, axis=1) >= -EPS)
-    h_f = hilly(wp[..., 0], wp[..., 1])
+    # waypoint k in slice k of the axis from the start to the approach radius
+    run = np.hypot(*(target - start)) - 4.0
+    k = np.arange(5)
+    assert np.all((progress >= k * run / 5 - EPS) & (progress <= (k + 1) * run / 5 + EPS))
+    h_f = enc.terrain(wp[..., 0], wp[..., 1])
     assert np.all((wp[..., 2] >= h_f + 200.0 - EPS) & (wp[..., 2] <= h_f + 3000.0 + EPS))
+
+
+def test_direct_decoding_by_hand_and_the_straight_population():
+    start, target = np.array([-30.0, 40.0]), np.zeros(2)  # 50 km, axis (0.6, -0.8)
+    enc = DirectEncoding(2, 60.0, start, target, grid_of(lambda x, y: 0 * x, 1.0, 70.0), BAND)
+    wp = enc.decode(np.array([[0.5, 0.5, 0.0, 0.0, 1.0, 1.0]]))[0]
+    assert np.allclose(wp[0], [-30 + 0.6 * 12.5, 40 - 0.8 * 12.5, 200.0])  # on the line
+    # waypoint 1 at the start of slice 1 (25 km along), at the end of the chord there
+    foot = start + 25.0 * np.array([0.6, -0.8])  # 25 km from the target
+    half = np.sqrt(60.0**2 - 25.0**2)
+    assert np.allclose(wp[1], [*(foot + half * np.array([0.8, 0.6])), 3000.0])
+    assert np.isclose(np.hypot(*wp[1, :2]), 60.0)  # on the airspace's edge
+    X = enc.straight_population(2000, np.random.default_rng(0)).reshape(2000, 2, 3)
+    assert abs(X[..., 1].mean() - 0.5) < 0.005 and 0.045 < X[..., 1].std() < 0.055
+    assert 0.45 < X[..., 0].mean() < 0.55 and np.all((X >= 0) & (X <= 1))
 
 
 def test_full_route_adds_the_fixed_ends():

@@ -18,10 +18,13 @@ def test_first_reaching():
     assert table6.first_reaching(h, 3.0) is None
 
 
-def record(best_f, history, nit=4):
+def record(best_f, history, nit=4, cost=None, safe=True):
+    clean = {"penetration": 0, "clearance": 0, "band": 0, "pitch": 0, "yaw": 0}
     return {
         "metrics": {"L_km": 1.0, "H_m": 2.0, "T": 3.0, "Df_km": None},
-        "cost": best_f,
+        "cost": best_f if cost is None else cost,
+        "status": "safe" if safe else "unsafe",
+        "searched_violations": clean | {"clearance": 2},
         "best_f": best_f,
         "nit": nit,
         "nfev": 10,
@@ -36,24 +39,28 @@ def record(best_f, history, nit=4):
 def test_claim_and_outputs(tmp_path):
     results = [
         (table6.PlanRun("two-layer", 0), record(50.0, [80.0, 60.0, 55.0, 50.0])),
-        (table6.PlanRun("two-layer", 1), record(70.0, [120.0, 90.0, 70.0, 70.0])),
+        (table6.PlanRun("two-layer", 1), record(70.0, [120.0, 90.0, 70.0, 70.0], cost=35.0)),
         (table6.PlanRun("direct-amdbo", 0), record(100.0, [200, 150, 100, 100])),
         (table6.PlanRun("direct-amdbo", 1), record(100.0, [200, 150, 100, 100])),
         (table6.PlanRun("direct-dbo", 0), record(200.0, [300, 250, 200, 200])),
-        (table6.PlanRun("direct-dbo", 1), record(100.0, [300, 250, 100, 100])),
+        (table6.PlanRun("direct-dbo", 1), record(100.0, [300, 250, 100, 100], safe=False)),
     ]
     m = table6.claim(table6.by_method(results))
-    assert m["reduction_vs_direct-amdbo_mean"] == pytest.approx(0.4)  # 50% and 30%
-    assert m["reduction_vs_direct-dbo_mean"] == pytest.approx((0.75 + 0.3) / 2)
-    assert m["reduction_of_means_vs_direct-dbo"] == pytest.approx(1 - 60 / 150)
+    assert m["best_f_reduction_vs_direct-amdbo_mean"] == pytest.approx(0.4)  # 50% and 30%
+    assert m["best_f_reduction_vs_direct-dbo_mean"] == pytest.approx((0.75 + 0.3) / 2)
+    assert m["best_f_reduction_of_means_vs_direct-dbo"] == pytest.approx(1 - 60 / 150)
+    # after the repair the second two-layer route costs 35: 50% and 65% below AMDBO's 100
+    assert m["cost_reduction_vs_direct-amdbo_mean"] == pytest.approx((0.5 + 0.65) / 2)
     # AMDBO's mean final 100 is reached at iterations 1 and 2 of 4
     assert m["two_layer_reaching_amdbo_final"] == 2
     assert m["iteration_fraction_to_reach_amdbo_mean"] == pytest.approx((1 / 4 + 2 / 4) / 2)
     paths = table6.summarize(Settings(runs=2, iters=4), results, tmp_path)
     assert [p.name for p in paths] == ["table6.csv", "table6.md"]
     text = paths[1].read_text()
-    assert "[3753]" in text and "40.00%" in text
-    assert "| 2 of 2 |" in text  # clearance records are no violation of a hard limit
+    assert "[3753]" in text and "40.00%" in text and "57.50%" in text
+    rows = {line.split(" | ")[0]: line for line in text.splitlines() if line.startswith("| ")}
+    assert rows["| direct-dbo"].endswith("| 1 of 2 | 0 of 2 |")  # safe; searched clean
+    assert rows["| two-layer"].endswith("| 2 of 2 | 0 of 2 |")
     evals = table6.summarize(Settings(runs=2, iters=4, budget="evals"), results, tmp_path)
     assert evals[0].name == "table6_evals.csv"
 

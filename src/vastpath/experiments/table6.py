@@ -89,6 +89,7 @@ def execute(spec: PlanRun, settings: Settings, seed: np.random.SeedSequence) -> 
         "converged_at": iterations_to_converge(opt.history),
         "status": res.status,
         "violations": count_kinds(res.violations),
+        "searched_violations": count_kinds(res.searched_violations),
         "nodes": [len(res.searched), len(res.route)],
         "timings_s": res.timings_s,
         "history": [float(v) for v in opt.history],
@@ -138,28 +139,31 @@ def table_rows(groups: dict[str, list[Record]]) -> list[dict[str, object]]:
             if paper is not None:
                 row[f"{name}_paper"] = paper[PAPER_COLUMN[method]]
         row["best_f_median"] = float(np.median([r["best_f"] for r in records]))
-        kinds = ("penetration", "band", "pitch", "yaw")
-        row["runs_without_violation"] = sum(
-            all(r["violations"][k] == 0 for k in kinds) for r in records
+        row["safe_runs"] = sum(r["status"] == "safe" for r in records)
+        row["searched_clean_runs"] = sum(
+            not any(r["searched_violations"].values()) for r in records
         )
         rows.append(row)
     return rows
 
 
 def claim(groups: dict[str, list[Record]]) -> dict[str, object]:
-    """The central claim measured: relative reduction of the two-layer optimiser cost against
-    each direct method (mean +- std over paired seeds), and when the two-layer runs reach the
-    mean final cost of direct AMDBO, as a fraction of direct AMDBO's iterations."""
-    two = np.array([r["best_f"] for r in groups["two-layer"]])
+    """The central claim measured, on the optimiser's best cost before the repair (``best_f``)
+    and on the returned route's cost after the same repair (``cost``): relative reduction of
+    the two-layer cost against each direct method (mean +- std over paired seeds, and of the
+    means); and when the two-layer runs reach the mean final best cost of direct AMDBO, as a
+    fraction of direct AMDBO's iterations."""
     out: dict[str, object] = {}
-    for method in ("direct-amdbo", "direct-dbo"):
-        other = np.array([r["best_f"] for r in groups[method]])
-        n = min(len(two), len(other))
-        reduction = 1.0 - two[:n] / other[:n]
-        out[f"reduction_vs_{method}_mean"], out[f"reduction_vs_{method}_std"] = _stats(
-            list(reduction)
-        )
-        out[f"reduction_of_means_vs_{method}"] = float(1.0 - two.mean() / other.mean())
+    for key in ("best_f", "cost"):
+        two = np.array([r[key] for r in groups["two-layer"]])
+        for method in ("direct-amdbo", "direct-dbo"):
+            other = np.array([r[key] for r in groups[method]])
+            n = min(len(two), len(other))
+            reduction = 1.0 - two[:n] / other[:n]
+            out[f"{key}_reduction_vs_{method}_mean"], out[f"{key}_reduction_vs_{method}_std"] = (
+                _stats(list(reduction))
+            )
+            out[f"{key}_reduction_of_means_vs_{method}"] = float(1.0 - two.mean() / other.mean())
     level = float(np.mean([r["best_f"] for r in groups["direct-amdbo"]]))
     nit = float(np.mean([r["nit"] for r in groups["direct-amdbo"]]))
     reach = [first_reaching(r["history"], level) for r in groups["two-layer"]]
@@ -199,15 +203,17 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
         f"Scenario `{SCENARIO}`; budget: {budget}; {s.runs} runs per method; base seed "
         f"{s.seed}. Mean ± sample std over runs; the paper's value in brackets. "
         "T is the sum of yaw turns in radians (the paper gives no unit). cost is Eq. 20 plus "
-        "penalties of the returned route (after the repair: altitude-envelope nodes, corner "
-        "cuts); best F is the optimiser's best cost; converged: first iteration within 1% of "
-        "the run's final best F. "
-        "A run without violation has no penetration, band, pitch or yaw record (a clearance "
-        "below S is scored by F_s but is no violation of a hard limit).",
+        "penalties of the returned route (after the same repair for every method: shortcut, "
+        "altitude envelope, corner cuts, steering clear); best F is the optimiser's best cost "
+        "before the repair; converged: first iteration within 1% of the run's final best F. "
+        "Safe: the returned route has no violation by the exact checks (a pass closer than S "
+        "counts); searched clean: the route as the optimiser left it has none. The direct "
+        "methods place waypoints in ordered slices of the start-target axis across the "
+        "airspace disc and start from a population around the straight line.",
         "",
         "| method | L (km) | H (m) | T (rad) | Df (km) | cost | best F | converged (it) | nfev "
-        "| time (s) | penetrations | band viol. | median best F | runs w/o violation |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| time (s) | penetrations | band viol. | median best F | safe | searched clean |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
         cells = [str(row["method"])]
@@ -218,7 +224,8 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
         cells.append(_pm(row, "penetrations", ".2g"))
         cells.append(_pm(row, "band_violations", ".2g"))
         cells.append(f"{row['best_f_median']:.4g}")
-        cells.append(f"{row['runs_without_violation']} of {row['runs']}")
+        cells.append(f"{row['safe_runs']} of {row['runs']}")
+        cells.append(f"{row['searched_clean_runs']} of {row['runs']}")
         lines.append("| " + " | ".join(cells) + " |")
     m = measured
     lines += [
@@ -226,13 +233,17 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
         f"Paper: {PAPER_CLAIM}; the two-layer method converges to 1007 at iteration 81, "
         "direct DBO to 2091 at iteration 574 (Fig. 16 text).",
         "",
-        "Measured (best F, paired by run index): two-layer is "
-        f"{100 * m['reduction_vs_direct-amdbo_mean']:.2f}% ± "
-        f"{100 * m['reduction_vs_direct-amdbo_std']:.2f}% below direct AMDBO and "
-        f"{100 * m['reduction_vs_direct-dbo_mean']:.2f}% ± "
-        f"{100 * m['reduction_vs_direct-dbo_std']:.2f}% below direct DBO "
-        f"(ratio of means: {100 * m['reduction_of_means_vs_direct-amdbo']:.2f}% and "
-        f"{100 * m['reduction_of_means_vs_direct-dbo']:.2f}%).",
+        *(
+            f"Measured on {label}, paired by run index: two-layer is "
+            f"{100 * m[f'{key}_reduction_vs_direct-amdbo_mean']:.2f}% ± "
+            f"{100 * m[f'{key}_reduction_vs_direct-amdbo_std']:.2f}% below direct AMDBO and "
+            f"{100 * m[f'{key}_reduction_vs_direct-dbo_mean']:.2f}% ± "
+            f"{100 * m[f'{key}_reduction_vs_direct-dbo_std']:.2f}% below direct DBO "
+            f"(ratio of means: {100 * m[f'{key}_reduction_of_means_vs_direct-amdbo']:.2f}% and "
+            f"{100 * m[f'{key}_reduction_of_means_vs_direct-dbo']:.2f}%)."
+            for key, label in (("best_f", "the best F before the repair"),
+                               ("cost", "the returned route's cost after the repair"))
+        ),
         f"{m['two_layer_reaching_amdbo_final']} of {rows[0]['runs']} two-layer runs reach "
         f"direct AMDBO's mean final best F ({m['amdbo_mean_final']:.4g}); they do so after "
         f"{100 * m['iteration_fraction_to_reach_amdbo_mean']:.1f}% ± "

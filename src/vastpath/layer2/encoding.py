@@ -17,10 +17,13 @@ position inside the slice (0 = outer edge), the second the angular position insi
 lies behind the start; in the innermost sub-region the inner edge is the approach radius (at
 most half the ring), so no waypoint sits on or over the target.
 
-Direct mode (the direct DBO / AMDBO baselines): ``waypoints_direct`` waypoints anywhere in the
-box ``[-R, R]^2`` (R = airspace radius); the first two numbers are ``x`` and ``y`` as fractions of
-that box. Waypoints are flown in the order of their projection on the start -> target axis
-(a stable sort), so the order is a function of the positions and every vector decodes to a route.
+Direct mode (the direct DBO / AMDBO baselines, without layer 1): ``W = waypoints_direct``
+waypoints in ``W`` ordered slices of the straight start -> target axis (from the start to the
+approach radius), each anywhere across the airspace disc: the first number places the waypoint
+along its slice, the second across the disc's chord there (0.5 = on the straight line), so every
+vector decodes to a route inside the airspace that moves towards the target, like the corridor
+mode's ordered slices. The search starts from a population around the straight line
+(:meth:`DirectEncoding.straight_population`).
 """
 
 from __future__ import annotations
@@ -85,7 +88,8 @@ class CorridorEncoding:
 
 @dataclass(frozen=True)
 class DirectEncoding:
-    """``n_waypoints`` free waypoints in ``[-R, R]^2`` (see the module docstring)."""
+    """``n_waypoints`` waypoints in ordered slices of the start -> target axis, anywhere across
+    the airspace disc (see the module docstring)."""
 
     n_waypoints: int
     radius_km: float
@@ -100,19 +104,29 @@ class DirectEncoding:
         return 3 * self.n_waypoints
 
     def decode(self, X: np.ndarray) -> np.ndarray:
-        """Waypoints ``(n, W, 3)``, ordered along the start -> target axis; a waypoint closer
-        to the target than ``approach_km`` is pushed radially out to that distance."""
+        """Waypoints ``(n, W, 3)``: waypoint ``k`` at ``(k + u0) / W`` of the axis from the
+        start to the approach radius, offset across the disc's chord there by ``2 u1 - 1``."""
         U = _population(X, self.n_waypoints)
-        xy = (2.0 * U[..., :2] - 1.0) * self.radius_km
-        rho = np.hypot(xy[..., 0], xy[..., 1])
-        push = np.divide(self.approach_km, rho, out=np.ones_like(rho), where=rho > 0)
-        xy = np.where((rho < self.approach_km)[..., None], xy * push[..., None], xy)
-        axis = np.asarray(self.target_km, float) - np.asarray(self.start_km, float)
-        order = np.argsort((xy - self.start_km) @ axis, axis=1, kind="stable")
-        xy = np.take_along_axis(xy, order[..., None], axis=1)
-        u_alt = np.take_along_axis(U[..., 2], order, axis=1)
-        alt = self.band.altitude(self.terrain(xy[..., 0], xy[..., 1]), u_alt)
+        start = np.asarray(self.start_km, float)
+        axis = np.asarray(self.target_km, float) - start
+        distance = float(np.hypot(*axis))
+        e = axis / distance
+        normal = np.array([-e[1], e[0]])
+        run = max(distance - self.approach_km, 0.0)
+        along = (np.arange(self.n_waypoints) + U[..., 0]) / self.n_waypoints * run
+        foot = start + along[..., None] * e
+        half = np.sqrt(np.maximum(self.radius_km**2 - np.sum(foot**2, axis=-1), 0.0))
+        xy = foot + ((2.0 * U[..., 1] - 1.0) * half)[..., None] * normal
+        alt = self.band.altitude(self.terrain(xy[..., 0], xy[..., 1]), U[..., 2])
         return np.concatenate([xy, alt[..., None]], axis=-1)
+
+    def straight_population(self, size: int, rng: np.random.Generator) -> np.ndarray:
+        """An initial population ``(size, dim)`` around the straight start -> target line:
+        positions along the axis and altitudes uniform, offsets across it normal with a
+        standard deviation of 5% of the chord (a fair start for a search of the whole disc)."""
+        X = rng.random((size, self.n_waypoints, 3))
+        X[..., 1] = np.clip(0.5 + 0.05 * rng.standard_normal((size, self.n_waypoints)), 0, 1)
+        return X.reshape(size, self.dim)
 
 
 Encoding = CorridorEncoding | DirectEncoding
