@@ -6,7 +6,10 @@ import math
 import numpy as np
 import pytest
 
+from vastpath.layer1.graph import successor_table
 from vastpath.layer1.objective import HeadingObjective, course_quality, turn_angles
+from vastpath.layer1.planners.base import viable_subregions
+from vastpath.layer1.planners.exact import best_sequence
 from vastpath.layer1.probmap import ProbabilityMap
 
 Q = math.pi / 4
@@ -100,3 +103,24 @@ def test_affine_form_matches_unclipped_objective():
     np.testing.assert_allclose(
         out["J"], a_l + b_l * out["HL_km"] + b_p * cs + a_t + b_t * out["HT_rad"], rtol=1e-12
     )
+
+
+def test_mean_turn_measure_divides_ht_and_keeps_the_dp_exact():
+    """``turn_measure="mean"``: HT is the turn sum over N, P_theta follows, the DP stays exact."""
+    m = ProbabilityMap.random(5, edges_km=(0.0, 100.0, 200.0, 300.0), sectors=(8, 8, 8),
+                              start_km=(-290.0, 20.0), blocked_fraction=0.1)  # fmt: skip
+    total = HeadingObjective(m, (0.3, 0.4, 0.3), 1.0)
+    mean = HeadingObjective(m, (0.3, 0.4, 0.3), 1.0, "mean")
+    assert mean.sequence_length == 3
+    succ = successor_table(m.sectors)
+    seqs = [[m.start_subregion]]
+    for _ in range(m.start_ring):
+        seqs = [[*q, int(v)] for q in seqs for v in succ[q[-1]] if v >= 0 and not m.blocked[v]]
+    a, b = total.evaluate(np.asarray(seqs)), mean.evaluate(np.asarray(seqs))
+    np.testing.assert_allclose(b["HT_rad"], a["HT_rad"] / 3)
+    np.testing.assert_allclose(b["P_theta"], np.clip(1 - b["HT_rad"] / 1.0, 0, 1))
+    assert not np.allclose(a["J"], b["J"])
+    seq, _ = best_sequence(mean, viable_subregions(m))
+    assert mean(seq[None])[0] == pytest.approx(b["J"].max(), abs=1e-12)
+    with pytest.raises(ValueError, match="turn_measure"):
+        HeadingObjective(m, (0.3, 0.4, 0.3), 1.0, "median")  # type: ignore[arg-type]

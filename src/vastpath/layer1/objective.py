@@ -3,11 +3,17 @@
 A heading sequence holds one flat sub-region index per ring, from the ring holding the start
 inward to the innermost ring. Its course is the polyline start -> centroid of each sub-region ->
 target (the origin of the local frame).
+
+theta_course of Eq. 14 (Table 2's HT) is read as the sum of the heading changes at the N turns
+of the course (``turn_measure="sum"``, the default). ``"mean"`` divides that sum by N (the mean
+heading change per turn), an option kept for comparing with the paper's printed HT values
+(docs/notes/layer1-heading.md): the paper gives no formula for theta_course.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
@@ -63,13 +69,22 @@ def course_quality(
     )
 
 
+TurnMeasure = Literal["sum", "mean"]
+TURN_MEASURES: tuple[TurnMeasure, ...] = ("sum", "mean")
+
+
 @dataclass(frozen=True)
 class HeadingObjective:
-    """J of Eq. 13 on one probability map, with the weights and theta_max of the settings."""
+    """J of Eq. 13 on one probability map, with the weights and theta_max of the settings.
+
+    ``turn_measure`` reads theta_course (HT): the sum of the N heading changes (default) or
+    their mean (sum / N); it enters both HT and P_theta of Eq. 14.
+    """
 
     prob_map: ProbabilityMap
     weights: tuple[float, float, float]
     theta_max_rad: float
+    turn_measure: TurnMeasure = "sum"
     centroid_km: np.ndarray = field(init=False, repr=False)
     l_min_km: float = field(init=False)
     sequence_length: int = field(init=False)
@@ -81,10 +96,23 @@ class HeadingObjective:
         object.__setattr__(self, "l_min_km", self.prob_map.start_distance_km)
         # N: one sub-region per ring from the start's ring inward
         object.__setattr__(self, "sequence_length", self.prob_map.start_ring + 1)
+        if self.turn_measure not in TURN_MEASURES:
+            raise ValueError(
+                f"turn_measure must be one of {TURN_MEASURES}, got {self.turn_measure!r}"
+            )
 
     @classmethod
-    def from_settings(cls, prob_map: ProbabilityMap, settings: HeadingPlanner) -> HeadingObjective:
-        return cls(prob_map, tuple(settings.objective_weights), settings.theta_max_rad)
+    def from_settings(
+        cls, prob_map: ProbabilityMap, settings: HeadingPlanner, turn_measure: TurnMeasure = "sum"
+    ) -> HeadingObjective:
+        return cls(
+            prob_map, tuple(settings.objective_weights), settings.theta_max_rad, turn_measure
+        )
+
+    @property
+    def turn_scale(self) -> float:
+        """theta_course per radian of summed heading change: 1 (sum) or 1 / N (mean)."""
+        return 1.0 if self.turn_measure == "sum" else 1.0 / self.sequence_length
 
     def evaluate(self, sequences: np.ndarray) -> dict[str, np.ndarray]:
         """J, its terms and the Table 2 metrics of every sequence ``(A, N)``.
@@ -95,7 +123,7 @@ class HeadingObjective:
         seqs = np.atleast_2d(np.asarray(sequences, dtype=np.int64))
         legs = np.diff(course_points(self.prob_map.start_km, self.centroid_km, seqs), axis=1)
         hl = np.linalg.norm(legs, axis=-1).sum(axis=1)
-        ht = turn_angles(legs[:, :-1], legs[:, 1:]).sum(axis=1)
+        ht = turn_angles(legs[:, :-1], legs[:, 1:]).sum(axis=1) * self.turn_scale
         hp = mean_probability(self.prob_map.P[seqs].sum(axis=1), seqs.shape[1])
         p_l = length_ratio(hl, self.l_min_km)
         p_theta = tortuosity_ratio(ht, self.theta_max_rad)
@@ -118,9 +146,10 @@ class HeadingObjective:
 
         Returns ``(a_L, b_L, b_P, a_theta, b_theta)`` with, before clipping,
         ``w_L P_L = a_L + b_L L_course``, ``w_cs P_cs = b_P CS_course`` and
-        ``w_theta P_theta = a_theta + b_theta theta_course`` (Eq. 13-14). L_course, CS_course
-        and theta_course add up over legs, sub-regions and turns, which is what the exact solver
-        needs. The coefficients are read off the Eq. 14 functions, so the two cannot drift apart.
+        ``w_theta P_theta = a_theta + b_theta turns`` (Eq. 13-14), ``turns`` the sum of the heading
+        changes (theta_course is ``turn_scale`` times it). L_course, CS_course and the turn sum
+        add up over legs, sub-regions and turns, which is what the exact solver needs. The
+        coefficients are read off the Eq. 14 functions, so the two cannot drift apart.
         """
         w_l, w_cs, w_theta = self.weights
         zero, one = np.float64(0.0), np.float64(1.0)
@@ -131,5 +160,5 @@ class HeadingObjective:
             w_l * (float(length_ratio(one, self.l_min_km)) - l0),
             w_cs * float(mean_probability(one, self.sequence_length)),
             w_theta * t0,
-            w_theta * (float(tortuosity_ratio(one, self.theta_max_rad)) - t0),
+            w_theta * (float(tortuosity_ratio(one, self.theta_max_rad)) - t0) * self.turn_scale,
         )
