@@ -17,6 +17,7 @@ from vastpath.env.build import build_environment
 from vastpath.env.forecast import forecast_environment, ring_intervals, steps_for
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
+from vastpath.pipeline import plan, prepare_environment
 
 HOUR = 3600.0
 TARGET = (30.0, 90.0)
@@ -108,6 +109,11 @@ def test_a_front_gone_before_the_uav_arrives_is_no_obstacle(tmp_path) -> None:
     assert not forecast["obstacle"].values[near].any()
     rec = json.loads(forecast.attrs["forecast"])
     assert 0 not in rec["visibility_steps"][0]
+    with pytest.raises(InputError, match="target"):  # worst case: the target is in the fog
+        prepare_environment(scene(path, None), worst)
+    s = scene(path, speed)
+    result = plan(s, rng=0, environment=prepare_environment(s, forecast))
+    assert result.status == "safe", result.status_reason
 
 
 def test_forecast_mode_needs_a_cruise_speed_and_a_time_axis(tmp_path) -> None:

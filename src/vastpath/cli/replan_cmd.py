@@ -94,6 +94,7 @@ def replan_command(
     rest is repaired (layer 1 from the current ring, layer 2 warm-started). Writes OUT/plan.json
     (with a ``replan`` section) and route.geojson; exits 3 unless the plan is safe."""
     from vastpath.atomic import json_text, write_text
+    from vastpath.batch import build_dataset
     from vastpath.errors import PlanInfeasible
     from vastpath.export import export_plan
     from vastpath.pipeline import prepare_environment
@@ -103,7 +104,8 @@ def replan_command(
     data = read_plan(plan_file)
     if data.get("status") == "infeasible":
         raise InputError(str(plan_file), "is an infeasible plan: there is no route to replan")
-    env = prepare_environment(_scenario(data, scenario))
+    s = _scenario(data, scenario)
+    env = prepare_environment(s, build_dataset(s))  # forecast-aware with [forecast]
     earlier = [u["source"] for u in data.get("replan", {}).get("updates", []) if u.get("source")]
     if earlier:  # a replanned plan: its environment had these updates
         missing = [p for p in earlier if not Path(p).is_file()]
