@@ -411,12 +411,14 @@ def sample(
     x_km: np.ndarray,
     y_km: np.ndarray,
     region_km: float | None = None,
+    factor: float = 1.0,
 ) -> Sampled:
     """Values of the 2D raster ``da`` at local points (any shape), by the module's rules.
 
     For a 2D grid of points the raster is block-averaged first when it is finer than the grid.
     Only the window around the points is read. ``region_km``: radius of the airspace (local
-    frame) over which the share of nodata source pixels is counted.
+    frame) over which the share of nodata source pixels is counted; ``factor`` multiplies
+    the values (unit conversion).
     """
     xdim, ydim = da.rio.x_dim, da.rio.y_dim
     flat = horizontal(crs)
@@ -444,18 +446,8 @@ def sample(
     if window.size <= EAGER_PIXELS:
         window = window.load()  # small: read now, reduce in numpy (dask's overhead dominates)
     k = max(1, min(k, (i1 - i0) // 2, (j1 - j0) // 2))
-    blocks = xr.Dataset(
-        {
-            "value": window,
-            "nodata": window.isnull().astype(float),
-            "pixels": xr.ones_like(window, dtype=float),
-        }
-    )
-    if k >= 2:
-        blocks = blocks.coarsen({ydim: k, xdim: k}, boundary="pad").sum()
-        blocks["value"] = blocks["value"] / (blocks["pixels"] - blocks["nodata"])
-    blocks = blocks.transpose(ydim, xdim).load()  # one read of the window
-    values = np.asarray(blocks["value"].values, dtype=float)
+    blocks = block_means(window, k)
+    values = np.asarray(blocks["value"].values, dtype=float) * factor
     missing = _missing_share(blocks, flat, frame, region_km, xdim, ydim)
     holes = ~np.isfinite(values)
     if holes.all():
@@ -474,6 +466,59 @@ def sample(
     got = grid.interp(points, method="linear", kwargs={"fill_value": None})  # extends linearly
     out = np.where(where, np.asarray(got.values, dtype=float).reshape(qx.shape), np.nan)
     return Sampled(out, inside, missing)
+
+
+def block_means(window: xr.DataArray, k: int) -> xr.Dataset:
+    """``k`` x ``k`` block means of a ``(y, x)`` window (NaN-aware), with the nodata and pixel
+    counts of every block; a partial block at the window's edge keeps the mean of its pixels,
+    placed at the mean of their centres. One pass over the source: a dask window is reduced
+    chunk by chunk (chunks of a multiple of ``k`` pixels), so only the blocks are held."""
+    ydim, xdim = window.dims
+    data = window.data
+    if hasattr(data, "map_blocks"):  # dask
+        step = k * max(1, CHUNK // k)
+        data = data.rechunk((step, step))
+        chunks = ((3,), *(tuple(-(-c // k) for c in axis) for axis in data.chunks))
+        stacked = data.map_blocks(
+            _reduce_blocks, k, chunks=chunks, new_axis=0, dtype=np.float64
+        ).compute()
+    else:
+        stacked = _reduce_blocks(np.asarray(data), k)
+    total, nodata, pixels = stacked
+    with np.errstate(invalid="ignore", divide="ignore"):
+        value = np.where(pixels > nodata, total / (pixels - nodata), np.nan)
+    coords = {d: _block_centres(window[d].values, k) for d in (ydim, xdim)}
+    dims = (ydim, xdim)
+    return xr.Dataset(
+        {"value": (dims, value), "nodata": (dims, nodata), "pixels": (dims, pixels)},
+        coords=coords,
+    )
+
+
+def _reduce_blocks(chunk: np.ndarray, k: int) -> np.ndarray:
+    """``(3, rows/k, cols/k)``: NaN-aware sum, nodata count and pixel count of the k x k
+    blocks of ``chunk`` (blocks at the far edges may be partial)."""
+    rows, cols = chunk.shape
+    nr, nc = -(-rows // k), -(-cols // k)
+    padded = np.full((nr * k, nc * k), np.nan)
+    padded[:rows, :cols] = chunk
+    blocks = padded.reshape(nr, k, nc, k)
+    valid = np.isfinite(blocks)
+    blocks[~valid] = 0.0  # in place: the padded copy is the only one held
+    total = blocks.sum(axis=(1, 3))
+    real_rows = np.minimum(k, rows - k * np.arange(nr))
+    real_cols = np.minimum(k, cols - k * np.arange(nc))
+    pixels = np.outer(real_rows, real_cols).astype(float)
+    return np.stack([total, pixels - valid.sum(axis=(1, 3)), pixels])
+
+
+def _block_centres(centres: np.ndarray, k: int) -> np.ndarray:
+    """Mean pixel centre of each run of ``k`` pixels along an axis (the last run may be short)."""
+    c = np.asarray(centres, dtype=float)
+    n = -(-len(c) // k)
+    padded = np.full(n * k, np.nan)
+    padded[: len(c)] = c
+    return np.nanmean(padded.reshape(n, k), axis=1)
 
 
 def _missing_share(
@@ -511,12 +556,15 @@ def _coarsen_factor(fi: np.ndarray, fj: np.ndarray, size: int) -> int:
 
 @dataclass(frozen=True)
 class SourceField:
-    """A field on its source grid: lazy 2D array ``(y, x)`` in the base unit, CRS, unit, and
-    whether the unit was assumed (no tag in the file, none in the scenario)."""
+    """A field on its source grid: lazy 2D array ``(y, x)`` in the file's unit (``factor``
+    converts it to the base unit; applied in float64 after block-averaging, so a float32
+    raster is neither copied to float64 whole nor rounded), CRS, unit name, and whether the
+    unit was assumed (no tag in the file, none in the scenario)."""
 
     data: xr.DataArray
     crs: CRS
     unit: str
+    factor: float = 1.0
     assumed: bool = False
 
 
@@ -529,8 +577,7 @@ def source_field(ds: xr.Dataset, src: RasterField, kind: str, field: str) -> Sou
     xdim, ydim = _spatial_dims(first, src.path, field)
     crs = raster_crs(first, src.path, field)
     unit, factor, assumed = unit_factor(first, src, kind, field)
-    arrays = [a.astype(np.float64) for a in arrays]  # float32 * factor would round in float32
-    da = (np.hypot(*arrays) if len(arrays) == 2 else arrays[0]) * factor
+    da = np.hypot(*arrays) if len(arrays) == 2 else first  # the factor: after block means
     extra = [d for d in da.dims if d not in (xdim, ydim)]
     many = [d for d in extra if da.sizes[d] > 1]
     if many and kind == "elevation":
@@ -538,7 +585,7 @@ def source_field(ds: xr.Dataset, src: RasterField, kind: str, field: str) -> Sou
     if many:  # weather over several times / levels: the worst case per cell
         da = da.min(many) if kind == "visibility" else da.max(many)
     da = da.squeeze([d for d in extra if d not in many], drop=True).transpose(ydim, xdim)
-    return SourceField(da, crs, unit, assumed)
+    return SourceField(da, crs, unit, factor, assumed)
 
 
 def _spatial_dims(da: xr.DataArray, path: Path, field: str) -> tuple[str, str]:
@@ -582,7 +629,7 @@ def read_field(
         source = source_field(ds, src, kind, field)
         if source is None:
             return _default(ds, src, kind, field, gx.shape)
-        got = sample(source.data, source.crs, frame, gx, gy, region_km=radius)
+        got = sample(source.data, source.crs, frame, gx, gy, radius, source.factor)
     if source.assumed:
         warnings.warn(
             f"{field}: {src.path} has no unit tag; assumed {BASE_NAMES[kind]} "
