@@ -232,16 +232,16 @@ def probability_figure(prob_map: ProbabilityMap, corridor: Corridor | None) -> F
     for level in np.unique(levels):
         x, y = outlines(b[levels == level])
         data.append({
-            "type": "scatter", "mode": "lines", "x": typed(x), "y": typed(y),
+            "type": "scatter", "mode": "lines", "x": typed(x, "float32"), "y": typed(y, "float32"),
             "fill": "toself", "fillcolor": colours[level], "hoverinfo": "skip",
             "line": {"color": "white", "width": 0.5}, "showlegend": False,
             "name": f"P {level / P_LEVELS:.1f}-{(level + 1) / P_LEVELS:.1f}",
         })  # fmt: skip
     if corridor is not None and len(corridor):
         x, y = outlines(corridor.bounds)
-        data.append({"type": "scatter", "mode": "lines", "x": typed(x), "y": typed(y),
-                     "line": {"color": "red", "width": 3}, "hoverinfo": "skip",
-                     "name": "corridor"})  # fmt: skip
+        data.append({"type": "scatter", "mode": "lines", "x": typed(x, "float32"),
+                     "y": typed(y, "float32"), "line": {"color": "red", "width": 3},
+                     "hoverinfo": "skip", "name": "corridor"})  # fmt: skip
     text = [
         f"ring {r}, sector {s}<br>P {p:.3f}{' (blocked)' if bl else ''}"
         for r, s, p, bl in zip(
