@@ -77,6 +77,7 @@ def scenario_case(base: sc.Scenario, seed: int) -> dict:
         "blocked_subregion": block,
         "replan_s": t_replan,
         "replan_layer1": warm.repair.action,
+        "replan_layer2": warm.layer2,
         "replan_timings_s": warm.timings_s,
         "replan_cost": warm.remaining_terms["F"],
         "replan_status": warm.status,
@@ -101,7 +102,9 @@ def main() -> None:
         c = scenario_case(base, seed)
         cases.append(c)
         print(f"seed {seed}: replan {c['replan_s']:.2f} s F {c['replan_cost']:.4g} "
-              f"({c['replan_status']}, layer 1 {c['replan_layer1']}); cold {c['cold_s']:.2f} s "
+              f"({c['replan_status']}, layer 1 {c['replan_layer1']}, "
+              f"layer 2 {c['replan_layer2']}); "
+              f"cold {c['cold_s']:.2f} s "
               f"(+{c['cold_env_s']:.2f} s env) F {c['cold_cost']:.4g} ({c['cold_status']})",
               flush=True)  # fmt: skip
     med = statistics.median

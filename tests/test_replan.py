@@ -181,3 +181,21 @@ def test_replan_cli_writes_the_plan_and_keeps_the_flown_part(base, tmp_path) -> 
     assert data["replan"]["flown_waypoints"] == 3 and data["replan"]["layer1"] == "replanned"
     bad = run("--from", "1,2", "--out", "p")
     assert bad.returncode == 2 and "--from" in bad.stderr and len(bad.stderr.splitlines()) == 1
+
+
+def test_seed_vector_from_a_position_on_a_ring_edge(base) -> None:
+    """The position's slice has no depth when it sits on its ring's inner edge: no NaN."""
+    from vastpath.layer1.corridor import Corridor
+    from vastpath.layer2.encoding import CorridorEncoding
+
+    pm, seq = base.corridor_plan.prob_map, base.corridor_plan.heading.sequence
+    r_in, _, phi0, phi1 = pm.bounds[seq[1]]
+    mid = 0.5 * (phi0 + phi1)
+    p = np.array([r_in * np.cos(mid), r_in * np.sin(mid)])
+    pm2 = dataclasses.replace(pm, start_km=p)
+    corridor = Corridor.from_sequence(pm2, seq[1:])
+    veh = base.env.vehicle
+    enc = CorridorEncoding(corridor, 2, base.env.terrain, veh.band, veh.approach_km)
+    route = np.array([[*p, 3000.0], [0.0, 0.0, 2000.0]])
+    x = seed_vector(enc, route)
+    assert np.all(np.isfinite(x)) and np.all((x >= 0) & (x <= 1))

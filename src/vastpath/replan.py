@@ -457,7 +457,10 @@ def seed_vector(encoding: CorridorEncoding, remaining: np.ndarray) -> np.ndarray
     width = s[:, 3] - s[:, 2]
     d = np.mod(np.arctan2(p[:, 1], p[:, 0]) - s[:, 2], 2 * np.pi)
     u1 = np.where(d <= width, d / width, np.where(d > 0.5 * (width + 2 * np.pi), 0.0, 1.0))
-    u0 = np.clip((np.hypot(p[:, 0], p[:, 1]) - s[:, 0]) / (s[:, 1] - s[:, 0]), 0.0, 1.0)
+    depth = s[:, 1] - s[:, 0]  # zero for a slice that starts on the position's ring edge
+    rel = np.divide(np.hypot(p[:, 0], p[:, 1]) - s[:, 0], depth, out=np.full(len(s), 0.5),
+                    where=np.abs(depth) > 1e-12)  # fmt: skip
+    u0 = np.clip(rel, 0.0, 1.0)
     U = np.stack([u0, u1, np.zeros_like(u0)], axis=-1)
     xy = encoding.decode(U.ravel()[None])[0, :, :2]
     lo, hi = encoding.band.limits(encoding.terrain(xy[:, 0], xy[:, 1]))
