@@ -21,6 +21,7 @@ MODULES: list[str] = [
     "fig1",
     "table6",
     "fig16",
+    "heading_bench",
 ]
 
 for _module in MODULES:
