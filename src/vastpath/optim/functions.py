@@ -2,6 +2,11 @@
 
 import numpy as np
 
+try:  # np.einsum's own C function: the same result without the Python wrapper's ~1 us a call
+    from numpy._core.multiarray import c_einsum as _einsum
+except ImportError:  # pragma: no cover - numpy < 2
+    _einsum = np.einsum
+
 from vastpath.optim.problem import Problem
 from vastpath.registry import Registry
 
@@ -14,7 +19,7 @@ SCHWEFEL_MIN_PER_DIM = -418.982887272433799
 
 def sphere(x: np.ndarray) -> np.ndarray:
     """F1 of Table 3: sum of squares."""
-    return np.einsum("ij,ij->i", x, x)
+    return _einsum("ij,ij->i", x, x)
 
 
 def rosenbrock(x: np.ndarray) -> np.ndarray:

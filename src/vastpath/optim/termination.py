@@ -37,20 +37,24 @@ class Evaluator:
 
     def __init__(self, problem: Problem, max_evals: int | None = None) -> None:
         self.problem = problem
+        self._func = problem.func
         self.max_evals = max_evals
         self.nfev = 0
         self.best_x: np.ndarray | None = None
         self.best_f = np.inf
 
-    def __call__(self, x: np.ndarray) -> np.ndarray:
+    def __call__(self, x: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """The values of the rows of ``x`` (written into ``out`` when given)."""
         n = x.shape[0]
         if n == 0:
-            return np.empty(0)
+            return np.empty(0) if out is None else out
         if self.max_evals is not None and self.nfev + n > self.max_evals:
             raise RuntimeError(f"{self.nfev} + {n} evaluations exceed max_evals={self.max_evals}")
-        f = np.fmin(self.problem.func(x), np.inf)  # also turns NaN into inf
-        if f.shape != (n,):
-            raise InputError("func", f"must return shape ({n},) for {n} points, got {f.shape}")
+        f = self._func(x)
+        shape = f.shape if type(f) is np.ndarray else np.shape(f)
+        if shape != (n,):
+            raise InputError("func", f"must return shape ({n},) for {n} points, got {shape}")
+        f = np.fmin(f, np.inf, out=out)  # also turns NaN into inf
         self.nfev += n
         i = f.argmin()
         if f[i] < self.best_f or self.best_x is None:

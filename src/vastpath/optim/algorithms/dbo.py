@@ -30,6 +30,7 @@ Greedy replacement keeps a personal best on ties (strict ``<``), as the referenc
 """
 
 from functools import partial
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -71,28 +72,60 @@ def roll(
     x: np.ndarray, x_prev: np.ndarray, worst: np.ndarray, k: float, b: float, sign: np.ndarray
 ) -> np.ndarray:
     """Eq. 4: ball rolling, ``x + b |x - x_worst| + sign k x_prev`` (``sign`` is +-1 per row)."""
-    return x + b * np.abs(x - worst) + (sign * k)[:, None] * x_prev
+    return roll_into(x, x_prev, worst, b, sign * k, np.empty_like(x), np.empty_like(x))
 
 
-def dance(x: np.ndarray, x_prev: np.ndarray, degrees: np.ndarray) -> np.ndarray:
+def roll_into(
+    x: np.ndarray,
+    x_prev: np.ndarray,
+    worst: np.ndarray,
+    b: float,
+    signed_k: np.ndarray,
+    out: np.ndarray,
+    tmp: np.ndarray,
+) -> np.ndarray:
+    """Eq. 4 written into ``out`` (``tmp``: scratch of the same shape; neither may alias an
+    input), with ``signed_k = sign k`` per row (``[..., None]`` broadcasts it over ``d``)."""
+    np.subtract(x, worst, out=out)
+    np.abs(out, out=out)
+    np.multiply(out, b, out=out)
+    np.add(x, out, out=out)
+    np.multiply(signed_k[..., None], x_prev, out=tmp)
+    return np.add(out, tmp, out=out)
+
+
+def dance(
+    x: np.ndarray, x_prev: np.ndarray, degrees: np.ndarray, out: np.ndarray | None = None
+) -> np.ndarray:
     """Eq. 5: dancing, ``x + tan(theta) |x - x_prev|`` with ``theta`` in whole degrees per row
     (``theta = degrees pi / 180`` as the reference computes it); at 90 and 180 degrees the
-    beetle stays."""
+    beetle stays. ``out`` may not alias an input."""
     slope = np.where(degrees % 90 == 0, 0.0, np.tan(degrees * np.pi / 180.0))
-    return x + slope[:, None] * np.abs(x - x_prev)
+    out = np.abs(np.subtract(x, x_prev, out=out), out=out)
+    np.multiply(slope[..., None], out, out=out)
+    return np.add(x, out, out=out)
 
 
 def area_bounds(
-    centre: np.ndarray, r: float, lower: np.ndarray, upper: np.ndarray
+    centre: np.ndarray,
+    r: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    out: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Eq. 6 (centre = local best: spawning area) and Eq. 8 (centre = global best: foraging
     area): ``Lb = max(centre (1 - R), lb)``, ``Ub = min(centre (1 + R), ub)``.
 
-    As in the paper and the reference, ``Lb > Ub`` where the centre is negative.
+    As in the paper and the reference, ``Lb > Ub`` where the centre is negative. ``out``
+    (shape ``(2, *centre.shape)``) receives ``Lb`` and ``Ub``.
     """
-    return np.minimum(np.maximum(centre * (1.0 - r), lower), upper), np.minimum(
-        np.maximum(centre * (1.0 + r), lower), upper
-    )
+    if out is None:
+        out = np.empty((2, *np.shape(centre)))
+    for bound, factor in zip(out, (1.0 - r, 1.0 + r), strict=True):
+        np.multiply(centre, factor, out=bound)
+        np.maximum(bound, lower, out=bound)
+        np.minimum(bound, upper, out=bound)
+    return out[0], out[1]
 
 
 def breed(
@@ -103,40 +136,65 @@ def breed(
     b1: np.ndarray,
     b2: np.ndarray,
     clip: str = "reference",
+    out: np.ndarray | None = None,
+    tmp: np.ndarray | None = None,
 ) -> np.ndarray:
     """Eq. 7: brood balls ``x_lbest + (b1 (x - Lb*) + b2 (x - Ub*))``, clipped to the spawning
-    area of Eq. 6.
+    area of Eq. 6 (into ``out``, with scratch ``tmp``; neither may alias an input).
 
     ``clip="reference"``: raise to ``Lb*``, then lower to ``Ub*`` (``Bounds`` of the reference:
     where ``Lb* > Ub*`` the result is ``Ub*``). ``clip="ordered"``: clip to
     ``[min(Lb*, Ub*), max(Lb*, Ub*)]``.
     """
-    moved = local_best + (b1 * (x - lo) + b2 * (x - hi))
+    tmp = np.multiply(b1, np.subtract(x, lo, out=tmp), out=tmp)
+    out = np.multiply(b2, np.subtract(x, hi, out=out), out=out)
+    np.add(local_best, np.add(tmp, out, out=out), out=out)
     if clip == "ordered":
         lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
-    return np.minimum(np.maximum(moved, lo), hi)
+    np.maximum(out, lo, out=out)
+    return np.minimum(out, hi, out=out)
 
 
 def forage(
-    x: np.ndarray, lo: np.ndarray, hi: np.ndarray, c1: np.ndarray, c2: np.ndarray
+    x: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    c1: np.ndarray,
+    c2: np.ndarray,
+    out: np.ndarray | None = None,
+    tmp: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Eq. 9: small beetles foraging, ``x + (C1 (x - Lb**) + C2 (x - Ub**))``.
+    """Eq. 9: small beetles foraging, ``x + (C1 (x - Lb**) + C2 (x - Ub**))`` (into ``out``,
+    scratch ``tmp``; neither may alias an input).
 
     ``c1`` is one normal draw per beetle, as in the reference (the paper says a D-vector);
     ``c2`` is uniform per coordinate.
     """
-    return x + (c1[:, None] * (x - lo) + c2 * (x - hi))
+    tmp = np.multiply(c1[..., None], np.subtract(x, lo, out=tmp), out=tmp)
+    out = np.multiply(c2, np.subtract(x, hi, out=out), out=out)
+    return np.add(x, np.add(tmp, out, out=out), out=out)
 
 
 def steal(
-    global_best: np.ndarray, local_best: np.ndarray, x: np.ndarray, g: np.ndarray, s: float
+    global_best: np.ndarray,
+    local_best: np.ndarray,
+    x: np.ndarray,
+    g: np.ndarray,
+    s: float,
+    out: np.ndarray | None = None,
+    tmp: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Eq. 10: thieves, ``x_gbest + g (|x - x_lbest| + |x - x_gbest|) S`` with ``g`` normal.
+    """Eq. 10: thieves, ``x_gbest + g (|x - x_lbest| + |x - x_gbest|) S`` with ``g`` normal
+    (into ``out``, scratch ``tmp``; neither may alias an input).
 
     Both distances are absolute, as in the reference (the paper drops the first ``| |``); the
     reference's ``./ 2`` is ``S = 0.5`` (the same bits).
     """
-    return global_best + g * (np.abs(x - local_best) + np.abs(x - global_best)) * s
+    tmp = np.abs(np.subtract(x, local_best, out=tmp), out=tmp)
+    out = np.abs(np.subtract(x, global_best, out=out), out=out)
+    np.multiply(g, np.add(tmp, out, out=out), out=out)
+    np.multiply(out, s, out=out)
+    return np.add(global_best, out, out=out)
 
 
 #: storage position of each role: rollers, breeders, thieves, foragers (breeders and thieves
@@ -211,55 +269,69 @@ def run_dbo(
             switched=(BREED, FORAGE),
             diver=cosine_similarity(x, best_x),
         )
-    perm, (rs, bs, ss, fs) = _storage(roles)
+    perm, groups = _storage(roles)
     x, fit = x[perm], fit[perm]
     p_x, p_fit = x.copy(), fit.copy()
     prev_p_x = p_x.copy()
     if schedule is not None:
         schedule.reorder(perm)
-    centres = np.empty((2, d))
+    loop = _Loop(n, d, lower, upper, best_x)
+    best_x = loop.best_x  # the global best, updated in place
+    v = loop.views(groups, x, fit, p_x, prev_p_x)
+    signed_k = np.array([-k, k])
+    sub, mul, add, fmax, fmin = np.subtract, np.multiply, np.add, np.fmax, np.fmin
     for t in range(1, run.n_iter + 1):
-        nr, nb, ns, nf = (
-            rs.stop - rs.start,
-            bs.stop - bs.start,
-            ss.stop - ss.start,
-            fs.stop - fs.start,
-        )
-        worst = x[fit.argmax()]  # a view: read before x[rs] is written
+        nr, nb, nf, ns = v.sizes
+        # Eq. 4 / Eq. 5, rollers; worst is a view: read before x[rs] is written
+        worst = x[fit.argmax()]
         if rng.random() < roll_prob:
-            sign = np.where(rng.random(nr) > 0.1, 1.0, -1.0)
-            moved = roll(p_x[rs], prev_p_x[rs], worst, k, b, sign)
+            draws = rng.random(nr + 2 * nb * d)  # the rollers' signs, then b1 and b2 (Eq. 7)
+            coef = signed_k.take(draws[:nr] > 0.1)
+            moved = roll_into(v.p_r, v.prev_r, worst, b, coef, v.work_r, v.tmp_r)
+            b1, b2 = draws[nr:].reshape(2, nb, d)
         else:
-            moved = dance(p_x[rs], prev_p_x[rs], rng.integers(1, 181, nr))
-        x[rs] = problem.clip(moved)
-        fit[rs] = evaluate(x[rs])
+            moved = dance(v.p_r, v.prev_r, rng.integers(1, 181, nr), v.work_r)
+            b1, b2 = rng.random((2, nb, d))
+        fmax(moved, v.lo_r, moved)
+        evaluate(fmin(moved, v.hi_r, v.x_r), out=v.fit_r)
 
-        centres[0], centres[1] = x[fit.argmin()], best_x
-        local_best = centres[0]
-        (spawn_lo, food_lo), (spawn_hi, food_hi) = area_bounds(
-            centres, 1.0 - t / run.n_iter, lower, upper
-        )
-        x[bs] = breed(
-            local_best, p_x[bs], spawn_lo, spawn_hi, *rng.random((2, nb, d)), clip=brood_clip
-        )
-        x[fs] = forage(p_x[fs], food_lo, food_hi, rng.standard_normal(nf), rng.random((nf, d)))
-        x[ss] = steal(best_x, local_best, p_x[ss], rng.standard_normal((ns, d)), s)
-        x[ss.start :] = problem.clip(x[ss.start :])
-        fit[bs.start :] = evaluate(x[bs.start :])
+        # Eq. 6 and 8 as full rows: C = local best for breeders and thieves, global best for
+        # foragers; L, H the area bounds of each row (the thieves' rows are not used)
+        c, lo, hi = v.c, v.l, v.h
+        c[: nb + ns] = x[fit.argmin()]
+        r = 1.0 - t / run.n_iter
+        fmin(fmax(mul(c, 1.0 - r, lo), v.lo_bsf, lo), v.hi_bsf, lo)
+        fmin(fmax(mul(c, 1.0 + r, hi), v.lo_bsf, hi), v.hi_bsf, hi)
+        # Eq. 7, breeders
+        breed(v.c_b, v.p_b, v.l_b, v.h_b, b1, b2, brood_clip, v.x_b, v.tmp_b)
+        # Eq. 9, foragers
+        c1 = rng.standard_normal(nf)
+        forage(v.p_f, v.l_f, v.h_f, c1, rng.random((nf, d)), v.x_f, v.tmp_f)
+        # Eq. 10, thieves
+        g = rng.standard_normal((ns, d))
+        ts, xs = v.tmp_s, v.x_s
+        np.abs(sub(v.p_s, v.c_s, ts), ts)
+        np.abs(sub(v.p_s, v.g_s, xs), xs)
+        mul(g, add(ts, xs, xs), xs)
+        add(v.g_s, mul(xs, s, xs), xs)
+        fmin(fmax(v.x_sf, v.lo_sf, v.x_sf), v.hi_sf, v.x_sf)
+        evaluate(v.x_bsf, out=v.fit_bsf)
         if reverse:
-            rev = slice(bs.start, ss.stop)
-            x_rev = problem.clip(reverse_point(x[rev], lower, upper, rng.random((nb + ns, d))))
+            rev = slice(nr, nr + nb + ns)
+            rd = rng.random((nb + ns, d))
+            x_rev = problem.clip(reverse_point(x[rev], lower, upper, rd))
             x[rev], fit[rev] = keep_better(x[rev], fit[rev], x_rev, evaluate(x_rev))
 
-        prev_p_x[...] = p_x
-        np.copyto(p_x, x, where=(fit < p_fit)[:, None])
+        np.copyto(prev_p_x, p_x)
+        np.copyto(p_x, x, where=np.less(fit, p_fit)[:, None])
         np.minimum(p_fit, fit, out=p_fit)
         i = p_fit.argmin()
         new_best = p_fit[i] < best_f
         if new_best:
-            best_x, best_f = p_x[i].copy(), p_fit[i]
+            best_f = p_fit[i]
+            loop.set_best(p_x[i], v)
         if schedule is not None and schedule.update(t, cosine_similarity(x, best_x), new_best):
-            perm, (rs, bs, ss, fs) = _storage(schedule.effective())
+            perm, groups = _storage(schedule.effective())
             x, fit, p_x, p_fit, prev_p_x = (
                 x[perm],
                 fit[perm],
@@ -268,7 +340,58 @@ def run_dbo(
                 prev_p_x[perm],
             )
             schedule.reorder(perm)
+            v = loop.views(groups, x, fit, p_x, prev_p_x)
         yield
+
+
+class _Loop:
+    """Buffers of one DBO run: full-shape box bounds, the best in every row, area centres and
+    bounds per row, scratch. Same-shape operands avoid numpy's (slower) broadcasting."""
+
+    def __init__(self, n: int, d: int, lower: np.ndarray, upper: np.ndarray, best: np.ndarray):
+        self.box_lo, self.box_hi = np.tile(lower, (n, 1)), np.tile(upper, (n, 1))
+        self.best_rows = np.tile(best, (n, 1))
+        self.best_x = self.best_rows[0]
+        self.c, self.l, self.h = np.zeros((n, d)), np.zeros((n, d)), np.zeros((n, d))
+        self.work, self.tmp = np.empty((n, d)), np.empty((n, d))
+
+    def set_best(self, row: np.ndarray, v: SimpleNamespace) -> None:
+        """The global best becomes ``row`` (in every row of ``best_rows`` and as the foragers'
+        centre)."""
+        self.best_rows[...] = row
+        v.c_f[...] = row
+
+    def views(self, groups, x, fit, p_x, prev_p_x) -> SimpleNamespace:
+        """Views of the population arrays and buffers per group (rollers ``_r``, breeders
+        ``_b``, thieves ``_s``, foragers ``_f``, and the spans ``_bsf``, ``_sf``)."""
+        rs, bs, ss, fs = groups
+        bsf, sf = slice(bs.start, fs.stop), slice(ss.start, fs.stop)
+        nr, nb, ns, nf = (g.stop - g.start for g in groups)
+        o = bs.start  # the area buffers hold rows bs.start: only
+        c, lo, hi = self.c[: nb + ns + nf], self.l[: nb + ns + nf], self.h[: nb + ns + nf]
+        sl = {
+            "b": (bs, slice(bs.start - o, bs.stop - o)),
+            "s": (ss, slice(ss.start - o, ss.stop - o)),
+            "f": (fs, slice(fs.start - o, fs.stop - o)),
+        }
+        v = SimpleNamespace(sizes=(nr, nb, nf, ns), c=c, l=lo, h=hi)
+        v.p_r, v.prev_r, v.x_r, v.fit_r = p_x[rs], prev_p_x[rs], x[rs], fit[rs]
+        v.work_r, v.tmp_r, v.lo_r, v.hi_r = (
+            self.work[rs],
+            self.tmp[rs],
+            self.box_lo[rs],
+            self.box_hi[rs],
+        )
+        for name, (rows, area_rows) in sl.items():
+            for key, arr in (("p", p_x), ("x", x), ("tmp", self.tmp), ("g", self.best_rows)):
+                setattr(v, f"{key}_{name}", arr[rows])
+            for key, arr in (("c", c), ("l", lo), ("h", hi)):
+                setattr(v, f"{key}_{name}", arr[area_rows])
+        v.lo_bsf, v.hi_bsf = self.box_lo[: nb + ns + nf], self.box_hi[: nb + ns + nf]
+        v.x_bsf, v.fit_bsf = x[bsf], fit[bsf]
+        v.x_sf, v.lo_sf, v.hi_sf = x[sf], self.box_lo[sf], self.box_hi[sf]
+        v.c_f[...] = self.best_x
+        return v
 
 
 def _reverse_evals(pop_size: int, rotating: bool) -> int:
