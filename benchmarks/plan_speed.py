@@ -37,6 +37,7 @@ from vastpath import scenario as sc
 from vastpath.layer2.constraints import Limits, band_profile, obstacle_clearance_km
 from vastpath.layer2.cost import PathCost, PathProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding
+from vastpath.layer2.geometry import straight_km
 from vastpath.pipeline import (
     corridor_box,
     plan,
@@ -71,7 +72,7 @@ def corridor_problem() -> tuple[PathProblem, np.ndarray]:
     near = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
     limits = Limits(env.terrain, veh.band, near, veh.safety_km, veh.max_pitch_rad,
                     veh.max_yaw_rad, env.resolution_km)  # fmt: skip
-    weights = Weights(path.weights, path.scale_smoothness, path.scale_safety, path.penalty)
+    weights = Weights.from_settings(path, straight_km(env.start, env.target))
     encoding = CorridorEncoding(cp.corridor, path.waypoints_per_ring, env.terrain, veh.band,
                                 veh.approach_km)  # fmt: skip
     problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))

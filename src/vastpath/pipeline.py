@@ -31,6 +31,7 @@ from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.layer2.constraints import Limits, Violation, check_route, count_kinds
 from vastpath.layer2.cost import PathCost, PathProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding, DirectEncoding
+from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.metrics import table6_metrics
 from vastpath.layer2.repair import repair_route
 from vastpath.optim import OptimizeResult, minimize
@@ -293,7 +294,7 @@ def plan_route(
         max_yaw_rad=veh.max_yaw_rad,
         step_km=env.resolution_km,
     )
-    weights = Weights(path.weights, path.scale_smoothness, path.scale_safety, path.penalty)
+    weights = Weights.from_settings(path, straight_km(env.start, env.target))
     problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
     result = _minimize(problem, optimiser, env.scenario, as_generator(rng), max_evals, progress)
     searched = problem.routes(result.x[None])[0]

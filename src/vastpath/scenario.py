@@ -257,8 +257,14 @@ class PathPlanner(Strict):
     population: Annotated[int, Field(ge=4)] = 30
     iterations: Annotated[int, Field(ge=1)] = 300
     weights: tuple[NonNegative, NonNegative, NonNegative] = (0.4, 0.3, 0.3)
-    scale_smoothness: NonNegative = 100.0
-    scale_safety: NonNegative = 100.0
+    # the trade-off in physical terms: km of detour that one radian of turning (Eq. 24) is
+    # worth, and that one unit of F_s (Eq. 25: a pass at zero clearance) is worth; they set
+    # the paper's lambda1 and lambda2 (see vastpath.layer2.cost.Weights.from_settings)
+    turn_km_per_rad: Positive = 10.0
+    clearance_km_per_unit: Positive = 1000.0
+    # the paper's lambda1, lambda2 themselves (unset: from the two settings above)
+    scale_smoothness: NonNegative | None = None
+    scale_safety: NonNegative | None = None
     penalty: NonNegative = 1e4
 
 

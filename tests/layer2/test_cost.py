@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from layer2_scenes import WEIGHTS, cost_for, cylinders
 
-from vastpath.layer2.cost import objective, safety_cost, smoothness_cost
+from vastpath.layer2.cost import Weights, objective, safety_cost, smoothness_cost
 from vastpath.layer2.encoding import full_route
 from vastpath.layer2.geometry import path_length_km, pitch_angles, yaw_angles
 
@@ -140,3 +140,18 @@ def test_cost_invariants_on_random_routes(seed):
     for name in ("penetration", "pitch_excess", "yaw_excess", "band_violation", "F_s", "F_e"):
         bumped = objective(t | {name: t[name] + 1.0}, WEIGHTS)
         assert np.all(bumped > base), name
+
+
+def test_weights_from_the_physical_trade_off():
+    from vastpath.scenario import PathPlanner
+
+    path = PathPlanner(weights=(0.4, 0.3, 0.3), turn_km_per_rad=10.0, clearance_km_per_unit=500.0)
+    w = Weights.from_settings(path, 100.0)
+    # one radian of turn (lambda1 w2) costs what 10 km of detour (w1 / D per km) costs
+    assert w.scale_smoothness * 0.3 == pytest.approx(10.0 * 0.4 / 100.0)
+    assert w.scale_safety * 0.3 == pytest.approx(500.0 * 0.4 / 100.0)
+    assert w.km_per_rad(100.0) == pytest.approx(10.0)
+    explicit = PathPlanner(scale_smoothness=100.0, scale_safety=100.0)
+    w = Weights.from_settings(explicit, 692.0)
+    assert (w.scale_smoothness, w.scale_safety) == (100.0, 100.0)
+    assert w.km_per_rad(692.0) == pytest.approx(100 * 0.3 * 692 / 0.4)  # the old default

@@ -21,6 +21,7 @@ MODULES: list[str] = [
     "fig1",
     "table6",
     "fig16",
+    "tradeoff",
     "heading_bench",
 ]
 

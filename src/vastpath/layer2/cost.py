@@ -26,7 +26,14 @@ from vastpath.layer2.constraints import (
     yaw_excess,
 )
 from vastpath.layer2.encoding import Encoding, full_route
-from vastpath.layer2.geometry import path_length_km, pitch_angles, pitch_changes, yaw_angles
+from vastpath.layer2.geometry import (
+    path_length_km,
+    pitch_angles,
+    pitch_changes,
+    straight_km,
+    yaw_angles,
+)
+from vastpath.scenario import PathPlanner
 
 Terms = dict[str, np.ndarray]
 
@@ -39,6 +46,29 @@ class Weights:
     scale_smoothness: float
     scale_safety: float
     penalty: float
+
+    @classmethod
+    def from_settings(cls, path: PathPlanner, straight_km: float) -> Weights:
+        """The weights of a scenario's ``planner.path`` for a start -> target distance D.
+
+        ``F_l`` is the length over D, so one km of detour adds ``w1 / D`` to F; one radian of
+        turn adds ``lambda1 w2``. A turn worth ``turn_km_per_rad`` km of detour therefore has
+        ``lambda1 = turn_km_per_rad w1 / (w2 D)``, and a unit of F_s worth
+        ``clearance_km_per_unit`` km has ``lambda2 = clearance_km_per_unit w1 / (w3 D)``.
+        ``scale_smoothness`` / ``scale_safety``, when set, are taken as they are.
+        """
+        w1, w2, w3 = path.weights
+        lam1, lam2 = path.scale_smoothness, path.scale_safety
+        if lam1 is None:
+            lam1 = path.turn_km_per_rad * w1 / (w2 * straight_km) if w2 > 0 else 0.0
+        if lam2 is None:
+            lam2 = path.clearance_km_per_unit * w1 / (w3 * straight_km) if w3 > 0 else 0.0
+        return cls(tuple(path.weights), float(lam1), float(lam2), path.penalty)
+
+    def km_per_rad(self, straight_km: float) -> float:
+        """Km of detour that one radian of turn costs as much as (the readable lambda1)."""
+        w1, w2, _ = self.w
+        return self.scale_smoothness * w2 * straight_km / w1 if w1 > 0 else float("inf")
 
 
 def smoothness_cost(
@@ -95,7 +125,7 @@ class PathCost:
     @property
     def straight_km(self) -> float:
         """D: the 3D straight-line distance from start to target, the unit of ``F_l``."""
-        return float(path_length_km(np.stack([self.start, self.target])[None])[0])
+        return straight_km(self.start, self.target)
 
     def terms(self, routes: np.ndarray) -> Terms:
         """Every term of the cost of ``routes (n, N, 3)`` (start and target included), ``(n,)``."""

@@ -22,6 +22,11 @@ def path_length_km(routes: np.ndarray) -> np.ndarray:
     return np.linalg.norm(segment_vectors_km(routes), axis=-1).sum(axis=-1)
 
 
+def straight_km(start: np.ndarray, target: np.ndarray) -> float:
+    """D: the 3D straight-line distance (km) between two nodes ``(x_km, y_km, alt_m)``."""
+    return float(path_length_km(np.stack([start, target])[None])[0])
+
+
 DEGENERATE_KM = 1e-9
 """A segment shorter than this (km) has no direction: the angle checks skip it."""
 

@@ -1,0 +1,108 @@
+"""The length / turn trade-off of the layer-2 cost, as a sweep (beyond the paper).
+
+The paper gives no values for its scale factors; vastpath sets lambda1 from
+``planner.path.turn_km_per_rad``, the km of detour that one radian of turning is worth
+(:meth:`vastpath.layer2.cost.Weights.from_settings`). Each run plans the ``paper`` scenario
+(two-layer, ``iters`` iterations) at one value of the sweep; the summary gives mean route
+length and turn sum per value, and draws T against L.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from vastpath.atomic import write_text
+from vastpath.experiments.experiment import Experiment, Record, Settings, register
+
+SCENARIO = "paper"
+VALUES_KM_PER_RAD = (1, 3, 10, 30, 100, 1000, 10000)
+"""Swept values of ``turn_km_per_rad``; 10 is the default, about 52000 the old lambda1 = 100."""
+
+
+@dataclass(frozen=True)
+class TradeoffRun:
+    km_per_rad: int
+    index: int
+
+
+def runs(settings: Settings) -> list[TradeoffRun]:
+    return [TradeoffRun(v, i) for v in VALUES_KM_PER_RAD for i in range(settings.runs)]
+
+
+def execute(spec: TradeoffRun, settings: Settings, seed: np.random.SeedSequence) -> Record:
+    """One two-layer plan at one trade-off value."""
+    from vastpath import scenario as sc
+    from vastpath.pipeline import plan
+
+    s = sc.builtin(SCENARIO)
+    s.planner.path.iterations = settings.iters
+    s.planner.path.turn_km_per_rad = float(spec.km_per_rad)
+    evals = s.planner.path.population * settings.iters if settings.budget == "evals" else None
+    res = plan(s, "two-layer", rng=seed, max_evals=evals)
+    return {"L_km": res.metrics["L_km"], "T": res.metrics["T"], "status": res.status,
+            "F": res.terms["F"]}  # fmt: skip
+
+
+def table(results: Sequence[tuple[TradeoffRun, Record]]) -> list[dict[str, float]]:
+    """Per swept value: mean and std of L and T, and how many routes are safe."""
+    rows = []
+    for v in VALUES_KM_PER_RAD:
+        recs = [r for spec, r in results if spec.km_per_rad == v]
+        if not recs:
+            continue
+        L, T = np.array([r["L_km"] for r in recs]), np.array([r["T"] for r in recs])
+        rows.append({"km_per_rad": v, "runs": len(recs), "L_mean": L.mean(),
+                     "L_std": L.std(ddof=1) if len(L) > 1 else 0.0, "T_mean": T.mean(),
+                     "T_std": T.std(ddof=1) if len(T) > 1 else 0.0,
+                     "safe": sum(r["status"] == "safe" for r in recs)})  # fmt: skip
+    return rows
+
+
+def summarize(
+    settings: Settings, results: Sequence[tuple[TradeoffRun, Record]], out: Path
+) -> list[Path]:
+    """Write ``tradeoff.csv``, ``tradeoff.md`` and ``tradeoff.png`` (``_evals`` suffixed under
+    the evaluation budget)."""
+    from vastpath.viz.tradeoff import plot_tradeoff
+
+    rows = table(results)
+    name = f"tradeoff{settings.budget_suffix}"
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    lines = [
+        "# Length / turn trade-off of the layer-2 cost (paper scenario, two-layer)",
+        "",
+        f"{settings.runs} runs per value, {settings.iters} iterations; mean ± sample std.",
+        "",
+        "| km of detour per rad | L (km) | T (rad) | safe |",
+        "|---|---|---|---|",
+        *(f"| {r['km_per_rad']} | {r['L_mean']:.1f} ± {r['L_std']:.1f} | "
+          f"{r['T_mean']:.2f} ± {r['T_std']:.2f} | {r['safe']} of {r['runs']} |" for r in rows),
+        "",
+    ]  # fmt: skip
+    return [
+        write_text(out / f"{name}.csv", buf.getvalue()),
+        write_text(out / f"{name}.md", "\n".join(lines)),
+        plot_tradeoff(rows, out / f"{name}.png"),
+    ]
+
+
+EXPERIMENT = register(
+    Experiment(
+        name="tradeoff",
+        description="Beyond the paper: route length against turn sum over turn_km_per_rad",
+        runs=runs,
+        execute=execute,
+        summarize=summarize,
+        default_runs=5,
+        default_iters=300,
+    )
+)
