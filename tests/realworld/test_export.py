@@ -64,7 +64,7 @@ def test_wpl_round_trips_through_pymavlink(tmp_path, altitude, frame, offset):
         assert abs(item.z - (wp["alt_m"] - offset)) < 0.01
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True)
 @given(
     st.lists(
         st.tuples(st.floats(-89.9, 89.9), st.floats(-179.9, 179.9), st.floats(-400.0, 9000.0)),
