@@ -60,6 +60,7 @@ from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
 from vastpath.layer2.constraints import Limits, Violation, check_route
 from vastpath.layer2.cost import PathCost, PathProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding
+from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.metrics import table6_metrics
 from vastpath.layer2.repair import follow_terrain, repair_route, round_turns, steer_clear
 from vastpath.optim import minimize
@@ -616,7 +617,7 @@ def warm_route(
         safety_km=veh.safety_km, max_pitch_rad=veh.max_pitch_rad, max_yaw_rad=veh.max_yaw_rad,
         step_km=env.resolution_km,
     )  # fmt: skip
-    weights = Weights(path.weights, path.scale_smoothness, path.scale_safety, path.penalty)
+    weights = Weights.from_settings(path, straight_km(env.start, env.target))
     problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
     objective = problem
     if prev is not None:
