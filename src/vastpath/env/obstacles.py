@@ -30,39 +30,63 @@ DEFAULT_MAX_RADIUS_KM = 8.0
 @dataclass(frozen=True)
 class Cylinders:
     """``m`` vertical cylinders: axis ``xy_km`` (m, 2), ``radius_km`` (m,), ``top_m`` (m,);
-    obstacle k of Fig. 5 with centre O_k and radius R_k, plus the altitude it reaches.
+    obstacle k of Fig. 5 with centre O_k and radius R_k, plus the altitudes it spans.
 
     ``top_m`` is the altitude of the cylinder's top; ``+inf`` for weather (the whole column).
-    ``cause`` (m,) names the broken threshold, one of :data:`CAUSES`.
+    ``cause`` (m,) names the broken threshold, one of :data:`CAUSES`, or ``zone`` for a
+    scenario's no-fly zone. ``bottom_m`` (default ``-inf``, from the ground) is the floor of a
+    zone that can be flown under; ``margin_km`` (default NaN: the planner's S) its own safety
+    distance.
     """
 
     xy_km: np.ndarray
     radius_km: np.ndarray
     top_m: np.ndarray
     cause: np.ndarray
+    bottom_m: np.ndarray | None = None
+    margin_km: np.ndarray | None = None
+    name: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         xy = np.asarray(self.xy_km, dtype=float).reshape(-1, 2)
         m = len(xy)
-        for name, value in (("radius_km", self.radius_km), ("top_m", self.top_m)):
-            arr = np.asarray(value, dtype=float)
+        defaults = {"bottom_m": -np.inf, "margin_km": np.nan}
+        for field in ("radius_km", "top_m", "bottom_m", "margin_km"):
+            value = getattr(self, field)
+            arr = np.full(m, defaults[field]) if value is None else np.asarray(value, float)
             if arr.shape != (m,):
-                raise ValueError(f"{name} needs shape ({m},), got {arr.shape}")
-            object.__setattr__(self, name, arr)
-        cause = np.asarray(self.cause, dtype=str)
-        if cause.shape != (m,):
-            raise ValueError(f"cause needs shape ({m},), got {cause.shape}")
+                raise ValueError(f"{field} needs shape ({m},), got {arr.shape}")
+            object.__setattr__(self, field, arr)
+        for field in ("cause", "name"):
+            value = getattr(self, field)
+            arr = np.asarray(value if value is not None else [""] * m, dtype=str).reshape(-1)
+            if arr.shape != (m,):
+                raise ValueError(f"{field} needs shape ({m},), got {arr.shape}")
+            object.__setattr__(self, field, arr)
         object.__setattr__(self, "xy_km", xy)
-        object.__setattr__(self, "cause", cause)
+
+    def margins(self, safety_km: float) -> np.ndarray:
+        """Each cylinder's safety distance (km): its own margin, else S."""
+        return np.where(np.isnan(self.margin_km), safety_km, self.margin_km)
+
+    def label(self, k: int) -> str:
+        """How a report names cylinder ``k``."""
+        return f"{self.cause[k]} {self.name[k]}".strip() if self.name[k] else str(self.cause[k])
+
+    @staticmethod
+    def concat(*parts: Cylinders) -> Cylinders:
+        """The cylinders of all ``parts`` in order."""
+        fields = ("xy_km", "radius_km", "top_m", "cause", "bottom_m", "margin_km", "name")
+        return Cylinders(*(np.concatenate([getattr(p, f) for p in parts]) for f in fields))
 
     def __len__(self) -> int:
         return len(self.radius_km)
 
     def select(self, which: np.ndarray) -> Cylinders:
         """The cylinders picked by a boolean mask or an index array."""
-        return Cylinders(
-            self.xy_km[which], self.radius_km[which], self.top_m[which], self.cause[which]
-        )
+        return Cylinders(self.xy_km[which], self.radius_km[which], self.top_m[which],
+                         self.cause[which], self.bottom_m[which], self.margin_km[which],
+                         self.name[which])  # fmt: skip
 
     @functools.cached_property
     def _tree(self) -> cKDTree:
@@ -158,7 +182,7 @@ def point_clearance_km(p: np.ndarray, cyl: Cylinders) -> np.ndarray:
     +inf where the point is above the cylinder's top (Eq. 25's d_k for a single node)."""
     p = np.asarray(p, dtype=float)[..., None, :]
     d = np.hypot(p[..., 0] - cyl.xy_km[:, 0], p[..., 1] - cyl.xy_km[:, 1]) - cyl.radius_km
-    return np.where(p[..., 2] <= cyl.top_m, d, np.inf)
+    return np.where((p[..., 2] <= cyl.top_m) & (p[..., 2] >= cyl.bottom_m), d, np.inf)
 
 
 def segment_clearance_km(p0: np.ndarray, p1: np.ndarray, cyl: Cylinders) -> np.ndarray:
@@ -173,7 +197,7 @@ def segment_clearance_km(p0: np.ndarray, p1: np.ndarray, cyl: Cylinders) -> np.n
     """
     a = np.asarray(p0, dtype=float)[..., None, :]
     b = np.asarray(p1, dtype=float)[..., None, :]
-    return _clearance(a, b, cyl.xy_km, cyl.radius_km, cyl.top_m)
+    return _clearance(a, b, cyl.xy_km, cyl.radius_km, cyl.bottom_m, cyl.top_m)
 
 
 def pair_clearance_km(
@@ -182,29 +206,44 @@ def pair_clearance_km(
     """:func:`segment_clearance_km` of segment ``i`` to cylinder ``which[i]`` only, for
     segments ``p0, p1 (P, 3)``: shape ``(P,)``."""
     return _clearance(np.asarray(p0, dtype=float), np.asarray(p1, dtype=float),
-                      cyl.xy_km[which], cyl.radius_km[which], cyl.top_m[which])  # fmt: skip
+                      cyl.xy_km[which], cyl.radius_km[which], cyl.bottom_m[which],
+                      cyl.top_m[which])  # fmt: skip
+
+
+def slab_interval(
+    z0: np.ndarray, z1: np.ndarray, bottom: np.ndarray, top: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Parameters ``[t0, t1]`` of the part of segments with altitudes ``z0 -> z1`` (linear)
+    inside the altitude slab ``[bottom, top]``; ``t0 > t1`` where there is none."""
+    dz = z1 - z0
+    flat = dz == 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ta = np.where(flat, -np.inf, (bottom - z0) / np.where(flat, 1.0, dz))
+        tb = np.where(flat, np.inf, (top - z0) / np.where(flat, 1.0, dz))
+    inside = (z0 >= bottom) & (z0 <= top)
+    t0 = np.where(flat, np.where(inside, 0.0, 2.0), np.maximum(np.minimum(ta, tb), 0.0))
+    t1 = np.where(flat, np.where(inside, 1.0, -1.0), np.minimum(np.maximum(ta, tb), 1.0))
+    return t0, t1
 
 
 def _clearance(
-    a: np.ndarray, b: np.ndarray, axis: np.ndarray, radius: np.ndarray, top: np.ndarray
-) -> np.ndarray:
+    a: np.ndarray, b: np.ndarray, axis: np.ndarray, radius: np.ndarray, bottom: np.ndarray,
+    top: np.ndarray,
+) -> np.ndarray:  # fmt: skip
     """The closed form of :func:`segment_clearance_km` on broadcast arrays: segment ends
-    ``a, b (..., 3)`` against axes ``(..., 2)``, radii and tops ``(...)``."""
-    below0, below1 = a[..., 2] <= top, b[..., 2] <= top
+    ``a, b (..., 3)`` against axes ``(..., 2)``, radii, floors and tops ``(...)``.
+
+    Altitude is linear along the segment, so the part inside the cylinder's altitude slab is
+    one parameter interval (:func:`slab_interval`); the clearance is the 2D distance from the
+    axis to that part minus the radius (negative = penetration), +inf when there is no part.
+    """
+    t0, t1 = slab_interval(a[..., 2], b[..., 2], bottom, top)
     ax, ay = a[..., 0] - axis[..., 0], a[..., 1] - axis[..., 1]
     ux, uy = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
     uu = ux * ux + uy * uy
     # a segment shorter than 1e-12 km horizontally is a point (no overflow of 1 / uu)
     inv_uu = np.divide(1.0, uu, out=np.zeros_like(uu), where=uu > 1e-24)
     foot = -(ax * ux + ay * uy) * inv_uu  # parameter of the point nearest the axis
-    t = np.clip(foot, 0.0, 1.0)
-    cut = below0 != below1  # the top crosses the segment: clip to the part below it
-    if cut.any():
-        z0 = np.broadcast_to(a[..., 2], cut.shape)[cut]
-        z1 = np.broadcast_to(b[..., 2], cut.shape)[cut]
-        t_top = np.clip((np.broadcast_to(top, cut.shape)[cut] - z0) / (z1 - z0), 0.0, 1.0)
-        t0 = np.where(below0[cut], 0.0, t_top)
-        t1 = np.where(below1[cut], 1.0, t_top)
-        t[cut] = np.clip(foot[cut], t0, t1)
+    t = np.clip(foot, t0, np.maximum(t0, t1))
     d = np.sqrt((ax + t * ux) ** 2 + (ay + t * uy) ** 2) - radius
-    return np.where(below0 | below1, d, np.inf)
+    return np.where(t0 <= t1, d, np.inf)

@@ -243,16 +243,17 @@ def _obstacle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
         return []
     d = segment_clearance_km(route[:-1], route[1:], cyl)  # (N - 1, m)
     records = []
-    for seg, k in zip(*np.nonzero(d < limits.safety_km), strict=True):
+    margins = cyl.margins(limits.safety_km)
+    for seg, k in zip(*np.nonzero(d < margins), strict=True):
         inside = d[seg, k] <= 0
         records.append(
             Violation(
                 kind="penetration" if inside else "clearance",
                 segment=int(seg),
                 value=float(d[seg, k]),
-                limit=0.0 if inside else limits.safety_km,
+                limit=0.0 if inside else float(margins[k]),
                 unit="km",
-                detail=f"obstacle {int(k)} ({cyl.cause[k] if len(cyl.cause) else 'obstacle'})",
+                detail=f"obstacle {int(k)} ({cyl.label(k)})",
             )
         )
     return records

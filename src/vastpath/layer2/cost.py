@@ -85,8 +85,11 @@ def smoothness_cost(
     return yaw_rad.sum(axis=-1), pitch_changes(routes).sum(axis=-1)
 
 
-def safety_cost(clearance_km: np.ndarray, safety_km: float) -> tuple[np.ndarray, np.ndarray]:
-    """Eq. 25 over the cylinders ``clearance_km (n, m)``: ``(F_s, penetration)``, each ``(n,)``.
+def safety_cost(
+    clearance_km: np.ndarray, safety_km: float | np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Eq. 25 over the cylinders ``clearance_km (n, m)``: ``(F_s, penetration)``, each ``(n,)``;
+    ``safety_km`` is S, or each cylinder's own safety distance ``(m,)``.
 
     ``F_s`` sums ``(S - d_k) / S`` over the cylinders with ``0 < d_k < S`` (1 for a penetrated
     one); ``penetration`` sums ``1 + |d_k| / S`` over the penetrated ones (``d_k <= 0``), the
@@ -133,8 +136,10 @@ class PathCost:
         length = path_length_km(routes)
         yaw_rad = yaw_angles(routes)
         yaw, pitch_change = smoothness_cost(routes, yaw_rad)
-        clearance = obstacle_clearance_km(routes, lim.cylinders, within_km=lim.safety_km)
-        f_s, penetration = safety_cost(clearance, lim.safety_km)
+        margins = lim.cylinders.margins(lim.safety_km)
+        within = float(margins.max(initial=lim.safety_km))
+        clearance = obstacle_clearance_km(routes, lim.cylinders, within_km=within)
+        f_s, penetration = safety_cost(clearance, margins)
         terms = {
             "length_km": length,
             "F_l": length / self.straight_km,

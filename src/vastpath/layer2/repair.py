@@ -126,10 +126,11 @@ def steer_clear(route: np.ndarray, limits: Limits, max_rounds: int = 12) -> np.n
         return route
     for _ in range(max_rounds):
         d = segment_clearance_km(route[:-1], route[1:], cyl)  # (N - 1, m)
-        seg = np.flatnonzero((d < limits.safety_km).any(axis=1))
+        margins = cyl.margins(limits.safety_km)
+        seg = np.flatnonzero((d < margins).any(axis=1))
         if len(seg) == 0:
             break
-        k = np.argmin(d[seg], axis=1)
+        k = np.argmin(d[seg] - margins, axis=1)  # the cylinder passed the most too close
         a, b = route[seg], route[seg + 1]
         axis = cyl.xy_km[k]
         u = b[:, :2] - a[:, :2]
@@ -141,7 +142,7 @@ def steer_clear(route: np.ndarray, limits: Limits, max_rounds: int = 12) -> np.n
         side = np.stack([-u[:, 1], u[:, 0]], axis=-1)  # through the axis: step aside
         out = np.where((norm > 1e-9)[:, None], out, side)
         out /= np.hypot(out[:, 0], out[:, 1])[:, None]
-        reach = (cyl.radius_km[k] + limits.safety_km) * (1 + CLEAR_MARGIN)
+        reach = (cyl.radius_km[k] + margins[k]) * (1 + CLEAR_MARGIN)
         node = np.column_stack([axis + reach[:, None] * out, foot[:, 2]])
         route = np.insert(route, seg + 1, node, axis=0)
     return route
