@@ -93,6 +93,13 @@ def test_route_3d_draws_the_cylinders_as_one_collection(coarse_scene, tmp_path, 
     assert len(ax.lines) == 1  # the route only, no line per cylinder
 
 
+def test_route_figures_draw_a_scene_without_cylinders(coarse_scene, tmp_path):
+    env, cyl, route = coarse_scene
+    none = cyl.select(np.zeros(len(cyl), dtype=bool))
+    for plot, name in ((route_viz.plot_route_3d, "3d.png"), (route_viz.plot_route_2d, "2d.png")):
+        assert plot(env, {"two-layer": route}, none, tmp_path / name).read_bytes()[:8] == PNG
+
+
 def test_route_2d_draws_the_cylinders_as_one_collection(coarse_scene, tmp_path, monkeypatch):
     from matplotlib.collections import EllipseCollection
 

@@ -106,6 +106,8 @@ def test_cylinders_are_one_wireframe_trace_of_rings_and_struts(salish_result):
     np.testing.assert_allclose(struts[:, :, 1, 2], np.repeat(top[:, None], CYLINDER_STRUTS, 1))
     np.testing.assert_allclose(struts[:, :, 0, :2], struts[:, :, 1, :2])  # ... straight up
     assert np.isnan(pts[:, CYLINDER_SIDES + 1]).all() and np.isnan(struts[:, :, 2]).all()
+    assert cylinder_wireframe(cyl.select(np.zeros(len(cyl), dtype=bool)), ceiling).shape == (
+        0, per, 3)  # fmt: skip
     trace = cylinder_lines(cyl, ceiling)
     x = values(trace["x"])
     assert trace["type"] == "scatter3d" and len(x) == len(cyl) * per

@@ -133,7 +133,7 @@ def cylinder_wireframe(
     def struts(low: np.ndarray, high: np.ndarray) -> np.ndarray:
         shape = (n, CYLINDER_STRUTS)
         pieces = (np.broadcast_to(low, shape), np.broadcast_to(high, shape), np.full(shape, np.nan))
-        return np.stack(pieces, axis=2).reshape(n, -1)
+        return np.stack(pieces, axis=2).reshape(n, 3 * CYLINDER_STRUTS)
 
     x = np.hstack([ring_x, gap, struts(ring_x[:, at], ring_x[:, at])])
     y = np.hstack([ring_y, gap, struts(ring_y[:, at], ring_y[:, at])])

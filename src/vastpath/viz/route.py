@@ -167,7 +167,8 @@ def plot_route_3d(
             super().do_3d_projection()
             return np.inf
 
-    ax.add_collection3d(RingsBehind(rings, colors=colours, linewidths=0.6))
+    if len(near):
+        ax.add_collection3d(RingsBehind(rings, colors=colours, linewidths=0.6))
     for i, (label, route) in enumerate(routes.items()):
         ax.plot(route[:, 0], route[:, 1], route[:, 2], "-", color=_colour(label, i), lw=2.0,
                 label=label)  # fmt: skip
@@ -204,8 +205,8 @@ def plot_convergence(
             low, high = spreads[label]
             ax.fill_between(x, low, high, color=colour, alpha=0.15, lw=0)
     ax.set_yscale("log")
-    # plain-text labels ("100", "0.5"): the default 10^k labels go through mathtext, which
-    # costs more than the rest of the figure
+    # plain-text labels ("100k", "0.5"): the default 10^k labels go through mathtext, and the
+    # first one in a process builds its parser, which costs more than the rest of the figure
     plain = plain_log_formatter()
     ax.yaxis.set_major_formatter(plain())
     ax.yaxis.set_minor_formatter(plain(labelOnlyBase=False))
