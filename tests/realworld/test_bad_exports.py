@@ -138,6 +138,7 @@ def test_non_finite_broken_or_deep_plan_json_is_refused(tmp_path, run_cli, text)
         (["--origin", "nan,nan"], "--origin"),
         (["--origin", "49,-123"], "--origin"),  # the plan has lat/lon already
         (["-o", "plan.json"], "--out"),  # would overwrite the plan
+        (["-o", "."], "--out"),  # a folder
     ],
 )
 def test_bad_options_name_the_option(tmp_path, run_cli, monkeypatch, args, option):

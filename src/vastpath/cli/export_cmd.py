@@ -101,6 +101,8 @@ def export_command(
     geo_origin = parse_latlon(origin, "--origin") if origin else None
     data = read_plan(plan)
     target = out or plan.with_suffix(SUFFIXES[fmt])
+    if target.is_dir():
+        raise InputError("--out", f"{target} is a folder; give the mission file's name")
     if target.exists() and plan.exists() and target.resolve() == plan.resolve():
         raise InputError("--out", f"{target} is the plan itself; choose another file")
     try:
