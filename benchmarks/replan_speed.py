@@ -1,9 +1,10 @@
 """Replanning against a cold plan of the same remaining mission (issue 13).
 
-On the paper scenario, for every seed: plan, fly to a waypoint, then fog (visibility 0.3 km,
-below the 0.8 km threshold) fills the next sub-region of the corridor, which blocks it. The
+On the paper scenario, for every seed: plan, fly to the waypoint a third of the way along the
+route, then fog (visibility 0.3 km, below the 0.8 km threshold) fills the next sub-region of
+the corridor (the one after it if the fog's cylinders would reach the UAV), which blocks it. The
 replan (``vastpath.replan.replan``: map repair, exact heading repair from the current ring,
-warm-started layer 2 at a tenth of the budget) is timed against a cold plan of the remaining
+warm-started layer 2 at a tenth of the budget, the rest only if that is not safe) is timed against a cold plan of the remaining
 mission (the updated environment prepared from its Dataset, layer 1 and layer 2 in full, from
 the UAV's position), and both remaining routes are costed (F of Eq. 20 with penalties).
 
@@ -25,6 +26,7 @@ import numpy as np
 
 from vastpath import scenario as sc
 from vastpath.atomic import write_json
+from vastpath.env.obstacles import point_clearance_km
 from vastpath.layer1.probmap import subregion_labels
 from vastpath.pipeline import plan, plan_corridor, plan_route, prepare_environment, stage_generators
 from vastpath.replan import Update, apply_updates, replan
@@ -42,12 +44,19 @@ def scenario_case(base: sc.Scenario, seed: int) -> dict:
     here = first.route[k]
     where = int(pm.locate(here[:2]))
     j = seq.index(where) if where in seq else 0
-    block = int(seq[min(j + 1, len(seq) - 1)])
     ds = first.env.dataset
     labels = subregion_labels(ds["x"].values[None, :], ds["y"].values[:, None], pm.edges_km,
                               pm.sectors)  # fmt: skip
-    vis = np.where(labels == block, FOG_KM, ds["visibility"].values)
-    update = Update(grids={"visibility": vis}, source=f"fog over sub-region {block}")
+    safety = first.env.vehicle.safety_km
+    for block in seq[j + 1 :]:  # the next sub-region whose fog leaves the UAV clear of it
+        vis = np.where(labels == block, FOG_KM, ds["visibility"].values)
+        update = Update(grids={"visibility": vis}, source=f"fog over sub-region {block}")
+        fogged_env, _ = apply_updates(first.env, [update])
+        if np.all(point_clearance_km(here, fogged_env.cylinders) > safety):
+            break
+    else:
+        raise RuntimeError(f"seed {seed}: every sub-region ahead puts the UAV in the fog")
+    block = int(block)
 
     t0 = time.perf_counter()
     warm = replan(first, k, [update], rng=seed)

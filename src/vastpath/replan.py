@@ -19,7 +19,8 @@ and the raster cells that changed.
   iteration budget, then repairs it and checks the whole route exactly; violations on the
   flown part cannot be acted on and are not counted. The seed route is the old one bent
   around the new obstacles (:func:`~vastpath.layer2.repair.steer_clear`); a warm result that
-  is not safe is searched once more with the whole budget, seeded by itself.
+  is not safe is searched once more with the rest of the budget, seeded by itself (at most
+  the cold plan's iterations in all).
 """
 
 from __future__ import annotations
@@ -94,6 +95,9 @@ JITTER = 0.05
 
 EXPLORE = 0.2
 """Share of the seeded population drawn uniformly instead (keeps the search global)."""
+
+CENTRE = 0.2
+"""Share of the seeded population around the corridor's centre line."""
 
 
 # --------------------------------------------------------------------------- updates
@@ -447,8 +451,10 @@ def _densify(route: np.ndarray, n: int = 2048) -> np.ndarray:
 
 def seed_vector(encoding: CorridorEncoding, remaining: np.ndarray) -> np.ndarray:
     """The decision vector whose waypoints lie on ``remaining`` (the old route from the current
-    position on) where it crosses the middle of each waypoint's slice, clipped into the slice;
-    altitudes at the old route's altitude, clipped into the band."""
+    position on) where it crosses the middle of each waypoint's slice; where that crossing
+    lies outside the slice's sector (the corridor changed), the sector's middle, not its edge
+    (next to the sub-region that was given up); altitudes at the old route's altitude,
+    clipped into the band."""
     s = encoding.slices()
     mid = 0.5 * (s[:, 0] + s[:, 1])
     pts = _densify(remaining)
@@ -457,7 +463,7 @@ def seed_vector(encoding: CorridorEncoding, remaining: np.ndarray) -> np.ndarray
     p = pts[idx]
     width = s[:, 3] - s[:, 2]
     d = np.mod(np.arctan2(p[:, 1], p[:, 0]) - s[:, 2], 2 * np.pi)
-    u1 = np.where(d <= width, d / width, np.where(d > 0.5 * (width + 2 * np.pi), 0.0, 1.0))
+    u1 = np.where(d <= width, d / width, 0.5)  # outside the new sector: its middle
     depth = s[:, 1] - s[:, 0]  # zero for a slice that starts on the position's ring edge
     rel = np.divide(np.hypot(p[:, 0], p[:, 1]) - s[:, 0], depth, out=np.full(len(s), 0.5),
                     where=np.abs(depth) > 1e-12)  # fmt: skip
@@ -473,10 +479,15 @@ def seed_vector(encoding: CorridorEncoding, remaining: np.ndarray) -> np.ndarray
 def seeded_population(
     seed: np.ndarray, size: int, rng: np.random.Generator, jitter: float = JITTER
 ) -> np.ndarray:
-    """``size`` vectors: ``seed`` itself, Gaussian jitter around it and an :data:`EXPLORE`
-    share of uniform samples, all in the unit box."""
+    """``size`` vectors: ``seed`` itself and Gaussian jitter around it, a :data:`CENTRE` share
+    around the corridor's centre line (every waypoint mid-slice, ``seed``'s altitudes) and an
+    :data:`EXPLORE` share of uniform samples, all in the unit box."""
+    centre = seed.reshape(-1, 3).copy()
+    centre[:, :2] = 0.5
     X = np.clip(seed + rng.normal(0.0, jitter, (size, len(seed))), 0.0, 1.0)
-    n_uniform = int(EXPLORE * size)
+    n_uniform, n_centre = int(EXPLORE * size), int(CENTRE * size)
+    rows = slice(size - n_uniform - n_centre, size - n_uniform)
+    X[rows] = np.clip(centre.ravel() + rng.normal(0.0, jitter, (n_centre, len(seed))), 0, 1)
     if n_uniform:
         X[size - n_uniform :] = rng.random((n_uniform, len(seed)))
     X[0] = seed
@@ -562,6 +573,11 @@ def _check_position(env: Environment, p: np.ndarray) -> None:
         )
 
 
+def warm_iterations(budget: int) -> int:
+    """The warm start's iterations of a layer-2 ``budget``: a tenth, at least ``WARM_MIN``."""
+    return max(min(WARM_MIN, budget), budget // WARM_FRACTION)
+
+
 def lead_out(
     route: np.ndarray, prev: np.ndarray, limits: Limits, max_rounds: int = 8
 ) -> np.ndarray:
@@ -628,7 +644,7 @@ def warm_route(
             head = np.broadcast_to(prev, (len(routes), 1, 3))
             return prefixed(np.concatenate([head, routes], axis=1))
 
-    n_iter = iterations or max(min(WARM_MIN, path.iterations), path.iterations // WARM_FRACTION)
+    n_iter = iterations or warm_iterations(path.iterations)
     final = dataclasses.replace(limits, cylinders=env.cylinders)
     around = steer_clear(remaining_old, final)  # the old route bent around new obstacles
     init = seeded_population(seed_vector(encoding, around), path.population, rng)
@@ -678,7 +694,8 @@ def replan(
     prev = flown[-2] if len(flown) > 1 else None
     junction = len(flown) - 1
     layer2 = "warm"
-    for budget in (iterations, env.scenario.planner.path.iterations):
+    n_warm = iterations or warm_iterations(env.scenario.planner.path.iterations)
+    for budget in (n_warm, max(1, env.scenario.planner.path.iterations - n_warm)):
         route_new, searched, opt, cost, final = warm_route(env, repair.plan, remaining_old,
                                                            gen_l2, budget, prev)  # fmt: skip
         full = np.vstack([flown[:-1], route_new])
@@ -687,7 +704,7 @@ def replan(
         ]
         if not violations or iterations is not None:
             break
-        layer2 = "warm, then the whole budget"  # not safe: search again, seeded by this route
+        layer2 = "warm, then the rest of the budget"  # not safe: search on from this route
         remaining_old = route_new
     remaining_terms = {k: float(v[0]) for k, v in cost.terms(route_new[None]).items()}
     full_cost = dataclasses.replace(cost, start=full[0])
