@@ -4,9 +4,10 @@ On the paper scenario, for every seed: plan, fly to the waypoint a third of the 
 route, then fog (visibility 0.3 km, below the 0.8 km threshold) fills the next sub-region of
 the corridor (the one after it if the fog's cylinders would reach the UAV), which blocks it. The
 replan (``vastpath.replan.replan``: map repair, exact heading repair from the current ring,
-warm-started layer 2 at a tenth of the budget, the rest only if that is not safe) is timed against a cold plan of the remaining
-mission (the updated environment prepared from its Dataset, layer 1 and layer 2 in full, from
-the UAV's position), and both remaining routes are costed (F of Eq. 20 with penalties).
+warm-started layer 2 at a tenth of the budget, the rest only if that is not safe) is timed
+against a cold plan of the remaining mission (the updated environment prepared from its
+Dataset, layer 1 and layer 2 in full, from the UAV's position), and both remaining routes are
+costed (F of Eq. 20 with penalties).
 
     .venv/bin/python benchmarks/replan_speed.py --seeds 10 [--out replan_speed.json]
 
