@@ -34,7 +34,13 @@ def experiment(
     out: Annotated[Path, typer.Option(help="Folder for results.sqlite and the outputs.")] = Path(
         "results"
     ),
-    executor: Annotated[str | None, typer.Option(help="serial | process (default) | dask.")] = None,
+    executor: Annotated[
+        str | None,
+        typer.Option(
+            help="serial | process (default) | batched (runs of one cell as one array, "
+            "another random stream) | dask."
+        ),
+    ] = None,
     scheduler: Annotated[
         str | None, typer.Option(metavar="ADDRESS", help="Join this Dask scheduler.")
     ] = None,

@@ -20,7 +20,7 @@ from typing import Any, Protocol
 
 from vastpath.errors import InputError
 
-EXECUTOR_NAMES = ("serial", "process", "dask")
+EXECUTOR_NAMES = ("serial", "process", "batched", "dask")
 
 
 class Executor(Protocol):
@@ -150,6 +150,33 @@ class DaskExecutor:
             yield future.result()
 
 
+class BatchedExecutor:
+    """Another executor (default: a process pool) that asks the runner for batched runs: the
+    runs of an experiment that can batch them go to the workers group by group, each group as
+    one array (``runner.register_batching``); the others run one by one as usual."""
+
+    batched = True
+
+    def __init__(self, inner: Executor | None = None) -> None:
+        self.inner = inner if inner is not None else ProcessExecutor()
+        self.workers = self.inner.workers
+
+    def __enter__(self) -> BatchedExecutor:
+        self.inner.__enter__()
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.inner.__exit__(exc_type, exc, tb)
+
+    def map_unordered(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> Iterator[Any]:
+        return self.inner.map_unordered(fn, items)
+
+
 def make_executor(name: str, scheduler: str | None = None) -> Executor:
     """The executor called ``name``; ``scheduler`` (a Dask address) needs ``dask``."""
     if name not in EXECUTOR_NAMES:
@@ -160,4 +187,6 @@ def make_executor(name: str, scheduler: str | None = None) -> Executor:
         return SerialExecutor()
     if name == "process":
         return ProcessExecutor()
+    if name == "batched":
+        return BatchedExecutor()
     return DaskExecutor(address=scheduler)

@@ -11,11 +11,16 @@ import io
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from vastpath.atomic import write_text
 from vastpath.experiments.experiment import Experiment, Record, Settings
+from vastpath.experiments.runner import register_batching
+
+if TYPE_CHECKING:
+    from vastpath.optim import OptimizeResult
 
 NAMESPACE = "functions"
 POP_SIZE = 30
@@ -70,20 +75,68 @@ def execute(spec: OptimRun, settings: Settings, seed: np.random.SeedSequence) ->
     evaluations. Returns the final value, the cost and the best-so-far history."""
     from vastpath.optim import FUNCTIONS, minimize
 
-    if settings.budget == "iterations":
-        budget = {"max_iter": settings.iters}
-    else:
-        budget = {"max_evals": spec.pop * settings.iters}
     result = minimize(
-        FUNCTIONS.get(spec.function), spec.algorithm, pop_size=spec.pop, rng=seed, **budget
+        FUNCTIONS.get(spec.function),
+        spec.algorithm,
+        pop_size=spec.pop,
+        rng=seed,
+        **_budget(spec, settings),
     )
+    return _record(result, SINGLE_STREAM)
+
+
+SINGLE_STREAM = "single"
+"""Stream name in the records of single runs (``minimize``, the reference codes' draws)."""
+
+
+def _budget(spec: OptimRun, settings: Settings) -> dict[str, int]:
+    if settings.budget == "iterations":
+        return {"max_iter": settings.iters}
+    return {"max_evals": spec.pop * settings.iters}
+
+
+def _record(result: OptimizeResult, stream: str) -> Record:
     return {
         "f": float(result.f),
         "nfev": int(result.nfev),
         "nit": int(result.nit),
         "history": np.asarray(result.history, float).tolist(),
         "history_nfev": np.asarray(result.history_nfev, int).tolist(),
+        "stream": stream,
     }
+
+
+def execute_batch(
+    specs: Sequence[OptimRun], settings: Settings, seeds: Sequence[np.random.SeedSequence]
+) -> list[Record]:
+    """The runs ``specs`` (one function, algorithm and population) as one batch
+    (``vastpath.optim.minimize_batch``), each seeded by its own seed; an algorithm without a
+    batched form runs one by one (``execute``)."""
+    from vastpath.optim import BATCHED, FUNCTIONS, minimize_batch
+
+    first = specs[0]
+    if first.algorithm not in BATCHED:
+        return [execute(spec, settings, seed) for spec, seed in zip(specs, seeds, strict=True)]
+    results = minimize_batch(
+        FUNCTIONS.get(first.function),
+        first.algorithm,
+        seeds,
+        pop_size=first.pop,
+        **_budget(first, settings),
+    )
+    return [_record(result, BATCH_STREAM) for result in results]
+
+
+def batch_group(spec: OptimRun) -> tuple[str, str, int]:
+    """Runs batched together: same function, algorithm and population."""
+    return spec.function, spec.algorithm, spec.pop
+
+
+BATCH_STREAM = "batched-v1"
+"""``vastpath.optim.batch.STREAM``, named here so that importing the experiments does not import
+the optimisers."""
+
+register_batching(execute, execute_batch, batch_group, stream=BATCH_STREAM)
 
 
 def group_records(

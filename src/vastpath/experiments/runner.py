@@ -1,10 +1,21 @@
-"""Run an experiment: skip the stored runs, execute the rest in chunks, store each, summarise."""
+"""Run an experiment: skip the stored runs, execute the rest in chunks, store each, summarise.
+
+Under a batching executor (``--executor batched``), runs that an experiment can batch (its
+``execute`` is filed with :func:`register_batching`) go to the workers group by group, each
+group computed as one array (``vastpath.optim.minimize_batch``). Batched runs use another
+random stream than single runs: they are stored in their own namespace,
+``<namespace>@<stream>``, and every record names its stream, so a store resumed under the
+other executor recomputes instead of mixing the two.
+"""
 
 from __future__ import annotations
 
 import json
 import math
+import sys
 import time
+from collections.abc import Callable, Hashable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -20,8 +31,15 @@ from rich.progress import (
 )
 
 from vastpath.experiments.executors import Executor, ProcessExecutor
-from vastpath.experiments.experiment import Execute, Experiment, Settings, run_key, run_seed
-from vastpath.experiments.store import ResultStore
+from vastpath.experiments.experiment import (
+    Execute,
+    Experiment,
+    Record,
+    Settings,
+    run_key,
+    run_seed,
+)
+from vastpath.experiments.store import FILENAME, ResultStore
 
 MAX_CHUNK = 16
 """At most this many runs travel to a worker together (and are redone if it is killed)."""
@@ -38,6 +56,50 @@ def run_chunk(task: tuple[Execute, Settings, list[Job]]) -> list[tuple[str, str,
         record = execute(spec, settings, seed)
         done.append((key, json.dumps(record), time.perf_counter() - start))
     return done
+
+
+BatchExecute = Callable[[Sequence[Any], Settings, Sequence[np.random.SeedSequence]], list[Record]]
+
+
+@dataclass(frozen=True)
+class Batching:
+    """How an experiment's runs are batched: ``execute(specs, settings, seeds)`` computes a
+    group of runs whose specs share ``group(spec)``; ``stream`` names their random stream."""
+
+    execute: BatchExecute
+    group: Callable[[Any], Hashable]
+    stream: str
+
+
+BATCHINGS: dict[Execute, Batching] = {}
+"""Batched forms, by the single-run ``execute`` function they stand in for."""
+
+
+def register_batching(
+    execute: Execute,
+    batch_execute: BatchExecute,
+    group: Callable[[Any], Hashable],
+    stream: str,
+) -> None:
+    """File ``batch_execute`` as the batched form of ``execute``."""
+    BATCHINGS[execute] = Batching(batch_execute, group, stream)
+
+
+def run_batch(task: tuple[BatchExecute, Settings, list[Job]]) -> list[tuple[str, str, float]]:
+    """Execute a group of runs as one batch in a worker: ``(key, record as JSON, seconds)``
+    for each run, the batch's seconds shared equally."""
+    execute, settings, jobs = task
+    start = time.perf_counter()
+    records = execute([spec for _, spec, _ in jobs], settings, [seed for _, _, seed in jobs])
+    seconds = (time.perf_counter() - start) / len(jobs)
+    return [(key, json.dumps(r), seconds) for (key, _, _), r in zip(jobs, records, strict=True)]
+
+
+def batching_of(experiment: Experiment, executor: Executor) -> Batching | None:
+    """The batching used for ``experiment`` under ``executor`` (None: runs one by one)."""
+    if not getattr(executor, "batched", False):
+        return None
+    return BATCHINGS.get(experiment.execute)
 
 
 def chunk_size(pending: int, workers: int) -> int:
@@ -63,7 +125,12 @@ def run_experiment(
     keys = [run_key(spec) for spec in specs]
     if len(set(keys)) != len(keys):
         raise ValueError(f"experiment {experiment.name!r} declares the same run twice")
-    with ResultStore(out, experiment.namespace, settings) as store:
+    executor = executor or ProcessExecutor()
+    batching = batching_of(experiment, executor)
+    namespace = experiment.namespace
+    if batching is not None:
+        namespace = f"{namespace}@{batching.stream}"
+    with ResultStore(out, namespace, settings) as store:
         done = store.done_keys()
         pending = [
             (key, spec, run_seed(settings.seed, experiment.namespace, key))
@@ -71,21 +138,58 @@ def run_experiment(
             if key not in done
         ]
         if pending:
-            executor = executor or ProcessExecutor()
-            size = chunk_size(len(pending), executor.workers)
-            tasks = [
-                (experiment.execute, settings, pending[i : i + size])
-                for i in range(0, len(pending), size)
-            ]
+            _note_other_stream(out, experiment, settings, namespace, keys, len(pending))
+            tasks: list[Any]
+            if batching is None:
+                size = chunk_size(len(pending), executor.workers)
+                work: Callable[[Any], Any] = run_chunk
+                tasks = [
+                    (experiment.execute, settings, pending[i : i + size])
+                    for i in range(0, len(pending), size)
+                ]
+            else:
+                groups: dict[Hashable, list[Job]] = {}
+                for job in pending:
+                    groups.setdefault(batching.group(job[1]), []).append(job)
+                work = run_batch
+                tasks = [(batching.execute, settings, jobs) for jobs in groups.values()]
             with executor, _progress_bar(progress) as bar:
                 already = len(keys) - len(pending)
                 task = bar.add_task(experiment.name, total=len(keys), completed=already)
-                for results in executor.map_unordered(run_chunk, tasks):
+                for results in executor.map_unordered(work, tasks):
                     for key, record_json, seconds in results:
                         store.add(key, record_json, seconds)
                     bar.advance(task, len(results))
         records = store.records(keys)
     return experiment.summarize(settings, list(zip(specs, records, strict=True)), out)
+
+
+def _note_other_stream(
+    out: Path,
+    experiment: Experiment,
+    settings: Settings,
+    namespace: str,
+    keys: Sequence[str],
+    pending: int,
+) -> None:
+    """Say on stderr when runs of the other stream (single or batched) are stored for these
+    keys: they are not reused, the pending runs are computed in this stream."""
+    if not (out / FILENAME).exists():
+        return
+    others = [experiment.namespace] if namespace != experiment.namespace else []
+    others += [f"{experiment.namespace}@{b.stream}" for b in {*BATCHINGS.values()}]
+    wanted = set(keys)
+    for other in others:
+        if other == namespace:
+            continue
+        with ResultStore(out, other, settings) as store:
+            found = len(store.done_keys() & wanted)
+        if found:
+            print(
+                f"note: {found} runs of {experiment.name} are stored under {other!r}, another "
+                f"random stream; computing {pending} runs under {namespace!r} instead",
+                file=sys.stderr,
+            )
 
 
 def _progress_bar(enabled: bool) -> Progress:

@@ -1,10 +1,24 @@
-"""Box optimisers over whole populations: ``minimize(problem, "amdbo", max_iter=500, rng=1)``."""
+"""Box optimisers over whole populations: ``minimize(problem, "amdbo", max_iter=500, rng=1)``;
+independent runs as one array: ``minimize_batch(problem, "amdbo", seeds, max_iter=500)``."""
 
-from vastpath.optim import algorithms  # noqa: F401  (registers every algorithm)
+from vastpath.optim import (
+    algorithms,  # noqa: F401  (registers every algorithm)
+    batched,  # noqa: F401  (registers the batched forms)
+)
 from vastpath.optim.algorithm import ALGORITHMS, Algorithm
+from vastpath.optim.batch import BATCHED, minimize_batch
 from vastpath.optim.functions import FUNCTIONS
 from vastpath.optim.minimize import minimize
 from vastpath.optim.problem import Problem
 from vastpath.optim.result import OptimizeResult
 
-__all__ = ["ALGORITHMS", "FUNCTIONS", "Algorithm", "OptimizeResult", "Problem", "minimize"]
+__all__ = [
+    "ALGORITHMS",
+    "BATCHED",
+    "FUNCTIONS",
+    "Algorithm",
+    "OptimizeResult",
+    "Problem",
+    "minimize",
+    "minimize_batch",
+]

@@ -44,10 +44,20 @@ _FOXHOLE_GRID = np.array([-32.0, -16.0, 0.0, 16.0, 32.0])
 FOXHOLES = np.stack([np.tile(_FOXHOLE_GRID, 5), np.repeat(_FOXHOLE_GRID, 5)])
 
 
+#: column of ``_FOXHOLE_GRID`` that gives a_1j and a_2j
+_FOXHOLE_COLUMNS = (np.tile(np.arange(5), 5), np.repeat(np.arange(5), 5))
+
+
 def shekel_foxholes(x: np.ndarray) -> np.ndarray:
-    """F5 of Table 3: [1/500 + sum_j 1 / (j + sum_i (x_i - a_ij)^6)]^-1, 2-D."""
+    """F5 of Table 3: [1/500 + sum_j 1 / (j + sum_i (x_i - a_ij)^6)]^-1, 2-D.
+
+    Each coordinate meets only the 5 grid values, so the sixth powers are taken on
+    ``(n, 2, 5)`` and spread to the 25 holes (the same numbers as on ``(n, 2, 25)``); the sum
+    over holes runs on a C-ordered array, as before (another memory order sums in another
+    order)."""
     j = np.arange(1, 26)
-    diff6 = np.sum((x[:, :, None] - FOXHOLES[None, :, :]) ** 6, axis=1)
+    pow6 = (x[:, :, None] - _FOXHOLE_GRID) ** 6
+    diff6 = np.add(pow6[:, 0, _FOXHOLE_COLUMNS[0]], pow6[:, 1, _FOXHOLE_COLUMNS[1]], order="C")
     return 1.0 / (1.0 / 500.0 + np.sum(1.0 / (j + diff6), axis=1))
 
 

@@ -25,17 +25,17 @@ from vastpath.optim.algorithms.dbo import round_half_up
 
 def produce_safe(x: np.ndarray, rank: np.ndarray, r: np.ndarray, t_max: int) -> np.ndarray:
     """SSA Eq. 3 (R2 < ST): producer of fitness rank ``i`` moves to ``x exp(-i / (r t_max))``."""
-    return x * np.exp(-rank / (r * t_max))[:, None]
+    return x * np.exp(-rank / (r * t_max))[..., None]
 
 
 def produce_alarm(x: np.ndarray, q: np.ndarray) -> np.ndarray:
     """SSA Eq. 3 (R2 >= ST): producers flee, ``x + Q L`` with ``Q`` one normal draw per row."""
-    return x + q[:, None]
+    return x + q[..., None]
 
 
 def starve(x: np.ndarray, worst: np.ndarray, rank: np.ndarray, q: np.ndarray) -> np.ndarray:
     """SSA Eq. 4 (rank ``i > n/2``): hungry scroungers fly off, ``Q exp((x_worst - x) / i^2)``."""
-    return q[:, None] * np.exp((worst - x) / (rank**2)[:, None])
+    return q[..., None] * np.exp((worst - x) / (rank**2)[:, None])
 
 
 def follow(x: np.ndarray, local_best: np.ndarray, a: np.ndarray) -> np.ndarray:
@@ -44,8 +44,8 @@ def follow(x: np.ndarray, local_best: np.ndarray, a: np.ndarray) -> np.ndarray:
     ``A+ = A^T (A A^T)^-1 = A (1 / d)``, so every coordinate moves by the same scalar
     ``sum_j |x_j - x_Pj| (A_j / d)``, as in the reference.
     """
-    shift = np.sum(np.abs(x - local_best) * (a * (1.0 / x.shape[1])), axis=1)
-    return local_best + shift[:, None]
+    shift = np.sum(np.abs(x - local_best) * (a * (1.0 / x.shape[-1])), axis=-1)
+    return local_best + shift[..., None]
 
 
 def signs(u: np.ndarray) -> np.ndarray:
@@ -81,8 +81,8 @@ def watch(
     ``x_best + beta |x - x_best|``; those at the centre to
     ``x + K |x - x_worst| / (f - f_worst + 1e-50)``."""
     edge = best + beta * np.abs(x - best)
-    centre = x + k[:, None] * np.abs(x - worst) / (f - worst_f + 1e-50)[:, None]
-    return np.where((f > best_f)[:, None], edge, centre)
+    centre = x + k[..., None] * np.abs(x - worst) / (f - worst_f + 1e-50)[..., None]
+    return np.where((f > best_f)[..., None], edge, centre)
 
 
 def run_ssa(run: Run, *, st: float, pd: float, sd: float) -> Steps:

@@ -1,0 +1,203 @@
+"""Independent runs of one algorithm on one problem as one array ``X[runs, pop, d]``.
+
+``minimize_batch(problem, method, seeds, max_iter=500)`` gives the same list of results as
+``[minimize(problem, method, rng=s, max_iter=500) for s in seeds]`` would, in distribution: each
+run has its own generator, seeded by its own seed, and its result depends on that seed alone
+(not on the other runs of the batch, nor on their number or order). The random stream is not
+the single-run stream: every iteration, each run's generator gives one block of uniforms and
+then one block of normals, laid out by behaviour group (``Draws``), where a single run draws
+group by group as the reference code does. So a batched run and a single run with the same
+seed differ; ``tests/optim/test_batch.py`` checks that their final values are samples of the
+same distribution.
+
+One iteration of the batch costs a few dozen numpy calls on ``(runs, group, d)`` arrays, where
+a single run spends about as many calls on ``(group, d)`` slices: the per-call overhead that
+dominates a single run is shared by all runs of the batch.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from vastpath.errors import InputError
+from vastpath.optim.algorithm import ALGORITHMS
+from vastpath.optim.minimize import MIN_POP
+from vastpath.optim.problem import Problem
+from vastpath.optim.result import OptimizeResult
+from vastpath.optim.termination import iteration_count
+from vastpath.rng import RngLike
+
+#: name of the batched random stream, stored with every batched record
+STREAM = "batched-v1"
+
+
+def batch_generator(seed: RngLike) -> np.random.Generator:
+    """A run's generator in a batch: SFC64 (faster than the default PCG64 for the bulk draws)
+    seeded by the run's seed (a SeedSequence is copied, as ``rng.as_generator`` does); a
+    Generator is used as given."""
+    if isinstance(seed, np.random.Generator):
+        return seed
+    if isinstance(seed, np.random.SeedSequence):
+        seed = np.random.SeedSequence(
+            seed.entropy, spawn_key=seed.spawn_key, pool_size=seed.pool_size
+        )
+    if isinstance(seed, int | np.integer) and seed < 0:
+        raise InputError("seed", f"must be a non-negative integer, got {seed}")
+    return np.random.Generator(np.random.SFC64(seed))
+
+
+class BatchEvaluator:
+    """Evaluates ``X[runs, m, d]`` in one call of the problem's function on ``(runs m, d)``,
+    counts evaluations per run and keeps each run's best point (NaN counts as +inf)."""
+
+    def __init__(self, problem: Problem, n_runs: int, max_evals: int | None = None) -> None:
+        self.problem = problem
+        self.max_evals = max_evals
+        self.nfev = np.zeros(n_runs, dtype=np.int64)
+        self.best_x = np.zeros((n_runs, problem.dim))
+        self.best_f = np.full(n_runs, np.inf)
+        self._seen = np.zeros(n_runs, dtype=bool)
+
+    def __call__(self, x: np.ndarray, runs: np.ndarray | None = None) -> np.ndarray:
+        """Values ``f[runs, m]`` of ``x[runs, m, d]``; ``runs`` (indices) says which runs the
+        rows of ``x`` belong to (default: all, in order)."""
+        k, m = x.shape[:2]
+        if m == 0 or k == 0:
+            return np.empty((k, m))
+        idx = np.arange(self.nfev.size) if runs is None else runs
+        if self.max_evals is not None and np.any(self.nfev[idx] + m > self.max_evals):
+            raise RuntimeError(f"{m} more evaluations exceed max_evals={self.max_evals}")
+        f = self.problem.func(x.reshape(k * m, -1))
+        if np.shape(f) != (k * m,):
+            raise InputError("func", f"must return shape ({k * m},), got {np.shape(f)}")
+        f = np.fmin(f, np.inf).reshape(k, m)
+        self.nfev[idx] += m
+        i = f.argmin(axis=1)
+        fi = f[np.arange(k), i]
+        better = (fi < self.best_f[idx]) | ~self._seen[idx]
+        if better.any():
+            upd = idx[better]
+            self.best_f[upd] = fi[better]
+            self.best_x[upd] = x[np.arange(k)[better], i[better]]
+            self._seen[upd] = True
+        return f
+
+
+class Draws:
+    """Each run's generator, asked once per iteration for a block of uniforms and then a
+    block of normals, returned as ``(runs, size)`` arrays (one call per run and block)."""
+
+    def __init__(self, rngs: Sequence[np.random.Generator]) -> None:
+        self.rngs = list(rngs)
+
+    def uniform(self, size: int) -> np.ndarray:
+        out = np.empty((len(self.rngs), size))
+        for rng, row in zip(self.rngs, out, strict=True):
+            rng.random(out=row)
+        return out
+
+    def normal(self, size: int) -> np.ndarray:
+        out = np.empty((len(self.rngs), size))
+        for rng, row in zip(self.rngs, out, strict=True):
+            rng.standard_normal(out=row)
+        return out
+
+    def population(self, problem: Problem, n: int) -> np.ndarray:
+        """``n`` uniform points in the box per run (the single run's initial population)."""
+        u = np.stack([rng.random((n, problem.dim)) for rng in self.rngs])
+        return problem.lower + u * (problem.upper - problem.lower)
+
+
+@dataclass(frozen=True)
+class BatchRun:
+    """The fixed inputs of a batch: problem, evaluator, population size, iterations, draws."""
+
+    problem: Problem
+    evaluate: BatchEvaluator
+    pop_size: int
+    n_iter: int
+    draws: Draws
+
+    @property
+    def n_runs(self) -> int:
+        return len(self.draws.rngs)
+
+    def clip(self, x: np.ndarray) -> np.ndarray:
+        return np.fmin(np.fmax(x, self.problem.lower), self.problem.upper)
+
+
+BatchSteps = Iterator[None]
+BATCHED: dict[str, Callable[..., BatchSteps]] = {}
+"""Algorithms with a batched form: name -> ``run(batch, **options)`` generator (options as in
+``ALGORITHMS``), yielding after each iteration like the single-run ``Algorithm.run``."""
+
+
+def register_batched(name: str, run: Callable[..., BatchSteps]) -> None:
+    """File the batched form of the registered algorithm ``name``."""
+    ALGORITHMS.get(name)  # the single-run algorithm must exist (its options are the defaults)
+    BATCHED[name] = run
+
+
+def minimize_batch(
+    problem: Problem,
+    method: str,
+    seeds: Sequence[RngLike],
+    *,
+    pop_size: int = 30,
+    max_iter: int | None = None,
+    max_evals: int | None = None,
+    **options: Any,
+) -> list[OptimizeResult]:
+    """One result per seed, as ``minimize`` with ``rng=seed`` would give (in distribution;
+    see the module docstring). Only algorithms in ``BATCHED``; no ``init``, no callback."""
+    if method not in BATCHED:
+        raise InputError("method", f"{method!r} has no batched form (have: {sorted(BATCHED)})")
+    algorithm = ALGORITHMS.get(method)
+    if pop_size < MIN_POP:
+        raise InputError("pop_size", f"must be >= {MIN_POP}, got {pop_size}")
+    opts = algorithm.with_defaults(options)
+    n_iter = iteration_count(
+        max_iter, max_evals, pop_size, algorithm.evals_per_iter(pop_size, **opts)
+    )
+    draws = Draws([batch_generator(seed) for seed in seeds])
+    evaluate = BatchEvaluator(problem, len(draws.rngs), max_evals)
+    batch = BatchRun(problem, evaluate, pop_size, n_iter, draws)
+    history = np.empty((batch.n_runs, n_iter))
+    history_nfev = np.empty((batch.n_runs, n_iter), dtype=np.int64)
+    nit = 0
+    for nit, _ in enumerate(BATCHED[method](batch, **opts), start=1):
+        history[:, nit - 1] = evaluate.best_f
+        history_nfev[:, nit - 1] = evaluate.nfev
+    return [
+        OptimizeResult(
+            x=evaluate.best_x[r].copy(),
+            f=float(evaluate.best_f[r]),
+            nfev=int(evaluate.nfev[r]),
+            nit=nit,
+            history=history[r, :nit].copy(),
+            history_nfev=history_nfev[r, :nit].copy(),
+            method=method,
+        )
+        for r in range(batch.n_runs)
+    ]
+
+
+def row_take(a: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """``a[r, idx[r, ...]]`` for every run ``r`` (``a`` is ``(runs, n, ...)``)."""
+    extra = a.ndim - idx.ndim
+    return np.take_along_axis(a, idx.reshape(idx.shape + (1,) * extra), axis=1)
+
+
+def rows_of(a: np.ndarray, i: np.ndarray) -> np.ndarray:
+    """Row ``i[r]`` of run ``r``: ``a[r, i[r]]``, shape ``(runs, ...)``."""
+    return a[np.arange(a.shape[0]), i]
+
+
+def random_permutations(u: np.ndarray) -> np.ndarray:
+    """One uniform random permutation of ``range(n)`` per row of ``u[runs, n]`` (argsort of
+    uniform keys; ties have probability ~1e-16 per pair)."""
+    return np.argsort(u, axis=1, kind="stable")
