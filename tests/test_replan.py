@@ -118,7 +118,7 @@ def test_change_off_the_corridor_keeps_the_sequence(base) -> None:
 
 
 def test_seed_vector_decodes_onto_the_old_route(base) -> None:
-    """The seeded waypoints lie within one slice of the old route (here: the unchanged one)."""
+    """Most seeded waypoints lie on the old route (the corridor is unchanged here)."""
     rr = replan(base, 0, [], rng=0, iterations=1)
     from vastpath.layer2.encoding import CorridorEncoding
 
@@ -129,7 +129,7 @@ def test_seed_vector_decodes_onto_the_old_route(base) -> None:
     cyl = Cylinders(wps[:, :2], np.zeros(len(wps)), np.full(len(wps), np.inf),
                     np.full(len(wps), "p"))  # fmt: skip
     d = segment_clearance_km(base.route[:-1], base.route[1:], cyl).min(axis=0)
-    assert np.all(d < 10.0)
+    assert np.median(d) < 1.0  # on the old route (a crossing outside its sector: mid-sector)
 
 
 def test_bad_inputs_name_the_field(base, tmp_path) -> None:

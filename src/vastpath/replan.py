@@ -18,7 +18,8 @@ and the raster cells that changed.
   route (:func:`seed_vector`, Gaussian jitter, a share of uniform samples) and a tenth of the
   iteration budget, then repairs it and checks the whole route exactly; violations on the
   flown part cannot be acted on and are not counted. The seed route is the old one bent
-  around the new obstacles (:func:`~vastpath.layer2.repair.steer_clear`); a warm result that
+  around the new obstacles (:func:`~vastpath.layer2.repair.steer_clear`), which, repaired, is
+  also a candidate route (the better by the exact checks, then F, is kept); a warm result that
   is not safe is searched once more with the rest of the budget, seeded by itself (at most
   the cold plan's iterations in all).
 """
@@ -651,10 +652,19 @@ def warm_route(
     result = minimize(objective, path.method, bounds=problem.bounds, pop_size=path.population,
                       max_iter=n_iter, rng=rng, init=init)  # fmt: skip
     searched = problem.routes(result.x[None])[0]
-    route = repair_route(searched, final, problem.cost)
+    cost = PathCost(env.start, env.target, final, weights)
+    candidates = [repair_route(searched, final, problem.cost), repair_route(around, final, cost)]
     if prev is not None:
-        route = lead_out(route, prev, final)
-    return route, searched, result, PathCost(env.start, env.target, final, weights), final
+        candidates = [lead_out(r, prev, final) for r in candidates]
+
+    def rank(r: np.ndarray) -> tuple[int, float]:
+        """Violations from the current position on (its turn included), then F."""
+        head = r if prev is None else np.vstack([prev[None], r])
+        n = sum(v.segment >= (0 if prev is None else 1) for v in check_route(head, final))
+        return n, float(cost.terms(r[None])["F"][0])
+
+    route = min(candidates, key=rank)  # ties keep the searched route
+    return route, searched, result, cost, final
 
 
 def replan(
