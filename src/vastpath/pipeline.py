@@ -293,6 +293,8 @@ def plan_route(
         max_pitch_rad=veh.max_pitch_rad,
         max_yaw_rad=veh.max_yaw_rad,
         step_km=env.resolution_km,
+        prisms=env.prisms,
+        geofence=env.geofence,
     )
     weights = Weights.from_settings(path, straight_km(env.start, env.target))
     problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))

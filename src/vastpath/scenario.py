@@ -299,6 +299,62 @@ class Forecast(Strict):
         return self
 
 
+# --------------------------------------------------------------------------- zones
+
+
+class Zone(Strict):
+    """An explicit obstacle or no-fly zone: a ``cylinder`` (centre, ``radius_m``) or a
+    ``polygon`` (vertex ring), as lat/lon (the scenario must be geo-referenced) or local km.
+    ``floor_m`` / ``ceiling_m`` (m above sea level) bound it in altitude (default: from the
+    ground, without top); ``margin_m`` is its own safety distance (default: uav.safety_distance_m).
+    """
+
+    name: str = ""
+    kind: Literal["cylinder", "polygon"] = "cylinder"
+    center_km: Point2 | None = None
+    center_latlon: Point2 | None = None
+    radius_m: Positive | None = None
+    vertices_km: list[Point2] | None = None
+    vertices_latlon: list[Point2] | None = None
+    floor_m: Finite | None = None
+    ceiling_m: Finite | None = None
+    margin_m: NonNegative | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> Zone:
+        if self.kind == "cylinder":
+            if (self.center_km is None) == (self.center_latlon is None):
+                raise ValueError("a cylinder needs exactly one of center_km and center_latlon")
+            if self.radius_m is None:
+                raise ValueError("a cylinder needs radius_m")
+        else:
+            ring = self.vertices_km if self.vertices_km is not None else self.vertices_latlon
+            if (self.vertices_km is None) == (self.vertices_latlon is None):
+                raise ValueError("a polygon needs exactly one of vertices_km and vertices_latlon")
+            if len(ring) < 3:
+                raise ValueError("a polygon needs at least 3 vertices")
+        if self.floor_m is not None and self.ceiling_m is not None:
+            if self.ceiling_m <= self.floor_m:
+                raise ValueError("ceiling_m must exceed floor_m")
+        return self
+
+
+class Geofence(Strict):
+    """The polygon the whole route must stay inside (lat/lon or local km)."""
+
+    vertices_km: list[Point2] | None = None
+    vertices_latlon: list[Point2] | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> Geofence:
+        if (self.vertices_km is None) == (self.vertices_latlon is None):
+            raise ValueError("a geofence needs exactly one of vertices_km and vertices_latlon")
+        ring = self.vertices_km if self.vertices_km is not None else self.vertices_latlon
+        if len(ring) < 3:
+            raise ValueError("a geofence needs at least 3 vertices")
+        return self
+
+
 # --------------------------------------------------------------------------- scenario
 
 
@@ -315,6 +371,8 @@ class Scenario(Strict):
     uav: UAV = Field(default_factory=UAV)
     planner: Planner = Field(default_factory=Planner)
     forecast: Forecast | None = None
+    zones: list[Zone] = Field(default_factory=list)
+    geofence: Geofence | None = None
 
     def to_toml(self) -> str:
         """The scenario as TOML text that :func:`loads` reads back to an equal scenario."""

@@ -5,6 +5,7 @@ import pytest
 
 from vastpath.experiments import table6
 from vastpath.experiments.experiment import Settings
+from vastpath.layer2.constraints import KINDS
 
 
 def test_iterations_to_converge_is_the_first_within_one_percent():
@@ -82,4 +83,4 @@ def test_execute_plans_the_paper_scene_under_either_budget(budget):
     else:
         assert rec["nfev"] <= 30 * 3
     assert rec["history"][-1] == rec["best_f"] and rec["metrics"]["L_km"] > 690.0
-    assert set(rec["violations"]) == {"penetration", "clearance", "band", "pitch", "yaw"}
+    assert set(rec["violations"]) == set(KINDS)

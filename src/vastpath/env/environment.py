@@ -1,8 +1,9 @@
 """The typed environment of a scenario, built once and shared by every stage.
 
 :class:`Environment` bundles what both layers read: the Dataset of grids, the bilinear terrain
-surface, the obstacle cylinders, the geo frame, the vehicle limits and the start and target in
-3D, checked against the terrain, the Eq. 28 band and the obstacles.
+surface, the obstacle cylinders (from the obstacle-factor cells, and the scenario's cylinder
+zones), the polygonal zones and the geofence, the geo frame, the vehicle limits and the start
+and target in 3D, checked against the terrain, the Eq. 28 band and the obstacles.
 """
 
 from __future__ import annotations
@@ -16,8 +17,9 @@ from vastpath.env.build import build_environment
 from vastpath.env.frame import Frame
 from vastpath.env.obstacles import Cylinders, cylinders_from_mask, point_clearance_km
 from vastpath.env.terrain import TerrainGrid
+from vastpath.env.zones import Geofence, Prisms
 from vastpath.errors import InputError
-from vastpath.scenario import Scenario
+from vastpath.scenario import Scenario, Zone
 from vastpath.vehicle import VehicleLimits
 
 
@@ -33,6 +35,9 @@ class Environment:
     vehicle: VehicleLimits
     start: np.ndarray
     target: np.ndarray
+    prisms: Prisms = field(default_factory=lambda: Prisms.from_polygons([], [], [], [], []),
+                           repr=False)  # fmt: skip
+    geofence: Geofence | None = None
 
     @property
     def radius_km(self) -> float:
@@ -90,7 +95,60 @@ def prepare_environment(scenario: Scenario, dataset: xr.Dataset | None = None) -
     frame = None
     if "target_lat" in ds.attrs:
         frame = Frame(float(ds.attrs["target_lat"]), float(ds.attrs["target_lon"]))
+    zone_cylinders, prisms = _zones(scenario.zones, frame)
+    cylinders = Cylinders.concat(cylinders, zone_cylinders)
+    fence = None
+    if scenario.geofence is not None:
+        g = scenario.geofence
+        fence = Geofence.from_vertices(_local(g.vertices_km, g.vertices_latlon, frame, "geofence"))
     start_xy = np.array([ds.attrs["start_x_km"], ds.attrs["start_y_km"]], dtype=float)
     start = _end_point("start", start_xy, air.start_alt_m, terrain, vehicle, cylinders)
     target = _end_point("target", np.zeros(2), air.target_alt_m, terrain, vehicle, cylinders)
-    return Environment(scenario, ds, terrain, cylinders, frame, vehicle, start, target)
+    for name, p in (("start", start), ("target", target)):
+        inside = prisms.clearance_km(p[None], p[None])[0] <= 0
+        if inside.any():
+            k = int(np.flatnonzero(inside)[0])
+            raise InputError(f"zones[{k}]", f"the {name} lies inside this no-fly zone")
+        if fence is not None and not fence.contains(p[None, :2])[0]:
+            raise InputError("geofence", f"the {name} lies outside the geofence")
+    return Environment(scenario, ds, terrain, cylinders, frame, vehicle, start, target, prisms,
+                       fence)  # fmt: skip
+
+
+def _local(
+    km: list | None, latlon: list | None, frame: Frame | None, field: str
+) -> np.ndarray:
+    """Points ``(P, 2)`` in the local frame from local km or lat/lon."""
+    if km is not None:
+        return np.asarray(km, dtype=float).reshape(-1, 2)
+    if frame is None:
+        raise InputError(field, "lat/lon needs a geo-referenced scenario (airspace.target_latlon)")
+    ll = np.asarray(latlon, dtype=float).reshape(-1, 2)
+    x, y = frame.from_latlon(ll[:, 0], ll[:, 1])
+    return np.column_stack([x, y])
+
+
+def _zones(zones: list[Zone], frame: Frame | None) -> tuple[Cylinders, Prisms]:
+    """The scenario's zones as exact cylinders (cause ``zone``) and polygonal prisms."""
+    cyl: dict[str, list] = {k: [] for k in ("xy", "r", "top", "bottom", "margin", "name")}
+    polys: dict[str, list] = {k: [] for k in ("v", "bottom", "top", "margin", "name")}
+    for i, z in enumerate(zones):
+        bottom = -np.inf if z.floor_m is None else z.floor_m
+        top = np.inf if z.ceiling_m is None else z.ceiling_m
+        margin = np.nan if z.margin_m is None else z.margin_m / 1e3
+        name = z.name or f"zone {i}"
+        if z.kind == "cylinder":
+            cyl["xy"].append(_local(z.center_km, z.center_latlon, frame, f"zones[{i}]")[0])
+            for key, value in (("r", z.radius_m / 1e3), ("top", top), ("bottom", bottom),
+                               ("margin", margin), ("name", name)):  # fmt: skip
+                cyl[key].append(value)
+        else:
+            polys["v"].append(_local(z.vertices_km, z.vertices_latlon, frame, f"zones[{i}]"))
+            for key, value in (("bottom", bottom), ("top", top), ("margin", margin),
+                               ("name", name)):  # fmt: skip
+                polys[key].append(value)
+    cylinders = Cylinders(np.reshape(cyl["xy"], (-1, 2)), cyl["r"], cyl["top"],
+                          ["zone"] * len(cyl["r"]), cyl["bottom"], cyl["margin"], cyl["name"])
+    prisms = Prisms.from_polygons(polys["v"], polys["bottom"], polys["top"], polys["margin"],
+                                  polys["name"])  # fmt: skip
+    return cylinders, prisms

@@ -70,6 +70,36 @@ def open_cells(
     return ~closed
 
 
+def zone_cells(env: Environment) -> np.ndarray:
+    """``(ny, nx)`` bool: cells whose centre lies outside the geofence or inside a polygonal
+    no-fly zone grown by its margin (the zone's altitude slab is not looked at: a corridor
+    may not count on flying over or under it)."""
+    x, y = env.dataset["x"].values, env.dataset["y"].values
+    closed = np.zeros((len(y), len(x)), dtype=bool)
+    if env.geofence is not None:
+        closed |= ~env.geofence.contains(np.stack(np.meshgrid(x, y), axis=-1))
+    prisms = env.prisms
+    for k in range(len(prisms)):
+        edges = prisms.edges[prisms.owner == k]
+        reach = float(prisms.margins(env.vehicle.safety_km)[k])
+        lo, hi = edges.min(axis=(0, 1)) - reach, edges.max(axis=(0, 1)) + reach
+        ix = np.flatnonzero((x >= lo[0]) & (x <= hi[0]))
+        iy = np.flatnonzero((y >= lo[1]) & (y <= hi[1]))
+        if len(ix) == 0 or len(iy) == 0:
+            continue
+        pts = np.stack(np.meshgrid(x[ix], y[iy]), axis=-1).reshape(-1, 2)
+        one = dataclasses.replace(
+            prisms, edges=edges, owner=np.zeros(len(edges), dtype=np.int64),
+            bottom_m=prisms.bottom_m[k : k + 1], top_m=prisms.top_m[k : k + 1],
+            margin_km=prisms.margin_km[k : k + 1], name=prisms.name[k : k + 1],
+        )  # fmt: skip
+        ends = np.column_stack([pts, np.zeros(len(pts))])
+        flat = dataclasses.replace(one, bottom_m=np.array([-np.inf]), top_m=np.array([np.inf]))
+        near = flat.clearance_km(ends, ends)[:, 0] < reach
+        closed[np.ix_(iy, ix)] |= near.reshape(len(iy), len(ix))
+    return closed
+
+
 @dataclass(frozen=True)
 class PassabilityGrid:
     """What the check needs of an environment: open cells, sub-region labels, the discs
@@ -211,6 +241,7 @@ def find_corridor(env: Environment, rng: np.random.Generator) -> CorridorPlan:
             return CorridorPlan(heading, prob_map, heading.corridor(prob_map), (), None, "off")
         band_top = env.vehicle.band.limits(env.terrain.values)[1]
         is_open = open_cells(env.dataset, env.cylinders, env.vehicle.safety_km, band_top)
+        is_open &= ~zone_cells(env)
         variants = adapted_decompositions(scenario.decomposition)
         first: CorridorPlan | None = None
         for name, dec in variants if planner.adapt_corridor else variants[:1]:

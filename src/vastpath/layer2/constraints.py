@@ -15,6 +15,7 @@ import numpy as np
 
 from vastpath.env.obstacles import Cylinders, pair_clearance_km, segment_clearance_km
 from vastpath.env.terrain import Pieces, TerrainGrid
+from vastpath.env.zones import Geofence, Prisms
 from vastpath.layer2.encoding import AltitudeBand
 from vastpath.layer2.geometry import pitch_angles, yaw_angles
 
@@ -30,9 +31,30 @@ class Limits:
     max_pitch_rad: float
     max_yaw_rad: float
     step_km: float
+    prisms: Prisms | None = None
+    geofence: Geofence | None = None
 
 
 # --------------------------------------------------------------------------- population measures
+
+
+def zone_clearance_km(routes: np.ndarray, prisms: Prisms | None) -> np.ndarray:
+    """Eq. 25's d_k for polygonal no-fly zones: clearance of every route to every prism, min
+    over its segments, ``(n, k)`` (:meth:`Prisms.clearance_km`)."""
+    n, N = routes.shape[:2]
+    if prisms is None or len(prisms) == 0:
+        return np.full((n, 0), np.inf)
+    d = prisms.clearance_km(routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3))
+    return d.reshape(n, N - 1, -1).min(axis=1)
+
+
+def geofence_excursion_km(routes: np.ndarray, geofence: Geofence | None) -> np.ndarray:
+    """How far every route leaves the geofence, summed over its segments (km), ``(n,)``."""
+    n, N = routes.shape[:2]
+    if geofence is None:
+        return np.zeros(n)
+    e = geofence.excursion_km(routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3))
+    return e.reshape(n, N - 1).sum(axis=1)
 
 
 def obstacle_clearance_km(
@@ -106,6 +128,11 @@ class BandProfile:
         return out[0], out[1]
 
 
+BAND_TOLERANCE_M = 1e-6
+"""Excess over the band (m) below which rounding, not the route, is at fault (a node placed
+exactly on the band's edge computes to 1e-12 m outside)."""
+
+
 def _quadratic_roots(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, ...]:
     """Real roots of ``a s^2 + b s + c = 0`` (NaN where none), in the cancellation-free form
     ``q = -(b + sign(b) sqrt(b^2 - 4ac)) / 2``, roots ``q / a`` and ``c / q``: exact also for
@@ -123,7 +150,10 @@ def _worst_on_pieces(
     s = np.where((s >= 0) & (s <= 1), s, 0.0)  # NaN or outside: the piece's start
     lo, hi = band.limits(pc.elevation(s))
     z = za + s * dzp
-    below, above = np.maximum(lo - z, 0.0), np.maximum(z - hi, 0.0)
+    below, above = lo - z, z - hi
+    below, above = np.where(below > BAND_TOLERANCE_M, below, 0.0), np.where(
+        above > BAND_TOLERANCE_M, above, 0.0
+    )
     ib, ia = below.argmax(axis=0), above.argmax(axis=0)
     cols = np.arange(s.shape[1])
     return below[ib, cols], above[ia, cols], s[ib, cols], s[ia, cols]
@@ -309,7 +339,7 @@ def _angle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
     return records
 
 
-KINDS = ("penetration", "clearance", "band", "pitch", "yaw")
+KINDS = ("penetration", "clearance", "geofence", "band", "pitch", "yaw")
 """Every kind of :class:`Violation`, in report order."""
 
 
@@ -323,10 +353,33 @@ def check_route(route: np.ndarray, limits: Limits) -> list[Violation]:
     """Every violation of one route ``(N, 3)`` by the exact checks, all in closed form: each
     segment against each cylinder, the band along each segment on the bilinear terrain
     (:func:`band_profile`), pitch of each segment and the turn at each node (segments of no
-    horizontal extent skipped, :func:`~vastpath.layer2.geometry.yaw_angles`)."""
+    horizontal extent skipped, :func:`~vastpath.layer2.geometry.yaw_angles`); each segment
+    against each polygonal zone and the geofence (:mod:`vastpath.env.zones`)."""
     route = np.asarray(route, dtype=float)
     return (
         _obstacle_records(route, limits)
+        + _zone_records(route, limits)
         + _band_records(route, limits)
         + _angle_records(route, limits)
     )
+
+
+def _zone_records(route: np.ndarray, limits: Limits) -> list[Violation]:
+    """Polygonal no-fly zones entered or passed closer than their margin; geofence exits."""
+    records = []
+    prisms = limits.prisms
+    if prisms is not None and len(prisms):
+        d = prisms.clearance_km(route[:-1], route[1:])
+        margins = prisms.margins(limits.safety_km)
+        for seg, k in zip(*np.nonzero(d < margins), strict=True):
+            inside = d[seg, k] <= 0
+            records.append(Violation(
+                "penetration" if inside else "clearance", int(seg), float(d[seg, k]),
+                0.0 if inside else float(margins[k]), "km", f"no-fly zone {prisms.name[k]}",
+            ))  # fmt: skip
+    if limits.geofence is not None:
+        e = limits.geofence.excursion_km(route[:-1], route[1:])
+        for seg in np.flatnonzero(e > 0):
+            records.append(Violation("geofence", int(seg), float(e[seg]), 0.0, "km",
+                                     "leaves the geofence"))  # fmt: skip
+    return records

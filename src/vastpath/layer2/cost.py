@@ -1,6 +1,7 @@
 """The layer-2 objective (Eq. 20-28) over whole populations, every term inspectable on its own.
 
-``F = w1 F_l + lambda1 w2 F_e + lambda2 w3 F_s + P_f (penetration + pitch + yaw + band)``
+``F = w1 F_l + lambda1 w2 F_e + lambda2 w3 F_s + P_f (penetration + pitch + yaw + band +
+geofence)``
 
 - ``F_l`` (Eq. 21) is the 3D length divided by the straight start -> target distance ``D``,
   so a straight line scores 1 whatever the scene's size;
@@ -8,7 +9,10 @@
 - ``F_s`` (Eq. 25) sums ``(S - d_k) / S`` over the cylinders closer than S; a penetration is
   Eq. 25's infinite branch, realised as ``P_f (1 + depth / S)`` per penetrated cylinder;
 - the penalties of Eq. 26-28 are ``P_f`` times the violation measures of
-  :mod:`vastpath.layer2.constraints`.
+  :mod:`vastpath.layer2.constraints`;
+- a scenario's polygonal no-fly zones add columns to Eq. 25 like cylinders (each with its own
+  margin in place of S), and leaving the geofence costs ``P_f`` times the excursion in units
+  of S (beyond the paper).
 """
 
 from __future__ import annotations
@@ -21,9 +25,11 @@ from vastpath.layer2.constraints import (
     Limits,
     band_profile,
     band_violation,
+    geofence_excursion_km,
     obstacle_clearance_km,
     pitch_excess,
     yaw_excess,
+    zone_clearance_km,
 )
 from vastpath.layer2.encoding import Encoding, full_route
 from vastpath.layer2.geometry import (
@@ -107,7 +113,7 @@ def objective(terms: Terms, weights: Weights) -> np.ndarray:
     """Eq. 20 plus the Eq. 25-28 penalties: the total cost ``F`` of every route."""
     w1, w2, w3 = weights.w
     violation = terms["penetration"] + terms["pitch_excess"] + terms["yaw_excess"]
-    violation = violation + terms["band_violation"]
+    violation = violation + terms["band_violation"] + terms["geofence"]
     return (
         w1 * terms["F_l"]
         + weights.scale_smoothness * w2 * terms["F_e"]
@@ -139,6 +145,9 @@ class PathCost:
         margins = lim.cylinders.margins(lim.safety_km)
         within = float(margins.max(initial=lim.safety_km))
         clearance = obstacle_clearance_km(routes, lim.cylinders, within_km=within)
+        if lim.prisms is not None and len(lim.prisms):  # polygonal zones: more columns of d_k
+            clearance = np.hstack([clearance, zone_clearance_km(routes, lim.prisms)])
+            margins = np.concatenate([margins, lim.prisms.margins(lim.safety_km)])
         f_s, penetration = safety_cost(clearance, margins)
         terms = {
             "length_km": length,
@@ -153,6 +162,7 @@ class PathCost:
             "band_violation": band_violation(
                 band_profile(routes, lim.terrain, lim.band), lim.step_km, self.straight_km
             ),
+            "geofence": geofence_excursion_km(routes, lim.geofence) / lim.safety_km,
         }
         terms["F"] = objective(terms, self.weights)
         return terms

@@ -1,0 +1,162 @@
+"""Polygonal zones: no-fly prisms (a polygon over an altitude slab) and the geofence.
+
+A route penetrates a prism where a segment, within the prism's altitude slab, enters the
+polygon; it leaves the geofence where a segment crosses the fence's edges or has an end
+outside. Both are decided in closed form: the part of a segment inside a slab is one parameter
+interval (altitude is linear along the segment), and a 2D segment against a polygon needs only
+segment-segment distances, crossings and an even-odd containment test. Units: km for positions
+and clearances, m for altitudes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from vastpath.env.obstacles import slab_interval
+
+
+def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from points ``p`` to segments ``a -> b`` (all ``(..., 2)``, broadcast)."""
+    ab = b - a
+    num = np.einsum("...k,...k->...", p - a, ab)
+    den = np.broadcast_to(np.einsum("...k,...k->...", ab, ab), num.shape)
+    t = np.divide(num, den, out=np.zeros_like(num), where=den > 0)
+    foot = a + np.clip(t, 0.0, 1.0)[..., None] * ab
+    return np.linalg.norm(p - foot, axis=-1)
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+def segment_distance(
+    a: np.ndarray, b: np.ndarray, c: np.ndarray, d: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Distance between 2D segments ``a -> b`` and ``c -> d`` (broadcast) and whether they
+    cross (proper crossings and touching both count; the distance is then 0)."""
+    d1, d2 = _cross(b - a, c - a), _cross(b - a, d - a)
+    d3, d4 = _cross(d - c, a - c), _cross(d - c, b - c)
+    cross = (d1 * d2 <= 0) & (d3 * d4 <= 0) & ~((d1 == 0) & (d2 == 0) & (d3 == 0) & (d4 == 0))
+    dist = np.minimum(
+        np.minimum(_point_segment_distance(a, c, d), _point_segment_distance(b, c, d)),
+        np.minimum(_point_segment_distance(c, a, b), _point_segment_distance(d, a, b)),
+    )
+    return np.where(cross, 0.0, dist), cross
+
+
+@dataclass(frozen=True)
+class Prisms:
+    """``k`` polygons over altitude slabs: edges ``(E, 2, 2)`` km grouped by ``owner (E,)``
+    (ascending), per polygon ``bottom_m``, ``top_m``, ``margin_km`` (NaN: the planner's S) and
+    ``name``."""
+
+    edges: np.ndarray
+    owner: np.ndarray
+    bottom_m: np.ndarray
+    top_m: np.ndarray
+    margin_km: np.ndarray
+    name: np.ndarray
+
+    @classmethod
+    def from_polygons(
+        cls, polygons: list[np.ndarray], bottom_m: list[float], top_m: list[float],
+        margin_km: list[float], names: list[str],
+    ) -> Prisms:  # fmt: skip
+        """Prisms from vertex rings ``(V, 2)`` km (closed implicitly)."""
+        edges = [np.stack([p, np.roll(p, -1, axis=0)], axis=1) for p in polygons]
+        owner = np.repeat(np.arange(len(polygons)), [len(p) for p in polygons])
+        return cls(
+            np.concatenate(edges) if edges else np.zeros((0, 2, 2)),
+            owner,
+            np.asarray(bottom_m, float),
+            np.asarray(top_m, float),
+            np.asarray(margin_km, float),
+            np.asarray(names, dtype=str),
+        )
+
+    def __len__(self) -> int:
+        return len(self.bottom_m)
+
+    def margins(self, safety_km: float) -> np.ndarray:
+        return np.where(np.isnan(self.margin_km), safety_km, self.margin_km)
+
+    def _starts(self) -> np.ndarray:
+        return np.flatnonzero(np.concatenate([[True], self.owner[1:] != self.owner[:-1]]))
+
+    def contains(self, xy: np.ndarray) -> np.ndarray:
+        """Even-odd containment of points ``(..., 2)`` in each polygon: ``(..., k)``."""
+        p = np.asarray(xy, dtype=float)[..., None, :]
+        a, b = self.edges[:, 0], self.edges[:, 1]
+        up = (a[:, 1] <= p[..., 1]) != (b[:, 1] <= p[..., 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x_at = a[:, 0] + (p[..., 1] - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+        hits = (up & (p[..., 0] < x_at)).astype(np.int64)
+        return np.add.reduceat(hits, self._starts(), axis=-1) % 2 == 1
+
+    def boundary_distance(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Distance from 2D segments ``a -> b`` ``(S, k, 2)`` (one per polygon) to each
+        polygon's boundary and whether they cross it, each ``(S, k)``."""
+        e0, e1 = self.edges[:, 0], self.edges[:, 1]
+        dist, cross = segment_distance(a[:, self.owner], b[:, self.owner], e0, e1)
+        starts = self._starts()
+        return (np.minimum.reduceat(dist, starts, axis=1),
+                np.maximum.reduceat(cross, starts, axis=1))  # fmt: skip
+
+    def clearance_km(self, p0: np.ndarray, p1: np.ndarray) -> np.ndarray:
+        """Clearance (km) of 3D segments ``p0 -> p1`` ``(S, 3)`` to each prism ``(S, k)``: the
+        distance of the segment's part inside the prism's slab to the polygon, ``+inf``
+        without such a part; where that part enters the polygon, minus the depth of its deeper
+        end inside (0 when it only crosses), so a value <= 0 is a penetration."""
+        p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
+        if len(self) == 0:
+            return np.full((len(p0), 0), np.inf)
+        t0, t1 = slab_interval(p0[:, None, 2], p1[:, None, 2], self.bottom_m, self.top_m)
+        d = (p1 - p0)[:, None, :2]
+        a = p0[:, None, :2] + np.clip(t0, 0, 1)[..., None] * d
+        b = p0[:, None, :2] + np.clip(t1, 0, 1)[..., None] * d
+        dist, cross = self.boundary_distance(a, b)
+        k = np.arange(len(self))
+        inside_a = self.contains(a)[:, k, k]
+        inside_b = self.contains(b)[:, k, k]
+        depth = np.maximum(np.where(inside_a, dist_to(self, a), 0.0),
+                           np.where(inside_b, dist_to(self, b), 0.0))  # fmt: skip
+        enters = cross | inside_a | inside_b
+        out = np.where(enters, -depth, dist)
+        return np.where(t0 <= t1, out, np.inf)
+
+
+def dist_to(prisms: Prisms, p: np.ndarray) -> np.ndarray:
+    """Distance of points ``p (S, k, 2)`` (one per polygon) to each polygon's boundary."""
+    return prisms.boundary_distance(p, p)[0]
+
+
+@dataclass(frozen=True)
+class Geofence:
+    """The polygon the whole route must stay inside (``vertices_km (V, 2)``)."""
+
+    prism: Prisms
+
+    @classmethod
+    def from_vertices(cls, vertices_km: np.ndarray) -> Geofence:
+        v = np.asarray(vertices_km, dtype=float)
+        return cls(Prisms.from_polygons([v], [-np.inf], [np.inf], [np.nan], ["geofence"]))
+
+    def contains(self, xy: np.ndarray) -> np.ndarray:
+        return self.prism.contains(xy)[..., 0]
+
+    def excursion_km(self, p0: np.ndarray, p1: np.ndarray) -> np.ndarray:
+        """How far segments ``p0 -> p1`` ``(S, 2+)`` leave the fence (km, ``(S,)``): 0 inside
+        (a segment stays inside when both ends are inside and it crosses no edge), else the
+        distance of its farther outside end to the fence, at least a metre when it only
+        crosses out and back (touching the fence counts as leaving it: conservative)."""
+        a = np.asarray(p0, dtype=float)[:, None, :2]
+        b = np.asarray(p1, dtype=float)[:, None, :2]
+        dist_a = self.prism.boundary_distance(a, a)[0]
+        dist_b = self.prism.boundary_distance(b, b)[0]
+        cross = self.prism.boundary_distance(a, b)[1][:, 0]
+        out_a, out_b = ~self.contains(a[:, 0]), ~self.contains(b[:, 0])
+        depth = np.maximum(np.where(out_a, dist_a[:, 0], 0.0), np.where(out_b, dist_b[:, 0], 0.0))
+        leaves = cross | out_a | out_b
+        return np.where(leaves, np.maximum(depth, 1e-3), 0.0)
