@@ -19,7 +19,8 @@ and the raster cells that changed.
   iteration budget, then repairs it and checks the whole route exactly; violations on the
   flown part cannot be acted on and are not counted. The seed route is the old one bent
   around the new obstacles (:func:`~vastpath.layer2.repair.steer_clear`), which, repaired, is
-  also a candidate route (the better by the exact checks, then F, is kept); a warm result that
+  taken instead when the repaired search result is not safe and it has fewer violations (or
+  as many and a lower F); a warm result that
   is not safe is searched once more with the rest of the budget, seeded by itself (at most
   the cold plan's iterations in all).
 """
@@ -653,9 +654,10 @@ def warm_route(
                       max_iter=n_iter, rng=rng, init=init)  # fmt: skip
     searched = problem.routes(result.x[None])[0]
     cost = PathCost(env.start, env.target, final, weights)
-    candidates = [repair_route(searched, final, problem.cost), repair_route(around, final, cost)]
-    if prev is not None:
-        candidates = [lead_out(r, prev, final) for r in candidates]
+
+    def repaired(r: np.ndarray) -> np.ndarray:
+        r = repair_route(r, final, cost)
+        return r if prev is None else lead_out(r, prev, final)
 
     def rank(r: np.ndarray) -> tuple[int, float]:
         """Violations from the current position on (its turn included), then F."""
@@ -663,7 +665,12 @@ def warm_route(
         n = sum(v.segment >= (0 if prev is None else 1) for v in check_route(head, final))
         return n, float(cost.terms(r[None])["F"][0])
 
-    route = min(candidates, key=rank)  # ties keep the searched route
+    route = repaired(searched)
+    best = rank(route)
+    if best[0]:  # not safe: the bent old route, repaired, may be
+        other = repaired(around)
+        if rank(other) < best:
+            route = other
     return route, searched, result, cost, final
 
 
