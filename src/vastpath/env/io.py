@@ -339,6 +339,8 @@ def parse_unit(text: object, kind: str, field: str, where: str) -> tuple[str, fl
     problem = f"{where} {raw[:40]!r} is not {article} {kind} unit (e.g. {known})"
     if not _UNIT_TEXT.fullmatch(expr):
         raise InputError(field, problem)
+    if expr == BASE_UNITS[kind]:
+        return raw, 1.0  # the base unit itself: no conversion, and no pint import (~1 s)
     import pint
 
     ureg = _registry()
