@@ -69,7 +69,10 @@ def test_plan_json_layout(two_layer):
     assert data["method"] == "two-layer" and data["seed"] == 3
     assert data["status"] == ("safe" if not two_layer.violations else "unsafe")
     assert data["status"] == two_layer.status and data["status_reason"]
-    assert set(data["waypoints"][0]) == {"x_km", "y_km", "alt_m"}
+    assert set(data["waypoints"][0]) == {"x_km", "y_km", "alt_m", "ground_m", "agl_m"}
+    for wp in data["waypoints"]:  # AGL beside AMSL, over the terrain under the waypoint
+        assert wp["agl_m"] == pytest.approx(wp["alt_m"] - wp["ground_m"])
+        assert wp["ground_m"] == pytest.approx(float(two_layer.env.terrain(wp["x_km"], wp["y_km"])))
     assert set(data["metrics"]) >= {"L_km", "H_m", "T", "Df_km", "cost"}
     assert set(data["timings_s"]) >= {"layer1", "layer2", "total"}
     assert isinstance(data["violations"], list)

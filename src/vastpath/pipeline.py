@@ -140,9 +140,12 @@ class PlanResult:
 
     def to_json_dict(self) -> dict[str, Any]:
         """The plan as JSON-ready data (the ``plan.json`` layout)."""
+        ground = self.env.terrain(self.route[:, 0], self.route[:, 1])
         waypoints = [
-            {"x_km": float(x), "y_km": float(y), "alt_m": float(z)} for x, y, z in self.route
-        ]
+            {"x_km": float(x), "y_km": float(y), "alt_m": float(z), "ground_m": float(g),
+             "agl_m": float(z - g)}
+            for (x, y, z), g in zip(self.route, ground, strict=True)
+        ]  # fmt: skip
         latlon = self.latlon
         if latlon is not None:
             for wp, (lat, lon) in zip(waypoints, latlon, strict=True):

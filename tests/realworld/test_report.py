@@ -245,3 +245,30 @@ def test_report_of_a_direct_plan_has_no_map(salish_result, tmp_path):
                         histories={"a": [3.0, 2.0], "b": [4.0, 1.0]})  # fmt: skip
     text = path.read_text(encoding="utf-8")
     assert text.count('class="plotly-graph-div"') == 2
+
+
+def test_the_report_shows_the_status_every_violation_the_costs_and_the_waypoints():
+    from vastpath.viz.report import plan_summary_html
+
+    plan = {
+        "status": "unsafe",
+        "status_reason": "2 violations (1 band, 1 yaw)",
+        "violations": [
+            {"kind": "band", "segment": 3, "value": 12.5, "limit": 0.0, "unit": "m",
+             "detail": "below <the> band"},
+            {"kind": "yaw", "segment": 4, "value": 75.0, "limit": 60.0, "unit": "deg",
+             "detail": "turn"},
+        ],
+        "metrics": {"L_km": 701.0, "cost": 0.45},
+        "history": {"best_f": 0.44},
+        "waypoints": [{"x_km": 1.0, "y_km": 2.0, "alt_m": 900.0, "ground_m": 650.0,
+                       "agl_m": 250.0}],
+    }  # fmt: skip
+    page = plan_summary_html(plan)
+    assert '<p class="status unsafe"><b>unsafe</b>: 2 violations (1 band, 1 yaw)</p>' in page
+    assert "Violations (2)" in page and "below &lt;the&gt; band" in page and "<td>yaw</td>" in page
+    assert "cost F of the returned route (after the repair)</td><td>0.45" in page
+    assert "optimiser best F (searched route, before the repair)</td><td>0.44" in page
+    assert "<th>AGL (m)</th>" in page and "<td>250</td>" in page
+    safe = plan_summary_html({"status": "safe", "status_reason": "ok", "violations": []})
+    assert 'class="status safe"' in safe and "Violations" not in safe

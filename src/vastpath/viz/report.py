@@ -301,6 +301,46 @@ def figure_html(fig: Figure, div_id: str) -> str:
     )
 
 
+def _table(header: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
+    def cell(v: Any) -> str:
+        text = f"{v:.6g}" if isinstance(v, float) else ("" if v is None else str(v))
+        return f"<td>{html.escape(text)}</td>"
+
+    head = "".join(f"<th>{html.escape(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(cell(v) for v in row) + "</tr>" for row in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def plan_summary_html(plan: Mapping[str, Any]) -> str:
+    """The plan's status and reason, every violation, the costs (the returned route's and the
+    optimiser's best before the repair, labelled apart), the metrics and the waypoint table."""
+    status = str(plan.get("status", "unknown"))
+    parts = [f'<p class="status {html.escape(status)}"><b>{html.escape(status)}</b>: '
+             f"{html.escape(str(plan.get('status_reason', '')))}</p>"]  # fmt: skip
+    violations = plan.get("violations", [])
+    if violations:
+        parts.append(f"<h2>Violations ({len(violations)})</h2>")
+        parts.append(_table(("kind", "segment", "value", "limit", "unit", "detail"), [
+            [v.get(k) for k in ("kind", "segment", "value", "limit", "unit", "detail")]
+            for v in violations
+        ]))  # fmt: skip
+    metrics = dict(plan.get("metrics", {}))
+    history = plan.get("history", {})
+    rows = [("cost F of the returned route (after the repair)", metrics.pop("cost", None)),
+            ("optimiser best F (searched route, before the repair)", history.get("best_f"))]
+    rows += [(k, v) for k, v in metrics.items() if isinstance(v, int | float)]
+    parts.append(_table(("quantity", "value"), rows))  # fmt: skip
+    waypoints = plan.get("waypoints", [])
+    if waypoints:
+        keys = [k for k in ("x_km", "y_km", "lat", "lon", "alt_m", "ground_m", "agl_m")
+                if k in waypoints[0]]  # fmt: skip
+        names = {"alt_m": "AMSL (m)", "ground_m": "ground (m)", "agl_m": "AGL (m)"}
+        parts.append(f"<h2>Waypoints ({len(waypoints)})</h2>")
+        parts.append(_table(["#", *(names.get(k, k) for k in keys)],
+                            [[i, *(w.get(k) for k in keys)] for i, w in enumerate(waypoints)]))
+    return "\n".join(parts)
+
+
 def write_report(
     path: str | os.PathLike[str],
     *,
@@ -318,8 +358,6 @@ def write_report(
     if prob_map is not None:
         figures.append(probability_figure(prob_map, corridor))
     figures.append(convergence_figure(histories))
-    metrics = plan.get("metrics", {})
-    summary = ", ".join(f"{k} {v:.4g}" for k, v in metrics.items() if isinstance(v, int | float))
     title = f"vastpath report: {plan.get('method', 'plan')}"
     body = "\n".join(figure_html(f, f"figure-{i}") for i, f in enumerate(figures))
     page = f"""<!DOCTYPE html>
@@ -328,11 +366,15 @@ def write_report(
 <meta charset="utf-8">
 <title>{html.escape(title)}</title>
 <script type="text/javascript">{plotly_bundle()[1]}</script>
-<style>body {{ font-family: sans-serif; margin: 1em 2em; }}</style>
+<style>body {{ font-family: sans-serif; margin: 1em 2em; }}
+table {{ border-collapse: collapse; margin: 0.5em 0 1em; }}
+td, th {{ border: 1px solid #ccc; padding: 2px 8px; text-align: right; }}
+.safe {{ background: #d9f2d9; }} .unsafe, .infeasible {{ background: #f8d0d0; }}
+.status {{ padding: 0.5em 1em; font-size: 1.2em; }}</style>
 </head>
 <body>
 <h1>{html.escape(title)}</h1>
-<p>{html.escape(summary)}</p>
+{plan_summary_html(plan)}
 {body}
 </body>
 </html>
