@@ -52,6 +52,9 @@ def test_claim_and_outputs(tmp_path):
     assert m["best_f_reduction_of_means_vs_direct-dbo"] == pytest.approx(1 - 60 / 150)
     # after the repair the second two-layer route costs 35: 50% and 65% below AMDBO's 100
     assert m["cost_reduction_vs_direct-amdbo_mean"] == pytest.approx((0.5 + 0.65) / 2)
+    assert m["best_f_reduction_vs_direct-dbo_median"] == pytest.approx((0.75 + 0.3) / 2)
+    assert m["best_f_lower_vs_direct-dbo"] == 2 and m["best_f_pairs_vs_direct-dbo"] == 2
+    assert m["best_f_wilcoxon_p_vs_direct-dbo"] == pytest.approx(0.5)  # 2 of 2: exact p
     # AMDBO's mean final 100 is reached at iterations 1 and 2 of 4
     assert m["two_layer_reaching_amdbo_final"] == 2
     assert m["iteration_fraction_to_reach_amdbo_mean"] == pytest.approx((1 / 4 + 2 / 4) / 2)

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.stats import wilcoxon
 
 from vastpath.atomic import write_text
 from vastpath.experiments.experiment import Experiment, Record, Settings, register
@@ -163,7 +164,15 @@ def claim(groups: dict[str, list[Record]]) -> dict[str, object]:
             out[f"{key}_reduction_vs_{method}_mean"], out[f"{key}_reduction_vs_{method}_std"] = (
                 _stats(list(reduction))
             )
+            out[f"{key}_reduction_vs_{method}_median"] = float(np.median(reduction))
             out[f"{key}_reduction_of_means_vs_{method}"] = float(1.0 - two.mean() / other.mean())
+            out[f"{key}_lower_vs_{method}"] = int(np.sum(two[:n] < other[:n]))
+            out[f"{key}_pairs_vs_{method}"] = int(n)
+            differ = two[:n] != other[:n]
+            out[f"{key}_wilcoxon_p_vs_{method}"] = (
+                float(wilcoxon(two[:n][differ], other[:n][differ]).pvalue)
+                if differ.sum() > 0 else 1.0
+            )
     level = float(np.mean([r["best_f"] for r in groups["direct-amdbo"]]))
     nit = float(np.mean([r["nit"] for r in groups["direct-amdbo"]]))
     reach = [first_reaching(r["history"], level) for r in groups["two-layer"]]
@@ -234,15 +243,17 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
         "direct DBO to 2091 at iteration 574 (Fig. 16 text).",
         "",
         *(
-            f"Measured on {label}, paired by run index: two-layer is "
-            f"{100 * m[f'{key}_reduction_vs_direct-amdbo_mean']:.2f}% ± "
-            f"{100 * m[f'{key}_reduction_vs_direct-amdbo_std']:.2f}% below direct AMDBO and "
-            f"{100 * m[f'{key}_reduction_vs_direct-dbo_mean']:.2f}% ± "
-            f"{100 * m[f'{key}_reduction_vs_direct-dbo_std']:.2f}% below direct DBO "
-            f"(ratio of means: {100 * m[f'{key}_reduction_of_means_vs_direct-amdbo']:.2f}% and "
-            f"{100 * m[f'{key}_reduction_of_means_vs_direct-dbo']:.2f}%)."
+            f"Measured on {label}, paired by run index, against {method}: two-layer lower in "
+            f"{m[f'{key}_lower_vs_{method}']} of {m[f'{key}_pairs_vs_{method}']} pairs "
+            f"(Wilcoxon signed-rank p = {m[f'{key}_wilcoxon_p_vs_{method}']:.3g}); median "
+            f"reduction {100 * m[f'{key}_reduction_vs_{method}_median']:.2f}% (mean "
+            f"{100 * m[f'{key}_reduction_vs_{method}_mean']:.2f}% ± "
+            f"{100 * m[f'{key}_reduction_vs_{method}_std']:.2f}%; ratio of means "
+            f"{100 * m[f'{key}_reduction_of_means_vs_{method}']:.2f}%; a penalised route "
+            "weighs in the means)."
             for key, label in (("best_f", "the best F before the repair"),
                                ("cost", "the returned route's cost after the repair"))
+            for method in ("direct-amdbo", "direct-dbo")
         ),
         f"{m['two_layer_reaching_amdbo_final']} of {rows[0]['runs']} two-layer runs reach "
         f"direct AMDBO's mean final best F ({m['amdbo_mean_final']:.4g}); they do so after "
