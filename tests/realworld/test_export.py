@@ -13,8 +13,8 @@ from pymavlink import mavwp
 
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.export import export_plan
-from vastpath.export.mission import mission_from_plan
+from vastpath.missions import export_plan
+from vastpath.missions.mission import mission_from_plan
 
 TARGET = (49.165, -123.94)
 

@@ -9,7 +9,7 @@ import pytest
 from pymavlink import mavwp
 
 from vastpath import scenario as sc
-from vastpath.export import export_plan
+from vastpath.missions import export_plan
 
 
 def test_salish_plan_is_georeferenced_from_start_to_target(salish_result):

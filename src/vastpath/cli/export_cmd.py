@@ -92,8 +92,8 @@ def export_command(
     ] = False,
 ) -> None:
     """Export a plan's route as a mission file (a plan that is not safe only when allowed)."""
-    from vastpath.export import SUFFIXES, ExportRefused, export_plan
-    from vastpath.export.mission import parse_latlon
+    from vastpath.missions import SUFFIXES, ExportRefused, export_plan
+    from vastpath.missions.mission import parse_latlon
 
     if fmt not in SUFFIXES:
         raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")

@@ -43,8 +43,8 @@ def plan_command(
     Figs. 13b, 14, 15 (2D and 3D route) and 16 (convergence) and report.html."""
     from vastpath.atomic import write_json
     from vastpath.errors import PlanInfeasible
-    from vastpath.export import export_plan
-    from vastpath.export.mission import parse_latlon
+    from vastpath.missions import export_plan
+    from vastpath.missions.mission import parse_latlon
     from vastpath.pipeline import METHODS, infeasible_json, plan
 
     if method not in METHODS:

@@ -96,7 +96,7 @@ def replan_command(
     from vastpath.atomic import json_text, write_text
     from vastpath.batch import build_dataset
     from vastpath.errors import PlanInfeasible
-    from vastpath.export import export_plan
+    from vastpath.missions import export_plan
     from vastpath.pipeline import prepare_environment
     from vastpath.replan import apply_updates, load_update, plan_from_json, replan
 

@@ -115,7 +115,7 @@ def new(
 ) -> None:
     """Write a scenario TOML to stdout: `vastpath scenario new --target ... > my.toml`."""
     from vastpath.env.io import DEFAULTS, DataWarning
-    from vastpath.export.mission import parse_latlon
+    from vastpath.missions.mission import parse_latlon
 
     s = new_scenario(
         parse_latlon(target, "--target"),

@@ -6,7 +6,7 @@ Altitudes in ``plan.json`` are metres above mean sea level, the vertical datum o
 
 A plan's safety ``status`` (``safe``, ``unsafe``, ``infeasible``; derived from ``violations``
 for older files) travels with the mission: every format but WPL records it, and a mission of a
-plan that is not safe says so (see :mod:`vastpath.export`). Every waypoint value must be a
+plan that is not safe says so (see :mod:`vastpath.missions`). Every waypoint value must be a
 finite JSON number: a bool (``"alt_m": true``), a string, ``null`` or a nested value is an
 error naming the waypoint index and the field. Text from the plan (the method name, the status
 reason) is reduced to one line of characters that XML 1.0 can hold.

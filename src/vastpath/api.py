@@ -1,0 +1,71 @@
+"""The Python API: load a scenario, plan it, export the route.
+
+    import vastpath
+    scenario = vastpath.load_scenario("paper")          # a built-in name or a TOML path
+    result = vastpath.plan(scenario, method="two-layer", seed=3)
+    print(result.status, result.status_reason)           # safe / unsafe, and why
+    for v in result.violations: print(v)                 # empty for a safe route
+    vastpath.export(result, "qgc", "mission.plan")       # refused unless the route is safe
+
+Errors from bad arguments are :class:`vastpath.errors.InputError` naming the argument.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from vastpath.errors import InputError
+
+if TYPE_CHECKING:
+    from vastpath.pipeline import PlanResult, Progress
+    from vastpath.scenario import Scenario
+
+
+def load_scenario(source: str | os.PathLike[str]) -> Scenario:
+    """A built-in scenario by name (``vastpath.scenario.builtin_names()``) or a TOML file."""
+    from vastpath import scenario as sc
+
+    return sc.resolve(os.fspath(source))
+
+
+def plan(
+    scenario: Scenario | str | os.PathLike[str],
+    method: str = "two-layer",
+    seed: int | None = None,
+    *,
+    progress: Progress | None = None,
+    max_evals: int | None = None,
+) -> PlanResult:
+    """Plan ``scenario`` (a :class:`~vastpath.scenario.Scenario`, a built-in name or a TOML
+    path) with ``method`` (``two-layer``, ``direct-amdbo``, ``direct-dbo``); ``seed`` defaults
+    to the scenario's ``planner.seed``. Raises :class:`~vastpath.errors.PlanInfeasible` when
+    no route exists at all; otherwise check ``result.status``."""
+    from vastpath import pipeline
+    from vastpath.scenario import Scenario
+
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
+        raise InputError("seed", f"must be a non-negative integer, got {seed!r}")
+    return pipeline.plan(scenario, method, rng=seed, progress=progress, max_evals=max_evals)
+
+
+def export(
+    result: PlanResult | dict[str, Any],
+    fmt: str,
+    path: str | os.PathLike[str],
+    *,
+    allow_violations: bool = False,
+    **options: Any,
+) -> Path:
+    """Write a plan (a :func:`plan` result or a ``plan.json`` dict) as ``fmt`` (``geojson``,
+    ``kml``, ``qgc``, ``wpl``) to ``path``. A plan that is not ``safe`` is refused unless
+    ``allow_violations``, and then marked in the file; ``options`` go to
+    :func:`vastpath.missions.export_plan` (``altitude``, ``origin``, ``home_alt_m``)."""
+    from vastpath.missions import export_plan
+
+    data = result if isinstance(result, dict) else json.loads(result.to_json())
+    return export_plan(data, fmt, path, allow_violations=allow_violations, **options)

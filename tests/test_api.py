@@ -1,0 +1,59 @@
+"""The Python API: load, plan, export; errors name the argument; the README example runs."""
+
+import json
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+import vastpath
+from vastpath.errors import InputError
+
+sys.path.insert(0, str(Path(__file__).parent))
+from pipeline_scenes import small_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def result():
+    return vastpath.plan(small_scenario(target_latlon=[30.0, 90.0]), seed=5)
+
+
+def test_plan_result_has_a_status_and_its_json(result):
+    assert result.status in ("safe", "unsafe")
+    assert (result.status == "safe") == (result.violations == [])
+    data = json.loads(result.to_json())
+    assert data["status"] == result.status and data["seed"] == 5
+    assert len(data["waypoints"]) == len(result.route)
+
+
+def test_export_refuses_an_unsafe_plan_unless_allowed(tmp_path, result):
+    data = json.loads(result.to_json())
+    data["status"], data["violations"] = "unsafe", [{"kind": "pitch", "text": "pitch"}]
+    with pytest.raises(InputError, match="not exported"):
+        vastpath.export(data, "qgc", tmp_path / "m.plan")
+    assert not (tmp_path / "m.plan").exists()
+    written = vastpath.export(data, "qgc", tmp_path / "m.plan", allow_violations=True)
+    assert "vastpath" in json.loads(written.read_text())
+
+
+def test_errors_name_the_argument():
+    with pytest.raises(InputError) as err:
+        vastpath.plan(small_scenario(), method="straight")
+    assert err.value.field == "method"
+    with pytest.raises(InputError) as err:
+        vastpath.plan(small_scenario(), seed=-1)
+    assert err.value.field == "seed"
+    with pytest.raises(InputError) as err:
+        vastpath.load_scenario("no-such-scenario.toml")
+    assert "no-such-scenario.toml" in str(err.value)
+
+
+def test_the_readme_example_runs(tmp_path, monkeypatch):
+    readme = (ROOT / "README.md").read_text()
+    (code,) = re.findall(r"```python\n(.*?)```", readme, re.DOTALL)
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "README.md", "exec"), {})
+    assert (tmp_path / "mission.plan").exists() or "unsafe" in code
