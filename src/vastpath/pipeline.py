@@ -151,10 +151,12 @@ class PlanResult:
             for wp, (lat, lon) in zip(waypoints, latlon, strict=True):
                 wp["lat"], wp["lon"] = float(lat), float(lon)
         opt = self.optimisation
+        elev = self.env.scenario.environment.elevation
         data: dict[str, Any] = {
             "status": self.status,
             "status_reason": self.status_reason,
             "scenario": self.env.scenario.name,
+            "terrain": "synthetic" if elev.source == "synthetic" else "raster",
             "method": self.method,
             "optimiser": self.optimiser,
             "seed": self.seed,
