@@ -19,9 +19,9 @@ from typing import Any
 
 from vastpath.atomic import json_text, write_text
 from vastpath.errors import InputError
-from vastpath.export.geojson import to_geojson
-from vastpath.export.kml import to_kml
-from vastpath.export.mission import (
+from vastpath.missions.geojson import to_geojson
+from vastpath.missions.kml import to_kml
+from vastpath.missions.mission import (
     ALTITUDE_FRAMES,
     AltitudeFrame,
     Mission,
@@ -29,7 +29,7 @@ from vastpath.export.mission import (
     mission_from_plan,
     plan_status,
 )
-from vastpath.export.qgc import to_qgc_plan, to_wpl
+from vastpath.missions.qgc import to_qgc_plan, to_wpl
 
 SUFFIXES = {"geojson": ".geojson", "kml": ".kml", "qgc": ".plan", "wpl": ".waypoints"}
 """Export format -> file suffix."""

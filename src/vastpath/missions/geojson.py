@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from vastpath.export.mission import Mission
+from vastpath.missions.mission import Mission
 
 ALTITUDE_NOTE = "metres above mean sea level (DEM datum); no geoid correction"
 

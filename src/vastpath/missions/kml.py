@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
-from vastpath.export.mission import Mission, clean_text
+from vastpath.missions.mission import Mission, clean_text
 
 KML_NS = "http://www.opengis.net/kml/2.2"
 

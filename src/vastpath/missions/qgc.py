@@ -4,14 +4,14 @@ The mission is a takeoff (MAV_CMD_NAV_TAKEOFF, 22) at the start to the start's a
 MAV_CMD_NAV_WAYPOINT (16) per further waypoint, the last at the target. The altitude frame is
 MAV_FRAME_GLOBAL (0, above mean sea level) or MAV_FRAME_GLOBAL_RELATIVE_ALT (3, above home).
 A ``.plan`` records the plan's status in a top-level ``vastpath`` object; WPL cannot hold it
-(so :func:`vastpath.export.export_plan` refuses a WPL export of a plan that is not safe).
+(so :func:`vastpath.missions.export_plan` refuses a WPL export of a plan that is not safe).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from vastpath.export.mission import AltitudeFrame, Mission
+from vastpath.missions.mission import AltitudeFrame, Mission
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_TAKEOFF = 22
