@@ -70,8 +70,7 @@ def corridor_problem() -> tuple[PathProblem, np.ndarray]:
     veh, path = env.vehicle, s.planner.path
     lo, hi = corridor_box(cp.corridor, env.start)
     near = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
-    limits = Limits(env.terrain, veh.band, near, veh.safety_km, veh.max_pitch_rad,
-                    veh.max_yaw_rad, env.resolution_km)  # fmt: skip
+    limits = Limits.of(env, near)
     weights = Weights.from_settings(path, straight_km(env.start, env.target))
     encoding = CorridorEncoding(cp.corridor, path.waypoints_per_ring, env.terrain, veh.band,
                                 veh.approach_km)  # fmt: skip

@@ -49,9 +49,8 @@ def test_the_checks_report_a_route_through_a_zone():
     res = plan(scene, "two-layer", rng=5)
     from vastpath.layer2.constraints import Limits, check_route
 
-    env, veh = res.env, res.env.vehicle
-    limits = Limits(env.terrain, veh.band, env.cylinders, veh.safety_km, veh.max_pitch_rad,
-                    veh.max_yaw_rad, env.resolution_km, env.prisms, env.geofence)  # fmt: skip
+    env = res.env
+    limits = Limits.of(env)
     z = env.start[2] + 500
     straight = np.array([[-90.0, 20.0, z], [-20.0, 5.0, z], [0.0, 0.0, z]])
     details = [v.detail for v in check_route(straight, limits) if v.kind == "penetration"]

@@ -290,22 +290,12 @@ def plan_route(
         )  # fmt: skip
         relevant = env.cylinders
         optimiser = METHODS[method]
-    limits = Limits(
-        terrain=env.terrain,
-        band=veh.band,
-        cylinders=relevant,
-        safety_km=veh.safety_km,
-        max_pitch_rad=veh.max_pitch_rad,
-        max_yaw_rad=veh.max_yaw_rad,
-        step_km=env.resolution_km,
-        prisms=env.prisms,
-        geofence=env.geofence,
-    )
+    limits = Limits.of(env, relevant)
     weights = Weights.from_settings(path, straight_km(env.start, env.target))
     problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
     result = _minimize(problem, optimiser, env.scenario, as_generator(rng), max_evals, progress)
     searched = problem.routes(result.x[None])[0]
-    final = dataclasses.replace(limits, cylinders=env.cylinders)  # every cylinder
+    final = Limits.of(env)  # every cylinder
     route = repair_route(searched, final, problem.cost)
     final_terms = PathCost(env.start, env.target, final, weights).terms(route[None])
     return PlanResult(

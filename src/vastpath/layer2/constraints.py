@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from vastpath.env.environment import Environment
 from vastpath.env.obstacles import Cylinders, pair_clearance_km, segment_clearance_km
 from vastpath.env.terrain import Pieces, TerrainGrid
 from vastpath.env.zones import Geofence, Prisms
@@ -33,6 +34,23 @@ class Limits:
     step_km: float
     prisms: Prisms | None = None
     geofence: Geofence | None = None
+
+    @classmethod
+    def of(cls, env: Environment, cylinders: Cylinders | None = None) -> Limits:
+        """The limits of an environment (its vehicle, terrain, zones and geofence), against
+        ``cylinders`` (default: all of the environment's)."""
+        veh = env.vehicle
+        return cls(
+            terrain=env.terrain,
+            band=veh.band,
+            cylinders=env.cylinders if cylinders is None else cylinders,
+            safety_km=veh.safety_km,
+            max_pitch_rad=veh.max_pitch_rad,
+            max_yaw_rad=veh.max_yaw_rad,
+            step_km=env.resolution_km,
+            prisms=env.prisms,
+            geofence=env.geofence,
+        )
 
 
 # --------------------------------------------------------------------------- population measures
