@@ -2,9 +2,11 @@
 
     .venv/bin/python benchmarks/heading_speed.py [--repeats N] [--maps N]
 
-Part 1 times every planner (default settings: 50 ants / population, 100 iterations) on a
-random paper-sized map and on the map built from the built-in ``paper`` scenario (when that
-map has a feasible route), all in this one process, and prints each median beside IACO's.
+Part 1 times every planner (default settings: 50 ants / population, 100 iterations) and the
+heading benchmark's uniform random walk on a random paper-sized map, on the map built from
+the built-in ``paper`` scenario (when that map has a feasible route) and on the largest
+heading-benchmark map (``h21``, 20 rings, 888 sub-regions), all in this one process, and
+prints each median beside IACO's.
 Part 2 runs IACO, ACO and GA with their defaults, and IACO with ``pooling="mean"``, on
 ``--maps`` random paper-sized maps (``ProbabilityMap.random(seed)``, seeds 0..N-1, planner
 seed = map index) and compares them with the exact DP optimum.
@@ -21,22 +23,22 @@ import numpy as np
 from vastpath import scenario as sc
 from vastpath.env.build import build_environment
 from vastpath.errors import InputError
+from vastpath.experiments.heading_bench import bench_map, run_method
 from vastpath.layer1.decomposition import build_map
 from vastpath.layer1.planners import plan_headings
 from vastpath.layer1.planners.base import check_feasible
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.scenario import HeadingPlanner
 
-METHODS = ("iaco", "aco", "ga", "dstar", "exact")
+METHODS = ("iaco", "aco", "ga", "dstar", "exact", "random")
 
 
 def time_method(prob_map: ProbabilityMap, method: str, repeats: int) -> list[float]:
-    settings = HeadingPlanner(method=method)
-    plan_headings(prob_map, settings, 0)  # warm-up
+    run_method(prob_map, method, 100, 0)  # warm-up
     out = []
     for seed in range(repeats):
         start = time.perf_counter()
-        plan_headings(prob_map, settings, seed)
+        run_method(prob_map, method, 100, seed)
         out.append(time.perf_counter() - start)
     return out
 
@@ -51,6 +53,7 @@ def main() -> None:
     maps = {
         "ProbabilityMap.random(0)": ProbabilityMap.random(0),
         "paper scenario": build_map(build_environment(scenario), scenario),
+        "heading_bench h21": bench_map("h21"),
     }
     for name, prob_map in maps.items():
         print(f"\n{name}: {prob_map.n_rings} rings, {prob_map.n_subregions} sub-regions")

@@ -1,36 +1,49 @@
-"""vastpath's two-layer planner beside OMPL's RRT*, Informed RRT* and BIT* on the same scene.
+"""vastpath's two-layer planner beside OMPL's RRT*, Informed RRT* and BIT* on equal terms.
 
-    .venv/bin/python benchmarks/ompl_compare.py [--seeds 5] [--budget 10] [--scenario paper]
+    .venv/bin/python benchmarks/ompl_compare.py [--seeds 10] [--budget 5] [--scenario paper]
 
 OMPL runs in its own venv, ``benchmarks/.venv-ompl`` (created from
 ``benchmarks/ompl_requirements.txt`` plus this project when missing); the script re-runs itself
-there. OMPL plans in (x_km, y_km, alt_km) over the box [-R, R]^2 x [0, ceiling] with a validity
-checker that rejects a state outside the Eq. 28 band or inside an obstacle cylinder (below its
-top), motions checked every raster cell, path length minimised, ``--budget`` seconds per run.
-The safety distance S and the pitch and yaw limits are not given to OMPL (its planners have no
-notion of them); every path, OMPL's and ours, is then re-checked by vastpath's exact checks and
-measured with the Table 6 metrics. Printed side by side: length, minimum clearance, turn sum,
-violations by kind, time.
+there. Both sides plan against the environment of ``vastpath.pipeline.prepare_environment``.
+
+What OMPL is given (the terms of issue 10):
+
+- states (x_km, y_km, alt_km) in [-R, R]^2 x [0, ceiling], path length minimised;
+- a numpy validity checker (:func:`validity_checker`): the Eq. 28 band over the terrain (the
+  environment's bilinear ``TerrainGrid``) and every cylinder grown by the safety distance S
+  (so a valid state keeps the clearance that Eq. 25 asks for);
+- a numpy motion validator (:func:`motion_checker`): the band every ``--resolution`` km (0.1
+  by default) along the motion, the grown cylinders in closed form along the whole segment;
+- a CPU-time budget (``time.process_time`` in a termination condition), ``--budget`` s;
+- then ``PathSimplifier``: vertex reduction, partial shortcuts and B-spline smoothing
+  (``Problem.simplify``), whose CPU time counts too.
+
+The pitch and yaw limits are not given to OMPL (its geometric planners have no notion of
+them). Every route, OMPL's and vastpath's, is re-checked by ``check_route`` with all cylinders
+and measured with the Table 6 metrics. Printed: length, turn sum, minimum clearance,
+violations by kind, CPU time; then the medians over seeds.
+
+``--hybrid`` adds "vastpath + shortcut": vastpath's route handed to the same OMPL simplifier,
+as one way to combine the two.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-
-from vastpath.layer2.constraints import KINDS, count_kinds
 
 HERE = Path(__file__).resolve().parent
 VENV = HERE / ".venv-ompl"
 PYTHON = VENV / "bin" / "python"
 PLANNERS = ("RRTstar", "InformedRRTstar", "BITstar")
+KINDS = ("penetration", "clearance", "band", "pitch", "yaw")
 
 
 def ensure_ompl() -> None:
@@ -47,81 +60,163 @@ def ensure_ompl() -> None:
         os.execv(str(PYTHON), [str(PYTHON), __file__, *sys.argv[1:]])
 
 
-def scene(name: str):
-    """Everything both sides plan against: limits with all cylinders, start and target."""
-    from vastpath import scenario as sc
-    from vastpath.env.build import build_environment
-    from vastpath.env.obstacles import cylinders_from_mask
+def full_limits(env):
+    """Limits with every cylinder (the exact checks of ``plan_route``)."""
     from vastpath.layer2.constraints import Limits
-    from vastpath.layer2.encoding import AltitudeBand
-    from vastpath.pipeline import terrain_of
 
-    s = sc.resolve(name)
-    ds = build_environment(s)
-    uav = s.uav
-    terrain = terrain_of(ds)
-    limits = Limits(
-        terrain=terrain,
-        band=AltitudeBand(uav.altitude_min_m, uav.altitude_max_m, uav.ceiling_m),
-        cylinders=cylinders_from_mask(ds),
-        safety_km=uav.safety_distance_m / 1e3,
-        max_pitch_rad=math.radians(uav.max_pitch_deg),
-        max_yaw_rad=math.radians(uav.max_yaw_deg),
-        step_km=float(ds.attrs["resolution_km"]),
+    veh = env.vehicle
+    return Limits(
+        terrain=env.terrain,
+        band=veh.band,
+        cylinders=env.cylinders,
+        safety_km=veh.safety_km,
+        max_pitch_rad=veh.max_pitch_rad,
+        max_yaw_rad=veh.max_yaw_rad,
+        step_km=env.resolution_km,
     )
-    xy = np.array([ds.attrs["start_x_km"], ds.attrs["start_y_km"]])
-    start = np.array([*xy, float(terrain(*xy)) + uav.altitude_min_m])
-    target = np.array([0.0, 0.0, float(terrain(0.0, 0.0)) + uav.altitude_min_m])
-    return s, ds, limits, start, target
 
 
-def ompl_route(planner: str, budget_s: float, ds, limits, start, target):
-    """One OMPL plan: the route (N, 3) in (x_km, y_km, alt_m), or None if none was found."""
-    from ompl import base as ob
-    from ompl import geometric as og
-    from ompl import util as ou
+def safety_margins(cylinders, safety_km: float) -> np.ndarray:
+    """Each cylinder's safety distance (km): its own margin where the environment gives one,
+    else S."""
+    margins = getattr(cylinders, "margins", None)
+    return np.full(len(cylinders), safety_km) if margins is None else margins(safety_km)
 
+
+def validity_checker(env) -> Callable[[float, float, float], bool]:
+    """``valid(x_km, y_km, alt_m)``: inside the Eq. 28 band over the terrain and outside every
+    cylinder grown by its safety distance (``point_clearance_km`` >= the margin)."""
     from vastpath.env.obstacles import point_clearance_km
 
-    ou.setLogLevel(ou.LOG_WARN)
-    radius = float(ds.attrs["radius_km"])
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    for i, (lo, hi) in enumerate([(-radius, radius)] * 2 + [(0.0, limits.band.ceiling_m / 1e3)]):
-        bounds.setLow(i, lo)
-        bounds.setHigh(i, hi)
-    space.setBounds(bounds)
-    setup = og.SimpleSetup(space)
+    terrain, band, cyl = env.terrain, env.vehicle.band, env.cylinders
+    margins = safety_margins(cyl, env.vehicle.safety_km)
 
-    def valid(state) -> bool:
-        p = np.array([state[0], state[1], state[2] * 1e3])
-        lo, hi = limits.band.limits(limits.terrain(p[0], p[1]))
-        if not lo <= p[2] <= hi:
+    def valid(x: float, y: float, z_m: float) -> bool:
+        lo, hi = band.limits(terrain(np.asarray(x), np.asarray(y)))
+        if not lo <= z_m <= hi:
             return False
-        return bool(np.all(point_clearance_km(p, limits.cylinders) > 0))
+        return bool(np.all(point_clearance_km(np.array([x, y, z_m]), cyl) >= margins))
 
-    setup.setStateValidityChecker(valid)
-    ends = []
-    for p in (start, target):
-        st = space.allocState()
+    return valid
+
+
+def motion_checker(env, resolution_km: float) -> Callable[[np.ndarray, np.ndarray], bool]:
+    """``valid(p0, p1)`` of a straight motion in (x_km, y_km, alt_m), in numpy: the band at
+    points every ``resolution_km`` (3D, altitude in km) and the closed-form segment clearance
+    (``pair_clearance_km``) to the cylinders that the k-d tree finds near the track."""
+    from vastpath.env.obstacles import pair_clearance_km
+
+    terrain, band, cyl = env.terrain, env.vehicle.band, env.cylinders
+    margins = safety_margins(cyl, env.vehicle.safety_km)
+    reach = float(margins.max(initial=0.0))
+
+    def valid(p0: np.ndarray, p1: np.ndarray) -> bool:
+        d = p1 - p0
+        n = max(1, int(np.ceil(np.sqrt(d[0] ** 2 + d[1] ** 2 + (d[2] / 1e3) ** 2) / resolution_km)))
+        pts = p0 + np.linspace(0.0, 1.0, n + 1)[:, None] * d
+        lo, hi = band.limits(terrain(pts[:, 0], pts[:, 1]))
+        if np.any(pts[:, 2] < lo) or np.any(pts[:, 2] > hi):
+            return False
+        _, which = cyl.near_segments(p0[None], p1[None], reach)
+        if len(which) == 0:
+            return True
+        gap = pair_clearance_km(np.repeat(p0[None], len(which), 0),
+                                np.repeat(p1[None], len(which), 0), cyl, which)  # fmt: skip
+        return bool(np.all(gap >= margins[which]))
+
+    return valid
+
+
+def numpy_motion_validator(si, check: Callable[[np.ndarray, np.ndarray], bool]):
+    """An OMPL ``MotionValidator`` that checks a whole motion with one numpy call."""
+    from ompl import base as ob
+
+    class NumpyMotionValidator(ob.MotionValidator):
+        def checkMotion(self, s1, s2, *last_valid) -> bool:
+            p0 = np.array([s1[0], s1[1], s1[2] * 1e3])
+            p1 = np.array([s2[0], s2[1], s2[2] * 1e3])
+            return check(p0, p1)
+
+    return NumpyMotionValidator(si)
+
+
+class Problem:
+    """One OMPL problem on the environment: space, setup, start and goal, the simplifier."""
+
+    def __init__(self, env, resolution_km: float) -> None:
+        from ompl import base as ob
+        from ompl import geometric as og
+
+        self.env = env
+        radius = env.radius_km
+        self.space = ob.RealVectorStateSpace(3)
+        bounds = ob.RealVectorBounds(3)
+        box = [(-radius, radius)] * 2 + [(0.0, env.vehicle.band.ceiling_m / 1e3)]
+        for i, (lo, hi) in enumerate(box):
+            bounds.setLow(i, lo)
+            bounds.setHigh(i, hi)
+        self.space.setBounds(bounds)
+        self.setup = og.SimpleSetup(self.space)
+        check = validity_checker(env)
+        self.setup.setStateValidityChecker(lambda s: check(s[0], s[1], s[2] * 1e3))
+        self.si = self.setup.getSpaceInformation()
+        self.si.setStateValidityCheckingResolution(resolution_km / self.space.getMaximumExtent())
+        self.validator = numpy_motion_validator(self.si, motion_checker(env, resolution_km))
+        self.si.setMotionValidator(self.validator)
+        self.objective = ob.PathLengthOptimizationObjective(self.si)
+        self.setup.setOptimizationObjective(self.objective)
+        self.ends = [self.state(p) for p in (env.start, env.target)]
+        self.setup.setStartAndGoalStates(self.ends[0], self.ends[1])
+
+    def state(self, p: np.ndarray):
+        st = self.space.allocState()
         st[0], st[1], st[2] = float(p[0]), float(p[1]), float(p[2]) / 1e3
-        ends.append(st)
-    setup.setStartAndGoalStates(ends[0], ends[1])
-    si = setup.getSpaceInformation()
-    si.setStateValidityCheckingResolution(limits.step_km / space.getMaximumExtent())
-    setup.setPlanner(getattr(og, planner)(si))
-    setup.getProblemDefinition().setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
-    solved = setup.solve(budget_s)
-    if not setup.haveExactSolutionPath() or not solved:
-        return None
-    path = setup.getSolutionPath()
-    pts = [(path.getState(i)[0], path.getState(i)[1], path.getState(i)[2] * 1e3)
-           for i in range(path.getStateCount())]  # fmt: skip
-    return np.array(pts)
+        return st
+
+    def route(self, path) -> np.ndarray:
+        """An OMPL path as a route (N, 3) in (x_km, y_km, alt_m)."""
+        states = [path.getState(i) for i in range(path.getStateCount())]
+        return np.array([(s[0], s[1], s[2] * 1e3) for s in states])
+
+    def path(self, route: np.ndarray):
+        from ompl import geometric as og
+
+        path = og.PathGeometric(self.si)
+        for p in route:
+            path.append(self.state(p))
+        return path
+
+    def simplify(self, path) -> None:
+        """Three rounds of vertex reduction and partial shortcuts, then B-spline smoothing
+        (every new motion checked by the motion validator). Rope shortcuts are left out: on
+        a 700 km path their 1 km interpolation cost minutes for under 0.2 % of length."""
+        from ompl import geometric as og
+
+        ps = og.PathSimplifier(self.si, self.setup.getGoal(), self.objective)
+        for _ in range(3):
+            ps.reduceVertices(path)
+            ps.partialShortcutPath(path)
+        ps.smoothBSpline(path, 5)
+
+    def solve(self, planner: str, budget_cpu_s: float):
+        """Plan with ``planner`` for ``budget_cpu_s`` CPU seconds, then simplify."""
+        from ompl import base as ob
+        from ompl import geometric as og
+
+        self.setup.clear()
+        self.setup.setPlanner(getattr(og, planner)(self.si))
+        t0 = time.process_time()
+        ptc = ob.PlannerTerminationCondition(lambda: time.process_time() - t0 > budget_cpu_s)
+        self.setup.solve(ptc)
+        if not self.setup.haveExactSolutionPath():
+            return None, time.process_time() - t0
+        path = self.setup.getSolutionPath()
+        self.simplify(path)
+        return self.route(path), time.process_time() - t0
 
 
-def measure(route, limits) -> dict[str, object]:
-    from vastpath.layer2.constraints import check_route
+def measure(route: np.ndarray, limits) -> dict[str, object]:
+    from vastpath.layer2.constraints import check_route, count_kinds
     from vastpath.layer2.metrics import table6_metrics
 
     m = table6_metrics(route, limits.cylinders)
@@ -130,56 +225,73 @@ def measure(route, limits) -> dict[str, object]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--budget", type=float, default=10.0, help="seconds per OMPL run")
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--budget", type=float, default=5.0, help="CPU seconds per OMPL run")
+    parser.add_argument("--resolution", type=float, default=0.1, help="motion check step, km")
     parser.add_argument("--scenario", default="paper")
+    parser.add_argument("--planners", default=",".join(PLANNERS))
+    parser.add_argument("--hybrid", action="store_true")
     parser.add_argument("--ompl-seed", type=int, default=1)
     args = parser.parse_args()
     ensure_ompl()
     from ompl import util as ou
 
-    from vastpath.pipeline import plan
+    from vastpath import scenario as sc
+    from vastpath.pipeline import plan, prepare_environment
 
+    ou.setLogLevel(ou.LOG_WARN)
     # OMPL takes one seed per process, before its first draw; the runs then follow in a fixed
-    # order. Time-bounded runs still depend on the machine's speed, so they are not replayable.
+    # order. CPU-time-bounded runs still depend on the machine's speed: not replayable.
     ou.RNG.setSeed(args.ompl_seed)
-
-    s, ds, limits, start, target = scene(args.scenario)
+    s = sc.resolve(args.scenario)
+    env = prepare_environment(s)
+    limits = full_limits(env)
+    problem = Problem(env, args.resolution)
     rows = []
     for seed in range(args.seeds):
-        res = plan(s, "two-layer", rng=seed, environment=ds)
-        rows.append(("vastpath two-layer", seed, res.timings_s["layer1"] + res.timings_s["layer2"],
-                     measure(res.route, limits)))  # fmt: skip
-        for planner in PLANNERS:
-            t = time.perf_counter()
-            route = ompl_route(planner, args.budget, ds, limits, start, target)
-            elapsed = time.perf_counter() - t
-            rows.append((f"OMPL {planner}", seed, elapsed,
+        t0 = time.process_time()
+        res = plan(s, "two-layer", rng=seed, environment=env)
+        cpu = time.process_time() - t0
+        rows.append(("vastpath two-layer", seed, cpu, measure(res.route, limits)))
+        if args.hybrid:
+            t1 = time.process_time()
+            path = problem.path(res.route)
+            problem.simplify(path)
+            rows.append(("vastpath + shortcut", seed, cpu + time.process_time() - t1,
+                         measure(problem.route(path), limits)))  # fmt: skip
+        for planner in args.planners.split(","):
+            route, cpu = problem.solve(planner, args.budget)
+            rows.append((f"OMPL {planner}", seed, cpu,
                          None if route is None else measure(route, limits)))  # fmt: skip
-            print(".", end="", flush=True, file=sys.stderr)
+        print(".", end="", flush=True, file=sys.stderr)
     print(file=sys.stderr)
+    print(f"scenario {args.scenario}, {args.seeds} seeds, OMPL budget {args.budget} CPU s, "
+          f"motion resolution {args.resolution} km, S = {env.vehicle.safety_km} km")  # fmt: skip
     head = f"{'planner':22s} {'seed':>4s} {'L km':>8s} {'Df km':>7s} {'T rad':>7s} {'nodes':>5s} "
-    head += " ".join(f"{k[:5]:>5s}" for k in KINDS) + f" {'time s':>7s}"
+    head += " ".join(f"{k[:5]:>5s}" for k in KINDS) + f" {'cpu s':>7s}"
     print(head)
-    for name, seed, elapsed, m in rows:
+    for name, seed, cpu, m in rows:
         if m is None:
-            print(f"{name:22s} {seed:4d} {'no solution':>30s} {elapsed:7.2f}")
+            print(f"{name:22s} {seed:4d} {'no solution':>30s} {cpu:7.2f}")
             continue
         df = "-" if m["Df_km"] is None else f"{m['Df_km']:.2f}"
         print(f"{name:22s} {seed:4d} {m['L_km']:8.1f} {df:>7s} {m['T']:7.2f} {m['nodes']:5d} "
-              + " ".join(f"{m[k]:5d}" for k in KINDS) + f" {elapsed:7.2f}")  # fmt: skip
-    print("\nmedians over seeds (solved runs):")
+              + " ".join(f"{m[k]:5d}" for k in KINDS) + f" {cpu:7.2f}")  # fmt: skip
+    print("\nmedians over seeds (solved runs); clean = runs with no violation of any kind:")
     for name in dict.fromkeys(r[0] for r in rows):
         ms = [r[3] for r in rows if r[0] == name and r[3] is not None]
-        times = [r[2] for r in rows if r[0] == name]
+        cpus = [r[2] for r in rows if r[0] == name]
         if not ms:
-            print(f"{name:22s} no solution in {len(times)} runs")
+            print(f"{name:22s} no solution in {len(cpus)} runs")
             continue
-        med = {k: float(np.median([m[k] for m in ms])) for k in ("L_km", "T", *KINDS)}
+        med = {k: float(np.median([m[k] for m in ms])) for k in ("L_km", "T", "Df_km")}
+        clean = sum(1 for m in ms if not any(m[k] for k in KINDS))
+        total = {k: sum(int(m[k]) for m in ms) for k in KINDS}
         print(
-            f"{name:22s} solved {len(ms)}/{len(times)}  L {med['L_km']:.1f} km  "
-            f"T {med['T']:.2f} rad  penetrations {med['penetration']:.0f}  "
-            f"band {med['band']:.0f}  yaw {med['yaw']:.0f}  time {np.median(times):.2f} s"
+            f"{name:22s} solved {len(ms)}/{len(cpus)} clean {clean}  L {med['L_km']:.1f} km  "
+            f"T {med['T']:.3f} rad  Df {med['Df_km']:.2f} km  violations "
+            + " ".join(f"{k} {v}" for k, v in total.items())
+            + f"  cpu {np.median(cpus):.2f} s"
         )
 
 
