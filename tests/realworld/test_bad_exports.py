@@ -89,6 +89,10 @@ BAD_WAYPOINTS = [
     ({**geo_plan(), "violations": [{"kind": "band"}]}, "plan.status"),  # "safe" with violations
     ({**legacy([]), "violations": "none"}, "plan.violations"),
     ({**geo_plan(), "status_reason": ["x"]}, "plan.status_reason"),
+    ({**geo_plan(), "terrain": "moon"}, "plan.terrain"),
+    ({**geo_plan(), "terrain": 1}, "plan.terrain"),
+    (with_wp("ground_m", "low", 0), "plan.waypoints[0].ground_m"),
+    (with_wp("ground_m", 1e5, 0), "plan.waypoints[0].ground_m"),
 ]
 
 
@@ -139,6 +143,14 @@ def test_non_finite_broken_or_deep_plan_json_is_refused(tmp_path, run_cli, text)
         (["--origin", "49,-123"], "--origin"),  # the plan has lat/lon already
         (["-o", "plan.json"], "--out"),  # would overwrite the plan
         (["-o", "."], "--out"),  # a folder
+        (["-o", "m.kml", "-f", "qgc"], "--out"),  # another format's suffix
+        (["--altitude", "terrain", "-f", "qgc"], "--altitude"),  # the plan has no agl_m
+        (["--vehicle", "blimp", "-f", "qgc"], "--vehicle"),
+        (["--firmware", "inav", "-f", "qgc"], "--firmware"),
+        (["--cruise-speed", "0", "-f", "qgc"], "--cruise-speed"),
+        (["--cruise-speed", "fast", "-f", "qgc"], "--cruise-speed"),
+        (["--hover-speed", "nan", "-f", "qgc"], "--hover-speed"),
+        (["--hover-speed", "1e9", "-f", "qgc"], "--hover-speed"),
     ],
 )
 def test_bad_options_name_the_option(tmp_path, run_cli, monkeypatch, args, option):

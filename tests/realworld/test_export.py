@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import warnings
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -13,7 +14,7 @@ from pymavlink import mavwp
 
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.missions import export_plan
+from vastpath.missions import SUFFIXES, MissionWarning, export_plan
 from vastpath.missions.mission import mission_from_plan
 
 TARGET = (49.165, -123.94)
@@ -185,3 +186,116 @@ def test_cli_export_writes_each_format_and_rejects_bad_input(tmp_path, run_cli):
                    str(tmp_path / "o.waypoints"))  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     assert wpl_items(tmp_path / "o.waypoints")[-1].x == pytest.approx(TARGET[0], abs=1e-7)
+
+
+# --------------------------------------------------------------------------- home is the ground
+
+
+def ground_plan(terrain: str | None = "raster") -> dict:
+    """``geo_plan`` with the ground under every waypoint, as ``vastpath plan`` writes it."""
+    plan = geo_plan()
+    for i, wp in enumerate(plan["waypoints"]):
+        wp["ground_m"] = 120.0 + 40.0 * i
+        wp["agl_m"] = wp["alt_m"] - wp["ground_m"]
+    if terrain is not None:
+        plan["terrain"] = terrain
+    return plan
+
+
+def test_home_is_the_ground_under_the_start_so_the_takeoff_climbs(tmp_path):
+    plan = ground_plan()
+    start = plan["waypoints"][0]
+    qgc = json.loads(export_plan(plan, "qgc", tmp_path / "m.plan").read_text())["mission"]
+    assert qgc["plannedHomePosition"] == pytest.approx([start["lat"], start["lon"], 120.0])
+    takeoff = qgc["items"][0]
+    assert takeoff["command"] == 22 and takeoff["params"][6] > qgc["plannedHomePosition"][2]
+    home, first, *_ = wpl_items(export_plan(plan, "wpl", tmp_path / "m.waypoints"))
+    assert (home.frame, home.z) == (0, pytest.approx(120.0, abs=1e-3))
+    assert first.command == 22 and first.z - home.z == pytest.approx(start["agl_m"], abs=1e-3)
+    # a given home altitude still wins
+    qgc = json.loads(export_plan(plan, "qgc", tmp_path / "h.plan", home_alt_m=99.0).read_text())
+    assert qgc["mission"]["plannedHomePosition"][2] == 99.0
+
+
+def test_relative_needs_no_home_alt_and_warns_below_home(tmp_path):
+    plan = ground_plan()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no warning: the route stays above home
+        items = wpl_items(export_plan(plan, "wpl", tmp_path / "r.waypoints", altitude="relative"))
+    for item, wp in zip(items[1:], plan["waypoints"], strict=True):
+        assert item.frame == 3 and item.z == pytest.approx(wp["alt_m"] - 120.0, abs=1e-3)
+    plan["waypoints"][3]["alt_m"] = 100.0  # 20 m below the ground at home
+    with pytest.warns(MissionWarning, match=r"-20\.0 m \(waypoint 3\)"):
+        export_plan(plan, "qgc", tmp_path / "r.plan", altitude="relative")
+
+
+def test_terrain_frame_is_mav_frame_global_terrain_alt_from_agl(tmp_path):
+    plan = ground_plan()
+    items = wpl_items(export_plan(plan, "wpl", tmp_path / "t.waypoints", altitude="terrain"))
+    assert items[0].frame == 0  # home stays AMSL
+    for item, wp in zip(items[1:], plan["waypoints"], strict=True):
+        assert item.frame == 10 and item.z == pytest.approx(wp["agl_m"], abs=1e-3)
+    qgc = json.loads(export_plan(plan, "qgc", tmp_path / "t.plan", altitude="terrain").read_text())
+    assert {it["frame"] for it in qgc["mission"]["items"]} == {10}
+    with pytest.raises(InputError, match="agl_m"):
+        export_plan(geo_plan(), "qgc", tmp_path / "x.plan", altitude="terrain")
+
+
+@pytest.mark.parametrize(
+    ("vehicle", "firmware", "mav_type", "autopilot", "takeoff"),
+    [("fixed-wing", "generic", 1, 0, 22), ("multirotor", "px4", 2, 12, 22),
+     ("vtol", "ardupilot", 20, 3, 84), ("helicopter", "ardupilot", 4, 3, 22)],
+)  # fmt: skip
+def test_vehicle_firmware_and_speeds_are_options(
+    tmp_path, vehicle, firmware, mav_type, autopilot, takeoff
+):
+    from pymavlink.dialects.v20 import common
+
+    names = {1: "FIXED_WING", 2: "QUADROTOR", 20: "VTOL_QUADROTOR", 4: "HELICOPTER"}
+    assert getattr(common, f"MAV_TYPE_{names[mav_type]}") == mav_type
+    path = export_plan(ground_plan(), "qgc", tmp_path / "v.plan", vehicle=vehicle,
+                       firmware=firmware, cruise_speed_ms=17.5, hover_speed_ms=3.0)  # fmt: skip
+    mission = json.loads(path.read_text())["mission"]
+    assert (mission["vehicleType"], mission["firmwareType"]) == (mav_type, autopilot)
+    assert (mission["cruiseSpeed"], mission["hoverSpeed"]) == (17.5, 3.0)
+    assert mission["items"][0]["command"] == takeoff
+
+
+def test_synthetic_terrain_is_marked_in_every_export(tmp_path, run_cli):
+    plan = ground_plan("synthetic")
+    geo = json.loads(export_plan(plan, "geojson", tmp_path / "s.geojson").read_text())
+    assert geo["features"][0]["properties"]["terrain"] == "synthetic"
+    assert "SYNTHETIC TERRAIN" in geo["features"][0]["properties"]["terrain_warning"]
+    ns = {"k": "http://www.opengis.net/kml/2.2"}
+    doc = ET.parse(export_plan(plan, "kml", tmp_path / "s.kml")).getroot().find("k:Document", ns)
+    assert doc.find("k:name", ns).text.endswith("[SYNTHETIC TERRAIN]")
+    assert "SYNTHETIC TERRAIN" in doc.find("k:description", ns).text
+    qgc = json.loads(export_plan(plan, "qgc", tmp_path / "s.plan").read_text())["vastpath"]
+    assert qgc["terrain"] == "synthetic" and "SYNTHETIC TERRAIN" in qgc["terrain_warning"]
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(plan))
+    proc = run_cli("export", str(path), "-f", "wpl")
+    assert (
+        proc.returncode == 3
+        and "plan.terrain" in proc.stderr
+        and "--allow-synthetic" in proc.stderr
+    )
+    assert not (tmp_path / "plan.waypoints").exists()
+    proc = run_cli("export", str(path), "-f", "wpl", "--allow-synthetic")
+    assert proc.returncode == 0 and "synthetic terrain" in proc.stderr
+    assert len(wpl_items(tmp_path / "plan.waypoints")) == len(plan["waypoints"]) + 1
+    # a raster plan carries no mark
+    raster = json.loads(export_plan(ground_plan(), "qgc", tmp_path / "r.plan").read_text())
+    assert raster["vastpath"]["terrain"] == "raster" and "terrain_warning" not in raster["vastpath"]
+
+
+def test_export_names_its_files_after_the_input(tmp_path, run_cli):
+    path = tmp_path / "flight-7.json"
+    path.write_text(json.dumps(ground_plan()))
+    for fmt, suffix in SUFFIXES.items():
+        assert run_cli("export", str(path), "-f", fmt).returncode == 0
+        assert (tmp_path / f"flight-7{suffix}").is_file()
+    assert run_cli("export", str(path), "-f", "qgc", "-o", str(tmp_path / "m")).returncode == 0
+    assert json.loads((tmp_path / "m.plan").read_text())["fileType"] == "Plan"
+    proc = run_cli("export", str(path), "-f", "wpl", "-o", str(tmp_path / "m2.plan"))
+    assert proc.returncode == 2 and "--out" in proc.stderr and not (tmp_path / "m2.plan").exists()

@@ -2,8 +2,11 @@
 
 Exit status: 0 written; 2 bad input (one line naming the option, file or field); 3 the plan is
 not ``safe`` and ``--allow-violations`` was not given (or it is ``infeasible``, or WPL was
-asked for an unsafe plan): one line naming the status and the number of violations, and
-nothing written.
+asked for an unsafe plan, or for a plan over synthetic terrain without ``--allow-synthetic``):
+one line naming the status and the number of violations, and nothing written.
+
+The mission file is named after the plan: ``DIR/NAME.json`` -> ``DIR/NAME.plan`` (qgc),
+``.waypoints`` (wpl), ``.geojson``, ``.kml``; an ``--out`` without a suffix gets the format's.
 """
 
 from __future__ import annotations
@@ -50,17 +53,23 @@ def read_plan(path: Path) -> dict[str, Any]:
     return data
 
 
-def parse_home_alt(text: str | None) -> float | None:
-    """``--home-alt`` as a finite float (the range is checked by the export)."""
+def parse_number(text: str | None, option: str, what: str = "altitude in m") -> float | None:
+    """``text`` (the value of ``option``) as a finite float (the range is checked by the
+    export); None stays None."""
     if text is None:
         return None
     try:
         value = float(text)
     except ValueError:
-        raise InputError("--home-alt", f"must be a number of metres, got {text!r}") from None
+        raise InputError(option, f"must be a number ({what}), got {text!r}") from None
     if not math.isfinite(value):
-        raise InputError("--home-alt", f"must be a finite altitude in m, got {text!r}")
+        raise InputError(option, f"must be a finite {what}, got {text!r}")
     return value
+
+
+def parse_home_alt(text: str | None) -> float | None:
+    """``--home-alt`` as a finite float (the range is checked by the export)."""
+    return parse_number(text, "--home-alt")
 
 
 @app.command("export")
@@ -74,12 +83,29 @@ def export_command(
     ] = None,
     altitude: Annotated[
         str,
-        typer.Option(help="amsl (above mean sea level) | relative (above home; qgc, wpl)."),
+        typer.Option(
+            help="amsl (above mean sea level) | relative (above home) | terrain (above the "
+            "ground under each waypoint, MAV_FRAME_GLOBAL_TERRAIN_ALT); relative and terrain: "
+            "qgc, wpl."
+        ),
     ] = "amsl",
     home_alt: Annotated[
         str | None,
-        typer.Option(metavar="M", help="Ground altitude at home, m AMSL (--altitude relative)."),
+        typer.Option(
+            metavar="M",
+            help="Ground altitude at home, m AMSL (default: the plan's ground under the start).",
+        ),
     ] = None,
+    vehicle: Annotated[
+        str, typer.Option(help="qgc: fixed-wing | multirotor | vtol | helicopter.")
+    ] = "fixed-wing",
+    firmware: Annotated[str, typer.Option(help="qgc: generic | ardupilot | px4.")] = "generic",
+    cruise_speed: Annotated[
+        str, typer.Option(metavar="M/S", help="qgc: cruise speed, m/s.")
+    ] = "25",
+    hover_speed: Annotated[
+        str, typer.Option(metavar="M/S", help="qgc: hover speed, m/s (multirotor, vtol).")
+    ] = "5",
     origin: Annotated[
         str | None, typer.Option(help="LAT,LON of the target, for a plan without lat/lon.")
     ] = None,
@@ -90,17 +116,25 @@ def export_command(
             help="Export a plan that is not safe, marked UNSAFE in the file (not WPL).",
         ),
     ] = False,
+    allow_synthetic: Annotated[
+        bool,
+        typer.Option(
+            "--allow-synthetic",
+            help="WPL of a plan over synthetic terrain (WPL cannot carry the mark).",
+        ),
+    ] = False,
 ) -> None:
     """Export a plan's route as a mission file (a plan that is not safe only when allowed)."""
-    from vastpath.missions import SUFFIXES, ExportRefused, export_plan
+    from vastpath.missions import ExportRefused, default_path, export_plan, with_suffix
     from vastpath.missions.mission import parse_latlon
 
-    if fmt not in SUFFIXES:
-        raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
+    target = default_path(plan, fmt) if out is None else with_suffix(out, fmt)
     home_alt_m = parse_home_alt(home_alt)
+    speeds = [parse_number(text, option, "speed in m/s")
+              for text, option in ((cruise_speed, "--cruise-speed"),
+                                   (hover_speed, "--hover-speed"))]  # fmt: skip
     geo_origin = parse_latlon(origin, "--origin") if origin else None
     data = read_plan(plan)
-    target = out or plan.with_suffix(SUFFIXES[fmt])
     if target.is_dir():
         raise InputError("--out", f"{target} is a folder; give the mission file's name")
     if target.exists() and plan.exists() and target.resolve() == plan.resolve():
@@ -114,8 +148,17 @@ def export_command(
             origin=geo_origin,
             home_alt_m=home_alt_m,
             allow_violations=allow_violations,
+            allow_synthetic=allow_synthetic,
+            vehicle=vehicle,
+            firmware=firmware,
+            cruise_speed_ms=speeds[0],
+            hover_speed_ms=speeds[1],
         )
     except ExportRefused as err:
         console.print(f"[bold red]refused:[/] {escape(str(err))}", highlight=False, soft_wrap=True)
         sys.exit(3)
+    if data.get("terrain") == "synthetic":
+        console.print("[bold yellow]warning:[/] the plan is over synthetic terrain, not real "
+                      "ground (marked in the file where the format allows)", highlight=False,
+                      soft_wrap=True)  # fmt: skip
     console.print(f"wrote {escape(str(written))}", highlight=False, soft_wrap=True)

@@ -9,6 +9,14 @@ the route, a KML document name ending in ``[UNSAFE]`` and a description that sta
 unknown keys). ``QGC WPL 110`` has no field for a comment (QGroundControl rejects extra lines),
 and a mark in the file name would not survive a rename, so a WPL export of a plan that is not
 safe is refused even with violations allowed: export ``qgc`` instead.
+
+Synthetic terrain: a plan of a scenario whose elevation is synthetic (plan.json ``"terrain":
+"synthetic"``) is marked in every format that can hold it (GeoJSON ``terrain`` /
+``terrain_warning``, a KML name ending in ``[SYNTHETIC TERRAIN]``, the ``.plan``'s ``vastpath``
+object); its WPL export is refused unless ``allow_synthetic`` (``--allow-synthetic``).
+
+File names: the default mission file is named after the input, ``<input stem><suffix>`` beside
+it (:func:`default_path`); an output name without a suffix gets the format's.
 """
 
 from __future__ import annotations
@@ -25,11 +33,25 @@ from vastpath.missions.mission import (
     ALTITUDE_FRAMES,
     AltitudeFrame,
     Mission,
+    MissionWarning,
     check_home_alt,
     mission_from_plan,
     plan_status,
 )
-from vastpath.missions.qgc import to_qgc_plan, to_wpl
+from vastpath.missions.qgc import FIRMWARES, VEHICLES, VehicleOptions, to_qgc_plan, to_wpl
+
+__all__ = [
+    "ALTITUDE_FRAMES",
+    "FIRMWARES",
+    "SUFFIXES",
+    "VEHICLES",
+    "ExportRefused",
+    "MissionWarning",
+    "VehicleOptions",
+    "default_path",
+    "export_plan",
+    "render",
+]
 
 SUFFIXES = {"geojson": ".geojson", "kml": ".kml", "qgc": ".plan", "wpl": ".waypoints"}
 """Export format -> file suffix."""
@@ -38,20 +60,48 @@ SUFFIXES = {"geojson": ".geojson", "kml": ".kml", "qgc": ".plan", "wpl": ".waypo
 class ExportRefused(InputError):
     """The plan is not safe and may not be exported so (``vastpath export`` exits 3)."""
 
-    def __init__(self, problem: str) -> None:
-        super().__init__("plan.status", problem)
+    def __init__(self, problem: str, field: str = "plan.status") -> None:
+        super().__init__(field, problem)
 
 
-def render(mission: Mission, fmt: str, altitude: AltitudeFrame = "amsl") -> str:
+def default_path(plan_path: str | os.PathLike[str], fmt: str) -> Path:
+    """The mission file of ``fmt`` named after the plan file: ``<stem><suffix>`` beside it."""
+    if fmt not in SUFFIXES:
+        raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
+    return Path(plan_path).with_suffix(SUFFIXES[fmt])
+
+
+def with_suffix(path: str | os.PathLike[str], fmt: str) -> Path:
+    """``path`` with the suffix of ``fmt`` added when it has none; another format's suffix is
+    an error (a ``.plan`` that holds WPL text would not load)."""
+    p = Path(path)
+    if not p.name or p.is_dir():  # refused by the caller
+        return p
+    if not p.suffix:
+        return p.with_name(p.name + SUFFIXES[fmt])
+    other = {v: k for k, v in SUFFIXES.items()}.get(p.suffix.lower())
+    if other is not None and other != fmt:
+        raise InputError(
+            "--out", f"{p.name} has the suffix of {other}, not of {fmt} ({SUFFIXES[fmt]})"
+        )
+    return p
+
+
+def render(
+    mission: Mission,
+    fmt: str,
+    altitude: AltitudeFrame = "amsl",
+    options: VehicleOptions | None = None,
+) -> str:
     """The mission as text in ``fmt``; GeoJSON and KML are always above mean sea level."""
     if fmt == "geojson":
         return json_text(to_geojson(mission))
     if fmt == "kml":
         return to_kml(mission)
     if fmt == "qgc":
-        return json_text(to_qgc_plan(mission, altitude))
+        return json_text(to_qgc_plan(mission, altitude, options))
     if fmt == "wpl":
-        return to_wpl(mission, altitude)
+        return to_wpl(mission, altitude, options)
     raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
 
 
@@ -64,11 +114,20 @@ def export_plan(
     origin: tuple[float, float] | None = None,
     home_alt_m: float | None = None,
     allow_violations: bool = True,
+    allow_synthetic: bool = False,
+    vehicle: str = "fixed-wing",
+    firmware: str = "generic",
+    cruise_speed_ms: float = 25.0,
+    hover_speed_ms: float = 5.0,
 ) -> Path:
     """Write ``plan`` (a plan.json dict) as ``fmt`` to ``path``, atomically.
 
-    A plan that is not safe is written marked when ``allow_violations``, else refused (see
-    the module docstring); nothing is written when anything is refused.
+    A plan that is not safe is written marked when ``allow_violations``, else refused; a WPL of
+    a plan over synthetic terrain only when ``allow_synthetic`` (see the module docstring);
+    nothing is written when anything is refused. Home is the plan's ground under the start
+    unless ``home_alt_m`` (m AMSL) is given. ``vehicle`` (:data:`VEHICLES`), ``firmware``
+    (:data:`FIRMWARES`) and the speeds (m/s) go into a ``.plan``. A relative mission that
+    descends below home warns (:class:`MissionWarning`).
     """
     if fmt not in SUFFIXES:
         raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
@@ -76,6 +135,7 @@ def export_plan(
         raise InputError("--altitude", f"{altitude!r} is not one of {', '.join(ALTITUDE_FRAMES)}")
     if fmt in ("geojson", "kml") and altitude != "amsl":
         raise InputError("--altitude", f"{fmt} altitudes are above mean sea level only")
+    options = VehicleOptions(vehicle, firmware, cruise_speed_ms, hover_speed_ms)
     if home_alt_m is not None:
         check_home_alt(home_alt_m)
     status = plan_status(plan)
@@ -92,4 +152,10 @@ def export_plan(
             "export --format qgc instead"
         )
     mission = mission_from_plan(plan, origin=origin, home_alt_m=home_alt_m)
-    return write_text(path, render(mission, fmt, altitude))
+    if fmt == "wpl" and mission.synthetic and not allow_synthetic:
+        raise ExportRefused(
+            "the plan is over synthetic terrain and QGC WPL 110 cannot carry that mark: "
+            "--allow-synthetic exports it anyway, or export --format qgc",
+            "plan.terrain",
+        )
+    return write_text(path, render(mission, fmt, altitude, options))

@@ -3,8 +3,8 @@
 Positions are ``[lon, lat, alt]``. The third coordinate is the altitude above mean sea level
 (the DEM's datum); RFC 7946 reads it as height above the WGS 84 ellipsoid, which differs by the
 local geoid undulation (tens of metres) and is not applied. Each feature says so. The route's
-properties hold the plan's ``status``, ``status_reason``, ``violations`` (count) and, for a plan
-that is not safe, a ``warning``.
+properties hold the plan's ``status``, ``status_reason``, ``violations`` (count), for a plan
+that is not safe a ``warning``, and its ``terrain`` (with a ``terrain_warning`` when synthetic).
 """
 
 from __future__ import annotations
@@ -17,15 +17,20 @@ ALTITUDE_NOTE = "metres above mean sea level (DEM datum); no geoid correction"
 
 
 def _status(mission: Mission) -> dict[str, Any]:
-    """The route's status properties (none when the status is unknown)."""
-    if mission.status is None:
-        return {}
-    return {
-        "status": mission.status.status,
-        "status_reason": mission.status.reason,
-        "violations": mission.status.violations,
-        "warning": mission.status_line() if mission.marked else None,
-    }
+    """The route's status and terrain properties (none of what is unknown)."""
+    props: dict[str, Any] = {}
+    if mission.status is not None:
+        props |= {
+            "status": mission.status.status,
+            "status_reason": mission.status.reason,
+            "violations": mission.status.violations,
+            "warning": mission.status_line() if mission.marked else None,
+        }
+    if mission.terrain is not None:
+        props["terrain"] = mission.terrain
+    if mission.synthetic:
+        props["terrain_warning"] = mission.terrain_line()
+    return props
 
 
 def to_geojson(mission: Mission) -> dict[str, Any]:

@@ -3,7 +3,8 @@
 ``altitudeMode`` is ``absolute``: altitudes are metres above mean sea level, as in plan.json.
 Text from the plan is reduced to characters XML 1.0 can hold (:func:`clean_text`), so the file
 is always well-formed. The document's description states the plan's status; the name of a
-mission from a plan that is not safe ends in ``[UNSAFE]``.
+mission from a plan that is not safe ends in ``[UNSAFE]``, from a plan over synthetic terrain
+in ``[SYNTHETIC TERRAIN]`` (and the description says so).
 """
 
 from __future__ import annotations
@@ -31,9 +32,12 @@ def to_kml(mission: Mission) -> str:
     ]
     root = ET.Element(f"{{{KML_NS}}}kml")
     doc = sub(root, "Document")
-    sub(doc, "name", clean_text(mission.name + (" [UNSAFE]" if mission.marked else "")))
+    marks = (" [UNSAFE]" if mission.marked else "") + (" [SYNTHETIC TERRAIN]" * mission.synthetic)
+    sub(doc, "name", clean_text(mission.name + marks))
     frame_note = "altitudeMode absolute: metres above mean sea level (DEM datum)"
-    sub(doc, "description", clean_text(f"{mission.status_line()}. {frame_note}", 1000))
+    terrain = f"{mission.terrain_line()}. " if mission.synthetic else ""
+    description = f"{mission.status_line()}. {terrain}{frame_note}"
+    sub(doc, "description", clean_text(description, 1000))
     route = sub(doc, "Placemark")
     sub(route, "name", "route")
     line = sub(route, "LineString")

@@ -1,8 +1,14 @@
 """A plan's route as a geo-referenced mission: lat, lon and altitude of every waypoint.
 
 Altitudes in ``plan.json`` are metres above mean sea level, the vertical datum of the DEM
-(``alt_m``). Exports state their altitude frame: ``"amsl"`` (those values) or ``"relative"``
-(above the home position, the ground under the start: ``alt_m - home_alt_m``).
+(``alt_m``); each waypoint also records the terrain under it (``ground_m``) and its height above
+it (``agl_m``). Exports state their altitude frame: ``"amsl"`` (``alt_m``), ``"relative"``
+(above the home position, the ground under the start: ``alt_m - home_alt_m``) or ``"terrain"``
+(above the terrain under each waypoint: ``agl_m``). Home is the ground under the start: the
+plan's ``ground_m`` of waypoint 0 unless a home altitude is given, so a takeoff climbs.
+
+A plan of a scenario with synthetic terrain (``"terrain": "synthetic"`` in plan.json) is
+marked so in every export that can hold a mark (see :mod:`vastpath.missions`).
 
 A plan's safety ``status`` (``safe``, ``unsafe``, ``infeasible``; derived from ``violations``
 for older files) travels with the mission: every format but WPL records it, and a mission of a
@@ -16,6 +22,7 @@ from __future__ import annotations
 
 import math
 import re
+import warnings
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -24,14 +31,22 @@ import numpy as np
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
 
-AltitudeFrame = Literal["amsl", "relative"]
-ALTITUDE_FRAMES: tuple[AltitudeFrame, ...] = ("amsl", "relative")
+AltitudeFrame = Literal["amsl", "relative", "terrain"]
+ALTITUDE_FRAMES: tuple[AltitudeFrame, ...] = ("amsl", "relative", "terrain")
+
+TERRAINS = ("synthetic", "raster")
+"""plan.json ``terrain`` values: the scenario's elevation is synthetic or read from a raster."""
+
+
+class MissionWarning(UserWarning):
+    """A mission that is written but deserves a look (negative relative altitudes, ...)."""
 
 
 @dataclass(frozen=True)
 class Mission:
     """Waypoints from start (index 0) to target; ``home_alt_m`` is the ground (AMSL) under the
-    start when known."""
+    start when known, ``agl_m`` each waypoint's height above the terrain when known;
+    ``terrain`` is the plan's ``terrain`` (``synthetic``, ``raster``, or None: unknown)."""
 
     lat: np.ndarray
     lon: np.ndarray
@@ -39,6 +54,8 @@ class Mission:
     home_alt_m: float | None = None
     name: str = "vastpath route"
     status: PlanStatus | None = None
+    agl_m: np.ndarray | None = None
+    terrain: str | None = None
 
     def __len__(self) -> int:
         return len(self.lat)
@@ -47,11 +64,40 @@ class Mission:
         """Waypoint altitudes in ``frame`` (m)."""
         if frame == "amsl":
             return self.alt_m
+        if frame == "terrain":
+            if self.agl_m is None:
+                raise InputError(
+                    "--altitude", "terrain altitudes need the plan's agl_m on every waypoint "
+                    "(plan it again with this vastpath)"
+                )  # fmt: skip
+            return self.agl_m
         if self.home_alt_m is None:
             raise InputError(
-                "--altitude", "relative altitudes need the ground altitude at home (--home-alt M)"
+                "--home-alt", "relative altitudes need the ground altitude at home: the plan "
+                "has no ground_m under the start, give --home-alt M"
+            )  # fmt: skip
+        rel = self.alt_m - self.home_alt_m
+        low = int(np.argmin(rel))
+        if rel[low] < 0:
+            warnings.warn(
+                f"relative altitudes go down to {rel[low]:.1f} m (waypoint {low}) below home: "
+                "the route descends below the start's ground; check the vehicle accepts "
+                "negative relative altitudes or use --altitude amsl / terrain",
+                MissionWarning,
+                stacklevel=2,
             )
-        return self.alt_m - self.home_alt_m
+        return rel
+
+    @property
+    def synthetic(self) -> bool:
+        """Whether the plan's terrain is synthetic (its ground is not the real ground)."""
+        return self.terrain == "synthetic"
+
+    def terrain_line(self) -> str:
+        """One line on the terrain the plan was made over ("" when it is a raster or unknown)."""
+        if not self.synthetic:
+            return ""
+        return "SYNTHETIC TERRAIN: planned over a generated elevation field, not real ground"
 
     @property
     def marked(self) -> bool:
@@ -216,16 +262,36 @@ def mission_from_plan(
             raise InputError("plan.waypoints", "x_km / y_km too far from --origin to place")
     method = plan.get("method", "route")
     name = f"vastpath {clean_text(method, 60) if isinstance(method, str) else 'route'}"
-    return Mission(lat, (lon + 180.0) % 360.0 - 180.0, alt, home_alt_m, name, plan_status(plan))
+    if home_alt_m is None and "ground_m" in waypoints[0]:
+        home_alt_m = check_home_alt(
+            _number(waypoints[0], "ground_m", 0), "plan.waypoints[0].ground_m"
+        )
+    agl = None
+    if all("agl_m" in wp for wp in waypoints):
+        agl = np.array([_number(wp, "agl_m", i) for i, wp in enumerate(waypoints)])
+    lon = (lon + 180.0) % 360.0 - 180.0
+    return Mission(lat, lon, alt, home_alt_m, name, plan_status(plan), agl, plan_terrain(plan))
 
 
-def check_home_alt(home_alt_m: float) -> float:
-    """``home_alt_m`` if it is a finite, plausible ground altitude (m AMSL), else an error."""
+def plan_terrain(plan: dict[str, Any]) -> str | None:
+    """The plan's ``terrain`` (``synthetic`` / ``raster``), None for older plans without it."""
+    terrain = plan.get("terrain")
+    if terrain is None:
+        return None
+    if not isinstance(terrain, str) or terrain not in TERRAINS:
+        shown = clean_text(terrain if isinstance(terrain, str) else _kind(terrain), 40)
+        raise InputError("plan.terrain", f"{shown!r} is not one of {', '.join(TERRAINS)}")
+    return terrain
+
+
+def check_home_alt(home_alt_m: float, field: str = "--home-alt") -> float:
+    """``home_alt_m`` if it is a finite, plausible ground altitude (m AMSL), else an error
+    naming ``field``."""
     lo, hi = HOME_ALT_RANGE_M
     if not math.isfinite(home_alt_m):
-        raise InputError("--home-alt", f"must be a finite altitude in m, got {home_alt_m}")
+        raise InputError(field, f"must be a finite altitude in m, got {home_alt_m}")
     if not lo <= home_alt_m <= hi:
-        raise InputError("--home-alt", f"{home_alt_m:g} m is outside {lo:g}..{hi:g} m AMSL")
+        raise InputError(field, f"{home_alt_m:g} m is outside {lo:g}..{hi:g} m AMSL")
     return home_alt_m
 
 
