@@ -220,3 +220,16 @@ def test_runs_stored_by_other_code_are_not_reused(tmp_path, monkeypatch):
     monkeypatch.setattr("vastpath.experiments.experiment.code_fingerprint", lambda: "edited")
     run_experiment(exp, s, tmp_path, SerialExecutor(), progress=False)
     assert len(executions(log)) == 4  # the edited code recomputes its runs
+
+
+def test_batched_executor_runs_unbatchable_experiments_one_by_one(tmp_path):
+    """An experiment without a batched form runs as usual under the batched executor, with
+    the same records as the serial executor."""
+    from vastpath.experiments.executors import BatchedExecutor
+
+    exp = toy()
+    s = exp.settings(runs=3, iters=10)
+    serial = stored_after(exp, s, tmp_path / "serial")
+    run_experiment(exp, s, tmp_path / "batched", BatchedExecutor(SerialExecutor()), progress=False)
+    assert stored(tmp_path / "batched", exp, s) == serial
+    assert make_executor("batched").workers >= 1

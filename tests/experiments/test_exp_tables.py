@@ -211,3 +211,61 @@ def test_evaluation_budget_is_equal_and_never_exceeded(tmp_path):
     assert nit["dbo1"] > nit["dbo2"]  # reverse learning pays for its extra evaluations
     assert "360 function evaluations per run" in (tmp_path / "table5_evals.md").read_text()
     assert not (tmp_path / "table5.md").exists()  # the iteration-budget table keeps its name
+
+
+def stored_records(out: Path, namespace: str, s) -> dict:
+    with ResultStore(out, namespace, s) as store:
+        keys = sorted(store.done_keys())
+        return dict(zip(keys, store.records(keys), strict=True))
+
+
+def test_batched_runs_are_stored_apart_name_their_stream_and_never_mix(tmp_path, capsys):
+    """``--executor batched``: records in ``functions@batched-v1`` with ``stream``; a rerun
+    computes nothing; the process executor afterwards recomputes every run in its own stream
+    (and says so) instead of reusing the batched ones."""
+    from vastpath.experiments.executors import BatchedExecutor
+
+    exp = EXPERIMENTS.get("table4")
+    s = exp.settings(runs=2, iters=6)
+    batched = BatchedExecutor(SerialExecutor())
+    run_experiment(exp, s, tmp_path, batched, progress=False)
+    records = stored_records(tmp_path, "functions@batched-v1", s)
+    assert len(records) == 48 and {r["stream"] for r in records.values()} == {"batched-v1"}
+    assert stored_records(tmp_path, "functions", s) == {}
+    run_experiment(exp, s, tmp_path, batched, progress=False)
+    assert stored_records(tmp_path, "functions@batched-v1", s) == records
+    capsys.readouterr()
+    run_experiment(exp, s, tmp_path, SerialExecutor(), progress=False)
+    assert "48 runs of table4 are stored under 'functions@batched-v1'" in capsys.readouterr().err
+    single = stored_records(tmp_path, "functions", s)
+    assert set(single) == set(records) and {r["stream"] for r in single.values()} == {"single"}
+    assert all(single[k]["f"] != records[k]["f"] for k in records if "F6" not in k)
+
+
+def test_batched_records_depend_only_on_the_run(tmp_path):
+    """A batched run's record is the same whether its cell is computed at once or resumed in
+    parts (other batch sizes), and on a process pool."""
+    from vastpath.experiments.executors import BatchedExecutor
+
+    exp = EXPERIMENTS.get("table5")
+    whole = exp.settings(runs=4, iters=5)
+    run_experiment(
+        exp, whole, tmp_path / "whole", BatchedExecutor(SerialExecutor()), progress=False
+    )
+    run_experiment(exp, exp.settings(runs=1, iters=5), tmp_path / "parts",
+                   BatchedExecutor(SerialExecutor()), progress=False)  # fmt: skip
+    run_experiment(exp, whole, tmp_path / "parts", BatchedExecutor(ProcessExecutor(2)),
+                   progress=False)  # fmt: skip
+    a = stored_records(tmp_path / "whole", "functions@batched-v1", whole)
+    b = stored_records(tmp_path / "parts", "functions@batched-v1", whole)
+    assert a == b and len(a) == 48
+    assert (tmp_path / "whole/table5.csv").read_bytes() == (
+        tmp_path / "parts/table5.csv"
+    ).read_bytes()
+
+
+def test_batched_stream_name_matches_the_optimisers():
+    from vastpath.experiments.function_suite import BATCH_STREAM
+    from vastpath.optim.batch import STREAM
+
+    assert BATCH_STREAM == STREAM

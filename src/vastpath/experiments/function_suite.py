@@ -136,7 +136,17 @@ BATCH_STREAM = "batched-v1"
 """``vastpath.optim.batch.STREAM``, named here so that importing the experiments does not import
 the optimisers."""
 
-register_batching(execute, execute_batch, batch_group, stream=BATCH_STREAM)
+
+def run_cost(spec: OptimRun) -> float:
+    """Rough relative cost of one run: evaluations per iteration times (dimension + 5)."""
+    from vastpath.optim import ALGORITHMS, FUNCTIONS
+
+    algorithm = ALGORITHMS.get(spec.algorithm)
+    per_iter = algorithm.evals_per_iter(spec.pop, **algorithm.options)
+    return per_iter * (FUNCTIONS.get(spec.function).dim + 5)
+
+
+register_batching(execute, execute_batch, batch_group, stream=BATCH_STREAM, cost=run_cost)
 
 
 def group_records(

@@ -64,11 +64,14 @@ BatchExecute = Callable[[Sequence[Any], Settings, Sequence[np.random.SeedSequenc
 @dataclass(frozen=True)
 class Batching:
     """How an experiment's runs are batched: ``execute(specs, settings, seeds)`` computes a
-    group of runs whose specs share ``group(spec)``; ``stream`` names their random stream."""
+    group of runs whose specs share ``group(spec)``; ``stream`` names their random stream;
+    ``cost(spec)``, a rough relative cost of one run, sends the dearest groups first (so the
+    last task to finish is a cheap one)."""
 
     execute: BatchExecute
     group: Callable[[Any], Hashable]
     stream: str
+    cost: Callable[[Any], float] | None = None
 
 
 BATCHINGS: dict[Execute, Batching] = {}
@@ -80,9 +83,10 @@ def register_batching(
     batch_execute: BatchExecute,
     group: Callable[[Any], Hashable],
     stream: str,
+    cost: Callable[[Any], float] | None = None,
 ) -> None:
     """File ``batch_execute`` as the batched form of ``execute``."""
-    BATCHINGS[execute] = Batching(batch_execute, group, stream)
+    BATCHINGS[execute] = Batching(batch_execute, group, stream, cost)
 
 
 def run_batch(task: tuple[BatchExecute, Settings, list[Job]]) -> list[tuple[str, str, float]]:
@@ -152,7 +156,11 @@ def run_experiment(
                 for job in pending:
                     groups.setdefault(batching.group(job[1]), []).append(job)
                 work = run_batch
-                tasks = [(batching.execute, settings, jobs) for jobs in groups.values()]
+                batches = list(groups.values())
+                if batching.cost is not None:
+                    cost = batching.cost
+                    batches.sort(key=lambda jobs: -cost(jobs[0][1]) * len(jobs))
+                tasks = [(batching.execute, settings, jobs) for jobs in batches]
             with executor, _progress_bar(progress) as bar:
                 already = len(keys) - len(pending)
                 task = bar.add_task(experiment.name, total=len(keys), completed=already)

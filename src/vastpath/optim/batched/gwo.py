@@ -12,7 +12,6 @@ import numpy as np
 
 from vastpath.errors import InputError
 from vastpath.optim.algorithms.gwo import LEADER_RULES
-from vastpath.optim.algorithms.igwo import halfway_repair
 from vastpath.optim.batch import (
     BatchRun,
     BatchSteps,
@@ -24,11 +23,20 @@ from vastpath.optim.batch import (
 
 
 def hunt_batch(x: np.ndarray, leaders: np.ndarray, a: float, r1: np.ndarray, r2: np.ndarray):
-    """GWO Eq. 3.3-3.7 per run: ``x[R, n, d]``, ``leaders[R, 3, d]``, ``r1, r2[R, 3, n, d]``."""
-    big_a = 2.0 * a * r1 - a
-    big_c = 2.0 * r2
-    lead = leaders[:, :, None, :]
-    return np.mean(lead - big_a * np.abs(big_c * lead - x[:, None]), axis=1)
+    """GWO Eq. 3.3-3.7 per run: ``mean_k (L_k - A_k |C_k L_k - x|)`` for ``x[R, n, d]``,
+    ``leaders[R, 3, d]``, ``r1, r2[R, 3, n, d]`` (overwritten: they are scratch), one leader
+    at a time so that the arrays stay the size of the pack."""
+    acc = np.zeros_like(x)
+    for k in range(3):
+        lead = leaders[:, k, None, :]
+        dist = np.multiply(r2[:, k], 2.0, out=r2[:, k])  # C = 2 r2
+        np.multiply(dist, lead, out=dist)
+        np.abs(np.subtract(dist, x, out=dist), out=dist)
+        big_a = np.multiply(r1[:, k], 2.0 * a, out=r1[:, k])  # A = 2 a r1 - a
+        np.subtract(big_a, a, out=big_a)
+        np.multiply(big_a, dist, out=big_a)
+        np.add(acc, np.subtract(lead, big_a, out=big_a), out=acc)
+    return np.divide(acc, 3.0, out=acc)
 
 
 class BatchLeaders:
@@ -91,12 +99,32 @@ def neighbourhood_batch(x: np.ndarray, x_gwo: np.ndarray) -> np.ndarray:
     return mask
 
 
+def halfway_repair_batch(v: np.ndarray, x: np.ndarray, lo: np.ndarray, hi: np.ndarray):
+    """``igwo.halfway_repair`` in place on the (few) coordinates outside the box, for ``v``,
+    ``x`` and full-shape bounds ``lo``, ``hi`` of one shape."""
+    for outside, bound in ((v < lo, lo), (v > hi, hi)):
+        if outside.any():
+            v[outside] = (x[outside] + bound[outside]) / 2.0
+    return v
+
+
+def pick_neighbours_batch(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """``igwo.pick_neighbours`` per run: for wolf ``i`` and each dimension, the
+    ``floor(u count)``-th neighbour of ``mask[r, i]`` in index order (``u[r, n, d]``)."""
+    runs, n, _ = mask.shape
+    order = np.argsort(~mask, axis=2, kind="stable").reshape(runs * n, n)
+    k = (u.reshape(runs * n, -1) * mask.sum(axis=2).reshape(-1, 1)).astype(np.intp)
+    return (order.ravel()[k + (np.arange(runs * n) * n)[:, None]]).reshape(u.shape)
+
+
 def run_igwo_batch(batch: BatchRun, *, leaders: str) -> BatchSteps:
     """``run_igwo`` on every run of the batch."""
     problem, evaluate, draws = batch.problem, batch.evaluate, batch.draws
-    lower, upper = problem.bounds
     n, d, n_runs = batch.pop_size, problem.dim, batch.n_runs
+    lo = np.broadcast_to(problem.lower, (n_runs, n, d))
+    hi = np.broadcast_to(problem.upper, (n_runs, n, d))
     pack = BatchLeaders(leaders, n_runs, d)
+    runs = np.arange(n_runs)
     x = draws.population(problem, n)
     fit = evaluate(x)
     for t in range(batch.n_iter):
@@ -104,17 +132,15 @@ def run_igwo_batch(batch: BatchRun, *, leaders: str) -> BatchSteps:
         u = draws.uniform(8 * n * d + n)
         r = u[:, : 6 * n * d].reshape(n_runs, 2, 3, n, d)
         lead = pack.update(x, fit, keep=False)
-        x_gwo = halfway_repair(hunt_batch(x, lead, a, r[:, 0], r[:, 1]), x, lower, upper)
+        x_gwo = halfway_repair_batch(hunt_batch(x, lead, a, r[:, 0], r[:, 1]), x, lo, hi)
         f_gwo = evaluate(x_gwo)
-        mask = neighbourhood_batch(x, x_gwo)
-        order = np.argsort(~mask, axis=2, kind="stable")
         picks = u[:, 6 * n * d : 7 * n * d].reshape(n_runs, n, d)
-        k = (picks * mask.sum(axis=2)[..., None]).astype(np.intp)
-        neighbour = np.take_along_axis(order, k, axis=2)
+        neighbour = pick_neighbours_batch(neighbourhood_batch(x, x_gwo), picks)
         partner = random_permutations(u[:, 7 * n * d : 7 * n * d + n])
         step = u[:, 7 * n * d + n :].reshape(n_runs, n, d)
-        x_dlh = x + step * (np.take_along_axis(x, neighbour, axis=1) - row_take(x, partner))
-        x_dlh = halfway_repair(x_dlh, x, lower, upper)
+        flat = (neighbour + (runs * n)[:, None, None]) * d + np.arange(d)
+        x_dlh = x + step * (x.ravel()[flat] - row_take(x, partner))
+        x_dlh = halfway_repair_batch(x_dlh, x, lo, hi)
         f_dlh = evaluate(x_dlh)
         gwo_wins = f_gwo < f_dlh
         cand = np.where(gwo_wins[..., None], x_gwo, x_dlh)
