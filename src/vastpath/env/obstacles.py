@@ -18,11 +18,8 @@ import xarray as xr
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
-from vastpath.env.factors import FACTORS, cause_masks
+from vastpath.env.factors import cause_masks
 from vastpath.errors import InputError
-
-CAUSES = tuple(FACTORS)
-"""Cause of a cylinder: which threshold its cells break (weather causes fill the column)."""
 
 DEFAULT_MAX_RADIUS_KM = 8.0
 
@@ -33,7 +30,8 @@ class Cylinders:
     obstacle k of Fig. 5 with centre O_k and radius R_k, plus the altitudes it spans.
 
     ``top_m`` is the altitude of the cylinder's top; ``+inf`` for weather (the whole column).
-    ``cause`` (m,) names the broken threshold, one of :data:`CAUSES`, or ``zone`` for a
+    ``cause`` (m,) names the broken threshold (a factor of ``env.factors.FACTORS``; weather
+    causes fill the column), or ``zone`` for a
     scenario's no-fly zone. ``bottom_m`` (default ``-inf``, from the ground) is the floor of a
     zone that can be flown under; ``margin_km`` (default NaN: the planner's S) its own safety
     distance.

@@ -239,8 +239,10 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
     m = measured
     lines += [
         "",
-        f"Paper: {PAPER_CLAIM}; the two-layer method converges to 1007 at iteration 81, "
-        "direct DBO to 2091 at iteration 574 (Fig. 16 text).",
+        f"Paper: {PAPER_CLAIM}; the two-layer method converges to "
+        f"{PAPER_FIG16['two-layer'][0]} at iteration {PAPER_FIG16['two-layer'][1]}, direct DBO "
+        f"to {PAPER_FIG16['direct-dbo'][0]} at iteration {PAPER_FIG16['direct-dbo'][1]} "
+        "(Fig. 16 text).",
         "",
         *(
             f"Measured on {label}, paired by run index, against {method}: two-layer lower in "

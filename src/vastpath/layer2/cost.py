@@ -1,7 +1,7 @@
 """The layer-2 objective (Eq. 20-28) over whole populations, every term inspectable on its own.
 
 ``F = w1 F_l + lambda1 w2 F_e + lambda2 w3 F_s + P_f (penetration + pitch + yaw + band +
-geofence)``
+geofence) + lambda_h F_h``
 
 - ``F_l`` (Eq. 21) is the 3D length divided by the straight start -> target distance ``D``,
   so a straight line scores 1 whatever the scene's size;
@@ -12,7 +12,11 @@ geofence)``
   :mod:`vastpath.layer2.constraints`;
 - a scenario's polygonal no-fly zones add columns to Eq. 25 like cylinders (each with its own
   margin in place of S), and leaving the geofence costs ``P_f`` times the excursion in units
-  of S (beyond the paper).
+  of S (beyond the paper);
+- ``F_h`` (beyond the paper, off by default) is the flight's mean distance from a preferred
+  height above ground, in units of 1000 m: ``(1 / D) * integral |AGL(s) - h_pref| / 1000 ds``
+  over the route's 3D length; ``lambda_h = w1 * planner.path.preferred_agl_km_per_km``, so one
+  km flown 1000 m off the preferred height costs as much as one km of detour at that setting.
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vastpath.env.terrain import TerrainGrid
 from vastpath.layer2.constraints import (
     Limits,
     band_profile,
@@ -36,6 +41,7 @@ from vastpath.layer2.geometry import (
     path_length_km,
     pitch_angles,
     pitch_changes,
+    segment_vectors_km,
     straight_km,
     yaw_angles,
 )
@@ -52,6 +58,9 @@ class Weights:
     scale_smoothness: float
     scale_safety: float
     penalty: float
+    # the preferred-height term F_h: its factor lambda_h in F (0: off) and h_pref (m AGL)
+    scale_agl: float = 0.0
+    preferred_agl_m: float = 0.0
 
     @classmethod
     def from_settings(cls, path: PathPlanner, straight_km: float) -> Weights:
@@ -61,7 +70,10 @@ class Weights:
         turn adds ``lambda1 w2``. A turn worth ``turn_km_per_rad`` km of detour therefore has
         ``lambda1 = turn_km_per_rad w1 / (w2 D)``, and a unit of F_s worth
         ``clearance_km_per_unit`` km has ``lambda2 = clearance_km_per_unit w1 / (w3 D)``.
-        ``scale_smoothness`` / ``scale_safety``, when set, are taken as they are.
+        ``scale_smoothness`` / ``scale_safety``, when set, are taken as they are. With
+        ``preferred_agl_m`` set, ``F_h`` (km-weighted height error over D, in 1000 m) enters
+        with ``lambda_h = preferred_agl_km_per_km w1``: one km flown 1000 m off the preferred
+        height costs as much as ``preferred_agl_km_per_km`` km of detour.
         """
         w1, w2, w3 = path.weights
         lam1, lam2 = path.scale_smoothness, path.scale_safety
@@ -69,7 +81,10 @@ class Weights:
             lam1 = path.turn_km_per_rad * w1 / (w2 * straight_km) if w2 > 0 else 0.0
         if lam2 is None:
             lam2 = path.clearance_km_per_unit * w1 / (w3 * straight_km) if w3 > 0 else 0.0
-        return cls(tuple(path.weights), float(lam1), float(lam2), path.penalty)
+        agl = path.preferred_agl_m
+        lam_h = 0.0 if agl is None else path.preferred_agl_km_per_km * w1
+        return cls(tuple(path.weights), float(lam1), float(lam2), path.penalty, float(lam_h),
+                   0.0 if agl is None else float(agl))  # fmt: skip
 
     def km_per_rad(self, straight_km: float) -> float:
         """Km of detour that one radian of turn costs as much as (the readable lambda1)."""
@@ -109,17 +124,41 @@ def safety_cost(
     return f_s, penetration
 
 
+def height_cost(
+    routes: np.ndarray, terrain: TerrainGrid, preferred_agl_m: float, step_km: float,
+    straight_km: float,
+) -> np.ndarray:  # fmt: skip
+    """``F_h`` of every route ``(n, N, 3)``: ``(1 / D) sum_seg L_seg mean_k |AGL_k - h_pref|``
+    / 1000, with AGL taken at the midpoints of ``K`` equal pieces of each segment (``K``: the
+    longest horizontal segment over ``step_km``, at most 256), so a height error that is linear
+    along a segment and keeps its sign is integrated exactly. Dimensionless, ``(n,)``."""
+    routes = np.asarray(routes, dtype=float)
+    seg = routes[:, 1:] - routes[:, :-1]
+    horizontal = np.hypot(seg[..., 0], seg[..., 1])
+    k = int(np.clip(np.ceil(horizontal.max(initial=0.0) / step_km), 1, 256))
+    t = (np.arange(k) + 0.5) / k
+    pts = routes[:, :-1, None, :] + t[None, None, :, None] * seg[:, :, None, :]
+    ground = terrain(pts[..., 0].ravel(), pts[..., 1].ravel()).reshape(pts.shape[:-1])
+    error = np.abs(pts[..., 2] - ground - preferred_agl_m).mean(axis=-1) * 1e-3
+    length = np.linalg.norm(segment_vectors_km(routes), axis=-1)
+    return (length * error).sum(axis=-1) / straight_km
+
+
 def objective(terms: Terms, weights: Weights) -> np.ndarray:
-    """Eq. 20 plus the Eq. 25-28 penalties: the total cost ``F`` of every route."""
+    """Eq. 20 plus the Eq. 25-28 penalties (and ``lambda_h F_h`` when the preferred-height
+    term is on): the total cost ``F`` of every route."""
     w1, w2, w3 = weights.w
     violation = terms["penetration"] + terms["pitch_excess"] + terms["yaw_excess"]
     violation = violation + terms["band_violation"] + terms["geofence"]
-    return (
+    total = (
         w1 * terms["F_l"]
         + weights.scale_smoothness * w2 * terms["F_e"]
         + weights.scale_safety * w3 * terms["F_s"]
         + weights.penalty * violation
     )
+    if weights.scale_agl > 0 and "F_h" in terms:
+        total = total + weights.scale_agl * terms["F_h"]
+    return total
 
 
 @dataclass(frozen=True)
@@ -163,7 +202,11 @@ class PathCost:
                 band_profile(routes, lim.terrain, lim.band), lim.step_km, self.straight_km
             ),
             "geofence": geofence_excursion_km(routes, lim.geofence) / lim.safety_km,
+            "F_h": np.zeros(len(routes)),
         }
+        if self.weights.scale_agl > 0:
+            terms["F_h"] = height_cost(routes, lim.terrain, self.weights.preferred_agl_m,
+                                       lim.step_km, self.straight_km)  # fmt: skip
         terms["F"] = objective(terms, self.weights)
         return terms
 
@@ -189,9 +232,6 @@ class PathProblem:
     def routes(self, X: np.ndarray) -> np.ndarray:
         """Full routes ``(n, W + 2, 3)`` of a population ``X (n, dim)``."""
         return full_route(self.encoding.decode(X), self.cost.start, self.cost.target)
-
-    def cost_terms(self, X: np.ndarray) -> Terms:
-        return self.cost.terms(self.routes(X))
 
     def __call__(self, X: np.ndarray) -> np.ndarray:
         return self.cost(self.routes(X))

@@ -73,15 +73,8 @@ class GAPlanner:
 
     method = "ga"
 
-    def __init__(
-        self,
-        settings: HeadingPlanner,
-        crossover_rate: float = CROSSOVER_RATE,
-        mutation_rate: float = MUTATION_RATE,
-    ) -> None:
+    def __init__(self, settings: HeadingPlanner) -> None:
         self.settings = settings
-        self.crossover_rate = crossover_rate
-        self.mutation_rate = mutation_rate
 
     def plan(self, prob_map: ProbabilityMap, rng: RngLike) -> HeadingResult:
         s = self.settings
@@ -102,9 +95,9 @@ class GAPlanner:
                 best_seq, best_j = seqs[elite].copy(), float(fitness[elite])
             history[t] = best_j
             children = one_point_crossover(
-                genes[tournament(fitness, gen)], self.crossover_rate, gen
+                genes[tournament(fitness, gen)], CROSSOVER_RATE, gen
             )
-            children = mutate(children, self.mutation_rate, width, gen)
+            children = mutate(children, MUTATION_RATE, width, gen)
             children[0] = genes[elite]
             genes = children
         return make_result(objective, best_seq, s.ants * s.iterations, self.method, history)
