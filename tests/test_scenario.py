@@ -128,3 +128,43 @@ def test_defaults_are_the_papers():
     assert (h.alpha, h.beta, h.rho) == (2.0, 5.0, 0.3)
     assert u.safety_distance_m == 800.0
     assert sc.PathPlanner().method == "amdbo" and sc.Planner().passable_corridor
+
+
+def small_dict(**airspace) -> dict:
+    """A 20 km scene over flat ground at 300 m (synthetic, constant weather)."""
+    flat = {"source": "synthetic", "mean": 300.0, "std": 0.0}
+    return {
+        "airspace": {"start_km": [-15.0, 0.0], "radius_km": 20.0, **airspace},
+        "environment": {"resolution_km": 1.0, "elevation": flat,
+                        "visibility": {"source": "synthetic", "mean": 30.0, "std": 0.0},
+                        "wind": {"source": "synthetic", "mean": 5.0, "std": 0.0}},
+        "decomposition": {"min_ring_km": 5.0, "max_ring_km": 10.0},
+    }  # fmt: skip
+
+
+def test_end_heights_above_ground():
+    from vastpath.env.environment import prepare_environment
+
+    env = prepare_environment(sc.from_dict(small_dict(start_agl_m=500.0, target_agl_m=250.0)))
+    assert env.start[2] == pytest.approx(800.0) and env.target[2] == pytest.approx(550.0)
+    default = prepare_environment(sc.from_dict(small_dict()))
+    assert default.start[2] == pytest.approx(300.0 + 200.0)  # terrain + altitude_min_m
+    with pytest.raises(InputError) as info:
+        prepare_environment(sc.from_dict(small_dict(start_agl_m=50.0)))  # below the band
+    assert info.value.field == "airspace.start_agl_m" and "band" in info.value.problem
+    with pytest.raises(InputError) as info:
+        sc.from_dict(small_dict(start_agl_m=500.0, start_alt_m=900.0))
+    assert info.value.field == "airspace" and "not both" in info.value.problem
+
+
+def test_raster_units_and_preferred_height_fields():
+    data = small_dict()
+    data["environment"]["elevation"] = {"source": "file", "path": "dem.tif", "units": "ft"}
+    data["planner"] = {"path": {"preferred_agl_m": 300.0, "preferred_agl_km_per_km": 2.0}}
+    s = sc.loads(sc.from_dict(data).to_toml())
+    assert s.environment.elevation.units == "ft"
+    assert (s.planner.path.preferred_agl_m, s.planner.path.preferred_agl_km_per_km) == (300, 2)
+    assert sc.PathPlanner().preferred_agl_m is None  # off by default
+    with pytest.raises(InputError) as info:
+        sc.from_dict(data | {"planner": {"path": {"preferred_agl_m": -1.0}}})
+    assert info.value.field == "planner.path.preferred_agl_m"

@@ -40,7 +40,9 @@ class Airspace(Strict):
 
     ``target_latlon`` geo-references the frame (azimuthal equidistant, centred on the target);
     ``start_latlon`` may then replace ``start_km``. ``radius_km`` defaults to the start distance.
-    ``start_alt_m`` / ``target_alt_m`` (m above sea level) default to terrain + altitude_min_m.
+    ``start_alt_m`` / ``target_alt_m`` (m above sea level) or ``start_agl_m`` /
+    ``target_agl_m`` (m above the terrain there; one of the two per end) fix the end heights;
+    unset, an end is at terrain + ``uav.altitude_min_m`` (the floor of the Eq. 28 band).
     """
 
     start_km: Point2 | None = None
@@ -49,9 +51,17 @@ class Airspace(Strict):
     radius_km: Positive | None = None
     start_alt_m: Finite | None = None
     target_alt_m: Finite | None = None
+    start_agl_m: NonNegative | None = None
+    target_agl_m: NonNegative | None = None
 
     @model_validator(mode="after")
     def _check(self) -> Airspace:
+        for end in ("start", "target"):
+            alt, agl = getattr(self, f"{end}_alt_m"), getattr(self, f"{end}_agl_m")
+            if alt is not None and agl is not None:
+                raise ValueError(
+                    f"give {end}_alt_m (above sea level) or {end}_agl_m (above ground), not both"
+                )
         if self.start_km is None and self.start_latlon is None:
             raise ValueError("start_km (or start_latlon with target_latlon) is required")
         if self.start_latlon is not None and self.target_latlon is None:
@@ -265,6 +275,10 @@ class PathPlanner(Strict):
     # the paper's lambda1, lambda2 themselves (unset: from the two settings above)
     scale_smoothness: NonNegative | None = None
     scale_safety: NonNegative | None = None
+    # preferred height above ground (m), beyond the paper: unset, the term F_h is off; set, a
+    # km flown 1000 m off it costs preferred_agl_km_per_km km of detour (vastpath.layer2.cost)
+    preferred_agl_m: NonNegative | None = None
+    preferred_agl_km_per_km: NonNegative = 1.0
     penalty: NonNegative = 1e4
 
 

@@ -155,3 +155,64 @@ def test_weights_from_the_physical_trade_off():
     w = Weights.from_settings(explicit, 692.0)
     assert (w.scale_smoothness, w.scale_safety) == (100.0, 100.0)
     assert w.km_per_rad(692.0) == pytest.approx(100 * 0.3 * 692 / 0.4)  # the old default
+
+
+# --------------------------------------------------------------------------- preferred height
+
+
+def agl_terms(route, preferred_m, km_per_km=1.0, **kw):
+    """Terms with the preferred-height term on: lambda_h = km_per_km * w1 (w1 = 0.4)."""
+    import dataclasses
+
+    cost = cost_for(route, **kw)
+    w = dataclasses.replace(WEIGHTS, scale_agl=km_per_km * 0.4, preferred_agl_m=preferred_m)
+    cost = dataclasses.replace(cost, weights=w)
+    return {k: float(v[0]) for k, v in cost.terms(np.asarray([route], dtype=float)).items()}
+
+
+def test_preferred_height_is_off_by_default_and_leaves_the_cost_unchanged():
+    route = [[0, 0, 500], [5, 0, 1000], [10, 0, 500]]
+    t = terms_of(route)
+    assert t["F_h"] == 0.0
+    expected = (0.4 * t["F_l"] + 100 * 0.3 * t["F_e"] + 100 * 0.3 * t["F_s"]
+                + 1e4 * t["pitch_excess"])  # fmt: skip
+    assert t["F"] == pytest.approx(expected)
+    from vastpath.scenario import PathPlanner
+
+    w = Weights.from_settings(PathPlanner(), 10.0)
+    assert (w.scale_agl, w.preferred_agl_m) == (0.0, 0.0)
+
+
+def test_preferred_height_over_flat_ground():
+    # 1000 m above flat ground at sea level, preferred 500 m: every km is 0.5 (x 1000 m) off
+    level = agl_terms([[0, 0, 1000], [10, 0, 1000]], 500.0)
+    assert level["F_h"] == pytest.approx(10 * 0.5 / 10)
+    assert level["F"] == pytest.approx(0.4 * 1.0 + 0.4 * 0.5)
+    # at the preferred height: no cost
+    assert agl_terms([[0, 0, 500], [10, 0, 500]], 500.0)["F_h"] == pytest.approx(0.0)
+    # a climb to 1000 m and back: the error rises 0 -> 500 m along each 3D segment of
+    # sqrt(5^2 + 0.5^2) km, mean 250 m; D = 10 km
+    hump = agl_terms([[0, 0, 500], [5, 0, 1000], [10, 0, 500]], 500.0, km_per_km=2.0)
+    assert hump["F_h"] == pytest.approx(2 * math.sqrt(25.25) * 0.25 / 10)
+    base = terms_of([[0, 0, 500], [5, 0, 1000], [10, 0, 500]])["F"]
+    assert hump["F"] == pytest.approx(base + 2.0 * 0.4 * hump["F_h"])
+
+
+def test_preferred_height_follows_the_terrain():
+    # ground rising 50 m per km under a level flight at 1000 m: AGL 1000 -> 500 m,
+    # preferred 400 m: error 600 -> 100 m, mean 350 m over 10 km, D = 10 km
+    def slope(x, y):
+        return 50.0 * np.asarray(x) + 0.0 * np.asarray(y)
+
+    t = agl_terms([[0, 0, 1000], [10, 0, 1000]], 400.0, terrain=slope)
+    assert t["F_h"] == pytest.approx(10 * 0.35 / 10)
+
+
+def test_preferred_height_settings_give_lambda_h():
+    from vastpath.scenario import PathPlanner
+
+    path = PathPlanner(weights=(0.4, 0.3, 0.3), preferred_agl_m=300.0, preferred_agl_km_per_km=5.0)
+    w = Weights.from_settings(path, 100.0)
+    assert w.preferred_agl_m == 300.0
+    # a km flown 1000 m off (F_h = 1 / D) costs what 5 km of detour (5 w1 / D) costs
+    assert w.scale_agl * (1 / 100.0) == pytest.approx(5.0 * 0.4 / 100.0)

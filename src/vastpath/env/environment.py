@@ -57,20 +57,24 @@ class Environment:
 
 def _end_point(
     name: str, xy: np.ndarray, alt: float | None, terrain: TerrainGrid, vehicle: VehicleLimits,
-    cylinders: Cylinders,
+    cylinders: Cylinders, agl: float | None = None,
 ) -> np.ndarray:  # fmt: skip
-    """The fixed start or target in 3D, checked against the terrain, band and obstacles."""
+    """The fixed start or target in 3D, checked against the terrain, band and obstacles;
+    ``alt`` is above sea level, ``agl`` above the terrain there (``alt`` wins: a replan sets
+    it on a copy of the scenario)."""
     field_name = f"airspace.{name}_km"
     h_f = float(terrain(xy[0], xy[1]))
     lo, hi = (float(v) for v in vehicle.band.limits(np.asarray(h_f)))
+    by_agl = alt is None and agl is not None
+    alt_field = f"airspace.{name}_agl_m" if by_agl else f"airspace.{name}_alt_m"
+    if by_agl:
+        alt = h_f + float(agl)
     z = lo if alt is None else float(alt)
     if z < h_f:
-        raise InputError(
-            f"airspace.{name}_alt_m", f"{z:.0f} m is below the terrain there ({h_f:.0f} m)"
-        )
+        raise InputError(alt_field, f"{z:.0f} m is below the terrain there ({h_f:.0f} m)")
     if not lo <= z <= hi:
         raise InputError(
-            f"airspace.{name}_alt_m" if alt is not None else field_name,
+            alt_field if alt is not None else field_name,
             f"altitude {z:.0f} m is outside the Eq. 28 band there ({lo:.0f} to {hi:.0f} m)",
         )
     p = np.array([xy[0], xy[1], z])
@@ -102,8 +106,10 @@ def prepare_environment(scenario: Scenario, dataset: xr.Dataset | None = None) -
         g = scenario.geofence
         fence = Geofence.from_vertices(_local(g.vertices_km, g.vertices_latlon, frame, "geofence"))
     start_xy = np.array([ds.attrs["start_x_km"], ds.attrs["start_y_km"]], dtype=float)
-    start = _end_point("start", start_xy, air.start_alt_m, terrain, vehicle, cylinders)
-    target = _end_point("target", np.zeros(2), air.target_alt_m, terrain, vehicle, cylinders)
+    start = _end_point("start", start_xy, air.start_alt_m, terrain, vehicle, cylinders,
+                       air.start_agl_m)  # fmt: skip
+    target = _end_point("target", np.zeros(2), air.target_alt_m, terrain, vehicle, cylinders,
+                        air.target_agl_m)  # fmt: skip
     for name, p in (("start", start), ("target", target)):
         inside = prisms.clearance_km(p[None], p[None])[0] <= 0
         if inside.any():
