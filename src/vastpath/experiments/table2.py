@@ -189,9 +189,11 @@ def rows_markdown(rows: Sequence[dict], settings: Settings) -> str:
         f"{settings.runs} seeded runs per method and map, {settings.iters} iterations, base seed "
         f"{settings.seed}; mean ± sample std (ddof={DDOF}). HL = course length (km), HT = sum "
         "of heading changes (rad), HP = mean P of the sequence, J = Eq. 13. J_exact is the "
-        "true optimum (DP); hits = runs whose J reaches it. The maps are `build_map` of the "
-        "built-in scenarios `m1` and `m2`, not the paper's (its maps are not published), so "
-        "only the ranking of the methods can be compared with the paper's values.",
+        "true optimum (DP); hits = runs whose J reaches it. The maps are those the layer-1 "
+        "stage of `vastpath plan` leaves for the built-in scenarios `m1` and `m2` (its rings, "
+        "sectors and the sub-regions the passability check blocked; on m2 the 'coarser outer "
+        "sectors' adaptation), not the paper's (its maps are not published), so only the "
+        "ranking of the methods can be compared with the paper's values.",
         "",
         "| map | method | HL | paper HL | HT | paper HT | HP | paper HP | J | J_exact | hits "
         "| evals |",
