@@ -191,8 +191,8 @@ def rows_markdown(rows: Sequence[dict], settings: Settings) -> str:
         "of heading changes (rad), HP = mean P of the sequence, J = Eq. 13. J_exact is the "
         "true optimum (DP); hits = runs whose J reaches it. The maps are those the layer-1 "
         "stage of `vastpath plan` leaves for the built-in scenarios `m1` and `m2` (its rings, "
-        "sectors and the sub-regions the passability check blocked; on m2 the 'coarser outer "
-        "sectors' adaptation), not the paper's (its maps are not published), so only the "
+        "sectors, any adaptation, and the sub-regions the passability check blocked), not the "
+        "paper's (its maps are not published), so only the "
         "ranking of the methods can be compared with the paper's values.",
         "",
         "| map | method | HL | paper HL | HT | paper HT | HP | paper HP | J | J_exact | hits "
