@@ -8,22 +8,34 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
 import tomllib
 from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import tomli_w
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StrictBool,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from vastpath.errors import InputError
 
-Finite = Annotated[float, Field(allow_inf_nan=False)]
-Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-Seed = Annotated[int, Field(ge=0)]
-Fraction = Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]
+# Numbers and booleans are strict: "700" or "yes" is an error, not coerced (an int is still
+# accepted where a float is expected; a float such as 50.0 is not accepted for a count).
+Finite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+Positive = Annotated[float, Field(strict=True, gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(strict=True, ge=0, allow_inf_nan=False)]
+Seed = Annotated[int, Field(strict=True, ge=0, le=2**63 - 1)]
+Fraction = Annotated[float, Field(strict=True, ge=0, le=1, allow_inf_nan=False)]
 Point2 = tuple[Finite, Finite]
+Vertices = Annotated[list[Point2], Field(max_length=100_000)]
 
 
 class Strict(BaseModel):
@@ -93,7 +105,7 @@ class Feature(Strict):
 
     range_km: NonNegative
     bearing_deg: Finite
-    arc_deg: Annotated[float, Field(gt=0, le=360)] = 360.0
+    arc_deg: Annotated[float, Field(strict=True, gt=0, le=360)] = 360.0
     width_km: Positive = 20.0
     value: Finite
 
@@ -105,10 +117,13 @@ class SyntheticField(Strict):
     seed: Seed = 0
     mean: Finite
     std: NonNegative
-    correlation_km: Positive = 50.0
+    # bounded by the Earth; against the resolution and radius see vastpath.env.fields
+    correlation_km: Annotated[
+        float, Field(strict=True, gt=0, le=40_000, allow_inf_nan=False)
+    ] = 50.0
     min: Finite | None = None
     max: Finite | None = None
-    features: list[Feature] = Field(default_factory=list)
+    features: list[Feature] = Field(default_factory=list, max_length=1000)
 
 
 class RasterField(Strict):
@@ -128,7 +143,8 @@ FieldSource = Annotated[SyntheticField | RasterField, Field(discriminator="sourc
 class Environment(Strict):
     """Terrain elevation (m), visibility (km) and wind speed (m/s) on a regular grid."""
 
-    resolution_km: Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)] = 1.5
+    # the grid's cell count is checked against limits.max_cells before it is built
+    resolution_km: Annotated[float, Field(strict=True, gt=0, le=100, allow_inf_nan=False)] = 1.5
     elevation: FieldSource
     visibility: FieldSource
     wind: FieldSource
@@ -137,9 +153,9 @@ class Environment(Strict):
 class Obstacles(Strict):
     """Obstacle-factor thresholds: a cell is an obstacle above / below these (Sec. 3.2.1)."""
 
-    elevation_m: Annotated[float, Field(gt=0, le=9000, allow_inf_nan=False)] = 5200.0
-    visibility_km: Annotated[float, Field(ge=0, le=100, allow_inf_nan=False)] = 0.8
-    wind_ms: Annotated[float, Field(gt=0, le=150, allow_inf_nan=False)] = 25.0
+    elevation_m: Annotated[float, Field(strict=True, gt=0, le=9000, allow_inf_nan=False)] = 5200.0
+    visibility_km: Annotated[float, Field(strict=True, ge=0, le=100, allow_inf_nan=False)] = 0.8
+    wind_ms: Annotated[float, Field(strict=True, gt=0, le=150, allow_inf_nan=False)] = 25.0
 
 
 # --------------------------------------------------------------------------- layer 1 map
@@ -153,8 +169,8 @@ class Decomposition(Strict):
     ``max_ring_km`` split.
     """
 
-    sectors: list[Annotated[int, Field(ge=1, le=1024)]] = Field(
-        default_factory=lambda: [8, 16, 32], min_length=1
+    sectors: list[Annotated[int, Field(strict=True, ge=1, le=1024)]] = Field(
+        default_factory=lambda: [8, 16, 32], min_length=1, max_length=64
     )
     min_ring_km: Positive = 60.0
     max_ring_km: Positive = 200.0
@@ -215,8 +231,8 @@ class UAV(Strict):
     altitude_min_m: NonNegative = 200.0
     altitude_max_m: Positive = 3000.0
     ceiling_m: Positive = 9000.0
-    max_pitch_deg: Annotated[float, Field(gt=0, lt=90)] = 30.0
-    max_yaw_deg: Annotated[float, Field(gt=0, le=180)] = 60.0
+    max_pitch_deg: Annotated[float, Field(strict=True, gt=0, lt=90)] = 30.0
+    max_yaw_deg: Annotated[float, Field(strict=True, gt=0, le=180)] = 60.0
     safety_distance_m: Positive = 800.0
     # no decision waypoint closer to the target than this (m); unset: (max - min) / tan(pitch)
     approach_radius_m: NonNegative | None = None
@@ -234,11 +250,12 @@ class HeadingPlanner(Strict):
     """Layer-1 heading planner settings (Sec. 3.3, defaults of Sec. 4.1)."""
 
     method: str = "iaco"
-    ants: Annotated[int, Field(ge=1)] = 50
-    iterations: Annotated[int, Field(ge=1)] = 100
+    # counts bounded here; ants x iterations is checked against limits.max_evaluations
+    ants: Annotated[int, Field(strict=True, ge=1, le=10_000)] = 50
+    iterations: Annotated[int, Field(strict=True, ge=1, le=100_000)] = 100
     alpha: NonNegative = 2.0
     beta: NonNegative = 5.0
-    rho: Annotated[float, Field(gt=0, lt=1)] = 0.3
+    rho: Annotated[float, Field(strict=True, gt=0, lt=1)] = 0.3
     q: Positive = 20.0
     tau0: Positive = 1.0
     tau_min: Positive = 1e-3
@@ -248,6 +265,13 @@ class HeadingPlanner(Strict):
     delta_km: Positive = 1.0
     # IACO, Eq. 17-19 with several ants on one sub-region: sum their terms (Eq. 2) or average
     pooling: Literal["sum", "mean"] = "sum"
+
+    @field_validator("method")
+    @classmethod
+    def _known_method(cls, name: str) -> str:
+        from vastpath.layer1.planners import PLANNERS  # lazily: it imports this module
+
+        return _known(name, PLANNERS.names())
 
     @model_validator(mode="after")
     def _check(self) -> HeadingPlanner:
@@ -262,10 +286,11 @@ class PathPlanner(Strict):
     """Layer-2 path optimiser settings (Eq. 20-28, Sec. 3.4)."""
 
     method: str = "amdbo"
-    waypoints_per_ring: Annotated[int, Field(ge=1, le=20)] = 2
-    waypoints_direct: Annotated[int, Field(ge=1, le=200)] = 12
-    population: Annotated[int, Field(ge=4)] = 30
-    iterations: Annotated[int, Field(ge=1)] = 300
+    waypoints_per_ring: Annotated[int, Field(strict=True, ge=1, le=20)] = 2
+    waypoints_direct: Annotated[int, Field(strict=True, ge=1, le=200)] = 12
+    # counts bounded here; population x iterations is checked against limits.max_evaluations
+    population: Annotated[int, Field(strict=True, ge=4, le=10_000)] = 30
+    iterations: Annotated[int, Field(strict=True, ge=1, le=1_000_000)] = 300
     weights: tuple[NonNegative, NonNegative, NonNegative] = (0.4, 0.3, 0.3)
     # the trade-off in physical terms: km of detour that one radian of turning (Eq. 24) is
     # worth, and that one unit of F_s (Eq. 25: a pass at zero clearance) is worth; they set
@@ -281,15 +306,28 @@ class PathPlanner(Strict):
     preferred_agl_km_per_km: NonNegative = 1.0
     penalty: NonNegative = 1e4
 
+    @field_validator("method")
+    @classmethod
+    def _known_method(cls, name: str) -> str:
+        from vastpath.optim import ALGORITHMS  # lazily: it imports this module
+
+        return _known(name, ALGORITHMS.names())
+
+
+def _known(name: str, known: list[str]) -> str:
+    if name not in known:
+        raise ValueError(f"unknown method {name!r} (known: {', '.join(known)})")
+    return name
+
 
 class Planner(Strict):
     """Planner settings for both layers and the run's seed."""
 
     seed: Seed = 0
     # replan headings until the corridor's open cells join start and target (vastpath addition)
-    passable_corridor: bool = True
+    passable_corridor: StrictBool = True
     # when no corridor passes, try finer rings and coarser outer sectors (vastpath addition)
-    adapt_corridor: bool = True
+    adapt_corridor: StrictBool = True
     heading: HeadingPlanner = Field(default_factory=HeadingPlanner)
     path: PathPlanner = Field(default_factory=PathPlanner)
 
@@ -328,8 +366,8 @@ class Zone(Strict):
     center_km: Point2 | None = None
     center_latlon: Point2 | None = None
     radius_m: Positive | None = None
-    vertices_km: list[Point2] | None = None
-    vertices_latlon: list[Point2] | None = None
+    vertices_km: Vertices | None = None
+    vertices_latlon: Vertices | None = None
     floor_m: Finite | None = None
     ceiling_m: Finite | None = None
     margin_m: NonNegative | None = None
@@ -356,8 +394,8 @@ class Zone(Strict):
 class Geofence(Strict):
     """The polygon the whole route must stay inside (lat/lon or local km)."""
 
-    vertices_km: list[Point2] | None = None
-    vertices_latlon: list[Point2] | None = None
+    vertices_km: Vertices | None = None
+    vertices_latlon: Vertices | None = None
 
     @model_validator(mode="after")
     def _check(self) -> Geofence:
@@ -367,6 +405,44 @@ class Geofence(Strict):
         if len(ring) < 3:
             raise ValueError("a geofence needs at least 3 vertices")
         return self
+
+
+# --------------------------------------------------------------------------- limits
+
+LIMITS = {"max_cells": 10_000_000, "max_evaluations": 10_000_000, "max_subregions": 100_000}
+"""Default size limits, checked from the settings before anything is allocated: cells of the
+environment grid (and of a synthetic field's noise lattice; about 75 bytes per cell for the
+environment and map, so 10 million cells peak under 1 GB), optimiser evaluations (population x
+iterations, ants x iterations), layer-1 sub-regions. Override per scenario (``[limits]``) or
+per process (environment variables ``VASTPATH_MAX_CELLS``, ...)."""
+
+
+class Limits(Strict):
+    """Overrides of :data:`LIMITS` for this scenario (unset: the environment variable
+    ``VASTPATH_<NAME>``, else the default)."""
+
+    max_cells: Annotated[int, Field(strict=True, ge=1, le=10**12)] | None = None
+    max_evaluations: Annotated[int, Field(strict=True, ge=1, le=10**12)] | None = None
+    max_subregions: Annotated[int, Field(strict=True, ge=1, le=10**9)] | None = None
+
+
+def limit(scenario: Scenario, name: str) -> int:
+    """The limit ``name`` of :data:`LIMITS` for ``scenario``: its ``[limits]`` value, else
+    the environment variable ``VASTPATH_<NAME>``, else the default."""
+    own = getattr(scenario.limits, name) if scenario.limits is not None else None
+    if own is not None:
+        return own
+    var = f"VASTPATH_{name.upper()}"
+    text = os.environ.get(var)
+    if text is None:
+        return LIMITS[name]
+    try:
+        value = int(text)
+    except ValueError:
+        raise InputError(var, f"must be a positive integer, got {text!r}") from None
+    if value < 1:
+        raise InputError(var, f"must be a positive integer, got {text!r}")
+    return value
 
 
 # --------------------------------------------------------------------------- scenario
@@ -385,12 +461,27 @@ class Scenario(Strict):
     uav: UAV = Field(default_factory=UAV)
     planner: Planner = Field(default_factory=Planner)
     forecast: Forecast | None = None
-    zones: list[Zone] = Field(default_factory=list)
+    zones: list[Zone] = Field(default_factory=list, max_length=10_000)
     geofence: Geofence | None = None
+    limits: Limits | None = None
 
     def to_toml(self) -> str:
         """The scenario as TOML text that :func:`loads` reads back to an equal scenario."""
         return tomli_w.dumps(self.model_dump(mode="json", exclude_none=True))
+
+
+def check_work(scenario: Scenario) -> None:
+    """Optimiser work within ``limits.max_evaluations``, checked before any run starts."""
+    cap = limit(scenario, "max_evaluations")
+    h, p = scenario.planner.heading, scenario.planner.path
+    for field, n in (("planner.path.population", p.population * p.iterations),
+                     ("planner.heading.ants", h.ants * h.iterations)):  # fmt: skip
+        if n > cap:
+            raise InputError(
+                field,
+                f"{n:,} evaluations (x iterations) exceed limits.max_evaluations {cap:,} "
+                "(raise it in [limits] or with VASTPATH_MAX_EVALUATIONS)",
+            )
 
 
 def _field_name(loc: tuple[Any, ...]) -> str:
@@ -414,10 +505,14 @@ def _raise_validation(err: ValidationError) -> None:
 def from_dict(data: dict[str, Any]) -> Scenario:
     """Validate a parsed scenario; InputError names the first bad field."""
     try:
-        return Scenario.model_validate(data)
+        scenario = Scenario.model_validate(data)
     except ValidationError as err:
         _raise_validation(err)
         raise  # unreachable
+    except RecursionError:
+        raise InputError("scenario", "is nested too deeply") from None
+    check_work(scenario)
+    return scenario
 
 
 def loads(text: str, source: str = "scenario") -> Scenario:
@@ -426,6 +521,8 @@ def loads(text: str, source: str = "scenario") -> Scenario:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise InputError(source, f"is not valid TOML ({err})") from None
+    except RecursionError:
+        raise InputError(source, "is nested too deeply to be a scenario") from None
     return from_dict(data)
 
 

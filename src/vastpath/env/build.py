@@ -19,14 +19,15 @@ from xarray.indexes import PandasIndex
 
 from vastpath.atomic import atomic_path
 from vastpath.env.factors import FACTORS, factor_masks, obstacle_factor
-from vastpath.env.fields import synthetic_field
+from vastpath.env.fields import check_correlation, synthetic_field
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.scenario import Obstacles, Scenario, SyntheticField
+from vastpath.scenario import LIMITS, Obstacles, Scenario, SyntheticField, limit
 
 __all__ = [
     "FRAME",
     "build_environment",
+    "check_sizes",
     "environment_dataset",
     "factor_masks",
     "grid_axis_km",
@@ -36,15 +37,75 @@ __all__ = [
 
 FRAME = "local km, target at origin, x east, y north"
 
-MAX_CELLS = 100_000_000
-"""Largest grid built: about 2.5 GB peak (the build needs ~25 bytes per cell, measured)."""
+MAX_CELLS = LIMITS["max_cells"]
+"""Default largest grid built (``limits.max_cells`` or ``VASTPATH_MAX_CELLS`` override it): the
+environment needs ~25 bytes per cell, environment plus layer-1 map ~75 (measured), so 1e7
+cells peak under 1 GB."""
+
+COARSEST_KM = 100.0
+"""The largest ``environment.resolution_km`` the scenario model accepts."""
 
 
-def grid_axis_km(radius_km: float, resolution_km: float) -> np.ndarray:
+def axis_cells(radius_km: float, resolution_km: float) -> int:
+    """The cell count per axis of :func:`grid_axis_km`, computed without allocating."""
+    return max(1, math.ceil(2.0 * radius_km / resolution_km - 1e-9))
+
+
+def grid_axis_km(
+    radius_km: float, resolution_km: float, max_cells: int | None = MAX_CELLS
+) -> np.ndarray:
     """Ascending cell centres, symmetric about 0, whose cells cover ``[-R, R]``:
-    ``n = ceil(2 R / resolution)`` cells of width ``resolution``."""
-    n = max(1, math.ceil(2.0 * radius_km / resolution_km - 1e-9))
+    ``n = ceil(2 R / resolution)`` cells of width ``resolution``. An ``n x n`` grid above
+    ``max_cells`` (None: no limit) is refused before the axis is built."""
+    n = axis_cells(radius_km, resolution_km)
+    if max_cells is not None and n * n > max_cells:
+        raise InputError("environment.resolution_km", _too_many(n, resolution_km, radius_km,
+                                                                 max_cells))  # fmt: skip
     return (np.arange(n) - 0.5 * (n - 1)) * resolution_km
+
+
+def _too_many(n: int, res: float, radius: float, cap: int) -> str:
+    return (f"{res:g} km over radius {radius:g} km gives {n:,} x {n:,} cells, more than "
+            f"limits.max_cells {cap:,}; use a coarser resolution (or set [limits] max_cells "
+            "or VASTPATH_MAX_CELLS to allow more)")  # fmt: skip
+
+
+def check_sizes(scenario: Scenario, radius_km: float) -> None:
+    """Refuse, from the settings alone, a grid above ``limits.max_cells`` (naming
+    ``airspace.radius_km`` when even the coarsest resolution is too fine for it) and a ring
+    decomposition that could give more than ``limits.max_subregions`` sub-regions (rings no
+    narrower than a cell or ``min_ring_km``, split at ``max_ring_km``; halved when the
+    corridor may adapt to finer rings)."""
+    res = scenario.environment.resolution_km
+    cap = limit(scenario, "max_cells")
+    n = axis_cells(radius_km, res)
+    if n * n > cap:
+        field = "environment.resolution_km"
+        if axis_cells(radius_km, COARSEST_KM) ** 2 > cap:
+            field = "airspace.radius_km"
+        raise InputError(field, _too_many(n, res, radius_km, cap))
+    for kind in FACTORS:
+        src = getattr(scenario.environment, kind)
+        if isinstance(src, SyntheticField):
+            check_correlation(src, kind, radius_km, cap)
+    dec, planner = scenario.decomposition, scenario.planner
+    shrink = 2.0 if planner.passable_corridor and planner.adapt_corridor else 1.0
+    rings = (math.ceil(radius_km / max(dec.min_ring_km / shrink, res))
+             + math.ceil(radius_km / (dec.max_ring_km / shrink)) + 1)  # fmt: skip
+    last = dec.sectors[-1]
+    subregions = sum(dec.sectors[:rings]) + max(0, rings - len(dec.sectors)) * last
+    sub_cap = limit(scenario, "max_subregions")
+    if subregions > sub_cap:
+        field = "decomposition.max_ring_km"
+        if radius_km / max(dec.min_ring_km / shrink, res) > radius_km / (dec.max_ring_km / shrink):
+            field = "decomposition.min_ring_km"
+        raise InputError(
+            field,
+            f"rings of {dec.min_ring_km:g}..{dec.max_ring_km:g} km over radius {radius_km:g} km "
+            f"could give up to {rings:,} rings and {subregions:,} sub-regions, more than "
+            f"limits.max_subregions {sub_cap:,} (set [limits] max_subregions or "
+            "VASTPATH_MAX_SUBREGIONS to allow more)",
+        )
 
 
 def _start_and_frame(scenario: Scenario) -> tuple[np.ndarray, Frame | None]:
@@ -142,13 +203,8 @@ def build_environment(scenario: Scenario) -> xr.Dataset:
     if np.hypot(*start) > radius:
         raise InputError("airspace.start_latlon", f"start lies outside radius_km {radius}")
     res = scenario.environment.resolution_km
-    x = grid_axis_km(radius, res)
-    if len(x) ** 2 > MAX_CELLS:
-        raise InputError(
-            "environment.resolution_km",
-            f"{res} km gives {len(x)} x {len(x)} cells, more than {MAX_CELLS:,}; "
-            "use a coarser resolution",
-        )
+    check_sizes(scenario, radius)  # before anything is allocated
+    x = grid_axis_km(radius, res, limit(scenario, "max_cells"))
     attrs: dict[str, float | str] = {"resolution_km": res, "scenario": scenario.name}
     if frame is not None:
         attrs["target_lat"], attrs["target_lon"] = frame.target_lat, frame.target_lon

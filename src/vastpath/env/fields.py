@@ -327,3 +327,43 @@ def _check_spec(spec: SyntheticField, factor: Factor, threshold: float, name: st
             raise InputError(
                 f"{name}.features[{i}].value", f"{feature.value} lies outside [{lo}, {hi}]"
             )
+
+
+MAX_CORRELATION_EXTENTS = 1000.0
+"""Largest ``correlation_km`` in grid widths (2 R): beyond it the background is one ramp over
+the airspace whose float32 values vary by ~1e-6 of their scale, and standardising it to
+``std`` magnifies rounding (with ``std = 0`` any correlation is accepted)."""
+
+
+def lattice_points(correlation_km: float, kind: str, extent_km: float) -> int:
+    """Points of the finest noise lattice a synthetic ``kind`` field needs over a square grid
+    ``extent_km`` wide (terrain's finest ridge octave sets it), computed without allocating."""
+    finest = correlation_km * (min(RIDGE_OCTAVES) if kind == "elevation" else 1.0)
+    spacing = finest / LATTICE_PER_CORRELATION
+    reach = KERNEL_REACH * finest / np.sqrt(2.0) + 2.0 * spacing
+    n = (extent_km + 2.0 * reach) / spacing + 2.0
+    return int(min(n * n, 1e30))
+
+
+def check_correlation(
+    spec: SyntheticField, kind: str, radius_km: float, max_cells: int
+) -> None:
+    """Refuse a ``correlation_km`` whose noise lattice would exceed ``max_cells`` points (tiny
+    against the grid) or that exceeds :data:`MAX_CORRELATION_EXTENTS` grid widths (huge:
+    a ramp), before anything is allocated."""
+    field = f"environment.{kind}.correlation_km"
+    c = spec.correlation_km
+    points = lattice_points(c, kind, 2.0 * radius_km)
+    if points > max_cells:
+        raise InputError(
+            field,
+            f"{c:g} km over a {2 * radius_km:g} km grid needs a noise lattice of {points:.3g} "
+            f"points, more than limits.max_cells {max_cells:,}: use a longer correlation "
+            "(or raise max_cells in [limits] / VASTPATH_MAX_CELLS)",
+        )
+    if spec.std > 0 and c > MAX_CORRELATION_EXTENTS * 2.0 * radius_km:
+        raise InputError(
+            field,
+            f"{c:g} km is more than {MAX_CORRELATION_EXTENTS:g} times the {2 * radius_km:g} km "
+            "grid: the field would be one ramp (use std = 0 for a constant field)",
+        )

@@ -32,6 +32,9 @@ from vastpath.registry import Registry
 Budget = Literal["iterations", "evals"]
 BUDGETS: tuple[Budget, ...] = ("iterations", "evals")
 Record = dict[str, Any]
+MAX_SETTINGS = {"runs": 10_000, "iters": 100_000, "seed": 2**63 - 1}
+"""Largest ``runs``, ``iters`` (per run; the paper's are 30 and 500) and ``seed`` accepted, so
+``--iters 1000000000000`` is refused before any run starts."""
 
 
 @dataclass(frozen=True)
@@ -48,10 +51,12 @@ class Settings:
             value = getattr(self, name)
             if not isinstance(value, int) or value < 1:
                 raise InputError(name, f"must be a positive integer, got {value!r}")
+            if value > MAX_SETTINGS[name]:
+                raise InputError(name, f"{value:,} is more than the limit {MAX_SETTINGS[name]:,}")
         if self.budget not in BUDGETS:
             raise InputError("budget", f"must be one of {', '.join(BUDGETS)}, got {self.budget!r}")
-        if not isinstance(self.seed, int) or self.seed < 0:
-            raise InputError("seed", f"must be a non-negative integer, got {self.seed!r}")
+        if not isinstance(self.seed, int) or not 0 <= self.seed <= MAX_SETTINGS["seed"]:
+            raise InputError("seed", f"must be an integer in 0..2**63-1, got {self.seed!r}")
 
     @property
     def budget_suffix(self) -> str:
