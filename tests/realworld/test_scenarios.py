@@ -144,3 +144,112 @@ def test_vastpath_map_stops_on_a_bad_dem_with_one_line(tmp_path, run_cli, case):
     lines = [ln for ln in proc.stderr.strip().splitlines() if ln.startswith("error:")]
     assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
     assert lines[0].startswith("error: environment.elevation") and words in lines[0]
+
+
+# --------------------------------------------------------------------------- vehicles and scale
+
+
+def utm_dem_feet(tmp_path):
+    """The ridge DEM of :func:`utm_dem` in feet, without a unit tag."""
+    to_utm = Transformer.from_crs("EPSG:4326", "EPSG:32632", always_xy=True)
+    e0, n0 = to_utm.transform(10.0, 46.5)
+    e = e0 + 500.0 + 1000.0 * np.arange(160)
+    ee, _ = np.meshgrid(e, np.arange(140))
+    ridge = 3000.0 * np.exp(-(((ee - e0 - 70_000) / 8000.0) ** 2)) + 400.0
+    return geotiff(tmp_path / "feet.tif", ridge / 0.3048, west=e0, north=n0 + 140_000,
+                   step=1000.0, crs="EPSG:32632", units=None)  # fmt: skip
+
+
+def test_scenario_new_vehicle_profile_units_and_heights_above_ground(tmp_path, run_cli):
+    from vastpath.cli.scenario_new import VEHICLES
+    from vastpath.env.environment import prepare_environment
+
+    dem = utm_dem_feet(tmp_path)
+    proc = run_cli("scenario", "new", "--target", "47.0,11.0", "--start", "47.02,10.97",
+                   "--dem", str(dem), "--dem-units", "ft", "--vehicle", "small-multirotor",
+                   "--start-agl-m", "60", "--ceiling-m", "4500")  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    toml = tmp_path / "m.toml"
+    toml.write_text(proc.stdout)
+    s = sc.load(toml)
+    assert s.environment.elevation.units == "ft"
+    profile = VEHICLES["small-multirotor"] | {"ceiling_m": 4500.0}
+    assert {k: getattr(s.uav, k) for k in profile} == profile
+    assert s.airspace.start_agl_m == 60.0 and s.airspace.target_agl_m is None
+    assert "feet.tif: band 1 in ft (scenario units), read as m" in proc.stderr
+    assert "no unit tag" not in proc.stderr  # the scenario's unit replaces the assumption
+    env = prepare_environment(s)
+    ground = float(env.terrain(env.start[0], env.start[1]))
+    assert env.start[2] == pytest.approx(ground + 60.0)
+    assert env.target[2] == pytest.approx(float(env.terrain(0.0, 0.0)) + 20.0)  # band floor
+    # read as metres: the ridge's 3400 m top (or 11150 ft) is not reached inside the scene
+    assert 1000.0 < float(env.dataset["elevation"].max()) <= 3400.0
+
+
+def test_scenario_new_scales_the_safety_distance_and_warns_on_a_small_scene(tmp_path, run_cli):
+    dem = utm_dem(tmp_path)
+    # 5.0 km scene, the default (paper) vehicle
+    proc = run_cli("scenario", "new", "--target", "47.0,11.0", "--start", "47.045,11.0",
+                   "--dem", str(dem))  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    s = sc.loads(proc.stdout)
+    assert s.airspace.radius_km == pytest.approx(5.1)
+    assert s.uav.safety_distance_m == pytest.approx(260.0)  # 5% of 5.1 km, two digits
+    assert "capped at 5% of the radius" in proc.stderr
+    # the derived approach radius 2800 / tan(30 deg) = 4850 m is out of proportion
+    assert "approach radius 4850 m" in proc.stderr
+    explicit = run_cli("scenario", "new", "--target", "47.0,11.0", "--start", "47.045,11.0",
+                       "--dem", str(dem), "--safety-distance-m", "900",
+                       "--altitude-max-m", "400")  # fmt: skip
+    assert explicit.returncode == 0, explicit.stderr
+    assert sc.loads(explicit.stdout).uav.safety_distance_m == 900.0  # taken as given
+    assert "uav.safety_distance_m 900 m is more than 10%" in explicit.stderr
+    assert "approach radius" not in explicit.stderr  # (400 - 200) / tan(30 deg) = 346 m
+
+
+def test_proportion_warnings_by_hand():
+    from vastpath.cli.scenario_new import proportion_warnings
+
+    def scene(**uav):
+        return sc.from_dict({
+            "airspace": {"start_km": [-9.0, 0.0], "radius_km": 10.0},
+            "environment": {"resolution_km": 0.1,
+                            **{k: {"source": "synthetic", "mean": 1.0, "std": 0.0}
+                               for k in ("elevation", "visibility", "wind")}},
+            "uav": uav,
+        })  # fmt: skip
+
+    # S 800 m < 1000 m; band 100-600 m at 45 deg: 500 m of approach < 1000 m; relief 400 m
+    calm = scene(altitude_min_m=100.0, altitude_max_m=600.0, max_pitch_deg=45.0)
+    assert proportion_warnings(calm, {"elevation": (100.0, 500.0)}) == []
+    loud = scene(safety_distance_m=1200.0, altitude_min_m=100.0, altitude_max_m=12000.0,
+                 ceiling_m=3000.0, max_pitch_deg=45.0, approach_radius_m=1500.0)  # fmt: skip
+    got = proportion_warnings(loud, {"elevation": (100.0, 2950.0)})
+    assert len(got) == 4, got
+    assert got[0].startswith("uav.safety_distance_m 1200 m is more than 10%")
+    assert got[1].startswith("approach radius 1500 m (uav.approach_radius_m)")
+    assert got[2].startswith("the 100-12000 m band takes 11900 m")  # tan 45 deg = 1
+    assert got[3].startswith("terrain peaks at 2950 m")
+    flat = proportion_warnings(calm, {"elevation": (100.0, 110.0)})  # 500 m band, 10 m relief
+    assert len(flat) == 0  # 10 x max(relief, floor 100 m) = 1000 m >= 500 m
+    coarse = scene(safety_distance_m=40.0)
+    assert any("below half the 100 m grid cell" in w for w in proportion_warnings(coarse, {}))
+
+
+@pytest.mark.parametrize(
+    ("args", "field"),
+    [
+        (["--vehicle", "glider"], "error: --vehicle"),
+        (["--safety-distance-m", "-5"], "error: --safety-distance-m"),
+        (["--max-yaw-deg", "200"], "error: --max-yaw-deg"),
+        (["--start-agl-m", "-1"], "error: --start-agl-m"),
+        (["--wind-units", "knot"], "error: --wind-units"),
+        (["--dem-units", "kelvin"], "error: --dem-units"),
+    ],
+)
+def test_scenario_new_bad_vehicle_options_name_the_option(tmp_path, run_cli, args, field):
+    proc = run_cli("scenario", "new", "--target", TARGET, "--start", START,
+                   "--dem", str(utm_dem(tmp_path)), *args)  # fmt: skip
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(field), proc.stderr
