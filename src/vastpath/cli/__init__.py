@@ -1,5 +1,6 @@
 """The ``vastpath`` command. Each sub-command lives in its own module and registers on ``app``."""
 
+import signal
 import sys
 import warnings
 from pathlib import Path
@@ -44,11 +45,16 @@ def _warn_one_line(message, category, filename, lineno, file=None, line=None) ->
                   soft_wrap=True)  # fmt: skip
 
 
+def _terminate(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt  # unwinds the atomic writers' context managers
+
+
 def main() -> None:
     """Entry point: bad input (or an OS error such as an output folder that is a file) prints
     one line ``error: field: problem`` and exits with 2; warnings print as one line
     ``warning: message``."""
     warnings.showwarning = _warn_one_line
+    signal.signal(signal.SIGTERM, _terminate)  # clean up temporaries as on Ctrl-C
     try:
         code = app(standalone_mode=False)  # not standalone: typer returns typer.Exit's code
         if code == 130:  # Ctrl-C

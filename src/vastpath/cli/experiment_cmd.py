@@ -52,6 +52,7 @@ def experiment(
 ) -> None:
     """Run experiment NAME; finished runs are kept in OUT, so a rerun resumes where it stopped."""
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
     from vastpath.experiments import EXPERIMENTS, run_experiment
@@ -61,7 +62,8 @@ def experiment(
         table = Table("name", "description", "runs", "iters")
         for known in EXPERIMENTS:
             exp = EXPERIMENTS.get(known)
-            table.add_row(known, exp.description, str(exp.default_runs), str(exp.default_iters))
+            table.add_row(escape(known), escape(exp.description), str(exp.default_runs),
+                          str(exp.default_iters))  # fmt: skip
         Console().print(table)
         return
     if name is None:

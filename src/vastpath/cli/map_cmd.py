@@ -36,9 +36,11 @@ def map_command(
     out: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("out"),
 ) -> None:
     """Build the environment and the layer-1 probability map; write map.json, environment.nc,
-    Figs. 11, 12 and 13a, then plan the heading sequence: corridor.json and Fig. 13b."""
+    Figs. 11, 12 and 13a, then plan the heading sequence: corridor.json and Fig. 13b; last
+    manifest.json (seed, scenario hash, files; an older run's stale outputs are removed)."""
     from vastpath.atomic import write_json
     from vastpath.env.build import write_environment
+    from vastpath.manifest import write_manifest
     from vastpath.pipeline import plan_corridor, prepare_environment, stage_generators
     from vastpath.viz.environment import plot_environment
     from vastpath.viz.headings import plot_heading_sequence
@@ -77,6 +79,8 @@ def map_command(
                 prob_map, heading.sequence, out / MAP_FILES[6], heading.method
             ),
         )
+    files = [out / name for name in MAP_FILES]
+    write_manifest(out, command="map", scenario=s, seed=s.planner.seed, files=files)
     _summary(s.name, prob_map, timings, out)
     if found.passable is False:
         console.print(
@@ -109,4 +113,4 @@ def _summary(name: str, prob_map: ProbabilityMap, timings: dict[str, float], out
         f"start in ring {prob_map.start_ring}"
     )
     stdout.print("timings: " + ", ".join(f"{k} {v:.2f} s" for k, v in timings.items()))
-    stdout.print(escape(f"wrote {', '.join(MAP_FILES)} to {out}"))
+    stdout.print(escape(f"wrote {', '.join(MAP_FILES)}, manifest.json to {out}"))

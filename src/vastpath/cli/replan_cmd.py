@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -22,15 +21,28 @@ if TYPE_CHECKING:
 
 
 def read_plan(path: Path) -> dict[str, Any]:
-    """A ``plan.json`` as data; one-line InputError when it is not one."""
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as err:
-        raise InputError(str(path), f"cannot be read ({err.__class__.__name__})") from None
-    except (json.JSONDecodeError, RecursionError):
-        raise InputError(str(path), "is not JSON") from None
-    if not isinstance(data, dict) or "waypoints" not in data:
+    """A ``plan.json`` as data, read as ``vastpath export`` reads it (strict JSON, bounded
+    size and depth), whose waypoints hold finite numbers; one-line InputError otherwise."""
+    from vastpath.cli.export_cmd import read_plan as read_strict
+    from vastpath.missions.mission import _number
+
+    data = read_strict(path)
+    wps = data.get("waypoints")
+    if not isinstance(wps, list):
+        raise InputError(str(path), "is not a plan.json (no waypoints list)")
+    for i, wp in enumerate(wps):
+        if not isinstance(wp, dict):
+            raise InputError(f"plan.waypoints[{i}]", "must be an object")
+        for key in ("x_km", "y_km", "alt_m"):
+            _number(wp, key, i)
+    if not wps and data.get("status") != "infeasible":
         raise InputError(str(path), "is not a plan.json (no waypoints)")
+    updates = data.get("replan", {})
+    updates = updates.get("updates", []) if isinstance(updates, dict) else None
+    if not isinstance(updates, list) or not all(
+        isinstance(u, dict) and isinstance(u.get("source", ""), str) for u in updates
+    ):
+        raise InputError("plan.replan.updates", "must be a list of objects with a source path")
     return data
 
 

@@ -3,6 +3,7 @@
 from typing import Annotated
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from vastpath import scenario as sc
@@ -19,7 +20,7 @@ def list_scenarios() -> None:
 
     table = Table("name", "description")
     for name in sc.builtin_names():
-        table.add_row(name, sc.builtin(name).description)
+        table.add_row(escape(name), escape(sc.builtin(name).description))
     Console().print(table)
 
 
@@ -33,6 +34,10 @@ def show(
 
 @scenario_app.command("check")
 def check(path: Annotated[str, typer.Argument(help="Scenario TOML file.")]) -> None:
-    """Validate a scenario file; prints 'ok' or the first bad field (exit 2)."""
+    """Validate a scenario file and its sizes against the limits; prints 'ok' or the first
+    bad field (exit 2)."""
+    from vastpath.env.build import check_scenario_sizes
+
     s = sc.resolve(path)
+    check_scenario_sizes(s)
     typer.echo(f"ok: {s.name}")

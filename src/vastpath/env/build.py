@@ -27,6 +27,7 @@ from vastpath.scenario import LIMITS, Obstacles, Scenario, SyntheticField, limit
 __all__ = [
     "FRAME",
     "build_environment",
+    "check_scenario_sizes",
     "check_sizes",
     "environment_dataset",
     "factor_masks",
@@ -106,6 +107,12 @@ def check_sizes(scenario: Scenario, radius_km: float) -> None:
             f"limits.max_subregions {sub_cap:,} (set [limits] max_subregions or "
             "VASTPATH_MAX_SUBREGIONS to allow more)",
         )
+
+
+def check_scenario_sizes(scenario: Scenario) -> None:
+    """:func:`check_sizes` at the scenario's radius (the start distance when unset)."""
+    start, _ = _start_and_frame(scenario)
+    check_sizes(scenario, scenario.airspace.radius_km or float(np.hypot(*start)))
 
 
 def _start_and_frame(scenario: Scenario) -> tuple[np.ndarray, Frame | None]:
