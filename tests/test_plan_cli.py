@@ -105,3 +105,104 @@ def test_no_route_at_all_is_infeasible_exit_3(tmp_path):
     assert len(lines) == 1 and lines[0].startswith("infeasible: layer 1:"), proc.stderr
     plan = json.loads((tmp_path / "out" / "plan.json").read_text())
     assert plan["status"] == "infeasible" and plan["waypoints"] == []
+
+
+def cli(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "vastpath", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=120)  # fmt: skip
+
+
+def tiny_toml(tmp_path: Path) -> Path:
+    """A 22 km scene (start 20.9 km from the target) on a 0.5 km grid."""
+    d = small_scenario().model_dump(mode="json", exclude_none=True)
+    d["airspace"] = {"start_km": [-20.0, 6.0], "radius_km": 22.0}
+    d["environment"]["resolution_km"] = 0.5
+    for kind in ("elevation", "visibility", "wind"):
+        for feature in d["environment"][kind].get("features", []):
+            feature["range_km"] /= 4
+            feature["width_km"] = 1.0
+    d["decomposition"] = {"sectors": [8, 16], "min_ring_km": 4.0, "max_ring_km": 10.0}
+    d["uav"]["safety_distance_m"] = 100.0
+    path = tmp_path / "tiny.toml"
+    path.write_text(type(small_scenario()).model_validate(d).to_toml())
+    return path
+
+
+def test_version_quiet_and_verbose(tmp_path):
+    from vastpath import __version__
+
+    proc = cli("--version", cwd=tmp_path)
+    assert proc.returncode == 0 and proc.stdout.strip() == f"vastpath {__version__}"
+    scene = tiny_toml(tmp_path)
+    proc = cli("-q", "plan", str(scene), "--out", "q", "--no-figures", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "" and proc.stderr == ""  # quiet: no table, no note, no progress
+    assert json.loads((tmp_path / "q" / "plan.json").read_text())["status"] == "safe"
+    proc = cli("-v", "plan", str(scene), "--out", "v", "--no-figures", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    info = [ln for ln in proc.stderr.splitlines() if ln.lstrip().startswith("INFO")]
+    assert any("environment:" in ln for ln in info) and any("two-layer: safe" in ln for ln in info)
+    proc = cli("-q", "-v", "plan", str(scene), cwd=tmp_path)
+    assert proc.returncode == 2 and proc.stderr.strip().startswith("error: --quiet")
+
+
+def test_json_summary_is_the_run_and_lengths_are_in_m_on_small_scenes(tmp_path):
+    scene = tiny_toml(tmp_path)
+    proc = cli("plan", str(scene), "--out", "o", "--no-figures", "--json", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads(proc.stdout)  # stdout holds the JSON only
+    plan = json.loads((tmp_path / "o" / "plan.json").read_text())
+    assert summary["status"] == plan["status"] == "safe"
+    assert summary["seed"] == plan["seed"] and summary["cost"] == plan["metrics"]["cost"]
+    assert summary["metrics"]["L_km"] == plan["metrics"]["L_km"]
+    assert summary["nodes_returned"] == len(plan["waypoints"])
+    assert set(summary["timings_s"]) >= {"environment", "layer1", "layer2", "total", "outputs"}
+    assert plan["terrain"] == "synthetic"
+    proc = cli("plan", str(scene), "--out", "o", "--no-figures", cwd=tmp_path)
+    assert "L (m)" in proc.stdout and "Df (m)" in proc.stdout and "L (km)" not in proc.stdout
+    row = next(ln for ln in proc.stdout.splitlines() if "L (m)" in ln)
+    assert int(row.split("│")[2]) == round(plan["metrics"]["L_km"] * 1000)
+
+
+def test_seeds_reuse_one_environment_and_match_single_runs(tmp_path):
+    scene = tiny_toml(tmp_path)
+    proc = cli("-v", "plan", str(scene), "--out", "many", "--seeds", "0-1,4", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert sum("environment:" in ln for ln in proc.stderr.splitlines()) == 1  # built once
+    summary = json.loads((tmp_path / "many" / "seeds.json").read_text())
+    assert summary["seeds"] == [0, 1, 4] and summary["safe"] == 3
+    rows = [ln for ln in proc.stdout.splitlines() if ln.startswith("│")]
+    assert [r.split("│")[1].strip() for r in rows] == ["0", "1", "4"]
+    assert all("safe" in r for r in rows) and "L (m)" in proc.stdout
+    one = cli("plan", str(scene), "--out", "one", "--seed", "4", "--no-figures", cwd=tmp_path)
+    assert one.returncode == 0, one.stderr
+    single = json.loads((tmp_path / "one" / "plan.json").read_text())
+    seeded = json.loads((tmp_path / "many" / "seed-4" / "plan.json").read_text())
+    assert seeded["seed"] == 4 and seeded["waypoints"] == single["waypoints"]
+    assert summary["runs"][2]["L_km"] == single["metrics"]["L_km"]
+    assert proc.stderr.count("route.geojson skipped") == 1
+    for bad in ("3-1", "x", "1,1", "-2"):
+        proc = cli("plan", str(scene), "--seeds", bad, cwd=tmp_path)
+        assert proc.returncode == 2 and proc.stderr.startswith("error: --seeds"), bad
+
+
+def test_seeds_exit_3_when_any_run_is_not_safe(tmp_path):
+    s = small_scenario()
+    s.uav.max_pitch_deg = 1.0
+    scene = tmp_path / "steep.toml"
+    scene.write_text(s.to_toml())
+    proc = cli("plan", str(scene), "--out", "o", "--seeds", "0,1", "--json", cwd=tmp_path)
+    assert proc.returncode == 3
+    summary = json.loads(proc.stdout)
+    assert [r["status"] for r in summary["runs"]] == ["unsafe", "unsafe"]
+    assert proc.stderr.strip().splitlines()[-1] == "unsafe: 2 of 2 runs not safe (seeds 0, 1)"
+    assert all((tmp_path / "o" / f"seed-{n}" / "plan.json").is_file() for n in (0, 1))
+
+
+def test_unknown_scenario_lists_the_built_in_names(tmp_path):
+    from vastpath.scenario import builtin_names
+
+    proc = run("nosuch", cwd=tmp_path)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+    assert proc.stderr.startswith("error: scenario: 'nosuch'")
+    assert all(name in proc.stderr for name in builtin_names())
