@@ -101,6 +101,9 @@ EXPLORE = 0.2
 CENTRE = 0.2
 """Share of the seeded population around the corridor's centre line."""
 
+MAX_BENT_NODES = 64
+"""The bent old route is a candidate only up to this many nodes (it traces every obstacle)."""
+
 
 # --------------------------------------------------------------------------- updates
 
@@ -655,8 +658,8 @@ def warm_route(
     searched = problem.routes(result.x[None])[0]
     cost = PathCost(env.start, env.target, final, weights)
 
-    def repaired(r: np.ndarray) -> np.ndarray:
-        r = repair_route(r, final, cost)
+    def repaired(r: np.ndarray, pruned: bool = True) -> np.ndarray:
+        r = repair_route(r, final, cost if pruned else None)
         return r if prev is None else lead_out(r, prev, final)
 
     def rank(r: np.ndarray) -> tuple[int, float]:
@@ -667,8 +670,8 @@ def warm_route(
 
     route = repaired(searched)
     best = rank(route)
-    if best[0]:  # not safe: the bent old route, repaired, may be
-        other = repaired(around)
+    if best[0] and len(around) <= MAX_BENT_NODES:  # not safe: the bent old route may be
+        other = repaired(around, pruned=False)  # (no pruning: O(nodes^2) costings)
         if rank(other) < best:
             route = other
     return route, searched, result, cost, final
