@@ -39,7 +39,7 @@ def map_command(
     Figs. 11, 12 and 13a, then plan the heading sequence: corridor.json and Fig. 13b; last
     manifest.json (seed, scenario hash, files; an older run's stale outputs are removed)."""
     from vastpath.atomic import write_json
-    from vastpath.env.build import write_environment
+    from vastpath.env.build import check_scenario_sizes, write_environment
     from vastpath.manifest import write_manifest
     from vastpath.pipeline import plan_corridor, prepare_environment, stage_generators
     from vastpath.viz.environment import plot_environment
@@ -48,9 +48,11 @@ def map_command(
 
     s = sc.resolve(scenario)
     check_output_folder(out)
+    check_scenario_sizes(s)  # from the settings, before any progress line or allocation
     timings: dict[str, float] = {}
     with Progress(
-        SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=console
+        SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=console,
+        transient=True,  # the summary has the timings; an error stays one line
     ) as progress:
 
         def step(name: str, fn: Callable[[], T]) -> T:
