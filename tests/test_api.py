@@ -2,16 +2,13 @@
 
 import json
 import re
-import sys
 from pathlib import Path
 
 import pytest
+from tests.helpers.pipeline_scenes import small_scenario
 
 import vastpath
 from vastpath.errors import InputError
-
-sys.path.insert(0, str(Path(__file__).parent))
-from pipeline_scenes import small_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 

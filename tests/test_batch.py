@@ -10,9 +10,8 @@ import sys
 from pathlib import Path
 
 import pytest
+from tests.helpers.pipeline_scenes import small_scenario
 
-sys.path.insert(0, str(Path(__file__).parent))
-from pipeline_scenes import small_scenario
 from vastpath import batch
 from vastpath.errors import InputError
 from vastpath.experiments.executors import SerialExecutor

@@ -1,14 +1,11 @@
 """plan(): seeded, complete, checked end to end on a small scenario."""
 
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from tests.helpers.pipeline_scenes import small_scenario
 
-sys.path.insert(0, str(Path(__file__).parent))
-from pipeline_scenes import small_scenario
 from vastpath.errors import InputError
 from vastpath.pipeline import plan
 

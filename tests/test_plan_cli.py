@@ -5,8 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).parent))
-from pipeline_scenes import small_scenario
+from tests.helpers.pipeline_scenes import small_scenario
 
 
 def run(*args, cwd):

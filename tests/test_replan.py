@@ -4,13 +4,11 @@ from __future__ import annotations
 
 import dataclasses
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+from tests.helpers.pipeline_scenes import small_scenario
 
-sys.path.insert(0, str(Path(__file__).parent))
-from pipeline_scenes import small_scenario
 from vastpath.env.obstacles import Cylinders, segment_clearance_km
 from vastpath.errors import InputError
 from vastpath.layer1.decomposition import map_from_sums, subregion_sums

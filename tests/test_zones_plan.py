@@ -1,16 +1,12 @@
 """Explicit no-fly zones and a geofence in a scenario: the planned route avoids them, the
 exact checks see them, bad zones name their field."""
 
-import sys
-from pathlib import Path
+import itertools
 
 import numpy as np
 import pytest
+from tests.helpers.pipeline_scenes import small_scenario
 
-sys.path.insert(0, str(Path(__file__).parent))
-import itertools
-
-from pipeline_scenes import small_scenario
 from vastpath import scenario as sc
 from vastpath.errors import InputError
 from vastpath.pipeline import plan

@@ -3,15 +3,13 @@
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
+from tests.helpers.pipeline_scenes import small_scenario
 
-sys.path.insert(0, str(Path(__file__).parents[1]))
-from pipeline_scenes import small_scenario
 from vastpath import scenario as sc
 from vastpath.env.build import build_environment
 from vastpath.env.forecast import forecast_environment, ring_intervals, steps_for

@@ -3,7 +3,7 @@
 import math
 
 import numpy as np
-from layer2_scenes import cylinders, limits
+from tests.helpers.layer2_scenes import cylinders, limits
 
 from vastpath.env.obstacles import point_clearance_km
 from vastpath.layer2.constraints import check_route

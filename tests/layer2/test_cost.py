@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from layer2_scenes import WEIGHTS, cost_for, cylinders
+from tests.helpers.layer2_scenes import WEIGHTS, cost_for, cylinders
 
 from vastpath.layer2.cost import Weights, objective, safety_cost, smoothness_cost
 from vastpath.layer2.encoding import full_route

@@ -3,7 +3,7 @@
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from layer2_scenes import BAND, grid_of
+from tests.helpers.layer2_scenes import BAND, grid_of
 
 from vastpath.layer1.corridor import Corridor
 from vastpath.layer1.graph import successor_table

@@ -7,7 +7,7 @@ import numpy as np
 import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from layer2_scenes import BAND, limits
+from tests.helpers.layer2_scenes import BAND, limits
 
 from vastpath.env.sampling import bilinear
 from vastpath.env.terrain import TerrainGrid

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from layer2_scenes import cost_for, cylinders, limits
+from tests.helpers.layer2_scenes import cost_for, cylinders, limits
 
 from vastpath.layer2.constraints import check_route
 from vastpath.layer2.geometry import yaw_angles
