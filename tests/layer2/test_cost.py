@@ -216,3 +216,37 @@ def test_preferred_height_settings_give_lambda_h():
     assert w.preferred_agl_m == 300.0
     # a km flown 1000 m off (F_h = 1 / D) costs what 5 km of detour (5 w1 / D) costs
     assert w.scale_agl * (1 / 100.0) == pytest.approx(5.0 * 0.4 / 100.0)
+
+
+def test_preferred_height_steers_a_plan():
+    """A 20 km hilly scene planned with and without a 1000 m preference (the ends sit on the
+    100 m band floor): the term pulls the route's height error to well under half."""
+    import vastpath
+    from vastpath import scenario as sc
+    from vastpath.layer2.cost import height_cost
+    from vastpath.layer2.geometry import straight_km
+
+    def planned(preferred):
+        const = {"source": "synthetic", "std": 0.0}
+        path = {"iterations": 100, "turn_km_per_rad": 1.0}
+        if preferred is not None:
+            path |= {"preferred_agl_m": preferred, "preferred_agl_km_per_km": 3.0}
+        s = sc.from_dict({
+            "airspace": {"start_km": [-15.0, 3.0], "radius_km": 20.0},
+            "environment": {"resolution_km": 0.5,
+                            "elevation": {"source": "synthetic", "mean": 400.0, "std": 150.0,
+                                          "correlation_km": 5.0, "seed": 1},
+                            "visibility": const | {"mean": 30.0}, "wind": const | {"mean": 5.0}},
+            "decomposition": {"min_ring_km": 5.0, "max_ring_km": 10.0},
+            "uav": {"altitude_min_m": 100.0, "altitude_max_m": 1500.0, "safety_distance_m": 300.0},
+            "planner": {"path": path},
+        })  # fmt: skip
+        r = vastpath.plan(s, method="two-layer", seed=0)
+        assert r.status == "safe"
+        d = straight_km(r.env.start, r.env.target)
+        return r, height_cost(r.route[None], r.env.terrain, 1000.0, 0.5, d)[0]
+
+    off, error_off = planned(None)
+    on, error_on = planned(1000.0)
+    assert off.terms["F_h"] == 0.0 and on.terms["F_h"] == pytest.approx(error_on)
+    assert error_on < 0.5 * error_off
