@@ -299,3 +299,16 @@ def test_export_names_its_files_after_the_input(tmp_path, run_cli):
     assert json.loads((tmp_path / "m.plan").read_text())["fileType"] == "Plan"
     proc = run_cli("export", str(path), "-f", "wpl", "-o", str(tmp_path / "m2.plan"))
     assert proc.returncode == 2 and "--out" in proc.stderr and not (tmp_path / "m2.plan").exists()
+
+
+def test_export_is_quiet_with_q_and_warns_when_home_is_not_the_ground(tmp_path, run_cli):
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(ground_plan()))
+    proc = run_cli("-q", "export", str(path), "-f", "qgc")
+    assert proc.returncode == 0 and proc.stderr == "" and proc.stdout == ""
+    proc = run_cli("-v", "export", str(path), "-f", "wpl")
+    assert proc.returncode == 0 and "home: the plan's ground under the start" in proc.stderr
+    path.write_text(json.dumps(geo_plan()))  # an older plan: no ground_m
+    proc = run_cli("-q", "export", str(path), "-f", "wpl")
+    assert proc.returncode == 0
+    assert proc.stderr.strip().startswith("warning: the plan records no ground under the start")

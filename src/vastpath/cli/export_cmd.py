@@ -12,6 +12,7 @@ The mission file is named after the plan: ``DIR/NAME.json`` -> ``DIR/NAME.plan``
 from __future__ import annotations
 
 import json
+import logging
 import math
 import sys
 from pathlib import Path
@@ -20,8 +21,11 @@ from typing import Annotated, Any
 import typer
 from rich.markup import escape
 
+from vastpath import cli
 from vastpath.cli import app, console
 from vastpath.errors import InputError
+
+log = logging.getLogger("vastpath.cli.export")
 
 MAX_PLAN_BYTES = 64 * 2**20
 """Largest plan.json read (a plan of the largest allowed route is a few MB)."""
@@ -161,4 +165,12 @@ def export_command(
         console.print("[bold yellow]warning:[/] the plan is over synthetic terrain, not real "
                       "ground (marked in the file where the format allows)", highlight=False,
                       soft_wrap=True)  # fmt: skip
-    console.print(f"wrote {escape(str(written))}", highlight=False, soft_wrap=True)
+    if home_alt_m is None and fmt in ("qgc", "wpl"):
+        if "ground_m" in data["waypoints"][0]:
+            log.info("home: the plan's ground under the start (waypoints[0].ground_m)")
+        else:
+            console.print("[bold yellow]warning:[/] the plan records no ground under the start: "
+                          "home is the start's altitude (give --home-alt M)", highlight=False,
+                          soft_wrap=True)  # fmt: skip
+    if cli.verbosity >= 0:
+        console.print(f"wrote {escape(str(written))}", highlight=False, soft_wrap=True)
