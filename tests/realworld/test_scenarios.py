@@ -253,3 +253,25 @@ def test_scenario_new_bad_vehicle_options_name_the_option(tmp_path, run_cli, arg
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(field), proc.stderr
+
+
+def test_scenario_new_says_what_was_read_from_a_forecast(tmp_path, run_cli):
+    lon, lat = lonlat_grid(9.5, 12.0, 46.0, 48.0, 0.25)
+    steps = np.stack([np.full((len(lat), len(lon)), v) for v in (10.0, 20.0, 36.0)])  # km/h
+    wind = netcdf(tmp_path / "gfs.nc", {"wind_speed": (steps, {"units": "km/h"})}, lon, lat, time=3)
+    u = np.full((len(lat), len(lon)), 3.0)
+    uv = netcdf(tmp_path / "uv.nc", {"u10": (u, {"units": "m/s"}), "v10": (u * 0 + 4.0, {})},
+                 lon, lat)  # fmt: skip
+    proc = run_cli("scenario", "new", "--target", TARGET, "--start", START, "--dem",
+                   str(utm_dem(tmp_path)), "--wind", str(wind))  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    line = next(ln for ln in proc.stderr.splitlines() if ln.startswith("read wind"))
+    assert "gfs.nc: wind_speed in km/h (file tag), read as m/s" in line
+    assert "3 time steps, the maximum over them taken per cell" in line
+    assert line.endswith("over the airspace 10 to 10 m/s")  # 36 km/h, the worst step
+    elevation = next(ln for ln in proc.stderr.splitlines() if ln.startswith("read elevation"))
+    assert "dem.tif: band 1 in m (file tag)" in elevation and "400 to" in elevation
+    proc = run_cli("scenario", "new", "--target", TARGET, "--start", START, "--dem",
+                   str(utm_dem(tmp_path)), "--wind", str(uv))  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert "uv.nc: u10 + v10 in m/s" in proc.stderr and "5 to 5 m/s" in proc.stderr  # hypot
