@@ -168,3 +168,37 @@ def test_raster_units_and_preferred_height_fields():
     with pytest.raises(InputError) as info:
         sc.from_dict(data | {"planner": {"path": {"preferred_agl_m": -1.0}}})
     assert info.value.field == "planner.path.preferred_agl_m"
+
+
+def test_counts_and_work_are_bounded_and_limits_override(monkeypatch):
+    """Issue 11: counts bounded in the model, work against limits.max_evaluations."""
+    base = sc.builtin("m1").model_dump(mode="json", exclude_none=True)
+    path = base["planner"]["path"]
+    with pytest.raises(InputError) as info:
+        sc.from_dict(base | {"planner": {"path": path | {"population": 10_001}}})
+    assert info.value.field == "planner.path.population"
+    big = base | {"planner": {"path": path | {"population": 10_000, "iterations": 10_000}}}
+    with pytest.raises(InputError, match=r"limits\.max_evaluations"):
+        sc.from_dict(big)
+    assert sc.from_dict(big | {"limits": {"max_evaluations": 10**8}}).limits.max_evaluations
+    monkeypatch.setenv("VASTPATH_MAX_EVALUATIONS", str(10**8))
+    assert sc.limit(sc.from_dict(big), "max_evaluations") == 10**8
+
+
+def test_strict_values_and_known_methods():
+    base = sc.builtin("m1").model_dump(mode="json", exclude_none=True)
+    for section, key, value in [("path", "iterations", "300"), ("path", "population", 30.0),
+                                ("heading", "ants", True), ("heading", "method", "amdbo"),
+                                ("path", "method", "iaco")]:  # fmt: skip
+        bad = base | {"planner": {section: base["planner"][section] | {key: value}}}
+        with pytest.raises(InputError) as info:
+            sc.from_dict(bad)
+        assert info.value.field == f"planner.{section}.{key}"
+    ok = base | {"planner": base["planner"] | {"adapt_corridor": False}}
+    ok["airspace"]["radius_km"] = 700  # an int where a float is expected stays accepted
+    assert sc.from_dict(ok).airspace.radius_km == 700.0
+
+
+def test_deep_toml_is_an_input_error():
+    with pytest.raises(InputError, match="nested too deeply"):
+        sc.loads("a = " + "[" * 5000 + "]" * 5000, source="deep.toml")
