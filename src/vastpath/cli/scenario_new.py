@@ -123,8 +123,12 @@ def new_scenario(
         {
             "name": name,
             "description": f"From {dem.name}: start {start} to target {target}, {distance:.1f} km.",
-            "airspace": {"target_latlon": target, "start_latlon": start, "radius_km": radius,
-                         **{k: v for k, v in (airspace or {}).items() if v is not None}},
+            "airspace": {
+                "target_latlon": target,
+                "start_latlon": start,
+                "radius_km": radius,
+                **{k: v for k, v in (airspace or {}).items() if v is not None},
+            },
             "uav": limits,
             "environment": {
                 "resolution_km": resolution_km or _round2(2 * radius / CELLS_ACROSS),
@@ -197,34 +201,46 @@ def proportion_warnings(s: sc.Scenario, extremes: dict[str, tuple[float, float]]
     out = []
     share = f"{SCALE_SHARE:.0%} of the {radius_m:.0f} m airspace radius"
     if u.safety_distance_m > SCALE_SHARE * radius_m:
-        out.append(f"uav.safety_distance_m {u.safety_distance_m:g} m is more than {share}: "
-                   "gaps between obstacles narrower than twice it are closed (--safety-distance-m)")
+        out.append(
+            f"uav.safety_distance_m {u.safety_distance_m:g} m is more than {share}: "
+            "gaps between obstacles narrower than twice it are closed (--safety-distance-m)"
+        )
     climb = (u.altitude_max_m - u.altitude_min_m) / math.tan(math.radians(u.max_pitch_deg))
     approach = climb if u.approach_radius_m is None else u.approach_radius_m
     if approach > SCALE_SHARE * radius_m:
-        out.append(f"approach radius {approach:.0f} m (uav.approach_radius_m"
-                   f"{'' if u.approach_radius_m is not None else ', from band / tan(pitch)'}) is "
-                   f"more than {share} (--approach-radius-m, or a narrower band)")
+        out.append(
+            f"approach radius {approach:.0f} m (uav.approach_radius_m"
+            f"{'' if u.approach_radius_m is not None else ', from band / tan(pitch)'}) is "
+            f"more than {share} (--approach-radius-m, or a narrower band)"
+        )
     if climb > radius_m:
-        out.append(f"the {u.altitude_min_m:g}-{u.altitude_max_m:g} m band takes {climb:.0f} m "
-                   f"to climb through at {u.max_pitch_deg:g} deg, more than the airspace radius "
-                   "(--altitude-max-m)")
+        out.append(
+            f"the {u.altitude_min_m:g}-{u.altitude_max_m:g} m band takes {climb:.0f} m "
+            f"to climb through at {u.max_pitch_deg:g} deg, more than the airspace radius "
+            "(--altitude-max-m)"
+        )
     if "elevation" in extremes:
         low, high = extremes["elevation"]
         if high + u.altitude_min_m > u.ceiling_m:
-            out.append(f"terrain peaks at {high:.0f} m: with altitude_min_m "
-                       f"{u.altitude_min_m:g} m the {u.ceiling_m:g} m ceiling leaves no band over "
-                       "it (--ceiling-m)")
+            out.append(
+                f"terrain peaks at {high:.0f} m: with altitude_min_m "
+                f"{u.altitude_min_m:g} m the {u.ceiling_m:g} m ceiling leaves no band over "
+                "it (--ceiling-m)"
+            )
         relief = high - low
         width = u.altitude_max_m - u.altitude_min_m
         if width > 10 * max(relief, u.altitude_min_m):
-            out.append(f"the band is {width:.0f} m wide over terrain of {relief:.0f} m relief: "
-                       "routes may climb far above the ground for nothing (--altitude-max-m)")
+            out.append(
+                f"the band is {width:.0f} m wide over terrain of {relief:.0f} m relief: "
+                "routes may climb far above the ground for nothing (--altitude-max-m)"
+            )
     cell_m = s.environment.resolution_km * 1e3
     if u.safety_distance_m < 0.5 * cell_m:
-        out.append(f"uav.safety_distance_m {u.safety_distance_m:g} m is below half the "
-                   f"{cell_m:.0f} m grid cell: raster obstacles are resolved more coarsely "
-                   "(--resolution-km)")
+        out.append(
+            f"uav.safety_distance_m {u.safety_distance_m:g} m is below half the "
+            f"{cell_m:.0f} m grid cell: raster obstacles are resolved more coarsely "
+            "(--resolution-km)"
+        )
     return out
 
 
@@ -257,8 +273,11 @@ def new(
     max_pitch_deg: Annotated[float | None, _opt("Pitch limit (deg, Eq. 26).")] = None,
     max_yaw_deg: Annotated[float | None, _opt("Turn limit per waypoint (deg, Eq. 27).")] = None,
     safety_distance_m: Annotated[
-        float | None, _opt("Safety distance S (m, Eq. 25; default: the profile's, at most "
-                           f"{DEFAULT_SAFETY_SHARE:.0%} of the radius).")
+        float | None,
+        _opt(
+            "Safety distance S (m, Eq. 25; default: the profile's, at most "
+            f"{DEFAULT_SAFETY_SHARE:.0%} of the radius)."
+        ),
     ] = None,
     approach_radius_m: Annotated[
         float | None, _opt("No decision waypoint closer to the target (m).")
