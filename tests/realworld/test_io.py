@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import warnings
 from pathlib import Path
 
@@ -186,9 +187,25 @@ def test_scenario_unit_that_contradicts_the_file(tmp_path):
     expect("contradicts the file's 'ft'", read, dem(tmp_path, units="ft"), units="m")
 
 
-@pytest.mark.parametrize("unit", ["kelvin", "bananas", "m/s", "10**10**10", "m" * 50])
-def test_unknown_or_wrong_dimension_unit(tmp_path, unit):
-    expect("not an elevation unit", read, dem(tmp_path), units=unit)
+UNIT_EXAMPLES = "(e.g. m, km, ft, US survey foot, m/s, km/h, kt)"
+
+
+@pytest.mark.parametrize(
+    ("unit", "shown"),
+    [("kelvin", "kelvin"), ("bananas", "bananas"), ("m/s", "m/s"), ("10**10**10", "10**10**10"),
+     ("m" * 50, "m" * 40)],  # the message shows the first 40 characters
+)  # fmt: skip
+def test_unknown_or_wrong_dimension_unit(tmp_path, unit, shown):
+    whole = f"environment.elevation: units '{shown}' is not an elevation unit {UNIT_EXAMPLES}"
+    expect(f"^{re.escape(whole)}$", read, dem(tmp_path), units=unit)
+
+
+def test_a_unit_error_takes_the_article_of_its_kind(tmp_path):
+    lon, lat = lonlat_grid(-125.0, -123.0, 48.0, 50.0, 0.1)
+    path = netcdf(tmp_path / "v.nc", {"visibility": (np.full((len(lat), len(lon)), 9.0), {})},
+                  lon, lat)  # fmt: skip
+    whole = f"environment.visibility: units 'kelvin' is not a visibility unit {UNIT_EXAMPLES}"
+    expect(f"^{re.escape(whole)}$", read, path, "visibility", units="kelvin")
 
 
 def test_too_much_nodata(tmp_path):
