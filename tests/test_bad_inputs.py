@@ -424,7 +424,23 @@ def test_sigterm_during_outputs_leaves_no_temporary(tmp_path):
     assert "fig11_environment.png" not in left and MANIFEST not in left
 
 
-def test_map_writes_a_manifest_and_removes_stale_outputs(run_cli, tmp_path):
+def _quick_figures(monkeypatch) -> None:
+    """Figures as small files (drawing them is tested elsewhere; here only names matter)."""
+    from vastpath.atomic import write_text
+
+    def figure(*args: Any, **kwargs: Any) -> Path:
+        path = next(a for a in args if isinstance(a, Path))
+        return write_text(path, "figure")
+
+    for module, names in (("environment", ["plot_environment"]), ("headings",
+                          ["plot_heading_sequence"]), ("maps", ["plot_subregions",
+                          "plot_probability"])):  # fmt: skip
+        for name in names:
+            monkeypatch.setattr(f"vastpath.viz.{module}.{name}", figure)
+
+
+def test_map_writes_a_manifest_and_removes_stale_outputs(run_cli, tmp_path, monkeypatch):
+    _quick_figures(monkeypatch)
     path = write_scene(tmp_path, scene())
     out = tmp_path / "out"
     out.mkdir()
