@@ -4,8 +4,9 @@ import itertools
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from pydantic import ValidationError
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
@@ -26,7 +27,7 @@ from vastpath.layer1.planners.iaco import (
     iaco_heuristic,
 )
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingPlanner, builtin, from_dict
 
 METHODS = ["iaco", "aco", "ga", "dstar", "exact"]
 
@@ -119,26 +120,26 @@ def small_maps(draw):
     return ProbabilityMap(edges, np.asarray(sectors), P, blocked, start), s
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=150, deadline=None, derandomize=True)
 @given(small_maps())
 def test_exact_equals_brute_force(case):
     m, s = case
     seqs, J = brute_force(m, s)
-    if len(seqs) == 0:
-        with pytest.raises(InputError):
+    if len(seqs) == 0:  # no feasible sequence: the planner says so, in one line on the map
+        with pytest.raises(InputError) as err:
             plan_headings(m, s)
-        return
-    res = plan_headings(m, s)
-    assert_valid(m, res)
-    assert res.J == pytest.approx(J.max(), abs=1e-12)
+        assert err.value.field == "map" and "\n" not in str(err.value)
+    else:
+        res = plan_headings(m, s)
+        assert_valid(m, res)
+        assert res.J == pytest.approx(J.max(), abs=1e-12)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True)
 @given(small_maps(), st.sampled_from(["iaco", "aco", "ga", "dstar"]), st.integers(0, 2**32))
 def test_heuristics_return_valid_sequences_no_better_than_exact(case, method, seed):
     m, s = case
-    if len(brute_force(m, s)[0]) == 0:
-        return
+    assume(len(brute_force(m, s)[0]) > 0)
     s = s.model_copy(update={"method": method, "ants": 10, "iterations": 10})
     res = plan_headings(m, s, seed)
     assert_valid(m, res)
@@ -180,9 +181,18 @@ def test_seeded_runs_are_reproducible(method):
 
 
 def test_unknown_method_is_an_input_error():
-    with pytest.raises(InputError, match=r"planner\.heading\.method"):
-        plan_headings(ProbabilityMap.random(0), HeadingPlanner(method="astar"))
     assert set(METHODS) <= set(PLANNERS.names())
+    # the settings refuse the name when they are made ...
+    with pytest.raises(ValidationError, match=r"unknown method 'astar' \(known: aco, dstar"):
+        HeadingPlanner(method="astar")
+    # ... so a scenario that names it fails to load, with one line naming the field
+    d = builtin("paper").model_dump(mode="json", exclude_none=True)
+    d["planner"]["heading"]["method"] = "astar"
+    with pytest.raises(InputError) as err:
+        from_dict(d)
+    assert str(err.value) == (
+        "planner.heading.method: unknown method 'astar' (known: aco, dstar, exact, ga, iaco)"
+    )
 
 
 def test_ant_moves_follow_eq3_probabilities():
