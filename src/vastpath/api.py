@@ -64,7 +64,9 @@ def export(
     """Write a plan (a :func:`plan` result or a ``plan.json`` dict) as ``fmt`` (``geojson``,
     ``kml``, ``qgc``, ``wpl``) to ``path``. A plan that is not ``safe`` is refused unless
     ``allow_violations``, and then marked in the file; ``options`` go to
-    :func:`vastpath.missions.export_plan` (``altitude``, ``origin``, ``home_alt_m``)."""
+    :func:`vastpath.missions.export_plan` (``altitude`` amsl / relative / terrain, ``origin``,
+    ``home_alt_m``, ``allow_synthetic``, ``vehicle``, ``firmware``, ``cruise_speed_ms``,
+    ``hover_speed_ms``)."""
     from vastpath.missions import export_plan
 
     data = result if isinstance(result, dict) else json.loads(result.to_json())
