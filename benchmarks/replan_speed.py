@@ -7,7 +7,9 @@ replan (``vastpath.replan.replan``: map repair, exact heading repair from the cu
 warm-started layer 2 at a tenth of the budget, the rest only if that is not safe) is timed
 against a cold plan of the remaining mission (the updated environment prepared from its
 Dataset, layer 1 and layer 2 in full, from the UAV's position), and both remaining routes are
-costed (F of Eq. 20 with penalties).
+costed (F of Eq. 20 with penalties). The cold plan starts as if the UAV stood still: its turn
+at the position, joined to the flown part, is reported (``cold_flyable``: safe and that turn
+within the yaw limit); the replan's turn there is part of its checks.
 
     .venv/bin/python benchmarks/replan_speed.py --seeds 10 [--out replan_speed.json]
 
@@ -29,6 +31,7 @@ from vastpath import scenario as sc
 from vastpath.atomic import write_json
 from vastpath.env.obstacles import point_clearance_km
 from vastpath.layer1.probmap import subregion_labels
+from vastpath.layer2.geometry import yaw_angles
 from vastpath.pipeline import plan, plan_corridor, plan_route, prepare_environment, stage_generators
 from vastpath.replan import Update, apply_updates, replan
 
@@ -81,6 +84,11 @@ def scenario_case(base: sc.Scenario, seed: int) -> dict:
     cold = plan_route(env, cold_cp, g2)
     t_cold = time.perf_counter() - t0
     fogged = np.isin(warm.repair.plan.heading.sequence, [block]).any()
+    # the cold plan starts from the position as if standing still: its first turn, joined to
+    # the flown part, may break the yaw limit (Eq. 27); the replan's may not
+    joined = np.vstack([first.route[:k], cold.route])
+    cold_turn = float(np.degrees(yaw_angles(joined[None])[0][k - 1]))
+    limit = float(np.degrees(first.env.vehicle.max_yaw_rad))
     return {
         "seed": seed,
         "from_waypoint": k,
@@ -97,6 +105,8 @@ def scenario_case(base: sc.Scenario, seed: int) -> dict:
         "update_s": t_update,
         "cold_cost": cold.terms["F"],
         "cold_status": cold.status,
+        "cold_turn_at_position_deg": cold_turn,
+        "cold_flyable": cold.status == "safe" and cold_turn <= limit,
     }
 
 
@@ -115,7 +125,8 @@ def main() -> None:
               f"({c['replan_status']}, layer 1 {c['replan_layer1']}, "
               f"layer 2 {c['replan_layer2']}); "
               f"cold {c['cold_s']:.2f} s "
-              f"(+{c['cold_env_s']:.2f} s env) F {c['cold_cost']:.4g} ({c['cold_status']})",
+              f"(+{c['cold_env_s']:.2f} s env) F {c['cold_cost']:.4g} ({c['cold_status']}, "
+              f"turn at the position {c['cold_turn_at_position_deg']:.0f} deg)",
               flush=True)  # fmt: skip
     med = statistics.median
     summary = {
@@ -127,6 +138,7 @@ def main() -> None:
         "cold_cost_median": med(c["cold_cost"] for c in cases),
         "replan_safe": sum(c["replan_status"] == "safe" for c in cases),
         "cold_safe": sum(c["cold_status"] == "safe" for c in cases),
+        "cold_flyable": sum(c["cold_flyable"] for c in cases),
     }
     summary["time_ratio"] = summary["replan_s_median"] / summary["cold_s_median"]
     summary["cost_target_met"] = summary["replan_cost_median"] <= summary["cold_cost_median"]
