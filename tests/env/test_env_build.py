@@ -9,6 +9,7 @@ import pytest
 from vastpath.env.build import (
     FRAME,
     build_environment,
+    environment_dataset,
     grid_axis_km,
     read_environment,
     write_environment,
@@ -16,7 +17,7 @@ from vastpath.env.build import (
 from vastpath.env.factors import cause_masks, factor_masks
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.scenario import Airspace, Feature
+from vastpath.scenario import Airspace, Feature, Obstacles
 
 
 @pytest.mark.parametrize(
@@ -47,18 +48,34 @@ def test_dataset_layout(paper_env):
     assert (a["target_lat"], a["target_lon"]) == (31.0, 88.0)  # the nominal geo-reference
 
 
-def test_obstacle_is_the_or_of_the_three_thresholds(planted_env):
-    ds = planted_env
-    expected = (
-        (ds["elevation"].values > 5200.0)
-        | (ds["visibility"].values < 0.8)
-        | (ds["wind"].values > 25.0)
-    )
-    assert np.array_equal(ds["obstacle"].values, expected)
-    # each factor contributes in this scene
-    assert (ds["elevation"].values > 5200.0).any()
-    assert (ds["visibility"].values < 0.8).any()
-    assert (ds["wind"].values > 25.0).any()
+def _grids_2x3(elevation_row):
+    """A 2 x 3 scene: row 0 carries ``elevation_row`` under calm clear weather, row 1 is low
+    ground with visibility 0.7 / 0.8 / 5 km and wind 5 / 25 / 25.1 m/s."""
+    return {
+        "elevation": np.array([elevation_row, [100.0, 100.0, 100.0]], dtype=np.float32),
+        "visibility": np.array([[5.0, 5.0, 5.0], [0.7, 0.8, 5.0]], dtype=np.float32),
+        "wind": np.array([[5.0, 5.0, 5.0], [5.0, 25.0, 25.1]], dtype=np.float32),
+    }
+
+
+def test_obstacle_is_the_or_of_the_three_strict_thresholds_by_hand():
+    # defaults 5200 m, 0.8 km, 25 m/s; a cell at a threshold is free
+    grids = _grids_2x3([5200.0, 5201.0, 9000.0])
+    ds = environment_dataset([-1.0, 0.0, 1.0], [-0.5, 0.5], grids, Obstacles(), (-1.0, -0.5), 1.5)
+    assert ds["obstacle"].values.tolist() == [[False, True, True], [True, False, True]]
+    masks = cause_masks(ds)
+    assert masks["elevation"].tolist() == [[False, True, True], [False, False, False]]
+    assert masks["visibility"].tolist() == [[False, False, False], [True, False, False]]
+    assert masks["wind"].tolist() == [[False, False, False], [False, False, True]]
+
+
+def test_thresholds_are_the_given_ones_by_hand():
+    grids = _grids_2x3([5200.0, 6200.0, 8000.0])
+    obstacles = Obstacles(elevation_m=6300.0, visibility_km=0.75, wind_ms=25.05)
+    ds = environment_dataset([-1.0, 0.0, 1.0], [-0.5, 0.5], grids, obstacles, (-1.0, -0.5), 1.5)
+    assert ds["obstacle"].values.tolist() == [[False, False, True], [True, False, True]]
+    assert (ds.attrs["elevation_threshold_m"], ds.attrs["visibility_threshold_km"],
+            ds.attrs["wind_threshold_ms"]) == (6300.0, 0.75, 25.05)  # fmt: skip
 
 
 def test_thresholds_come_from_the_scenario(make_scenario):
@@ -67,16 +84,17 @@ def test_thresholds_come_from_the_scenario(make_scenario):
         Feature(range_km=200.0, bearing_deg=0.0, arc_deg=90.0, width_km=30.0, value=6200.0),
         Feature(range_km=400.0, bearing_deg=180.0, arc_deg=90.0, width_km=30.0, value=8000.0),
     ]
+    s.environment.visibility.features = s.environment.wind.features = []
     s.obstacles.elevation_m = 6300.0  # above the 6200 m feature, below the 8000 m one
     ds = build_environment(s)
     assert ds.attrs["elevation_threshold_m"] == 6300.0
-    high = ds["elevation"].values > 6300.0
-    assert np.array_equal(
-        ds["obstacle"].values, high | (ds["visibility"].values < 0.8) | (ds["wind"].values > 25.0)
-    )
-    assert high.any()  # the 8000 m feature still blocks, the 6200 m one no longer does
-    assert not high[ds["elevation"].values == np.float32(6200.0)].any()
-    assert (ds["elevation"].values == np.float32(6200.0)).sum() > 10
+    elevation, obstacle = ds["elevation"].values, ds["obstacle"].values
+    # the 8000 m feature's top blocks, the 6200 m feature's plateau (many cells) does not
+    assert elevation.max() > 7900.0 and obstacle.flat[np.argmax(elevation)]
+    assert (elevation == np.float32(6200.0)).sum() > 10
+    assert not obstacle[elevation == np.float32(6200.0)].any()
+    s.obstacles.elevation_m = 6100.0
+    assert build_environment(s)["obstacle"].values[elevation == np.float32(6200.0)].all()
 
 
 def test_radius_defaults_to_the_start_distance(make_scenario):
