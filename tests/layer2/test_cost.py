@@ -63,7 +63,8 @@ def test_near_and_penetrated_cylinders():
     inside = terms_of(route, cyl=cylinders((5, 0.1, 0.2, np.inf)))  # 0.1 km deep
     assert inside["F_s"] == pytest.approx(1.0)
     assert inside["penetration"] == pytest.approx(1 + 0.1 / 0.8)
-    assert inside["F"] > 1e4
+    # F = w1 F_l + lambda2 w3 F_s + P_f penetration = 0.4 + 100 * 0.3 + 1e4 * 1.125
+    assert inside["F"] == pytest.approx(0.4 + 30.0 + 11250.0)
     above = terms_of(route, cyl=cylinders((5, 0.0, 1.0, 400.0)))  # flies over its top
     assert above["F_s"] == 0.0 and above["penetration"] == 0.0
 
@@ -76,15 +77,20 @@ def test_safety_cost_branches_of_eq25():
 
 
 def test_terrain_band_violation_between_nodes():
-    # a 2 km high ridge at x = 5 between two nodes that are inside the band
+    # a 2 km high tent ridge on 4.5 <= x <= 5.5 between two nodes inside the band; its kinks
+    # lie on the 0.25 km terrain grid, so the bilinear terrain is the tent exactly
     def ridge(x, y):
-        return 2000.0 * np.exp(-(((np.asarray(x) - 5.0) / 0.5) ** 2)) + 0 * np.asarray(y)
+        return np.maximum(0.0, 2000.0 - 4000.0 * np.abs(np.asarray(x) - 5.0)) + 0 * np.asarray(y)
 
     t = terms_of([[0, 0, 500], [10, 0, 500]], terrain=ridge)
-    assert t["band_violation"] > 0
-    assert t["F"] > 1.0
+    # at 500 m the floor (ground + 200 m) is broken where the ground exceeds 300 m, on each of
+    # the four 0.25 km terrain pieces over the ridge: 1 km outside the band over 0.5 km cells;
+    # the largest excesses (ground + 200 - 500) are 700, 1700, 1700, 700 m, so the graded part
+    # is 0.25 km * 4.8 km / D (10 km) = 0.12
+    assert t["band_violation"] == pytest.approx(1.0 / 0.5 + 0.25 * 4.8 / 10.0)
+    assert t["F"] == pytest.approx(0.4 + 1e4 * 2.12)
     clear = terms_of([[0, 0, 2500], [10, 0, 2500]], terrain=ridge)
-    assert clear["band_violation"] == 0.0
+    assert clear["band_violation"] == 0.0 and clear["F"] == pytest.approx(0.4)
 
 
 def test_terms_are_vectorised_over_the_population():
