@@ -480,3 +480,22 @@ def test_manifest_ignores_a_broken_old_manifest_and_keeps_symlinks(tmp_path):
     write_manifest(out, command="test", scenario=s, seed=1, files=[out / "a.json"])
     m = read_manifest(out)
     assert m["seed"] == 1 and m["removed_stale"] == [] and m["unlisted"] == ["link.txt"]
+
+
+@pytest.mark.parametrize("text", MARKUP)
+def test_markup_in_a_warning_is_printed_whole(run_cli, tmp_path, monkeypatch, text):
+    import warnings
+
+    real = sc.resolve
+
+    def resolve_with_warning(name: str | None) -> sc.Scenario:
+        warnings.warn(f"odd file {text} here", UserWarning, stacklevel=1)
+        return real(name)
+
+    monkeypatch.setattr(sc, "resolve", resolve_with_warning)
+    path = write_scene(tmp_path, scene())
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")
+        proc = run_cli("scenario", "check", str(path))
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.strip().splitlines() == [f"warning: odd file {text} here"]
