@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from vastpath.env.build import environment_dataset, grid_axis_km
+from vastpath.env.factors import cause_masks
 from vastpath.env.obstacles import (
     Cylinders,
     cylinders_from_mask,
@@ -116,9 +117,58 @@ def test_max_radius_below_half_a_cell_diagonal_is_an_input_error(paper_env, bad)
         cylinders_from_mask(paper_env, max_radius_km=bad)  # cells are 5 km
 
 
-def test_paper_scene_cylinder_count_is_modest(paper_env):
+def _groups_by_flood_fill(mask: np.ndarray, tile: int) -> set[tuple]:
+    """Brute-force oracle of the grouping: the (8-connected region, tile row, tile column)
+    of every cell of ``mask``, regions found by a plain flood fill from their first cell."""
+    seen = np.zeros(mask.shape, dtype=bool)
+    groups = set()
+    for first in zip(*np.nonzero(mask), strict=True):
+        if seen[first]:
+            continue
+        seen[first] = True
+        stack = [first]
+        while stack:
+            i, j = stack.pop()
+            groups.add((first, i // tile, j // tile))
+            for a in range(max(i - 1, 0), min(i + 2, mask.shape[0])):
+                for b in range(max(j - 1, 0), min(j + 2, mask.shape[1])):
+                    if mask[a, b] and not seen[a, b]:
+                        seen[a, b] = True
+                        stack.append((a, b))
+    return groups
+
+
+def test_paper_scene_has_one_cylinder_per_region_and_tile(paper_env):
     cyl = cylinders_from_mask(paper_env, max_radius_km=8.0)
-    assert 50 < len(cyl) < 2000
+    tile = 2  # floor(sqrt(2) 8 km / 5 km)
+    masks = cause_masks(paper_env)
+    for cause, mask in masks.items():
+        assert (cyl.cause == cause).sum() == len(_groups_by_flood_fill(mask, tile)), cause
+    # and no cylinder covers only free cells: each holds a cell centre of its own cause
+    x, y = np.meshgrid(paper_env["x"].values, paper_env["y"].values)
+    for k in range(len(cyl)):
+        own = masks[cyl.cause[k]]
+        d = np.hypot(x[own] - cyl.xy_km[k, 0], y[own] - cyl.xy_km[k, 1])
+        assert d.min() <= cyl.radius_km[k], k
+
+
+def test_cylinder_count_of_a_planted_scene_by_hand():
+    """12 x 12 cells of 1 km, tiles of floor(sqrt(2) 2.9) = 4 cells. A terrain wall along row
+    1 crossed by one wind cell at column 5 (weather wins the cell): two terrain regions,
+    columns 0-4 (tiles 0, 1) and 6-11 (tiles 1, 2), four cylinders; a diagonal terrain pair
+    (5, 5)-(6, 6) in one tile, one more; two low-visibility cells two columns apart, two
+    regions, two cylinders; the wind cell, one."""
+    elevation = np.full((12, 12), 100.0, dtype=np.float32)
+    elevation[1, :] = 6000.0
+    elevation[5, 5] = elevation[6, 6] = 6500.0
+    visibility = np.full((12, 12), 5.0, dtype=np.float32)
+    visibility[10, 0] = visibility[10, 2] = 0.1
+    wind = np.full((12, 12), 5.0, dtype=np.float32)
+    wind[1, 5] = 30.0
+    cyl = cylinders_from_mask(_dataset(elevation, visibility, wind, 1.0), max_radius_km=2.9)
+    assert sorted(cyl.cause.tolist()) == ["elevation"] * 5 + ["visibility"] * 2 + ["wind"]
+    pair = np.flatnonzero(cyl.top_m == 6500.0)
+    assert len(pair) == 1 and cyl.radius_km[pair[0]] == pytest.approx(np.sqrt(2.0))
 
 
 # --------------------------------------------------------------------------- clearance
