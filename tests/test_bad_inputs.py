@@ -499,3 +499,11 @@ def test_markup_in_a_warning_is_printed_whole(run_cli, tmp_path, monkeypatch, te
         proc = run_cli("scenario", "check", str(path))
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr.strip().splitlines() == [f"warning: odd file {text} here"]
+
+
+@pytest.mark.parametrize(("changes", "field"), [SIZE_BOMBS[0], SIZE_BOMBS[11], SIZE_BOMBS[14]])
+def test_plan_refuses_sizes_before_writing_anything(run_cli, tmp_path, changes, field):
+    path = write_scene(tmp_path, scene(**changes))
+    before = files(tmp_path)
+    one_line(run_cli("plan", str(path), "--out", str(tmp_path / "out")), field)
+    assert files(tmp_path) == before
