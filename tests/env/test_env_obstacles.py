@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
@@ -227,7 +227,7 @@ coord = st.floats(-50.0, 50.0, allow_subnormal=False)
 alt = st.floats(0.0, 8000.0, allow_subnormal=False)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=150, deadline=None, derandomize=True)
 @given(
     st.tuples(coord, coord, alt),
     st.tuples(coord, coord, alt),
@@ -238,6 +238,8 @@ alt = st.floats(0.0, 8000.0, allow_subnormal=False)
     ),
     st.booleans(),
 )
+@example(p0=(0.0, 0.0, 1.0), p1=(0.0, 0.0, 1.960756934422499e-114),
+         rows=[(0.0, 0.0, 1.0, 0.0)], level=False)  # both ends above the top (found)
 def test_segment_clearance_against_dense_sampling(p0, p1, rows, level):
     p0, p1 = np.array(p0), np.array(p1)
     if level:

@@ -221,7 +221,9 @@ def slab_interval(
     inside = (z0 >= bottom) & (z0 <= top)
     t0 = np.where(flat, np.where(inside, 0.0, 2.0), np.maximum(np.minimum(ta, tb), 0.0))
     t1 = np.where(flat, np.where(inside, 1.0, -1.0), np.minimum(np.maximum(ta, tb), 1.0))
-    return t0, t1
+    # both ends on one side of the slab: nothing inside, whatever the rounding of ta, tb says
+    outside = ((z0 > top) & (z1 > top)) | ((z0 < bottom) & (z1 < bottom))
+    return t0, np.where(outside, -1.0, t1)
 
 
 def _clearance(
