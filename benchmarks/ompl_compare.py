@@ -12,8 +12,9 @@ What OMPL is given (the terms of issue 10):
 - a numpy validity checker (:func:`validity_checker`): the Eq. 28 band over the terrain (the
   environment's bilinear ``TerrainGrid``) and every cylinder grown by the safety distance S
   (so a valid state keeps the clearance that Eq. 25 asks for);
-- a numpy motion validator (:func:`motion_checker`): the band every ``--resolution`` km (0.1
-  by default) along the motion, the grown cylinders in closed form along the whole segment;
+- a numpy motion validator (:func:`motion_checker`): the band in closed form along the motion
+  (the check of ``check_route``; ``--band sampled``: every ``--resolution`` km, 0.1 by
+  default), the grown cylinders in closed form along the whole segment;
 - a CPU-time budget (``time.process_time`` in a termination condition), ``--budget`` s;
 - then ``PathSimplifier``: vertex reduction, partial shortcuts and B-spline smoothing
   (``Problem.simplify``), whose CPU time counts too.
@@ -100,22 +101,33 @@ def validity_checker(env) -> Callable[[float, float, float], bool]:
     return valid
 
 
-def motion_checker(env, resolution_km: float) -> Callable[[np.ndarray, np.ndarray], bool]:
-    """``valid(p0, p1)`` of a straight motion in (x_km, y_km, alt_m), in numpy: the band at
-    points every ``resolution_km`` (3D, altitude in km) and the closed-form segment clearance
-    (``pair_clearance_km``) to the cylinders that the k-d tree finds near the track."""
+def motion_checker(
+    env, resolution_km: float, exact_band: bool = True
+) -> Callable[[np.ndarray, np.ndarray], bool]:
+    """``valid(p0, p1)`` of a straight motion in (x_km, y_km, alt_m), in numpy: the Eq. 28
+    band in closed form along the segment (``band_profile``, the check ``check_route`` makes;
+    with ``exact_band=False`` at points every ``resolution_km`` instead, 3D with altitude in
+    km) and the closed-form segment clearance (``pair_clearance_km``) to the cylinders that the
+    k-d tree finds near the track, against each cylinder's safety distance."""
     from vastpath.env.obstacles import pair_clearance_km
+    from vastpath.layer2.constraints import band_profile
 
     terrain, band, cyl = env.terrain, env.vehicle.band, env.cylinders
     margins = safety_margins(cyl, env.vehicle.safety_km)
     reach = float(margins.max(initial=0.0))
 
-    def valid(p0: np.ndarray, p1: np.ndarray) -> bool:
+    def band_ok(p0: np.ndarray, p1: np.ndarray) -> bool:
+        if exact_band:
+            profile = band_profile(np.stack([p0, p1])[None], terrain, band)
+            return not np.any(profile.excess_m > 0)
         d = p1 - p0
         n = max(1, int(np.ceil(np.sqrt(d[0] ** 2 + d[1] ** 2 + (d[2] / 1e3) ** 2) / resolution_km)))
         pts = p0 + np.linspace(0.0, 1.0, n + 1)[:, None] * d
         lo, hi = band.limits(terrain(pts[:, 0], pts[:, 1]))
-        if np.any(pts[:, 2] < lo) or np.any(pts[:, 2] > hi):
+        return not (np.any(pts[:, 2] < lo) or np.any(pts[:, 2] > hi))
+
+    def valid(p0: np.ndarray, p1: np.ndarray) -> bool:
+        if not band_ok(p0, p1):
             return False
         _, which = cyl.near_segments(p0[None], p1[None], reach)
         if len(which) == 0:
@@ -143,7 +155,7 @@ def numpy_motion_validator(si, check: Callable[[np.ndarray, np.ndarray], bool]):
 class Problem:
     """One OMPL problem on the environment: space, setup, start and goal, the simplifier."""
 
-    def __init__(self, env, resolution_km: float) -> None:
+    def __init__(self, env, resolution_km: float, exact_band: bool = True) -> None:
         from ompl import base as ob
         from ompl import geometric as og
 
@@ -161,7 +173,9 @@ class Problem:
         self.setup.setStateValidityChecker(lambda s: check(s[0], s[1], s[2] * 1e3))
         self.si = self.setup.getSpaceInformation()
         self.si.setStateValidityCheckingResolution(resolution_km / self.space.getMaximumExtent())
-        self.validator = numpy_motion_validator(self.si, motion_checker(env, resolution_km))
+        self.validator = numpy_motion_validator(
+            self.si, motion_checker(env, resolution_km, exact_band)
+        )
         self.si.setMotionValidator(self.validator)
         self.objective = ob.PathLengthOptimizationObjective(self.si)
         self.setup.setOptimizationObjective(self.objective)
@@ -231,6 +245,12 @@ def main() -> None:
     parser.add_argument("--scenario", default="paper")
     parser.add_argument("--planners", default=",".join(PLANNERS))
     parser.add_argument("--hybrid", action="store_true")
+    parser.add_argument(
+        "--band",
+        choices=("exact", "sampled"),
+        default="exact",
+        help="band along a motion: closed form, or every --resolution km",
+    )
     parser.add_argument("--ompl-seed", type=int, default=1)
     args = parser.parse_args()
     ensure_ompl()
@@ -246,7 +266,7 @@ def main() -> None:
     s = sc.resolve(args.scenario)
     env = prepare_environment(s)
     limits = full_limits(env)
-    problem = Problem(env, args.resolution)
+    problem = Problem(env, args.resolution, args.band == "exact")
     rows = []
     for seed in range(args.seeds):
         t0 = time.process_time()
@@ -266,7 +286,8 @@ def main() -> None:
         print(".", end="", flush=True, file=sys.stderr)
     print(file=sys.stderr)
     print(f"scenario {args.scenario}, {args.seeds} seeds, OMPL budget {args.budget} CPU s, "
-          f"motion resolution {args.resolution} km, S = {env.vehicle.safety_km} km")  # fmt: skip
+          f"band along motions {args.band} (resolution {args.resolution} km), "
+          f"S = {env.vehicle.safety_km} km")  # fmt: skip
     head = f"{'planner':22s} {'seed':>4s} {'L km':>8s} {'Df km':>7s} {'T rad':>7s} {'nodes':>5s} "
     head += " ".join(f"{k[:5]:>5s}" for k in KINDS) + f" {'cpu s':>7s}"
     print(head)
