@@ -187,9 +187,18 @@ def minimize_batch(
 
 
 def row_take(a: np.ndarray, idx: np.ndarray) -> np.ndarray:
-    """``a[r, idx[r, ...]]`` for every run ``r`` (``a`` is ``(runs, n, ...)``)."""
-    extra = a.ndim - idx.ndim
-    return np.take_along_axis(a, idx.reshape(idx.shape + (1,) * extra), axis=1)
+    """``a[r, idx[r, j]]`` for every run ``r``: shape ``(runs, m, ...)`` from ``a[runs, n, ...]``
+    and ``idx[runs, m]`` (one flat ``take``, cheaper than ``take_along_axis``)."""
+    runs, n = a.shape[:2]
+    flat = (idx + (np.arange(runs) * n)[:, None]).ravel()
+    return a.reshape(runs * n, *a.shape[2:])[flat].reshape(*idx.shape, *a.shape[2:])
+
+
+def row_put(a: np.ndarray, idx: np.ndarray, values: np.ndarray) -> None:
+    """``a[r, idx[r, j]] = values[r, j]`` for every run ``r`` (``a`` C-contiguous)."""
+    runs, n = a.shape[:2]
+    flat = (idx + (np.arange(runs) * n)[:, None]).ravel()
+    a.reshape(runs * n, *a.shape[2:])[flat] = values.reshape(flat.size, *a.shape[2:])
 
 
 def rows_of(a: np.ndarray, i: np.ndarray) -> np.ndarray:

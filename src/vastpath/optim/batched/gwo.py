@@ -24,18 +24,18 @@ from vastpath.optim.batch import (
 
 def hunt_batch(x: np.ndarray, leaders: np.ndarray, a: float, r1: np.ndarray, r2: np.ndarray):
     """GWO Eq. 3.3-3.7 per run: ``mean_k (L_k - A_k |C_k L_k - x|)`` for ``x[R, n, d]``,
-    ``leaders[R, 3, d]``, ``r1, r2[R, 3, n, d]`` (overwritten: they are scratch), one leader
-    at a time so that the arrays stay the size of the pack."""
+    ``leaders[R, 3, d]``, ``r1, r2[R, 3, n, d]`` (overwritten: they are scratch), as
+    ``(sum_k L_k - sum_k A_k |C_k L_k - x|) / 3``, one leader at a time so that the arrays
+    stay the size of the pack."""
+    two_lead = 2.0 * leaders  # C L = r2 (2 L)
     acc = np.zeros_like(x)
     for k in range(3):
-        lead = leaders[:, k, None, :]
-        dist = np.multiply(r2[:, k], 2.0, out=r2[:, k])  # C = 2 r2
-        np.multiply(dist, lead, out=dist)
+        dist = np.multiply(r2[:, k], two_lead[:, k, None, :], out=r2[:, k])
         np.abs(np.subtract(dist, x, out=dist), out=dist)
         big_a = np.multiply(r1[:, k], 2.0 * a, out=r1[:, k])  # A = 2 a r1 - a
         np.subtract(big_a, a, out=big_a)
-        np.multiply(big_a, dist, out=big_a)
-        np.add(acc, np.subtract(lead, big_a, out=big_a), out=acc)
+        np.add(acc, np.multiply(big_a, dist, out=big_a), out=acc)
+    np.subtract(leaders.sum(axis=1)[:, None, :], acc, out=acc)
     return np.divide(acc, 3.0, out=acc)
 
 

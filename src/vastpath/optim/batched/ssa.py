@@ -25,15 +25,10 @@ from vastpath.optim.batch import (
     BatchSteps,
     random_permutations,
     register_batched,
+    row_put,
     row_take,
     rows_of,
 )
-
-
-def _put(a: np.ndarray, idx: np.ndarray, values: np.ndarray) -> None:
-    """``a[r, idx[r, j]] = values[r, j]`` for every run ``r``."""
-    extra = a.ndim - idx.ndim
-    np.put_along_axis(a, idx.reshape(idx.shape + (1,) * extra), values, axis=1)
 
 
 def run_ssa_batch(batch: BatchRun, *, st: float, pd: float, sd: float) -> BatchSteps:
@@ -65,8 +60,8 @@ def run_ssa_batch(batch: BatchRun, *, st: float, pd: float, sd: float) -> BatchS
             produce_alarm(p_prod, z[:, :n_prod]),
         )
         moved = batch.clip(moved)
-        _put(x, prod, moved)
-        _put(fit, prod, evaluate(moved))
+        row_put(x, prod, moved)
+        row_put(fit, prod, evaluate(moved))
 
         local_best = rows_of(x, fit.argmin(axis=1)).copy()
         fed, starving = order[:, n_prod:][:, ~hungry], order[:, n_prod:][:, hungry]
@@ -81,15 +76,15 @@ def run_ssa_batch(batch: BatchRun, *, st: float, pd: float, sd: float) -> BatchS
             axis=1,
         )
         moved = batch.clip(moved)
-        _put(x, scroungers, moved)
-        _put(fit, scroungers, evaluate(moved))
+        row_put(x, scroungers, moved)
+        row_put(fit, scroungers, evaluate(moved))
 
         keys = u[:, 1 + n_prod + n_fed * d : 1 + n_prod + n_fed * d + n]
         first = random_permutations(keys)[:, :n_watch]
-        vigilant = np.take_along_axis(order, np.take_along_axis(order, first, 1), 1)
+        vigilant = row_take(order, row_take(order, first))
         moved = watch(
             row_take(p_x, vigilant),
-            np.take_along_axis(p_fit, vigilant, 1),
+            row_take(p_fit, vigilant),
             best_x[:, None],
             best_f[:, None],
             worst[:, None],
@@ -98,8 +93,8 @@ def run_ssa_batch(batch: BatchRun, *, st: float, pd: float, sd: float) -> BatchS
             2.0 * u[:, u.shape[1] - n_watch :] - 1.0,
         )
         moved = batch.clip(moved)
-        _put(x, vigilant, moved)
-        _put(fit, vigilant, evaluate(moved))
+        row_put(x, vigilant, moved)
+        row_put(fit, vigilant, evaluate(moved))
 
         improved = fit < p_fit
         np.copyto(p_x, x, where=improved[..., None])
