@@ -205,3 +205,17 @@ def test_unknown_scenario_lists_the_built_in_names(tmp_path):
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
     assert proc.stderr.startswith("error: scenario: 'nosuch'")
     assert all(name in proc.stderr for name in builtin_names())
+
+
+def test_a_rerun_without_figures_removes_the_older_runs_figures(tmp_path):
+    scene = tmp_path / "small.toml"
+    scene.write_text(small_scenario().to_toml())
+    assert run(str(scene), "--out", "out", "--seed", "5", cwd=tmp_path).returncode == 0
+    out = tmp_path / "out"
+    assert (out / "report.html").exists() and (out / "manifest.json").exists()
+    again = run(str(scene), "--out", "out", "--seed", "5", "--no-figures", cwd=tmp_path)
+    assert again.returncode == 0
+    names = {p.name for p in out.iterdir()}
+    assert "report.html" not in names and "fig16_convergence.png" not in names
+    listed = {f["name"] for f in json.loads((out / "manifest.json").read_text())["files"]}
+    assert "plan.json" in listed and "report.html" not in listed

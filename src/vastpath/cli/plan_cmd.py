@@ -255,18 +255,23 @@ def _plan_one(
 ) -> None:
     """One run: the files, the summary (table or JSON), exit 3 unless safe."""
     from vastpath.errors import PlanInfeasible
+    from vastpath.manifest import write_manifest
 
     with _progress() as bar:
         env, t_env = _environment(s, bar)
         try:
             result = _run(s, method, seed, env, t_env, bar)
         except PlanInfeasible as err:
-            _infeasible(s, method, seed, err.reason, out)
+            path = _infeasible(s, method, seed, err.reason, out)
+            write_manifest(out, command="plan", scenario=s, seed=seed, files=[path])
             if as_json:
                 typer.echo(_json({"status": "infeasible", "status_reason": err.reason}))
             _exit_unsafe("infeasible", err.reason)
         t0 = time.perf_counter()
         _, written = _outputs(result, out, geo_origin, figures, bar)
+        # the manifest names this run's files; an older run's other outputs are removed
+        written.append(write_manifest(out, command="plan", scenario=s, seed=result.seed,
+                                      files=written))  # fmt: skip
         t_out = time.perf_counter() - t0
     if as_json:
         typer.echo(_json(summary_dict(s.name, result, t_out, written)))
