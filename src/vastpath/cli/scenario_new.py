@@ -9,6 +9,7 @@ from typing import Annotated
 
 import numpy as np
 import typer
+from rich.markup import escape
 
 from vastpath import scenario as sc
 from vastpath.cli import console
@@ -330,7 +331,8 @@ def new(
             raise InputError(_option_of(err.field, err.problem), err.problem) from None
         read = {k: describe_field(getattr(s.environment, k), k) for k in extremes}
     for w in caught:
-        console.print(f"[yellow]warning:[/] {w.message}", highlight=False, soft_wrap=True)
+        console.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False,
+                      soft_wrap=True)  # fmt: skip
     for kind, path in (("visibility", visibility), ("wind", wind)):
         if path is None:
             console.print(
@@ -340,8 +342,8 @@ def new(
             )
     unit = {"elevation": "m", "visibility": "km", "wind": "m/s"}
     for kind, (lo, hi) in extremes.items():
-        console.print(f"read {kind}: {read[kind]}; over the airspace {lo:.4g} to {hi:.4g} "
-                      f"{unit[kind]}", highlight=False, soft_wrap=True)  # fmt: skip
+        line = f"read {kind}: {read[kind]}; over the airspace {lo:.4g} to {hi:.4g} {unit[kind]}"
+        console.print(escape(line), highlight=False, soft_wrap=True)
     u = s.uav
     console.print(
         f"vehicle {vehicle}: band {u.altitude_min_m:g}-{u.altitude_max_m:g} m above ground, "
@@ -354,7 +356,7 @@ def new(
         highlight=False, soft_wrap=True,
     )  # fmt: skip
     for text in proportion_warnings(s, extremes):
-        console.print(f"[yellow]warning:[/] {text}", highlight=False, soft_wrap=True)
+        console.print(f"[yellow]warning:[/] {escape(text)}", highlight=False, soft_wrap=True)
     threshold = s.obstacles.elevation_m
     if extremes["elevation"][1] <= threshold:
         console.print(
