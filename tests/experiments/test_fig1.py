@@ -1,4 +1,5 @@
-"""Fig. 1 grid comparison: path metrics by hand, the optimum against BFS, decoding, the run."""
+"""Fig. 1 grid comparison: path metrics by hand, the optimum and the ant colony against
+scipy's csgraph shortest paths, decoding, the run."""
 
 from __future__ import annotations
 
@@ -21,18 +22,43 @@ def test_optimum_on_an_empty_grid_is_the_diagonal():
     assert fig1.path_metrics(best) == (fig1.SIZE, 0)
 
 
-def test_optimum_has_the_bfs_cell_count_and_is_a_valid_walk():
+def grid_graph(grid: np.ndarray) -> csr_matrix:
+    """The oracle's graph: free cells, unit edges to the 8 neighbours, built here apart from
+    ``fig1.neighbours``."""
+    n = fig1.SIZE
+    rows, cols = [], []
+    for i, j in zip(*np.nonzero(~grid), strict=True):
+        for di in (-1, 0, 1):
+            for dj in (-1, 0, 1):
+                a, b = i + di, j + dj
+                if (di or dj) and 0 <= a < n and 0 <= b < n and not grid[a, b]:
+                    rows.append(i * n + j)
+                    cols.append(a * n + b)
+    return csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(n * n, n * n))
+
+
+def oracle_hops(grid: np.ndarray) -> tuple[float, np.ndarray]:
+    """Fewest steps start -> goal and the predecessors, by scipy's csgraph."""
+    n = fig1.SIZE
+    dist, pred = shortest_path(grid_graph(grid), unweighted=True, indices=0,
+                               return_predecessors=True)  # fmt: skip
+    return dist[n * n - 1], pred
+
+
+def assert_walk_in(graph: csr_matrix, walk: np.ndarray) -> None:
+    """``walk`` runs start -> goal along edges of ``graph``, no cell twice."""
+    flat = walk[:, 0] * fig1.SIZE + walk[:, 1]
+    assert tuple(walk[0]) == fig1.START and tuple(walk[-1]) == fig1.GOAL
+    assert len(set(flat.tolist())) == len(flat)
+    assert np.all(np.asarray(graph[flat[:-1], flat[1:]]).ravel() == 1)
+
+
+def test_optimum_has_the_csgraph_cell_count_and_is_a_walk_of_its_graph():
     grid = fig1.obstacle_grid()
-    nb = fig1.neighbours(grid)
-    rows = np.repeat(np.arange(nb.shape[0]), 8)
-    ok = nb.ravel() >= 0
-    graph = csr_matrix((np.ones(ok.sum()), (rows[ok], nb.ravel()[ok])), shape=(400, 400))
-    hops = shortest_path(graph, unweighted=True, indices=0)[399]
+    hops, _ = oracle_hops(grid)
     best = fig1.optimal_path(grid)
     assert len(best) == hops + 1
-    assert not grid[best[:, 0], best[:, 1]].any()
-    assert np.all(np.max(np.abs(np.diff(best, axis=0)), axis=1) == 1)
-    assert tuple(best[0]) == fig1.START and tuple(best[-1]) == fig1.GOAL
+    assert_walk_in(grid_graph(grid), best)
 
 
 def test_waypoints_on_the_diagonal_decode_to_the_straight_walk():
@@ -43,10 +69,37 @@ def test_waypoints_on_the_diagonal_decode_to_the_straight_walk():
     assert cells[0] == fig1.SIZE and blocked[0] == fig1.SIZE
 
 
-def test_grid_aco_reaches_the_goal_on_free_cells():
-    rec = fig1.run_aco(fig1.obstacle_grid(), 10, np.random.SeedSequence(0))
-    assert rec["feasible"] and rec["cells"] >= len(fig1.optimal_path(fig1.obstacle_grid()))
-    assert np.all(np.diff(rec["history"]) <= 0)
+def test_grid_aco_walks_the_graph_and_reports_its_walk():
+    grid = fig1.obstacle_grid()
+    rec = fig1.run_aco(grid, 10, np.random.SeedSequence(0))
+    walk = np.asarray(rec["path"])
+    assert_walk_in(grid_graph(grid), walk)
+    assert (rec["cells"], rec["turns"]) == fig1.path_metrics(walk) and rec["feasible"]
+    assert rec["history"][-1] == len(walk) and np.all(np.diff(rec["history"]) <= 0)
+    assert len(walk) >= oracle_hops(grid)[0] + 1
+
+
+def test_grid_aco_on_a_one_way_corridor_walks_the_csgraph_path():
+    """Free cells only along a staircase (right and diagonal, diagonals, then down and
+    diagonal steps) in which no two cells but neighbours on it touch: the one simple walk."""
+    steps = [(0, 1), (1, 1)] * 5 + [(1, 1)] * 4 + [(1, 0), (1, 1)] * 5
+    cells = np.cumsum([fig1.START, *steps], axis=0)
+    assert tuple(cells[-1]) == fig1.GOAL
+    grid = np.ones((fig1.SIZE, fig1.SIZE), dtype=bool)
+    grid[cells[:, 0], cells[:, 1]] = False
+    hops, pred = oracle_hops(grid)
+    node, path = fig1.SIZE**2 - 1, []
+    while node >= 0:
+        path.append(node)
+        node = pred[node]
+    oracle = np.array(divmod(np.array(path[::-1]), fig1.SIZE)).T
+    np.testing.assert_array_equal(oracle, cells)
+    assert hops == len(steps)
+    rec = fig1.run_aco(grid, 3, np.random.SeedSequence(1))
+    np.testing.assert_array_equal(rec["path"], oracle)
+    np.testing.assert_array_equal(fig1.optimal_path(grid), oracle)
+    # 9 turns in each alternating run of 10 steps, none into the diagonals, one out of them
+    assert (rec["cells"], rec["turns"]) == (25, 9 + 0 + 1 + 9)
 
 
 def test_fig1_experiment_writes_the_comparison(tmp_path):
