@@ -7,7 +7,10 @@ import pytest
 from tests.helpers.pipeline_scenes import small_scenario
 
 from vastpath.errors import InputError
-from vastpath.pipeline import plan
+from vastpath.layer2.constraints import Limits
+from vastpath.layer2.cost import PathCost, Weights
+from vastpath.layer2.geometry import straight_km
+from vastpath.pipeline import corridor_box, plan
 
 
 @pytest.fixture(scope="module")
@@ -18,6 +21,11 @@ def scene():
 @pytest.fixture(scope="module")
 def two_layer(scene):
     return plan(scene, "two-layer", rng=3)
+
+
+@pytest.fixture(scope="module")
+def direct(scene):
+    return plan(scene, "direct-dbo", rng=3)
 
 
 def test_plan_is_seeded_deterministic(scene, two_layer):
@@ -54,7 +62,53 @@ def test_history_and_terms_agree_with_the_optimiser(two_layer):
     assert np.all(np.diff(opt.history) <= 0)
     assert np.all(np.diff(opt.history_nfev) > 0)
     assert opt.history[-1] == opt.f
-    assert two_layer.repaired or two_layer.terms["F"] == pytest.approx(opt.f)
+
+
+def cost_of(result, routes, cylinders):
+    """The cost terms of ``routes`` over ``cylinders``, recomputed from the environment."""
+    env = result.env
+    weights = Weights.from_settings(env.scenario.planner.path, straight_km(env.start, env.target))
+    return PathCost(env.start, env.target, Limits.of(env, cylinders), weights).terms(routes)
+
+
+@pytest.mark.parametrize("result", ["two_layer", "direct"])
+def test_terms_are_the_cost_of_the_returned_route(request, result):
+    r = request.getfixturevalue(result)
+    route = r.route
+    # by hand: the 3D length (altitudes in m) over D, and Eq. 20 from the returned terms
+    length = np.linalg.norm(np.diff(route * [1.0, 1.0, 1e-3], axis=0), axis=1).sum()
+    d = np.linalg.norm((route[-1] - route[0]) * [1.0, 1.0, 1e-3])
+    assert r.terms["length_km"] == pytest.approx(length)
+    assert r.terms["F_l"] == pytest.approx(length / d)
+    w1, w2, w3 = r.env.scenario.planner.path.weights
+    weights = Weights.from_settings(r.env.scenario.planner.path, d)
+    penalties = sum(r.terms[k] for k in ("penetration", "pitch_excess", "yaw_excess",
+                                         "band_violation", "geofence"))  # fmt: skip
+    assert r.terms["F"] == pytest.approx(
+        w1 * r.terms["F_l"] + weights.scale_smoothness * w2 * r.terms["F_e"]
+        + weights.scale_safety * w3 * r.terms["F_s"] + weights.penalty * penalties
+        + weights.scale_agl * r.terms["F_h"]
+    )  # fmt: skip
+    # every term is that of the returned route over every cylinder
+    again = cost_of(r, route[None], r.env.cylinders)
+    assert r.terms == pytest.approx({k: float(v[0]) for k, v in again.items()})
+
+
+@pytest.mark.parametrize("result", ["two_layer", "direct"])
+def test_the_optimisers_best_is_the_cost_of_the_searched_route(request, result):
+    r = request.getfixturevalue(result)
+    cylinders = r.env.cylinders  # the direct methods search over every cylinder
+    if r.corridor is not None:  # the two-layer search, over those near its corridor
+        lo, hi = corridor_box(r.corridor, r.env.start)
+        cylinders = cylinders.near_box(lo, hi, margin_km=r.env.vehicle.safety_km)
+    assert len(cylinders) < len(r.env.cylinders) or r.corridor is None
+    assert cost_of(r, r.searched[None], cylinders)["F"][0] == pytest.approx(r.optimisation.f)
+    # a route the repair leaves as searched keeps F = the optimiser's best: costed as the
+    # returned route is (over every cylinder), the searched route costs exactly that (both
+    # plans here are repaired, so this holds on the searched route rather than on `terms`)
+    assert cost_of(r, r.searched[None], r.env.cylinders)["F"][0] == pytest.approx(r.optimisation.f)
+    if not r.repaired:
+        assert r.terms["F"] == pytest.approx(r.optimisation.f)
 
 
 def test_no_route_dips_below_the_band(two_layer):
