@@ -16,6 +16,7 @@ from __future__ import annotations
 import itertools
 import math
 import os
+from pathlib import Path
 from collections.abc import Callable
 
 import dask
@@ -48,8 +49,13 @@ def open_local_dem(path: str | os.PathLike[str], frame: Frame, chunk: int = CHUN
     """A DEM GeoTIFF on the local frame as a lazy Dataset: ``elevation`` (m) on ``(y, x)`` km."""
     import rioxarray
 
+    from vastpath.env.io import check_path, restrict_gdal
+
+    check_path(Path(path), str(path))  # local regular files only, as every raster reader
+    restrict_gdal()
     try:
-        da = rioxarray.open_rasterio(path, masked=True, chunks={"band": 1, "y": chunk, "x": chunk})
+        da = rioxarray.open_rasterio(path, masked=True, driver="GTiff",
+                                     chunks={"band": 1, "y": chunk, "x": chunk})  # fmt: skip
     except Exception as err:
         raise InputError(str(path), f"cannot be read as a GeoTIFF ({err})") from None
     if da.rio.crs is None or not frame.crs.equals(da.rio.crs.to_wkt(), ignore_axis_order=True):
