@@ -16,8 +16,8 @@ from __future__ import annotations
 import itertools
 import math
 import os
-from pathlib import Path
 from collections.abc import Callable
+from pathlib import Path
 
 import dask
 import numpy as np
