@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+import xarray as xr
 from pymavlink import mavwp
 
 from vastpath import scenario as sc
@@ -17,8 +18,32 @@ def test_salish_plan_is_georeferenced_from_start_to_target(salish_result):
     wps = salish_result.to_json_dict()["waypoints"]
     assert (wps[0]["lat"], wps[0]["lon"]) == pytest.approx(air.start_latlon, abs=1e-9)
     assert (wps[-1]["lat"], wps[-1]["lon"]) == pytest.approx(air.target_latlon, abs=1e-9)
-    ground = salish_result.environment["elevation"]
-    assert min(wp["alt_m"] for wp in wps) >= float(ground.min())
+
+
+def bilinear_ground_m(elevation: xr.DataArray, x_km: np.ndarray, y_km: np.ndarray) -> np.ndarray:
+    """The oracle's terrain: xarray's linear interpolation of the environment's elevation."""
+    return elevation.interp(x=xr.DataArray(x_km, dims="p"), y=xr.DataArray(y_km, dims="p")).values
+
+
+def test_salish_plan_flies_within_the_band_above_the_real_terrain(salish_result):
+    band = salish_result.env.vehicle.band  # 200 .. 3000 m above ground, ceiling 9000 m
+    assert (band.h_min_m, band.h_max_m, band.ceiling_m) == (200.0, 3000.0, 9000.0)
+    wps = json.loads(salish_result.to_json())["waypoints"]  # as plan.json holds them
+    x, y, alt, ground, agl = (np.array([wp[k] for wp in wps])
+                              for k in ("x_km", "y_km", "alt_m", "ground_m", "agl_m"))  # fmt: skip
+    elevation = salish_result.environment["elevation"]
+    np.testing.assert_allclose(ground, bilinear_ground_m(elevation, x, y), atol=1e-6)
+    np.testing.assert_allclose(agl, alt - ground, atol=1e-9)
+    assert np.all(agl >= band.h_min_m - 1e-6) and np.all(agl <= band.h_max_m + 1e-6)
+    assert np.all(alt <= band.ceiling_m)
+    # between the waypoints too: 200 samples a segment over the oracle's terrain
+    t = np.linspace(0.0, 1.0, 201)[:, None]
+    pts = np.concatenate([(1 - t) * a + t * b for a, b in zip(salish_result.route[:-1],
+                                                               salish_result.route[1:],
+                                                               strict=True)])  # fmt: skip
+    clearance = pts[:, 2] - bilinear_ground_m(elevation, pts[:, 0], pts[:, 1])
+    assert clearance.min() >= band.h_min_m - 1e-6 and clearance.max() <= band.h_max_m + 1e-6
+    assert salish_result.status == "safe" and salish_result.violations == []
 
 
 def test_salish_plan_exports_read_back(tmp_path, salish_result):
