@@ -13,7 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
-from exp_toy import toy
+from tests.helpers.exp_toy import toy
 
 from vastpath.cli import main
 from vastpath.errors import InputError
@@ -21,7 +21,7 @@ from vastpath.experiments import run_experiment
 from vastpath.experiments.executors import SerialExecutor
 from vastpath.experiments.store import FILENAME, ResultStore
 
-HERE = Path(__file__).parent
+ROOT = Path(__file__).parents[2]  # tests.helpers is importable from here
 
 
 def vastpath(monkeypatch, capsys, *args: str) -> tuple[int, str]:
@@ -178,7 +178,7 @@ def test_a_run_killed_before_its_first_result_leaves_no_results_file(tmp_path):
     out, log = tmp_path / "out", tmp_path / "log"
     out.mkdir()
     code = (
-        "import sys, exp_toy\n"
+        "import sys\nfrom tests.helpers import exp_toy\n"
         "from vastpath.experiments import run_experiment\n"
         "from vastpath.experiments.executors import SerialExecutor\n"
         "exp = exp_toy.toy(log=sys.argv[2], sleep=60)\n"
@@ -186,7 +186,7 @@ def test_a_run_killed_before_its_first_result_leaves_no_results_file(tmp_path):
     )
     env = {
         **os.environ,
-        "PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")]),
+        "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
     }
     proc = subprocess.Popen([sys.executable, "-c", code, str(out), str(log)], env=env)
     try:

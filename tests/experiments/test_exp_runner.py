@@ -12,9 +12,9 @@ import time
 from pathlib import Path
 
 import pytest
-from exp_toy import ToyRun, executions, toy
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from tests.helpers.exp_toy import ToyRun, executions, toy
 
 from vastpath.errors import InputError
 from vastpath.experiments import Settings, run_experiment
@@ -28,7 +28,7 @@ from vastpath.experiments.experiment import run_key, run_seed
 from vastpath.experiments.runner import chunk_size
 from vastpath.experiments.store import FILENAME, ResultStore
 
-HERE = Path(__file__).parent
+ROOT = Path(__file__).parents[2]  # tests.helpers is importable from here
 
 
 def stored(out: Path, experiment, s: Settings) -> dict[str, str]:
@@ -170,9 +170,9 @@ def test_killed_runner_resumes_without_losing_or_recomputing_runs(tmp_path):
     out, log1, log2 = tmp_path / "out", tmp_path / "log1", tmp_path / "log2"
     env = {
         **os.environ,
-        "PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")]),
+        "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
     }
-    code = "import sys, exp_toy; exp_toy.main(sys.argv[1:])"
+    code = "import sys; from tests.helpers import exp_toy; exp_toy.main(sys.argv[1:])"
     proc = subprocess.Popen(
         [sys.executable, "-c", code, str(out), str(log1), str(runs)],
         env=env,
