@@ -68,3 +68,17 @@ def test_vectorised_rows_match_single_calls(name):
     assert together.shape == (7,)
     np.testing.assert_allclose(together, alone, rtol=1e-12)
     assert np.all(together >= problem.optimum - 1e-9)
+
+
+def test_foxholes_equal_the_direct_sum_over_all_25_holes_bit_for_bit():
+    """F5 takes its sixth powers on the 5 grid values per coordinate; the values must be the
+    same numbers as the direct formula on (n, 2, 25), for single points and populations."""
+    from vastpath.optim.functions import FOXHOLES, shekel_foxholes
+
+    x = np.random.default_rng(5).uniform(-65.536, 65.536, (20_000, 2))
+    x[:25] = FOXHOLES.T
+    diff6 = np.sum((x[:, :, None] - FOXHOLES[None, :, :]) ** 6, axis=1)
+    direct = 1.0 / (1.0 / 500.0 + np.sum(1.0 / (np.arange(1, 26) + diff6), axis=1))
+    np.testing.assert_array_equal(shekel_foxholes(x), direct)
+    np.testing.assert_array_equal(np.concatenate([shekel_foxholes(p[None]) for p in x[:50]]),
+                                  direct[:50])  # fmt: skip
