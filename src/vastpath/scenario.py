@@ -135,6 +135,8 @@ class RasterField(Strict):
     u_variable: str | None = None
     v_variable: str | None = None
     units: str | None = None
+    # airspace cells the file does not cover: no-fly (a full-column obstacle) or an error
+    outside: Literal["no-fly", "refuse"] = "no-fly"
 
 
 FieldSource = Annotated[SyntheticField | RasterField, Field(discriminator="source")]

@@ -18,6 +18,8 @@ from rasterio.transform import from_origin
 from tests.realworld.rasters import geotiff, grib, lonlat_grid, netcdf
 from tests.realworld.test_io import AXIS, FRAME, linear
 
+from vastpath import scenario as sc
+from vastpath.env.build import build_environment
 from vastpath.env.io import MAX_MISSING, DataWarning, read_field
 from vastpath.errors import InputError
 from vastpath.scenario import RasterField
@@ -169,9 +171,6 @@ DEMS = {
         f, "local.tif", crs='LOCAL_CS["g",LOCAL_DATUM["s",0],UNIT["metre",1]]'
     ),
     "three-bands": three_bands,
-    "not-covering": lambda f: geotiff(
-        f / "small.tif", np.ones((20, 30)), west=-124.25, north=49.15, step=0.01, units="m"
-    ),
     "one-pixel": lambda f: geotiff(
         f / "one.tif", np.ones((1, 1)), west=-125.0, north=50.0, step=2.0, units="m"
     ),
@@ -306,3 +305,16 @@ def test_a_dem_without_unit_tag_is_read_as_assumed_metres_with_a_warning(tmp_pat
         got = read_field(RasterField(path=path, units="ft"), "elevation", AXIS, AXIS, FRAME)
     lat, lon = FRAME.to_latlon(*np.meshgrid(AXIS, AXIS))
     np.testing.assert_allclose(got, linear(lon, lat) * 0.3048, rtol=1e-6)
+
+
+def test_a_dem_that_covers_part_of_the_airspace_leaves_the_rest_no_fly(tmp_path, run_cli):
+    # the box around start and target only: the rest of the airspace is outside the data
+    path = geotiff(tmp_path / "small.tif", np.ones((20, 30)), west=-124.25, north=49.15,
+                   step=0.01, units="m")  # fmt: skip
+    proc = run_cli("scenario", "new", "--target", TARGET, "--start", START, "--dem", str(path))
+    assert proc.returncode == 0, proc.stderr
+    assert "warning: Use" not in proc.stderr  # no library deprecation notes for the user
+    s = sc.loads(proc.stdout)
+    assert s.environment.elevation.outside == "no-fly"
+    ds = build_environment(s)
+    assert 0.3 < ds["no_data"].values.mean() < 0.95 and ds["obstacle"].values[ds["no_data"]].all()

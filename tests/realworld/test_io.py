@@ -150,8 +150,14 @@ def test_dem_that_does_not_cover_the_airspace(tmp_path):
     lon, lat = lonlat_grid(-124.0, -123.0, 48.0, 50.0, 0.01)  # east half only
     path = geotiff(tmp_path / "half.tif", np.ones((len(lat), len(lon))), west=-124.0,
                    north=50.0, step=0.01)  # fmt: skip
-    err = expect("does not cover the airspace", read, path)
+    err = expect("does not cover the airspace", read, path, outside="refuse")
     assert err.field == "environment.elevation"
+    got = read(path)  # by default the uncovered cells come masked: the environment's no-fly
+    x = np.asarray(AXIS)[None, :] + 0 * np.asarray(AXIS)[:, None]
+    lat, lon = FRAME.to_latlon(x, x.T)
+    assert np.ma.isMaskedArray(got) and np.all(np.isfinite(got.data))
+    inside_disc = np.hypot(x, x.T) <= np.abs(AXIS).max() + 0.5 * (AXIS[1] - AXIS[0])
+    assert np.array_equal(got.mask, inside_disc & (lon < -124.0))  # west of the raster
 
 
 def test_raster_without_crs(tmp_path):

@@ -95,6 +95,9 @@ def main() -> None:
     one line ``error: field: problem`` and exits with 2; warnings print as one line
     ``warning: message``."""
     warnings.showwarning = _warn_one_line
+    # the libraries' notes to their own callers (deprecations) are not the user's business
+    warnings.filterwarnings("ignore", category=DeprecationWarning)
+    warnings.filterwarnings("ignore", category=PendingDeprecationWarning)
     signal.signal(signal.SIGTERM, _terminate)  # clean up temporaries as on Ctrl-C
     try:
         code = app(standalone_mode=False)  # not standalone: typer returns typer.Exit's code

@@ -139,7 +139,9 @@ def _field(
             f"environment.{kind}",
             f"file sources need the raster reader vastpath.env.io, which cannot be loaded ({err})",
         ) from None
-    grid = np.asarray(read_field(src, kind, x_km, y_km, frame))
+    grid = read_field(src, kind, x_km, y_km, frame)
+    if not np.ma.isMaskedArray(grid):
+        grid = np.asarray(grid)
     if grid.shape != (len(y_km), len(x_km)):
         raise InputError(
             f"environment.{kind}.path",
@@ -156,9 +158,11 @@ def environment_dataset(
     start_km: tuple[float, float],
     radius_km: float,
     attrs: dict[str, float | str] | None = None,
+    no_data: np.ndarray | None = None,
 ) -> xr.Dataset:
     """Assemble the environment Dataset from grids ``(len(y), len(x))`` keyed by factor name,
-    adding the obstacle factor of Sec. 3.2.1 and the attributes of :func:`build_environment`.
+    adding the obstacle factor of Sec. 3.2.1 and the attributes of :func:`build_environment`;
+    ``no_data`` marks the cells no raster covers (no-fly, part of the obstacle factor).
     Also handy for hand-made environments in tests."""
     x_km, y_km = np.asarray(x_km, dtype=float), np.asarray(y_km, dtype=float)
     all_attrs: dict[str, float | str] = {
@@ -183,6 +187,9 @@ def environment_dataset(
         "y": _variable(("y",), y_km, {"units": "km", "long_name": "north of target"}),
     }
     indexes = {k: PandasIndex(pd.Index(v.values), k) for k, v in axes.items()}
+    if no_data is not None:
+        data["no_data"] = _variable(("y", "x"), np.asarray(no_data, dtype=bool),
+                                    {"long_name": "outside the data (no-fly)", "units": "1"})
     ds = xr.Dataset(data, coords=xr.Coordinates(axes, indexes=indexes), attrs=all_attrs)
     ds["obstacle"] = _variable(
         ("y", "x"),
@@ -216,7 +223,14 @@ def build_environment(scenario: Scenario) -> xr.Dataset:
     if frame is not None:
         attrs["target_lat"], attrs["target_lon"] = frame.target_lat, frame.target_lon
     grids = {kind: _field(scenario, kind, x, x, frame) for kind in FACTORS}
-    return environment_dataset(x, x, grids, scenario.obstacles, start, radius, attrs)
+    # cells some raster does not cover are no-fly (RasterField.outside)
+    no_data = np.zeros((len(x), len(x)), dtype=bool)
+    for kind, grid in grids.items():
+        if np.ma.isMaskedArray(grid):
+            no_data |= np.ma.getmaskarray(grid)
+            grids[kind] = np.ma.getdata(grid)
+    return environment_dataset(x, x, grids, scenario.obstacles, start, radius, attrs,
+                               no_data if no_data.any() else None)  # fmt: skip
 
 
 def write_environment(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
@@ -226,6 +240,10 @@ def write_environment(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
     out["obstacle"].attrs.update(
         ds["obstacle"].attrs, flag_values="0 1", flag_meanings="free obstacle"
     )
+    if "no_data" in ds:
+        out["no_data"] = ds["no_data"].astype(np.uint8)
+        out["no_data"].attrs.update(ds["no_data"].attrs, flag_values="0 1",
+                                    flag_meanings="covered outside")  # fmt: skip
     with atomic_path(path) as tmp:
         out.to_netcdf(tmp, engine="h5netcdf")
     return Path(path)
@@ -241,7 +259,10 @@ def read_environment(path: str | os.PathLike[str]) -> xr.Dataset:
     missing = sorted({*FACTORS, "obstacle"} - set(ds.data_vars))
     if missing:
         raise InputError(str(path), f"is not an environment file (no {', '.join(missing)})")
-    flags = ds["obstacle"]
-    attrs = {k: v for k, v in flags.attrs.items() if k not in ("flag_values", "flag_meanings")}
-    ds["obstacle"] = (flags.dims, flags.values != 0, attrs)
+    for name in ("obstacle", "no_data"):
+        if name in ds:
+            flags = ds[name]
+            attrs = {k: v for k, v in flags.attrs.items()
+                     if k not in ("flag_values", "flag_meanings")}  # fmt: skip
+            ds[name] = (flags.dims, flags.values != 0, attrs)
     return ds

@@ -57,18 +57,22 @@ def obstacle_factor(ds: xr.Dataset) -> np.ndarray:
     """The obstacle factor of Sec. 3.2.1: a cell is an obstacle where any factor breaks its
     threshold (elevation > th, visibility < th or wind > th)."""
     masks = factor_masks(ds)
-    return masks["elevation"] | masks["visibility"] | masks["wind"]
+    obstacle = masks["elevation"] | masks["visibility"] | masks["wind"]
+    return obstacle | ds["no_data"].values if "no_data" in ds else obstacle
 
 
 def cause_masks(ds: xr.Dataset) -> dict[str, np.ndarray]:
     """Disjoint masks that split the obstacle factor by cause, weather first (visibility, then
     wind, then terrain): a cell that is both terrain and weather obstacle counts as weather,
-    whose obstacle fills the whole column."""
+    whose obstacle fills the whole column; cells outside the data (``no_data``) have the
+    cause ``no-data`` and fill the column too."""
     masks = factor_masks(ds)
-    visibility = masks["visibility"]
-    wind = masks["wind"] & ~visibility
-    return {
-        "elevation": masks["elevation"] & ~visibility & ~wind,
+    outside = ds["no_data"].values if "no_data" in ds else np.zeros_like(masks["wind"])
+    visibility = masks["visibility"] & ~outside
+    wind = masks["wind"] & ~visibility & ~outside
+    causes = {
+        "elevation": masks["elevation"] & ~visibility & ~wind & ~outside,
         "visibility": visibility,
         "wind": wind,
     }
+    return causes | {"no-data": outside} if outside.any() else causes

@@ -71,6 +71,8 @@ from vastpath.errors import InputError
 from vastpath.scenario import RasterField
 
 MAX_MISSING = 0.05
+MAX_UNCOVERED = 0.9
+"""Largest share of the airspace a raster may leave uncovered (those cells are no-fly)."""
 """Largest fraction of the source pixels over the airspace that may be nodata / NaN."""
 
 BASE_UNITS = {"elevation": "m", "visibility": "km", "wind": "m/s"}
@@ -641,13 +643,15 @@ def read_field(
         )
     airspace = np.hypot(gx, gy) <= radius
     outside = airspace & ~got.inside
-    if outside.any():
+    share = outside.sum() / airspace.sum()
+    if outside.any() and (src.outside == "refuse" or share > MAX_UNCOVERED):
         lat, lon = frame.to_latlon(gx[outside], gy[outside])
+        why = "" if src.outside == "refuse" else f" (more than {MAX_UNCOVERED:.0%})"
         raise InputError(
             field,
-            f"{src.path} does not cover the airspace: {outside.sum() / airspace.sum():.1%} of "
-            f"it lies outside the raster (uncovered cells span lat {lat.min():.3f}.."
-            f"{lat.max():.3f}, lon {lon.min():.3f}..{lon.max():.3f})",
+            f"{src.path} does not cover the airspace: {share:.1%} of it lies outside the "
+            f"raster{why} (uncovered cells span lat {lat.min():.3f}..{lat.max():.3f}, lon "
+            f"{lon.min():.3f}..{lon.max():.3f})",
         )
     if got.missing > MAX_MISSING:
         raise InputError(
@@ -657,7 +661,10 @@ def read_field(
         )
     check_range(got.values, kind, source.unit, field, src.path)
     values = fill_missing(got.values)
-    return np.maximum(values, 0.0) if kind == "elevation" else values
+    values = np.maximum(values, 0.0) if kind == "elevation" else values
+    # cells of the airspace outside the raster: filled from the nearest for the statistics,
+    # masked so that the environment makes them no-fly (``outside = "no-fly"``)
+    return np.ma.MaskedArray(values, mask=outside) if outside.any() else values
 
 
 def _default(
