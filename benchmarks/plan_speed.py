@@ -7,9 +7,10 @@ Part 1: one cost evaluation of a population of 30 random decision vectors in the
 corridor (median CPU ms over ``--repeats``, and microseconds per route), with its parts
 (decoding, obstacle clearances, the exact band check). With ``--baseline REV`` (default: the
 last commit before the exact checks and the staged pipeline), a git worktree of REV runs its own
-``benchmarks/plan_speed.py`` in a subprocess, alternating with this one ``--rounds`` times, and
-the ratio of the medians is printed. Part 2 (``--end-to-end``): wall time of the whole default
-``vastpath plan --out DIR`` of this tree and of the baseline, alternating, and their ratio.
+``benchmarks/plan_speed.py`` in a subprocess (its timer switched to CPU time), alternating with
+this one ``--rounds`` times, and the ratio of the medians is printed. Part 2
+(``--end-to-end``): wall time of the whole default ``vastpath plan --out DIR`` of this tree and
+of the baseline, alternating, and their ratio.
 ``--profile`` adds a cProfile of one two-layer plan. BLAS runs on one thread.
 """
 
@@ -105,10 +106,14 @@ def worktree(rev: str) -> Iterator[Path]:
 
 
 def baseline_total_ms(tree: Path, repeats: int) -> float:
-    """The baseline's own benchmark: its 'corridor, cylinders near it' total (ms)."""
+    """The baseline's own benchmark: its 'corridor, cylinders near it' total (ms), timed in
+    CPU time as here (its script times wall clock, which a loaded machine inflates)."""
     env = os.environ | {"PYTHONPATH": str(tree / "src")}
-    out = subprocess.run([sys.executable, str(tree / "benchmarks" / "plan_speed.py"),
-                          "--repeats", str(repeats)], capture_output=True, text=True,
+    script = str(tree / "benchmarks" / "plan_speed.py")
+    code = ("import runpy, sys, time; time.perf_counter = time.process_time; "
+            f"sys.argv = [{script!r}, '--repeats', '{repeats}']; "
+            f"runpy.run_path({script!r}, run_name='__main__')")  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=env, cwd=tree, check=True).stdout  # fmt: skip
     match = re.search(r"^corridor, cylinders near it\s+\d+\s+([\d.]+)", out, re.MULTILINE)
     if match is None:
