@@ -3,7 +3,7 @@
 On the paper scenario, for every seed: plan, fly to the waypoint a third of the way along the
 route, then fog (visibility 0.3 km, below the 0.8 km threshold) fills the next sub-region of
 the corridor (the one after it if the fog's cylinders would reach the UAV), which blocks it. The
-replan (``vastpath.replan.replan``: map repair, exact heading repair from the current ring,
+replan (``vastpath.replanning.replan``: map repair, exact heading repair from the current ring,
 warm-started layer 2 at a tenth of the budget, the rest only if that is not safe) is timed
 against a cold plan of the remaining mission (the updated environment prepared from its
 Dataset, layer 1 and layer 2 in full, from the UAV's position), and both remaining routes are
@@ -33,7 +33,7 @@ from vastpath.env.obstacles import point_clearance_km
 from vastpath.layer1.probmap import subregion_labels
 from vastpath.layer2.geometry import yaw_angles
 from vastpath.pipeline import plan, plan_corridor, plan_route, prepare_environment, stage_generators
-from vastpath.replan import Update, apply_updates, replan
+from vastpath.replanning import Update, apply_updates, replan
 
 FOG_KM = 0.3
 

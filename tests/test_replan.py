@@ -13,7 +13,7 @@ from vastpath.env.obstacles import Cylinders, segment_clearance_km
 from vastpath.errors import InputError
 from vastpath.layer1.decomposition import map_from_sums, subregion_sums
 from vastpath.pipeline import plan
-from vastpath.replan import (
+from vastpath.replanning import (
     NoFlyZone,
     Update,
     apply_updates,
@@ -200,3 +200,18 @@ def test_seed_vector_from_a_position_on_a_ring_edge(base) -> None:
     route = np.array([[*p, 3000.0], [0.0, 0.0, 2000.0]])
     x = seed_vector(enc, route)
     assert np.all(np.isfinite(x)) and np.all((x >= 0) & (x <= 1))
+
+
+def test_the_api_replans_from_update_files(base, tmp_path) -> None:
+    import vastpath
+
+    k = 1
+    zone = zone_on(base.route, crossed_segment(base.route, k))
+    frag = tmp_path / "zone.toml"
+    frag.write_text(f"[[no_fly]]\ncenter_km = [{zone.center_km[0]}, {zone.center_km[1]}]\n"
+                    f"radius_km = {zone.radius_km}\n")  # fmt: skip
+    rr = vastpath.replan(base, k, [frag], seed=1)
+    direct = replan(base, k, [load_update(frag, base.env)], rng=1)
+    assert np.array_equal(rr.plan.route, direct.plan.route)  # the same run, through the API
+    assert np.array_equal(rr.plan.route[: k + 1], base.route[: k + 1])  # flown part kept
+    assert rr.status == direct.status

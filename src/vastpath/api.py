@@ -6,6 +6,7 @@
     print(result.status, result.status_reason)           # safe / unsafe, and why
     for v in result.violations: print(v)                 # empty for a safe route
     vastpath.export(result, "qgc", "mission.plan")       # refused unless the route is safe
+    new = vastpath.replan(result, 4, ["storm.nc"])        # from waypoint 4, after an update
 
 Errors from bad arguments are :class:`vastpath.errors.InputError` naming the argument.
 """
@@ -21,6 +22,7 @@ from vastpath.errors import InputError
 
 if TYPE_CHECKING:
     from vastpath.pipeline import PlanResult, Progress
+    from vastpath.replanning import ReplanResult
     from vastpath.scenario import Scenario
 
 
@@ -71,3 +73,20 @@ def export(
 
     data = result if isinstance(result, dict) else json.loads(result.to_json())
     return export_plan(data, fmt, path, allow_violations=allow_violations, **options)
+
+
+def replan(
+    result: PlanResult,
+    position: int | Any,
+    updates: list[str | os.PathLike[str]] | None = None,
+    seed: int | None = None,
+) -> ReplanResult:
+    """Replan a two-layer ``result`` from ``position`` (a waypoint index of its route, or a
+    local point ``(x_km, y_km, alt_m)``) after ``updates``: weather rasters (NetCDF, GRIB,
+    GeoTIFF) or TOML fragments with ``[[no_fly]]`` zones (:mod:`vastpath.replanning`). The flown
+    part stays as it was; the result carries ``status`` and ``to_json_dict()`` like a plan."""
+    from vastpath.replanning import load_update
+    from vastpath.replanning import replan as replan_route
+
+    loaded = [load_update(u, result.env) for u in updates or []]
+    return replan_route(result, position, loaded, seed)

@@ -30,7 +30,6 @@ import io
 import json
 import re
 import time
-import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -144,12 +143,7 @@ def load_missions(path: str | Path) -> list[Mission]:
     from vastpath.pipeline import METHODS
 
     p = Path(path)
-    try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as err:
-        raise InputError(str(p), f"cannot be read ({err.__class__.__name__})") from None
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(str(p), f"is not valid TOML ({err})") from None
+    data = sc.read_toml(p)
     try:
         model = MissionsModel.model_validate(data)
     except ValidationError as err:

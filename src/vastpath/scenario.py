@@ -517,6 +517,20 @@ def from_dict(data: dict[str, Any]) -> Scenario:
     return scenario
 
 
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """A TOML file (a missions file, an update fragment) as data; InputError names the file
+    for an unreadable, invalid or too deeply nested one."""
+    p = Path(path)
+    try:
+        return tomllib.loads(p.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(str(p), f"cannot be read ({err.__class__.__name__})") from None
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(str(p), f"is not valid TOML ({err})") from None
+    except RecursionError:
+        raise InputError(str(p), "is nested too deeply") from None
+
+
 def loads(text: str, source: str = "scenario") -> Scenario:
     """Parse and validate TOML text."""
     try:

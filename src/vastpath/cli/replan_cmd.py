@@ -110,7 +110,7 @@ def replan_command(
     from vastpath.errors import PlanInfeasible
     from vastpath.missions import export_plan
     from vastpath.pipeline import prepare_environment
-    from vastpath.replan import apply_updates, load_update, plan_from_json, replan
+    from vastpath.replanning import apply_updates, load_update, plan_from_json, replan
 
     check_output_folder(out)
     data = read_plan(plan_file)
