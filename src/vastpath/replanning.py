@@ -30,7 +30,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
@@ -166,12 +165,7 @@ def _finite(v: float) -> float | None:
 
 
 def _fragment(path: Path, env: Environment) -> Update:
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as err:
-        raise InputError(str(path), f"cannot be read ({err.__class__.__name__})") from None
-    except tomllib.TOMLDecodeError as err:
-        raise InputError(str(path), f"is not valid TOML ({err})") from None
+    data = sc.read_toml(path)
     try:
         frag = FragmentModel.model_validate(data)
     except ValidationError as err:
