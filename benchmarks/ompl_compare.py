@@ -65,23 +65,7 @@ def full_limits(env):
     """Limits with every cylinder (the exact checks of ``plan_route``)."""
     from vastpath.layer2.constraints import Limits
 
-    veh = env.vehicle
-    return Limits(
-        terrain=env.terrain,
-        band=veh.band,
-        cylinders=env.cylinders,
-        safety_km=veh.safety_km,
-        max_pitch_rad=veh.max_pitch_rad,
-        max_yaw_rad=veh.max_yaw_rad,
-        step_km=env.resolution_km,
-    )
-
-
-def safety_margins(cylinders, safety_km: float) -> np.ndarray:
-    """Each cylinder's safety distance (km): its own margin where the environment gives one,
-    else S."""
-    margins = getattr(cylinders, "margins", None)
-    return np.full(len(cylinders), safety_km) if margins is None else margins(safety_km)
+    return Limits.of(env)
 
 
 def validity_checker(env) -> Callable[[float, float, float], bool]:
@@ -90,7 +74,7 @@ def validity_checker(env) -> Callable[[float, float, float], bool]:
     from vastpath.env.obstacles import point_clearance_km
 
     terrain, band, cyl = env.terrain, env.vehicle.band, env.cylinders
-    margins = safety_margins(cyl, env.vehicle.safety_km)
+    margins = cyl.margins(env.vehicle.safety_km)
 
     def valid(x: float, y: float, z_m: float) -> bool:
         lo, hi = band.limits(terrain(np.asarray(x), np.asarray(y)))
@@ -113,7 +97,7 @@ def motion_checker(
     from vastpath.layer2.constraints import band_profile
 
     terrain, band, cyl = env.terrain, env.vehicle.band, env.cylinders
-    margins = safety_margins(cyl, env.vehicle.safety_km)
+    margins = cyl.margins(env.vehicle.safety_km)
     reach = float(margins.max(initial=0.0))
 
     def band_ok(p0: np.ndarray, p1: np.ndarray) -> bool:
