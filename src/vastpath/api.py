@@ -72,7 +72,20 @@ def export(
     from vastpath.missions import export_plan
 
     data = result if isinstance(result, dict) else json.loads(result.to_json())
-    return export_plan(data, fmt, path, allow_violations=allow_violations, **options)
+    try:
+        return export_plan(data, fmt, path, allow_violations=allow_violations, **options)
+    except InputError as err:  # the exporters name the CLI's options: name the argument
+        if err.field not in EXPORT_ARGUMENTS:
+            raise
+        raise InputError(EXPORT_ARGUMENTS[err.field], err.problem) from None
+
+
+EXPORT_ARGUMENTS = {
+    "--format": "fmt", "--out": "path", "--altitude": "altitude", "--home-alt": "home_alt_m",
+    "--origin": "origin", "--vehicle": "vehicle", "--firmware": "firmware",
+    "--cruise-speed": "cruise_speed_ms", "--hover-speed": "hover_speed_ms",
+}  # fmt: skip
+"""The option of ``vastpath export`` -> the argument of :func:`export` it stands for."""
 
 
 def replan(
