@@ -323,7 +323,7 @@ def new(
         )
     except InputError as err:
         raise InputError(_option_of(err.field, err.problem), err.problem) from None
-    with warnings.catch_warnings(record=True) as caught:
+    with warnings.catch_warnings(record=True) as caught, console.status("reading the rasters"):
         warnings.simplefilter("always", DataWarning)
         try:
             extremes = check_scenario(s)
