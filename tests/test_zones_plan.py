@@ -38,6 +38,10 @@ def test_the_route_avoids_explicit_zones():
     assert res.status == "safe", res.status_reason
     zone_names = {res.env.cylinders.label(k) for k in range(len(res.env.cylinders))}
     assert "zone tower" in zone_names and res.env.prisms.name.tolist() == ["range"]
+    zones = res.to_json_dict()["zones"]  # plan.json carries them for the mission's fence
+    assert zones[0] == {"name": "tower", "kind": "cylinder", "center_km": [-45.0, 10.0],
+                        "radius_m": 4000.0}  # fmt: skip
+    assert zones[1]["kind"] == "polygon" and zones[1]["vertices_km"][0] == [-25.0, 0.0]
 
 
 def test_the_checks_report_a_route_through_a_zone():

@@ -177,6 +177,7 @@ class PlanResult:
                 "best_f": float(opt.f),
             },
         }
+        data |= zones_json(self.env)
         cp = self.corridor_plan
         if cp is not None:
             h = cp.heading
@@ -192,6 +193,28 @@ class PlanResult:
             }
             data["corridor"] = cp.corridor.to_json_dict()
         return data
+
+
+def zones_json(env: Environment) -> dict[str, Any]:
+    """The scenario's explicit zones and geofence in the local frame, for ``plan.json`` (the
+    mission exports turn them into a ground station's fence); empty when there are none."""
+    out: dict[str, Any] = {}
+    cyl, prisms = env.cylinders, env.prisms
+    zones: list[dict[str, Any]] = []
+    for k in np.flatnonzero(cyl.cause == "zone"):
+        zones.append({"name": str(cyl.name[k]), "kind": "cylinder",
+                      "center_km": [float(v) for v in cyl.xy_km[k]],
+                      "radius_m": float(cyl.radius_km[k] * 1e3)})  # fmt: skip
+    for k in range(len(prisms)):
+        ring = prisms.edges[prisms.owner == k][:, 0]
+        zones.append({"name": str(prisms.name[k]), "kind": "polygon",
+                      "vertices_km": [[float(x), float(y)] for x, y in ring]})  # fmt: skip
+    if zones:
+        out["zones"] = zones
+    if env.geofence is not None:
+        fence = env.geofence.prism.edges[:, 0]
+        out["geofence_km"] = [[float(x), float(y)] for x, y in fence]
+    return out
 
 
 def infeasible_json(scenario: Scenario, method: str, seed: int | None, reason: str) -> dict:

@@ -312,3 +312,28 @@ def test_export_is_quiet_with_q_and_warns_when_home_is_not_the_ground(tmp_path, 
     proc = run_cli("-q", "export", str(path), "-f", "wpl")
     assert proc.returncode == 0
     assert proc.stderr.strip().startswith("warning: the plan records no ground under the start")
+
+
+def test_qgc_geofence_carries_the_zones_and_the_fence():
+    from vastpath.missions import render
+    from vastpath.missions.mission import mission_from_plan
+
+    wps = [{"x_km": -10.0, "y_km": 0.0, "alt_m": 500.0, "lat": 49.0, "lon": -124.137},
+           {"x_km": 0.0, "y_km": 0.0, "alt_m": 500.0, "lat": 49.0, "lon": -124.0}]  # fmt: skip
+    plan = {"status": "safe", "violations": [], "waypoints": wps,
+            "zones": [{"name": "t", "kind": "cylinder", "center_km": [0.0, 5.0],
+                       "radius_m": 2000.0},
+                      {"name": "r", "kind": "polygon",
+                       "vertices_km": [[-6, -1], [-4, -1], [-4, 1], [-6, 1]]}],
+            "geofence_km": [[-20, -20], [20, -20], [20, 20], [-20, 20]]}  # fmt: skip
+    fence = json.loads(render(mission_from_plan(plan), "qgc"))["geoFence"]
+    (circle,) = fence["circles"]
+    assert circle["inclusion"] is False and circle["circle"]["radius"] == 2000.0
+    lat, lon = circle["circle"]["center"]
+    assert lon == pytest.approx(-124.0, abs=1e-9) and lat == pytest.approx(49.045, abs=1e-3)
+    keep_out, keep_in = fence["polygons"]
+    assert keep_out["inclusion"] is False and len(keep_out["polygon"]) == 4
+    assert keep_in["inclusion"] is True and keep_in["polygon"][0][0] < 49.0
+    bad = plan | {"zones": [{"kind": "cylinder", "center_km": [0, 5], "radius_m": True}]}
+    with pytest.raises(InputError, match="must be a positive number"):
+        mission_from_plan(bad)

@@ -56,6 +56,9 @@ class Mission:
     status: PlanStatus | None = None
     agl_m: np.ndarray | None = None
     terrain: str | None = None
+    no_fly_circles: tuple[tuple[float, float, float], ...] = ()
+    no_fly_polygons: tuple[np.ndarray, ...] = ()
+    keep_in: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.lat)
@@ -270,7 +273,53 @@ def mission_from_plan(
     if all("agl_m" in wp for wp in waypoints):
         agl = np.array([_number(wp, "agl_m", i) for i, wp in enumerate(waypoints)])
     lon = (lon + 180.0) % 360.0 - 180.0
-    return Mission(lat, lon, alt, home_alt_m, name, plan_status(plan), agl, plan_terrain(plan))
+    # the target is the local frame's origin: the zones' km go to lat/lon through it
+    frame = Frame(float(lat[-1]), float(lon[-1]))
+    circles, polygons, keep_in = plan_zones(plan, frame)
+    return Mission(lat, lon, alt, home_alt_m, name, plan_status(plan), agl, plan_terrain(plan),
+                   circles, polygons, keep_in)  # fmt: skip
+
+
+def _points(value: Any, field: str) -> np.ndarray:
+    """A JSON list of ``[x, y]`` finite numbers as ``(P, 2)``; anything else an error."""
+    if not isinstance(value, list) or not value:
+        raise InputError(field, f"must be a list of [x, y] pairs, got {_kind(value)}")
+    for i, p in enumerate(value):
+        if not (isinstance(p, list) and len(p) == 2 and all(
+                isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+                for v in p)):  # fmt: skip
+            raise InputError(f"{field}[{i}]", f"must be two finite numbers, got {_kind(p)}")
+    return np.asarray(value, dtype=float)
+
+
+def plan_zones(
+    plan: dict[str, Any], frame: Frame
+) -> tuple[tuple[tuple[float, float, float], ...], tuple[np.ndarray, ...], np.ndarray | None]:
+    """The plan's no-fly circles ``(lat, lon, radius_m)``, no-fly polygons ``(V, 2)`` lat/lon
+    and keep-in polygon (the geofence), from its ``zones`` / ``geofence_km`` (local km)."""
+    def latlon(points_km: np.ndarray) -> np.ndarray:
+        lat, lon = frame.to_latlon(points_km[:, 0], points_km[:, 1])
+        return np.column_stack([lat, lon])
+
+    zones = plan.get("zones", [])
+    if not isinstance(zones, list):
+        raise InputError("plan.zones", f"must be a list, got {_kind(zones)}")
+    circles, polygons = [], []
+    for i, z in enumerate(zones):
+        field = f"plan.zones[{i}]"
+        if not isinstance(z, dict) or z.get("kind") not in ("cylinder", "polygon"):
+            raise InputError(field, "must be an object of kind cylinder or polygon")
+        if z["kind"] == "cylinder":
+            center = latlon(_points([z.get("center_km")], f"{field}.center_km"))[0]
+            r = z.get("radius_m")
+            if isinstance(r, bool) or not isinstance(r, int | float) or not 0 < r < math.inf:
+                raise InputError(f"{field}.radius_m", f"must be a positive number, got {_kind(r)}")
+            circles.append((float(center[0]), float(center[1]), float(r)))
+        else:
+            polygons.append(latlon(_points(z.get("vertices_km"), f"{field}.vertices_km")))
+    fence = plan.get("geofence_km")
+    keep_in = None if fence is None else latlon(_points(fence, "plan.geofence_km"))
+    return tuple(circles), tuple(polygons), keep_in
 
 
 def plan_terrain(plan: dict[str, Any]) -> str | None:

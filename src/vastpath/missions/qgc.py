@@ -78,6 +78,19 @@ def mission_items(
     ]
 
 
+def geofence(mission: Mission) -> dict[str, Any]:
+    """QGroundControl's ``geoFence``: the no-fly zones as exclusion circles and polygons, the
+    geofence as an inclusion polygon (QGC fences have no altitude: a zone's floor and ceiling
+    are not carried)."""
+    circles = [{"circle": {"center": [lat, lon], "radius": r}, "inclusion": False, "version": 1}
+               for lat, lon, r in mission.no_fly_circles]  # fmt: skip
+    polygons = [{"inclusion": False, "polygon": p.tolist(), "version": 1}
+                for p in mission.no_fly_polygons]  # fmt: skip
+    if mission.keep_in is not None:
+        polygons.append({"inclusion": True, "polygon": mission.keep_in.tolist(), "version": 1})
+    return {"circles": circles, "polygons": polygons, "version": 2}
+
+
 def to_qgc_plan(
     mission: Mission, altitude: AltitudeFrame = "amsl", options: VehicleOptions | None = None
 ) -> dict[str, Any]:
@@ -107,7 +120,7 @@ def to_qgc_plan(
             "plannedHomePosition": list(mission.planned_home),
             "items": items,
         },
-        "geoFence": {"circles": [], "polygons": [], "version": 2},
+        "geoFence": geofence(mission),
         "rallyPoints": {"points": [], "version": 2},
         **_status(mission),
     }
