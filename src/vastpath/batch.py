@@ -37,7 +37,7 @@ from typing import Annotated, Any
 
 import numpy as np
 import xarray as xr
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, model_validator
 
 from vastpath import scenario as sc
 from vastpath.atomic import finite_json, json_text, write_text
@@ -143,14 +143,7 @@ def load_missions(path: str | Path) -> list[Mission]:
     from vastpath.pipeline import METHODS
 
     p = Path(path)
-    data = sc.read_toml(p)
-    try:
-        model = MissionsModel.model_validate(data)
-    except ValidationError as err:
-        first = err.errors()[0]
-        where = ".".join(str(x) for x in first["loc"]) or "missions"
-        msg = "unknown field" if first["type"] == "extra_forbidden" else first["msg"]
-        raise InputError(f"{p}: {where}", msg.removeprefix("Value error, ")) from None
+    model = sc.validated(MissionsModel, sc.read_toml(p), str(p), "missions")
     cache: dict[str, sc.Scenario] = {}
 
     def base(name: str, field: str) -> sc.Scenario:

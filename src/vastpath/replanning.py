@@ -36,7 +36,7 @@ from typing import Annotated, Any
 
 import numpy as np
 import xarray as xr
-from pydantic import Field, ValidationError, model_validator
+from pydantic import Field, model_validator
 
 from vastpath import scenario as sc
 from vastpath.env.build import build_environment, environment_dataset
@@ -165,13 +165,7 @@ def _finite(v: float) -> float | None:
 
 
 def _fragment(path: Path, env: Environment) -> Update:
-    data = sc.read_toml(path)
-    try:
-        frag = FragmentModel.model_validate(data)
-    except ValidationError as err:
-        first = err.errors()[0]
-        where = ".".join(str(p) for p in first["loc"]) or "update"
-        raise InputError(f"{path}: {where}", first["msg"].removeprefix("Value error, ")) from None
+    frag = sc.validated(FragmentModel, sc.read_toml(path), str(path), "update")
     zones = []
     for i, z in enumerate(frag.no_fly):
         if z.center_km is not None:

@@ -12,7 +12,7 @@ import os
 import tomllib
 from importlib import resources
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, TypeVar
 
 import tomli_w
 from pydantic import (
@@ -35,6 +35,7 @@ NonNegative = Annotated[float, Field(strict=True, ge=0, allow_inf_nan=False)]
 Seed = Annotated[int, Field(strict=True, ge=0, le=2**63 - 1)]
 Fraction = Annotated[float, Field(strict=True, ge=0, le=1, allow_inf_nan=False)]
 Point2 = tuple[Finite, Finite]
+ModelT = TypeVar("ModelT", bound=BaseModel)
 Vertices = Annotated[list[Point2], Field(max_length=100_000)]
 
 
@@ -529,6 +530,18 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise InputError(str(p), f"is not valid TOML ({err})") from None
     except RecursionError:
         raise InputError(str(p), "is nested too deeply") from None
+
+
+def validated(model: type[ModelT], data: Any, source: str, default: str) -> ModelT:
+    """``model`` validated from ``data`` (a file's TOML: missions, an update fragment);
+    InputError names ``source: field`` (``default`` when the error has no field)."""
+    try:
+        return model.model_validate(data)
+    except ValidationError as err:
+        first = err.errors()[0]
+        where = ".".join(str(x) for x in first["loc"]) or default
+        msg = "unknown field" if first["type"] == "extra_forbidden" else first["msg"]
+        raise InputError(f"{source}: {where}", msg.removeprefix("Value error, ")) from None
 
 
 def loads(text: str, source: str = "scenario") -> Scenario:
