@@ -92,6 +92,18 @@ def cost_rows(repeats: int) -> list[tuple[str, float]]:
     ]  # fmt: skip
 
 
+def clean_share() -> float:
+    """Share of the routes' one-block stretches that the band check proves clean without
+    cutting them into pieces (the random population of :func:`corridor_problem`)."""
+    problem, X = corridor_problem()
+    routes = problem.routes(X)
+    lim = problem.cost.limits
+    p0, p1 = routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3)
+    total = len(lim.terrain.blocks_along(p0[:, :2], p1[:, :2])[0])
+    cut = len(np.unique(band_profile(routes, lim.terrain, lim.band).pieces.stretch))
+    return 1.0 - cut / total
+
+
 @contextlib.contextmanager
 def worktree(rev: str) -> Iterator[Path]:
     """A temporary detached git worktree of ``rev``."""
@@ -154,6 +166,7 @@ def main() -> None:
         print("one cost evaluation of 30 routes, paper two-layer corridor (median CPU ms):")
         for name, ms in rows:
             print(f"  {name:10s} {ms:8.3f}")
+        print(f"  stretches proven clean by the terrain's block bounds: {clean_share():.0%}")
         now = float(np.median(totals))
         print(f"  total, median of {args.rounds} rounds: {now:.3f} ms = {1e3 * now / 30:.0f} us "
               "per route")  # fmt: skip
