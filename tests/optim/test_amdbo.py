@@ -5,7 +5,7 @@ import pytest
 
 from vastpath.errors import InputError
 from vastpath.optim import Problem, minimize
-from vastpath.optim.algorithms.amdbo import (
+from vastpath.optim.algorithms.strategies import (
     AdaptiveRoles,
     cosine_similarity,
     keep_better,

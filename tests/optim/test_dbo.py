@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from vastpath.errors import InputError
 from vastpath.optim import Problem, minimize
-from vastpath.optim.algorithms.dbo import (
+from vastpath.optim.algorithms.dbo_rules import (
     area_bounds,
     breed,
     dance,

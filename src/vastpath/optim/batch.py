@@ -210,3 +210,23 @@ def random_permutations(u: np.ndarray) -> np.ndarray:
     """One uniform random permutation of ``range(n)`` per row of ``u[runs, n]`` (argsort of
     uniform keys; ties have probability ~1e-16 per pair)."""
     return np.argsort(u, axis=1, kind="stable")
+
+
+def keep_personal_bests(
+    x: np.ndarray,
+    fit: np.ndarray,
+    p_x: np.ndarray,
+    p_fit: np.ndarray,
+    best_x: np.ndarray,
+    best_f: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Greedy replacement per run: personal bests ``p_x``, ``p_fit`` take the new positions
+    where strictly better, the global best ``best_x`` (in place) the best personal best where
+    that improves on ``best_f``; returns the new ``best_f`` and which runs improved."""
+    np.copyto(p_x, x, where=(fit < p_fit)[..., None])
+    np.minimum(p_fit, fit, out=p_fit)
+    i = p_fit.argmin(axis=1)
+    cand = rows_of(p_fit, i)
+    new_best = cand < best_f
+    best_x[new_best] = rows_of(p_x, i)[new_best]
+    return np.where(new_best, cand, best_f), new_best

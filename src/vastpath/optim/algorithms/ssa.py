@@ -20,7 +20,7 @@ import numpy as np
 
 from vastpath.errors import InputError
 from vastpath.optim.algorithm import Run, Steps, register
-from vastpath.optim.algorithms.dbo import round_half_up
+from vastpath.optim.rounding import round_half_up
 
 
 def produce_safe(x: np.ndarray, rank: np.ndarray, r: np.ndarray, t_max: int) -> np.ndarray:

@@ -1,9 +1,10 @@
 """DBO, DBO1-3 and AMDBO (Eq. 4-10, 29-31) over a batch of runs ``X[runs, n, d]``.
 
-The same update rules as ``algorithms/dbo.py`` (the equations' functions are shared), on every
-run at once. Beetles are stored by their base role (initial roles, rotated every
-``rotate_every`` iterations: the same in every run), so each group is a slice of the batch; a
-run in adaptive variation (Sec. 3.4.2) moves its breeders and foragers by the rollers' rule.
+The same update rules as ``algorithms/dbo.py`` (the equations' functions of
+``algorithms/dbo_rules.py`` are shared), on every run at once. Beetles are stored by their base
+role (initial roles, rotated every ``rotate_every`` iterations: the same in every run), so each
+group is a slice of the batch; a run in adaptive variation (Sec. 3.4.2) moves its breeders and
+foragers by the rollers' rule.
 
 Stream, per run and iteration: uniforms ``[roll-or-dance (1) | rollers (n_r) | breeders
 (n_b x 2d: b1, b2) | foragers (n_f x d: C2) | reverse (n_b + n_s) x d]``, then normals
@@ -18,23 +19,25 @@ from typing import Any
 
 import numpy as np
 
-from vastpath.errors import InputError
-from vastpath.optim.algorithms.amdbo import reverse_point, tent_population
-from vastpath.optim.algorithms.dbo import (
-    BREED,
-    BROOD_CLIPS,
-    FORAGE,
-    ROLL,
-    STEAL,
-    _storage,
+from vastpath.optim.algorithms.dbo_rules import (
+    VARIANTS,
     area_bounds,
     breed,
+    check_options,
     dance,
     forage,
     initial_roles,
     steal,
+    storage,
 )
-from vastpath.optim.batch import BatchRun, BatchSteps, register_batched, rows_of
+from vastpath.optim.algorithms.strategies import reverse_point, tent_population
+from vastpath.optim.batch import (
+    BatchRun,
+    BatchSteps,
+    keep_personal_bests,
+    register_batched,
+    rows_of,
+)
 
 
 def _cosine(x: np.ndarray, best: np.ndarray) -> np.ndarray:
@@ -63,6 +66,30 @@ def _roll_or_dance(
     return np.where(rolling[:, None, None], rolled, danced)
 
 
+def _reverse_learning(
+    batch: BatchRun,
+    x: np.ndarray,
+    fit: np.ndarray,
+    rev: slice,
+    nb: int,
+    rd: np.ndarray,
+    plain: np.ndarray,
+    varied: np.ndarray,
+) -> None:
+    """Eq. 30 in place on the breeders and thieves ``x[:, rev]`` (``nb`` breeders first) with
+    uniforms ``rd``; a run in variation (``varied``) has only its thieves reversed."""
+    lower, upper = batch.problem.bounds
+    x_rev = batch.clip(reverse_point(x[:, rev], lower, upper, rd))
+    f_rev = np.full(x_rev.shape[:2], np.inf)
+    f_rev[plain] = batch.evaluate(x_rev[plain], plain)
+    if varied.any():
+        v = np.flatnonzero(varied)
+        f_rev[v, nb:] = batch.evaluate(x_rev[v, nb:], v)
+    better = f_rev < fit[:, rev]
+    x[:, rev] = np.where(better[..., None], x_rev, x[:, rev])
+    fit[:, rev] = np.where(better, f_rev, fit[:, rev])
+
+
 def run_dbo_batch(
     batch: BatchRun,
     *,
@@ -79,13 +106,13 @@ def run_dbo_batch(
     similarity_threshold: float = 0.5,
     variation_limit: int = 10,
 ) -> BatchSteps:
-    """``run_dbo`` of ``algorithms/dbo.py`` on every run of the batch (same options)."""
-    if brood_clip not in BROOD_CLIPS:
-        raise InputError("brood_clip", f"must be one of {BROOD_CLIPS}, got {brood_clip!r}")
-    if not 0.0 < alpha < 1.0:
-        raise InputError("alpha", f"the Tent break point must lie in (0, 1), got {alpha}")
-    if rotate_every < 1 or variation_limit < 1:
-        raise InputError("rotate_every", "rotate_every and variation_limit must be >= 1")
+    """``run_dbo`` of ``algorithms/dbo.py`` on every run of the batch (same options).
+
+    Longer than 60 lines on purpose: one iteration reads its slices of the stream (module
+    docstring) in the order of ``run_dbo``'s steps, and keeping them in one body keeps that
+    order visible; the reverse learning and the greedy replacement are helpers.
+    """
+    check_options(brood_clip, alpha, rotate_every, variation_limit)
     problem, evaluate, draws = batch.problem, batch.evaluate, batch.draws
     lower, upper = problem.bounds
     n, d, n_runs = batch.pop_size, problem.dim, batch.n_runs
@@ -98,7 +125,7 @@ def run_dbo_batch(
     i = fit.argmin(axis=1)
     best_x, best_f = rows_of(x, i).copy(), rows_of(fit, i).copy()
     roles = initial_roles(n)
-    perm, groups = _storage(roles)
+    perm, groups = storage(roles)
     roles = roles[perm]
     x, fit = x[:, perm], fit[:, perm]
     p_x, p_fit, prev_p_x = x.copy(), fit.copy(), x.copy()
@@ -151,25 +178,11 @@ def run_dbo_batch(
         else:
             fit[:, tail] = evaluate(x[:, tail])
         if reverse:
-            rev = slice(bs.start, ss.stop)
             rd = u[:, u.shape[1] - (nb + ns) * d :].reshape(n_runs, nb + ns, d)
-            x_rev = batch.clip(reverse_point(x[:, rev], lower, upper, rd))
-            f_rev = np.full((n_runs, nb + ns), np.inf)
-            f_rev[plain] = evaluate(x_rev[plain], plain)
-            if some_varied:
-                f_rev[v, nb:] = evaluate(x_rev[v, nb:], v)
-            better = f_rev < fit[:, rev]
-            x[:, rev] = np.where(better[..., None], x_rev, x[:, rev])
-            fit[:, rev] = np.where(better, f_rev, fit[:, rev])
+            _reverse_learning(batch, x, fit, slice(bs.start, ss.stop), nb, rd, plain, varied)
 
         np.copyto(prev_p_x, p_x)
-        np.copyto(p_x, x, where=(fit < p_fit)[..., None])
-        np.minimum(p_fit, fit, out=p_fit)
-        i = p_fit.argmin(axis=1)
-        cand = rows_of(p_fit, i)
-        new_best = cand < best_f
-        best_f = np.where(new_best, cand, best_f)
-        best_x[new_best] = rows_of(p_x, i)[new_best]
+        best_f, new_best = keep_personal_bests(x, fit, p_x, p_fit, best_x, best_f)
         if adaptive:
             diver = _cosine(x, best_x)
             ends = varied & (new_best | (t - varied_since >= variation_limit))
@@ -179,23 +192,22 @@ def run_dbo_batch(
             varied_since = np.where(ends, -1, np.where(starts, t, varied_since))
             previous_diver = diver
             if t % rotate_every == 0:
-                perm, groups = _storage((roles + 1) % 4)
+                perm, groups = storage((roles + 1) % 4)
                 roles = ((roles + 1) % 4)[perm]
                 x, fit, p_x, p_fit, prev_p_x = (a[:, perm] for a in (x, fit, p_x, p_fit, prev_p_x))
         yield
 
 
-for _name, _switches in {
-    "dbo": (False, False, False),
-    "dbo1": (True, False, False),
-    "dbo2": (False, True, False),
-    "dbo3": (False, False, True),
-    "amdbo": (True, True, True),
-}.items():
+def _variant(switches: dict[str, bool]):
+    """``run_dbo_batch`` with the strategy switches of one variant."""
 
-    def _run(batch: BatchRun, _s: tuple[bool, bool, bool] = _switches, **options: Any):
-        return run_dbo_batch(batch, tent=_s[0], reverse=_s[1], adaptive=_s[2], **options)
+    def run(batch: BatchRun, **options: Any) -> BatchSteps:
+        return run_dbo_batch(batch, **switches, **options)
 
-    register_batched(_name, _run)
+    return run
 
-__all__ = ["BREED", "FORAGE", "ROLL", "STEAL", "run_dbo_batch"]
+
+for _name, _switches in VARIANTS.items():
+    register_batched(_name, _variant(_switches))
+
+__all__ = ["run_dbo_batch"]

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from vastpath.optim.algorithms.dbo import round_half_up
 from vastpath.optim.algorithms.ssa import (
     follow,
     produce_alarm,
@@ -23,12 +22,21 @@ from vastpath.optim.algorithms.ssa import (
 from vastpath.optim.batch import (
     BatchRun,
     BatchSteps,
+    keep_personal_bests,
     random_permutations,
     register_batched,
     row_put,
     row_take,
     rows_of,
 )
+from vastpath.optim.rounding import round_half_up
+
+
+def _move(batch: BatchRun, x: np.ndarray, fit: np.ndarray, who: np.ndarray, moved: np.ndarray):
+    """Sparrows ``who[r, j]`` of run ``r`` go to ``moved`` clipped to the box, and are evaluated."""
+    moved = batch.clip(moved)
+    row_put(x, who, moved)
+    row_put(fit, who, batch.evaluate(moved))
 
 
 def run_ssa_batch(batch: BatchRun, *, st: float, pd: float, sd: float) -> BatchSteps:
@@ -59,9 +67,7 @@ def run_ssa_batch(batch: BatchRun, *, st: float, pd: float, sd: float) -> BatchS
             produce_safe(p_prod, ranks[:n_prod], 1.0 - u[:, 1 : 1 + n_prod], t_max),
             produce_alarm(p_prod, z[:, :n_prod]),
         )
-        moved = batch.clip(moved)
-        row_put(x, prod, moved)
-        row_put(fit, prod, evaluate(moved))
+        _move(batch, x, fit, prod, moved)
 
         local_best = rows_of(x, fit.argmin(axis=1)).copy()
         fed, starving = order[:, n_prod:][:, ~hungry], order[:, n_prod:][:, hungry]
@@ -75,13 +81,10 @@ def run_ssa_batch(batch: BatchRun, *, st: float, pd: float, sd: float) -> BatchS
             ],
             axis=1,
         )
-        moved = batch.clip(moved)
-        row_put(x, scroungers, moved)
-        row_put(fit, scroungers, evaluate(moved))
+        _move(batch, x, fit, scroungers, moved)
 
         keys = u[:, 1 + n_prod + n_fed * d : 1 + n_prod + n_fed * d + n]
-        first = random_permutations(keys)[:, :n_watch]
-        vigilant = row_take(order, row_take(order, first))
+        vigilant = row_take(order, row_take(order, random_permutations(keys)[:, :n_watch]))
         moved = watch(
             row_take(p_x, vigilant),
             row_take(p_fit, vigilant),
@@ -92,18 +95,9 @@ def run_ssa_batch(batch: BatchRun, *, st: float, pd: float, sd: float) -> BatchS
             z[:, n_prod + n_hungry :].reshape(n_runs, n_watch, d),
             2.0 * u[:, u.shape[1] - n_watch :] - 1.0,
         )
-        moved = batch.clip(moved)
-        row_put(x, vigilant, moved)
-        row_put(fit, vigilant, evaluate(moved))
+        _move(batch, x, fit, vigilant, moved)
 
-        improved = fit < p_fit
-        np.copyto(p_x, x, where=improved[..., None])
-        np.minimum(p_fit, fit, out=p_fit)
-        i = p_fit.argmin(axis=1)
-        cand = rows_of(p_fit, i)
-        new_best = cand < best_f
-        best_f = np.where(new_best, cand, best_f)
-        best_x[new_best] = rows_of(p_x, i)[new_best]
+        best_f, _ = keep_personal_bests(x, fit, p_x, p_fit, best_x, best_f)
         yield
 
 
