@@ -301,15 +301,16 @@ def plan_route(
     if corridor_plan is not None:
         corridor = corridor_plan.corridor
         encoding: CorridorEncoding | DirectEncoding = CorridorEncoding(
-            corridor, path.waypoints_per_ring, env.terrain, veh.band, veh.approach_km
-        )
+            corridor, path.waypoints_per_ring, env.terrain, veh.band, veh.approach_km,
+            env.keep_in,
+        )  # fmt: skip
         lo, hi = corridor_box(corridor, env.start)
         relevant = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
         optimiser = path.method
     else:
         encoding = DirectEncoding(
             path.waypoints_direct, env.radius_km, env.start[:2], env.target[:2], env.terrain,
-            veh.band, veh.approach_km,
+            veh.band, veh.approach_km, env.keep_in,
         )  # fmt: skip
         relevant = env.cylinders
         optimiser = METHODS[method]

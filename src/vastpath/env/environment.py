@@ -15,6 +15,7 @@ import xarray as xr
 
 from vastpath.env.forecast import forecast_environment
 from vastpath.env.frame import Frame
+from vastpath.env.keep_in import KeepIn
 from vastpath.env.obstacles import Cylinders, cylinders_from_mask, point_clearance_km
 from vastpath.env.terrain import TerrainGrid
 from vastpath.env.zones import Geofence, Prisms
@@ -38,6 +39,8 @@ class Environment:
     prisms: Prisms = field(default_factory=lambda: Prisms.from_polygons([], [], [], [], []),
                            repr=False)  # fmt: skip
     geofence: Geofence | None = None
+    keep_in: KeepIn | None = field(default=None, repr=False)
+    """Where waypoints may lie (None: anywhere in the disc), :mod:`vastpath.env.keep_in`."""
 
     @property
     def radius_km(self) -> float:
@@ -118,7 +121,7 @@ def prepare_environment(scenario: Scenario, dataset: xr.Dataset | None = None) -
         if fence is not None and not fence.contains(p[None, :2])[0]:
             raise InputError("geofence", f"the {name} lies outside the geofence")
     return Environment(scenario, ds, terrain, cylinders, frame, vehicle, start, target, prisms,
-                       fence)  # fmt: skip
+                       fence, KeepIn.of(ds, fence))  # fmt: skip
 
 
 def _local(

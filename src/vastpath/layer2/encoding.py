@@ -24,6 +24,10 @@ along its slice, the second across the disc's chord there (0.5 = on the straight
 vector decodes to a route inside the airspace that moves towards the target, like the corridor
 mode's ordered slices. The search starts from a population around the straight line
 (:meth:`DirectEncoding.straight_population`).
+
+Keep-in (both modes): with a geofence or ground no raster covers, every waypoint is moved into
+the environment's keep-in region before its altitude is placed (:mod:`vastpath.env.keep_in`),
+so no search box reaches past the fence or off the data.
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vastpath.env.keep_in import KeepIn
 from vastpath.env.terrain import TerrainGrid
 from vastpath.layer1.corridor import Corridor
 from vastpath.vehicle import AltitudeBand
@@ -44,6 +49,11 @@ def _population(X: np.ndarray, n_waypoints: int) -> np.ndarray:
     return np.clip(X, 0.0, 1.0).reshape(len(X), n_waypoints, 3)
 
 
+def _kept(xy: np.ndarray, keep_in: KeepIn | None) -> np.ndarray:
+    """Waypoints ``(..., 2)`` moved into the keep-in region (geofence, data), if there is one."""
+    return xy if keep_in is None else keep_in.project(xy)
+
+
 @dataclass(frozen=True)
 class CorridorEncoding:
     """``per_region`` waypoints in each corridor sub-region (see the module docstring)."""
@@ -53,6 +63,7 @@ class CorridorEncoding:
     terrain: TerrainGrid
     band: AltitudeBand
     approach_km: float = 0.0
+    keep_in: KeepIn | None = None
 
     @property
     def n_waypoints(self) -> int:
@@ -82,8 +93,9 @@ class CorridorEncoding:
         s = self.slices()
         rho = s[:, 0] + U[..., 0] * (s[:, 1] - s[:, 0])
         phi = s[:, 2] + U[..., 1] * (s[:, 3] - s[:, 2])
-        x, y = rho * np.cos(phi), rho * np.sin(phi)
-        return np.stack([x, y, self.band.altitude(self.terrain(x, y), U[..., 2])], axis=-1)
+        xy = _kept(np.stack([rho * np.cos(phi), rho * np.sin(phi)], axis=-1), self.keep_in)
+        alt = self.band.altitude(self.terrain(xy[..., 0], xy[..., 1]), U[..., 2])
+        return np.concatenate([xy, alt[..., None]], axis=-1)
 
 
 @dataclass(frozen=True)
@@ -98,6 +110,7 @@ class DirectEncoding:
     terrain: TerrainGrid
     band: AltitudeBand
     approach_km: float = 0.0
+    keep_in: KeepIn | None = None
 
     @property
     def dim(self) -> int:
@@ -116,7 +129,7 @@ class DirectEncoding:
         along = (np.arange(self.n_waypoints) + U[..., 0]) / self.n_waypoints * run
         foot = start + along[..., None] * e
         half = np.sqrt(np.maximum(self.radius_km**2 - np.sum(foot**2, axis=-1), 0.0))
-        xy = foot + ((2.0 * U[..., 1] - 1.0) * half)[..., None] * normal
+        xy = _kept(foot + ((2.0 * U[..., 1] - 1.0) * half)[..., None] * normal, self.keep_in)
         alt = self.band.altitude(self.terrain(xy[..., 0], xy[..., 1]), U[..., 2])
         return np.concatenate([xy, alt[..., None]], axis=-1)
 
