@@ -1,0 +1,86 @@
+"""Scenario model: a validated TOML file that fixes airspace, environment, map and planners.
+
+Every field is checked by pydantic; a bad value raises :class:`vastpath.errors.InputError`
+naming the field (``airspace.start_km``) and the problem, in one line. One module per section
+(``airspace``, ``environment``, ``map``, ``planners``, ``zones``, ``limits``), the whole model
+(``model``), reading (``loading``) and the error formatter (``validation``); every name is
+re-exported here (``vastpath.scenario.Scenario``).
+"""
+
+from vastpath.scenario.airspace import Airspace
+from vastpath.scenario.base import (
+    Finite,
+    Fraction,
+    ModelT,
+    NonNegative,
+    Point2,
+    Positive,
+    Seed,
+    Strict,
+    Vertices,
+)
+from vastpath.scenario.environment import (
+    Environment,
+    Feature,
+    FieldSource,
+    Forecast,
+    Obstacles,
+    RasterField,
+    SyntheticField,
+)
+from vastpath.scenario.limits import LIMITS, Limits, check_work, limit
+from vastpath.scenario.loading import (
+    builtin,
+    builtin_names,
+    from_dict,
+    load,
+    loads,
+    read_toml,
+    resolve,
+)
+from vastpath.scenario.map import Decomposition, Probability
+from vastpath.scenario.model import Scenario
+from vastpath.scenario.planners import UAV, HeadingPlanner, PathPlanner, Planner
+from vastpath.scenario.validation import validated
+from vastpath.scenario.zones import Geofence, Zone
+
+__all__ = [
+    "LIMITS",
+    "UAV",
+    "Airspace",
+    "Decomposition",
+    "Environment",
+    "Feature",
+    "FieldSource",
+    "Finite",
+    "Forecast",
+    "Fraction",
+    "Geofence",
+    "HeadingPlanner",
+    "Limits",
+    "ModelT",
+    "NonNegative",
+    "Obstacles",
+    "PathPlanner",
+    "Planner",
+    "Point2",
+    "Positive",
+    "Probability",
+    "RasterField",
+    "Scenario",
+    "Seed",
+    "Strict",
+    "SyntheticField",
+    "Vertices",
+    "Zone",
+    "builtin",
+    "builtin_names",
+    "check_work",
+    "from_dict",
+    "limit",
+    "load",
+    "loads",
+    "read_toml",
+    "resolve",
+    "validated",
+]
