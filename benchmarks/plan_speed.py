@@ -73,8 +73,7 @@ def corridor_problem() -> tuple[PathProblem, np.ndarray]:
     near = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
     limits = Limits.of(env, near)
     weights = Weights.from_settings(path, straight_km(env.start, env.target))
-    encoding = CorridorEncoding(cp.corridor, path.waypoints_per_ring, env.terrain, veh.band,
-                                veh.approach_km)  # fmt: skip
+    encoding = CorridorEncoding.of(env, cp.corridor)
     problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
     return problem, np.random.default_rng(0).random((path.population, problem.dim))
 

@@ -215,3 +215,19 @@ def test_the_api_replans_from_update_files(base, tmp_path) -> None:
     assert np.array_equal(rr.plan.route, direct.plan.route)  # the same run, through the API
     assert np.array_equal(rr.plan.route[: k + 1], base.route[: k + 1])  # flown part kept
     assert rr.status == direct.status
+
+
+def test_a_replan_searches_and_checks_the_zones_and_the_geofence() -> None:
+    from vastpath import scenario as sc
+    from vastpath.layer2.constraints import Limits
+    from vastpath.replanning.warm_start import warm_route
+
+    fence = {"vertices_km": [[-95.0, -10.0], [5.0, -10.0], [5.0, 30.0], [-95.0, 30.0]]}
+    square = {"kind": "polygon", "vertices_km": [[-25.0, 0.0], [-15.0, 0.0], [-15.0, 10.0],
+                                                 [-25.0, 10.0]]}  # fmt: skip
+    d = small_scenario().model_dump(mode="json", exclude_none=True)
+    res = plan(sc.from_dict(d | {"geofence": fence, "zones": [square]}), rng=5)
+    env, whole = res.env, Limits.of(res.env)
+    *_, final = warm_route(env, res.corridor_plan, res.route, np.random.default_rng(0), 2)
+    assert final.geofence is whole.geofence is env.geofence is not None
+    assert final.prisms is whole.prisms and len(final.prisms) == 1

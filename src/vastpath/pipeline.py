@@ -300,18 +300,12 @@ def plan_route(
     path, veh = env.scenario.planner.path, env.vehicle
     if corridor_plan is not None:
         corridor = corridor_plan.corridor
-        encoding: CorridorEncoding | DirectEncoding = CorridorEncoding(
-            corridor, path.waypoints_per_ring, env.terrain, veh.band, veh.approach_km,
-            env.keep_in,
-        )  # fmt: skip
+        encoding: CorridorEncoding | DirectEncoding = CorridorEncoding.of(env, corridor)
         lo, hi = corridor_box(corridor, env.start)
         relevant = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
         optimiser = path.method
     else:
-        encoding = DirectEncoding(
-            path.waypoints_direct, env.radius_km, env.start[:2], env.target[:2], env.terrain,
-            veh.band, veh.approach_km, env.keep_in,
-        )  # fmt: skip
+        encoding = DirectEncoding.of(env)
         relevant = env.cylinders
         optimiser = METHODS[method]
     limits = Limits.of(env, relevant)

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from vastpath.env.environment import Environment
 from vastpath.env.keep_in import KeepIn
 from vastpath.env.terrain import TerrainGrid
 from vastpath.layer1.corridor import Corridor
@@ -64,6 +65,13 @@ class CorridorEncoding:
     band: AltitudeBand
     approach_km: float = 0.0
     keep_in: KeepIn | None = None
+
+    @classmethod
+    def of(cls, env: Environment, corridor: Corridor) -> CorridorEncoding:
+        """The encoding of ``corridor`` in ``env`` with the scenario's waypoints per ring."""
+        veh = env.vehicle
+        return cls(corridor, env.scenario.planner.path.waypoints_per_ring, env.terrain,
+                   veh.band, veh.approach_km, env.keep_in)  # fmt: skip
 
     @property
     def n_waypoints(self) -> int:
@@ -111,6 +119,13 @@ class DirectEncoding:
     band: AltitudeBand
     approach_km: float = 0.0
     keep_in: KeepIn | None = None
+
+    @classmethod
+    def of(cls, env: Environment) -> DirectEncoding:
+        """The direct encoding of ``env`` with the scenario's ``waypoints_direct``."""
+        veh = env.vehicle
+        return cls(env.scenario.planner.path.waypoints_direct, env.radius_km, env.start[:2],
+                   env.target[:2], env.terrain, veh.band, veh.approach_km, env.keep_in)  # fmt: skip
 
     @property
     def dim(self) -> int:

@@ -142,15 +142,10 @@ def warm_route(
     position into the searched cost, and :func:`lead_out` fixes it after the repair."""
     path, veh = env.scenario.planner.path, env.vehicle
     corridor: Corridor = corridor_plan.corridor
-    encoding = CorridorEncoding(corridor, path.waypoints_per_ring, env.terrain, veh.band,
-                                veh.approach_km)  # fmt: skip
+    encoding = CorridorEncoding.of(env, corridor)
     lo, hi = corridor_box(corridor, env.start)
-    limits = Limits(
-        terrain=env.terrain, band=veh.band,
-        cylinders=env.cylinders.near_box(lo, hi, margin_km=veh.safety_km),
-        safety_km=veh.safety_km, max_pitch_rad=veh.max_pitch_rad, max_yaw_rad=veh.max_yaw_rad,
-        step_km=env.resolution_km,
-    )  # fmt: skip
+    # the zones and the geofence too, as plan_route (they were left out before)
+    limits = Limits.of(env, env.cylinders.near_box(lo, hi, margin_km=veh.safety_km))
     weights = Weights.from_settings(path, straight_km(env.start, env.target))
     problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
     objective = problem
