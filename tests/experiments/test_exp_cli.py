@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from vastpath.cli import main
-from vastpath.experiments.function_suite import CSV_COLUMNS
+from vastpath.experiments.comparison import CSV_COLUMNS
 
 
 def vastpath(monkeypatch, *args: str) -> int:

@@ -13,20 +13,17 @@ from scipy.stats import ranksums
 
 from vastpath.experiments import EXPERIMENTS, run_experiment
 from vastpath.experiments import table3 as t3
-from vastpath.experiments.executors import ProcessExecutor, SerialExecutor
-from vastpath.experiments.fig10 import mean_curve
-from vastpath.experiments.function_suite import (
+from vastpath.experiments.comparison import (
     CSV_COLUMNS,
-    POP_SIZE,
-    OptimRun,
     comparison_rows,
     rows_csv,
     rows_markdown,
 )
-from vastpath.experiments.paper_values import TABLE4, TABLE5
+from vastpath.experiments.curves import mean_curve
+from vastpath.experiments.executors import ProcessExecutor, SerialExecutor
+from vastpath.experiments.function_suite import OptimRun
+from vastpath.experiments.paper_values import POP_SIZE, TABLE4, TABLE5
 from vastpath.experiments.store import ResultStore
-
-PAPER = Path("/work/shared/paper/two-layer-uav-path-planning.txt")
 
 
 def fake_results(finals: dict[tuple[str, str], list[float]]):
@@ -88,9 +85,9 @@ def test_csv_has_exactly_the_columns_and_markdown_names_budget_and_ddof():
     assert "600 function evaluations per run" in text and "ddof=1" in text
 
 
-def paper_rows(title: str, algorithms: tuple[str, ...]) -> dict:
+def paper_rows(text: str, title: str, algorithms: tuple[str, ...]) -> dict:
     """Table 4 or 5 parsed from the paper's text."""
-    lines = PAPER.read_text(encoding="utf-8").splitlines()
+    lines = text.splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith(title))
     table: dict = {}
     function = ""
@@ -105,10 +102,9 @@ def paper_rows(title: str, algorithms: tuple[str, ...]) -> dict:
     return {f: {a: tuple(v) for a, v in row.items()} for f, row in table.items()}
 
 
-@pytest.mark.skipif(not PAPER.exists(), reason="needs the paper's text")
-def test_paper_values_are_copied_exactly():
-    assert paper_rows("Table 4.", ("dbo", "ssa", "igwo", "amdbo")) == TABLE4
-    assert paper_rows("Table 5.", ("dbo1", "dbo2", "dbo3", "amdbo")) == TABLE5
+def test_paper_values_are_copied_exactly(paper_text):
+    assert paper_rows(paper_text, "Table 4.", ("dbo", "ssa", "igwo", "amdbo")) == TABLE4
+    assert paper_rows(paper_text, "Table 5.", ("dbo1", "dbo2", "dbo3", "amdbo")) == TABLE5
 
 
 def test_printed_precision_check():

@@ -8,14 +8,11 @@ import itertools
 import numpy as np
 import pytest
 
-from vastpath.experiments import EXPERIMENTS, heading_bench, run_experiment
+from vastpath.experiments import EXPERIMENTS, bench_maps, heading_bench, run_experiment
+from vastpath.experiments.bench_maps import count_sequences
 from vastpath.experiments.executors import SerialExecutor
-from vastpath.experiments.heading_bench import (
-    BenchRun,
-    count_sequences,
-    random_walk,
-    uniform_walks,
-)
+from vastpath.experiments.heading_bench import BenchRun
+from vastpath.experiments.random_walk import random_walk, uniform_walks
 from vastpath.layer1.graph import successor_table
 from vastpath.layer1.planners.base import viable_subregions
 from vastpath.layer1.probmap import ProbabilityMap
@@ -88,14 +85,14 @@ def test_uniform_walks_draw_the_viable_moves_evenly():
 def test_benchmark_maps_meet_the_issue():
     rows = heading_bench.map_rows()
     assert len(rows) >= 20
-    assert {r["kind"] for r in rows} == set(heading_bench.KINDS)
+    assert {r["kind"] for r in rows} == set(bench_maps.KINDS)
     for r in rows:
-        assert r["sequences"] >= heading_bench.MIN_SEQUENCES
+        assert r["sequences"] >= bench_maps.MIN_SEQUENCES
         assert r["radius_km"] >= 700.0 and r["rings"] >= 13
     assert any(r["blocked_share"] > 0.1 for r in rows)
-    first = heading_bench.bench_map("h00")
-    heading_bench.bench_map.cache_clear()
-    again = heading_bench.bench_map("h00")
+    first = bench_maps.bench_map("h00")
+    bench_maps.bench_map.cache_clear()
+    again = bench_maps.bench_map("h00")
     np.testing.assert_array_equal(first.P, again.P)  # seeded, rebuilt identically
 
 

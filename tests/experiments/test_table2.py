@@ -5,25 +5,23 @@ from __future__ import annotations
 import csv
 import re
 import statistics
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from vastpath.experiments import EXPERIMENTS, fig6, run_experiment, table2
+from vastpath.experiments import EXPERIMENTS, fig6, heading_runs, run_experiment, table2
 from vastpath.experiments.executors import SerialExecutor
+from vastpath.experiments.heading_runs import HeadingRun
+from vastpath.experiments.paper_values import TABLE2
 from vastpath.experiments.store import ResultStore
-from vastpath.experiments.table2 import PAPER_TABLE2, HeadingRun
 from vastpath.layer1.probmap import ProbabilityMap
 
-PAPER = Path("/work/shared/paper/two-layer-uav-path-planning.txt")
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
-@pytest.mark.skipif(not PAPER.exists(), reason="needs the paper's text")
-def test_paper_table2_is_copied_exactly():
-    text = PAPER.read_text(encoding="utf-8")
-    block = text[text.index("Table 2. Evaluation indexes") :].split("significant than")[0]
+def test_paper_table2_is_copied_exactly(paper_text):
+    start = paper_text.index("Table 2. Evaluation indexes")
+    block = paper_text[start:].split("significant than")[0]
     rows = re.findall(r"(M[12])?\s*(HL|HT|HP)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)", block)
     parsed: dict[str, dict[str, list[str]]] = {}
     current = ""
@@ -31,7 +29,7 @@ def test_paper_table2_is_copied_exactly():
         current = name.lower() or current
         for method, value in zip(("aco", "ga", "iaco", "dstar"), values, strict=True):
             parsed.setdefault(current, {}).setdefault(method, []).append(value)
-    assert {m: {k: tuple(v) for k, v in d.items()} for m, d in parsed.items()} == PAPER_TABLE2
+    assert {m: {k: tuple(v) for k, v in d.items()} for m, d in parsed.items()} == TABLE2
 
 
 def fake(name: str, method: str, Js: list[float]) -> list:
@@ -45,9 +43,9 @@ def fake(name: str, method: str, Js: list[float]) -> list:
 
 
 def test_table_rows_by_hand(monkeypatch):
-    monkeypatch.setattr(table2, "MAPS", ("m1",))
-    monkeypatch.setattr(table2, "scenario_map", lambda name: ProbabilityMap.random(3))
-    exact = table2.exact_record("m1")["J"]
+    monkeypatch.setattr(heading_runs, "MAPS", ("m1",))
+    monkeypatch.setattr(heading_runs, "scenario_map", lambda name: ProbabilityMap.random(3))
+    exact = heading_runs.exact_record("m1")["J"]
     results = fake("m1", "iaco", [exact, exact - 0.1, exact - 0.2]) + fake("m1", "ga", [exact])
     rows = {r["method"]: r for r in table2.table_rows(results)}
     assert set(rows) == {"iaco", "ga", "exact"}  # methods without runs are left out
@@ -85,7 +83,7 @@ def test_table2_end_to_end_and_figures_reuse_its_runs(tmp_path):
         assert tuple(reader.fieldnames) == table2.CSV_COLUMNS
         rows = list(reader)
     assert [(r["map"], r["method"]) for r in rows] == [
-        (m, k) for m in ("m1", "m2") for k in (*table2.METHODS, "iaco-mean", "exact")
+        (m, k) for m in ("m1", "m2") for k in (*heading_runs.METHODS, "iaco-mean", "exact")
     ]
     for r in rows:
         assert float(r["J"]) <= float(r["J_exact"]) + 1e-12
@@ -94,7 +92,7 @@ def test_table2_end_to_end_and_figures_reuse_its_runs(tmp_path):
         fig = EXPERIMENTS.get(name)
         (png,) = run_experiment(fig, s, tmp_path, NoExecutor(), progress=False)
         assert png.read_bytes()[:8] == PNG
-    with ResultStore(tmp_path, table2.NAMESPACE, s) as store:
+    with ResultStore(tmp_path, heading_runs.NAMESPACE, s) as store:
         assert len(store.done_keys()) == 2 * 5 * 2
 
 

@@ -1,7 +1,8 @@
 """Fig. 7 and Fig. 8: the ACO, GA, IACO and D* Lite sequences drawn on the m1 and m2 maps.
 
-Each figure declares Table 2's runs on its map (same store), and draws the sequence of each
-method's first run (index 0), one polar panel per method, with its J in the panel title.
+Each figure declares Table 2's runs on its map (the run set ``headings``), and draws the
+sequence of each method's first run (index 0), one polar panel per method, with its J in the
+panel title.
 """
 
 from __future__ import annotations
@@ -11,16 +12,13 @@ from pathlib import Path
 
 import numpy as np
 
-from vastpath.experiments import table2
 from vastpath.experiments.experiment import Experiment, Record, Settings, register
-from vastpath.experiments.table2 import HeadingRun
+from vastpath.experiments.heading_runs import METHODS, HeadingRun, scenario_map
+from vastpath.experiments.run_sets import RUN_SETS
 
 
 def figure(number: int, name: str) -> Experiment:
     """The experiment that draws ``fig{number}.png`` for map ``name``."""
-
-    def runs(settings: Settings) -> list[HeadingRun]:
-        return [spec for spec in table2.runs(settings) if spec.map == name]
 
     def summarize(
         settings: Settings, results: Sequence[tuple[HeadingRun, Record]], out: Path
@@ -28,22 +26,14 @@ def figure(number: int, name: str) -> Experiment:
         from vastpath.viz.headings import plot_heading_panels
 
         first = {spec.method: rec for spec, rec in results if spec.index == 0}
-        sequences = {m: np.asarray(first[m]["sequence"]) for m in table2.METHODS}
-        J = ", ".join(f"{m} {first[m]['J']:.4f}" for m in table2.METHODS)
+        sequences = {m: np.asarray(first[m]["sequence"]) for m in METHODS}
+        J = ", ".join(f"{m} {first[m]['J']:.4f}" for m in METHODS)
         title = f"Fig. {number}: heading sequences on {name} (run 0 of each method; J: {J})"
-        prob_map = table2.scenario_map(name)
-        return [plot_heading_panels(prob_map, sequences, out / f"fig{number}.png", title)]
+        return [plot_heading_panels(scenario_map(name), sequences, out / f"fig{number}.png", title)]
 
-    return Experiment(
-        name=f"fig{number}",
-        description=f"Fig. {number}: ACO, GA, IACO, D* Lite sequences on the {name} map (PNG)",
-        runs=runs,
-        execute=table2.execute,
-        summarize=summarize,
-        default_runs=30,
-        default_iters=100,
-        store=table2.NAMESPACE,
-    )
+    description = f"Fig. {number}: ACO, GA, IACO, D* Lite sequences on the {name} map (PNG)"
+    runs = RUN_SETS["headings"].only(lambda spec: spec.map == name)
+    return runs.experiment(f"fig{number}", description, summarize)
 
 
 register(figure(7, "m1"))

@@ -3,8 +3,6 @@ known minimiser (a value that misses the declared optimum is an error)."""
 
 from __future__ import annotations
 
-import csv
-import io
 from collections.abc import Sequence
 from dataclasses import dataclass
 from decimal import Decimal
@@ -12,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vastpath.atomic import write_text
+from vastpath.experiments import report
 from vastpath.experiments.experiment import Experiment, Record, Settings, register
 from vastpath.experiments.paper_values import TABLE3
 
@@ -119,47 +117,33 @@ def table_rows(results: Sequence[tuple[FunctionCheck, Record]]) -> list[dict[str
     return table
 
 
+def _cells(r: dict[str, object]) -> list[object]:
+    return [r["function"], f"${r['definition']}$", r["dimension"],
+            f"[{r['lower']:g}, {r['upper']:g}]", repr(r["optimum"]), r["minimiser"],
+            repr(r["value_at_minimiser"]), r["paper_dimension"], r["paper_search_space"],
+            r["paper_value"], "yes" if r["paper_value_agrees"] else "no"]  # fmt: skip
+
+
 def summarize(
     settings: Settings, results: Sequence[tuple[FunctionCheck, Record]], out: Path
 ) -> list[Path]:
     """Write ``table3.csv`` and ``table3.md``."""
     table = table_rows(results)
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, CSV_COLUMNS, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(table)
-    lines = [
-        "# Table 3: test functions, ours beside the paper's",
-        "",
-        "f(x*) is each function evaluated at its known minimiser x*; it must equal the "
-        f"declared optimum to rtol {RTOL} or the table is not written. 'agrees' says whether "
-        "the paper's printed value rounds to f(x*).",
-        "",
-        "| F | definition (paper) | dim | bounds | optimum | x* | f(x*) | paper dim | "
-        "paper space | paper value | agrees |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    for r in table:
-        lines.append(
-            f"| {r['function']} | ${r['definition']}$ | {r['dimension']} "
-            f"| [{r['lower']:g}, {r['upper']:g}] | {r['optimum']!r} | {r['minimiser']} "
-            f"| {r['value_at_minimiser']!r} | {r['paper_dimension']} | {r['paper_search_space']} "
-            f"| {r['paper_value']} | {'yes' if r['paper_value_agrees'] else 'no'} |"
-        )
-    return [
-        write_text(out / "table3.csv", buffer.getvalue()),
-        write_text(out / "table3.md", "\n".join(lines) + "\n"),
-    ]
-
-
-register(
-    Experiment(
-        name="table3",
-        description="Test functions F1-F6: bounds, optimum, value at the known minimiser",
-        runs=runs,
-        execute=execute,
-        summarize=summarize,
-        default_runs=1,
-        default_iters=1,
+    header = ["F", "definition (paper)", "dim", "bounds", "optimum", "x*", "f(x*)",
+              "paper dim", "paper space", "paper value", "agrees"]  # fmt: skip
+    markdown = report.markdown_text(
+        [
+            "# Table 3: test functions, ours beside the paper's",
+            "",
+            "f(x*) is each function evaluated at its known minimiser x*; it must equal the "
+            f"declared optimum to rtol {RTOL} or the table is not written. 'agrees' says "
+            "whether the paper's printed value rounds to f(x*).",
+            "",
+            *report.markdown_table(header, (_cells(r) for r in table)),
+        ]
     )
-)
+    return report.write_tables(out, "table3", report.csv_text(table, CSV_COLUMNS), markdown)
+
+
+DESCRIPTION = "Test functions F1-F6: bounds, optimum, value at the known minimiser"
+register(Experiment("table3", DESCRIPTION, runs, execute, summarize, 1, 1))

@@ -9,15 +9,13 @@ length and turn sum per value, and draws T against L.
 
 from __future__ import annotations
 
-import csv
-import io
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from vastpath.atomic import write_text
+from vastpath.experiments import report
 from vastpath.experiments.experiment import Experiment, Record, Settings, register
 
 SCENARIO = "paper"
@@ -51,15 +49,16 @@ def execute(spec: TradeoffRun, settings: Settings, seed: np.random.SeedSequence)
 
 def table(results: Sequence[tuple[TradeoffRun, Record]]) -> list[dict[str, float]]:
     """Per swept value: mean and std of L and T, and how many routes are safe."""
+    groups = report.grouped(results, lambda spec: spec.km_per_rad)
     rows = []
     for v in VALUES_KM_PER_RAD:
-        recs = [r for spec, r in results if spec.km_per_rad == v]
+        recs = groups.get(v, [])
         if not recs:
             continue
-        L, T = np.array([r["L_km"] for r in recs]), np.array([r["T"] for r in recs])
-        rows.append({"km_per_rad": v, "runs": len(recs), "L_mean": L.mean(),
-                     "L_std": L.std(ddof=1) if len(L) > 1 else 0.0, "T_mean": T.mean(),
-                     "T_std": T.std(ddof=1) if len(T) > 1 else 0.0,
+        L_mean, L_std = report.mean_std(report.column(recs, "L_km"), alone=0.0)
+        T_mean, T_std = report.mean_std(report.column(recs, "T"), alone=0.0)
+        rows.append({"km_per_rad": v, "runs": len(recs), "L_mean": L_mean, "L_std": L_std,
+                     "T_mean": T_mean, "T_std": T_std,
                      "safe": sum(r["status"] == "safe" for r in recs)})  # fmt: skip
     return rows
 
@@ -73,36 +72,26 @@ def summarize(
 
     rows = table(results)
     name = f"tradeoff{settings.budget_suffix}"
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    lines = [
-        "# Length / turn trade-off of the layer-2 cost (paper scenario, two-layer)",
-        "",
-        f"{settings.runs} runs per value, {settings.iters} iterations; mean ± sample std.",
-        "",
-        "| km of detour per rad | L (km) | T (rad) | safe |",
-        "|---|---|---|---|",
-        *(f"| {r['km_per_rad']} | {r['L_mean']:.1f} ± {r['L_std']:.1f} | "
-          f"{r['T_mean']:.2f} ± {r['T_std']:.2f} | {r['safe']} of {r['runs']} |" for r in rows),
-        "",
-    ]  # fmt: skip
+    header = ["km of detour per rad", "L (km)", "T (rad)", "safe"]
+    markdown = report.markdown_text(
+        [
+            "# Length / turn trade-off of the layer-2 cost (paper scenario, two-layer)",
+            "",
+            f"{settings.runs} runs per value, {settings.iters} iterations; mean ± sample std.",
+            "",
+            *report.markdown_table(
+                header,
+                ([r["km_per_rad"], f"{r['L_mean']:.1f} ± {r['L_std']:.1f}",
+                  f"{r['T_mean']:.2f} ± {r['T_std']:.2f}", f"{r['safe']} of {r['runs']}"]
+                 for r in rows),
+            ),
+        ]
+    )  # fmt: skip
     return [
-        write_text(out / f"{name}.csv", buf.getvalue()),
-        write_text(out / f"{name}.md", "\n".join(lines)),
+        *report.write_tables(out, name, report.csv_text(rows), markdown),
         plot_tradeoff(rows, out / f"{name}.png"),
     ]
 
 
-EXPERIMENT = register(
-    Experiment(
-        name="tradeoff",
-        description="Beyond the paper: route length against turn sum over turn_km_per_rad",
-        runs=runs,
-        execute=execute,
-        summarize=summarize,
-        default_runs=5,
-        default_iters=300,
-    )
-)
+DESCRIPTION = "Beyond the paper: route length against turn sum over turn_km_per_rad"
+EXPERIMENT = register(Experiment("tradeoff", DESCRIPTION, runs, execute, summarize, 5, 300))

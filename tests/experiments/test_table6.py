@@ -3,14 +3,14 @@
 import numpy as np
 import pytest
 
-from vastpath.experiments import table6
+from vastpath.experiments import plan_runs, table6
 from vastpath.experiments.experiment import Settings
 from vastpath.layer2.constraints import KINDS
 
 
 def test_iterations_to_converge_is_the_first_within_one_percent():
-    assert table6.iterations_to_converge(np.array([300.0, 150.0, 101.0, 100.5, 100.0])) == 3
-    assert table6.iterations_to_converge(np.array([5.0])) == 1
+    assert plan_runs.iterations_to_converge(np.array([300.0, 150.0, 101.0, 100.5, 100.0])) == 3
+    assert plan_runs.iterations_to_converge(np.array([5.0])) == 1
 
 
 def test_first_reaching():
@@ -39,14 +39,14 @@ def record(best_f, history, nit=4, cost=None, safe=True):
 
 def test_claim_and_outputs(tmp_path):
     results = [
-        (table6.PlanRun("two-layer", 0), record(50.0, [80.0, 60.0, 55.0, 50.0])),
-        (table6.PlanRun("two-layer", 1), record(70.0, [120.0, 90.0, 70.0, 70.0], cost=35.0)),
-        (table6.PlanRun("direct-amdbo", 0), record(100.0, [200, 150, 100, 100])),
-        (table6.PlanRun("direct-amdbo", 1), record(100.0, [200, 150, 100, 100])),
-        (table6.PlanRun("direct-dbo", 0), record(200.0, [300, 250, 200, 200])),
-        (table6.PlanRun("direct-dbo", 1), record(100.0, [300, 250, 100, 100], safe=False)),
+        (plan_runs.PlanRun("two-layer", 0), record(50.0, [80.0, 60.0, 55.0, 50.0])),
+        (plan_runs.PlanRun("two-layer", 1), record(70.0, [120.0, 90.0, 70.0, 70.0], cost=35.0)),
+        (plan_runs.PlanRun("direct-amdbo", 0), record(100.0, [200, 150, 100, 100])),
+        (plan_runs.PlanRun("direct-amdbo", 1), record(100.0, [200, 150, 100, 100])),
+        (plan_runs.PlanRun("direct-dbo", 0), record(200.0, [300, 250, 200, 200])),
+        (plan_runs.PlanRun("direct-dbo", 1), record(100.0, [300, 250, 100, 100], safe=False)),
     ]
-    m = table6.claim(table6.by_method(results))
+    m = table6.claim(plan_runs.by_method(results))
     assert m["best_f_reduction_vs_direct-amdbo_mean"] == pytest.approx(0.4)  # 50% and 30%
     assert m["best_f_reduction_vs_direct-dbo_mean"] == pytest.approx((0.75 + 0.3) / 2)
     assert m["best_f_reduction_of_means_vs_direct-dbo"] == pytest.approx(1 - 60 / 150)
@@ -73,9 +73,9 @@ def test_claim_and_outputs(tmp_path):
 def test_execute_plans_the_paper_scene_under_either_budget(budget):
     s = Settings(runs=1, iters=3, budget=budget)
     seed = np.random.SeedSequence(0)
-    rec = table6.execute(table6.PlanRun("two-layer", 0), s, seed)
+    rec = plan_runs.execute(plan_runs.PlanRun("two-layer", 0), s, seed)
     assert rec["timings_s"].pop("total") > 0
-    again = table6.execute(table6.PlanRun("two-layer", 0), s, seed)
+    again = plan_runs.execute(plan_runs.PlanRun("two-layer", 0), s, seed)
     again["timings_s"].pop("total")
     assert {k: v for k, v in rec.items() if k != "timings_s"} == {
         k: v for k, v in again.items() if k != "timings_s"
