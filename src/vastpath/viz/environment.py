@@ -58,6 +58,50 @@ def _decorate(ax: Axes, ds: xr.Dataset, title: str) -> None:
     ax.set_ylim(-lim, lim)
 
 
+def outline_cylinders(ax: Axes, cylinders: Cylinders, colours: object, width: float) -> None:
+    """The cylinders' circles on ``ax`` as one collection in data units (not a patch each)."""
+    from matplotlib.collections import EllipseCollection
+
+    d = 2.0 * cylinders.radius_km
+    ax.add_collection(
+        EllipseCollection(d, d, np.zeros(len(d)), units="xy", offsets=cylinders.xy_km,
+                          offset_transform=ax.transData, facecolors="none", edgecolors=colours,
+                          linewidths=width)
+    )  # fmt: skip
+
+
+def _obstacle_panel(
+    ax: Axes, ds: xr.Dataset, extent: tuple[float, ...], cylinders: Cylinders | None
+) -> None:
+    """Panel (d): the obstacle factor by cause, the cylinders outlined, and the legend."""
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    cmap = ListedColormap(CAUSE_COLOURS)
+    ax.imshow(
+        obstacle_cause_grid(ds),
+        origin="lower",
+        extent=extent,
+        cmap=cmap,
+        norm=BoundaryNorm(np.arange(-0.5, 4.5), cmap.N),
+        interpolation="nearest",
+    )
+    if cylinders is not None:
+        outline_cylinders(ax, cylinders, "0.35", 0.3)
+    a = ds.attrs
+    legend = [
+        Patch(color=CAUSE_COLOURS[1], label=f"elevation > {a['elevation_threshold_m']:g} m"),
+        Patch(color=CAUSE_COLOURS[2], label=f"visibility < {a['visibility_threshold_km']:g} km"),
+        Patch(color=CAUSE_COLOURS[3], label=f"wind > {a['wind_threshold_ms']:g} m/s"),
+        Line2D([], [], ls="", marker="^", ms=8, mfc=START_COLOUR, mec="k", label="start"),
+        Line2D([], [], ls="", marker="*", ms=11, mfc=TARGET_COLOUR, mec="k", label="target"),
+        Line2D([], [], ls="--", lw=1.0, color="k", label="airspace"),
+    ]
+    _decorate(ax, ds, "(d) Obstacle factor")
+    ax.legend(handles=legend, loc="lower right", fontsize=8, framealpha=0.9)
+
+
 def plot_environment(
     ds: xr.Dataset, path: str | os.PathLike[str], cylinders: Cylinders | None = None
 ) -> Path:
@@ -68,11 +112,7 @@ def plot_environment(
     start (triangle) and target (star). ``cylinders``, if
     given, are outlined on panel (d).
     """
-    from matplotlib.collections import EllipseCollection
-    from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.figure import Figure
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
 
     x, y = ds["x"].values, ds["y"].values
     half = 0.5 * float(ds.attrs["resolution_km"])
@@ -93,48 +133,13 @@ def plot_environment(
         )
         bar.ax.axhline(ds.attrs[FACTORS[name].threshold_attr], color="k", lw=2.0)  # threshold
         _decorate(ax, ds, title)
-    ax = axes.flat[3]
-    cmap = ListedColormap(CAUSE_COLOURS)
-    ax.imshow(
-        obstacle_cause_grid(ds),
-        origin="lower",
-        extent=extent,
-        cmap=cmap,
-        norm=BoundaryNorm(np.arange(-0.5, 4.5), cmap.N),
-        interpolation="nearest",
-    )
-    if cylinders is not None:
-        diameters = 2.0 * cylinders.radius_km
-        ax.add_collection(
-            EllipseCollection(
-                diameters,
-                diameters,
-                np.zeros(len(cylinders)),
-                units="xy",
-                offsets=cylinders.xy_km,
-                offset_transform=ax.transData,
-                facecolors="none",
-                edgecolors="0.35",
-                linewidths=0.3,
-            )
-        )
-    a = ds.attrs
-    legend = [
-        Patch(color=CAUSE_COLOURS[1], label=f"elevation > {a['elevation_threshold_m']:g} m"),
-        Patch(color=CAUSE_COLOURS[2], label=f"visibility < {a['visibility_threshold_km']:g} km"),
-        Patch(color=CAUSE_COLOURS[3], label=f"wind > {a['wind_threshold_ms']:g} m/s"),
-        Line2D([], [], ls="", marker="^", ms=8, mfc=START_COLOUR, mec="k", label="start"),
-        Line2D([], [], ls="", marker="*", ms=11, mfc=TARGET_COLOUR, mec="k", label="target"),
-        Line2D([], [], ls="--", lw=1.0, color="k", label="airspace"),
-    ]
-    _decorate(ax, ds, "(d) Obstacle factor")
-    ny, nx = ds["obstacle"].shape
+    _obstacle_panel(axes.flat[3], ds, extent, cylinders)
+    a, (ny, nx) = ds.attrs, ds["obstacle"].shape
     fig.suptitle(
         f"Environment {a.get('scenario', '')}: {nx} x {ny} cells at {a['resolution_km']:g} km, "
         f"{int(ds['obstacle'].values.sum()):,} obstacle cells",
         fontsize=12,
     )
-    ax.legend(handles=legend, loc="lower right", fontsize=8, framealpha=0.9)
     with atomic_path(path) as tmp:
         fig.savefig(tmp, format="png", dpi=110)
     return Path(path)

@@ -2,7 +2,7 @@
 
 The course of a sequence, start -> centroid of each sub-region -> target, is drawn with
 straight legs (densified, so the polar axes do not bend them) over the map drawn by
-:func:`vastpath.viz.maps.draw_polar_map`.
+:func:`vastpath.viz.maps.draw_probability`.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import numpy as np
 
 from vastpath.layer1.objective import course_points
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.viz.maps import Overlay, draw_polar_map, plot_probability, save_figure
+from vastpath.viz.maps import Overlay, draw_probability, plot_probability, save_figure
 
 if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by this module
     from matplotlib.axes import Axes
@@ -97,7 +97,6 @@ def plot_heading_panels(
     title: str,
 ) -> Path:
     """Fig. 7 / 8: one polar P panel per method (keys are planner names) with its sequence."""
-    from matplotlib.colors import Normalize
     from matplotlib.figure import Figure
 
     n = len(sequences)
@@ -105,20 +104,10 @@ def plot_heading_panels(
     rows = math.ceil(n / cols)
     fig = Figure(figsize=(6.5 * cols, 5.8 * rows), layout="constrained")
     axes = fig.subplots(rows, cols, subplot_kw={"projection": "polar"}, squeeze=False)
-    norm = Normalize(0.0, max(0.8, float(prob_map.P.max())))
     for ax, (method, seq) in zip(axes.flat, sequences.items(), strict=False):
         label = LABELS.get(method, method)
         overlay = sequence_overlay(seq, label, COLORS.get(method, "#1f3fbf"))
-        draw_polar_map(
-            ax,
-            prob_map,
-            prob_map.P,
-            cmap="RdYlGn",
-            label="P",
-            norm=norm,
-            hatch_blocked=True,
-            overlays=[overlay],
-        )
+        draw_probability(ax, prob_map, [overlay])
         ax.set_title(label, loc="left", fontsize=11)
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)

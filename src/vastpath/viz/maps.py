@@ -84,7 +84,6 @@ def draw_polar_map(
     from matplotlib.cm import ScalarMappable
     from matplotlib.collections import LineCollection
     from matplotlib.colors import Normalize
-    from matplotlib.patches import Patch
 
     values = np.asarray(values, dtype=float)
     if hatch_blocked:
@@ -99,24 +98,7 @@ def draw_polar_map(
     for r in prob_map.edges_km[1:-1]:
         ax.plot(theta, np.full_like(theta, r), color="white", lw=0.5)
     if hatch_blocked and prob_map.blocked.any():
-        k = prob_map.blocked
-        ax.bar(
-            b[k, 2],
-            b[k, 1] - b[k, 0],
-            width=b[k, 3] - b[k, 2],
-            bottom=b[k, 0],
-            align="edge",
-            fill=False,
-            hatch="////",
-            edgecolor="0.35",
-            linewidth=0.4,
-        )
-        ax.legend(
-            handles=[Patch(facecolor="0.82", edgecolor="0.35", hatch="////", label="blocked")],
-            loc="lower left",
-            bbox_to_anchor=(-0.04, -0.06),
-            fontsize=8,
-        )
+        _hatch_blocked(ax, prob_map)
     ax.set_ylim(0, prob_map.edges_km[-1])
     ax.set_yticks(prob_map.edges_km[1:])
     ax.set_yticklabels([f"{r:.0f}" for r in prob_map.edges_km[1:]], fontsize=7)
@@ -127,6 +109,39 @@ def draw_polar_map(
     mark_start_and_target(ax, prob_map)
     for overlay in overlays:
         overlay(ax, prob_map)
+
+
+def _hatch_blocked(ax: Axes, prob_map: ProbabilityMap) -> None:
+    """Hatch the blocked sub-regions, with a legend entry."""
+    from matplotlib.patches import Patch
+
+    b, k = prob_map.bounds, prob_map.blocked
+    ax.bar(
+        b[k, 2],
+        b[k, 1] - b[k, 0],
+        width=b[k, 3] - b[k, 2],
+        bottom=b[k, 0],
+        align="edge",
+        fill=False,
+        hatch="////",
+        edgecolor="0.35",
+        linewidth=0.4,
+    )
+    ax.legend(
+        handles=[Patch(facecolor="0.82", edgecolor="0.35", hatch="////", label="blocked")],
+        loc="lower left",
+        bbox_to_anchor=(-0.04, -0.06),
+        fontsize=8,
+    )
+
+
+def draw_probability(ax: Axes, prob_map: ProbabilityMap, overlays: Sequence[Overlay] = ()) -> None:
+    """Fig. 13a on ``ax``: P of every sub-region (Eq. 12), blocked sub-regions hatched."""
+    from matplotlib.colors import Normalize
+
+    norm = Normalize(0.0, max(0.8, float(prob_map.P.max())))
+    draw_polar_map(ax, prob_map, prob_map.P, cmap="RdYlGn", label="P", norm=norm,
+                   hatch_blocked=True, overlays=overlays)  # fmt: skip
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110) -> Path:
@@ -171,21 +186,11 @@ def plot_probability(
     title: str = "(a) Heading selection probability P (Eq. 12)",
 ) -> Path:
     """Fig. 13a: P of every sub-region, blocked sub-regions hatched; optional overlays."""
-    from matplotlib.colors import Normalize
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(7.5, 6.5))
     ax = fig.add_subplot(projection="polar")
     fig.subplots_adjust(left=0.06, right=0.98, bottom=0.08, top=0.9)
-    draw_polar_map(
-        ax,
-        prob_map,
-        prob_map.P,
-        cmap="RdYlGn",
-        label="P",
-        norm=Normalize(0.0, max(0.8, float(prob_map.P.max()))),
-        hatch_blocked=True,
-        overlays=overlays,
-    )
+    draw_probability(ax, prob_map, overlays)
     ax.set_title(title, loc="left", fontsize=11)
     return save_figure(fig, path)

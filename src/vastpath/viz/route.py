@@ -18,7 +18,7 @@ import xarray as xr
 
 from vastpath.env.obstacles import Cylinders
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.viz.environment import CAUSE_COLOURS, land_cmap
+from vastpath.viz.environment import CAUSE_COLOURS, land_cmap, outline_cylinders
 from vastpath.viz.headings import sequence_overlay
 from vastpath.viz.maps import Overlay, plot_probability, save_figure
 
@@ -75,7 +75,6 @@ def plot_route_2d(
     title: str = "Route over the terrain",
 ) -> Path:
     """Fig. 14a / 15: routes over the elevation map with the obstacle cylinders outlined."""
-    from matplotlib.collections import EllipseCollection
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
 
@@ -93,13 +92,7 @@ def plot_route_2d(
         interpolation="nearest",
     )
     fig.colorbar(image, ax=ax, shrink=0.8, label="elevation (m)")
-    xy, radius = cylinders.xy_km, cylinders.radius_km
-    colours = [CAUSE_COLOUR.get(str(c), "k") for c in cylinders.cause]
-    ax.add_collection(  # one collection of circles in data units, not a patch per cylinder
-        EllipseCollection(2 * radius, 2 * radius, np.zeros(len(radius)), units="xy",
-                          offsets=xy, offset_transform=ax.transData, facecolors="none",
-                          edgecolors=colours, linewidths=0.6)
-    )  # fmt: skip
+    outline_cylinders(ax, cylinders, [CAUSE_COLOUR.get(str(c), "k") for c in cylinders.cause], 0.6)
     handles = [Line2D([], [], color=c, lw=1, label=f"{k} cylinder")
                for k, c in CAUSE_COLOUR.items()]  # fmt: skip
     for i, (label, route) in enumerate(routes.items()):
