@@ -161,7 +161,7 @@ def utm_dem_feet(tmp_path):
 
 
 def test_scenario_new_vehicle_profile_units_and_heights_above_ground(tmp_path, run_cli):
-    from vastpath.cli.scenario_new import VEHICLES
+    from vastpath.cli.scenario_build import VEHICLES
     from vastpath.env.environment import prepare_environment
 
     dem = utm_dem_feet(tmp_path)
@@ -208,7 +208,7 @@ def test_scenario_new_scales_the_safety_distance_and_warns_on_a_small_scene(tmp_
 
 
 def test_proportion_warnings_by_hand():
-    from vastpath.cli.scenario_new import proportion_warnings
+    from vastpath.cli.scenario_checks import proportion_warnings
 
     def scene(**uav):
         return sc.from_dict({

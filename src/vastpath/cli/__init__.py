@@ -1,76 +1,15 @@
-"""The ``vastpath`` command. Each sub-command lives in its own module and registers on ``app``."""
+"""The ``vastpath`` command: ``main`` runs the typer ``app`` of :mod:`vastpath.cli.root`, on which
+each sub-command module registers when imported here."""
 
-import logging
 import signal
 import sys
 import warnings
-from pathlib import Path
-from typing import Annotated
 
 import typer
-from rich.console import Console
 from rich.markup import escape
 
-from vastpath.errors import InputError
-
-app = typer.Typer(
-    name="vastpath",
-    help="Two-layer UAV route planning over vast airspace.",
-    no_args_is_help=True,
-    pretty_exceptions_enable=False,
-    add_completion=False,
-)
-console = Console(stderr=True)
-
-verbosity = 0
-"""-1 with ``-q`` (warnings and errors only, no progress), 0 by default, 1 / 2 with ``-v`` /
-``-vv`` (INFO / DEBUG log records on stderr)."""
-
-
-def _version(value: bool) -> None:
-    if value:
-        from vastpath import __version__
-
-        typer.echo(f"vastpath {__version__}")
-        raise typer.Exit()
-
-
-@app.callback()
-def _options(
-    version: Annotated[
-        bool,
-        typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
-    ] = False,
-    verbose: Annotated[
-        int, typer.Option("--verbose", "-v", count=True, help="More log output (-vv: debug).")
-    ] = 0,
-    quiet: Annotated[
-        bool, typer.Option("--quiet", "-q", help="Only warnings and errors; no progress.")
-    ] = False,
-) -> None:
-    """Two-layer UAV route planning over vast airspace."""
-    from rich.logging import RichHandler
-
-    global verbosity
-    if quiet and verbose:
-        raise InputError("--quiet", "cannot be combined with --verbose")
-    verbosity = -1 if quiet else min(verbose, 2)
-    level = {-1: logging.WARNING, 0: logging.WARNING, 1: logging.INFO, 2: logging.DEBUG}[verbosity]
-    log = logging.getLogger("vastpath")
-    log.handlers = [RichHandler(console=console, show_time=False, show_path=False, markup=False)]
-    log.setLevel(level)
-    log.propagate = False
-
-
-def check_output_folder(out: Path) -> None:
-    """Refuse ``--out`` up front when it exists and is not a folder (before any long work)."""
-    if out.exists() and not out.is_dir():
-        raise InputError("--out", f"{out} exists and is not a folder")
-
-
-# Sub-command modules register themselves on ``app`` when imported.
-from vastpath.cli import (  # noqa: E402
-    batch_cmd,  # noqa: F401
+from vastpath.cli import (
+    batch_cmd,  # noqa: F401  (registers its command)
     experiment_cmd,  # noqa: F401
     export_cmd,  # noqa: F401
     map_cmd,  # noqa: F401
@@ -79,6 +18,10 @@ from vastpath.cli import (  # noqa: E402
     scenario_cmd,  # noqa: F401
     scenario_new,  # noqa: F401
 )
+from vastpath.cli.root import app, console
+from vastpath.errors import InputError
+
+__all__ = ["app", "main"]
 
 
 def _warn_one_line(message, category, filename, lineno, file=None, line=None) -> None:

@@ -11,7 +11,7 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from vastpath.cli import app, check_output_folder, console
+from vastpath.cli.root import app, check_output_folder, console
 from vastpath.errors import InputError
 
 

@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from vastpath.cli import app, check_output_folder
+from vastpath.cli.root import app, check_output_folder
 from vastpath.errors import InputError
 
 

@@ -11,9 +11,7 @@ The mission file is named after the plan: ``DIR/NAME.json`` -> ``DIR/NAME.plan``
 
 from __future__ import annotations
 
-import json
 import logging
-import math
 import sys
 from pathlib import Path
 from typing import Annotated, Any
@@ -21,59 +19,13 @@ from typing import Annotated, Any
 import typer
 from rich.markup import escape
 
-from vastpath import cli
-from vastpath.cli import app, console
+from vastpath.cli import root
+from vastpath.cli.options import parse_home_alt, parse_latlon, parse_number
+from vastpath.cli.plan_file import read_plan
+from vastpath.cli.root import app, console
 from vastpath.errors import InputError
 
 log = logging.getLogger("vastpath.cli.export")
-
-MAX_PLAN_BYTES = 64 * 2**20
-"""Largest plan.json read (a plan of the largest allowed route is a few MB)."""
-
-
-def _reject_constant(name: str) -> Any:
-    raise ValueError(f"holds {name}, which JSON does not allow")
-
-
-def read_plan(path: Path) -> dict[str, Any]:
-    """The plan.json at ``path`` as a dict: strict JSON (no NaN / Infinity), bounded size."""
-    field = str(path)
-    try:
-        if path.stat().st_size > MAX_PLAN_BYTES:
-            raise InputError(field, f"is larger than {MAX_PLAN_BYTES // 2**20} MB, not a plan")
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
-        raise InputError(field, f"cannot be read ({err.__class__.__name__})") from None
-    try:
-        data = json.loads(text, parse_constant=_reject_constant)
-    except json.JSONDecodeError as err:
-        raise InputError(field, f"is not valid JSON ({err})") from None
-    except ValueError as err:  # NaN / Infinity
-        raise InputError(field, str(err)) from None
-    except RecursionError:
-        raise InputError(field, "is nested too deeply to be a plan") from None
-    if not isinstance(data, dict):
-        raise InputError(field, "is not a plan (a JSON object)")
-    return data
-
-
-def parse_number(text: str | None, option: str, what: str = "altitude in m") -> float | None:
-    """``text`` (the value of ``option``) as a finite float (the range is checked by the
-    export); None stays None."""
-    if text is None:
-        return None
-    try:
-        value = float(text)
-    except ValueError:
-        raise InputError(option, f"must be a number ({what}), got {text!r}") from None
-    if not math.isfinite(value):
-        raise InputError(option, f"must be a finite {what}, got {text!r}")
-    return value
-
-
-def parse_home_alt(text: str | None) -> float | None:
-    """``--home-alt`` as a finite float (the range is checked by the export)."""
-    return parse_number(text, "--home-alt")
 
 
 @app.command("export")
@@ -129,14 +81,34 @@ def export_command(
     ] = False,
 ) -> None:
     """Export a plan's route as a mission file (a plan that is not safe only when allowed)."""
+    speeds = (cruise_speed, hover_speed)
+    export(plan, fmt, out, altitude, home_alt, vehicle, firmware, speeds, origin,
+           allow_violations=allow_violations, allow_synthetic=allow_synthetic)  # fmt: skip
+
+
+def export(
+    plan: Path,
+    fmt: str,
+    out: Path | None,
+    altitude: str,
+    home_alt: str | None,
+    vehicle: str,
+    firmware: str,
+    speeds: tuple[str, str],
+    origin: str | None,
+    *,
+    allow_violations: bool,
+    allow_synthetic: bool,
+) -> None:
+    """``vastpath export`` with the options as given (``speeds``: cruise and hover, text):
+    write the mission file, or exit 3 when the export is refused."""
     from vastpath.missions import ExportRefused, default_path, export_plan, with_suffix
-    from vastpath.missions.mission import parse_latlon
 
     target = default_path(plan, fmt) if out is None else with_suffix(out, fmt)
     home_alt_m = parse_home_alt(home_alt)
-    speeds = [parse_number(text, option, "speed in m/s")
-              for text, option in ((cruise_speed, "--cruise-speed"),
-                                   (hover_speed, "--hover-speed"))]  # fmt: skip
+    cruise_ms, hover_ms = (parse_number(text, option, "speed in m/s")
+                           for text, option in zip(speeds, ("--cruise-speed", "--hover-speed"),
+                                                   strict=True))  # fmt: skip
     geo_origin = parse_latlon(origin, "--origin") if origin else None
     data = read_plan(plan)
     if target.is_dir():
@@ -155,12 +127,19 @@ def export_command(
             allow_synthetic=allow_synthetic,
             vehicle=vehicle,
             firmware=firmware,
-            cruise_speed_ms=speeds[0],
-            hover_speed_ms=speeds[1],
+            cruise_speed_ms=cruise_ms,
+            hover_speed_ms=hover_ms,
         )
     except ExportRefused as err:
         console.print(f"[bold red]refused:[/] {escape(str(err))}", highlight=False, soft_wrap=True)
         sys.exit(3)
+    _warnings(data, fmt, home_alt_m)
+    if root.verbosity >= 0:
+        console.print(f"wrote {escape(str(written))}", highlight=False, soft_wrap=True)
+
+
+def _warnings(data: dict[str, Any], fmt: str, home_alt_m: float | None) -> None:
+    """Warn of a plan over synthetic terrain, and of a home altitude the plan cannot give."""
     if data.get("terrain") == "synthetic":
         console.print("[bold yellow]warning:[/] the plan is over synthetic terrain, not real "
                       "ground (marked in the file where the format allows)", highlight=False,
@@ -172,5 +151,3 @@ def export_command(
             console.print("[bold yellow]warning:[/] the plan records no ground under the start: "
                           "home is the start's altitude (give --home-alt M)", highlight=False,
                           soft_wrap=True)  # fmt: skip
-    if cli.verbosity >= 0:
-        console.print(f"wrote {escape(str(written))}", highlight=False, soft_wrap=True)

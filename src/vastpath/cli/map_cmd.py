@@ -14,7 +14,7 @@ from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from vastpath import scenario as sc
-from vastpath.cli import app, check_output_folder, console
+from vastpath.cli.root import app, check_output_folder, console
 from vastpath.layer1.probmap import ProbabilityMap
 
 T = TypeVar("T")
@@ -50,10 +50,9 @@ def map_command(
     check_output_folder(out)
     check_scenario_sizes(s)  # from the settings, before any progress line or allocation
     timings: dict[str, float] = {}
-    with Progress(
-        SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn(), console=console,
-        transient=True,  # the summary has the timings; an error stays one line
-    ) as progress:
+    columns = (SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn())
+    # transient: the summary has the timings; an error stays one line
+    with Progress(*columns, console=console, transient=True) as progress:
 
         def step(name: str, fn: Callable[[], T]) -> T:
             task = progress.add_task(name, total=1)

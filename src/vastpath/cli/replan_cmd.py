@@ -11,19 +11,20 @@ from rich.console import Console
 from rich.markup import escape
 
 from vastpath import scenario as sc
-from vastpath.cli import app, check_output_folder, console
+from vastpath.cli.plan_file import read_plan as read_strict
+from vastpath.cli.root import app, check_output_folder, console
 from vastpath.errors import InputError
 
 if TYPE_CHECKING:
     import numpy as np
 
     from vastpath.env.environment import Environment
+    from vastpath.replanning import ReplanResult
 
 
 def read_plan(path: Path) -> dict[str, Any]:
     """A ``plan.json`` as data, read as ``vastpath export`` reads it (strict JSON, bounded
     size and depth), whose waypoints hold finite numbers; one-line InputError otherwise."""
-    from vastpath.cli.export_cmd import read_plan as read_strict
     from vastpath.missions.mission import _number
 
     data = read_strict(path)
@@ -105,27 +106,54 @@ def replan_command(
     """Replan PLAN.JSON from where the UAV is, after the updates: the flown part stays, the
     rest is repaired (layer 1 from the current ring, layer 2 warm-started). Writes OUT/plan.json
     (with a ``replan`` section) and route.geojson; exits 3 unless the plan is safe."""
-    from vastpath.atomic import json_text, write_text
-    from vastpath.batch import build_dataset
-    from vastpath.errors import PlanInfeasible
-    from vastpath.missions import export_plan
-    from vastpath.pipeline import prepare_environment
-    from vastpath.replanning import apply_updates, load_update, plan_from_json, replan
+    replan_plan(plan_file, start, update or [], scenario, out, seed)
 
-    check_output_folder(out)
-    data = read_plan(plan_file)
-    if data.get("status") == "infeasible":
-        raise InputError(str(plan_file), "is an infeasible plan: there is no route to replan")
+
+def _environment(plan_file: Path, data: dict[str, Any], scenario: str | None) -> Environment:
+    """The environment the plan was flying in: its scenario's, with a replanned plan's
+    earlier updates applied."""
+    from vastpath.batch import build_dataset
+    from vastpath.pipeline import prepare_environment
+    from vastpath.replanning import apply_updates, load_update
+
     s = _scenario(data, scenario)
     env = prepare_environment(s, build_dataset(s))  # forecast-aware with [forecast]
-    earlier = [u["source"] for u in data.get("replan", {}).get("updates", []) if u.get("source")]
+    earlier = _earlier_updates(data)
     if earlier:  # a replanned plan: its environment had these updates
         missing = [p for p in earlier if not Path(p).is_file()]
         if missing:
             raise InputError(str(plan_file), f"its earlier update {missing[0]} is gone")
         env, _ = apply_updates(env, [load_update(p, env) for p in earlier])
+    return env
+
+
+def _earlier_updates(data: dict[str, Any]) -> list[str]:
+    """The update files a replanned plan was replanned with."""
+    return [u["source"] for u in data.get("replan", {}).get("updates", []) if u.get("source")]
+
+
+def replan_plan(
+    plan_file: Path,
+    start: str,
+    update: list[Path],
+    scenario: str | None,
+    out: Path,
+    seed: int | None,
+) -> None:
+    """``vastpath replan`` with the options as given: write OUT/plan.json (and route.geojson)
+    and a one-line summary; exit 3 unless the replanned plan is safe."""
+    from vastpath.atomic import json_text, write_text
+    from vastpath.errors import PlanInfeasible
+    from vastpath.missions import export_plan
+    from vastpath.replanning import load_update, plan_from_json, replan
+
+    check_output_folder(out)
+    data = read_plan(plan_file)
+    if data.get("status") == "infeasible":
+        raise InputError(str(plan_file), "is an infeasible plan: there is no route to replan")
+    env = _environment(plan_file, data, scenario)
     previous = plan_from_json(env, data)
-    updates = [load_update(p, env) for p in update or []]
+    updates = [load_update(p, env) for p in update]
     position = parse_position(start, env)
     rng = seed if seed is not None else previous.seed
     try:
@@ -134,12 +162,16 @@ def replan_command(
         console.print(f"[bold red]infeasible:[/] {escape(err.reason)}", highlight=False)
         raise typer.Exit(3) from None
     plan_json = result.to_json_dict()
-    plan_json["replan"]["updates"] = (
-        [{"source": p} for p in earlier] + plan_json["replan"]["updates"]
-    )
+    earlier = [{"source": p} for p in _earlier_updates(data)]
+    plan_json["replan"]["updates"] = earlier + plan_json["replan"]["updates"]
     written = [write_text(out / "plan.json", json_text(plan_json))]
     if "lat" in plan_json["waypoints"][0]:
         written.append(export_plan(plan_json, "geojson", out / "route.geojson"))
+    _report(result, written, out)
+
+
+def _report(result: ReplanResult, written: list[Path], out: Path) -> None:
+    """The replan in one line on stdout, the files written; exit 3 unless safe."""
     r = result.repair
     stdout = Console()
     style = "green" if result.status == "safe" else "bold red"

@@ -7,7 +7,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from vastpath import scenario as sc
-from vastpath.cli import app
+from vastpath.cli.root import app
 
 scenario_app = typer.Typer(help="Built-in and user scenarios.", no_args_is_help=True)
 app.add_typer(scenario_app, name="scenario")

@@ -297,6 +297,7 @@ def plan_zones(
 ) -> tuple[tuple[tuple[float, float, float], ...], tuple[np.ndarray, ...], np.ndarray | None]:
     """The plan's no-fly circles ``(lat, lon, radius_m)``, no-fly polygons ``(V, 2)`` lat/lon
     and keep-in polygon (the geofence), from its ``zones`` / ``geofence_km`` (local km)."""
+
     def latlon(points_km: np.ndarray) -> np.ndarray:
         lat, lon = frame.to_latlon(points_km[:, 0], points_km[:, 1])
         return np.column_stack([lat, lon])
@@ -342,14 +343,3 @@ def check_home_alt(home_alt_m: float, field: str = "--home-alt") -> float:
     if not lo <= home_alt_m <= hi:
         raise InputError(field, f"{home_alt_m:g} m is outside {lo:g}..{hi:g} m AMSL")
     return home_alt_m
-
-
-def parse_latlon(text: str, option: str) -> tuple[float, float]:
-    """``"LAT,LON"`` -> (lat, lon) in degrees, checked."""
-    try:
-        lat, lon = (float(v) for v in text.split(","))
-    except ValueError:
-        raise InputError(option, f"{text!r} is not LAT,LON in degrees") from None
-    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
-        raise InputError(option, f"{text!r} is not a (lat, lon) in degrees")
-    return lat, lon

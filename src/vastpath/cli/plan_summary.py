@@ -1,0 +1,122 @@
+"""What ``vastpath plan`` prints: the run's summary (a table, or JSON), the table of a
+``--seeds`` run, and the one line of a plan that is not safe (exit status 3)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+
+from vastpath.cli.root import console
+
+if TYPE_CHECKING:
+    from vastpath.pipeline import PlanResult
+
+SMALL_SCENE_KM = 50.0
+"""Scenes of a smaller radius show lengths in metres."""
+
+
+def json_line(data: dict[str, Any]) -> str:
+    from vastpath.atomic import json_text
+
+    return json_text(data).rstrip("\n")
+
+
+def exit_unsafe(status: str, reason: str) -> None:
+    """One line on stderr, exit status 3: the plan is not ``safe``."""
+    console.print(f"[bold red]{status}:[/] {escape(reason)}", highlight=False, soft_wrap=True)
+    raise typer.Exit(3)
+
+
+def length_text(km: float | None, small: bool) -> str:
+    """A length for the table: metres on a small scene, else km."""
+    if km is None:
+        return "none below"
+    return f"{km * 1000:.0f}" if small else f"{km:.2f}" if km < 10 else f"{km:.1f}"
+
+
+def summary_dict(
+    name: str, result: PlanResult, t_out: float, written: list[Path]
+) -> dict[str, Any]:
+    """The run's summary as JSON-ready data (what ``--json`` prints)."""
+    from vastpath.layer2.constraints import count_kinds
+
+    return {
+        "scenario": name,
+        "method": result.method,
+        "optimiser": result.optimiser,
+        "seed": result.seed,
+        "status": result.status,
+        "status_reason": result.status_reason,
+        "metrics": result.metrics,
+        "cost": result.terms["F"],
+        "optimiser_best_cost": result.optimisation.f,
+        "nodes_searched": len(result.searched),
+        "nodes_returned": len(result.route),
+        "iterations": result.optimisation.nit,
+        "evaluations": result.optimisation.nfev,
+        "violations": count_kinds(result.violations),
+        "violation_list": [v.to_json_dict() for v in result.violations],
+        "timings_s": result.timings_s | {"outputs": t_out},
+        "written": [str(p) for p in written],
+    }
+
+
+def print_summary(name: str, result: PlanResult, t_out: float, written: list[Path]) -> None:
+    from vastpath.layer2.constraints import count_kinds
+
+    stdout = Console()
+    m = result.metrics
+    small = result.env.radius_km < SMALL_SCENE_KM
+    unit = "m" if small else "km"
+    title = f"{name}: {result.method} ({result.optimiser}, seed {result.seed})"
+    table = Table(title=escape(title))
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    style = "green" if result.status == "safe" else "bold red"
+    rows = [
+        ("status", f"[{style}]{result.status}[/]: {escape(result.status_reason)}"),
+        (f"L ({unit})", length_text(m["L_km"], small)),
+        ("H (m)", f"{m['H_m']:.0f}"),
+        ("T (rad)", f"{m['T']:.3f}"),
+        (f"Df ({unit})", length_text(m["Df_km"], small)),
+        ("cost F of the returned route", f"{result.terms['F']:.4g}"),
+        ("optimiser best F (before repair)", f"{result.optimisation.f:.4g}"),
+        ("nodes (searched -> returned)", f"{len(result.searched)} -> {len(result.route)}"),
+        ("iterations / evaluations", f"{result.optimisation.nit} / {result.optimisation.nfev}"),
+    ]  # fmt: skip
+    counts = count_kinds(result.violations)
+    rows.append(("violations", ", ".join(f"{k} {n}" for k, n in counts.items())))
+    timings = result.timings_s | {"outputs": t_out}
+    rows.append(("timings (s)", ", ".join(f"{k} {v:.2f}" for k, v in timings.items())))
+    for row in rows:
+        table.add_row(*row)
+    stdout.print(table)
+    for v in result.violations:
+        stdout.print(f"  [red]{escape(str(v))}[/]")
+    stdout.print(escape(f"wrote {', '.join(p.name for p in written)} to {written[0].parent}"))
+
+
+def print_seeds_table(
+    name: str, method: str, runs: list[dict[str, Any]], small: bool, path: Path
+) -> None:
+    """The runs of ``--seeds`` as a table on stdout."""
+    stdout = Console()
+    unit = "m" if small else "km"
+    table = Table(title=escape(f"{name}: {method}, {len(runs)} seeds"))
+    for column in ("seed", "status", f"L ({unit})", "T (rad)", "violations"):
+        table.add_column(column, justify="left" if column == "status" else "right")
+    for r in runs:
+        style = "green" if r["status"] == "safe" else "bold red"
+        counts = ", ".join(f"{k} {n}" for k, n in r["violations"].items() if n) or "none"
+        t = "-" if r["T"] is None else f"{r['T']:.3f}"
+        length = "-" if r["L_km"] is None else length_text(r["L_km"], small)
+        table.add_row(str(r["seed"]), f"[{style}]{r['status']}[/]", length, t, escape(counts))
+    stdout.print(table)
+    safe = sum(r["status"] == "safe" for r in runs)
+    stdout.print(escape(f"{safe} of {len(runs)} safe; wrote seed-N/plan.json and {path.name} "
+                        f"to {path.parent}"))  # fmt: skip
