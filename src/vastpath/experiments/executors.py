@@ -165,13 +165,8 @@ class BatchedExecutor:
         self.inner.__enter__()
         return self
 
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.inner.__exit__(exc_type, exc, tb)
+    def __exit__(self, *exc: Any) -> None:
+        self.inner.__exit__(*exc)
 
     def map_unordered(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> Iterator[Any]:
         return self.inner.map_unordered(fn, items)

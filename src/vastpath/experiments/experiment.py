@@ -18,10 +18,10 @@ import dataclasses
 import functools
 import hashlib
 import json
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Literal, cast
+from typing import Any, Literal, TypeVar, cast
 
 import numpy as np
 
@@ -96,6 +96,19 @@ def run_seed(base_seed: int, namespace: str, key: str) -> np.random.SeedSequence
     digest = hashlib.sha256(f"{namespace}\0{key}".encode()).digest()
     words = tuple(int.from_bytes(digest[i : i + 4], "little") for i in range(0, 16, 4))
     return np.random.SeedSequence(base_seed, spawn_key=words)
+
+
+Spec = TypeVar("Spec")
+
+
+def repeated(spec: Callable[..., Spec], cases: Iterable[Any], settings: Settings) -> list[Spec]:
+    """``settings.runs`` runs of every case, the index innermost: ``spec(*case, index)`` (a
+    case that is not a tuple fills the spec's first field)."""
+    return [
+        spec(*(case if isinstance(case, tuple) else (case,)), index)
+        for case in cases
+        for index in range(settings.runs)
+    ]
 
 
 Execute = Callable[[Any, Settings, np.random.SeedSequence], Record]

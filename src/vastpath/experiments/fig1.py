@@ -14,6 +14,7 @@ PSO draws them uniformly each step (standard PSO).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +23,7 @@ import numpy as np
 
 from vastpath.atomic import write_text
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Experiment, Record, Settings, register
+from vastpath.experiments.experiment import Experiment, Record, Settings, register, repeated
 from vastpath.experiments.grid_aco import run_aco
 from vastpath.experiments.grid_path import optimal_path
 from vastpath.experiments.grid_world import (
@@ -94,8 +95,8 @@ def run_box_optimiser(
     return walk_record(walk, grid, res.history)
 
 
-def runs(settings: Settings) -> list[GridRun]:
-    return [GridRun(m, i) for m in METHODS for i in range(settings.runs)]
+runs = functools.partial(repeated, GridRun, METHODS)
+"""``runs(settings)``: ``settings.runs`` runs of every method."""
 
 
 def execute(spec: GridRun, settings: Settings, seed: np.random.SeedSequence) -> Record:

@@ -21,7 +21,7 @@ import numpy as np
 from vastpath.atomic import write_text
 from vastpath.experiments import report
 from vastpath.experiments.curves import mean_curve
-from vastpath.experiments.experiment import Experiment, Record, Settings, register
+from vastpath.experiments.experiment import Experiment, Record, Settings, register, repeated
 from vastpath.experiments.paper_values import FIG6_BASE, FIG6_VALUES
 from vastpath.layer1.planners import plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
@@ -44,12 +44,8 @@ class SensitivityRun:
 
 def runs(settings: Settings) -> list[SensitivityRun]:
     """``settings.runs`` maps (20 in the paper) for every value of every parameter."""
-    return [
-        SensitivityRun(parameter, value, i)
-        for parameter, values in VALUES.items()
-        for value in values
-        for i in range(settings.runs)
-    ]
+    cases = [(parameter, value) for parameter, values in VALUES.items() for value in values]
+    return repeated(SensitivityRun, cases, settings)
 
 
 @functools.cache

@@ -7,13 +7,14 @@ index) is computed once for all of them.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from vastpath.experiments.experiment import Record, Settings
+from vastpath.experiments.experiment import Record, Settings, repeated
 from vastpath.experiments.paper_values import POP_SIZE
 from vastpath.experiments.runner import register_batching
 
@@ -42,12 +43,8 @@ class Cells:
 
     def __call__(self, settings: Settings) -> list[OptimRun]:
         """``settings.runs`` runs of every cell, population ``POP_SIZE``."""
-        return [
-            OptimRun(function, algorithm, POP_SIZE, index)
-            for function in self.functions
-            for algorithm in self.algorithms
-            for index in range(settings.runs)
-        ]
+        cells = itertools.product(self.functions, self.algorithms, [POP_SIZE])
+        return repeated(OptimRun, cells, settings)
 
 
 def execute(spec: OptimRun, settings: Settings, seed: np.random.SeedSequence) -> Record:

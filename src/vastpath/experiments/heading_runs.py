@@ -13,12 +13,13 @@ evaluations at most (ants that dead-end are not evaluated), D* Lite and the DP a
 from __future__ import annotations
 
 import functools
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
 
 from vastpath import scenario as sc
-from vastpath.experiments.experiment import Record, Settings
+from vastpath.experiments.experiment import Record, Settings, repeated
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.scenario import HeadingPlanner
@@ -60,12 +61,7 @@ def heading_settings(name: str, method: str, iterations: int) -> HeadingPlanner:
 
 def runs(settings: Settings) -> list[HeadingRun]:
     """``settings.runs`` runs of every method and variant on every map."""
-    return [
-        HeadingRun(name, method, index)
-        for name in MAPS
-        for method in (*METHODS, *VARIANTS)
-        for index in range(settings.runs)
-    ]
+    return repeated(HeadingRun, itertools.product(MAPS, (*METHODS, *VARIANTS)), settings)
 
 
 def result_record(res: HeadingResult) -> Record:

@@ -8,12 +8,13 @@ evaluation budget every method gets ``population x iters`` cost evaluations.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from vastpath.experiments.experiment import Record, Settings
+from vastpath.experiments.experiment import Record, Settings, repeated
 from vastpath.experiments.report import grouped
 
 NAMESPACE = "plan3d"
@@ -31,9 +32,8 @@ class PlanRun:
     index: int
 
 
-def runs(settings: Settings) -> list[PlanRun]:
-    """``settings.runs`` plans with every method."""
-    return [PlanRun(method, i) for method in METHODS for i in range(settings.runs)]
+runs = functools.partial(repeated, PlanRun, METHODS)
+"""``runs(settings)``: ``settings.runs`` plans with every method."""
 
 
 def iterations_to_converge(history: np.ndarray, within: float = CONVERGED_WITHIN) -> int:

@@ -9,6 +9,7 @@ length and turn sum per value, and draws T against L.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Experiment, Record, Settings, register
+from vastpath.experiments.experiment import Experiment, Record, Settings, register, repeated
 
 SCENARIO = "paper"
 VALUES_KM_PER_RAD = (1, 3, 10, 30, 100, 1000, 10000)
@@ -29,8 +30,8 @@ class TradeoffRun:
     index: int
 
 
-def runs(settings: Settings) -> list[TradeoffRun]:
-    return [TradeoffRun(v, i) for v in VALUES_KM_PER_RAD for i in range(settings.runs)]
+runs = functools.partial(repeated, TradeoffRun, VALUES_KM_PER_RAD)
+"""``runs(settings)``: ``settings.runs`` plans at every swept value."""
 
 
 def execute(spec: TradeoffRun, settings: Settings, seed: np.random.SeedSequence) -> Record:
