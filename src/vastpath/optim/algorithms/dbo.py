@@ -43,8 +43,8 @@ from vastpath.optim.algorithms.dbo_rules import (
     FORAGE,
     ROLL,
     VARIANTS,
+    DBOOptions,
     breed,
-    check_options,
     dance,
     forage,
     group_sizes,
@@ -63,29 +63,16 @@ from vastpath.optim.algorithms.strategies import (
 
 def run_dbo(
     run: Run,
-    *,
-    tent: bool,
-    reverse: bool,
-    adaptive: bool,
-    k: float,
-    b: float,
-    s: float,
-    roll_prob: float,
-    brood_clip: str = "reference",
-    alpha: float = 0.7,
-    rotate_every: int = 50,
-    similarity_threshold: float = 0.5,
-    variation_limit: int = 10,
+    **options: Any,
 ) -> Steps:
-    """DBO after the reference, with the three AMDBO strategies as switches.
+    """DBO after the reference, with the three AMDBO strategies as switches (``options``: the
+    fields of ``DBOOptions``).
 
     ``roll_prob`` (0.9) is the chance that the rollers roll (Eq. 4) rather than dance
     (Eq. 5); as in the reference it is drawn once per iteration for all rollers. ``R`` of
-    Eq. 6 and 8 is ``1 - t / run.n_iter``. ``brood_clip``: how Eq. 7 clips (see ``breed``).
-    ``alpha``: Tent break point (Eq. 29);
-    ``rotate_every``, ``similarity_threshold``, ``variation_limit``: see ``AdaptiveRoles``.
-    Reverse learning (Eq. 30) is applied to the new positions of breeding and stealing beetles,
-    in one extra evaluation call, before greedy replacement.
+    Eq. 6 and 8 is ``1 - t / run.n_iter``. Reverse learning (Eq. 30) is applied to the new
+    positions of breeding and stealing beetles, in one extra evaluation call, before greedy
+    replacement.
 
     Beetles are stored group by group, so every group is a slice of the population arrays;
     when roles change, all per-beetle arrays are permuted together.
@@ -93,12 +80,13 @@ def run_dbo(
     Longer than 60 lines on purpose: the body follows ``DBO.m`` statement by statement (draws
     in the reference's order, tested bit-identical), so splitting it would hide that order.
     """
-    check_options(brood_clip, alpha, rotate_every, variation_limit)
+    o = DBOOptions(**options)
+    k, b, s = o.k, o.b, o.s
     problem, evaluate, rng = run.problem, run.evaluate, run.rng
     lower, upper = problem.bounds
     n, d = run.pop_size, problem.dim
-    if tent and run.init is None:
-        x = tent_population(n, lower, upper, alpha, rng.random(d))
+    if o.tent and run.init is None:
+        x = tent_population(n, lower, upper, o.alpha, rng.random(d))
     else:
         x = run.initial_population()
     fit = evaluate(x)
@@ -106,12 +94,12 @@ def run_dbo(
     best_x, best_f = x[i].copy(), fit[i]
     roles = initial_roles(n)
     schedule = None
-    if adaptive:
+    if o.adaptive:
         schedule = AdaptiveRoles(
             roles,
-            rotate_every=rotate_every,
-            threshold=similarity_threshold,
-            limit=variation_limit,
+            rotate_every=o.rotate_every,
+            threshold=o.similarity_threshold,
+            limit=o.variation_limit,
             explore=ROLL,
             switched=(BREED, FORAGE),
             diver=cosine_similarity(x, best_x),
@@ -131,7 +119,7 @@ def run_dbo(
         nr, nb, nf, ns = v.sizes
         # Eq. 4 / Eq. 5, rollers; worst is a view: read before x[rs] is written
         worst = x[fit.argmax()]
-        if rng.random() < roll_prob:
+        if rng.random() < o.roll_prob:
             draws = rng.random(nr + 2 * nb * d)  # the rollers' signs, then b1 and b2 (Eq. 7)
             coef = signed_k.take(draws[:nr] > 0.1)
             moved = roll_into(v.p_r, v.prev_r, worst, b, coef, v.work_r, v.tmp_r)
@@ -150,7 +138,7 @@ def run_dbo(
         fmin(fmax(mul(c, 1.0 - r, lo), v.lo_bsf, lo), v.hi_bsf, lo)
         fmin(fmax(mul(c, 1.0 + r, hi), v.lo_bsf, hi), v.hi_bsf, hi)
         # Eq. 7, breeders
-        breed(v.c_b, v.p_b, v.l_b, v.h_b, b1, b2, brood_clip, v.x_b, v.tmp_b)
+        breed(v.c_b, v.p_b, v.l_b, v.h_b, b1, b2, o.brood_clip, v.x_b, v.tmp_b)
         # Eq. 9, foragers
         c1 = rng.standard_normal(nf)
         forage(v.p_f, v.l_f, v.h_f, c1, rng.random((nf, d)), v.x_f, v.tmp_f)
@@ -163,7 +151,7 @@ def run_dbo(
         add(v.g_s, mul(xs, s, xs), xs)
         fmin(fmax(v.x_sf, v.lo_sf, v.x_sf), v.hi_sf, v.x_sf)
         evaluate(v.x_bsf, out=v.fit_bsf)
-        if reverse:
+        if o.reverse:
             rev = slice(nr, nr + nb + ns)
             rd = rng.random((nb + ns, d))
             x_rev = problem.clip(reverse_point(x[rev], lower, upper, rd))

@@ -2,6 +2,8 @@
 run (``dbo.py``) and the batched form (``optim/batched/dbo.py``); the options both check; the
 variants DBO, DBO1-3 and AMDBO as switches of the three strategies (``strategies.py``)."""
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from vastpath.errors import InputError
@@ -179,12 +181,32 @@ VARIANTS: dict[str, dict[str, bool]] = {
 }
 
 
-def check_options(brood_clip: str, alpha: float, rotate_every: int, variation_limit: int) -> None:
-    """InputError for an unknown ``brood_clip``, a Tent break point outside (0, 1) or a
-    role-rotation period or variation limit below 1."""
-    if brood_clip not in BROOD_CLIPS:
-        raise InputError("brood_clip", f"must be one of {BROOD_CLIPS}, got {brood_clip!r}")
-    if not 0.0 < alpha < 1.0:
-        raise InputError("alpha", f"the Tent break point must lie in (0, 1), got {alpha}")
-    if rotate_every < 1 or variation_limit < 1:
-        raise InputError("rotate_every", "rotate_every and variation_limit must be >= 1")
+@dataclass(frozen=True)
+class DBOOptions:
+    """The options of DBO and its variants, one set for the single run and the batched one:
+    the strategy switches (``tent``, Eq. 29; ``reverse``, Eq. 30; ``adaptive``, Sec. 3.4.2);
+    ``k``, ``b`` (Eq. 4), ``s`` (Eq. 10), ``roll_prob`` (roll rather than dance, Eq. 4-5),
+    ``brood_clip`` (Eq. 7, see ``breed``), ``alpha`` (Tent break point, Eq. 29), and
+    ``rotate_every``, ``similarity_threshold``, ``variation_limit`` (see ``AdaptiveRoles``).
+    A value out of range is an InputError."""
+
+    tent: bool
+    reverse: bool
+    adaptive: bool
+    k: float
+    b: float
+    s: float
+    roll_prob: float
+    brood_clip: str = "reference"
+    alpha: float = 0.7
+    rotate_every: int = 50
+    similarity_threshold: float = 0.5
+    variation_limit: int = 10
+
+    def __post_init__(self) -> None:
+        if self.brood_clip not in BROOD_CLIPS:
+            raise InputError("brood_clip", f"must be one of {BROOD_CLIPS}, got {self.brood_clip!r}")
+        if not 0.0 < self.alpha < 1.0:
+            raise InputError("alpha", f"the Tent break point must lie in (0, 1), got {self.alpha}")
+        if self.rotate_every < 1 or self.variation_limit < 1:
+            raise InputError("rotate_every", "rotate_every and variation_limit must be >= 1")

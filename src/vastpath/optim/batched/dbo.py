@@ -21,9 +21,9 @@ import numpy as np
 
 from vastpath.optim.algorithms.dbo_rules import (
     VARIANTS,
+    DBOOptions,
     area_bounds,
     breed,
-    check_options,
     dance,
     forage,
     initial_roles,
@@ -92,19 +92,7 @@ def _reverse_learning(
 
 def run_dbo_batch(
     batch: BatchRun,
-    *,
-    tent: bool,
-    reverse: bool,
-    adaptive: bool,
-    k: float,
-    b: float,
-    s: float,
-    roll_prob: float,
-    brood_clip: str = "reference",
-    alpha: float = 0.7,
-    rotate_every: int = 50,
-    similarity_threshold: float = 0.5,
-    variation_limit: int = 10,
+    **options: Any,
 ) -> BatchSteps:
     """``run_dbo`` of ``algorithms/dbo.py`` on every run of the batch (same options).
 
@@ -112,13 +100,14 @@ def run_dbo_batch(
     docstring) in the order of ``run_dbo``'s steps, and keeping them in one body keeps that
     order visible; the reverse learning and the greedy replacement are helpers.
     """
-    check_options(brood_clip, alpha, rotate_every, variation_limit)
+    o = DBOOptions(**options)
+    k, b, s = o.k, o.b, o.s
     problem, evaluate, draws = batch.problem, batch.evaluate, batch.draws
     lower, upper = problem.bounds
     n, d, n_runs = batch.pop_size, problem.dim, batch.n_runs
     runs = np.arange(n_runs)
-    if tent:
-        x = np.stack([tent_population(n, lower, upper, alpha, g.random(d)) for g in draws.rngs])
+    if o.tent:
+        x = np.stack([tent_population(n, lower, upper, o.alpha, g.random(d)) for g in draws.rngs])
     else:
         x = draws.population(problem, n)
     fit = evaluate(x)
@@ -130,16 +119,16 @@ def run_dbo_batch(
     x, fit = x[:, perm], fit[:, perm]
     p_x, p_fit, prev_p_x = x.copy(), fit.copy(), x.copy()
     varied_since = np.full(n_runs, -1)  # iteration a run's variation began, -1: none
-    previous_diver = _cosine(x, best_x) if adaptive else None
+    previous_diver = _cosine(x, best_x) if o.adaptive else None
     for t in range(1, batch.n_iter + 1):
         rs, bs, ss, fs = groups
         nr, nb, ns, nf = (g.stop - g.start for g in groups)
-        u = draws.uniform(1 + nr + 2 * nb * d + nf * d + ((nb + ns) * d if reverse else 0))
+        u = draws.uniform(1 + nr + 2 * nb * d + nf * d + ((nb + ns) * d if o.reverse else 0))
         z = draws.normal(nf + ns * d)
         u_roll = u[:, 1 : 1 + nr]
         u_breed = u[:, 1 + nr : 1 + nr + 2 * nb * d].reshape(n_runs, nb, 2, d)
         u_forage = u[:, 1 + nr + 2 * nb * d :][:, : nf * d].reshape(n_runs, nf, d)
-        rolling = u[:, 0] < roll_prob
+        rolling = u[:, 0] < o.roll_prob
         varied = varied_since >= 0
         some_varied = bool(varied.any())
 
@@ -162,7 +151,7 @@ def run_dbo_batch(
         )
         plain = runs[~varied]
         bred = breed(local_best[:, None], p_x[:, bs], spawn_lo, spawn_hi, u_breed[:, :, 0],
-                     u_breed[:, :, 1], clip=brood_clip)  # fmt: skip
+                     u_breed[:, :, 1], clip=o.brood_clip)  # fmt: skip
         foraged = forage(p_x[:, fs], food_lo, food_hi, z[:, :nf], u_forage)
         g = z[:, nf:].reshape(n_runs, ns, d)
         x[:, ss] = steal(best_x[:, None], local_best[:, None], p_x[:, ss], g, s)
@@ -177,21 +166,23 @@ def run_dbo_batch(
             fit[v, ss] = evaluate(x[v, ss], v)
         else:
             fit[:, tail] = evaluate(x[:, tail])
-        if reverse:
+        if o.reverse:
             rd = u[:, u.shape[1] - (nb + ns) * d :].reshape(n_runs, nb + ns, d)
             _reverse_learning(batch, x, fit, slice(bs.start, ss.stop), nb, rd, plain, varied)
 
         np.copyto(prev_p_x, p_x)
         best_f, new_best = keep_personal_bests(x, fit, p_x, p_fit, best_x, best_f)
-        if adaptive:
+        if o.adaptive:
             diver = _cosine(x, best_x)
-            ends = varied & (new_best | (t - varied_since >= variation_limit))
+            ends = varied & (new_best | (t - varied_since >= o.variation_limit))
             starts = (
-                ~varied & (previous_diver <= similarity_threshold) & (similarity_threshold < diver)
+                ~varied
+                & (previous_diver <= o.similarity_threshold)
+                & (o.similarity_threshold < diver)
             )
             varied_since = np.where(ends, -1, np.where(starts, t, varied_since))
             previous_diver = diver
-            if t % rotate_every == 0:
+            if t % o.rotate_every == 0:
                 perm, groups = storage((roles + 1) % 4)
                 roles = ((roles + 1) % 4)[perm]
                 x, fit, p_x, p_fit, prev_p_x = (a[:, perm] for a in (x, fit, p_x, p_fit, prev_p_x))
