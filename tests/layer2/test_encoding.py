@@ -72,7 +72,7 @@ def test_corridor_decoding_of_the_unit_corners():
     X = np.stack([np.zeros(enc.dim), np.ones(enc.dim)])
     wp = enc.decode(X)
     rho = np.hypot(wp[..., 0], wp[..., 1])
-    s = enc.slices()
+    s = enc.slices
     assert np.allclose(rho[0], s[:, 0]) and np.allclose(rho[1], s[:, 1])
     h_f = hilly(wp[..., 0], wp[..., 1])
     assert np.allclose(wp[0, :, 2], h_f[0] + 200.0) and np.allclose(wp[1, :, 2], h_f[1] + 3000.0)

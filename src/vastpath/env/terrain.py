@@ -124,9 +124,9 @@ class TerrainGrid:
 
     def _fractional(self, x_km: np.ndarray, y_km: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         ny, nx = self.values.shape
-        fx = np.clip((np.asarray(x_km, dtype=float) - self.x0) / self.dx, 0.0, nx - 1)
-        fy = np.clip((np.asarray(y_km, dtype=float) - self.y0) / self.dy, 0.0, ny - 1)
-        return fx, fy
+        fx = (np.asarray(x_km, dtype=float) - self.x0) / self.dx
+        fy = (np.asarray(y_km, dtype=float) - self.y0) / self.dy
+        return np.minimum(np.maximum(fx, 0.0), nx - 1), np.minimum(np.maximum(fy, 0.0), ny - 1)
 
     def _corners(self, i: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, ...]:
         """Bilinear coefficients ``a, b, c, d`` of cells ``(j, i)``."""
@@ -149,9 +149,9 @@ class TerrainGrid:
     def _fractional_ends(
         self, p0: np.ndarray, p1: np.ndarray, scale: float = 1.0
     ) -> tuple[np.ndarray, np.ndarray]:
-        fa = np.stack([(p0[:, 0] - self.x0) / self.dx, (p0[:, 1] - self.y0) / self.dy]) / scale
-        fb = np.stack([(p1[:, 0] - self.x0) / self.dx, (p1[:, 1] - self.y0) / self.dy]) / scale
-        return fa, fb
+        origin = np.array([[self.x0], [self.y0]])
+        step = np.array([[self.dx], [self.dy]])
+        return (p0[:, :2].T - origin) / step / scale, (p1[:, :2].T - origin) / step / scale
 
     def blocks_along(self, p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, ...]:
         """The tracks ``p0[k] -> p1[k]`` (``(S, 2)`` km) cut into stretches inside one block
@@ -162,8 +162,8 @@ class TerrainGrid:
         seg, t0, t1 = _cut(fa, fb, tuple(n + 1 for n in self.block_max.shape))
         mid = fa[:, seg] + 0.5 * (t0 + t1) * (fb[:, seg] - fa[:, seg])
         ny, nx = self.block_max.shape
-        j = np.clip(mid[1].astype(np.intp), 0, ny - 1)
-        i = np.clip(mid[0].astype(np.intp), 0, nx - 1)
+        j = np.minimum(np.maximum(mid[1].astype(np.intp), 0), ny - 1)
+        i = np.minimum(np.maximum(mid[0].astype(np.intp), 0), nx - 1)
         return seg, t0, t1, self.block_min[j, i], self.block_max[j, i]
 
     def pieces(
@@ -185,8 +185,9 @@ class TerrainGrid:
             seg, t0, t1 = owner[sub], s0[sub] + u0 * span, s0[sub] + u1 * span
         df = fb[:, seg] - fa[:, seg]
         top = np.array([[nx - 1], [ny - 1]], dtype=float)
-        ga = np.clip(fa[:, seg] + t0 * df, 0.0, top)  # clamped: the edge value beyond the grid
-        gb = np.clip(fa[:, seg] + t1 * df, 0.0, top)
+        start = fa[:, seg]  # clamped below: the edge value beyond the grid
+        ga = np.minimum(np.maximum(start + t0 * df, 0.0), top)
+        gb = np.minimum(np.maximum(start + t1 * df, 0.0), top)
         i = self._cell(0.5 * (ga[0] + gb[0]), nx)
         j = self._cell(0.5 * (ga[1] + gb[1]), ny)
         a, b, c, dd = self._corners(i, j)

@@ -214,7 +214,7 @@ def band_profile(routes: np.ndarray, terrain: TerrainGrid, band: AltitudeBand) -
     # where the ceiling may bind, also the points where the top switches
     capped = np.flatnonzero(h_high[unsure][pc.stretch] + band.h_max_m > band.ceiling_m)
     if len(capped):
-        sub = Pieces(*(np.asarray(f)[capped] for f in dataclasses.astuple(pc)))
+        sub = Pieces(*(getattr(pc, f.name)[capped] for f in dataclasses.fields(pc)))
         roots = [
             r
             for level in (band.h_max_m, band.h_min_m)

@@ -38,6 +38,7 @@ from vastpath.layer2.constraints import (
 )
 from vastpath.layer2.encoding import Encoding, full_route
 from vastpath.layer2.geometry import (
+    norm,
     path_length_km,
     pitch_angles,
     pitch_changes,
@@ -140,7 +141,7 @@ def height_cost(
     pts = routes[:, :-1, None, :] + t[None, None, :, None] * seg[:, :, None, :]
     ground = terrain(pts[..., 0].ravel(), pts[..., 1].ravel()).reshape(pts.shape[:-1])
     error = np.abs(pts[..., 2] - ground - preferred_agl_m).mean(axis=-1) * 1e-3
-    length = np.linalg.norm(segment_vectors_km(routes), axis=-1)
+    length = norm(segment_vectors_km(routes))
     return (length * error).sum(axis=-1) / straight_km
 
 

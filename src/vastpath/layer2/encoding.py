@@ -33,6 +33,7 @@ so no search box reaches past the fence or off the data.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -47,7 +48,7 @@ def _population(X: np.ndarray, n_waypoints: int) -> np.ndarray:
     X = np.atleast_2d(np.asarray(X, dtype=float))
     if X.shape[1] != 3 * n_waypoints:
         raise ValueError(f"decision vectors need {3 * n_waypoints} entries, got {X.shape[1]}")
-    return np.clip(X, 0.0, 1.0).reshape(len(X), n_waypoints, 3)
+    return np.minimum(np.maximum(X, 0.0), 1.0).reshape(len(X), n_waypoints, 3)
 
 
 def _kept(xy: np.ndarray, keep_in: KeepIn | None) -> np.ndarray:
@@ -81,6 +82,7 @@ class CorridorEncoding:
     def dim(self) -> int:
         return 3 * self.n_waypoints
 
+    @cached_property
     def slices(self) -> np.ndarray:
         """Per waypoint ``(r_outer, r_inner, phi0, phi1)`` of its slice, shape ``(W, 4)``."""
         b = np.asarray(self.corridor.bounds, dtype=float).copy()
@@ -98,7 +100,7 @@ class CorridorEncoding:
     def decode(self, X: np.ndarray) -> np.ndarray:
         """Waypoints ``(n, W, 3)`` of a population ``X (n, 3W)``."""
         U = _population(X, self.n_waypoints)
-        s = self.slices()
+        s = self.slices
         rho = s[:, 0] + U[..., 0] * (s[:, 1] - s[:, 0])
         phi = s[:, 2] + U[..., 1] * (s[:, 3] - s[:, 2])
         xy = _kept(np.stack([rho * np.cos(phi), rho * np.sin(phi)], axis=-1), self.keep_in)

@@ -10,16 +10,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
+_KM = np.array([1.0, 1.0, 1e-3])
+"""Scales ``(x_km, y_km, alt_m)`` differences to km."""
+
 
 def segment_vectors_km(routes: np.ndarray) -> np.ndarray:
     """Segment vectors ``l_i`` in km, shape ``(n, N - 1, 3)``."""
-    d = np.diff(routes, axis=-2)
-    return d * np.array([1.0, 1.0, 1e-3])
+    return (routes[..., 1:, :] - routes[..., :-1, :]) * _KM
+
+
+def norm(v: np.ndarray) -> np.ndarray:
+    """Euclidean length over the last axis (``np.linalg.norm(v, axis=-1)``, the same sums,
+    without its dispatch: this runs in every cost evaluation)."""
+    return np.sqrt(np.add.reduce(v * v, axis=-1))
 
 
 def path_length_km(routes: np.ndarray) -> np.ndarray:
     """Eq. 21: 3D length of every route (km), shape ``(n,)``."""
-    return np.linalg.norm(segment_vectors_km(routes), axis=-1).sum(axis=-1)
+    return norm(segment_vectors_km(routes)).sum(axis=-1)
 
 
 def straight_km(start: np.ndarray, target: np.ndarray) -> float:
@@ -44,10 +52,10 @@ def _turns(vectors: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, np.ndarr
     a = np.take_along_axis(vectors, np.maximum(prev, 0)[..., None], axis=-2)
     b = vectors[..., 1:, :]
     ok = valid[..., 1:] & (prev >= 0)
-    norm = np.linalg.norm(a, axis=-1) * np.linalg.norm(b, axis=-1)
+    lengths = norm(a) * norm(b)
     dot = np.einsum("...k,...k->...", a, b)
-    cos = np.divide(dot, norm, out=np.ones_like(dot), where=ok & (norm > 0))
-    return np.arccos(np.clip(cos, -1.0, 1.0)), ok
+    cos = np.divide(dot, lengths, out=np.ones_like(dot), where=ok & (lengths > 0))
+    return np.arccos(np.minimum(np.maximum(cos, -1.0), 1.0)), ok
 
 
 def yaw_angles(routes: np.ndarray) -> np.ndarray:
@@ -60,7 +68,7 @@ def yaw_angles(routes: np.ndarray) -> np.ndarray:
     never hide behind a zero-length segment. Nodes that start no such segment turn by 0.
     """
     h = segment_vectors_km(routes)[..., :2]
-    return _turns(h, np.linalg.norm(h, axis=-1) > DEGENERATE_KM)[0]
+    return _turns(h, norm(h) > DEGENERATE_KM)[0]
 
 
 def pitch_angles(routes: np.ndarray) -> np.ndarray:
@@ -75,7 +83,7 @@ def pitch_changes(routes: np.ndarray) -> np.ndarray:
     ``prev`` is the last segment of non-zero 3D length before segment ``i`` (0 elsewhere)."""
     v = segment_vectors_km(routes)
     pitch = np.arctan2(v[..., 2], np.hypot(v[..., 0], v[..., 1]))
-    valid = np.linalg.norm(v, axis=-1) > DEGENERATE_KM
+    valid = norm(v) > DEGENERATE_KM
     prev = _last_valid(valid)[..., :-1]
     before = np.take_along_axis(pitch, np.maximum(prev, 0), axis=-1)
     ok = valid[..., 1:] & (prev >= 0)

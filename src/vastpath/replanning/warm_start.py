@@ -52,7 +52,7 @@ def seed_vector(encoding: CorridorEncoding, remaining: np.ndarray) -> np.ndarray
     lies outside the slice's sector (the corridor changed), the sector's middle, not its edge
     (next to the sub-region that was given up); altitudes at the old route's altitude,
     clipped into the band."""
-    s = encoding.slices()
+    s = encoding.slices
     mid = 0.5 * (s[:, 0] + s[:, 1])
     pts = _densify(remaining)
     rho = np.minimum.accumulate(np.hypot(pts[:, 0], pts[:, 1]))  # non-increasing
