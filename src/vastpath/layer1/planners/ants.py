@@ -13,10 +13,14 @@ import numpy as np
 from vastpath.errors import InputError
 from vastpath.layer1.graph import successor_table
 from vastpath.layer1.objective import HeadingObjective
-from vastpath.layer1.planners.base import HeadingResult, check_feasible, make_result
+from vastpath.layer1.planners.base import (
+    HeadingResult,
+    SettingsPlanner,
+    check_feasible,
+    make_result,
+)
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import RngLike, as_generator
-from vastpath.scenario import HeadingPlanner
 
 
 @dataclass(frozen=True)
@@ -82,17 +86,12 @@ def walk_ants(
     return Walk(paths=paths, complete=alive, last=cur)
 
 
-class AntColony:
+class AntColony(SettingsPlanner):
     """The iteration loop of an ant colony on the sub-region graph.
 
     Subclasses set ``method`` and implement :meth:`heuristic` (eta of every sub-region) and
     :meth:`update` (the new pheromone after an iteration).
     """
-
-    method = ""
-
-    def __init__(self, settings: HeadingPlanner) -> None:
-        self.settings = settings
 
     def heuristic(self, objective: HeadingObjective) -> np.ndarray:
         raise NotImplementedError

@@ -1,4 +1,5 @@
-"""What every heading planner shares: the result type, the registry and the feasibility check."""
+"""What every heading planner shares: the result type, the registry, the settings base class and
+the feasibility check."""
 
 from __future__ import annotations
 
@@ -48,6 +49,16 @@ class Planner(Protocol):
 
 
 PLANNERS: Registry[type[Planner]] = Registry("planner.heading.method")
+
+
+class SettingsPlanner:
+    """The part every planner class shares: its registered ``method`` name and the settings
+    it is built from."""
+
+    method = ""
+
+    def __init__(self, settings: HeadingPlanner) -> None:
+        self.settings = settings
 
 
 def make_result(

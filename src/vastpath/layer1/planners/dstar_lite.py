@@ -21,10 +21,15 @@ import numpy as np
 
 from vastpath.layer1.graph import successor_table
 from vastpath.layer1.objective import HeadingObjective
-from vastpath.layer1.planners.base import PLANNERS, HeadingResult, check_feasible, make_result
+from vastpath.layer1.planners.base import (
+    PLANNERS,
+    HeadingResult,
+    SettingsPlanner,
+    check_feasible,
+    make_result,
+)
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import RngLike
-from vastpath.scenario import HeadingPlanner
 
 
 def edge_costs(prob_map: ProbabilityMap) -> list[dict[int, float]]:
@@ -107,13 +112,10 @@ class DStarLite:
 
 
 @PLANNERS.register("dstar")
-class DStarLitePlanner:
+class DStarLitePlanner(SettingsPlanner):
     """D* Lite shortest path for the additive cost of :func:`edge_costs`."""
 
     method = "dstar"
-
-    def __init__(self, settings: HeadingPlanner) -> None:
-        self.settings = settings
 
     def plan(self, prob_map: ProbabilityMap, rng: RngLike = None) -> HeadingResult:
         """The D* Lite path (``rng`` is unused: the search is deterministic)."""

@@ -18,10 +18,15 @@ import numpy as np
 
 from vastpath.layer1.graph import successor_table
 from vastpath.layer1.objective import HeadingObjective, turn_angles
-from vastpath.layer1.planners.base import PLANNERS, HeadingResult, make_result, viable_subregions
+from vastpath.layer1.planners.base import (
+    PLANNERS,
+    HeadingResult,
+    SettingsPlanner,
+    make_result,
+    viable_subregions,
+)
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import RngLike
-from vastpath.scenario import HeadingPlanner
 
 #: Which of the clipped terms (w_L P_L, w_theta P_theta) each DP mode keeps.
 MODES = np.array([[1.0, 1.0], [1.0, 0.0], [0.0, 1.0], [0.0, 0.0]])
@@ -86,13 +91,10 @@ def best_sequence(objective: HeadingObjective, viable: np.ndarray) -> tuple[np.n
 
 
 @PLANNERS.register("exact")
-class ExactPlanner:
+class ExactPlanner(SettingsPlanner):
     """Dynamic programming over (ring, sector, previous sector): J's true optimum."""
 
     method = "exact"
-
-    def __init__(self, settings: HeadingPlanner) -> None:
-        self.settings = settings
 
     def plan(self, prob_map: ProbabilityMap, rng: RngLike = None) -> HeadingResult:
         """The optimal sequence (``rng`` is unused: the solver is deterministic)."""

@@ -12,10 +12,15 @@ import numpy as np
 
 from vastpath.layer1.graph import successor_table
 from vastpath.layer1.objective import HeadingObjective
-from vastpath.layer1.planners.base import PLANNERS, HeadingResult, make_result, viable_subregions
+from vastpath.layer1.planners.base import (
+    PLANNERS,
+    HeadingResult,
+    SettingsPlanner,
+    make_result,
+    viable_subregions,
+)
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import RngLike, as_generator
-from vastpath.scenario import HeadingPlanner
 
 #: Crossover and mutation rates of the paper's GA (Sec. 2.1.1).
 CROSSOVER_RATE = 0.7
@@ -68,13 +73,10 @@ def mutate(genes: np.ndarray, rate: float, width: int, gen: np.random.Generator)
 
 
 @PLANNERS.register("ga")
-class GAPlanner:
+class GAPlanner(SettingsPlanner):
     """Generational GA with one elite, binary tournaments, one-point crossover, mutation."""
 
     method = "ga"
-
-    def __init__(self, settings: HeadingPlanner) -> None:
-        self.settings = settings
 
     def plan(self, prob_map: ProbabilityMap, rng: RngLike) -> HeadingResult:
         s = self.settings
@@ -94,9 +96,7 @@ class GAPlanner:
             if fitness[elite] > best_j:
                 best_seq, best_j = seqs[elite].copy(), float(fitness[elite])
             history[t] = best_j
-            children = one_point_crossover(
-                genes[tournament(fitness, gen)], CROSSOVER_RATE, gen
-            )
+            children = one_point_crossover(genes[tournament(fitness, gen)], CROSSOVER_RATE, gen)
             children = mutate(children, MUTATION_RATE, width, gen)
             children[0] = genes[elite]
             genes = children
