@@ -19,7 +19,6 @@ import pytest
 import tomli_w
 
 from vastpath import scenario as sc
-from vastpath.cli import main
 from vastpath.manifest import MANIFEST, read_manifest, scenario_hash, write_manifest
 
 BASE = """
@@ -82,28 +81,6 @@ def write_scene(folder: Path, data: dict[str, Any], name: str = "s.toml") -> Pat
 def files(folder: Path) -> set[str]:
     """Every name under ``folder`` (recursively), hidden temporaries included."""
     return {str(p.relative_to(folder)) for p in folder.rglob("*")} if folder.exists() else set()
-
-
-@pytest.fixture
-def run_cli(capsys, monkeypatch):
-    """``vastpath ARGS...`` through ``vastpath.cli.main`` in this process (typer's CliRunner
-    calls the app without main's error handling, so exit 2 and the one line are not there)."""
-
-    def run(*args: str) -> subprocess.CompletedProcess:
-        monkeypatch.setattr(sys, "argv", ["vastpath", *args])
-        capsys.readouterr()
-        old = signal.getsignal(signal.SIGTERM)
-        try:
-            main()
-            code = 0
-        except SystemExit as exit_:
-            code = exit_.code if isinstance(exit_.code, int) else 1
-        finally:
-            signal.signal(signal.SIGTERM, old)
-        captured = capsys.readouterr()
-        return subprocess.CompletedProcess(args, code, captured.out, captured.err)
-
-    return run
 
 
 def one_line(proc: subprocess.CompletedProcess, *names: str) -> str:

@@ -5,8 +5,6 @@ from __future__ import annotations
 import csv
 import json
 import sqlite3
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -117,18 +115,12 @@ def test_bad_missions_name_the_field(tmp_path, text, field) -> None:
     assert err.value.field == f"{path}: {field}"
 
 
-def test_cli_exits_3_when_a_mission_is_not_safe(missions_file, tmp_path) -> None:
+def test_cli_exits_3_when_a_mission_is_not_safe(missions_file, tmp_path, run_cli) -> None:
     text = MISSIONS.split("[[mission]]")[0] + '[[mission]]\nname = "w"\nstart_km = [-90.0, 20.0]\n'
-    text += "method = \"direct-dbo\"\n"
+    text += 'method = "direct-dbo"\n'
     missions_file.write_text(text)
-    proc = subprocess.run(
-        [sys.executable, "-m", "vastpath", "plan-batch", str(missions_file), "--out", "o"],
-        capture_output=True, text=True, cwd=tmp_path, timeout=120,
-    )  # fmt: skip
+    proc = run_cli("plan-batch", str(missions_file), "--out", "o", cwd=tmp_path)
     data = json.loads((tmp_path / "o" / "missions" / "w" / "plan.json").read_text())
     assert proc.returncode == (0 if data["status"] == "safe" else 3), proc.stderr
-    bad = subprocess.run(
-        [sys.executable, "-m", "vastpath", "plan-batch", "nope.toml", "--executor", "ray"],
-        capture_output=True, text=True, cwd=tmp_path, timeout=60,
-    )  # fmt: skip
+    bad = run_cli("plan-batch", "nope.toml", "--executor", "ray", cwd=tmp_path)
     assert bad.returncode == 2 and "executor" in bad.stderr

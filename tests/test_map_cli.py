@@ -1,8 +1,6 @@
 """``vastpath map`` on a small scenario: the files, the public map.json keys, bad input."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -102,17 +100,12 @@ def test_map_and_plan_give_the_same_corridor(tmp_path):
     assert other.heading.sequence.tolist() != [] and planned.env.scenario == s
 
 
-def test_map_reports_a_blocked_start_in_one_line_with_exit_2(tmp_path):
+def test_map_reports_a_blocked_start_in_one_line_with_exit_2(tmp_path, run_cli):
     # a fog bank all around the start's distance obstructs the whole outer ring
     scenario = small(
         tmp_path, "visibility", range_km=104.0, arc_deg=360.0, width_km=40.0, value=0.3
     )
-    proc = subprocess.run(
-        [sys.executable, "-m", "vastpath", "map", str(scenario), "--out", str(tmp_path / "o")],
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
+    proc = run_cli("map", str(scenario), "--out", str(tmp_path / "o"))
     assert proc.returncode == 2
     errors = [ln for ln in proc.stderr.splitlines() if ln.startswith("error:")]
     assert errors and errors[0].startswith("error: airspace.start_km"), proc.stderr
@@ -134,13 +127,9 @@ def test_polar_grid_repeats_each_sector_over_its_columns():
     assert grid[1].tolist() == [0.2] * 64 + [0.3] * 64 + [0.4] * 64 + [0.5] * 64
 
 
-def test_map_rejects_an_out_path_that_is_a_file(tmp_path, monkeypatch, capsys):
-    from vastpath.cli import main
-
+def test_map_rejects_an_out_path_that_is_a_file(tmp_path, run_cli):
     target = tmp_path / "taken"
     target.write_text("")
-    monkeypatch.setattr(sys, "argv", ["vastpath", "map", "m1", "--out", str(target)])
-    with pytest.raises(SystemExit) as exit_info:
-        main()
-    assert exit_info.value.code == 2
-    assert capsys.readouterr().err.strip().startswith("error: --out:")
+    proc = run_cli("map", "m1", "--out", str(target))
+    assert proc.returncode == 2
+    assert proc.stderr.strip().startswith("error: --out:")

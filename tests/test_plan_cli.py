@@ -5,17 +5,12 @@ import subprocess
 import sys
 from pathlib import Path
 
+from tests.helpers.cli import run_cli
 from tests.helpers.pipeline_scenes import small_scenario
 
 
 def run(*args, cwd):
-    return subprocess.run(
-        [sys.executable, "-m", "vastpath", "plan", *args],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=120,
-    )
+    return run_cli("plan", *args, cwd=cwd)
 
 
 def test_plan_writes_the_plan_the_route_and_the_figures(tmp_path):
@@ -107,8 +102,7 @@ def test_no_route_at_all_is_infeasible_exit_3(tmp_path):
 
 
 def cli(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "vastpath", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=120)  # fmt: skip
+    return run_cli(*args, cwd=cwd)
 
 
 def tiny_toml(tmp_path: Path) -> Path:
@@ -130,7 +124,9 @@ def tiny_toml(tmp_path: Path) -> Path:
 def test_version_quiet_and_verbose(tmp_path):
     from vastpath import __version__
 
-    proc = cli("--version", cwd=tmp_path)
+    proc = subprocess.run(
+        [sys.executable, "-m", "vastpath", "--version"], capture_output=True, text=True, timeout=60
+    )  # python -m: a real process
     assert proc.returncode == 0 and proc.stdout.strip() == f"vastpath {__version__}"
     scene = tiny_toml(tmp_path)
     proc = cli("-q", "plan", str(scene), "--out", "q", "--no-figures", cwd=tmp_path)

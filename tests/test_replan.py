@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import sys
 
 import numpy as np
 import pytest
@@ -155,7 +154,7 @@ def test_a_second_update_keeps_the_first_zone(base) -> None:
     assert dataclasses.replace(env2).start is env2.start
 
 
-def test_replan_cli_writes_the_plan_and_keeps_the_flown_part(base, tmp_path) -> None:
+def test_replan_cli_writes_the_plan_and_keeps_the_flown_part(base, tmp_path, run_cli) -> None:
     import json
     import subprocess
 
@@ -169,10 +168,7 @@ def test_replan_cli_writes_the_plan_and_keeps_the_flown_part(base, tmp_path) -> 
     )
 
     def run(*args: str) -> subprocess.CompletedProcess:
-        return subprocess.run(
-            [sys.executable, "-m", "vastpath", "replan", "plan.json", "--scenario", "small.toml",
-             *args], capture_output=True, text=True, cwd=tmp_path, timeout=120,
-        )  # fmt: skip
+        return run_cli("replan", "plan.json", "--scenario", "small.toml", *args, cwd=tmp_path)
 
     proc = run("--from", "1", "--update", "nofly.toml", "--out", "o", "--seed", "1")
     data = json.loads((tmp_path / "o" / "plan.json").read_text())

@@ -1,10 +1,9 @@
 """Scenario validation: every bad input gives one line naming the field, through the CLI too."""
 
-import subprocess
-import sys
 import tomllib
 
 import pytest
+from tests.helpers.cli import run_cli
 
 from vastpath import scenario as sc
 from vastpath.errors import InputError
@@ -87,12 +86,6 @@ def test_relative_raster_paths_resolve_against_the_file(tmp_path):
     f = tmp_path / "s.toml"
     f.write_text(tomli_w.dumps(data), encoding="utf-8")
     assert sc.load(f).environment.elevation.path == tmp_path / "dem.tif"
-
-
-def run_cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "vastpath", *args], capture_output=True, text=True, timeout=60
-    )
 
 
 @pytest.mark.parametrize(("path", "value", "field", "words"), [b for b in BAD if b[2]])
