@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Experiment, Record, Settings
+from vastpath.experiments.experiment import Experiment, Results, Settings
 from vastpath.experiments.function_suite import Cells, OptimRun
 from vastpath.experiments.paper_values import POP_SIZE
 from vastpath.experiments.run_sets import function_runs
@@ -66,7 +66,7 @@ class Row:
 
 
 def comparison_rows(
-    results: Sequence[tuple[OptimRun, Record]],
+    results: Results[OptimRun],
     functions: Sequence[str],
     algorithms: Sequence[str],
     paper: Paper,
@@ -180,9 +180,7 @@ def comparison_experiment(
     """A table like Table 4 or 5: ``<name>.csv`` and ``<name>.md`` from the shared runs
     (``<name>_evals.*`` under the evaluation budget)."""
 
-    def summarize(
-        settings: Settings, results: Sequence[tuple[OptimRun, Record]], out: Path
-    ) -> list[Path]:
+    def summarize(settings: Settings, results: Results[OptimRun], out: Path) -> list[Path]:
         rows = comparison_rows(results, cells.functions, cells.algorithms, paper)
         csv, markdown = rows_csv(rows), rows_markdown(title, rows, settings)
         return report.write_tables(out, f"{name}{settings.budget_suffix}", csv, markdown)

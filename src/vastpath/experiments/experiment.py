@@ -111,8 +111,10 @@ def repeated(spec: Callable[..., Spec], cases: Iterable[Any], settings: Settings
     ]
 
 
+Results = Sequence[tuple[Spec, Record]]
+"""What a summary gets: ``(spec, record)`` pairs in the order ``runs`` declared them."""
 Execute = Callable[[Any, Settings, np.random.SeedSequence], Record]
-Summarize = Callable[[Settings, Sequence[tuple[Any, Record]], Path], list[Path]]
+Summarize = Callable[[Settings, Results[Any], Path], list[Path]]
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,13 @@ import numpy as np
 
 from vastpath.atomic import write_text
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Experiment, Record, Settings, register, repeated
+from vastpath.experiments.experiment import (
+    Experiment,
+    Record,
+    Settings,
+    register,
+    repeated,
+)
 from vastpath.experiments.grid_aco import run_aco
 from vastpath.experiments.grid_path import optimal_path
 from vastpath.experiments.grid_world import (

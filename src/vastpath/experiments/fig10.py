@@ -8,20 +8,17 @@ negative.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 
 from vastpath.experiments import report
 from vastpath.experiments.curves import mean_curve
-from vastpath.experiments.experiment import Record, Settings, register
+from vastpath.experiments.experiment import Results, Settings, register
 from vastpath.experiments.function_suite import OptimRun
 from vastpath.experiments.paper_values import POP_SIZE
 from vastpath.experiments.run_sets import RUN_SETS, TABLE4_CELLS
 
 
-def summarize(
-    settings: Settings, results: Sequence[tuple[OptimRun, Record]], out: Path
-) -> list[Path]:
+def summarize(settings: Settings, results: Results[OptimRun], out: Path) -> list[Path]:
     """Draw ``fig10.png`` (``fig10_evals.png`` under the evaluation budget)."""
     from vastpath.viz.experiments import plot_function_convergence
 

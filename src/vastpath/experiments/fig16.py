@@ -7,18 +7,15 @@ evaluation count under the evaluation budget; the band spans the runs' min and m
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 
 from vastpath.experiments.curves import envelope, mean_curve
-from vastpath.experiments.experiment import Record, Settings, register
+from vastpath.experiments.experiment import Results, Settings, register
 from vastpath.experiments.plan_runs import PlanRun, by_method
 from vastpath.experiments.run_sets import RUN_SETS
 
 
-def summarize(
-    settings: Settings, results: Sequence[tuple[PlanRun, Record]], out: Path
-) -> list[Path]:
+def summarize(settings: Settings, results: Results[PlanRun], out: Path) -> list[Path]:
     """Draw ``fig16.png`` (``fig16_evals.png`` under the evaluation budget)."""
     from vastpath.viz.route import plot_convergence
 

@@ -21,7 +21,13 @@ import numpy as np
 from vastpath.atomic import write_text
 from vastpath.experiments import report
 from vastpath.experiments.curves import mean_curve
-from vastpath.experiments.experiment import Experiment, Record, Settings, register, repeated
+from vastpath.experiments.experiment import (
+    Experiment,
+    Record,
+    Settings,
+    register,
+    repeated,
+)
 from vastpath.experiments.paper_values import FIG6_BASE, FIG6_VALUES
 from vastpath.layer1.planners import plan_headings
 from vastpath.layer1.probmap import ProbabilityMap

@@ -7,12 +7,11 @@ panel title.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from vastpath.experiments.experiment import Experiment, Record, Settings, register
+from vastpath.experiments.experiment import Experiment, Results, Settings, register
 from vastpath.experiments.heading_runs import METHODS, HeadingRun, scenario_map
 from vastpath.experiments.run_sets import RUN_SETS
 
@@ -20,9 +19,7 @@ from vastpath.experiments.run_sets import RUN_SETS
 def figure(number: int, name: str) -> Experiment:
     """The experiment that draws ``fig{number}.png`` for map ``name``."""
 
-    def summarize(
-        settings: Settings, results: Sequence[tuple[HeadingRun, Record]], out: Path
-    ) -> list[Path]:
+    def summarize(settings: Settings, results: Results[HeadingRun], out: Path) -> list[Path]:
         from vastpath.viz.headings import plot_heading_panels
 
         first = {spec.method: rec for spec, rec in results if spec.index == 0}

@@ -6,21 +6,18 @@ Declares Table 2's runs of those methods and of IACO with mean pooling (the run 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from pathlib import Path
 
 from vastpath.experiments import report
 from vastpath.experiments.curves import mean_curve
-from vastpath.experiments.experiment import Record, Settings, register
+from vastpath.experiments.experiment import Results, Settings, register
 from vastpath.experiments.heading_runs import MAPS, HeadingRun, exact_record
 from vastpath.experiments.run_sets import RUN_SETS
 
 METHODS = ("ga", "aco", "iaco", "iaco-mean")
 
 
-def summarize(
-    settings: Settings, results: Sequence[tuple[HeadingRun, Record]], out: Path
-) -> list[Path]:
+def summarize(settings: Settings, results: Results[HeadingRun], out: Path) -> list[Path]:
     """Draw ``fig9.png``."""
     from vastpath.viz.experiments import plot_heading_convergence
 

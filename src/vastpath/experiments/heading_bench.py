@@ -28,7 +28,7 @@ from vastpath.atomic import write_text
 from vastpath.errors import InputError
 from vastpath.experiments import report
 from vastpath.experiments.bench_maps import MAPS, bench_map, count_sequences
-from vastpath.experiments.experiment import Experiment, Record, Settings, register
+from vastpath.experiments.experiment import Experiment, Record, Results, Settings, register
 from vastpath.experiments.random_walk import random_walk
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
@@ -155,7 +155,7 @@ def _stats(records: list[Record], j_star: np.ndarray) -> dict:
 
 
 def result_rows(
-    results: Sequence[tuple[BenchRun, Record]], exact: dict[str, float]
+    results: Results[BenchRun], exact: dict[str, float]
 ) -> tuple[list[dict], list[dict]]:
     """Per (map, method) and per method over all maps: runs, hits, mean and worst gap (%),
     mean evaluations, failed runs. A gap is ``(J* - J) / J*``; a hit a run with
@@ -255,9 +255,7 @@ RESULT_COLUMNS = ("map", "kind", "method", "runs", "hits", "mean_gap_pct", "wors
                   "evaluations", "failed")  # fmt: skip
 
 
-def summarize(
-    settings: Settings, results: Sequence[tuple[BenchRun, Record]], out: Path
-) -> list[Path]:
+def summarize(settings: Settings, results: Results[BenchRun], out: Path) -> list[Path]:
     """Write ``heading_bench.md``, ``heading_bench_maps.csv`` and ``heading_bench.csv``."""
     maps = map_rows()
     rows, totals = result_rows(results, {m["map"]: m["J_exact"] for m in maps})

@@ -9,12 +9,11 @@ evaluation budget every method gets ``population x iters`` cost evaluations.
 from __future__ import annotations
 
 import functools
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from vastpath.experiments.experiment import Record, Settings, repeated
+from vastpath.experiments.experiment import Record, Results, Settings, repeated
 from vastpath.experiments.report import grouped
 
 NAMESPACE = "plan3d"
@@ -70,7 +69,7 @@ def execute(spec: PlanRun, settings: Settings, seed: np.random.SeedSequence) -> 
     }
 
 
-def by_method(results: Sequence[tuple[PlanRun, Record]]) -> dict[str, list[Record]]:
+def by_method(results: Results[PlanRun]) -> dict[str, list[Record]]:
     """Records per method (every method, runs in index order)."""
     groups = grouped(results, lambda spec: spec.method)
     return {method: groups.get(method, []) for method in METHODS}

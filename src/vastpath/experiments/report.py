@@ -15,15 +15,13 @@ from typing import Any
 import numpy as np
 
 from vastpath.atomic import write_text
-from vastpath.experiments.experiment import Record
+from vastpath.experiments.experiment import Record, Results
 
 DDOF = 1
 """Standard deviations are sample standard deviations over the runs."""
 
 
-def grouped(
-    results: Sequence[tuple[Any, Record]], key: Callable[[Any], Hashable]
-) -> dict[Any, list[Record]]:
+def grouped(results: Results[Any], key: Callable[[Any], Hashable]) -> dict[Any, list[Record]]:
     """Records by ``key(spec)``, groups in order of first appearance, runs in index order
     (specs without an ``index`` field keep their order)."""
     groups: dict[Any, list[Record]] = {}
@@ -52,9 +50,10 @@ def hits(values: np.ndarray, optimum: float | np.ndarray, tol: float = 1e-12) ->
     return int(np.sum(values >= optimum - tol))
 
 
-def plus_minus(mean: float, std: float, fmt: str) -> str:
-    """``mean ± std`` in format ``fmt``; the mean alone where the std is NaN."""
-    spread = "" if np.isnan(std) else f" ± {std:{fmt}}"
+def plus_minus(mean: float, std: float, fmt: str, keep_nan: bool = False) -> str:
+    """``mean ± std`` in format ``fmt``; the mean alone where the std is NaN, unless
+    ``keep_nan``."""
+    spread = "" if np.isnan(std) and not keep_nan else f" ± {std:{fmt}}"
     return f"{mean:{fmt}}{spread}"
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.experiments import heading_runs, report
-from vastpath.experiments.experiment import Record, Settings, register
+from vastpath.experiments.experiment import Results, Settings, register
 from vastpath.experiments.heading_runs import HeadingRun
 from vastpath.experiments.paper_values import TABLE2
 from vastpath.experiments.run_sets import RUN_SETS
@@ -25,7 +25,7 @@ TERMS = (("HL_km", "HL"), ("HT_rad", "HT"), ("HP", "HP"), ("J", "J"))
 """Record field and column of each averaged term."""
 
 
-def table_rows(results: Sequence[tuple[HeadingRun, Record]]) -> list[dict]:
+def table_rows(results: Results[HeadingRun]) -> list[dict]:
     """One row per (map, method) and one for the exact optimum of each map."""
     groups = report.grouped(results, lambda spec: (spec.map, spec.method))
     rows = []
@@ -85,9 +85,7 @@ def rows_markdown(rows: Sequence[dict], settings: Settings) -> str:
     )
 
 
-def summarize(
-    settings: Settings, results: Sequence[tuple[HeadingRun, Record]], out: Path
-) -> list[Path]:
+def summarize(settings: Settings, results: Results[HeadingRun], out: Path) -> list[Path]:
     """Write ``table2.csv`` and ``table2.md``."""
     rows = table_rows(results)
     return report.write_tables(out, "table2", rows_csv(rows), rows_markdown(rows, settings))

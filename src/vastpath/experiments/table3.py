@@ -3,7 +3,6 @@ known minimiser (a value that misses the declared optimum is an error)."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 from decimal import Decimal
 from pathlib import Path
@@ -11,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Experiment, Record, Settings, register
+from vastpath.experiments.experiment import Experiment, Record, Results, Settings, register
 from vastpath.experiments.paper_values import TABLE3
 
 FUNCTIONS = ("F1", "F2", "F3", "F4", "F5", "F6")
@@ -96,7 +95,7 @@ def execute(spec: FunctionCheck, settings: Settings, seed: np.random.SeedSequenc
     }
 
 
-def table_rows(results: Sequence[tuple[FunctionCheck, Record]]) -> list[dict[str, object]]:
+def table_rows(results: Results[FunctionCheck]) -> list[dict[str, object]]:
     """One row per function: our record beside the paper's Table 3 entry."""
     table = []
     for spec, record in results:
@@ -124,9 +123,7 @@ def _cells(r: dict[str, object]) -> list[object]:
             r["paper_value"], "yes" if r["paper_value_agrees"] else "no"]  # fmt: skip
 
 
-def summarize(
-    settings: Settings, results: Sequence[tuple[FunctionCheck, Record]], out: Path
-) -> list[Path]:
+def summarize(settings: Settings, results: Results[FunctionCheck], out: Path) -> list[Path]:
     """Write ``table3.csv`` and ``table3.md``."""
     table = table_rows(results)
     header = ["F", "definition (paper)", "dim", "bounds", "optimum", "x*", "f(x*)",

@@ -12,12 +12,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy.stats import wilcoxon
 
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Record, Settings, register
+from vastpath.experiments.experiment import Record, Results, Settings, register
 from vastpath.experiments.paper_values import CLAIM, FIG16, TABLE6, TABLE6_COLUMN
 from vastpath.experiments.plan_runs import METHODS, SCENARIO, PlanRun, by_method
 from vastpath.experiments.run_sets import RUN_SETS
@@ -125,9 +126,8 @@ def claim(groups: dict[str, list[Record]]) -> dict[str, object]:
     return out
 
 
-def _pm(row: dict[str, object], name: str, fmt: str = ".4g") -> str:
-    mean, std = row[f"{name}_mean"], row[f"{name}_std"]
-    return f"{mean:{fmt}} ± {std:{fmt}}"
+def _pm(row: dict[str, Any], name: str, fmt: str = ".4g") -> str:
+    return report.plus_minus(row[f"{name}_mean"], row[f"{name}_std"], fmt, keep_nan=True)
 
 
 def _cells(row: dict[str, object]) -> list[object]:
@@ -207,9 +207,7 @@ def _markdown(rows: list[dict[str, object]], measured: dict[str, object], s: Set
     )
 
 
-def summarize(
-    settings: Settings, results: Sequence[tuple[PlanRun, Record]], out: Path
-) -> list[Path]:
+def summarize(settings: Settings, results: Results[PlanRun], out: Path) -> list[Path]:
     """Write ``table6.csv`` and ``table6.md`` (``table6_evals.*`` under the evaluation budget)."""
     groups = by_method(results)
     rows = table_rows(groups)

@@ -17,7 +17,13 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Experiment, Record, Settings, register, repeated
+from vastpath.experiments.experiment import (
+    Experiment,
+    Record,
+    Settings,
+    register,
+    repeated,
+)
 
 SCENARIO = "paper"
 VALUES_KM_PER_RAD = (1, 3, 10, 30, 100, 1000, 10000)
@@ -64,6 +70,12 @@ def table(results: Sequence[tuple[TradeoffRun, Record]]) -> list[dict[str, float
     return rows
 
 
+def _cells(r: dict) -> list[object]:
+    L = report.plus_minus(r["L_mean"], r["L_std"], ".1f", keep_nan=True)
+    T = report.plus_minus(r["T_mean"], r["T_std"], ".2f", keep_nan=True)
+    return [r["km_per_rad"], L, T, f"{r['safe']} of {r['runs']}"]
+
+
 def summarize(
     settings: Settings, results: Sequence[tuple[TradeoffRun, Record]], out: Path
 ) -> list[Path]:
@@ -80,14 +92,9 @@ def summarize(
             "",
             f"{settings.runs} runs per value, {settings.iters} iterations; mean ± sample std.",
             "",
-            *report.markdown_table(
-                header,
-                ([r["km_per_rad"], f"{r['L_mean']:.1f} ± {r['L_std']:.1f}",
-                  f"{r['T_mean']:.2f} ± {r['T_std']:.2f}", f"{r['safe']} of {r['runs']}"]
-                 for r in rows),
-            ),
+            *report.markdown_table(header, (_cells(r) for r in rows)),
         ]
-    )  # fmt: skip
+    )
     return [
         *report.write_tables(out, name, report.csv_text(rows), markdown),
         plot_tradeoff(rows, out / f"{name}.png"),
