@@ -22,8 +22,8 @@ DDOF = 1
 
 
 def grouped(results: Results[Any], key: Callable[[Any], Hashable]) -> dict[Any, list[Record]]:
-    """Records by ``key(spec)``, groups in order of first appearance, runs in index order
-    (specs without an ``index`` field keep their order)."""
+    """Records by ``key(spec)``, each group's runs in index order (specs without an
+    ``index`` field keep their order)."""
     groups: dict[Any, list[Record]] = {}
     for spec, record in sorted(results, key=lambda item: getattr(item[0], "index", 0)):
         groups.setdefault(key(spec), []).append(record)

@@ -8,6 +8,7 @@ figures import the run sets, never each other.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -33,7 +34,7 @@ class RunSet:
         def runs(settings: Settings) -> list[Any]:
             return [spec for spec in self.runs(settings) if keep(spec)]
 
-        return RunSet(self.namespace, runs, self.execute, self.default_runs, self.default_iters)
+        return dataclasses.replace(self, runs=runs)
 
     def experiment(self, name: str, description: str, summarize: Summarize) -> Experiment:
         """The experiment ``name`` that summarises these runs with ``summarize``."""

@@ -36,8 +36,8 @@ def table_rows(results: Results[HeadingRun]) -> list[dict]:
             if not records:
                 continue
             row: dict = {"map": name, "method": method, "runs": len(records)}
-            for key, name_ in TERMS:
-                row[name_], row[f"{name_}_std"] = report.mean_std(report.column(records, key))
+            for field, term in TERMS:
+                row[term], row[f"{term}_std"] = report.mean_std(report.column(records, field))
             row["J_exact"] = exact["J"]
             row["hits"] = report.hits(report.column(records, "J"), exact["J"])
             row["evaluations"] = float(np.mean(report.column(records, "evaluations")))
