@@ -1,4 +1,4 @@
-"""Shared test configuration and the ``run_cli`` fixture."""
+"""Shared test configuration and fixtures: ``run_cli``, ``salish_result``."""
 
 import os
 
@@ -13,3 +13,15 @@ def run_cli():
     from tests.helpers.cli import run_cli
 
     return run_cli
+
+
+@pytest.fixture(scope="session")
+def salish_result():
+    """A quick two-layer plan of the built-in real-terrain scenario (small budgets)."""
+    from vastpath import scenario as sc
+    from vastpath.pipeline import plan
+
+    s = sc.builtin("salish")
+    s.planner.heading.ants, s.planner.heading.iterations = 10, 15
+    s.planner.path.population, s.planner.path.iterations = 12, 25
+    return plan(s, "two-layer", rng=0)

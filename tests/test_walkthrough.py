@@ -22,8 +22,8 @@ import rasterio
 import tomli_w
 from pymavlink import mavwp
 from pyproj import Geod, Transformer
-from tests.realworld import browser
-from tests.realworld.rasters import geotiff
+from tests.helpers import browser
+from tests.helpers.rasters import geotiff
 
 import vastpath
 

@@ -9,7 +9,7 @@ import pytest
 import rasterio
 from matplotlib import cbook
 from pyproj import Transformer
-from tests.realworld.rasters import geotiff, lonlat_grid, netcdf
+from tests.helpers.rasters import geotiff, lonlat_grid, netcdf
 
 from vastpath import scenario as sc
 

@@ -15,8 +15,8 @@ import pytest
 import rasterio
 from pyproj import Transformer
 from rasterio.transform import from_origin
-from tests.realworld.rasters import geotiff, grib, lonlat_grid, netcdf
-from tests.realworld.test_io import AXIS, FRAME, linear
+from tests.env.test_io import AXIS, FRAME, linear
+from tests.helpers.rasters import geotiff, grib, lonlat_grid, netcdf
 
 from vastpath import scenario as sc
 from vastpath.env.build import build_environment

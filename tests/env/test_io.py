@@ -11,7 +11,7 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from pyproj import Transformer
-from tests.realworld.rasters import geotiff, grib, lonlat_grid, netcdf
+from tests.helpers.rasters import geotiff, grib, lonlat_grid, netcdf
 
 from vastpath.env.frame import Frame
 from vastpath.env.io import DEFAULTS, MAX_MISSING, DataWarning, check_points, read_field

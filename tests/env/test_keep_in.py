@@ -89,7 +89,7 @@ def test_a_direct_plan_searches_inside_the_fence():
 
 
 def test_direct_search_boxes_stay_over_the_data(tmp_path):
-    from tests.realworld.test_outside_data import SOUTH_EDGE, scene
+    from tests.env.test_outside_data import SOUTH_EDGE, scene
 
     from vastpath.env.frame import Frame
     from vastpath.layer2.encoding import DirectEncoding

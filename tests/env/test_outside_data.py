@@ -1,7 +1,7 @@
 """A DEM that covers only part of the airspace: the rest is no-fly, and the route avoids it."""
 
 import numpy as np
-from tests.realworld.rasters import geotiff, lonlat_grid
+from tests.helpers.rasters import geotiff, lonlat_grid
 
 from vastpath import scenario as sc
 from vastpath.env.frame import Frame

@@ -9,7 +9,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-from tests.realworld.test_export import geo_plan, local_plan
+from tests.missions.test_export import geo_plan, local_plan
 
 from vastpath.atomic import json_text, write_json
 

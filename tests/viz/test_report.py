@@ -15,7 +15,7 @@ import plotly.graph_objects as go
 import pytest
 from PIL import Image
 from plotly.offline import get_plotlyjs_version
-from tests.realworld import browser
+from tests.helpers import browser
 
 from vastpath.viz.report import (
     BUNDLE_TRACES,
