@@ -18,6 +18,7 @@ class Frame:
 
     @cached_property
     def crs(self) -> CRS:
+        """The projection as a pyproj CRS, in metres, centred on the target."""
         return CRS.from_proj4(
             f"+proj=aeqd +lat_0={self.target_lat} +lon_0={self.target_lon} "
             "+x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs"
