@@ -17,35 +17,22 @@ from typing import Any
 
 import pytest
 import tomli_w
+from tests.helpers.pipeline_scenes import SYNTHETIC_FIELDS_TOML
 
 from vastpath import scenario as sc
 from vastpath.manifest import MANIFEST, read_manifest, scenario_hash, write_manifest
 
-BASE = """
+BASE = (
+    """
 name = "tiny"
 [airspace]
 start_km = [-40.0, 10.0]
 radius_km = 45.0
 [environment]
 resolution_km = 1.5
-[environment.elevation]
-source = "synthetic"
-mean = 2000.0
-std = 600.0
-correlation_km = 20.0
-[environment.visibility]
-source = "synthetic"
-mean = 8.0
-std = 2.0
-correlation_km = 30.0
-min = 0.1
-[environment.wind]
-source = "synthetic"
-mean = 8.0
-std = 3.0
-correlation_km = 30.0
-min = 0.0
-[decomposition]
+"""
+    + SYNTHETIC_FIELDS_TOML
+    + """[decomposition]
 sectors = [4, 8]
 min_ring_km = 10.0
 max_ring_km = 20.0
@@ -56,6 +43,7 @@ iterations = 10
 population = 10
 iterations = 10
 """
+)
 
 GB = 2**30
 

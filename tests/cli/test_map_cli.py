@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+from tests.helpers.pipeline_scenes import SYNTHETIC_FIELDS_TOML
 from typer.testing import CliRunner
 
 from vastpath import scenario as sc
@@ -13,31 +14,17 @@ from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.pipeline import plan, plan_corridor, prepare_environment, stage_generators
 from vastpath.viz.maps import polar_grid
 
-SMALL = """
+SMALL = (
+    """
 name = "small"
 [airspace]
 start_km = [-100.0, 30.0]
 radius_km = 120.0
 [environment]
 resolution_km = 2.0
-[environment.elevation]
-source = "synthetic"
-mean = 2000.0
-std = 600.0
-correlation_km = 20.0
-[environment.visibility]
-source = "synthetic"
-mean = 8.0
-std = 2.0
-correlation_km = 30.0
-min = 0.1
-[environment.wind]
-source = "synthetic"
-mean = 8.0
-std = 3.0
-correlation_km = 30.0
-min = 0.0
-[decomposition]
+"""
+    + SYNTHETIC_FIELDS_TOML
+    + """[decomposition]
 sectors = [4, 8]
 min_ring_km = 20.0
 max_ring_km = 60.0
@@ -50,6 +37,7 @@ arc_deg = {arc_deg}
 width_km = {width_km}
 value = {value}
 """
+)
 
 
 def small(tmp_path, kind="elevation", range_km=60.0, arc_deg=90.0, width_km=6.0, value=8000.0):

@@ -2,6 +2,28 @@
 
 from vastpath import scenario as sc
 
+SYNTHETIC_FIELDS_TOML = """\
+[environment.elevation]
+source = "synthetic"
+mean = 2000.0
+std = 600.0
+correlation_km = 20.0
+[environment.visibility]
+source = "synthetic"
+mean = 8.0
+std = 2.0
+correlation_km = 30.0
+min = 0.1
+[environment.wind]
+source = "synthetic"
+mean = 8.0
+std = 3.0
+correlation_km = 30.0
+min = 0.0
+"""
+"""The three ``[environment]`` field tables of the small TOML scenes: seeded synthetic fields,
+no features."""
+
 
 def small_scenario(**airspace) -> sc.Scenario:
     """The paper's scene shrunk eightfold, on a 2 km grid, with short searches."""
