@@ -23,7 +23,7 @@ import numpy as np
 
 from vastpath.experiments.experiment import run_key, run_seed
 from vastpath.experiments.function_suite import NAMESPACE, POP_SIZE, OptimRun
-from vastpath.optim import ALGORITHMS, FUNCTIONS, minimize
+from vastpath.optim import FUNCTIONS, OPTIMISERS, minimize
 
 
 def parse_option(text: str) -> tuple[str, Any]:
@@ -54,14 +54,14 @@ def finals(
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("function", choices=list(FUNCTIONS))
-    parser.add_argument("method", choices=list(ALGORITHMS))
+    parser.add_argument("method", choices=list(OPTIMISERS))
     parser.add_argument("options", nargs="*", type=parse_option, metavar="NAME=VALUE")
     parser.add_argument("--runs", type=int, default=30)
     parser.add_argument("--iters", type=int, default=500)
     parser.add_argument("--seed", type=int, default=0, help="base seed (the experiments' --seed)")
     args = parser.parse_args()
     options = dict(args.options)
-    ALGORITHMS.get(args.method).with_defaults(options)  # an unknown option fails here
+    OPTIMISERS.get(args.method).with_defaults(options)  # an unknown option fails here
     fs = finals(args.function, args.method, options, args.runs, args.iters, args.seed)
     print(
         f"{args.function} {args.method} {options} AVE {fs.mean():.4g} BEST {fs.min():.4g} "

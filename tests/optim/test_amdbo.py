@@ -5,7 +5,8 @@ import pytest
 
 from vastpath.errors import InputError
 from vastpath.optim import Problem, minimize
-from vastpath.optim.algorithms.strategies import (
+from vastpath.optim.functions import sphere
+from vastpath.optim.optimisers.strategies import (
     AdaptiveRoles,
     cosine_similarity,
     keep_better,
@@ -13,7 +14,6 @@ from vastpath.optim.algorithms.strategies import (
     tent_map,
     tent_population,
 )
-from vastpath.optim.functions import sphere
 
 from .conftest import Recorder
 

@@ -1,13 +1,13 @@
-"""Update rules of the comparison algorithms (SSA, GWO, IGWO, PSO, GA) by hand."""
+"""Update rules of the comparison optimisers (SSA, GWO, IGWO, PSO, GA) by hand."""
 
 import numpy as np
 import pytest
 
-from vastpath.optim.algorithms.ga import polynomial_mutation, sbx, tournament
-from vastpath.optim.algorithms.gwo import hunt, three_best
-from vastpath.optim.algorithms.igwo import dlh, halfway_repair, neighbourhood, pick_neighbours
-from vastpath.optim.algorithms.pso import velocity
-from vastpath.optim.algorithms.ssa import follow, produce_alarm, produce_safe, starve, watch
+from vastpath.optim.optimisers.ga import polynomial_mutation, sbx, tournament
+from vastpath.optim.optimisers.gwo import hunt, three_best
+from vastpath.optim.optimisers.igwo import dlh, halfway_repair, neighbourhood, pick_neighbours
+from vastpath.optim.optimisers.pso import velocity
+from vastpath.optim.optimisers.ssa import follow, produce_alarm, produce_safe, starve, watch
 
 
 def test_ssa_producers():
@@ -227,11 +227,11 @@ def test_vectorised_ssa_is_bit_identical_to_ssa_m(seed, n, sd):
 
 def test_ssa_vigilant_count_and_share():
     from vastpath.errors import InputError
-    from vastpath.optim import ALGORITHMS, Problem, minimize
-    from vastpath.optim.algorithms.ssa import vigilant_count
+    from vastpath.optim import OPTIMISERS, Problem, minimize
     from vastpath.optim.functions import sphere
+    from vastpath.optim.optimisers.ssa import vigilant_count
 
-    assert ALGORITHMS.get("ssa").options["sd"] == 20
+    assert OPTIMISERS.get("ssa").options["sd"] == 20
     assert [vigilant_count(20, 30), vigilant_count(20, 12), vigilant_count(0.1, 30)] == [20, 12, 3]
     problem = Problem(sphere, np.full(3, -1.0), np.ones(3))
     assert minimize(problem, "ssa", max_iter=4, rng=0).nfev == 30 + 4 * 50

@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 
 from vastpath.errors import InputError
 from vastpath.optim import Problem, minimize
-from vastpath.optim.algorithms.dbo_rules import (
+from vastpath.optim.functions import rosenbrock, sphere
+from vastpath.optim.optimisers.dbo_rules import (
     area_bounds,
     breed,
     dance,
@@ -19,7 +20,6 @@ from vastpath.optim.algorithms.dbo_rules import (
     roll,
     steal,
 )
-from vastpath.optim.functions import rosenbrock, sphere
 
 
 def test_group_sizes_of_the_reference():

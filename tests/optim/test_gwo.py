@@ -1,5 +1,5 @@
 """GWO and IGWO leaders: the vectorised one-wolf-at-a-time update against a loop, and both
-algorithms against per-wolf ports of the reference codes on the same random draws.
+optimisers against per-wolf ports of the reference codes on the same random draws.
 
 References: ``GWO.m`` of Mirjalili et al. (source codes version 1.0; the copy read is in
 repository AFei19911012/MatlabSamples, ``OptimizationAlgorithm/GWO/GWO.m``) and ``I-GWO.m`` of
@@ -16,8 +16,8 @@ from scipy.spatial.distance import cdist
 
 from vastpath.errors import InputError
 from vastpath.optim import Problem, minimize
-from vastpath.optim.algorithms.gwo import sequential_leaders
 from vastpath.optim.functions import rosenbrock, sphere
+from vastpath.optim.optimisers.gwo import sequential_leaders
 
 
 def gwo_m_leaders(x, f, pos, score):

@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from vastpath.errors import InputError
-from vastpath.optim import ALGORITHMS, FUNCTIONS, OptimizeResult, Problem, minimize
+from vastpath.optim import FUNCTIONS, OPTIMISERS, OptimizeResult, Problem, minimize
 from vastpath.optim.functions import sphere
 
 from .conftest import Recorder, shifted_sphere_problem
@@ -19,7 +19,7 @@ SPHERE_BUDGET = {m: 100 for m in METHODS} | {"pso": 300, "ga": 2000}
 
 
 def test_registry_names():
-    assert ALGORITHMS.names() == METHODS
+    assert OPTIMISERS.names() == METHODS
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -81,7 +81,7 @@ def test_reaches_sphere_optimum(method):
 def test_max_evals_never_exceeded(method, max_evals, pop_size):
     rec = Recorder()
     problem = Problem(rec, -np.ones(2), np.ones(2))
-    per_iter = ALGORITHMS.get(method).evals_per_iter(pop_size, **ALGORITHMS.get(method).options)
+    per_iter = OPTIMISERS.get(method).evals_per_iter(pop_size, **OPTIMISERS.get(method).options)
     if max_evals < pop_size:
         with pytest.raises(InputError):
             minimize(problem, method, pop_size=pop_size, max_evals=max_evals, rng=0)

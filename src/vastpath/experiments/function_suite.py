@@ -116,9 +116,9 @@ the optimisers."""
 
 def run_cost(spec: OptimRun) -> float:
     """Rough relative cost of one run: evaluations per iteration times (dimension + 5)."""
-    from vastpath.optim import ALGORITHMS, FUNCTIONS
+    from vastpath.optim import FUNCTIONS, OPTIMISERS
 
-    algorithm = ALGORITHMS.get(spec.algorithm)
+    algorithm = OPTIMISERS.get(spec.algorithm)
     per_iter = algorithm.evals_per_iter(spec.pop, **algorithm.options)
     return per_iter * (FUNCTIONS.get(spec.function).dim + 5)
 

@@ -2,21 +2,21 @@
 independent runs as one array: ``minimize_batch(problem, "amdbo", seeds, max_iter=500)``."""
 
 from vastpath.optim import (
-    algorithms,  # noqa: F401  (registers every algorithm)
     batched,  # noqa: F401  (registers the batched forms)
+    optimisers,  # noqa: F401  (registers every optimiser)
 )
-from vastpath.optim.algorithm import ALGORITHMS, Algorithm
 from vastpath.optim.batch import BATCHED, minimize_batch
 from vastpath.optim.functions import FUNCTIONS
 from vastpath.optim.minimize import minimize
+from vastpath.optim.optimiser import OPTIMISERS, Optimiser
 from vastpath.optim.problem import Problem
 from vastpath.optim.result import OptimizeResult
 
 __all__ = [
-    "ALGORITHMS",
     "BATCHED",
     "FUNCTIONS",
-    "Algorithm",
+    "OPTIMISERS",
+    "Optimiser",
     "OptimizeResult",
     "Problem",
     "minimize",

@@ -1,4 +1,4 @@
-"""Independent runs of one algorithm on one problem as one array ``X[runs, pop, d]``.
+"""Independent runs of one optimiser on one problem as one array ``X[runs, pop, d]``.
 
 ``minimize_batch(problem, method, seeds, max_iter=500)`` gives the same list of results as
 ``[minimize(problem, method, rng=s, max_iter=500) for s in seeds]`` would, in distribution: each
@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 
 from vastpath.errors import InputError
-from vastpath.optim.algorithm import ALGORITHMS
 from vastpath.optim.minimize import MIN_POP
+from vastpath.optim.optimiser import OPTIMISERS
 from vastpath.optim.problem import Problem
 from vastpath.optim.result import OptimizeResult
 from vastpath.optim.termination import iteration_count
@@ -133,12 +133,12 @@ class BatchRun:
 BatchSteps = Iterator[None]
 BATCHED: dict[str, Callable[..., BatchSteps]] = {}
 """Algorithms with a batched form: name -> ``run(batch, **options)`` generator (options as in
-``ALGORITHMS``), yielding after each iteration like the single-run ``Algorithm.run``."""
+``OPTIMISERS``), yielding after each iteration like the single-run ``Optimiser.run``."""
 
 
 def register_batched(name: str, run: Callable[..., BatchSteps]) -> None:
-    """File the batched form of the registered algorithm ``name``."""
-    ALGORITHMS.get(name)  # the single-run algorithm must exist (its options are the defaults)
+    """File the batched form of the registered optimiser ``name``."""
+    OPTIMISERS.get(name)  # the single-run optimiser must exist (its options are the defaults)
     BATCHED[name] = run
 
 
@@ -153,15 +153,15 @@ def minimize_batch(
     **options: Any,
 ) -> list[OptimizeResult]:
     """One result per seed, as ``minimize`` with ``rng=seed`` would give (in distribution;
-    see the module docstring). Only algorithms in ``BATCHED``; no ``init``, no callback."""
+    see the module docstring). Only optimisers in ``BATCHED``; no ``init``, no callback."""
     if method not in BATCHED:
         raise InputError("method", f"{method!r} has no batched form (have: {sorted(BATCHED)})")
-    algorithm = ALGORITHMS.get(method)
+    optimiser = OPTIMISERS.get(method)
     if pop_size < MIN_POP:
         raise InputError("pop_size", f"must be >= {MIN_POP}, got {pop_size}")
-    opts = algorithm.with_defaults(options)
+    opts = optimiser.with_defaults(options)
     n_iter = iteration_count(
-        max_iter, max_evals, pop_size, algorithm.evals_per_iter(pop_size, **opts)
+        max_iter, max_evals, pop_size, optimiser.evals_per_iter(pop_size, **opts)
     )
     draws = Draws([batch_generator(seed) for seed in seeds])
     evaluate = BatchEvaluator(problem, len(draws.rngs), max_evals)

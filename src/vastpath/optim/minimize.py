@@ -1,4 +1,4 @@
-"""``minimize``: the one driver that runs any registered algorithm on a problem."""
+"""``minimize``: the one driver that runs any registered optimiser on a problem."""
 
 from collections.abc import Callable
 from typing import Any
@@ -7,7 +7,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from vastpath.errors import InputError
-from vastpath.optim.algorithm import ALGORITHMS, Run
+from vastpath.optim.optimiser import OPTIMISERS, Run
 from vastpath.optim.problem import Objective, Problem, as_problem
 from vastpath.optim.result import OptimizeResult
 from vastpath.optim.termination import Evaluator, iteration_count
@@ -30,29 +30,29 @@ def minimize(
     init: ArrayLike | None = None,
     **options: Any,
 ) -> OptimizeResult:
-    """Minimise with the algorithm registered as ``method`` (see ``ALGORITHMS``).
+    """Minimise with the optimiser registered as ``method`` (see ``OPTIMISERS``).
 
     Give exactly one of ``max_iter`` and ``max_evals``. Under ``max_evals`` the run does as many
     whole iterations as the budget affords (``termination.iteration_count``) and never exceeds
     it. ``callback(nit, best_f)`` is called after each iteration; ``init`` is an optional initial
-    population ``X0[pop_size, d]`` inside the bounds; ``options`` are the algorithm's own
-    parameters (``ALGORITHMS.get(method).options`` lists them with their defaults).
+    population ``X0[pop_size, d]`` inside the bounds; ``options`` are the optimiser's own
+    parameters (``OPTIMISERS.get(method).options`` lists them with their defaults).
     """
-    algorithm = ALGORITHMS.get(method)
+    optimiser = OPTIMISERS.get(method)
     problem = as_problem(problem_or_func, bounds)
     if pop_size < MIN_POP:
         raise InputError("pop_size", f"must be >= {MIN_POP}, got {pop_size}")
-    opts = algorithm.with_defaults(options)
+    opts = optimiser.with_defaults(options)
     x0 = None if init is None else _checked_init(init, problem, pop_size)
     n_iter = iteration_count(
-        max_iter, max_evals, pop_size, algorithm.evals_per_iter(pop_size, **opts)
+        max_iter, max_evals, pop_size, optimiser.evals_per_iter(pop_size, **opts)
     )
     evaluate = Evaluator(problem, max_evals)
     run = Run(problem, evaluate, pop_size, n_iter, as_generator(rng), x0)
     history = np.empty(n_iter)
     history_nfev = np.empty(n_iter, dtype=np.int64)
     nit = 0
-    for nit, _ in enumerate(algorithm.run(run, **opts), start=1):
+    for nit, _ in enumerate(optimiser.run(run, **opts), start=1):
         history[nit - 1] = evaluate.best_f
         history_nfev[nit - 1] = evaluate.nfev
         if callback is not None:

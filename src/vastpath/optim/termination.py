@@ -33,7 +33,7 @@ def iteration_count(
 class Evaluator:
     """Calls the problem's function on whole populations, counts every row evaluated and keeps
     the best point seen. A NaN value counts as +inf; an empty population is not passed on.
-    Exceeding ``max_evals`` is a bug in the algorithm and raises RuntimeError."""
+    Exceeding ``max_evals`` is a bug in the optimiser and raises RuntimeError."""
 
     def __init__(self, problem: Problem, max_evals: int | None = None) -> None:
         self.problem = problem

@@ -94,9 +94,9 @@ class PathPlanner(Strict):
     @field_validator("method")
     @classmethod
     def _known_method(cls, name: str) -> str:
-        from vastpath.optim import ALGORITHMS  # lazily: it imports this module
+        from vastpath.optim import OPTIMISERS  # lazily: it imports this module
 
-        return _known(name, ALGORITHMS.names())
+        return _known(name, OPTIMISERS.names())
 
 
 def _known(name: str, known: list[str]) -> str:

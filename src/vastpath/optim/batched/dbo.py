@@ -1,7 +1,7 @@
 """DBO, DBO1-3 and AMDBO (Eq. 4-10, 29-31) over a batch of runs ``X[runs, n, d]``.
 
-The same update rules as ``algorithms/dbo.py`` (the equations' functions of
-``algorithms/dbo_rules.py`` are shared), on every run at once. Beetles are stored by their base
+The same update rules as ``optimisers/dbo.py`` (the equations' functions of
+``optimisers/dbo_rules.py`` are shared), on every run at once. Beetles are stored by their base
 role (initial roles, rotated every ``rotate_every`` iterations: the same in every run), so each
 group is a slice of the batch; a run in adaptive variation (Sec. 3.4.2) moves its breeders and
 foragers by the rollers' rule.
@@ -19,7 +19,14 @@ from typing import Any
 
 import numpy as np
 
-from vastpath.optim.algorithms.dbo_rules import (
+from vastpath.optim.batch import (
+    BatchRun,
+    BatchSteps,
+    keep_personal_bests,
+    register_batched,
+    rows_of,
+)
+from vastpath.optim.optimisers.dbo_rules import (
     VARIANTS,
     DBOOptions,
     area_bounds,
@@ -30,14 +37,7 @@ from vastpath.optim.algorithms.dbo_rules import (
     steal,
     storage,
 )
-from vastpath.optim.algorithms.strategies import reverse_point, tent_population
-from vastpath.optim.batch import (
-    BatchRun,
-    BatchSteps,
-    keep_personal_bests,
-    register_batched,
-    rows_of,
-)
+from vastpath.optim.optimisers.strategies import reverse_point, tent_population
 
 
 def _cosine(x: np.ndarray, best: np.ndarray) -> np.ndarray:
@@ -94,7 +94,7 @@ def run_dbo_batch(
     batch: BatchRun,
     **options: Any,
 ) -> BatchSteps:
-    """``run_dbo`` of ``algorithms/dbo.py`` on every run of the batch (same options).
+    """``run_dbo`` of ``optimisers/dbo.py`` on every run of the batch (same options).
 
     Longer than 60 lines on purpose: one iteration reads its slices of the stream (module
     docstring) in the order of ``run_dbo``'s steps, and keeping them in one body keeps that

@@ -1,4 +1,4 @@
-"""GWO and IGWO (``algorithms/gwo.py``, ``algorithms/igwo.py``) over a batch ``X[runs, n, d]``.
+"""GWO and IGWO (``optimisers/gwo.py``, ``optimisers/igwo.py``) over a batch ``X[runs, n, d]``.
 
 Stream, per run and iteration (uniforms only): GWO ``[r1 (3 x n x d) | r2 (3 x n x d)]``; IGWO
 the same, then ``[neighbour picks (n x d) | partner permutation keys (n) | DLH r (n x d)]``.
@@ -11,7 +11,6 @@ from __future__ import annotations
 import numpy as np
 
 from vastpath.errors import InputError
-from vastpath.optim.algorithms.gwo import LEADER_RULES
 from vastpath.optim.batch import (
     BatchRun,
     BatchSteps,
@@ -20,6 +19,7 @@ from vastpath.optim.batch import (
     row_take,
     rows_of,
 )
+from vastpath.optim.optimisers.gwo import LEADER_RULES
 
 
 def hunt_batch(x: np.ndarray, leaders: np.ndarray, a: float, r1: np.ndarray, r2: np.ndarray):

@@ -1,4 +1,4 @@
-"""SSA (``algorithms/ssa.py``, after ``SSA.m``) over a batch of runs ``X[runs, n, d]``.
+"""SSA (``optimisers/ssa.py``, after ``SSA.m``) over a batch of runs ``X[runs, n, d]``.
 
 Stream, per run and iteration: uniforms ``[alarm (1) | producers' r (n_p) | fed scroungers'
 signs (n_fed x d) | permutation keys (n) | vigilant K (SD)]``, then normals ``[producers' Q
@@ -10,15 +10,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from vastpath.optim.algorithms.ssa import (
-    follow,
-    produce_alarm,
-    produce_safe,
-    signs,
-    starve,
-    vigilant_count,
-    watch,
-)
 from vastpath.optim.batch import (
     BatchRun,
     BatchSteps,
@@ -28,6 +19,15 @@ from vastpath.optim.batch import (
     row_put,
     row_take,
     rows_of,
+)
+from vastpath.optim.optimisers.ssa import (
+    follow,
+    produce_alarm,
+    produce_safe,
+    signs,
+    starve,
+    vigilant_count,
+    watch,
 )
 from vastpath.optim.rounding import round_half_up
 

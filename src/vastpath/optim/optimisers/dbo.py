@@ -37,8 +37,8 @@ from typing import Any
 
 import numpy as np
 
-from vastpath.optim.algorithm import Run, Steps, register
-from vastpath.optim.algorithms.dbo_rules import (
+from vastpath.optim.optimiser import Run, Steps, register
+from vastpath.optim.optimisers.dbo_rules import (
     BREED,
     FORAGE,
     ROLL,
@@ -52,7 +52,7 @@ from vastpath.optim.algorithms.dbo_rules import (
     roll_into,
     storage,
 )
-from vastpath.optim.algorithms.strategies import (
+from vastpath.optim.optimisers.strategies import (
     AdaptiveRoles,
     cosine_similarity,
     keep_better,

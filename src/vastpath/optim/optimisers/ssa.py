@@ -19,7 +19,7 @@ implementation takes the same sparrows, ``order[order[perm[:SD]]]``.
 import numpy as np
 
 from vastpath.errors import InputError
-from vastpath.optim.algorithm import Run, Steps, register
+from vastpath.optim.optimiser import Run, Steps, register
 from vastpath.optim.rounding import round_half_up
 
 

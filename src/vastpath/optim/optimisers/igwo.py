@@ -19,8 +19,8 @@ improves).
 import numpy as np
 from scipy.spatial.distance import cdist
 
-from vastpath.optim.algorithm import Run, Steps, register
-from vastpath.optim.algorithms.gwo import Leaders, hunt
+from vastpath.optim.optimiser import Run, Steps, register
+from vastpath.optim.optimisers.gwo import Leaders, hunt
 
 
 def halfway_repair(v: np.ndarray, x: np.ndarray, lower: np.ndarray, upper: np.ndarray):

@@ -5,7 +5,7 @@ clipped to the box."""
 
 import numpy as np
 
-from vastpath.optim.algorithm import Run, Steps, register
+from vastpath.optim.optimiser import Run, Steps, register
 
 
 def velocity(

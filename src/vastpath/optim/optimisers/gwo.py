@@ -23,7 +23,7 @@ the last move, which ``GWO.m`` discards.
 import numpy as np
 
 from vastpath.errors import InputError
-from vastpath.optim.algorithm import Run, Steps, register
+from vastpath.optim.optimiser import Run, Steps, register
 
 #: values of the ``leaders`` option
 LEADER_RULES = ("reference", "top3")

@@ -35,7 +35,7 @@ Steps = Iterator[None]
 
 
 @dataclass(frozen=True)
-class Algorithm:
+class Optimiser:
     """A registered optimiser.
 
     ``run(run, **options)`` is a generator: it evaluates the initial population, then yields
@@ -57,7 +57,7 @@ class Algorithm:
         return {**self.options, **options}
 
 
-ALGORITHMS: Registry[Algorithm] = Registry("algorithm")
+OPTIMISERS: Registry[Optimiser] = Registry("optimiser")
 
 
 def register(
@@ -65,10 +65,10 @@ def register(
     run: Callable[..., Steps],
     evals_per_iter: Callable[..., int] | None = None,
     **options: Any,
-) -> Algorithm:
-    """File an algorithm under ``name``; by default one iteration costs ``pop_size`` evaluations."""
-    algorithm = Algorithm(name, run, evals_per_iter or per_population, options)
-    return ALGORITHMS.register(name)(algorithm)
+) -> Optimiser:
+    """File an optimiser under ``name``; by default one iteration costs ``pop_size`` evaluations."""
+    optimiser = Optimiser(name, run, evals_per_iter or per_population, options)
+    return OPTIMISERS.register(name)(optimiser)
 
 
 def per_population(pop_size: int, **_: Any) -> int:

@@ -4,7 +4,7 @@ Deb and Agrawal 1995), polynomial mutation (Deb and Goyal 1996) and elitism (the
 
 import numpy as np
 
-from vastpath.optim.algorithm import Run, Steps, register
+from vastpath.optim.optimiser import Run, Steps, register
 
 
 def tournament(f: np.ndarray, contenders: np.ndarray) -> np.ndarray:
