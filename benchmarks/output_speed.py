@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+import inspect
 import io
 import json
 import os
@@ -56,7 +57,7 @@ def pieces(path: Path) -> None:
     r = plan(sc.builtin("paper"), "two-layer", rng=0)
     data = {
         "method": r.method, "route": r.route, "sequence": r.heading.sequence,
-        "env": r.environment, "prob_map": r.prob_map, "corridor": r.corridor,
+        "env": r.dataset, "prob_map": r.prob_map, "corridor": r.corridor,
         "cylinders": r.cylinders, "history": r.optimisation.history,
         "plan": r.to_json_dict(), "map": r.prob_map.to_json_dict(),
     }  # fmt: skip
@@ -80,6 +81,9 @@ def child_outputs(pickled: Path, out: Path) -> dict[str, object]:
     (out / "plan.json").write_text(json.dumps(d["plan"], indent=1) + "\n")
     (out / "map.json").write_text(json.dumps(d["map"], indent=1) + "\n")
     from vastpath.viz.report import write_report
+
+    # the Dataset's keyword: ``ds`` now, ``env`` in older trees
+    grids = "ds" if "ds" in inspect.signature(write_report).parameters else "env"
     from vastpath.viz.route import (
         plot_convergence,
         plot_route_2d,
@@ -98,7 +102,7 @@ def child_outputs(pickled: Path, out: Path) -> dict[str, object]:
                                         title=f"{d['method']}: route in 3D"),
         "fig16": lambda: plot_convergence(
             {d["method"]: (range(1, len(d["history"]) + 1), d["history"])}, out / FIGURES[3]),
-        "report": lambda: write_report(out / "report.html", env=d["env"],
+        "report": lambda: write_report(out / "report.html", **{grids: d["env"]},
                                        prob_map=d["prob_map"], corridor=d["corridor"],
                                        cylinders=d["cylinders"], plan=d["plan"],
                                        histories={d["method"]: d["plan"]["history"]["best_cost"]}),

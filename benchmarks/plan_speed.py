@@ -36,7 +36,7 @@ import numpy as np
 
 from vastpath import scenario as sc
 from vastpath.layer2.constraints import Limits, band_profile, obstacle_clearance_km
-from vastpath.layer2.cost import PathCost, PathProblem, Weights
+from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding
 from vastpath.layer2.geometry import straight_km
 from vastpath.pipeline import (
@@ -63,7 +63,7 @@ def median_ms(fn: Callable[[], object], repeats: int) -> float:
     return 1e3 * float(np.median(times))
 
 
-def corridor_problem() -> tuple[PathProblem, np.ndarray]:
+def corridor_problem() -> tuple[RouteProblem, np.ndarray]:
     """The paper scenario's two-layer problem (seed 0) and 30 random decision vectors."""
     s = sc.builtin("paper")
     env = prepare_environment(s)
@@ -74,7 +74,7 @@ def corridor_problem() -> tuple[PathProblem, np.ndarray]:
     limits = Limits.of(env, near)
     weights = Weights.from_settings(path, straight_km(env.start, env.target))
     encoding = CorridorEncoding.of(env, cp.corridor)
-    problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
+    problem = RouteProblem(encoding, RouteCost(env.start, env.target, limits, weights))
     return problem, np.random.default_rng(0).random((path.population, problem.dim))
 
 

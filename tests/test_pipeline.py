@@ -8,7 +8,7 @@ from tests.helpers.pipeline_scenes import small_scenario
 
 from vastpath.errors import InputError
 from vastpath.layer2.constraints import Limits
-from vastpath.layer2.cost import PathCost, Weights
+from vastpath.layer2.cost import RouteCost, Weights
 from vastpath.layer2.geometry import straight_km
 from vastpath.pipeline import corridor_box, plan
 
@@ -68,7 +68,7 @@ def cost_of(result, routes, cylinders):
     """The cost terms of ``routes`` over ``cylinders``, recomputed from the environment."""
     env = result.env
     weights = Weights.from_settings(env.scenario.planner.path, straight_km(env.start, env.target))
-    return PathCost(env.start, env.target, Limits.of(env, cylinders), weights).terms(routes)
+    return RouteCost(env.start, env.target, Limits.of(env, cylinders), weights).terms(routes)
 
 
 @pytest.mark.parametrize("result", ["two_layer", "direct"])

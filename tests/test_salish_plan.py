@@ -31,7 +31,7 @@ def test_salish_plan_flies_within_the_band_above_the_real_terrain(salish_result)
     wps = json.loads(salish_result.to_json())["waypoints"]  # as plan.json holds them
     x, y, alt, ground, agl = (np.array([wp[k] for wp in wps])
                               for k in ("x_km", "y_km", "alt_m", "ground_m", "agl_m"))  # fmt: skip
-    elevation = salish_result.environment["elevation"]
+    elevation = salish_result.dataset["elevation"]
     np.testing.assert_allclose(ground, bilinear_ground_m(elevation, x, y), atol=1e-6)
     np.testing.assert_allclose(agl, alt - ground, atol=1e-9)
     assert np.all(agl >= band.h_min_m - 1e-6) and np.all(agl <= band.h_max_m + 1e-6)

@@ -29,7 +29,7 @@ from vastpath.layer1.passability import CorridorPlan, find_corridor
 from vastpath.layer1.planners import HeadingResult
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.layer2.constraints import Limits, Violation, check_route, count_kinds
-from vastpath.layer2.cost import PathCost, PathProblem, Weights
+from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding, DirectEncoding
 from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.metrics import table6_metrics
@@ -110,7 +110,8 @@ class PlanResult:
         return self.env.to_latlon(self.route[:, :2])
 
     @property
-    def environment(self) -> xr.Dataset:
+    def dataset(self) -> xr.Dataset:
+        """The environment's grids (``env.dataset``)."""
         return self.env.dataset
 
     @property
@@ -254,7 +255,7 @@ def corridor_box(corridor: Corridor, start: np.ndarray) -> tuple[np.ndarray, np.
 
 
 def _minimize(
-    problem: PathProblem,
+    problem: RouteProblem,
     optimiser: str,
     scenario: Scenario,
     rng: np.random.Generator,
@@ -310,12 +311,12 @@ def plan_route(
         optimiser = METHODS[method]
     limits = Limits.of(env, relevant)
     weights = Weights.from_settings(path, straight_km(env.start, env.target))
-    problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
+    problem = RouteProblem(encoding, RouteCost(env.start, env.target, limits, weights))
     result = _minimize(problem, optimiser, env.scenario, as_generator(rng), max_evals, progress)
     searched = problem.routes(result.x[None])[0]
     final = Limits.of(env)  # every cylinder
     route = repair_route(searched, final, problem.cost)
-    final_terms = PathCost(env.start, env.target, final, weights).terms(route[None])
+    final_terms = RouteCost(env.start, env.target, final, weights).terms(route[None])
     return PlanResult(
         method=method,
         optimiser=optimiser,

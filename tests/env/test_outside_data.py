@@ -30,7 +30,7 @@ def scene(tmp_path) -> sc.Scenario:
 
 def test_cells_outside_the_dem_are_no_fly_and_the_route_keeps_out(tmp_path):
     res = plan(scene(tmp_path), "two-layer", rng=2)
-    ds = res.environment
+    ds = res.dataset
     frame = Frame(49.0, -124.0)
     x, y = np.meshgrid(ds["x"].values, ds["y"].values)
     lat, _ = frame.to_latlon(x, y)

@@ -7,7 +7,7 @@ import numpy as np
 from vastpath.env.obstacles import Cylinders
 from vastpath.env.terrain import TerrainGrid
 from vastpath.layer2.constraints import Limits
-from vastpath.layer2.cost import PathCost, Weights
+from vastpath.layer2.cost import RouteCost, Weights
 from vastpath.vehicle import AltitudeBand
 
 BAND = AltitudeBand(h_min_m=200.0, h_max_m=3000.0, ceiling_m=9000.0)
@@ -44,6 +44,6 @@ def limits(terrain=flat, cyl=None, step_km=0.5):
 
 
 def cost_for(route, **kw):
-    """A PathCost from the first to the last node of ``route``."""
+    """A RouteCost from the first to the last node of ``route``."""
     route = np.asarray(route, dtype=float)
-    return PathCost(start=route[0], target=route[-1], limits=limits(**kw), weights=WEIGHTS)
+    return RouteCost(start=route[0], target=route[-1], limits=limits(**kw), weights=WEIGHTS)

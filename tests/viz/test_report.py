@@ -61,7 +61,7 @@ def report(salish_result, tmp_path_factory):
     r = salish_result
     plan = r.to_json_dict()
     path = tmp_path_factory.mktemp("report") / "report.html"
-    write_report(path, env=r.environment, prob_map=r.prob_map, corridor=r.corridor,
+    write_report(path, ds=r.dataset, prob_map=r.prob_map, corridor=r.corridor,
                  cylinders=r.cylinders, plan=plan,
                  histories={"two-layer": plan["history"]["best_cost"]})  # fmt: skip
     return path
@@ -69,7 +69,7 @@ def report(salish_result, tmp_path_factory):
 
 def test_scene_holds_terrain_obstacles_corridor_and_the_route(salish_result):
     r = salish_result
-    fig = scene_figure(r.environment, r.cylinders, r.corridor, r.route)
+    fig = scene_figure(r.dataset, r.cylinders, r.corridor, r.route)
     assert [t["name"] for t in fig["data"]] == ["terrain", "obstacles", "corridor", "route"]
     route = fig["data"][-1]
     np.testing.assert_array_equal(np.c_[values(route["x"]), values(route["y"]),
@@ -80,7 +80,7 @@ def test_scene_holds_terrain_obstacles_corridor_and_the_route(salish_result):
 
 def test_the_figures_are_valid_plotly_figures(salish_result):
     r = salish_result
-    figures = [scene_figure(r.environment, r.cylinders, r.corridor, r.route),
+    figures = [scene_figure(r.dataset, r.cylinders, r.corridor, r.route),
                probability_figure(r.prob_map, r.corridor),
                convergence_figure({"a": [3.0, 2.0], "b": [4.0, 1.0]})]  # fmt: skip
     for fig in figures:
@@ -240,7 +240,7 @@ def test_the_offline_flags_cut_even_a_local_server_off(tmp_path, monkeypatch):
 
 def test_report_of_a_direct_plan_has_no_map(salish_result, tmp_path):
     r = salish_result
-    path = write_report(tmp_path / "direct.html", env=r.environment, prob_map=None,
+    path = write_report(tmp_path / "direct.html", ds=r.dataset, prob_map=None,
                         corridor=None, cylinders=None, plan=r.to_json_dict(),
                         histories={"a": [3.0, 2.0], "b": [4.0, 1.0]})  # fmt: skip
     text = path.read_text(encoding="utf-8")

@@ -149,7 +149,7 @@ def draw_figures(result: PlanResult, out: Path) -> list[Path]:
     )
 
     routes = {result.method: result.route}
-    ds, cyl = result.environment, result.cylinders
+    ds, cyl = result.dataset, result.cylinders
     paths = []
     if result.prob_map is not None:
         paths.append(plot_route_on_map(result.prob_map, result.heading.sequence, result.route,
@@ -169,7 +169,7 @@ def report_stage(result: PlanResult, data: dict, out: Path) -> Path:
 
     return write_report(
         out / "report.html",
-        env=result.environment,
+        ds=result.dataset,
         prob_map=result.prob_map,
         corridor=result.corridor,
         cylinders=result.cylinders,

@@ -163,7 +163,7 @@ def objective(terms: Terms, weights: Weights) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class PathCost:
+class RouteCost:
     """The cost of routes from ``start`` to ``target`` (nodes ``(x_km, y_km, alt_m)``)."""
 
     start: np.ndarray
@@ -216,11 +216,11 @@ class PathCost:
 
 
 @dataclass(frozen=True)
-class PathProblem:
+class RouteProblem:
     """A box problem on ``[0, 1]^dim``: decode a population, add start and target, cost it."""
 
     encoding: Encoding
-    cost: PathCost
+    cost: RouteCost
 
     @property
     def dim(self) -> int:

@@ -26,7 +26,7 @@ import numpy as np
 
 from vastpath.env.obstacles import segment_clearance_km
 from vastpath.layer2.constraints import Limits, band_profile, check_route, count_kinds
-from vastpath.layer2.cost import PathCost
+from vastpath.layer2.cost import RouteCost
 from vastpath.layer2.geometry import (
     DEGENERATE_KM,
     horizontal_lengths_km,
@@ -172,7 +172,7 @@ def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> n
     return route
 
 
-def prune_nodes(route: np.ndarray, cost: PathCost) -> np.ndarray:
+def prune_nodes(route: np.ndarray, cost: RouteCost) -> np.ndarray:
     """Greedy shortcutting: drop the inner node whose removal lowers the cost F (Eq. 20 with
     penalties) the most, as long as F falls. Each round costs every single-node removal as one
     population."""
@@ -197,7 +197,7 @@ def _severity(route: np.ndarray, limits: Limits) -> tuple[int, int, int, int]:
     return n["penetration"] + n["band"], n["clearance"], n["yaw"], n["pitch"]
 
 
-def repair_route(route: np.ndarray, limits: Limits, cost: PathCost | None = None) -> np.ndarray:
+def repair_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = None) -> np.ndarray:
     """The best repair of ``route`` (stacked nodes dropped first, :func:`drop_stacked`):
     starting from the route as searched and, given ``cost``,
     from its :func:`prune_nodes` shortcut, each with and without :func:`round_turns`, then

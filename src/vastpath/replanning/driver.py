@@ -13,7 +13,7 @@ from vastpath.env.environment import Environment
 from vastpath.errors import InputError
 from vastpath.layer1.passability import CorridorPlan
 from vastpath.layer2.constraints import Limits, Violation, check_route
-from vastpath.layer2.cost import PathCost
+from vastpath.layer2.cost import RouteCost
 from vastpath.layer2.metrics import table6_metrics
 from vastpath.pipeline import PlanResult
 from vastpath.replanning.apply import apply_updates
@@ -63,7 +63,7 @@ class _Layer2:
     route: np.ndarray
     searched: np.ndarray
     optimisation: Any
-    cost: PathCost
+    cost: RouteCost
     final: Limits
     violations: list[Violation]
     label: str

@@ -12,7 +12,7 @@ from vastpath.env.environment import Environment
 from vastpath.layer1.corridor import Corridor
 from vastpath.layer1.passability import CorridorPlan
 from vastpath.layer2.constraints import Limits, check_route
-from vastpath.layer2.cost import PathCost, PathProblem, Weights
+from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding
 from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.repair import follow_terrain, repair_route, round_turns, steer_clear
@@ -135,7 +135,7 @@ def warm_route(
     rng: np.random.Generator,
     iterations: int | None = None,
     prev: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray, Any, PathCost, Limits]:
+) -> tuple[np.ndarray, np.ndarray, Any, RouteCost, Limits]:
     """Layer 2 from ``env.start`` as :func:`vastpath.pipeline.plan_route` builds it, with the
     population seeded around ``remaining_old``: ``(route, searched, result, cost, final)``.
     ``prev`` (the flown node before the current position) puts the turn at the current
@@ -147,10 +147,10 @@ def warm_route(
     # the zones and the geofence too, as plan_route (they were left out before)
     limits = Limits.of(env, env.cylinders.near_box(lo, hi, margin_km=veh.safety_km))
     weights = Weights.from_settings(path, straight_km(env.start, env.target))
-    problem = PathProblem(encoding, PathCost(env.start, env.target, limits, weights))
+    problem = RouteProblem(encoding, RouteCost(env.start, env.target, limits, weights))
     objective = problem
     if prev is not None:
-        prefixed = PathCost(prev, env.target, limits, weights)
+        prefixed = RouteCost(prev, env.target, limits, weights)
 
         def objective(X: np.ndarray) -> np.ndarray:
             routes = problem.routes(X)
@@ -164,7 +164,7 @@ def warm_route(
     result = minimize(objective, path.method, bounds=problem.bounds, pop_size=path.population,
                       max_iter=n_iter, rng=rng, init=init)  # fmt: skip
     searched = problem.routes(result.x[None])[0]
-    cost = PathCost(env.start, env.target, final, weights)
+    cost = RouteCost(env.start, env.target, final, weights)
 
     def repaired(r: np.ndarray, pruned: bool = True) -> np.ndarray:
         r = repair_route(r, final, cost if pruned else None)

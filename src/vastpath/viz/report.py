@@ -97,10 +97,10 @@ def _title(text: str) -> dict[str, str]:
     return {"text": text}
 
 
-def terrain_surface(env: xr.Dataset) -> dict[str, Any]:
+def terrain_surface(ds: xr.Dataset) -> dict[str, Any]:
     """The elevation grid, strided to at most SURFACE_CELLS per side (float32 in the page)."""
-    elev = env["elevation"].transpose("y", "x").values
-    x, y = env["x"].values, env["y"].values
+    elev = ds["elevation"].transpose("y", "x").values
+    x, y = ds["x"].values, ds["y"].values
     step = max(1, int(np.ceil(max(elev.shape) / SURFACE_CELLS)))
     return {
         "type": "surface",
@@ -187,11 +187,11 @@ def route_array(plan: Mapping[str, Any]) -> np.ndarray:
 
 
 def scene_figure(
-    env: xr.Dataset, cylinders: Cylinders | None, corridor: Corridor | None, route: np.ndarray
+    ds: xr.Dataset, cylinders: Cylinders | None, corridor: Corridor | None, route: np.ndarray
 ) -> Figure:
     """Terrain, obstacle cylinders, corridor and route in 3D (x, y km; altitude m)."""
-    ceiling = 1.15 * max(float(env["elevation"].values.max()), float(route[:, 2].max()))
-    data = [terrain_surface(env)]
+    ceiling = 1.15 * max(float(ds["elevation"].values.max()), float(route[:, 2].max()))
+    data = [terrain_surface(ds)]
     if cylinders is not None and len(cylinders):
         data.append(cylinder_lines(cylinders, ceiling))
     if corridor is not None and len(corridor):
@@ -344,7 +344,7 @@ def plan_summary_html(plan: Mapping[str, Any]) -> str:
 def write_report(
     path: str | os.PathLike[str],
     *,
-    env: xr.Dataset,
+    ds: xr.Dataset,
     prob_map: ProbabilityMap | None,
     corridor: Corridor | None,
     cylinders: Cylinders | None,
@@ -354,7 +354,7 @@ def write_report(
     """Write ``report.html``: the 3D scene, the probability map (if any) and the convergence
     curves, with plotly.js (:func:`plotly_bundle`) inlined; atomically."""
     route = route_array(plan)
-    figures = [scene_figure(env, cylinders, corridor, route)]
+    figures = [scene_figure(ds, cylinders, corridor, route)]
     if prob_map is not None:
         figures.append(probability_figure(prob_map, corridor))
     figures.append(convergence_figure(histories))
