@@ -32,7 +32,7 @@ from vastpath.layer1.objective import HeadingObjective, course_points, turn_angl
 from vastpath.layer1.planners import plan_headings
 from vastpath.layer1.planners.base import check_feasible
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingSettings
 
 METHODS = ("iaco", "aco", "ga", "dstar", "exact", "random")
 
@@ -120,16 +120,16 @@ def main() -> None:
     print(f"\nquality on {args.maps} random paper-sized maps (defaults, seed = map index)")
     exact = np.array(
         [
-            plan_headings(ProbabilityMap.random(i), HeadingPlanner(method="exact")).J
+            plan_headings(ProbabilityMap.random(i), HeadingSettings(method="exact")).J
             for i in range(args.maps)
         ]
     )
     print(f"{'method':10} {'hit %':>6} {'mean gap %':>11} {'max gap %':>10}")
     variants = {
-        "iaco": HeadingPlanner(method="iaco"),
-        "iaco mean": HeadingPlanner(method="iaco", pooling="mean"),
-        "aco": HeadingPlanner(method="aco"),
-        "ga": HeadingPlanner(method="ga"),
+        "iaco": HeadingSettings(method="iaco"),
+        "iaco mean": HeadingSettings(method="iaco", pooling="mean"),
+        "aco": HeadingSettings(method="aco"),
+        "ga": HeadingSettings(method="ga"),
     }
     for m, settings in variants.items():
         J = np.array(

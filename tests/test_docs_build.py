@@ -35,7 +35,7 @@ def test_docs_site_builds_strict_with_the_api_reference(tmp_path):
     pages = {
         "api/api": ("load_scenario", "export"),
         "api/pipeline": ("prepare_environment", "plan_route"),
-        "api/scenario": ("PathPlanner", "preferred_agl_m", "start_agl_m", "RasterField"),
+        "api/scenario": ("PathSettings", "preferred_agl_m", "start_agl_m", "RasterField"),
         "api/cost": ("RouteCost", "height_cost", "from_settings"),
         "api/constraints": ("band_profile", "check_route"),
         "cost": ("turn_km_per_rad", "clearance_km_per_unit", "scale_smoothness", "penalty"),

@@ -17,7 +17,7 @@ from vastpath.env.build import (
 from vastpath.env.factors import cause_masks, factor_masks
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.scenario import Airspace, Feature, Obstacles
+from vastpath.scenario import Airspace, Feature, ObstacleThresholds
 
 
 @pytest.mark.parametrize(
@@ -61,7 +61,8 @@ def _grids_2x3(elevation_row):
 def test_obstacle_is_the_or_of_the_three_strict_thresholds_by_hand():
     # defaults 5200 m, 0.8 km, 25 m/s; a cell at a threshold is free
     grids = _grids_2x3([5200.0, 5201.0, 9000.0])
-    ds = environment_dataset([-1.0, 0.0, 1.0], [-0.5, 0.5], grids, Obstacles(), (-1.0, -0.5), 1.5)
+    ds = environment_dataset([-1.0, 0.0, 1.0], [-0.5, 0.5], grids, ObstacleThresholds(),
+                             (-1.0, -0.5), 1.5)  # fmt: skip
     assert ds["obstacle"].values.tolist() == [[False, True, True], [True, False, True]]
     masks = cause_masks(ds)
     assert masks["elevation"].tolist() == [[False, True, True], [False, False, False]]
@@ -71,7 +72,7 @@ def test_obstacle_is_the_or_of_the_three_strict_thresholds_by_hand():
 
 def test_thresholds_are_the_given_ones_by_hand():
     grids = _grids_2x3([5200.0, 6200.0, 8000.0])
-    obstacles = Obstacles(elevation_m=6300.0, visibility_km=0.75, wind_ms=25.05)
+    obstacles = ObstacleThresholds(elevation_m=6300.0, visibility_km=0.75, wind_ms=25.05)
     ds = environment_dataset([-1.0, 0.0, 1.0], [-0.5, 0.5], grids, obstacles, (-1.0, -0.5), 1.5)
     assert ds["obstacle"].values.tolist() == [[False, False, True], [True, False, True]]
     assert (ds.attrs["elevation_threshold_m"], ds.attrs["visibility_threshold_km"],

@@ -15,7 +15,7 @@ from vastpath.env.obstacles import (
     segment_clearance_km,
 )
 from vastpath.errors import InputError
-from vastpath.scenario import Obstacles
+from vastpath.scenario import ObstacleThresholds
 
 
 def _cells_covered(ds, cyl, mask, need_top):
@@ -62,7 +62,7 @@ def _dataset(elevation, visibility, wind, res):
     n = elevation.shape[0]
     x = grid_axis_km(n * res / 2, res)
     grids = {"elevation": elevation, "visibility": visibility, "wind": wind}
-    return environment_dataset(x, x, grids, Obstacles(), (x[0], x[0]), n * res / 2)
+    return environment_dataset(x, x, grids, ObstacleThresholds(), (x[0], x[0]), n * res / 2)
 
 
 @settings(max_examples=40, deadline=None)

@@ -16,7 +16,7 @@ from vastpath.experiments.random_walk import random_walk, uniform_walks
 from vastpath.layer1.graph import successor_table
 from vastpath.layer1.planners.base import viable_subregions
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingSettings
 
 
 def tiny_map(seed: int, blocked_fraction: float) -> ProbabilityMap:
@@ -49,7 +49,7 @@ def test_sequence_count_of_an_open_map_is_three_to_the_moves():
 
 def test_random_walk_spends_exactly_the_budget_on_allowed_sequences():
     m = tiny_map(1, 0.3)
-    settings = HeadingPlanner(ants=7, iterations=5)
+    settings = HeadingSettings(ants=7, iterations=5)
     res = random_walk(m, settings, np.random.SeedSequence(4))
     assert res.evaluations == 7 * 5 and len(res.history) == 5
     assert np.all(np.diff(res.history) >= 0)

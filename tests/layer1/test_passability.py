@@ -13,7 +13,7 @@ from vastpath.layer1.passability import (
 )
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import as_generator
-from vastpath.scenario import Decomposition, HeadingPlanner
+from vastpath.scenario import Decomposition, HeadingSettings
 
 RES = 1.0
 AXIS = np.arange(-110.0, 110.0 + RES / 2, RES)
@@ -90,7 +90,7 @@ def test_an_open_corridor_passes_and_a_walled_one_names_its_sub_region():
 def test_replanning_blocks_the_walled_sub_region_and_returns_a_passing_corridor():
     pm = two_ring_map()
     grid = grid_with(arc_wall(30.0, -0.05, np.pi / 2 + 0.05), pm)
-    settings = HeadingPlanner(ants=10, iterations=5)
+    settings = HeadingSettings(ants=10, iterations=5)
     found = passable_headings(pm, grid, settings, as_generator(3))
     assert found.passable
     assert grid.first_unreached(found.heading.sequence) is None
@@ -103,7 +103,7 @@ def test_replanning_blocks_the_walled_sub_region_and_returns_a_passing_corridor(
 def test_no_passable_corridor_keeps_the_first_plan_and_says_so():
     pm = two_ring_map()
     grid = grid_with(arc_wall(70.0, -0.3, 2 * np.pi - 0.3), pm)  # a ring wall all round
-    found = passable_headings(pm, grid, HeadingPlanner(ants=10, iterations=5), as_generator(0))
+    found = passable_headings(pm, grid, HeadingSettings(ants=10, iterations=5), as_generator(0))
     assert not found.passable and found.blocked == [] and found.prob_map is pm
 
 

@@ -27,12 +27,12 @@ from vastpath.layer1.planners.iaco import (
     iaco_heuristic,
 )
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingPlanner, builtin, from_dict
+from vastpath.scenario import HeadingSettings, builtin, from_dict
 
 METHODS = ["iaco", "aco", "ga", "dstar", "exact"]
 
 
-def brute_force(m: ProbabilityMap, s: HeadingPlanner) -> tuple[np.ndarray, np.ndarray]:
+def brute_force(m: ProbabilityMap, s: HeadingSettings) -> tuple[np.ndarray, np.ndarray]:
     """Every feasible sequence and its J."""
     succ = successor_table(m.sectors)
     seqs = [[m.start_subregion]] if not m.blocked[m.start_subregion] else []
@@ -68,15 +68,15 @@ def planted_map() -> tuple[ProbabilityMap, np.ndarray]:
 @pytest.mark.parametrize("method", METHODS)
 def test_each_planner_finds_the_planted_corridor(method):
     m, corridor = planted_map()
-    res = plan_headings(m, HeadingPlanner(method=method), 1)
+    res = plan_headings(m, HeadingSettings(method=method), 1)
     np.testing.assert_array_equal(res.sequence, corridor)
     assert res.method == method
-    assert res.J == pytest.approx(HeadingObjective.from_settings(m, HeadingPlanner())(corridor)[0])
+    assert res.J == pytest.approx(HeadingObjective.from_settings(m, HeadingSettings())(corridor)[0])
 
 
 def test_iaco_with_mean_pooling_finds_the_planted_corridor_reproducibly():
     m, corridor = planted_map()
-    s = HeadingPlanner(pooling="mean")
+    s = HeadingSettings(pooling="mean")
     a, b = plan_headings(m, s, 3), plan_headings(m, s, 3)
     np.testing.assert_array_equal(a.sequence, corridor)
     np.testing.assert_array_equal(a.history, b.history)
@@ -91,7 +91,7 @@ def test_pooling_sums_or_averages_the_ants_on_each_sub_region():
 
 def test_planted_corridor_is_the_brute_force_optimum():
     m, corridor = planted_map()
-    seqs, J = brute_force(m, HeadingPlanner())
+    seqs, J = brute_force(m, HeadingSettings())
     np.testing.assert_array_equal(seqs[np.argmax(J)], corridor)
 
 
@@ -112,7 +112,7 @@ def small_maps(draw):
     dist = edges[-1] * draw(st.floats(0.3, 0.999))  # at 1.0, cos and sin can round past R
     start = dist * np.array([np.cos(angle), np.sin(angle)])
     w = np.asarray(draw(st.lists(st.floats(0.01, 1.0), min_size=3, max_size=3)))
-    s = HeadingPlanner(
+    s = HeadingSettings(
         method="exact",
         objective_weights=tuple(w / w.sum()),
         theta_max_rad=draw(st.floats(0.05, 2 * np.pi)),
@@ -154,7 +154,7 @@ def test_fully_blocked_ring_names_the_ring(method):
     blocked = m.blocked | (m.ring_of == 2)
     bad = ProbabilityMap(m.edges_km, m.sectors, np.where(blocked, 0, m.P), blocked, m.start_km)
     with pytest.raises(InputError) as err:
-        plan_headings(bad, HeadingPlanner(method=method), 0)
+        plan_headings(bad, HeadingSettings(method=method), 0)
     assert err.value.field == "map"
     assert err.value.problem.startswith("ring 2 (200-310 km): every sub-region reachable")
 
@@ -167,13 +167,13 @@ def test_blocked_cone_names_the_ring_even_when_the_ring_has_free_sub_regions():
     blocked[cone[cone >= 0]] = True
     bad = ProbabilityMap(m.edges_km, m.sectors, np.where(blocked, 0, m.P), blocked, m.start_km)
     with pytest.raises(InputError, match=r"ring 3 \(310-460 km\)"):
-        plan_headings(bad, HeadingPlanner(method="iaco"), 0)
+        plan_headings(bad, HeadingSettings(method="iaco"), 0)
 
 
 @pytest.mark.parametrize("method", METHODS)
 def test_seeded_runs_are_reproducible(method):
     m = ProbabilityMap.random(5)
-    s = HeadingPlanner(method=method, iterations=20)
+    s = HeadingSettings(method=method, iterations=20)
     a, b = plan_headings(m, s, 7), plan_headings(m, s, np.random.default_rng(7))
     np.testing.assert_array_equal(a.sequence, b.sequence)
     np.testing.assert_array_equal(a.history, b.history)
@@ -184,7 +184,7 @@ def test_unknown_method_is_an_input_error():
     assert set(METHODS) <= set(PLANNERS.names())
     # the settings refuse the name when they are made ...
     with pytest.raises(ValidationError, match=r"unknown method 'astar' \(known: aco, dstar"):
-        HeadingPlanner(method="astar")
+        HeadingSettings(method="astar")
     # ... so a scenario that names it fails to load, with one line naming the field
     d = builtin("paper").model_dump(mode="json", exclude_none=True)
     d["planner"]["heading"]["method"] = "astar"
@@ -265,7 +265,7 @@ def test_dstar_lite_path_cost_equals_dijkstra():
     for seed in range(5):
         m = ProbabilityMap.random(seed, blocked_fraction=0.3)
         try:
-            res = plan_headings(m, HeadingPlanner(method="dstar"))
+            res = plan_headings(m, HeadingSettings(method="dstar"))
         except InputError:
             continue
         succ = edge_costs(m)
@@ -289,7 +289,7 @@ def test_iaco_heuristic_eq15_by_hand():
 def test_iaco_update_applies_eq17_to_19_per_sub_region(pooling):
     pm = ProbabilityMap(np.array([0.0, 50.0, 100.0]), np.array([4, 4]), np.full(8, 0.5),
                         np.zeros(8, dtype=bool), np.array([90.0, 5.0]))  # fmt: skip
-    heading = HeadingPlanner(pooling=pooling)  # rho 0.3, Q 20, tau_min 1e-3
+    heading = HeadingSettings(pooling=pooling)  # rho 0.3, Q 20, tau_min 1e-3
     objective = HeadingObjective.from_settings(pm, heading)
     # ants 0 and 1 reach the target through (4, 0) and (4, 1); ant 2 dead-ends in 5; ant 3 in 4
     walk = Walk(np.array([[4, 0], [4, 1], [5, -1], [4, -1]]), np.array([True, True, False, False]),

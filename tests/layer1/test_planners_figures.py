@@ -11,7 +11,7 @@ from vastpath.env.obstacles import cylinders_from_mask
 from vastpath.layer1.objective import course_points
 from vastpath.layer1.planners import plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingPlanner, builtin
+from vastpath.scenario import HeadingSettings, builtin
 from vastpath.viz import route as route_viz
 from vastpath.viz.headings import course_polar, plot_heading_panels, plot_heading_sequence
 
@@ -20,7 +20,7 @@ PNG = b"\x89PNG\r\n\x1a\n"
 
 def test_drawn_course_lies_on_the_straight_legs():
     m = ProbabilityMap.random(1)
-    seq = plan_headings(m, HeadingPlanner(method="exact")).sequence
+    seq = plan_headings(m, HeadingSettings(method="exact")).sequence
     line = course_polar(m, seq)
     xy = line[:, 1:2] * np.stack([np.cos(line[:, 0]), np.sin(line[:, 0])], axis=1)
     pts = course_points(m.start_km, m.centroid_km, seq[None])[0]
@@ -36,7 +36,7 @@ def test_drawn_course_lies_on_the_straight_legs():
 def test_heading_figures_are_written(tmp_path):
     m = ProbabilityMap.random(2)
     seqs = {
-        k: plan_headings(m, HeadingPlanner(method=k, iterations=5), 0).sequence
+        k: plan_headings(m, HeadingSettings(method=k, iterations=5), 0).sequence
         for k in ("iaco", "dstar", "exact")
     }
     one = plot_heading_sequence(m, seqs["iaco"], tmp_path / "b.png")

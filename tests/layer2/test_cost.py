@@ -149,15 +149,15 @@ def test_cost_invariants_on_random_routes(seed):
 
 
 def test_weights_from_the_physical_trade_off():
-    from vastpath.scenario import PathPlanner
+    from vastpath.scenario import PathSettings
 
-    path = PathPlanner(weights=(0.4, 0.3, 0.3), turn_km_per_rad=10.0, clearance_km_per_unit=500.0)
+    path = PathSettings(weights=(0.4, 0.3, 0.3), turn_km_per_rad=10.0, clearance_km_per_unit=500.0)
     w = Weights.from_settings(path, 100.0)
     # one radian of turn (lambda1 w2) costs what 10 km of detour (w1 / D per km) costs
     assert w.scale_smoothness * 0.3 == pytest.approx(10.0 * 0.4 / 100.0)
     assert w.scale_safety * 0.3 == pytest.approx(500.0 * 0.4 / 100.0)
     assert w.km_per_rad(100.0) == pytest.approx(10.0)
-    explicit = PathPlanner(scale_smoothness=100.0, scale_safety=100.0)
+    explicit = PathSettings(scale_smoothness=100.0, scale_safety=100.0)
     w = Weights.from_settings(explicit, 692.0)
     assert (w.scale_smoothness, w.scale_safety) == (100.0, 100.0)
     assert w.km_per_rad(692.0) == pytest.approx(100 * 0.3 * 692 / 0.4)  # the old default
@@ -183,9 +183,9 @@ def test_preferred_height_is_off_by_default_and_leaves_the_cost_unchanged():
     expected = (0.4 * t["F_l"] + 100 * 0.3 * t["F_e"] + 100 * 0.3 * t["F_s"]
                 + 1e4 * t["pitch_excess"])  # fmt: skip
     assert t["F"] == pytest.approx(expected)
-    from vastpath.scenario import PathPlanner
+    from vastpath.scenario import PathSettings
 
-    w = Weights.from_settings(PathPlanner(), 10.0)
+    w = Weights.from_settings(PathSettings(), 10.0)
     assert (w.scale_agl, w.preferred_agl_m) == (0.0, 0.0)
 
 
@@ -215,9 +215,9 @@ def test_preferred_height_follows_the_terrain():
 
 
 def test_preferred_height_settings_give_lambda_h():
-    from vastpath.scenario import PathPlanner
+    from vastpath.scenario import PathSettings
 
-    path = PathPlanner(weights=(0.4, 0.3, 0.3), preferred_agl_m=300.0, preferred_agl_km_per_km=5.0)
+    path = PathSettings(weights=(0.4, 0.3, 0.3), preferred_agl_m=300.0, preferred_agl_km_per_km=5.0)
     w = Weights.from_settings(path, 100.0)
     assert w.preferred_agl_m == 300.0
     # a km flown 1000 m off (F_h = 1 / D) costs what 5 km of detour (5 w1 / D) costs

@@ -115,12 +115,17 @@ def test_cli_show_and_list():
 def test_defaults_are_the_papers():
     # Sec. 3.2.1 thresholds, Sec. 4.1.1 colony (50 ants, 100 iterations, Q 20; alpha 2, beta 5,
     # rho 0.3 as chosen from Fig. 6), the Eq. 25 safety distance S = 800 m
-    o, h, u = sc.Obstacles(), sc.HeadingPlanner(), sc.UAV()
+    o, h, u = sc.ObstacleThresholds(), sc.HeadingSettings(), sc.UAV()
     assert (o.elevation_m, o.visibility_km, o.wind_ms) == (5200.0, 0.8, 25.0)
     assert (h.method, h.ants, h.iterations, h.q) == ("iaco", 50, 100, 20.0)
     assert (h.alpha, h.beta, h.rho) == (2.0, 5.0, 0.3)
     assert u.safety_distance_m == 800.0
-    assert sc.PathPlanner().method == "amdbo" and sc.Planner().passable_corridor
+    assert sc.PathSettings().method == "amdbo" and sc.PlannerSettings().passable_corridor
+    # Sec. 3.4 and the project's choices where the paper gives none (docs/paper-mapping.md)
+    p = sc.PathSettings()
+    assert (p.population, p.iterations, p.weights) == (30, 300, (0.4, 0.3, 0.3))
+    assert (u.altitude_min_m, u.altitude_max_m, u.max_pitch_deg, u.max_yaw_deg) == (
+        200.0, 3000.0, 30.0, 60.0)  # fmt: skip
 
 
 def small_dict(**airspace) -> dict:
@@ -157,7 +162,7 @@ def test_raster_units_and_preferred_height_fields():
     s = sc.loads(sc.from_dict(data).to_toml())
     assert s.environment.elevation.units == "ft"
     assert (s.planner.path.preferred_agl_m, s.planner.path.preferred_agl_km_per_km) == (300, 2)
-    assert sc.PathPlanner().preferred_agl_m is None  # off by default
+    assert sc.PathSettings().preferred_agl_m is None  # off by default
     with pytest.raises(InputError) as info:
         sc.from_dict(data | {"planner": {"path": {"preferred_agl_m": -1.0}}})
     assert info.value.field == "planner.path.preferred_agl_m"

@@ -22,7 +22,7 @@ from vastpath.env.factors import FACTORS, factor_masks, obstacle_factor
 from vastpath.env.fields import check_correlation, synthetic_field
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.scenario import LIMITS, Obstacles, Scenario, SyntheticField, limit
+from vastpath.scenario import LIMITS, ObstacleThresholds, Scenario, SyntheticField, limit
 
 __all__ = [
     "FRAME",
@@ -154,7 +154,7 @@ def environment_dataset(
     x_km: np.ndarray,
     y_km: np.ndarray,
     grids: dict[str, np.ndarray],
-    obstacles: Obstacles,
+    obstacles: ObstacleThresholds,
     start_km: tuple[float, float],
     radius_km: float,
     attrs: dict[str, float | str] | None = None,

@@ -1,7 +1,8 @@
 """The three environmental factors of Sec. 3.2: terrain elevation, visibility and wind speed.
 
-Each factor knows its units, which threshold of ``Obstacles`` makes a cell an obstacle factor
-(Sec. 3.2.1: elevation above, visibility below, wind above) and its physical lower bound.
+Each factor knows its units, which threshold of ``ObstacleThresholds`` makes a cell an
+obstacle factor (Sec. 3.2.1: elevation above, visibility below, wind above) and its physical
+lower bound.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ class Factor:
     units: str
     long_name: str
     threshold_field: str
-    """Field of :class:`vastpath.scenario.Obstacles` holding the obstacle threshold."""
+    """Field of :class:`vastpath.scenario.ObstacleThresholds` holding the obstacle threshold."""
     obstacle_above: bool
     """Obstacle where the value exceeds the threshold (else where it falls below it)."""
     floor: float | None

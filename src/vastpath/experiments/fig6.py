@@ -31,7 +31,7 @@ from vastpath.experiments.experiment import (
 from vastpath.experiments.paper_values import FIG6_BASE, FIG6_VALUES
 from vastpath.layer1.planners import plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingSettings
 
 BASE = FIG6_BASE
 VALUES = FIG6_VALUES
@@ -56,12 +56,12 @@ def runs(settings: Settings) -> list[SensitivityRun]:
 
 @functools.cache
 def exact_optimum(map_index: int) -> float:
-    return plan_headings(ProbabilityMap.random(map_index), HeadingPlanner(method="exact")).J
+    return plan_headings(ProbabilityMap.random(map_index), HeadingSettings(method="exact")).J
 
 
 def execute(spec: SensitivityRun, settings: Settings, seed: np.random.SeedSequence) -> Record:
     params = {**BASE, spec.parameter: float(spec.value)}
-    planner = HeadingPlanner(method="iaco", iterations=settings.iters, **params)
+    planner = HeadingSettings(method="iaco", iterations=settings.iters, **params)
     res = plan_headings(ProbabilityMap.random(spec.map_index), planner, seed)
     return {"J": res.J, "J_exact": exact_optimum(spec.map_index), "history": res.history.tolist()}
 

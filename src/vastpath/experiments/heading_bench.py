@@ -33,7 +33,7 @@ from vastpath.experiments.random_walk import random_walk
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import RngLike
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingSettings
 
 NAMESPACE = "heading_bench"
 STOCHASTIC = ("iaco", "iaco-mean", "aco", "ga", "random")
@@ -44,10 +44,10 @@ VARIANTS = {"iaco-mean": {"method": "iaco", "pooling": "mean"}}
 HIT_TOL = 1e-12
 
 
-def planner_settings(method: str, iterations: int) -> HeadingPlanner:
+def planner_settings(method: str, iterations: int) -> HeadingSettings:
     """The paper's heading settings (Sec. 4.1.1 defaults) with ``method`` and ``iterations``."""
     update = VARIANTS.get(method, {"method": "iaco" if method == "random" else method})
-    return HeadingPlanner(**update, iterations=iterations)
+    return HeadingSettings(**update, iterations=iterations)
 
 
 def run_method(
@@ -63,7 +63,7 @@ def run_method(
 @functools.cache
 def exact_optimum(map_id: str) -> HeadingResult:
     """The exact optimum of a benchmark map (the DP, deterministic)."""
-    return plan_headings(bench_map(map_id), HeadingPlanner(method="exact"))
+    return plan_headings(bench_map(map_id), HeadingSettings(method="exact"))
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from vastpath import scenario as sc
 from vastpath.experiments.experiment import Record, Settings, repeated
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingSettings
 
 NAMESPACE = "headings"
 MAPS = ("m1", "m2")
@@ -51,7 +51,7 @@ def scenario_map(name: str) -> ProbabilityMap:
     return plan_corridor(prepare_environment(scenario), stage_generators(scenario)[0]).prob_map
 
 
-def heading_settings(name: str, method: str, iterations: int) -> HeadingPlanner:
+def heading_settings(name: str, method: str, iterations: int) -> HeadingSettings:
     """The scenario's heading settings with ``method`` (a planner or a variant's name) and
     ``iterations``."""
     base = sc.builtin(name).planner.heading

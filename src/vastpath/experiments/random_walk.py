@@ -10,7 +10,7 @@ from vastpath.layer1.planners import HeadingResult
 from vastpath.layer1.planners.base import check_feasible, make_result, viable_subregions
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import RngLike, as_generator
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingSettings
 
 
 def uniform_walks(
@@ -35,7 +35,7 @@ def uniform_walks(
     return seqs
 
 
-def random_walk(prob_map: ProbabilityMap, settings: HeadingPlanner, rng: RngLike) -> HeadingResult:
+def random_walk(prob_map: ProbabilityMap, settings: HeadingSettings, rng: RngLike) -> HeadingResult:
     """Baseline: ``ants`` :func:`uniform_walks` per iteration for ``iterations`` iterations
     (viable successors: the GA's repair set), so exactly ``ants x iterations`` sequences are
     evaluated by Eq. 13; the best one wins."""

@@ -18,7 +18,7 @@ from typing import Literal
 import numpy as np
 
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingSettings
 
 
 def course_points(
@@ -103,7 +103,7 @@ class HeadingObjective:
 
     @classmethod
     def from_settings(
-        cls, prob_map: ProbabilityMap, settings: HeadingPlanner, turn_measure: TurnMeasure = "sum"
+        cls, prob_map: ProbabilityMap, settings: HeadingSettings, turn_measure: TurnMeasure = "sum"
     ) -> HeadingObjective:
         return cls(
             prob_map, tuple(settings.objective_weights), settings.theta_max_rad, turn_measure

@@ -30,7 +30,7 @@ from vastpath.layer1.corridor import Corridor
 from vastpath.layer1.decomposition import build_map
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
-from vastpath.scenario import Decomposition, HeadingPlanner
+from vastpath.scenario import Decomposition, HeadingSettings
 
 FOUR_CONNECTED = ndimage.generate_binary_structure(2, 1)
 EIGHT_CONNECTED = ndimage.generate_binary_structure(2, 2)
@@ -165,7 +165,7 @@ class PassableHeadings:
 def passable_headings(
     prob_map: ProbabilityMap,
     grid: PassabilityGrid,
-    settings: HeadingPlanner,
+    settings: HeadingSettings,
     rng: np.random.Generator,
     max_replans: int = 40,
 ) -> PassableHeadings:

@@ -46,7 +46,7 @@ from vastpath.layer2.geometry import (
     straight_km,
     yaw_angles,
 )
-from vastpath.scenario import PathPlanner
+from vastpath.scenario import PathSettings
 
 Terms = dict[str, np.ndarray]
 
@@ -64,7 +64,7 @@ class Weights:
     preferred_agl_m: float = 0.0
 
     @classmethod
-    def from_settings(cls, path: PathPlanner, straight_km: float) -> Weights:
+    def from_settings(cls, path: PathSettings, straight_km: float) -> Weights:
         """The weights of a scenario's ``planner.path`` for a start -> target distance D.
 
         ``F_l`` is the length over D, so one km of detour adds ``w1 / D`` to F; one radian of

@@ -20,15 +20,15 @@ from vastpath.scenario.base import (
     Vertices,
 )
 from vastpath.scenario.environment import (
-    Environment,
+    EnvironmentSettings,
     Feature,
     FieldSource,
     Forecast,
-    Obstacles,
+    ObstacleThresholds,
     RasterField,
     SyntheticField,
 )
-from vastpath.scenario.limits import LIMITS, Limits, check_work, limit
+from vastpath.scenario.limits import LIMITS, SizeLimits, check_work, limit
 from vastpath.scenario.loading import (
     builtin,
     builtin_names,
@@ -40,35 +40,35 @@ from vastpath.scenario.loading import (
 )
 from vastpath.scenario.map import Decomposition, Probability
 from vastpath.scenario.model import Scenario
-from vastpath.scenario.planners import UAV, HeadingPlanner, PathPlanner, Planner
+from vastpath.scenario.planners import UAV, HeadingSettings, PathSettings, PlannerSettings
 from vastpath.scenario.validation import validated
-from vastpath.scenario.zones import Geofence, Zone
+from vastpath.scenario.zones import GeofenceSettings, Zone
 
 __all__ = [
     "LIMITS",
     "UAV",
     "Airspace",
     "Decomposition",
-    "Environment",
+    "EnvironmentSettings",
     "Feature",
     "FieldSource",
     "Finite",
     "Forecast",
     "Fraction",
-    "Geofence",
-    "HeadingPlanner",
-    "Limits",
+    "GeofenceSettings",
+    "HeadingSettings",
     "ModelT",
     "NonNegative",
-    "Obstacles",
-    "PathPlanner",
-    "Planner",
+    "ObstacleThresholds",
+    "PathSettings",
+    "PlannerSettings",
     "Point2",
     "Positive",
     "Probability",
     "RasterField",
     "Scenario",
     "Seed",
+    "SizeLimits",
     "Strict",
     "SyntheticField",
     "Vertices",

@@ -57,7 +57,7 @@ class RasterField(Strict):
 FieldSource = Annotated[SyntheticField | RasterField, Field(discriminator="source")]
 
 
-class Environment(Strict):
+class EnvironmentSettings(Strict):
     """Terrain elevation (m), visibility (km) and wind speed (m/s) on a regular grid."""
 
     # the grid's cell count is checked against limits.max_cells before it is built
@@ -67,7 +67,7 @@ class Environment(Strict):
     wind: FieldSource
 
 
-class Obstacles(Strict):
+class ObstacleThresholds(Strict):
     """Obstacle-factor thresholds: a cell is an obstacle above / below these (Sec. 3.2.1)."""
 
     elevation_m: Annotated[float, Field(strict=True, gt=0, le=9000, allow_inf_nan=False)] = 5200.0

@@ -21,7 +21,7 @@ iterations, ants x iterations), layer-1 sub-regions. Override per scenario (``[l
 per process (environment variables ``VASTPATH_MAX_CELLS``, ...)."""
 
 
-class Limits(Strict):
+class SizeLimits(Strict):
     """Overrides of :data:`LIMITS` for this scenario (unset: the environment variable
     ``VASTPATH_<NAME>``, else the default)."""
 

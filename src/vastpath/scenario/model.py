@@ -7,11 +7,11 @@ from pydantic import Field
 
 from vastpath.scenario.airspace import Airspace
 from vastpath.scenario.base import Strict
-from vastpath.scenario.environment import Environment, Forecast, Obstacles
-from vastpath.scenario.limits import Limits
+from vastpath.scenario.environment import EnvironmentSettings, Forecast, ObstacleThresholds
+from vastpath.scenario.limits import SizeLimits
 from vastpath.scenario.map import Decomposition, Probability
-from vastpath.scenario.planners import UAV, Planner
-from vastpath.scenario.zones import Geofence, Zone
+from vastpath.scenario.planners import UAV, PlannerSettings
+from vastpath.scenario.zones import GeofenceSettings, Zone
 
 
 class Scenario(Strict):
@@ -20,16 +20,16 @@ class Scenario(Strict):
     name: str = "scenario"
     description: str = ""
     airspace: Airspace
-    environment: Environment
-    obstacles: Obstacles = Field(default_factory=Obstacles)
+    environment: EnvironmentSettings
+    obstacles: ObstacleThresholds = Field(default_factory=ObstacleThresholds)
     decomposition: Decomposition = Field(default_factory=Decomposition)
     probability: Probability = Field(default_factory=Probability)
     uav: UAV = Field(default_factory=UAV)
-    planner: Planner = Field(default_factory=Planner)
+    planner: PlannerSettings = Field(default_factory=PlannerSettings)
     forecast: Forecast | None = None
     zones: list[Zone] = Field(default_factory=list, max_length=10_000)
-    geofence: Geofence | None = None
-    limits: Limits | None = None
+    geofence: GeofenceSettings | None = None
+    limits: SizeLimits | None = None
 
     def to_toml(self) -> str:
         """The scenario as TOML text that :func:`loads` reads back to an equal scenario."""

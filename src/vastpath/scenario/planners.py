@@ -31,7 +31,7 @@ class UAV(Strict):
         return self
 
 
-class HeadingPlanner(Strict):
+class HeadingSettings(Strict):
     """Layer-1 heading planner settings (Sec. 3.3, defaults of Sec. 4.1)."""
 
     method: str = "iaco"
@@ -59,7 +59,7 @@ class HeadingPlanner(Strict):
         return _known(name, PLANNERS.names())
 
     @model_validator(mode="after")
-    def _check(self) -> HeadingPlanner:
+    def _check(self) -> HeadingSettings:
         for name in ("objective_weights", "heuristic_weights"):
             w = getattr(self, name)
             if not math.isclose(sum(w), 1.0, abs_tol=1e-9):
@@ -67,7 +67,7 @@ class HeadingPlanner(Strict):
         return self
 
 
-class PathPlanner(Strict):
+class PathSettings(Strict):
     """Layer-2 path optimiser settings (Eq. 20-28, Sec. 3.4)."""
 
     method: str = "amdbo"
@@ -105,13 +105,13 @@ def _known(name: str, known: list[str]) -> str:
     return name
 
 
-class Planner(Strict):
-    """Planner settings for both layers and the run's seed."""
+class PlannerSettings(Strict):
+    """Settings of both layers' planners and the run's seed."""
 
     seed: Seed = 0
     # replan headings until the corridor's open cells join start and target (vastpath addition)
     passable_corridor: StrictBool = True
     # when no corridor passes, try finer rings and coarser outer sectors (vastpath addition)
     adapt_corridor: StrictBool = True
-    heading: HeadingPlanner = Field(default_factory=HeadingPlanner)
-    path: PathPlanner = Field(default_factory=PathPlanner)
+    heading: HeadingSettings = Field(default_factory=HeadingSettings)
+    path: PathSettings = Field(default_factory=PathSettings)

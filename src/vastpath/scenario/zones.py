@@ -50,13 +50,13 @@ class Zone(Strict):
         return self
 
 
-class Geofence(Strict):
+class GeofenceSettings(Strict):
     """The polygon the whole route must stay inside (lat/lon or local km)."""
 
     vertices_km: Vertices | None = None
     vertices_latlon: Vertices | None = None
 
     @model_validator(mode="after")
-    def _check(self) -> Geofence:
+    def _check(self) -> GeofenceSettings:
         check_ring("a geofence", self.vertices_km, self.vertices_latlon)
         return self

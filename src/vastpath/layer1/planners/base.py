@@ -15,7 +15,7 @@ from vastpath.layer1.objective import HeadingObjective
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.registry import Registry
 from vastpath.rng import RngLike
-from vastpath.scenario import HeadingPlanner
+from vastpath.scenario import HeadingSettings
 
 
 @dataclass(frozen=True)
@@ -40,15 +40,15 @@ class HeadingResult:
         return Corridor.from_sequence(prob_map, self.sequence)
 
 
-class Planner(Protocol):
+class HeadingPlanner(Protocol):
     """A heading planner: built from the settings, then ``plan(prob_map, rng)``."""
 
-    def __init__(self, settings: HeadingPlanner) -> None: ...
+    def __init__(self, settings: HeadingSettings) -> None: ...
 
     def plan(self, prob_map: ProbabilityMap, rng: RngLike) -> HeadingResult: ...
 
 
-PLANNERS: Registry[type[Planner]] = Registry("planner.heading.method")
+PLANNERS: Registry[type[HeadingPlanner]] = Registry("planner.heading.method")
 
 
 class SettingsPlanner:
@@ -57,7 +57,7 @@ class SettingsPlanner:
 
     method = ""
 
-    def __init__(self, settings: HeadingPlanner) -> None:
+    def __init__(self, settings: HeadingSettings) -> None:
         self.settings = settings
 
 
