@@ -4,7 +4,7 @@
 
 For each scenario, one two-layer plan per seed (``plan(s, "two-layer", rng=seed)``, the default
 settings, the environment built once), and per seed: the status, violations by kind, L, T, the
-sub-regions blocked by the passability check, whether the corridor passes and which layer-1
+sub-regions the passability check found impassable, whether the corridor passes and which layer-1
 adaptation made it pass. The last lines count the safe routes of each scenario and in all.
 """
 
@@ -26,7 +26,7 @@ def main() -> None:
     args = parser.parse_args()
     kinds = " ".join(f"{k[:5]:>5}" for k in KINDS)
     print(f"{'scenario':<9}{'seed':>5} {'status':<7}{'L km':>8}{'T rad':>7} {kinds}"
-          "  blocked passable adaptation")  # fmt: skip
+          "  impassable passable adaptation")  # fmt: skip
     summary, safe_total, total = [], 0, 0
     for name in args.scenarios:
         s = sc.builtin(name)
@@ -40,7 +40,7 @@ def main() -> None:
             m = r.metrics
             print(f"{name:<9}{seed:>5} {r.status:<7}{m['L_km']:>8.1f}{m['T']:>7.2f} "
                   + " ".join(f"{n[k]:>5}" for k in KINDS)
-                  + f"  {len(cp.blocked):>7} {cp.passable!s:>8} {cp.adaptation}",
+                  + f"  {len(cp.impassable):>10} {cp.passable!s:>8} {cp.adaptation}",
                   flush=True)  # fmt: skip
         a = np.array(rows, dtype=float)
         safe = int(a[:, 2].sum())

@@ -66,10 +66,10 @@ Progress = Callable[[int, int, float], None]
 class PlanResult:
     """Everything a plan produced; :meth:`to_json_dict` is the public ``plan.json``.
 
-    ``route`` ``(N, 3)`` holds the nodes ``(x_km, y_km, alt_m)`` from start to target;
+    ``route`` ``(N, 3)`` holds the waypoints ``(x_km, y_km, alt_m)`` from start to target;
     ``searched`` the route as the optimiser left it (start, the decision waypoints, target),
-    which :func:`repair_route` turned into ``route`` (nodes pruned while the cost falls,
-    corners cut, altitude-envelope nodes). ``terms`` are the cost terms of ``route``; the
+    which :func:`repair_route` turned into ``route`` (waypoints pruned while the cost falls,
+    corners cut, altitude-envelope waypoints). ``terms`` are the cost terms of ``route``; the
     optimiser's best cost is ``optimisation.f``. ``status`` is ``safe`` exactly when the exact
     checks find no violation of ``route``; ``status_reason`` says why in one line;
     ``searched_violations`` are those of the route before the repair.
@@ -164,7 +164,7 @@ class PlanResult:
             "frame": "local, target at origin, x east / y north (km), altitude above sea level (m)",
             "waypoints": waypoints,
             "decision_waypoints": self.decision_waypoints,
-            "searched_route": [[float(v) for v in node] for node in self.searched],
+            "searched_route": [[float(v) for v in waypoint] for waypoint in self.searched],
             "metrics": self.metrics | {"cost": self.terms["F"], "T_unit": "rad"},
             "cost_terms": self.terms,
             "violations": [v.to_json_dict() for v in self.violations],
@@ -188,7 +188,7 @@ class PlanResult:
                 "J": float(h.J),
                 "terms": {k: float(v) for k, v in h.terms.items()},
                 "evaluations": int(h.evaluations),
-                "blocked_impassable": [int(k) for k in cp.blocked],
+                "impassable": [int(k) for k in cp.impassable],
                 "passable": cp.passable,
                 "adaptation": cp.adaptation,
             }

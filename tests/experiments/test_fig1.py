@@ -39,7 +39,7 @@ def grid_graph(grid: np.ndarray) -> csr_matrix:
 
 
 def oracle_hops(grid: np.ndarray) -> tuple[float, np.ndarray]:
-    """Fewest steps start -> goal and the predecessors, by scipy's csgraph."""
+    """Fewest steps start -> target and the predecessors, by scipy's csgraph."""
     n = world.SIZE
     dist, pred = shortest_path(grid_graph(grid), unweighted=True, indices=0,
                                return_predecessors=True)  # fmt: skip
@@ -47,9 +47,9 @@ def oracle_hops(grid: np.ndarray) -> tuple[float, np.ndarray]:
 
 
 def assert_walk_in(graph: csr_matrix, walk: np.ndarray) -> None:
-    """``walk`` runs start -> goal along edges of ``graph``, no cell twice."""
+    """``walk`` runs start -> target along edges of ``graph``, no cell twice."""
     flat = walk[:, 0] * world.SIZE + walk[:, 1]
-    assert tuple(walk[0]) == world.START and tuple(walk[-1]) == world.GOAL
+    assert tuple(walk[0]) == world.START and tuple(walk[-1]) == world.TARGET
     assert len(set(flat.tolist())) == len(flat)
     assert np.all(np.asarray(graph[flat[:-1], flat[1:]]).ravel() == 1)
 
@@ -85,7 +85,7 @@ def test_grid_aco_on_a_one_way_corridor_walks_the_csgraph_path():
     diagonal steps) in which no two cells but neighbours on it touch: the one simple walk."""
     steps = [(0, 1), (1, 1)] * 5 + [(1, 1)] * 4 + [(1, 0), (1, 1)] * 5
     cells = np.cumsum([world.START, *steps], axis=0)
-    assert tuple(cells[-1]) == world.GOAL
+    assert tuple(cells[-1]) == world.TARGET
     grid = np.ones((world.SIZE, world.SIZE), dtype=bool)
     grid[cells[:, 0], cells[:, 1]] = False
     hops, pred = oracle_hops(grid)

@@ -95,7 +95,7 @@ def test_replanning_blocks_the_walled_sub_region_and_returns_a_passing_corridor(
     assert found.passable
     assert grid.first_unreached(found.heading.sequence) is None
     assert 0 not in found.heading.sequence.tolist()
-    assert set(found.blocked) <= {0, 1, 3} and found.prob_map.blocked[found.blocked].all()
+    assert set(found.impassable) <= {0, 1, 3} and found.prob_map.blocked[found.impassable].all()
     again = passable_headings(pm, grid, settings, as_generator(3))
     assert np.array_equal(again.heading.sequence, found.heading.sequence)
 
@@ -104,7 +104,7 @@ def test_no_passable_corridor_keeps_the_first_plan_and_says_so():
     pm = two_ring_map()
     grid = grid_with(arc_wall(70.0, -0.3, 2 * np.pi - 0.3), pm)  # a ring wall all round
     found = passable_headings(pm, grid, HeadingSettings(ants=10, iterations=5), as_generator(0))
-    assert not found.passable and found.blocked == [] and found.prob_map is pm
+    assert not found.passable and found.impassable == [] and found.prob_map is pm
 
 
 def test_the_adaptations_halve_the_rings_and_drop_the_outermost_sector_count():

@@ -10,7 +10,7 @@ from tests.helpers.layer2_scenes import WEIGHTS, cost_for, cylinders
 
 from vastpath.layer2.cost import Weights, objective, safety_cost, smoothness_cost
 from vastpath.layer2.encoding import full_route
-from vastpath.layer2.geometry import path_length_km, pitch_angles, yaw_angles
+from vastpath.layer2.geometry import pitch_angles, route_length_km, yaw_angles
 
 
 def terms_of(route, **kw):
@@ -108,7 +108,7 @@ def test_terms_are_vectorised_over_the_population():
         one = cost.terms(routes[i : i + 1])
         for name, values in batch.items():
             assert values[i] == pytest.approx(one[name][0]), name
-    assert np.allclose(batch["length_km"], path_length_km(routes))
+    assert np.allclose(batch["length_km"], route_length_km(routes))
     yaw, pitch_change = smoothness_cost(routes)
     assert np.allclose(batch["F_e"], yaw + pitch_change)
     assert np.allclose(batch["F"], objective(batch, WEIGHTS))

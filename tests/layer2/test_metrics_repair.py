@@ -11,7 +11,7 @@ from vastpath.layer2.geometry import yaw_angles
 from vastpath.layer2.metrics import mean_altitude_m, table6_metrics
 from vastpath.layer2.repair import (
     follow_terrain,
-    prune_nodes,
+    prune_waypoints,
     repair_route,
     round_turns,
     steer_clear,
@@ -141,12 +141,12 @@ def test_follow_terrain_prefers_the_band_to_the_safety_distance():
 def test_prune_nodes_drops_a_detour_in_open_space_and_keeps_the_bend_around_an_obstacle():
     # open space: the detour node only adds length and turns
     detour = np.array([[0, 0, 1000], [10, 4, 1000], [20, 0, 1000]], dtype=float)
-    pruned = prune_nodes(detour, cost_for(detour))
+    pruned = prune_waypoints(detour, cost_for(detour))
     assert np.array_equal(pruned, detour[[0, 2]])
     # a weather cylinder on the straight line: the bend around it must stay
     cyl = cylinders((10.0, 0.0, 2.0, np.inf))
     bend = np.array([[0, 0, 1000], [10, 4, 1000], [20, 0, 1000]], dtype=float)
-    kept = prune_nodes(bend, cost_for(bend, cyl=cyl))
+    kept = prune_waypoints(bend, cost_for(bend, cyl=cyl))
     assert np.array_equal(kept, bend)
     assert "penetration" in [v.kind for v in check_route(bend[[0, 2]], limits(cyl=cyl))]
 
@@ -155,7 +155,7 @@ def test_prune_nodes_removes_the_node_that_lowers_f_most_first():
     route = np.array([[0, 0, 1000], [5, 0.2, 1000], [10, 3, 1000], [20, 0, 1000]], dtype=float)
     cost = cost_for(route)
     f = cost.terms(route[None])["F"][0]
-    pruned = prune_nodes(route, cost)
+    pruned = prune_waypoints(route, cost)
     assert cost.terms(pruned[None])["F"][0] < f
     assert np.array_equal(pruned, route[[0, 3]])
 

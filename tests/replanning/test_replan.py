@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
@@ -227,3 +228,16 @@ def test_a_replan_searches_and_checks_the_zones_and_the_geofence() -> None:
     *_, final = warm_route(env, res.corridor_plan, res.route, np.random.default_rng(0), 2)
     assert final.geofence is whole.geofence is env.geofence is not None
     assert final.prisms is whole.prisms and len(final.prisms) == 1
+
+
+def test_plan_json_with_the_old_impassable_key_is_still_read(base) -> None:
+    from vastpath.replanning.plan_json import corridor_plan_from_json
+
+    data = json.loads(json.dumps(base.to_json_dict()))
+    heading = data["heading"]
+    heading["impassable"] = [3, 5]
+    new = corridor_plan_from_json(base.env, data)
+    heading["blocked_impassable"] = heading.pop("impassable")
+    old = corridor_plan_from_json(base.env, data)
+    assert new.impassable == old.impassable == (3, 5)
+    assert old.prob_map.blocked[[3, 5]].all()

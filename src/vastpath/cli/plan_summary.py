@@ -86,7 +86,7 @@ def print_summary(name: str, result: PlanResult, t_out: float, written: list[Pat
         (f"Df ({unit})", length_text(m["Df_km"], small)),
         ("cost F of the returned route", f"{result.terms['F']:.4g}"),
         ("optimiser best F (before repair)", f"{result.optimisation.f:.4g}"),
-        ("nodes (searched -> returned)", f"{len(result.searched)} -> {len(result.route)}"),
+        ("waypoints (searched -> returned)", f"{len(result.searched)} -> {len(result.route)}"),
         ("iterations / evaluations", f"{result.optimisation.nit} / {result.optimisation.nfev}"),
     ]  # fmt: skip
     counts = count_kinds(result.violations)

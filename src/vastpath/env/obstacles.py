@@ -177,7 +177,7 @@ def cylinders_from_mask(ds: xr.Dataset, max_radius_km: float = DEFAULT_MAX_RADIU
 def point_clearance_km(p: np.ndarray, cyl: Cylinders) -> np.ndarray:
     """Horizontal clearance (km) from points ``p`` (..., 3) = (x_km, y_km, alt_m) to each
     cylinder's surface, shape (..., m): axis distance minus radius (negative inside), and
-    +inf where the point is above the cylinder's top (Eq. 25's d_k for a single node)."""
+    +inf where the point is above the cylinder's top (Eq. 25's d_k for a single waypoint)."""
     p = np.asarray(p, dtype=float)[..., None, :]
     d = np.hypot(p[..., 0] - cyl.xy_km[:, 0], p[..., 1] - cyl.xy_km[:, 1]) - cyl.radius_km
     return np.where((p[..., 2] <= cyl.top_m) & (p[..., 2] >= cyl.bottom_m), d, np.inf)

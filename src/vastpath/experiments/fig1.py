@@ -7,7 +7,7 @@ then fewest turns): :mod:`vastpath.experiments.grid_path`.
 ``iters`` (50 in the paper) sets the iterations of all three methods. PSO (20 particles,
 w 0.5, c1 = c2 = 1) and GA (20 individuals, crossover 0.7, mutation 0.05) from
 ``vastpath.optim``, over ``WAYPOINTS`` free waypoints in [0, 19]^2: rounded to cells and
-joined start -> waypoints -> goal by straight 8-connected lines; cost = cells + ``PENALTY`` x
+joined start -> waypoints -> target by straight 8-connected lines; cost = cells + ``PENALTY`` x
 obstacle cells stepped on. The paper's r1 = r2 = 0.3 are fixed numbers; ``vastpath.optim``'s
 PSO draws them uniformly each step (standard PSO).
 """
@@ -34,10 +34,10 @@ from vastpath.experiments.grid_aco import run_aco
 from vastpath.experiments.grid_path import optimal_path
 from vastpath.experiments.grid_world import (
     DENSITY,
-    GOAL,
     GRID_SEED,
     SIZE,
     START,
+    TARGET,
     distinct_steps,
     obstacle_grid,
     path_metrics,
@@ -61,11 +61,12 @@ class GridRun:
 
 def decode_waypoints(x: np.ndarray) -> np.ndarray:
     """Walks ``(n, L, 2)`` of decision vectors ``(n, 2 WAYPOINTS)``: straight 8-connected lines
-    start -> rounded waypoints -> goal, each segment sampled at ``SIZE`` points (a cell
+    start -> rounded waypoints -> target, each segment sampled at ``SIZE`` points (a cell
     repeats where a segment is shorter; repeats are not steps)."""
     n = len(x)
     pts = np.concatenate(
-        [np.tile(START, (n, 1, 1)), np.rint(x.reshape(n, WAYPOINTS, 2)), np.tile(GOAL, (n, 1, 1))],
+        [np.tile(START, (n, 1, 1)), np.rint(x.reshape(n, WAYPOINTS, 2)),
+         np.tile(TARGET, (n, 1, 1))],
         axis=1,
     )
     a, b = pts[:, :-1, None, :], pts[:, 1:, None, :]

@@ -1,7 +1,7 @@
 """The ant colony of Fig. 1 (Sec. 2.1.1, Eqs. 1-3) on the grid world, all ants as one array.
 
 Ants walk cell to cell, never revisiting a cell, with heuristic 1 / (1 + Chebyshev distance
-to the goal); an ant that is boxed in dies; each ant that reaches the goal deposits Q / cells
+to the target); an ant that is boxed in dies; each ant that reaches the target deposits Q / cells
 on its cells. The paper calls rho the "residue operator" but Eq. 1 uses rho as the evaporated
 share; vastpath reads it as Eq. 1's rho (70% evaporates each iteration). The parameters are
 the paper's (``paper_values.FIG1_ACO``).
@@ -13,9 +13,9 @@ import numpy as np
 
 from vastpath.experiments.experiment import Record
 from vastpath.experiments.grid_world import (
-    GOAL,
     SIZE,
     START,
+    TARGET,
     cells_of,
     flat,
     neighbours,
@@ -29,7 +29,7 @@ def colony_walks(
 ) -> np.ndarray:
     """One iteration's walks ``(ants, steps + 1)`` of flat cells, -1 after an ant stopped."""
     ants, alpha, beta = FIG1_ACO["ants"], FIG1_ACO["alpha"], FIG1_ACO["beta"]
-    start, goal = flat(START), flat(GOAL)
+    start, target = flat(START), flat(TARGET)
     rows = np.arange(ants)
     pos = np.full(ants, start)
     visited = np.zeros((ants, SIZE * SIZE), bool)
@@ -47,7 +47,7 @@ def colony_walks(
         pos = np.where(active, nxt, pos)
         visited[rows[active], pos[active]] = True
         paths.append(np.where(active, pos, -1))
-        active &= pos != goal
+        active &= pos != target
     return np.stack(paths, axis=1)
 
 
@@ -58,12 +58,12 @@ def run_aco(grid: np.ndarray, iterations: int, rng: np.random.SeedSequence) -> R
     nb = neighbours(grid)
     k = SIZE * SIZE
     ij = np.indices(grid.shape).reshape(2, -1).T
-    eta = 1.0 / (1.0 + np.max(np.abs(ij - np.array(GOAL)), axis=1))
+    eta = 1.0 / (1.0 + np.max(np.abs(ij - np.array(TARGET)), axis=1))
     tau = np.ones(k)
     best_walk, best_cells, history = None, np.inf, []
     for _ in range(iterations):
         walks = colony_walks(nb, tau, eta, gen)
-        reached = np.any(walks == flat(GOAL), axis=1)
+        reached = np.any(walks == flat(TARGET), axis=1)
         cells = (walks >= 0).sum(axis=1)
         on = walks[reached]
         deposit = np.broadcast_to((q / cells[reached])[:, None], on.shape)

@@ -1,18 +1,18 @@
-"""The true optimum of Fig. 1's grid: fewest cells, then fewest turns, start to goal.
+"""The true optimum of Fig. 1's grid: fewest cells, then fewest turns, start to target.
 
 A shortest path (``scipy.sparse.csgraph.dijkstra``) over states ``8 cell + direction of the
 step that entered it``: a step costs ``STEP_WEIGHT`` plus 1 if it changes direction, and
 ``STEP_WEIGHT`` exceeds any possible number of turns, so the cost orders paths by cells, then
 turns (all costs are integers, exact in floating point). Among equal paths the one kept is
 fixed: each state's predecessor is its cheapest optimal one, the lowest state number among
-equals, and the goal is entered by the lowest direction among equals.
+equals, and the target is entered by the lowest direction among equals.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from vastpath.experiments.grid_world import GOAL, START, STEPS, cells_of, flat, neighbours
+from vastpath.experiments.grid_world import START, STEPS, TARGET, cells_of, flat, neighbours
 
 STEP_WEIGHT = 2**16
 """Cost of one step: more than the turns of any walk on the grid (fewer than 8 x 400)."""
@@ -51,7 +51,7 @@ def predecessors(
 
 
 def optimal_path(grid: np.ndarray) -> np.ndarray | None:
-    """Fewest cells, then fewest turns, start to goal, as ``(n, 2)`` cells; None if the goal
+    """Fewest cells, then fewest turns, start to target, as ``(n, 2)`` cells; None if the target
     cannot be reached."""
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import dijkstra
@@ -59,8 +59,8 @@ def optimal_path(grid: np.ndarray) -> np.ndarray | None:
     rows, cols, weights = state_edges(grid)
     n = grid.size * MOVES + 1
     dist = dijkstra(csr_matrix((weights, (rows, cols)), shape=(n, n)), indices=n - 1)
-    goal_states = flat(GOAL) * MOVES + np.arange(MOVES)
-    best = int(goal_states[np.argmin(dist[goal_states])])
+    target_states = flat(TARGET) * MOVES + np.arange(MOVES)
+    best = int(target_states[np.argmin(dist[target_states])])
     if not np.isfinite(dist[best]):
         return None
     parent = predecessors(rows, cols, weights, dist)

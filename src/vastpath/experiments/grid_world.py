@@ -2,9 +2,9 @@
 moves, walks on it and their metrics.
 
 Obstacles are drawn with density ``DENSITY`` from ``GRID_SEED``, redrawn until the start
-(0, 0) and the goal (19, 19) are connected; a diagonal step is allowed whatever its two
+(0, 0) and the target (19, 19) are connected; a diagonal step is allowed whatever its two
 orthogonal neighbours hold. A walk's "cells occupied" counts every cell it steps on, start and
-goal included; its "turns" count the changes of step direction.
+target included; its "turns" count the changes of step direction.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from vastpath.experiments.experiment import Record
 SIZE = 20
 DENSITY = 0.3
 GRID_SEED = 1
-START, GOAL = (0, 0), (SIZE - 1, SIZE - 1)
+START, TARGET = (0, 0), (SIZE - 1, SIZE - 1)
 STEPS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)])
 """The 8 moves, in the order of the columns of :func:`neighbours`."""
 
@@ -35,13 +35,13 @@ def cells_of(flat_indices: np.ndarray) -> np.ndarray:
 
 @functools.cache
 def obstacle_grid() -> np.ndarray:
-    """The seeded ``SIZE x SIZE`` boolean obstacle grid (True = obstacle), start/goal free."""
+    """The seeded ``SIZE x SIZE`` boolean obstacle grid (True = obstacle), start/target free."""
     from vastpath.experiments.grid_path import optimal_path
 
     rng = np.random.default_rng(GRID_SEED)
     while True:
         grid = rng.random((SIZE, SIZE)) < DENSITY
-        grid[START] = grid[GOAL] = False
+        grid[START] = grid[TARGET] = False
         if optimal_path(grid) is not None:
             return grid
 

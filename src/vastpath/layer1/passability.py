@@ -153,12 +153,13 @@ class PassabilityGrid:
 
 @dataclass(frozen=True)
 class PassableHeadings:
-    """The heading plan, the map it was planned on, the sub-regions blocked to get it, and
+    """The heading plan, the map it was planned on, the sub-regions found impassable (and then
+    blocked) to get it, and
     whether its corridor passes."""
 
     heading: HeadingResult
     prob_map: ProbabilityMap
-    blocked: list[int]
+    impassable: list[int]
     passable: bool
 
 
@@ -173,13 +174,13 @@ def passable_headings(
     corridor passes; after ``max_replans`` or when no route is left, the first plan is kept
     with ``passable = False``."""
     first = heading = plan_headings(prob_map, settings, rng)
-    current, blocked = prob_map, []
+    current, impassable = prob_map, []
     for _ in range(max_replans):
         position = grid.first_unreached(heading.sequence)
         if position is None:
-            return PassableHeadings(heading, current, blocked, True)
+            return PassableHeadings(heading, current, impassable, True)
         k = int(heading.sequence[min(position, len(heading.sequence) - 1)])
-        blocked.append(k)
+        impassable.append(k)
         mask = current.blocked.copy()
         mask[k] = True
         current = dataclasses.replace(current, blocked=mask)
@@ -196,13 +197,13 @@ def passable_headings(
 @dataclass(frozen=True)
 class CorridorPlan:
     """What layer 1 hands to layer 2: the heading plan, the map it was planned on (blocked
-    sub-regions included), its corridor, the sub-regions blocked by the passability check,
+    sub-regions included), its corridor, the sub-regions the passability check found impassable,
     whether the corridor passes (None: not checked) and the adaptation that made it pass."""
 
     heading: HeadingResult
     prob_map: ProbabilityMap
     corridor: Corridor
-    blocked: tuple[int, ...]
+    impassable: tuple[int, ...]
     passable: bool | None
     adaptation: str
 
@@ -252,7 +253,7 @@ def find_corridor(env: Environment, rng: np.random.Generator) -> CorridorPlan:
             found = passable_headings(prob_map, grid, planner.heading, rng)
             plan = CorridorPlan(
                 found.heading, found.prob_map, found.heading.corridor(found.prob_map),
-                tuple(found.blocked), found.passable, name,
+                tuple(found.impassable), found.passable, name,
             )  # fmt: skip
             if found.passable:
                 return plan

@@ -147,7 +147,7 @@ class BandProfile:
 
 
 BAND_TOLERANCE_M = 1e-6
-"""Excess over the band (m) below which rounding, not the route, is at fault (a node placed
+"""Excess over the band (m) below which rounding, not the route, is at fault (a waypoint placed
 exactly on the band's edge computes to 1e-12 m outside)."""
 
 
@@ -265,7 +265,7 @@ class Violation:
 
     ``kind`` is ``penetration`` (inside a cylinder), ``clearance`` (closer than S), ``band``
     (outside Eq. 28 somewhere on a segment), ``pitch`` (Eq. 26) or ``yaw`` (Eq. 27);
-    ``segment`` numbers the segment (or, for yaw, the node) from 0 at the start.
+    ``segment`` numbers the segment (or, for yaw, the waypoint) from 0 at the start.
     """
 
     kind: str
@@ -349,9 +349,9 @@ def _angle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
                       float(np.degrees(limits.max_pitch_rad)), "deg", "")
         )  # fmt: skip
     yaw = yaw_angles(route[None])[0]
-    for node in np.flatnonzero(yaw > limits.max_yaw_rad):
+    for waypoint in np.flatnonzero(yaw > limits.max_yaw_rad):
         records.append(
-            Violation("yaw", int(node) + 1, float(np.degrees(yaw[node])),
+            Violation("yaw", int(waypoint) + 1, float(np.degrees(yaw[waypoint])),
                       float(np.degrees(limits.max_yaw_rad)), "deg", "turn at the segment's start")
         )  # fmt: skip
     return records
@@ -370,7 +370,7 @@ def count_kinds(violations: list[Violation]) -> dict[str, int]:
 def check_route(route: np.ndarray, limits: Limits) -> list[Violation]:
     """Every violation of one route ``(N, 3)`` by the exact checks, all in closed form: each
     segment against each cylinder, the band along each segment on the bilinear terrain
-    (:func:`band_profile`), pitch of each segment and the turn at each node (segments of no
+    (:func:`band_profile`), pitch of each segment and the turn at each waypoint (segments of no
     horizontal extent skipped, :func:`~vastpath.layer2.geometry.yaw_angles`); each segment
     against each polygonal zone and the geofence (:mod:`vastpath.env.zones`)."""
     route = np.asarray(route, dtype=float)

@@ -39,9 +39,9 @@ from vastpath.layer2.constraints import (
 from vastpath.layer2.encoding import Encoding, full_route
 from vastpath.layer2.geometry import (
     norm,
-    path_length_km,
     pitch_angles,
     pitch_changes,
+    route_length_km,
     segment_vectors_km,
     straight_km,
     yaw_angles,
@@ -164,7 +164,7 @@ def objective(terms: Terms, weights: Weights) -> np.ndarray:
 
 @dataclass(frozen=True)
 class RouteCost:
-    """The cost of routes from ``start`` to ``target`` (nodes ``(x_km, y_km, alt_m)``)."""
+    """The cost of routes from ``start`` to ``target`` (waypoints ``(x_km, y_km, alt_m)``)."""
 
     start: np.ndarray
     target: np.ndarray
@@ -179,7 +179,7 @@ class RouteCost:
     def terms(self, routes: np.ndarray) -> Terms:
         """Every term of the cost of ``routes (n, N, 3)`` (start and target included), ``(n,)``."""
         lim = self.limits
-        length = path_length_km(routes)
+        length = route_length_km(routes)
         yaw_rad = yaw_angles(routes)
         yaw, pitch_change = smoothness_cost(routes, yaw_rad)
         margins = lim.cylinders.margins(lim.safety_km)

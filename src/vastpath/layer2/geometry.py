@@ -1,6 +1,6 @@
 """Route geometry over whole populations: length, yaw and pitch angles, samples along segments.
 
-A route batch is an array ``(n, N, 3)`` of nodes ``(x_km, y_km, alt_m)``; altitudes are turned
+A route batch is an array ``(n, N, 3)`` of waypoints ``(x_km, y_km, alt_m)``; altitudes are turned
 into km wherever lengths or angles mix the horizontal and the vertical.
 """
 
@@ -25,14 +25,14 @@ def norm(v: np.ndarray) -> np.ndarray:
     return np.sqrt(np.add.reduce(v * v, axis=-1))
 
 
-def path_length_km(routes: np.ndarray) -> np.ndarray:
+def route_length_km(routes: np.ndarray) -> np.ndarray:
     """Eq. 21: 3D length of every route (km), shape ``(n,)``."""
     return norm(segment_vectors_km(routes)).sum(axis=-1)
 
 
 def straight_km(start: np.ndarray, target: np.ndarray) -> float:
-    """D: the 3D straight-line distance (km) between two nodes ``(x_km, y_km, alt_m)``."""
-    return float(path_length_km(np.stack([start, target])[None])[0])
+    """D: the 3D straight-line distance (km) between two waypoints ``(x_km, y_km, alt_m)``."""
+    return float(route_length_km(np.stack([start, target])[None])[0])
 
 
 DEGENERATE_KM = 1e-9
@@ -59,13 +59,13 @@ def _turns(vectors: np.ndarray, valid: np.ndarray) -> tuple[np.ndarray, np.ndarr
 
 
 def yaw_angles(routes: np.ndarray) -> np.ndarray:
-    """Eq. 22: turn angle at every inner node, ``(n, N - 2)`` radians in [0, pi].
+    """Eq. 22: turn angle at every inner waypoint, ``(n, N - 2)`` radians in [0, pi].
 
     Read as the yaw (heading) change, so the angle is taken between the horizontal projections
     of the segments; pitch changes are counted separately by Eq. 24. Segments without
-    horizontal extent (stacked waypoints, vertical climbs) are skipped: the turn at node ``i``
+    horizontal extent (stacked waypoints, vertical climbs) are skipped: the turn at waypoint ``i``
     is measured from the last segment with a heading before it to segment ``i``, so a turn can
-    never hide behind a zero-length segment. Nodes that start no such segment turn by 0.
+    never hide behind a zero-length segment. Waypoints that start no such segment turn by 0.
     """
     h = segment_vectors_km(routes)[..., :2]
     return _turns(h, norm(h) > DEGENERATE_KM)[0]
@@ -79,7 +79,7 @@ def pitch_angles(routes: np.ndarray) -> np.ndarray:
 
 
 def pitch_changes(routes: np.ndarray) -> np.ndarray:
-    """Eq. 23-24: ``|pitch_i - pitch_prev|`` at every inner node, ``(n, N - 2)`` rad, where
+    """Eq. 23-24: ``|pitch_i - pitch_prev|`` at every inner waypoint, ``(n, N - 2)`` rad, where
     ``prev`` is the last segment of non-zero 3D length before segment ``i`` (0 elsewhere)."""
     v = segment_vectors_km(routes)
     pitch = np.arctan2(v[..., 2], np.hypot(v[..., 0], v[..., 1]))

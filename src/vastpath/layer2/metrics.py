@@ -6,7 +6,7 @@ import numpy as np
 
 from vastpath.env.obstacles import Cylinders
 from vastpath.layer2.constraints import obstacle_clearance_km
-from vastpath.layer2.geometry import path_length_km, segment_vectors_km, yaw_angles
+from vastpath.layer2.geometry import route_length_km, segment_vectors_km, yaw_angles
 
 
 def mean_altitude_m(routes: np.ndarray) -> np.ndarray:
@@ -27,7 +27,7 @@ def table6_metrics(route: np.ndarray, cylinders: Cylinders) -> dict[str, float |
     r = np.asarray(route, dtype=float)[None]
     df = float(obstacle_clearance_km(r, cylinders).min(initial=np.inf))
     return {
-        "L_km": float(path_length_km(r)[0]),
+        "L_km": float(route_length_km(r)[0]),
         "H_m": float(mean_altitude_m(r)[0]),
         "T": float(yaw_angles(r).sum()),
         "Df_km": df if np.isfinite(df) else None,

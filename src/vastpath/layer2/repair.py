@@ -1,4 +1,4 @@
-"""Route repair after the search: altitude-envelope nodes and corner cuts.
+"""Route repair after the search: altitude-envelope waypoints and corner cuts.
 
 The optimiser places the decision waypoints inside the Eq. 28 band, but a straight segment
 between two of them can cut into a ridge, clip a terrain obstacle below its top, or stay high
@@ -8,16 +8,16 @@ top (Eq. 25's clearance is infinite there) or, where the band's top does not rea
 above the tops of the cylinders the point is (within a step) inside; at most the band's top.
 The band and the obstacles are hard limits, the clearance S is scored (Eq. 25).
 
-:func:`follow_terrain` inserts a node at the sample that leaves the envelope the most, moved
-just inside it, and repeats until no segment leaves it. Inserted nodes lie on the segment's
+:func:`follow_terrain` inserts a waypoint at the sample that leaves the envelope the most, moved
+just inside it, and repeats until no segment leaves it. Inserted waypoints lie on the segment's
 ground track, so they change no heading (yaw) and only bend the altitude profile. Where the
 envelope is empty (a weather cylinder, whose top is infinite, or an obstacle higher than the
 band allows) nothing can be done by altitude, and the exact checks report it.
 
 :func:`steer_clear` bends a segment that passes closer than S to an obstacle out around it;
-:func:`round_turns` cuts corners sharper than the Eq. 27 yaw limit; :func:`prune_nodes` drops
-nodes while the cost F falls (shortcutting); :func:`repair_route` tries the combinations and keeps
-the one the exact checks, then F, find best.
+:func:`round_turns` cuts corners sharper than the Eq. 27 yaw limit; :func:`prune_waypoints`
+drops waypoints while the cost F falls (shortcutting); :func:`repair_route` tries the
+combinations and keeps the one the exact checks, then F, find best.
 """
 
 from __future__ import annotations
@@ -35,10 +35,10 @@ from vastpath.layer2.geometry import (
 )
 
 MARGIN_M = 50.0
-"""How far inside the envelope an inserted node sits (capped at a quarter of its width)."""
+"""How far inside the envelope an inserted waypoint sits (capped at a quarter of its width)."""
 
 CLEAR_MARGIN = 0.02
-"""How far beyond ``radius + S`` (as a fraction of it) :func:`steer_clear` places a node."""
+"""How far beyond ``radius + S`` (as a fraction of it) :func:`steer_clear` places a waypoint."""
 
 CUT_KM = 2.0
 """How far back along each segment :func:`round_turns` cuts a sharp corner (at most a quarter
@@ -76,7 +76,7 @@ def _envelope_candidates(route: np.ndarray, limits: Limits) -> tuple[np.ndarray,
 
 
 def follow_terrain(route: np.ndarray, limits: Limits, max_nodes: int = 2000) -> np.ndarray:
-    """``route (N, 3)`` with nodes inserted until no segment leaves the altitude envelope where
+    """``route (N, 3)`` with waypoints inserted until no segment leaves the altitude envelope where
     the envelope is not empty. Stops after ``max_nodes`` insertions; the exact checks report
     what is left."""
     route = np.asarray(route, dtype=float)
@@ -85,7 +85,7 @@ def follow_terrain(route: np.ndarray, limits: Limits, max_nodes: int = 2000) -> 
         points, segment, t = _envelope_candidates(route, limits)
         lo, hi = altitude_envelope(points, limits)
         alt = points[:, 2]
-        inner = (t > 0) & (t < 1) & (lo <= hi)  # nodes stay; empty envelope cannot be fixed
+        inner = (t > 0) & (t < 1) & (lo <= hi)  # waypoints stay; empty envelope cannot be fixed
         excess = np.where(inner, np.maximum(np.maximum(lo - alt, alt - hi), 0.0), 0.0)
         order = np.lexsort((-excess, segment))  # per segment, the largest excess first
         segs, first = np.unique(segment[order], return_index=True)
@@ -103,23 +103,23 @@ def follow_terrain(route: np.ndarray, limits: Limits, max_nodes: int = 2000) -> 
 
 
 def drop_stacked(route: np.ndarray) -> np.ndarray:
-    """``route (N, 3)`` without inner nodes stacked on the node before them (no horizontal
-    extent between them); a node stacked on the target gives way to the target."""
+    """``route (N, 3)`` without inner waypoints stacked on the waypoint before them (no horizontal
+    extent between them); a waypoint stacked on the target gives way to the target."""
     route = np.asarray(route, dtype=float)
     flat = horizontal_lengths_km(route[None])[0] <= DEGENERATE_KM
     keep = np.concatenate([[True], ~flat])
-    if flat[-1] and len(route) > 2:  # the target stays; the node stacked before it goes
+    if flat[-1] and len(route) > 2:  # the target stays; the waypoint stacked before it goes
         keep[-2], keep[-1] = False, True
     keep[0] = True
     return route[keep]
 
 
 def steer_clear(route: np.ndarray, limits: Limits, max_rounds: int = 12) -> np.ndarray:
-    """``route (N, 3)`` with a node inserted beside every segment that passes closer than S to
+    """``route (N, 3)`` with a waypoint inserted beside every segment that passes closer than S to
     a cylinder it does not overfly (the closest cylinder of each such segment), at the point
     of closest approach pushed out radially to ``radius + S`` (plus ``CLEAR_MARGIN``), until no
-    segment passes that close or after ``max_rounds`` (nodes around a cylinder then trace its
-    grown circle). The inserted node keeps the segment's altitude there."""
+    segment passes that close or after ``max_rounds`` (waypoints around a cylinder then trace its
+    grown circle). The inserted waypoint keeps the segment's altitude there."""
     route = np.asarray(route, dtype=float)
     cyl = limits.cylinders
     if len(cyl) == 0:
@@ -143,26 +143,26 @@ def steer_clear(route: np.ndarray, limits: Limits, max_rounds: int = 12) -> np.n
         out = np.where((norm > 1e-9)[:, None], out, side)
         out /= np.hypot(out[:, 0], out[:, 1])[:, None]
         reach = (cyl.radius_km[k] + margins[k]) * (1 + CLEAR_MARGIN)
-        node = np.column_stack([axis + reach[:, None] * out, foot[:, 2]])
-        route = np.insert(route, seg + 1, node, axis=0)
+        waypoint = np.column_stack([axis + reach[:, None] * out, foot[:, 2]])
+        route = np.insert(route, seg + 1, waypoint, axis=0)
     return route
 
 
 def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> np.ndarray:
-    """``route (N, 3)`` with every inner node that turns by more than ``max_yaw_rad`` (Eq. 27)
-    replaced by two nodes on its two segments, ``CUT_KM`` from it (a symmetric chamfer halves
-    the turn), repeated until no node turns too sharply or after ``max_rounds``."""
+    """``route (N, 3)`` with every inner waypoint that turns by more than ``max_yaw_rad`` (Eq. 27)
+    replaced by two waypoints on its two segments, ``CUT_KM`` from it (a symmetric chamfer halves
+    the turn), repeated until no waypoint turns too sharply or after ``max_rounds``."""
     route = drop_stacked(route)
     for _ in range(max_rounds):
         yaw = yaw_angles(route[None])[0]
-        sharp = np.flatnonzero(yaw > max_yaw_rad) + 1  # node indices
+        sharp = np.flatnonzero(yaw > max_yaw_rad) + 1  # waypoint indices
         if len(sharp) == 0:
             break
         length = horizontal_lengths_km(route[None])[0]
         cut = np.minimum(CUT_KM, 0.25 * np.minimum(length[sharp - 1], length[sharp]))
-        node = route[sharp]
-        before = node + (cut / length[sharp - 1])[:, None] * (route[sharp - 1] - node)
-        after = node + (cut / length[sharp])[:, None] * (route[sharp + 1] - node)
+        waypoint = route[sharp]
+        before = waypoint + (cut / length[sharp - 1])[:, None] * (route[sharp - 1] - waypoint)
+        after = waypoint + (cut / length[sharp])[:, None] * (route[sharp + 1] - waypoint)
         counts = np.ones(len(route), dtype=np.int64)
         counts[sharp] = 2
         first = np.cumsum(counts) - counts
@@ -172,9 +172,9 @@ def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> n
     return route
 
 
-def prune_nodes(route: np.ndarray, cost: RouteCost) -> np.ndarray:
-    """Greedy shortcutting: drop the inner node whose removal lowers the cost F (Eq. 20 with
-    penalties) the most, as long as F falls. Each round costs every single-node removal as one
+def prune_waypoints(route: np.ndarray, cost: RouteCost) -> np.ndarray:
+    """Greedy shortcutting: drop the inner waypoint whose removal lowers the cost F (Eq. 20 with
+    penalties) the most, as long as F falls. Each round costs every single-waypoint removal as one
     population."""
     route = np.asarray(route, dtype=float)
     f = cost.terms(route[None])["F"][0]
@@ -198,14 +198,14 @@ def _severity(route: np.ndarray, limits: Limits) -> tuple[int, int, int, int]:
 
 
 def repair_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = None) -> np.ndarray:
-    """The best repair of ``route`` (stacked nodes dropped first, :func:`drop_stacked`):
+    """The best repair of ``route`` (stacked waypoints dropped first, :func:`drop_stacked`):
     starting from the route as searched and, given ``cost``,
-    from its :func:`prune_nodes` shortcut, each with and without :func:`round_turns`, then
+    from its :func:`prune_waypoints` shortcut, each with and without :func:`round_turns`, then
     :func:`follow_terrain`, and each of these once more after :func:`steer_clear`; ranked by
     the exact checks (penetrations + band violations, then
     clearance, yaw, pitch records), then by F; ties keep the earlier (less changed) route."""
     route = drop_stacked(route)
-    starts = [route] if cost is None else [route, prune_nodes(route, cost)]
+    starts = [route] if cost is None else [route, prune_waypoints(route, cost)]
     variants: list[np.ndarray] = []
     for r in (r for start in starts for r in (start, round_turns(start, limits.max_yaw_rad))):
         if not any(np.array_equal(r, v) for v in variants):  # an unchanged variant: once

@@ -121,5 +121,5 @@ def repair_corridor(
             raise
         raise PlanInfeasible(f"replan, layer 1: {err.problem}") from None
     cp = CorridorPlan(found.heading, found.prob_map, found.heading.corridor(found.prob_map),
-                      tuple(found.blocked), found.passable, "replanned (exact)")  # fmt: skip
+                      tuple(found.impassable), found.passable, "replanned (exact)")  # fmt: skip
     return CorridorRepair(cp, changed, remaining, "replanned")

@@ -25,8 +25,8 @@ from vastpath.rng import RngLike, as_generator
 
 
 def split_route(route: np.ndarray, position: int | np.ndarray) -> np.ndarray:
-    """The flown part of ``route``: nodes up to waypoint index ``position``, or, for a 3D
-    point, the nodes before the segment nearest it (horizontally) and the point itself."""
+    """The flown part of ``route``: waypoints up to waypoint index ``position``, or, for a 3D
+    point, the waypoints before the segment nearest it (horizontally) and the point itself."""
     route = np.asarray(route, dtype=float)
     if isinstance(position, int | np.integer):
         i = int(position)

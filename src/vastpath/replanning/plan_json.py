@@ -28,7 +28,8 @@ def corridor_plan_from_json(env: Environment, data: dict[str, Any]) -> CorridorP
     dec = variants.get(h.get("adaptation"), env.scenario.decomposition)
     prob_map = build_map(env.dataset, env.scenario.model_copy(update={"decomposition": dec}))
     blocked = prob_map.blocked.copy()
-    blocked[np.asarray(h.get("blocked_impassable", []), dtype=np.int64)] = True
+    impassable = h.get("impassable", h.get("blocked_impassable", []))  # the old key still read
+    blocked[np.asarray(impassable, dtype=np.int64)] = True
     prob_map = dataclasses.replace(prob_map, blocked=blocked)
     seq = np.asarray(h["sequence"], dtype=np.int64)
     if seq.max(initial=0) >= prob_map.n_subregions:
@@ -36,7 +37,7 @@ def corridor_plan_from_json(env: Environment, data: dict[str, Any]) -> CorridorP
     objective = HeadingObjective.from_settings(prob_map, env.scenario.planner.heading)
     heading = make_result(objective, seq, int(h.get("evaluations", 0)), str(h.get("method", "")))
     return CorridorPlan(heading, prob_map, heading.corridor(prob_map),
-                        tuple(h.get("blocked_impassable", [])), h.get("passable"),
+                        tuple(impassable), h.get("passable"),
                         str(h.get("adaptation", "")))  # fmt: skip
 
 

@@ -35,7 +35,7 @@ CENTRE = 0.2
 """Share of the seeded population around the corridor's centre line."""
 
 MAX_BENT_NODES = 64
-"""The bent old route is a candidate only up to this many nodes (it traces every obstacle)."""
+"""The bent old route is a candidate only up to this many waypoints (it traces every obstacle)."""
 
 
 def _densify(route: np.ndarray, n: int = 2048) -> np.ndarray:
@@ -99,9 +99,9 @@ def warm_iterations(budget: int) -> int:
 def lead_out(
     route: np.ndarray, prev: np.ndarray, limits: Limits, max_rounds: int = 8
 ) -> np.ndarray:
-    """``route (N, 3)`` from the current position with nodes inserted after it while the turn
+    """``route (N, 3)`` from the current position with waypoints inserted after it while the turn
     there, from the flown heading ``prev -> route[0]``, exceeds the yaw limit (Eq. 27): each
-    node lies on the heading turned by 0.9 of the limit toward the next node, a third of the
+    waypoint lies on the heading turned by 0.9 of the limit toward the next waypoint, a third of the
     way to it, at the altitude of the straight segment; then the later turns are rounded
     (:func:`round_turns`, which keeps the first segment's heading) and the altitudes follow
     the terrain (:func:`follow_terrain`)."""
@@ -138,7 +138,7 @@ def warm_route(
 ) -> tuple[np.ndarray, np.ndarray, Any, RouteCost, Limits]:
     """Layer 2 from ``env.start`` as :func:`vastpath.pipeline.plan_route` builds it, with the
     population seeded around ``remaining_old``: ``(route, searched, result, cost, final)``.
-    ``prev`` (the flown node before the current position) puts the turn at the current
+    ``prev`` (the flown waypoint before the current position) puts the turn at the current
     position into the searched cost, and :func:`lead_out` fixes it after the repair."""
     path, veh = env.scenario.planner.path, env.vehicle
     corridor: Corridor = corridor_plan.corridor
@@ -179,7 +179,7 @@ def warm_route(
     route = repaired(searched)
     best = rank(route)
     if best[0] and len(around) <= MAX_BENT_NODES:  # not safe: the bent old route may be
-        other = repaired(around, pruned=False)  # (no pruning: O(nodes^2) costings)
+        other = repaired(around, pruned=False)  # (no pruning: O(waypoints^2) costings)
         if rank(other) < best:
             route = other
     return route, searched, result, cost, final

@@ -51,10 +51,15 @@ def edge_costs(prob_map: ProbabilityMap) -> list[dict[int, float]]:
 
 
 class DStarLite:
-    """D* Lite's Initialize / UpdateVertex / ComputeShortestPath for one start and goal."""
+    """D* Lite's Initialize / UpdateVertex / ComputeShortestPath for one start and target."""
 
     def __init__(
-        self, succ: list[dict[int, float]], points: np.ndarray, start: int, goal: int, scale: float
+        self,
+        succ: list[dict[int, float]],
+        points: np.ndarray,
+        start: int,
+        target: int,
+        scale: float,
     ) -> None:
         self.succ = succ
         self.pred: list[dict[int, float]] = [{} for _ in succ]
@@ -62,13 +67,13 @@ class DStarLite:
             for v, c in edges.items():
                 self.pred[v][u] = c
         self.points, self.scale = points, scale
-        self.start, self.goal = start, goal
+        self.start, self.target = start, target
         self.g = np.full(len(succ), np.inf)
         self.rhs = np.full(len(succ), np.inf)
-        self.rhs[goal] = 0.0
+        self.rhs[target] = 0.0
         self.queue: list[tuple[float, float, int]] = []
         self.relaxations = 0
-        heapq.heappush(self.queue, (*self.key(goal), goal))
+        heapq.heappush(self.queue, (*self.key(target), target))
 
     def h(self, s: int) -> float:
         """Consistent estimate of the cost from the start to ``s``."""
@@ -79,7 +84,7 @@ class DStarLite:
         return (m + self.h(s), m)
 
     def update_vertex(self, u: int) -> None:
-        if u != self.goal:
+        if u != self.target:
             self.relaxations += len(self.succ[u])
             self.rhs[u] = min((c + self.g[v] for v, c in self.succ[u].items()), default=np.inf)
         if self.g[u] != self.rhs[u]:
@@ -103,9 +108,9 @@ class DStarLite:
                     self.update_vertex(s)
 
     def path(self) -> list[int]:
-        """Vertices from the start to the goal, each step to argmin c(s, s') + g(s')."""
+        """Vertices from the start to the target, each step to argmin c(s, s') + g(s')."""
         s, out = self.start, [self.start]
-        while s != self.goal:
+        while s != self.target:
             s = min(self.succ[s].items(), key=lambda vc: vc[1] + self.g[vc[0]])[0]
             out.append(s)
         return out
