@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from tests.helpers.layer2_scenes import WEIGHTS, cost_for, cylinders
 
-from vastpath.layer2.cost import Weights, objective, safety_cost, smoothness_cost
+from vastpath.layer2.cost import Weights, safety_cost, smoothness_cost, total_cost
 from vastpath.layer2.encoding import full_route
 from vastpath.layer2.geometry import pitch_angles, route_length_km, yaw_angles
 
@@ -111,7 +111,7 @@ def test_terms_are_vectorised_over_the_population():
     assert np.allclose(batch["length_km"], route_length_km(routes))
     yaw, pitch_change = smoothness_cost(routes)
     assert np.allclose(batch["F_e"], yaw + pitch_change)
-    assert np.allclose(batch["F"], objective(batch, WEIGHTS))
+    assert np.allclose(batch["F"], total_cost(batch, WEIGHTS))
 
 
 def test_yaw_ignores_pitch_and_vertical_segments_do_not_turn():
@@ -142,9 +142,9 @@ def test_cost_invariants_on_random_routes(seed):
     yaw = yaw_angles(routes)
     assert np.all((yaw >= 0) & (yaw <= math.pi))
     assert np.all(np.abs(pitch_angles(routes)) <= math.pi / 2)
-    base = objective(t, WEIGHTS)
+    base = total_cost(t, WEIGHTS)
     for name in ("penetration", "pitch_excess", "yaw_excess", "band_violation", "F_s", "F_e"):
-        bumped = objective(t | {name: t[name] + 1.0}, WEIGHTS)
+        bumped = total_cost(t | {name: t[name] + 1.0}, WEIGHTS)
         assert np.all(bumped > base), name
 
 

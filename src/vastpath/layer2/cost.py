@@ -1,4 +1,4 @@
-"""The layer-2 objective (Eq. 20-28) over whole populations, every term inspectable on its own.
+"""The layer-2 route cost F (Eq. 20-28) over whole populations, every term inspectable on its own.
 
 ``F = w1 F_l + lambda1 w2 F_e + lambda2 w3 F_s + P_f (penetration + pitch + yaw + band +
 geofence) + lambda_h F_h``
@@ -145,7 +145,7 @@ def height_cost(
     return (length * error).sum(axis=-1) / straight_km
 
 
-def objective(terms: Terms, weights: Weights) -> np.ndarray:
+def total_cost(terms: Terms, weights: Weights) -> np.ndarray:
     """Eq. 20 plus the Eq. 25-28 penalties (and ``lambda_h F_h`` when the preferred-height
     term is on): the total cost ``F`` of every route."""
     w1, w2, w3 = weights.w
@@ -208,7 +208,7 @@ class RouteCost:
         if self.weights.scale_agl > 0:
             terms["F_h"] = height_cost(routes, lim.terrain, self.weights.preferred_agl_m,
                                        lim.step_km, self.straight_km)  # fmt: skip
-        terms["F"] = objective(terms, self.weights)
+        terms["F"] = total_cost(terms, self.weights)
         return terms
 
     def __call__(self, routes: np.ndarray) -> np.ndarray:
