@@ -4,7 +4,7 @@
 
 Part 1 builds the built-in ``paper`` scenario at its own resolution (1.5 km, 934 x 934 cells)
 and at resolutions that give about 1e6 and 1e7 cells over the same 1400 km square; for each it
-prints the best-of-N wall and CPU time of ``build_environment``, the wall time of
+prints the best-of-N wall and CPU time of ``build_dataset``, the wall time of
 ``cylinders_from_mask``, the peak traced memory of one build (tracemalloc, numpy allocations
 included), the growth of the peak RSS over one build in a fresh process, the obstacle cells
 and the cylinder count. Part 2 times ``segment_clearance_km`` for a layer-2 sized batch
@@ -23,7 +23,7 @@ import tracemalloc
 
 import numpy as np
 
-from vastpath.env.build import build_environment
+from vastpath.env.build import build_dataset
 from vastpath.env.obstacles import cylinders_from_mask, segment_clearance_km
 from vastpath.env.sampling import bilinear
 from vastpath.scenario import builtin
@@ -54,7 +54,7 @@ def peak_mib(fn) -> float:
 
 RSS_PROBE = """
 import sys
-from vastpath.env.build import build_environment
+from vastpath.env.build import build_dataset
 from vastpath.scenario import builtin
 
 def high_water_kib():  # VmHWM is this process's own; ru_maxrss carries the parent's over exec
@@ -64,7 +64,7 @@ def high_water_kib():  # VmHWM is this process's own; ru_maxrss carries the pare
 s = builtin("paper")
 s.environment.resolution_km = float(sys.argv[1])
 base = high_water_kib()
-build_environment(s)
+build_dataset(s)
 print((high_water_kib() - base) / 1024)
 """
 
@@ -98,8 +98,8 @@ def main() -> None:
     paper_cylinders = paper_env = None
     for name, res in resolutions.items():
         scenario.environment.resolution_km = res
-        build_s, build_cpu, ds = best_time(lambda: build_environment(scenario), args.repeats)
-        peak = peak_mib(lambda: build_environment(scenario))
+        build_s, build_cpu, ds = best_time(lambda: build_dataset(scenario), args.repeats)
+        peak = peak_mib(lambda: build_dataset(scenario))
         rss = peak_rss_mib(res)
         cyl_s, _, cyl = best_time(lambda ds=ds: cylinders_from_mask(ds), args.repeats)
         paper_cylinders = cyl if paper_cylinders is None else paper_cylinders

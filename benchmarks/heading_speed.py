@@ -23,7 +23,7 @@ import time
 import numpy as np
 
 from vastpath import scenario as sc
-from vastpath.env.build import build_environment
+from vastpath.env.build import build_dataset
 from vastpath.errors import InputError
 from vastpath.experiments.heading_bench import bench_map, run_method
 from vastpath.layer1.decomposition import build_map
@@ -100,7 +100,7 @@ def main() -> None:
     scenario = sc.builtin("paper")
     maps = {
         "ProbabilityMap.random(0)": ProbabilityMap.random(0),
-        "paper scenario": build_map(build_environment(scenario), scenario),
+        "paper scenario": build_map(build_dataset(scenario), scenario),
         "heading_bench h21": bench_map("h21"),
     }
     for name, prob_map in maps.items():

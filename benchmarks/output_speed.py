@@ -10,7 +10,7 @@ working tree, each in a fresh process as in ``vastpath plan``:
 * **outputs**: plan.json, map.json, Figs. 13b, 14a, 14b, 16 and report.html, timed from before
   the first viz import (so matplotlib's and plotly's imports count); the environment is built
   first in the same process, as the CLI does, so whatever that step imports is not counted;
-* **environment**: ``build_environment`` of the scenario in a fresh process, imports included
+* **environment**: ``build_dataset`` of the scenario in a fresh process, imports included
   (where xarray imported dask, dask.array and pint before);
 * **imports**: which of matplotlib, plotly, dask, dask.array, pint the outputs and
   ``vastpath plan --no-figures`` import.
@@ -64,13 +64,19 @@ def pieces(path: Path) -> None:
     path.write_bytes(pickle.dumps(data))
 
 
+def build_paper_grids() -> None:
+    """Build the paper scenario's grids in this tree (``build_dataset``; the baseline's
+    ``build_environment``, its name before)."""
+    from vastpath import scenario as sc
+    from vastpath.env import build
+
+    (getattr(build, "build_dataset", None) or build.build_environment)(sc.builtin("paper"))
+
+
 def child_outputs(pickled: Path, out: Path) -> dict[str, object]:
     """In a fresh process: build the environment (as the CLI does before), then time the
     outputs; the viz API is the same in both trees."""
-    from vastpath import scenario as sc
-    from vastpath.env.build import build_environment
-
-    build_environment(sc.builtin("paper"))
+    build_paper_grids()
     d = pickle.loads(pickled.read_bytes())
     out.mkdir(parents=True, exist_ok=True)
     before = {m for m in WATCHED if m in sys.modules}
@@ -136,10 +142,7 @@ def child_outputs(pickled: Path, out: Path) -> dict[str, object]:
 def child_environment() -> dict[str, object]:
     """In a fresh process: import and build the paper environment."""
     t0, c0 = time.perf_counter(), time.process_time()
-    from vastpath import scenario as sc
-    from vastpath.env.build import build_environment
-
-    build_environment(sc.builtin("paper"))
+    build_paper_grids()
     return {"times": {"environment": time.perf_counter() - t0},
             "cpu": {"environment": time.process_time() - c0},
             "imported": [m for m in WATCHED if m in sys.modules]}  # fmt: skip

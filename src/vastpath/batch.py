@@ -214,12 +214,12 @@ def mission_dataset(scenario: sc.Scenario, env_file: str | None) -> xr.Dataset |
 def build_dataset(scenario: sc.Scenario) -> xr.Dataset:
     """The environment of a scenario: forecast-aware when it has ``[forecast]``."""
     if scenario.forecast is not None:
-        from vastpath.env.forecast import forecast_environment
+        from vastpath.env.forecast import forecast_dataset
 
-        return forecast_environment(scenario)
-    from vastpath.env.build import build_environment
+        return forecast_dataset(scenario)
+    from vastpath.env.build import build_dataset
 
-    return build_environment(scenario)
+    return build_dataset(scenario)
 
 
 def plan_mission(mission: Mission, env_file: str | None, seed: int) -> Record:

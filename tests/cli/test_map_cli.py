@@ -9,7 +9,7 @@ from typer.testing import CliRunner
 
 from vastpath import scenario as sc
 from vastpath.cli import app
-from vastpath.env.build import build_environment, read_environment
+from vastpath.env.build import build_dataset, read_environment
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.pipeline import plan, plan_corridor, prepare_environment, stage_generators
 from vastpath.viz.maps import polar_grid
@@ -64,7 +64,7 @@ def test_map_writes_files_with_the_public_map_json_keys(tmp_path):
     assert keys | {"Pe", "Pv", "Pw", "mean_elevation_m"} <= set(data["subregions"][0])
     # the file holds the map of the layer-1 stage, and the planted band makes a boundary
     s = sc.load(scenario)
-    ds = build_environment(s)
+    ds = build_dataset(s)
     want = plan_corridor(prepare_environment(s, ds), stage_generators(s)[0]).prob_map
     got = ProbabilityMap.from_json_dict(data)
     np.testing.assert_allclose(got.P, want.P)

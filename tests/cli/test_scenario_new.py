@@ -96,9 +96,9 @@ def test_salish_dem_is_matplotlibs_topobathy_sample_unchanged():
 
 
 def test_salish_environment_has_terrain_obstacles_only():
-    from vastpath.env.build import build_environment, factor_masks
+    from vastpath.env.build import build_dataset, factor_masks
 
-    ds = build_environment(sc.builtin("salish"))
+    ds = build_dataset(sc.builtin("salish"))
     masks = factor_masks(ds)
     assert 0.01 < masks["elevation"].mean() < 0.2  # high ground above 1000 m
     assert not masks["visibility"].any() and not masks["wind"].any()

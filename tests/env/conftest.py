@@ -2,7 +2,7 @@
 
 import pytest
 
-from vastpath.env.build import build_environment
+from vastpath.env.build import build_dataset
 from vastpath.scenario import Feature, Scenario, builtin
 
 
@@ -26,7 +26,7 @@ def paper_scenario() -> Scenario:
 
 @pytest.fixture(scope="session")
 def paper_env(paper_scenario):
-    return build_environment(paper_scenario)
+    return build_dataset(paper_scenario)
 
 
 @pytest.fixture(scope="session")
@@ -45,4 +45,4 @@ def planted_env():
     env.wind.features = [  # crosses the 450 km terrain wall
         Feature(range_km=450.0, bearing_deg=110.0, arc_deg=40.0, width_km=20.0, value=35.0)
     ]
-    return build_environment(s)
+    return build_dataset(s)

@@ -19,7 +19,7 @@ from tests.env.test_io import AXIS, FRAME, linear
 from tests.helpers.rasters import geotiff, grib, lonlat_grid, netcdf
 
 from vastpath import scenario as sc
-from vastpath.env.build import build_environment
+from vastpath.env.build import build_dataset
 from vastpath.env.io import MAX_MISSING, DataWarning, read_field
 from vastpath.errors import InputError
 from vastpath.scenario import RasterField
@@ -316,5 +316,5 @@ def test_a_dem_that_covers_part_of_the_airspace_leaves_the_rest_no_fly(tmp_path,
     assert "warning: Use" not in proc.stderr  # no library deprecation notes for the user
     s = sc.loads(proc.stdout)
     assert s.environment.elevation.outside == "no-fly"
-    ds = build_environment(s)
+    ds = build_dataset(s)
     assert 0.3 < ds["no_data"].values.mean() < 0.95 and ds["obstacle"].values[ds["no_data"]].all()

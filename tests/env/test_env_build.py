@@ -8,7 +8,7 @@ import pytest
 
 from vastpath.env.build import (
     FRAME,
-    build_environment,
+    build_dataset,
     environment_dataset,
     grid_axis_km,
     read_environment,
@@ -87,7 +87,7 @@ def test_thresholds_come_from_the_scenario(make_scenario):
     ]
     s.environment.visibility.features = s.environment.wind.features = []
     s.obstacles.elevation_m = 6300.0  # above the 6200 m feature, below the 8000 m one
-    ds = build_environment(s)
+    ds = build_dataset(s)
     assert ds.attrs["elevation_threshold_m"] == 6300.0
     elevation, obstacle = ds["elevation"].values, ds["obstacle"].values
     # the 8000 m feature's top blocks, the 6200 m feature's plateau (many cells) does not
@@ -95,13 +95,13 @@ def test_thresholds_come_from_the_scenario(make_scenario):
     assert (elevation == np.float32(6200.0)).sum() > 10
     assert not obstacle[elevation == np.float32(6200.0)].any()
     s.obstacles.elevation_m = 6100.0
-    assert build_environment(s)["obstacle"].values[elevation == np.float32(6200.0)].all()
+    assert build_dataset(s)["obstacle"].values[elevation == np.float32(6200.0)].all()
 
 
 def test_radius_defaults_to_the_start_distance(make_scenario):
     s = make_scenario()
     s.airspace.radius_km = None
-    ds = build_environment(s)
+    ds = build_dataset(s)
     assert ds.attrs["radius_km"] == pytest.approx(math.hypot(-674.0, 156.0))
 
 
@@ -112,7 +112,7 @@ def test_geo_referenced_scenario(make_scenario):
     s.airspace = Airspace(
         target_latlon=(30.0, 90.0), start_latlon=(float(lat), float(lon)), radius_km=400.0
     )
-    ds = build_environment(s)
+    ds = build_dataset(s)
     assert (ds.attrs["target_lat"], ds.attrs["target_lon"]) == (30.0, 90.0)
     assert ds.attrs["start_x_km"] == pytest.approx(-300.0, abs=1e-6)
     assert ds.attrs["start_y_km"] == pytest.approx(100.0, abs=1e-6)
@@ -126,7 +126,7 @@ def test_start_latlon_outside_the_radius_is_an_input_error(make_scenario):
         target_latlon=(30.0, 90.0), start_latlon=(float(lat), float(lon)), radius_km=400.0
     )
     with pytest.raises(InputError, match=r"^airspace\.start_latlon: "):
-        build_environment(s)
+        build_dataset(s)
 
 
 def test_netcdf_round_trip(paper_env, tmp_path):
@@ -173,4 +173,4 @@ def test_cause_masks_partition_the_obstacle_factor(planted_env):
 def test_a_grid_too_large_to_build_is_an_input_error(make_scenario):
     s = make_scenario(resolution_km=0.1)  # 14,000 x 14,000 cells
     with pytest.raises(InputError, match=r"^environment\.resolution_km: .*coarser"):
-        build_environment(s)
+        build_dataset(s)

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vastpath.env.build import build_environment, grid_axis_km
+from vastpath.env.build import build_dataset, grid_axis_km
 from vastpath.env.factors import FACTORS, factor_masks
 from vastpath.env.fields import (
     arc_distance_km,
@@ -32,7 +32,7 @@ def test_same_spec_same_field_bit_for_bit_and_seed_matters():
 
 
 def test_build_environment_is_deterministic(paper_scenario, paper_env):
-    again = build_environment(paper_scenario)
+    again = build_dataset(paper_scenario)
     assert again.identical(paper_env)
 
 
@@ -79,8 +79,8 @@ def test_lattice_noise_is_standard_normal_and_position_determined():
 
 
 def test_paper_scene_is_the_same_landscape_at_two_resolutions(make_scenario):
-    coarse = build_environment(make_scenario(resolution_km=10.0))
-    fine = build_environment(make_scenario(resolution_km=5.0))
+    coarse = build_dataset(make_scenario(resolution_km=10.0))
+    fine = build_dataset(make_scenario(resolution_km=5.0))
     # the 10 km centres lie on cell corners of the 5 km grid: average the four cells around
     f = fine["elevation"].values.astype(float)
     quad = 0.25 * (f[:-1, :-1] + f[1:, :-1] + f[:-1, 1:] + f[1:, 1:])
@@ -152,7 +152,7 @@ def _footprints(scenario, x, y):
 @pytest.mark.parametrize("name", ["paper", "m1", "m2"])
 def test_obstacle_cells_are_exactly_the_cores_of_the_walls(name, make_scenario):
     scenario = make_scenario(name)
-    ds = build_environment(scenario)
+    ds = build_dataset(scenario)
     x, y = ds["x"].values, ds["y"].values
     masks = factor_masks(ds)
     walls_any = np.zeros(ds["obstacle"].shape, dtype=bool)
@@ -209,7 +209,7 @@ def test_a_free_feature_value_makes_no_obstacle(make_scenario):
     s.environment.elevation.features = [
         Feature(range_km=300.0, bearing_deg=45.0, arc_deg=90.0, width_km=40.0, value=300.0)
     ]
-    ds = build_environment(s)
+    ds = build_dataset(s)
     d = arc_distance_km(
         ds["x"].values[None, :], ds["y"].values[:, None], s.environment.elevation.features[0]
     )
@@ -232,15 +232,15 @@ def test_background_beyond_the_threshold_is_an_input_error(make_scenario):
     s = make_scenario()
     s.environment.visibility.mean = 0.5
     with pytest.raises(InputError, match=r"^environment\.visibility\.mean: "):
-        build_environment(s)
+        build_dataset(s)
     s = make_scenario()
     s.environment.elevation.min = 6000.0
     with pytest.raises(InputError, match=r"^environment\.elevation\.min: "):
-        build_environment(s)
+        build_dataset(s)
     s = make_scenario()
     s.environment.wind.min, s.environment.wind.max = 10.0, 5.0
     with pytest.raises(InputError, match=r"^environment\.wind\.max: "):
-        build_environment(s)
+        build_dataset(s)
 
 
 def test_file_source_fails_with_a_one_line_input_error(make_scenario, tmp_path):
@@ -248,7 +248,7 @@ def test_file_source_fails_with_a_one_line_input_error(make_scenario, tmp_path):
     s.airspace.target_latlon = (30.0, 90.0)
     s.environment.elevation = RasterField(path=tmp_path / "missing-dem.tif")
     with pytest.raises(InputError) as err:
-        build_environment(s)
+        build_dataset(s)
     assert "\n" not in str(err.value)
 
 

@@ -62,11 +62,11 @@ def test_building_the_environment_imports_no_dask_array():
     code = (
         "import sys\n"
         "import numpy as np, xarray as xr\n"
-        "from vastpath.env.build import build_environment\n"
+        "from vastpath.env.build import build_dataset\n"
         "from vastpath.scenario import builtin\n"
         "s = builtin('paper')\n"
         "s.environment.resolution_km = 20.0\n"
-        "build_environment(s)\n"
+        "build_dataset(s)\n"
         "before = 'dask' in sys.modules or 'pint' in sys.modules\n"
         "xr.Variable(('x',), np.zeros(3))  # the generic path, for contrast\n"
         "print(before, 'dask.array' in sys.modules)\n"

@@ -11,8 +11,8 @@ import xarray as xr
 from tests.helpers.pipeline_scenes import small_scenario
 
 from vastpath import scenario as sc
-from vastpath.env.build import build_environment
-from vastpath.env.forecast import forecast_environment, ring_intervals, steps_for
+from vastpath.env.build import build_dataset
+from vastpath.env.forecast import forecast_dataset, ring_intervals, steps_for
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
 from vastpath.pipeline import plan, prepare_environment
@@ -76,7 +76,7 @@ def test_each_ring_reads_the_step_valid_when_the_uav_is_there(tmp_path) -> None:
     """92.2 km at 36.88 km/h takes 2.5 h: the target's ring ends in step 2 (valid 2-3 h)."""
     path = weather_file(tmp_path / "vis.nc", fog_steps=())
     speed = START_KM / 2.5  # km/h
-    ds = forecast_environment(scene(path, speed))
+    ds = forecast_dataset(scene(path, speed))
     rec = json.loads(ds.attrs["forecast"])
     assert rec["visibility_steps"][0][-1] == 2  # the innermost ring's last step
     assert rec["intervals_s"][0][1] == pytest.approx(2.5 * HOUR)
@@ -88,9 +88,9 @@ def test_each_ring_reads_the_step_valid_when_the_uav_is_there(tmp_path) -> None:
         cells = (rho >= edges[r]) & (rho < edges[r + 1])
         expected = 20.0 - min(3, int(np.floor(t1 / HOUR + 1e-9)))
         np.testing.assert_allclose(ds["visibility"].values[cells], expected, atol=1e-6)
-    later = forecast_environment(scene(path, speed, departure="2026-05-01T07:00"))
+    later = forecast_dataset(scene(path, speed, departure="2026-05-01T07:00"))
     assert later["visibility"].sel(x=0.0, y=0.0, method="nearest").item() == pytest.approx(17.0)
-    worst = build_environment(scene(path, None))
+    worst = build_dataset(scene(path, None))
     assert worst["visibility"].sel(x=0.0, y=0.0, method="nearest").item() == pytest.approx(17.0)
 
 
@@ -99,8 +99,8 @@ def test_a_front_gone_before_the_uav_arrives_is_no_obstacle(tmp_path) -> None:
     (the UAV reaches 25 km from the target after 1.8 h at 36.88 km/h)."""
     path = weather_file(tmp_path / "front.nc", fog_steps=(0,))
     speed = START_KM / 2.5
-    forecast = forecast_environment(scene(path, speed))
-    worst = build_environment(scene(path, None))
+    forecast = forecast_dataset(scene(path, speed))
+    worst = build_dataset(scene(path, None))
     rho = np.hypot(*np.meshgrid(forecast["x"].values, forecast["y"].values))
     near = rho < 20.0
     assert worst["obstacle"].values[near].all()
@@ -119,8 +119,8 @@ def test_forecast_mode_needs_a_cruise_speed_and_a_time_axis(tmp_path) -> None:
     s = scene(path, 30.0)
     s = s.model_copy(update={"uav": s.uav.model_copy(update={"cruise_speed_ms": None})})
     with pytest.raises(InputError, match="cruise_speed_ms"):
-        forecast_environment(s)
+        forecast_dataset(s)
     plain = small_scenario().model_copy(update={"forecast": sc.Forecast()})
     plain = plain.model_copy(update={"uav": plain.uav.model_copy(update={"cruise_speed_ms": 9.0})})
     with pytest.raises(InputError, match="time axis"):
-        forecast_environment(plain)
+        forecast_dataset(plain)

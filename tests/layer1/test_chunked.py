@@ -8,7 +8,7 @@ import rasterio
 from rasterio.transform import from_origin
 
 from vastpath import scenario as sc
-from vastpath.env.build import build_environment
+from vastpath.env.build import build_dataset
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
 from vastpath.layer1.chunked import chunked_map, open_local_dem, with_weather
@@ -18,7 +18,7 @@ from vastpath.layer1.decomposition import build_map
 @pytest.fixture(scope="module")
 def salish():
     s = sc.builtin("salish")
-    ds = build_environment(s)
+    ds = build_dataset(s)
     return s, ds, build_map(ds, s)
 
 

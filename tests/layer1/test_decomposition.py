@@ -6,7 +6,7 @@ import xarray as xr
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from vastpath.env.build import build_environment
+from vastpath.env.build import build_dataset
 from vastpath.errors import InputError
 from vastpath.layer1.decomposition import (
     SUMS,
@@ -262,7 +262,7 @@ def open_route(m):
 )
 def test_builtin_scenarios_rings_free_start_and_open_route(name, edges):
     s = builtin(name)
-    ds = build_environment(s)
+    ds = build_dataset(s)
     m = build_map(ds, s)
     # the design targets; 10 km leaves room for changes of the synthetic field generator
     assert m.edges_km == pytest.approx(edges, abs=10.0)

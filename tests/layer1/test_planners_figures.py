@@ -6,7 +6,7 @@ import io
 import numpy as np
 import pytest
 
-from vastpath.env.build import build_environment
+from vastpath.env.build import build_dataset
 from vastpath.env.obstacles import cylinders_from_mask
 from vastpath.layer1.objective import course_points
 from vastpath.layer1.planners import plan_headings
@@ -49,7 +49,7 @@ def coarse_scene():
     """The paper environment on a 10 km grid, its cylinders and a straight route at 6 km."""
     s = builtin("paper")
     s.environment.resolution_km = 10.0
-    env = build_environment(s)
+    env = build_dataset(s)
     start = np.array([env.attrs["start_x_km"], env.attrs["start_y_km"]])
     xy = start + np.linspace(0, 1, 8)[:, None] * (0 - start)
     return env, cylinders_from_mask(env), np.c_[xy, np.full(8, 6000.0)]

@@ -26,7 +26,7 @@ from vastpath.scenario import LIMITS, ObstacleThresholds, Scenario, SyntheticFie
 
 __all__ = [
     "FRAME",
-    "build_environment",
+    "build_dataset",
     "check_scenario_sizes",
     "check_sizes",
     "environment_dataset",
@@ -161,7 +161,7 @@ def environment_dataset(
     no_data: np.ndarray | None = None,
 ) -> xr.Dataset:
     """Assemble the environment Dataset from grids ``(len(y), len(x))`` keyed by factor name,
-    adding the obstacle factor of Sec. 3.2.1 and the attributes of :func:`build_environment`;
+    adding the obstacle factor of Sec. 3.2.1 and the attributes of :func:`build_dataset`;
     ``no_data`` marks the cells no raster covers (no-fly, part of the obstacle factor).
     Also handy for hand-made environments in tests."""
     x_km, y_km = np.asarray(x_km, dtype=float), np.asarray(y_km, dtype=float)
@@ -204,7 +204,7 @@ def _variable(dims: tuple[str, ...], values: np.ndarray, attrs: dict[str, str]) 
     return xr.Variable(dims, np.asarray(values), attrs, fastpath=True)
 
 
-def build_environment(scenario: Scenario) -> xr.Dataset:
+def build_dataset(scenario: Scenario) -> xr.Dataset:
     """Grids of the scenario's airspace: elevation [m], visibility [km], wind [m/s] and the
     boolean obstacle factor (elevation > th | visibility < th | wind > th, Sec. 3.2.1).
 

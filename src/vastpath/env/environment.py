@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
-from vastpath.env.forecast import forecast_environment
+from vastpath.env.forecast import forecast_dataset
 from vastpath.env.frame import Frame
 from vastpath.env.keep_in import KeepIn
 from vastpath.env.obstacles import Cylinders, cylinders_from_mask, point_clearance_km
@@ -94,7 +94,7 @@ def _end_point(
 
 def prepare_environment(scenario: Scenario, dataset: xr.Dataset | None = None) -> Environment:
     """Build (or take ``dataset``, already built for this scenario) the environment once."""
-    ds = forecast_environment(scenario) if dataset is None else dataset  # worst case if none
+    ds = forecast_dataset(scenario) if dataset is None else dataset  # worst case if none
     terrain = TerrainGrid.from_dataset(ds)
     cylinders = cylinders_from_mask(ds)
     vehicle = VehicleLimits.from_uav(scenario.uav)

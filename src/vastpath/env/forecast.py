@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from vastpath.env.build import build_environment, environment_dataset
+from vastpath.env.build import build_dataset, environment_dataset
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
 from vastpath.scenario import RasterField, Scenario
@@ -135,18 +135,18 @@ def compose(
     return out, chosen
 
 
-def forecast_environment(scenario: Scenario) -> xr.Dataset:
+def forecast_dataset(scenario: Scenario) -> xr.Dataset:
     """The environment of ``scenario`` with its time-dependent weather read per ring (see the
     module docstring); ``attrs["forecast"]`` records, as JSON, the departure, the speed, the
     ring edges, their time intervals and the steps each ring used."""
     from vastpath.layer1.decomposition import build_map
 
     if scenario.forecast is None:
-        return build_environment(scenario)
+        return build_dataset(scenario)
     speed = scenario.uav.cruise_speed_ms
     if speed is None:
         raise InputError("uav.cruise_speed_ms", "forecast mode needs the UAV's cruise speed")
-    worst = build_environment(scenario)
+    worst = build_dataset(scenario)
     frame = None
     if "target_lat" in worst.attrs:
         frame = Frame(float(worst.attrs["target_lat"]), float(worst.attrs["target_lon"]))

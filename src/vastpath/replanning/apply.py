@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from vastpath import scenario as sc
-from vastpath.env.build import build_environment, environment_dataset
+from vastpath.env.build import build_dataset, environment_dataset
 from vastpath.env.environment import Environment
 from vastpath.env.factors import FACTORS
 from vastpath.env.obstacles import Cylinders, cylinders_from_mask
@@ -44,7 +44,7 @@ def apply_updates(env: Environment, updates: list[Update]) -> tuple[Environment,
     if overrides:
         scenario = sc.from_dict(_merge(scenario.model_dump(mode="json", exclude_none=True),
                                        overrides))  # fmt: skip
-        ds = build_environment(scenario)
+        ds = build_dataset(scenario)
     x, y = ds["x"].values, ds["y"].values
     grids = {k: ds[k].values for k in FACTORS}
     for u in updates:
