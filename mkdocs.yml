@@ -14,6 +14,7 @@ nav:
   - Home: index.md
   - Scenes and vehicles: scenes.md
   - Cost and weights: cost.md
+  - Glossary: glossary.md
   - API reference:
       - vastpath.api: api/api.md
       - vastpath.pipeline: api/pipeline.md
