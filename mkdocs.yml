@@ -21,6 +21,7 @@ nav:
       - vastpath.scenario: api/scenario.md
       - vastpath.layer2.cost: api/cost.md
       - vastpath.layer2.constraints: api/constraints.md
+      - vastpath.layer2.band: api/band.md
 markdown_extensions:
   - admonition
   - tables

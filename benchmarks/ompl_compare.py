@@ -94,7 +94,7 @@ def motion_checker(
     km) and the closed-form segment clearance (``pair_clearance_km``) to the cylinders that the
     k-d tree finds near the track, against each cylinder's safety distance."""
     from vastpath.env.obstacles import pair_clearance_km
-    from vastpath.layer2.constraints import band_profile
+    from vastpath.layer2.band import band_profile
 
     terrain, band, cyl = env.terrain, env.vehicle.band, env.cylinders
     margins = cyl.margins(env.vehicle.safety_km)

@@ -35,7 +35,8 @@ from pathlib import Path
 import numpy as np
 
 from vastpath import scenario as sc
-from vastpath.layer2.constraints import Limits, band_profile, obstacle_clearance_km
+from vastpath.layer2.band import band_profile
+from vastpath.layer2.constraints import Limits, obstacle_clearance_km
 from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding
 from vastpath.layer2.geometry import straight_km

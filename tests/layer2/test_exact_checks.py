@@ -11,7 +11,8 @@ from tests.helpers.layer2_scenes import BAND, limits
 
 from vastpath.env.sampling import bilinear
 from vastpath.env.terrain import TerrainGrid
-from vastpath.layer2.constraints import band_profile, band_violation, check_route
+from vastpath.layer2.band import band_profile, band_violation
+from vastpath.layer2.constraints import check_route
 from vastpath.layer2.geometry import pitch_changes, yaw_angles
 from vastpath.layer2.repair import drop_stacked, repair_route
 from vastpath.vehicle import AltitudeBand

@@ -26,10 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from vastpath.env.terrain import TerrainGrid
+from vastpath.layer2.band import band_profile, band_violation
 from vastpath.layer2.constraints import (
     Limits,
-    band_profile,
-    band_violation,
     geofence_excursion_km,
     obstacle_clearance_km,
     pitch_excess,

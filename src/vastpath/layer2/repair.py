@@ -25,7 +25,8 @@ from __future__ import annotations
 import numpy as np
 
 from vastpath.env.obstacles import segment_clearance_km
-from vastpath.layer2.constraints import Limits, band_profile, check_route, count_kinds
+from vastpath.layer2.band import band_profile
+from vastpath.layer2.constraints import Limits, check_route, count_kinds
 from vastpath.layer2.cost import RouteCost
 from vastpath.layer2.geometry import (
     DEGENERATE_KM,
