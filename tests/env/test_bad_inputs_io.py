@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import socket
+import sys
 import threading
 import warnings
 from pathlib import Path
@@ -21,6 +22,7 @@ from tests.helpers.rasters import geotiff, grib, lonlat_grid, netcdf
 from vastpath import scenario as sc
 from vastpath.env.build import build_dataset
 from vastpath.env.io import MAX_MISSING, DataWarning, read_field
+from vastpath.env.io.opening import open_raster
 from vastpath.errors import InputError
 from vastpath.scenario import RasterField
 
@@ -318,3 +320,12 @@ def test_a_dem_that_covers_part_of_the_airspace_leaves_the_rest_no_fly(tmp_path,
     assert s.environment.elevation.outside == "no-fly"
     ds = build_dataset(s)
     assert 0.3 < ds["no_data"].values.mean() < 0.95 and ds["obstacle"].values[ds["no_data"]].all()
+
+
+def test_a_raster_without_the_geo_extra_names_the_field_and_the_extra(tmp_path, monkeypatch):
+    dem = geotiff(tmp_path / "dem.tif", np.ones((4, 4)), west=0.0, north=1.0, step=0.25)
+    monkeypatch.setitem(sys.modules, "rioxarray", None)  # as on a base install
+    with pytest.raises(InputError) as err:
+        open_raster(dem, "environment.elevation")
+    assert err.value.field == "environment.elevation"
+    assert "needs rioxarray: pip install 'vastpath[geo]'" in str(err.value)

@@ -132,13 +132,8 @@ def _field(
     if isinstance(src, SyntheticField):
         threshold = getattr(scenario.obstacles, factor.threshold_field)
         return synthetic_field(src, factor, threshold, x_km, y_km)
-    try:
-        from vastpath.env.io import read_field
-    except ImportError as err:
-        raise InputError(
-            f"environment.{kind}",
-            f"file sources need the raster reader vastpath.env.io, which cannot be loaded ({err})",
-        ) from None
+    from vastpath.env.io import read_field  # its readers import rioxarray, cfgrib, pint lazily
+
     grid = read_field(src, kind, x_km, y_km, frame)
     if not np.ma.isMaskedArray(grid):
         grid = np.asarray(grid)

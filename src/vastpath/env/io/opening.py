@@ -50,6 +50,9 @@ def reading(path: Path, field: str) -> Iterator[None]:
         raise
     except MemoryError:
         raise InputError(field, f"{path} is too large to read into memory here") from None
+    except ModuleNotFoundError as err:  # a base install without the geo extra
+        raise InputError(field, f"reading {path} needs {err.name}: pip install 'vastpath[geo]'"
+                         ) from None  # fmt: skip
     except Exception as err:  # every reader has its own error types; all mean "unreadable"
         suffix = path.suffix.lower()
         what = (
