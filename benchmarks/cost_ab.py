@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from plan_speed import worktree
+
 ROOT = Path(__file__).resolve().parents[1]
 SIZES = (1, 15, 45)
 CHILD = r"""
@@ -53,15 +55,9 @@ def tree(rev: str | None) -> Iterator[Path]:
     """The working tree (``rev`` None) or a temporary detached worktree of ``rev``."""
     if rev is None:
         yield ROOT
-        return
-    path = Path(tempfile.mkdtemp(prefix="vastpath-ab-"))
-    subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(path), rev],
-                   check=True)  # fmt: skip
-    try:
-        yield path
-    finally:
-        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(path)],
-                       check=True)  # fmt: skip
+    else:
+        with worktree(rev) as path:
+            yield path
 
 
 def measure(src: Path, values: Path) -> dict[str, float]:

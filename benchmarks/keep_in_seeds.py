@@ -16,8 +16,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import sys
+from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the tests' scenes
+from tests.helpers.pipeline_scenes import small_scenario
 
 from vastpath import scenario as sc
 from vastpath.pipeline import plan, prepare_environment
@@ -30,16 +35,10 @@ FENCES = {
 
 
 def fenced_scene(fence: list[list[float]]) -> sc.Scenario:
-    d = sc.builtin("paper").model_dump(mode="json", exclude_none=True)
-    d["airspace"] = {"start_km": [-90.0, 20.0], "radius_km": 95.0}
-    d["environment"]["resolution_km"] = 2.0
-    for kind in ("elevation", "visibility", "wind"):
-        for feature in d["environment"][kind].get("features", []):
-            feature["range_km"] /= 8
-            feature["width_km"] = 4.0
-    d["decomposition"] = {"sectors": [8, 16], "min_ring_km": 15.0, "max_ring_km": 40.0}
-    d["planner"]["heading"].update(ants=10, iterations=10)
-    d["planner"]["path"].update(population=30, iterations=100, waypoints_direct=6)
+    """The tests' small scene (:func:`tests.helpers.pipeline_scenes.small_scenario`) with
+    searches of population 30 and 100 iterations, inside ``fence``."""
+    d = small_scenario().model_dump(mode="json", exclude_none=True)
+    d["planner"]["path"].update(population=30, iterations=100)
     return sc.from_dict(d | {"geofence": {"vertices_km": fence}})
 
 

@@ -6,7 +6,7 @@ import sys
 from pathlib import Path
 
 from tests.helpers.cli import run_cli
-from tests.helpers.pipeline_scenes import small_scenario
+from tests.helpers.pipeline_scenes import shrink_features, small_scenario
 
 
 def run(*args, cwd):
@@ -110,10 +110,7 @@ def tiny_toml(tmp_path: Path) -> Path:
     d = small_scenario().model_dump(mode="json", exclude_none=True)
     d["airspace"] = {"start_km": [-20.0, 6.0], "radius_km": 22.0}
     d["environment"]["resolution_km"] = 0.5
-    for kind in ("elevation", "visibility", "wind"):
-        for feature in d["environment"][kind].get("features", []):
-            feature["range_km"] /= 4
-            feature["width_km"] = 1.0
+    shrink_features(d, 4, 1.0)
     d["decomposition"] = {"sectors": [8, 16], "min_ring_km": 4.0, "max_ring_km": 10.0}
     d["uav"]["safety_distance_m"] = 100.0
     path = tmp_path / "tiny.toml"
