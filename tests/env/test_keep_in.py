@@ -102,3 +102,13 @@ def test_direct_search_boxes_stay_over_the_data(tmp_path):
     lat, _ = Frame(49.0, -124.0).to_latlon(xy[..., 0], xy[..., 1])
     assert lat.min() > SOUTH_EDGE - 0.005  # within half a cell (0.5 km) of the DEM's edge
     assert env.keep_in.contains(xy).all()
+
+
+def test_a_fence_smaller_than_a_cell_is_an_input_error_naming_it():
+    import pytest
+
+    from vastpath.errors import InputError
+
+    tiny = Geofence.from_vertices([[0.1, 0.1], [0.4, 0.1], [0.4, 0.4]])  # between centres
+    with pytest.raises(InputError, match=r"^geofence: no cell centre"):
+        KeepIn.of(grid(), tiny)

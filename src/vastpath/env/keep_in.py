@@ -19,6 +19,7 @@ import xarray as xr
 from scipy import ndimage
 
 from vastpath.env.zones import Geofence
+from vastpath.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -48,7 +49,8 @@ class KeepIn:
         if no_data is not None:
             kept &= ~no_data
         if not kept.any():
-            raise ValueError("no cell of the airspace lies inside the geofence and the data")
+            raise InputError("geofence", "no cell centre of the airspace grid lies inside it and "
+                             "over the data: draw it larger than one cell")  # fmt: skip
         nearest = ndimage.distance_transform_edt(~kept, return_distances=False, return_indices=True)
         return cls(x, y, kept, np.asarray(nearest), fence)
 
