@@ -13,7 +13,7 @@ def kinds(records):
     return sorted(r.kind for r in records)
 
 
-def test_segment_through_a_cylinder_between_two_safe_nodes_is_caught():
+def test_segment_through_a_cylinder_between_two_safe_waypoints_is_caught():
     cyl = cylinders((5.0, 0.0, 1.0, np.inf))
     route = np.array([[0, 0, 500], [10, 0, 500]], dtype=float)
     assert np.all(point_clearance_km(route, cyl) > 0.8)  # both nodes are far from it

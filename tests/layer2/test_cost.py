@@ -76,7 +76,7 @@ def test_safety_cost_branches_of_eq25():
     assert pen[0] == pytest.approx(1.0 + 1.5)
 
 
-def test_terrain_band_violation_between_nodes():
+def test_terrain_band_violation_between_waypoints():
     # a 2 km high tent ridge on 4.5 <= x <= 5.5 between two nodes inside the band; its kinks
     # lie on the 0.25 km terrain grid, so the bilinear terrain is the tent exactly
     def ridge(x, y):

@@ -152,7 +152,7 @@ def test_a_turn_behind_a_zero_length_segment_is_measured_and_reported():
     assert pitch_changes(climb[None])[0].tolist() == [math.pi / 2, math.pi / 2]
 
 
-def test_the_repair_drops_stacked_nodes_and_keeps_the_target():
+def test_the_repair_drops_stacked_waypoints_and_keeps_the_target():
     route = np.array([[0, 0, 500], [5, 1, 600], [5, 1, 700], [0.0, 0.0, 400], [0, 0, 500]])
     cleaned = drop_stacked(route)
     assert cleaned.tolist() == [[0, 0, 500], [5, 1, 600], [0, 0, 500]]

@@ -42,7 +42,7 @@ def test_mean_altitude_is_vectorised():
     assert mean_altitude_m(routes) == pytest.approx([500.0, 500.0])
 
 
-def test_follow_terrain_climbs_over_a_ridge_between_two_nodes():
+def test_follow_terrain_climbs_over_a_ridge_between_two_waypoints():
     lim = limits(terrain=ridge, step_km=0.25)
     route = np.array([[0, 0, 500], [10, 0, 500], [20, 0, 500]], dtype=float)
     assert [v.kind for v in check_route(route, lim)] == ["band"]
@@ -138,7 +138,7 @@ def test_follow_terrain_prefers_the_band_to_the_safety_distance():
     assert {v.kind for v in check_route(fixed, lim)} == {"clearance"}
 
 
-def test_prune_nodes_drops_a_detour_in_open_space_and_keeps_the_bend_around_an_obstacle():
+def test_prune_waypoints_drops_a_detour_in_open_space_and_keeps_the_bend_around_an_obstacle():
     # open space: the detour node only adds length and turns
     detour = np.array([[0, 0, 1000], [10, 4, 1000], [20, 0, 1000]], dtype=float)
     pruned = prune_waypoints(detour, cost_for(detour))
@@ -151,7 +151,7 @@ def test_prune_nodes_drops_a_detour_in_open_space_and_keeps_the_bend_around_an_o
     assert "penetration" in [v.kind for v in check_route(bend[[0, 2]], limits(cyl=cyl))]
 
 
-def test_prune_nodes_removes_the_node_that_lowers_f_most_first():
+def test_prune_waypoints_removes_the_waypoint_that_lowers_f_most_first():
     route = np.array([[0, 0, 1000], [5, 0.2, 1000], [10, 3, 1000], [20, 0, 1000]], dtype=float)
     cost = cost_for(route)
     f = cost.terms(route[None])["F"][0]
