@@ -1,4 +1,4 @@
-"""The exact checks of a route: every violation is found between the nodes, not only at them."""
+"""The exact checks of a route: every violation is found between the waypoints, not only at them."""
 
 import math
 
@@ -16,7 +16,7 @@ def kinds(records):
 def test_segment_through_a_cylinder_between_two_safe_waypoints_is_caught():
     cyl = cylinders((5.0, 0.0, 1.0, np.inf))
     route = np.array([[0, 0, 500], [10, 0, 500]], dtype=float)
-    assert np.all(point_clearance_km(route, cyl) > 0.8)  # both nodes are far from it
+    assert np.all(point_clearance_km(route, cyl) > 0.8)  # both waypoints are far from it
     records = check_route(route, limits(cyl=cyl))
     assert kinds(records) == ["penetration"]
     assert records[0].value == -1.0 and records[0].segment == 0

@@ -77,7 +77,7 @@ def test_safety_cost_branches_of_eq25():
 
 
 def test_terrain_band_violation_between_waypoints():
-    # a 2 km high tent ridge on 4.5 <= x <= 5.5 between two nodes inside the band; its kinks
+    # a 2 km high tent ridge on 4.5 <= x <= 5.5 between two waypoints inside the band; its kinks
     # lie on the 0.25 km terrain grid, so the bilinear terrain is the tent exactly
     def ridge(x, y):
         return np.maximum(0.0, 2000.0 - 4000.0 * np.abs(np.asarray(x) - 5.0)) + 0 * np.asarray(y)

@@ -44,7 +44,7 @@ def test_terrain_grid_is_the_bilinear_interpolation_of_the_dataset():
 
 
 def test_a_peak_on_a_grid_node_between_samples_is_found():
-    # one 1000 m node at the origin on a 1 km grid; a segment over it at 1000 m whose samples
+    # one 1000 m waypoint at the origin on a 1 km grid; a segment over it at 1000 m whose samples
     # 1.5 km apart (its two ends) only see 250 m of terrain
     values = np.zeros((5, 5))
     values[2, 2] = 1000.0
@@ -84,9 +84,9 @@ def test_one_thousand_random_routes_match_dense_sampling():
     for _ in range(10):
         grid = random_grid(gen)
         band = AltitudeBand(200.0, gen.uniform(400, 3000), gen.uniform(2000, 6000))
-        n, nodes = 100, 4
-        xy = gen.uniform(-0.9, 0.9, (n, nodes, 2))  # beyond the outer centres too
-        z = gen.uniform(0.0, 6000.0, (n, nodes, 1))
+        n, waypoints = 100, 4
+        xy = gen.uniform(-0.9, 0.9, (n, waypoints, 2))  # beyond the outer centres too
+        z = gen.uniform(0.0, 6000.0, (n, waypoints, 1))
         routes = np.concatenate([xy, z], axis=-1)
         prof = band_profile(routes, grid, band)
         seg_below, seg_above = (v.ravel() for v in prof.segment_max())
@@ -111,7 +111,7 @@ def test_one_thousand_random_routes_match_dense_sampling():
         _, hi = band.limits(grid(at[:, 0], at[:, 1]))
         np.testing.assert_allclose(np.maximum(at[:, 2] - hi, 0), prof.above_m, atol=1e-6)
         # the cost's band measure is zero exactly for the routes the check finds clean
-        clean = (seg_below + seg_above).reshape(n, nodes - 1).max(axis=1) == 0
+        clean = (seg_below + seg_above).reshape(n, waypoints - 1).max(axis=1) == 0
         measure = band_violation(prof, grid.dx, 1.0)
         assert np.array_equal(measure == 0, clean)
     assert worst_gap > 0  # the oracle does miss peaks between its samples, by little
@@ -126,7 +126,7 @@ def test_stacked_waypoints_cannot_hide_a_turn(seed, stacks):
     gen = np.random.default_rng(seed)
     route = np.concatenate([gen.uniform(-20, 20, (6, 2)), gen.uniform(500, 900, (6, 1))], 1)
     stacked = route.copy()
-    for count in stacks:  # repeat an inner node, at its place or straight above it
+    for count in stacks:  # repeat an inner waypoint, at its place or straight above it
         k = int(gen.integers(1, len(stacked) - 1))
         copies = np.repeat(stacked[k : k + 1], count, axis=0)
         copies[:, 2] += gen.choice([0.0, 300.0], count)

@@ -29,7 +29,7 @@ def test_table6_metrics_of_a_hand_route():
     assert m["L_km"] == pytest.approx(3 + seg2)
     assert m["H_m"] == pytest.approx((3 * 1000 + seg2 * 1500) / (3 + seg2))
     assert m["T"] == pytest.approx(math.pi / 2)
-    assert m["Df_km"] == pytest.approx(2.0)  # node (3, 0) is 3 km from the axis, radius 1
+    assert m["Df_km"] == pytest.approx(2.0)  # waypoint (3, 0) is 3 km from the axis, radius 1
 
 
 def test_df_is_none_when_no_cylinder_is_below_the_route():
@@ -49,7 +49,7 @@ def test_follow_terrain_climbs_over_a_ridge_between_two_waypoints():
     fixed = follow_terrain(route, lim)
     assert check_route(fixed, lim) == []
     assert len(fixed) > len(route)
-    # inserted nodes lie on the original horizontal track and only ever climb
+    # inserted waypoints lie on the original horizontal track and only ever climb
     assert np.allclose(fixed[:, 1], 0.0) and np.all(np.diff(fixed[:, 0]) > 0)
     assert np.all(fixed[:, 2] >= 500.0)
     assert fixed[:, 2].max() <= ridge(5.0, 0.0) + 200.0 + 50.0 + 1e-9
@@ -72,7 +72,7 @@ def test_follow_terrain_climbs_over_a_terrain_obstacle_it_would_clip():
 
 
 def test_follow_terrain_comes_down_into_the_band_behind_a_ridge():
-    # nodes inside the band, but the straight segment stays above the band over the valley
+    # waypoints inside the band, but the straight segment stays above the band over the valley
     def slope(x, y):  # 4000 m up to x = 2 km, down to 0 m at x = 12 km
         return np.clip(4000.0 - 400.0 * (np.asarray(x) - 2.0), 0.0, 4000.0) + 0 * np.asarray(y)
 
@@ -98,7 +98,7 @@ def test_round_turns_halves_a_sharp_corner_until_it_is_within_the_limit():
     assert np.all(yaw <= lim.max_yaw_rad + 1e-12)
     assert check_route(rounded, lim) == []
     assert np.array_equal(rounded[[0, -1]], route[[0, -1]])
-    # one chamfer of a 90 degree corner: two 45 degree turns, nodes 2 km back on each segment
+    # one chamfer of a 90 degree corner: two 45 degree turns, waypoints 2 km back on each segment
     square = np.array([[0, 0, 0], [10, 0, 0], [10, 10, 0]], dtype=float)
     once = round_turns(square, np.radians(60))
     assert np.allclose(once, [[0, 0, 0], [8, 0, 0], [10, 2, 0], [10, 10, 0]])
@@ -139,7 +139,7 @@ def test_follow_terrain_prefers_the_band_to_the_safety_distance():
 
 
 def test_prune_waypoints_drops_a_detour_in_open_space_and_keeps_the_bend_around_an_obstacle():
-    # open space: the detour node only adds length and turns
+    # open space: the detour waypoint only adds length and turns
     detour = np.array([[0, 0, 1000], [10, 4, 1000], [20, 0, 1000]], dtype=float)
     pruned = prune_waypoints(detour, cost_for(detour))
     assert np.array_equal(pruned, detour[[0, 2]])
@@ -173,8 +173,8 @@ def test_steer_clear_bends_a_close_pass_out_to_the_safety_distance():
     assert [v.kind for v in check_route(route, lim)] == ["clearance"]
     bent = steer_clear(route, lim)
     assert check_route(bent, lim) == []
-    node = bent[1]  # pushed straight away from the axis: below it, at radius + S (+2 %)
-    assert node[0] == pytest.approx(10.0) and node[1] == pytest.approx(1.5 - 1.8 * 1.02)
+    waypoint = bent[1]  # pushed straight away from the axis: below it, at radius + S (+2 %)
+    assert waypoint[0] == pytest.approx(10.0) and waypoint[1] == pytest.approx(1.5 - 1.8 * 1.02)
     assert np.all(bent[:, 2] == 1000.0)
     # a segment straight through the axis steps aside too
     through = steer_clear(np.array([[0, 1.5, 1000], [20, 1.5, 1000]], dtype=float), lim)

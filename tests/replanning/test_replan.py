@@ -26,12 +26,12 @@ from vastpath.replanning import (
 
 @pytest.fixture(scope="module")
 def base():
-    """The first safe plan of at least 5 nodes of the small scenario over seeds 0, 1, ..."""
+    """The first safe plan of at least 5 waypoints of the small scenario over seeds 0, 1, ..."""
     for seed in range(10):
         result = plan(small_scenario(), rng=seed)
         if result.status == "safe" and len(result.route) >= 5:
             return result
-    raise AssertionError("no safe plan of 5 nodes of the small scenario in seeds 0-9")
+    raise AssertionError("no safe plan of 5 waypoints of the small scenario in seeds 0-9")
 
 
 def zone_on(route: np.ndarray, i: int, radius_km: float = 4.0) -> NoFlyZone:
@@ -47,7 +47,7 @@ def zone_clearance(route: np.ndarray, zone: NoFlyZone) -> float:
 
 
 def crossed_segment(route: np.ndarray, after: int) -> int:
-    """A segment after node ``after`` long enough to hold a 4 km zone away from its ends."""
+    """A segment after waypoint ``after`` long enough to hold a 4 km zone away from its ends."""
     lengths = np.hypot(*np.diff(route[:, :2], axis=0).T)
     return after + int(np.argmax(lengths[after:]))
 
