@@ -44,6 +44,6 @@ def limits(terrain=flat, cyl=None, step_km=0.5):
 
 
 def cost_for(route, **kw):
-    """A RouteCost from the first to the last node of ``route``."""
+    """A RouteCost from the first to the last waypoint of ``route``."""
     route = np.asarray(route, dtype=float)
     return RouteCost(start=route[0], target=route[-1], limits=limits(**kw), weights=WEIGHTS)

@@ -179,3 +179,36 @@ def test_steer_clear_bends_a_close_pass_out_to_the_safety_distance():
     # a segment straight through the axis steps aside too
     through = steer_clear(np.array([[0, 1.5, 1000], [20, 1.5, 1000]], dtype=float), lim)
     assert check_route(through, lim) == [] and len(through) > 2
+
+
+# an L-shaped fence: the straight line from (-20, 10) to (0, 0) cuts its inner corner (-10, 4)
+L_FENCE = [[-25.0, -4.0], [4.0, -4.0], [4.0, 4.0], [-10.0, 4.0], [-10.0, 14.0], [-25.0, 14.0]]
+
+
+def fenced_limits():
+    import dataclasses
+
+    from vastpath.env.zones import Geofence
+
+    return dataclasses.replace(limits(), geofence=Geofence.from_vertices(L_FENCE))
+
+
+def test_steer_inside_bends_a_corner_cut_back_inside_the_fence():
+    from vastpath.layer2.repair import steer_inside
+
+    lim = fenced_limits()
+    route = np.array([[-20.0, 10.0, 1000.0], [0.0, 0.0, 1000.0]])
+    assert lim.geofence.excursion_km(route[:-1], route[1:])[0] > 0  # cuts the corner
+    bent = steer_inside(route, lim)
+    assert len(bent) > 2 and np.array_equal(bent[[0, -1]], route)
+    assert not lim.geofence.excursion_km(bent[:-1], bent[1:]).any()
+    # the inserted waypoint sits just inside the corner, half a cell (0.25 km) past it
+    inner = bent[1:-1, :2]
+    assert np.min(np.hypot(*(inner - [-10.0, 4.0]).T)) < 1.0
+
+
+def test_repair_keeps_the_route_inside_a_non_convex_fence():
+    lim = fenced_limits()
+    route = np.array([[-20.0, 10.0, 1000.0], [-12.0, 6.0, 1000.0], [0.0, 0.0, 1000.0]])
+    assert [v.kind for v in check_route(route, lim)] == ["geofence"]
+    assert check_route(repair_route(route, lim), lim) == []
