@@ -8,8 +8,9 @@ L whose inner corner cuts that line). For each method
 (two-layer, direct-dbo, direct-amdbo) and seed, one plan on the same environment with its
 keep-in region (every decoded waypoint moved inside the fence, ``vastpath.env.keep_in``) and
 one with it removed (the search boxes of before). Printed per method and mode: the searched
-routes (the optimiser's best) with a waypoint outside the fence, the safe returned routes, and
-the median returned cost F.
+routes (the optimiser's best) with a waypoint outside the fence, the returned routes that leave
+the fence (a ``geofence`` violation), the safe returned routes, and the median returned cost F.
+Only the public API is used, so ``PYTHONPATH=<another tree>/src`` runs it on older code.
 """
 
 from __future__ import annotations
@@ -50,16 +51,19 @@ def main() -> None:
     scene = fenced_scene(FENCES[args.fence])
     kept = prepare_environment(scene)
     free = dataclasses.replace(kept, keep_in=None)
-    print(f"{'method':<14}{'keep-in':<9}{'searched outside':>18}{'safe':>10}{'median F':>11}")
+    print(f"{'method':<14}{'keep-in':<9}{'searched outside':>18}{'returned outside':>18}"
+          f"{'safe':>10}{'median F':>11}")  # fmt: skip
     for method in ("two-layer", "direct-dbo", "direct-amdbo"):
         for label, env in (("on", kept), ("off", free)):
-            outside, safe, cost = 0, 0, []
+            outside, left, safe, cost = 0, 0, 0, []
             for seed in range(args.seeds):
                 r = plan(scene, method, rng=seed, environment=env)
                 outside += int(not kept.geofence.contains(r.searched[:, :2]).all())
+                left += any(v.kind == "geofence" for v in r.violations)
                 safe += r.status == "safe"
                 cost.append(r.terms["F"])
-            print(f"{method:<14}{label:<9}{outside:>12} of {args.seeds:<3}{safe:>4} of "
+            print(f"{method:<14}{label:<9}{outside:>12} of {args.seeds:<3}{left:>12} of "
+                  f"{args.seeds:<3}{safe:>4} of "
                   f"{args.seeds:<3}{np.median(cost):>11.4f}", flush=True)  # fmt: skip
 
 

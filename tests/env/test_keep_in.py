@@ -29,23 +29,24 @@ def test_nothing_to_keep_in_without_a_fence_or_a_data_gap():
     assert KeepIn.of(grid(no_data=np.zeros((21, 21), bool)), None) is None
 
 
-def test_points_inside_stay_and_points_outside_go_to_the_nearest_kept_centre():
-    # fence: the square [-5, 5]^2; kept cells: centres inside it (open even-odd test)
+def test_points_inside_stay_and_points_outside_go_a_cell_inside_the_edge():
+    # fence: the square [-5.2, 5.2]^2; kept cells: centres in [-5, 5]^2; targets (kept cells
+    # with eight kept neighbours): centres in [-4, 4]^2
     keep = KeepIn.of(grid(), Geofence.from_vertices([[-5.2, -5.2], [5.2, -5.2], [5.2, 5.2],
                                                       [-5.2, 5.2]]))  # fmt: skip
     inside = np.array([[0.3, -0.4], [4.9, 4.9]])
     np.testing.assert_array_equal(keep.project(inside), inside)
-    # (9.2, 0.1) lies in cell (9, 0): nearest kept cell (5, 0); (5.3, 5.3) is in kept cell (5, 5)
-    # but past the fence: its own centre
+    # (9.2, 0.1) lies in cell (9, 0): nearest target (4, 0); (5.3, 5.3) is in kept cell (5, 5)
+    # but past the fence: the target nearest that cell, (4, 4)
     out = keep.project(np.array([[9.2, 0.1], [5.3, 5.3], [-9.0, -9.0]]))
-    np.testing.assert_array_equal(out, [[5.0, 0.0], [5.0, 5.0], [-5.0, -5.0]])
+    np.testing.assert_array_equal(out, [[4.0, 0.0], [4.0, 4.0], [-4.0, -4.0]])
 
 
 def test_uncovered_ground_is_left_for_the_nearest_covered_cell():
     no_data = np.zeros((21, 21), bool)
-    no_data[:, 15:] = True  # x >= 5 has no data
+    no_data[:, 15:] = True  # x >= 5 has no data: kept x <= 4, targets x <= 3
     keep = KeepIn.of(grid(no_data=no_data), None)
-    np.testing.assert_array_equal(keep.project(np.array([[7.4, 2.2]])), [[4.0, 2.0]])
+    np.testing.assert_array_equal(keep.project(np.array([[7.4, 2.2]])), [[3.0, 2.0]])
 
 
 @settings(max_examples=200, derandomize=True)

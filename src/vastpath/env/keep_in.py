@@ -3,11 +3,12 @@
 Outside the geofence and where no raster covers the ground the whole column is no-fly, so no
 search box should reach there. :class:`KeepIn` holds, on the environment's grid, the *kept*
 cells (centre inside the disc and the geofence, ground covered by the data) and, for every
-other cell, the nearest kept cell (``scipy.ndimage.distance_transform_edt``). Its
-:meth:`KeepIn.project` leaves a point where it is when its cell is kept and the point lies
-inside the fence (exact even-odd test), moves it to its cell's centre when the cell is kept but
-the point lies past the fence, and otherwise to the centre of the nearest kept cell. So every
-projected point lies inside the fence and over covered ground.
+other cell, the nearest kept cell one cell in from the region's edge
+(``scipy.ndimage.distance_transform_edt`` on the eroded region). Its :meth:`KeepIn.project`
+leaves a point where it is when its cell is kept and the point lies inside the fence (exact
+even-odd test), and otherwise moves it to the centre of that nearest cell, so the moved points
+and the segments between them keep off the boundary. Every projected point lies inside the
+fence and over covered ground.
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ class KeepIn:
     kept: np.ndarray
     """``(ny, nx)`` bool."""
     nearest: np.ndarray
-    """``(2, ny, nx)`` int: row and column of the nearest kept cell (itself when kept)."""
+    """``(2, ny, nx)`` int: row and column of the nearest target cell: a kept cell whose eight
+    neighbours are kept too (any kept cell where none is)."""
     fence: Geofence | None
 
     @classmethod
@@ -51,7 +53,12 @@ class KeepIn:
         if not kept.any():
             raise InputError("geofence", "no cell centre of the airspace grid lies inside it and "
                              "over the data: draw it larger than one cell")  # fmt: skip
-        nearest = ndimage.distance_transform_edt(~kept, return_distances=False, return_indices=True)
+        # moved points land a cell inside the region's edge where it is wider than that, so
+        # the segments between them keep off the boundary
+        targets = ndimage.binary_erosion(kept)
+        targets = targets if targets.any() else kept
+        nearest = ndimage.distance_transform_edt(~targets, return_distances=False,
+                                                 return_indices=True)  # fmt: skip
         return cls(x, y, kept, np.asarray(nearest), fence)
 
     def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
