@@ -5,10 +5,10 @@
 Each tree (a git worktree of the revision; the working tree when NEW_REV is omitted) builds
 the paper scenario's two-layer problem with its own ``benchmarks/plan_speed.py``
 (``corridor_problem``, seed 0) and times one cost evaluation of 1, 15 and 45 random decision
-vectors (CPU time, median of 200 / 60 calls) in a fresh process; the trees alternate round by
-round and the medians over rounds are compared. Both trees then cost the same 200 vectors,
-and the script says whether the values are bit-identical. OLD_REV needs a
-``plan_speed.corridor_problem`` (commits from 9e4c5ff on).
+vectors (its ``median_ms``: CPU time, median of 200 / 60 calls) in a fresh process; the
+trees alternate round by round and the medians over rounds are compared. Both trees then
+cost the same 200 vectors, and the script says whether the values are bit-identical. OLD_REV
+needs ``plan_speed.corridor_problem`` and ``median_ms`` (commits from 9e4c5ff on).
 """
 
 from __future__ import annotations
@@ -30,21 +30,15 @@ from plan_speed import worktree
 ROOT = Path(__file__).resolve().parents[1]
 SIZES = (1, 15, 45)
 CHILD = r"""
-import json, os, sys, time
+import json, os, sys
 sys.path.insert(0, os.environ["BENCH"])
 import numpy as np
-from plan_speed import corridor_problem
+from plan_speed import corridor_problem, median_ms
 problem, _ = corridor_problem()
 out = {}
 for n in (1, 15, 45):
     X = np.random.default_rng(1).random((n, problem.dim))
-    problem(X)
-    times = []
-    for _ in range(200 if n == 1 else 60):
-        t = time.process_time()
-        problem(X)
-        times.append(time.process_time() - t)
-    out[n] = 1e3 * float(np.median(times))
+    out[n] = median_ms(lambda: problem(X), 200 if n == 1 else 60)
 np.save(os.environ["VALUES"], problem(np.random.default_rng(2).random((200, problem.dim))))
 print(json.dumps(out))
 """

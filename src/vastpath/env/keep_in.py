@@ -70,19 +70,22 @@ class KeepIn:
 
         return index(xy[..., 1], self.y), index(xy[..., 0], self.x)
 
+    def _inside(self, xy: np.ndarray, cells: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+        inside = self.kept[cells]
+        return inside & self.fence.contains(xy) if self.fence is not None else inside
+
     def contains(self, xy: np.ndarray) -> np.ndarray:
         """Whether points ``(..., 2)`` km lie in the keep-in region: in a kept cell and inside
         the fence."""
         xy = np.asarray(xy, dtype=float)
-        inside = self.kept[self._cells(xy)]
-        return inside & self.fence.contains(xy) if self.fence is not None else inside
+        return self._inside(xy, self._cells(xy))
 
     def project(self, xy: np.ndarray) -> np.ndarray:
         """Points ``(..., 2)`` km moved into the keep-in region (see the module docstring)."""
         xy = np.asarray(xy, dtype=float)
-        stays = self.contains(xy)
+        iy, ix = cells = self._cells(xy)
+        stays = self._inside(xy, cells)
         if stays.all():
             return xy
-        iy, ix = self._cells(xy)
         centre = np.stack([self.x[self.nearest[1, iy, ix]], self.y[self.nearest[0, iy, ix]]], -1)
         return np.where(stays[..., None], xy, centre)

@@ -17,14 +17,18 @@ import numpy as np
 from vastpath.env.obstacles import slab_interval
 
 
-def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distance from points ``p`` to segments ``a -> b`` (all ``(..., 2)``, broadcast)."""
+def _segment_foot(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The points of segments ``a -> b`` nearest to points ``p`` (all ``(..., 2)``, broadcast)."""
     ab = b - a
     num = np.einsum("...k,...k->...", p - a, ab)
     den = np.broadcast_to(np.einsum("...k,...k->...", ab, ab), num.shape)
     t = np.divide(num, den, out=np.zeros_like(num), where=den > 0)
-    foot = a + np.clip(t, 0.0, 1.0)[..., None] * ab
-    return np.linalg.norm(p - foot, axis=-1)
+    return a + np.clip(t, 0.0, 1.0)[..., None] * ab
+
+
+def _point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance from points ``p`` to segments ``a -> b`` (all ``(..., 2)``, broadcast)."""
+    return np.linalg.norm(p - _segment_foot(p, a, b), axis=-1)
 
 
 def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -160,3 +164,43 @@ class Geofence:
         depth = np.maximum(np.where(out_a, dist_a[:, 0], 0.0), np.where(out_b, dist_b[:, 0], 0.0))
         leaves = cross | out_a | out_b
         return np.where(leaves, np.maximum(depth, 1e-3), 0.0)
+
+    def deepest_outside(self, a: np.ndarray, b: np.ndarray) -> tuple[float, np.ndarray]:
+        """The middle of the longest stretch of the 2D segment ``a -> b`` outside the fence
+        (the stretches lie between its crossings of the fence's edges), as (parameter along
+        the segment, point); where the segment only touches the fence, the touching point."""
+        e0, e1 = self.prism.edges[:, 0], self.prism.edges[:, 1]
+        u, e, w = b - a, e1 - e0, e0 - a
+        den = u[0] * e[:, 1] - u[1] * e[:, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / den
+            s = (w[:, 0] * u[1] - w[:, 1] * u[0]) / den
+        hit = (den != 0) & (t >= 0) & (t <= 1) & (s >= 0) & (s <= 1)
+        cuts = np.unique(np.concatenate([[0.0, 1.0], t[hit]]))
+        mids = 0.5 * (cuts[:-1] + cuts[1:])
+        outside = ~self.contains(a + mids[:, None] * u)
+        if not outside.any():
+            touch = float(cuts[1]) if len(cuts) > 2 else float(mids[0])
+            return touch, a + touch * u
+        k = int(np.argmax(np.where(outside, np.diff(cuts), -1.0)))
+        return float(mids[k]), a + mids[k] * u
+
+    def pulled_inside(self, m: np.ndarray, step_km: float) -> np.ndarray | None:
+        """The point of the fence's boundary nearest ``m (2,)``, moved inside by ``step_km``
+        (up to 8 times that where the fence is narrow): along the line from ``m`` when ``m``
+        is off the boundary, else along the nearest edge's normal; None when no such point
+        lies inside."""
+        e0, e1 = self.prism.edges[:, 0], self.prism.edges[:, 1]
+        feet = _segment_foot(m, e0, e1)
+        k = int(np.argmin(np.hypot(*(feet - m).T)))
+        q, away = feet[k], feet[k] - m
+        edge = e1[k] - e0[k]
+        normal = np.array([-edge[1], edge[0]]) / np.hypot(*edge)
+        gap = float(np.hypot(*away))
+        directions = [away / gap, -away / gap] if gap > 1e-9 else [normal, -normal]
+        for direction in directions:
+            for step in step_km * 2.0 ** np.arange(4):
+                p = q + step * direction
+                if self.contains(p[None])[0]:
+                    return p
+        return None

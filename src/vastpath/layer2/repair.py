@@ -26,7 +26,6 @@ from __future__ import annotations
 import numpy as np
 
 from vastpath.env.obstacles import segment_clearance_km
-from vastpath.env.zones import Geofence
 from vastpath.layer2.band import band_profile
 from vastpath.layer2.constraints import Limits, check_route, count_kinds
 from vastpath.layer2.cost import RouteCost
@@ -151,48 +150,6 @@ def steer_clear(route: np.ndarray, limits: Limits, max_rounds: int = 12) -> np.n
     return route
 
 
-def _outside_midpoint(a: np.ndarray, b: np.ndarray, fence: Geofence) -> tuple[float, np.ndarray]:
-    """Where the 2D segment ``a -> b`` is deepest in its longest stretch outside ``fence``: the
-    middle of that stretch, as (parameter along the segment, point); the stretches lie between
-    the segment's crossings of the fence's edges."""
-    e0, e1 = fence.prism.edges[:, 0], fence.prism.edges[:, 1]
-    u, e, w = b - a, e1 - e0, e0 - a
-    den = u[0] * e[:, 1] - u[1] * e[:, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / den
-        s = (w[:, 0] * u[1] - w[:, 1] * u[0]) / den
-    hit = (den != 0) & (t >= 0) & (t <= 1) & (s >= 0) & (s <= 1)
-    cuts = np.unique(np.concatenate([[0.0, 1.0], t[hit]]))
-    mids = 0.5 * (cuts[:-1] + cuts[1:])
-    outside = ~fence.contains(a + mids[:, None] * u)
-    if not outside.any():  # it only touches the fence: where it does
-        t = float(cuts[1]) if len(cuts) > 2 else float(mids[0])
-        return t, a + t * u
-    k = int(np.argmax(np.where(outside, np.diff(cuts), -1.0)))
-    return float(mids[k]), a + mids[k] * u
-
-
-def _pulled_inside(m: np.ndarray, fence: Geofence, step_km: float) -> np.ndarray | None:
-    """The point of ``fence``'s boundary nearest ``m (2,)``, moved inside by ``step_km`` (up
-    to 8 times that where the fence is narrow): along the line from ``m`` when ``m`` is off the
-    boundary, else along the nearest edge's normal; None when no such point lies inside."""
-    edges = fence.prism.edges
-    ab = edges[:, 1] - edges[:, 0]
-    f = np.clip(np.einsum("ij,ij->i", m - edges[:, 0], ab) / np.einsum("ij,ij->i", ab, ab), 0, 1)
-    feet = edges[:, 0] + f[:, None] * ab
-    k = int(np.argmin(np.hypot(*(feet - m).T)))
-    q, away = feet[k], feet[k] - m
-    normal = np.array([-ab[k, 1], ab[k, 0]]) / np.hypot(*ab[k])
-    gap = float(np.hypot(*away))
-    directions = [away / gap, -away / gap] if gap > 1e-9 else [normal, -normal]
-    for direction in directions:
-        for step in step_km * 2.0 ** np.arange(4):
-            p = q + step * direction
-            if fence.contains(p[None])[0]:
-                return p
-    return None
-
-
 def steer_inside(route: np.ndarray, limits: Limits, max_rounds: int = 8) -> np.ndarray:
     """``route (N, 3)`` back inside the geofence: every inner waypoint outside it moved to the
     nearest point of its boundary, half a cell inside; then a waypoint inserted on every segment
@@ -205,14 +162,14 @@ def steer_inside(route: np.ndarray, limits: Limits, max_rounds: int = 8) -> np.n
         return route
     step = 0.5 * limits.step_km
     for i in np.flatnonzero(~fence.contains(route[1:-1, :2])) + 1:
-        p = _pulled_inside(route[i, :2], fence, step)
+        p = fence.pulled_inside(route[i, :2], step)
         if p is not None:
             route[i, :2] = p
     for _ in range(max_rounds):
         inserted = []
         for i in np.flatnonzero(fence.excursion_km(route[:-1], route[1:]) > 0):
-            t, m = _outside_midpoint(route[i, :2], route[i + 1, :2], fence)
-            p = _pulled_inside(m, fence, step)
+            t, m = fence.deepest_outside(route[i, :2], route[i + 1, :2])
+            p = fence.pulled_inside(m, step)
             if p is not None:
                 inserted.append((i + 1, [*p, route[i, 2] + t * (route[i + 1, 2] - route[i, 2])]))
         if not inserted:
