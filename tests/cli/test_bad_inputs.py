@@ -5,6 +5,7 @@ traceback, nothing new in the output folder (hidden temporaries included)."""
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import signal
@@ -17,6 +18,7 @@ from typing import Any
 
 import pytest
 import tomli_w
+from tests.helpers import cli
 from tests.helpers.pipeline_scenes import SYNTHETIC_FIELDS_TOML
 
 from vastpath import scenario as sc
@@ -71,16 +73,8 @@ def files(folder: Path) -> set[str]:
     return {str(p.relative_to(folder)) for p in folder.rglob("*")} if folder.exists() else set()
 
 
-def one_line(proc: subprocess.CompletedProcess, *names: str) -> str:
-    """Exit 2, exactly one stderr line holding each of ``names`` literally, no traceback."""
-    assert proc.returncode == 2, (proc.returncode, proc.stderr)
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr
-    assert "Traceback" not in proc.stderr
-    assert lines[0].startswith("error: "), lines[0]
-    for name in names:
-        assert name in lines[0], (name, lines[0])
-    return lines[0]
+one_line = functools.partial(cli.one_line, start="error: ")
+"""Exit 2, exactly one ``error:`` line holding each of the names, no traceback."""
 
 
 # --------------------------------------------------------------------------- 1. sizes

@@ -9,6 +9,7 @@ import pytest
 import rasterio
 from matplotlib import cbook
 from pyproj import Transformer
+from tests.helpers.cli import one_line
 from tests.helpers.rasters import geotiff, lonlat_grid, netcdf
 
 from vastpath import scenario as sc
@@ -74,9 +75,7 @@ def test_scenario_new_rejects_points_outside_the_dem(tmp_path, run_cli, args, fi
     base.update(dict(zip(args[::2], args[1::2], strict=True)))
     flat = [v for kv in base.items() for v in kv]
     proc = run_cli("scenario", "new", *flat, "--dem", str(utm_dem(tmp_path)))
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith(field), proc.stderr
+    one_line(proc, start=field)
 
 
 def test_salish_dem_is_matplotlibs_topobathy_sample_unchanged():
@@ -250,9 +249,7 @@ def test_proportion_warnings_by_hand():
 def test_scenario_new_bad_vehicle_options_name_the_option(tmp_path, run_cli, args, field):
     proc = run_cli("scenario", "new", "--target", TARGET, "--start", START,
                    "--dem", str(utm_dem(tmp_path)), *args)  # fmt: skip
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith(field), proc.stderr
+    one_line(proc, start=field)
 
 
 def test_scenario_new_says_what_was_read_from_a_forecast(tmp_path, run_cli):

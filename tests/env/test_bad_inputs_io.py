@@ -17,6 +17,7 @@ import rasterio
 from pyproj import Transformer
 from rasterio.transform import from_origin
 from tests.env.test_io import AXIS, FRAME, linear
+from tests.helpers.cli import one_line
 from tests.helpers.rasters import geotiff, grib, lonlat_grid, netcdf
 
 from vastpath import scenario as sc
@@ -188,11 +189,7 @@ def test_a_bad_dem_is_one_line_naming_the_file(tmp_path, run_cli, case):
     path = DEMS[case](tmp_path)
     before = {p.name for p in tmp_path.iterdir()}
     proc = run_cli("scenario", "new", "--target", TARGET, "--start", START, "--dem", str(path))
-    assert proc.returncode == 2, proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
-    assert lines[0].startswith("error: environment.elevation: "), lines[0]
-    assert path.name in lines[0]
+    one_line(proc, path.name, start="error: environment.elevation: ")
     assert {p.name for p in tmp_path.iterdir()} == before  # no .aux.xml, no temporaries
     assert proc.stdout == ""  # no scenario written
 
@@ -219,10 +216,7 @@ def test_a_bad_weather_file_is_one_line_without_cfgribs_traceback(tmp_path, run_
     before = {p.name for p in tmp_path.iterdir()}
     proc = run_cli("scenario", "new", "--target", TARGET, "--start", START, "--dem", str(dem),
                    "--wind", str(path))  # fmt: skip
-    assert proc.returncode == 2, proc.stderr
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
-    assert lines[0].startswith("error: environment.wind: ") and path.name in lines[0], lines[0]
+    one_line(proc, path.name, start="error: environment.wind: ")
     assert {p.name for p in tmp_path.iterdir()} == before
 
 

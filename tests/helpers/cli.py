@@ -32,3 +32,16 @@ def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
             signal.signal(signal.SIGTERM, sigterm)
         stdout, stderr = out.getvalue().decode(), err.getvalue().decode()
     return subprocess.CompletedProcess(list(args), code, stdout, stderr)
+
+
+def one_line(proc: subprocess.CompletedProcess, *names: str, code: int = 2, start: str = "") -> str:
+    """Check exit ``code`` and exactly one stderr line, starting with ``start`` and holding
+    each of ``names`` literally, without a traceback; the line."""
+    assert proc.returncode == code, (proc.returncode, proc.stderr)
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert lines[0].startswith(start), lines[0]
+    for name in names:
+        assert name in lines[0], (name, lines[0])
+    return lines[0]

@@ -9,6 +9,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+from tests.helpers.cli import one_line
 from tests.missions.test_export import geo_plan, local_plan
 
 from vastpath.atomic import json_text, write_json
@@ -17,17 +18,6 @@ from vastpath.atomic import json_text, write_json
 def files(folder: Path) -> set[str]:
     """Every name in ``folder``, hidden temporaries included."""
     return {p.name for p in folder.iterdir()}
-
-
-def one_line(proc, code: int, *names: str) -> str:
-    """Check exit ``code``, one stderr line holding every one of ``names``, no traceback."""
-    assert proc.returncode == code, (proc.returncode, proc.stderr)
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr
-    assert "Traceback" not in proc.stderr
-    for name in names:
-        assert name in lines[0], (name, lines[0])
-    return lines[0]
 
 
 def with_wp(key: str, value, index: int = 2, plan: dict | None = None) -> dict:
@@ -100,7 +90,7 @@ BAD_WAYPOINTS = [
 def test_bad_plan_values_name_the_waypoint_and_field(tmp_path, run_cli, plan, field):
     args = ("--origin", "49.165,-123.94") if "lat" not in str(plan["waypoints"]) else ()
     proc, before = run_export(run_cli, tmp_path, json.dumps(plan), "-f", "qgc", *args)
-    one_line(proc, 2, field)
+    one_line(proc, field)
     assert files(tmp_path) == before
 
 
@@ -121,7 +111,7 @@ def test_bad_plan_values_name_the_waypoint_and_field(tmp_path, run_cli, plan, fi
 def test_non_finite_broken_or_deep_plan_json_is_refused(tmp_path, run_cli, text):
     assert '"alt_m": 400.0' in json.dumps(geo_plan())
     proc, before = run_export(run_cli, tmp_path, text)
-    line = one_line(proc, 2)
+    line = one_line(proc)
     assert ("plan.waypoints[0].alt_m" if "1e400" in text else "plan.json") in line
     assert files(tmp_path) == before
 
@@ -156,7 +146,7 @@ def test_non_finite_broken_or_deep_plan_json_is_refused(tmp_path, run_cli, text)
 def test_bad_options_name_the_option(tmp_path, run_cli, monkeypatch, args, option):
     monkeypatch.chdir(tmp_path)
     proc, before = run_export(run_cli, tmp_path, json.dumps(geo_plan()), *args)
-    one_line(proc, 2, option)
+    one_line(proc, option)
     assert files(tmp_path) == before
     assert json.loads((tmp_path / "plan.json").read_text()) == geo_plan()
 
@@ -166,7 +156,7 @@ def test_unreadable_plans_name_the_file(tmp_path, run_cli):
     (tmp_path / "folder.json").mkdir()
     before = files(tmp_path)
     for name in ("latin1.json", "folder.json", "missing.json"):
-        one_line(run_cli("export", str(tmp_path / name)), 2, name)
+        one_line(run_cli("export", str(tmp_path / name)), name)
     assert files(tmp_path) == before
 
 
@@ -176,7 +166,7 @@ def test_unreadable_plans_name_the_file(tmp_path, run_cli):
 @pytest.mark.parametrize("fmt", ["geojson", "kml", "qgc", "wpl"])
 def test_unsafe_plan_is_refused_without_allow_violations(tmp_path, run_cli, fmt):
     proc, before = run_export(run_cli, tmp_path, json.dumps(unsafe()), "-f", fmt)
-    one_line(proc, 3, "unsafe", "2 violations", "--allow-violations")
+    one_line(proc, "unsafe", "2 violations", "--allow-violations", code=3)
     assert files(tmp_path) == before
 
 
@@ -195,7 +185,7 @@ INFEASIBLE = {**geo_plan(), "status": "infeasible", "status_reason": "walled", "
 )
 def test_refusals_say_why(tmp_path, run_cli, plan, args, words):
     proc, before = run_export(run_cli, tmp_path, json.dumps(plan), *args)
-    one_line(proc, 3, *words)
+    one_line(proc, *words, code=3)
     assert files(tmp_path) == before
 
 

@@ -3,7 +3,7 @@
 import tomllib
 
 import pytest
-from tests.helpers.cli import run_cli
+from tests.helpers.cli import one_line, run_cli
 
 from vastpath import scenario as sc
 from vastpath.errors import InputError
@@ -96,11 +96,7 @@ def test_cli_reports_invalid_scenarios_in_one_line_with_exit_2(tmp_path, path, v
     f = tmp_path / "s.toml"
     f.write_text(tomli_w.dumps(data), encoding="utf-8")
     proc = run_cli("scenario", "check", str(f))
-    assert proc.returncode == 2
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1, proc.stderr
-    assert lines[0].startswith(f"error: {field}")
-    assert "Traceback" not in proc.stderr
+    one_line(proc, start=f"error: {field}")
 
 
 def test_cli_show_and_list():
