@@ -101,10 +101,6 @@ def test_no_route_at_all_is_infeasible_exit_3(tmp_path):
     assert plan["status"] == "infeasible" and plan["waypoints"] == []
 
 
-def cli(*args, cwd):
-    return run_cli(*args, cwd=cwd)
-
-
 def tiny_toml(tmp_path: Path) -> Path:
     """A 22 km scene (start 20.9 km from the target) on a 0.5 km grid."""
     d = small_scenario().model_dump(mode="json", exclude_none=True)
@@ -126,21 +122,21 @@ def test_version_quiet_and_verbose(tmp_path):
     )  # python -m: a real process
     assert proc.returncode == 0 and proc.stdout.strip() == f"vastpath {__version__}"
     scene = tiny_toml(tmp_path)
-    proc = cli("-q", "plan", str(scene), "--out", "q", "--no-figures", cwd=tmp_path)
+    proc = run_cli("-q", "plan", str(scene), "--out", "q", "--no-figures", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout == "" and proc.stderr == ""  # quiet: no table, no note, no progress
     assert json.loads((tmp_path / "q" / "plan.json").read_text())["status"] == "safe"
-    proc = cli("-v", "plan", str(scene), "--out", "v", "--no-figures", cwd=tmp_path)
+    proc = run_cli("-v", "plan", str(scene), "--out", "v", "--no-figures", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     info = [ln for ln in proc.stderr.splitlines() if ln.lstrip().startswith("INFO")]
     assert any("environment:" in ln for ln in info) and any("two-layer: safe" in ln for ln in info)
-    proc = cli("-q", "-v", "plan", str(scene), cwd=tmp_path)
+    proc = run_cli("-q", "-v", "plan", str(scene), cwd=tmp_path)
     assert proc.returncode == 2 and proc.stderr.strip().startswith("error: --quiet")
 
 
 def test_json_summary_is_the_run_and_lengths_are_in_m_on_small_scenes(tmp_path):
     scene = tiny_toml(tmp_path)
-    proc = cli("plan", str(scene), "--out", "o", "--no-figures", "--json", cwd=tmp_path)
+    proc = run_cli("plan", str(scene), "--out", "o", "--no-figures", "--json", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     summary = json.loads(proc.stdout)  # stdout holds the JSON only
     plan = json.loads((tmp_path / "o" / "plan.json").read_text())
@@ -150,7 +146,7 @@ def test_json_summary_is_the_run_and_lengths_are_in_m_on_small_scenes(tmp_path):
     assert summary["nodes_returned"] == len(plan["waypoints"])
     assert set(summary["timings_s"]) >= {"environment", "layer1", "layer2", "total", "outputs"}
     assert plan["terrain"] == "synthetic"
-    proc = cli("plan", str(scene), "--out", "o", "--no-figures", cwd=tmp_path)
+    proc = run_cli("plan", str(scene), "--out", "o", "--no-figures", cwd=tmp_path)
     assert "L (m)" in proc.stdout and "Df (m)" in proc.stdout and "L (km)" not in proc.stdout
     row = next(ln for ln in proc.stdout.splitlines() if "L (m)" in ln)
     assert int(row.split("│")[2]) == round(plan["metrics"]["L_km"] * 1000)
@@ -158,7 +154,7 @@ def test_json_summary_is_the_run_and_lengths_are_in_m_on_small_scenes(tmp_path):
 
 def test_seeds_reuse_one_environment_and_match_single_runs(tmp_path):
     scene = tiny_toml(tmp_path)
-    proc = cli("-v", "plan", str(scene), "--out", "many", "--seeds", "0-1,4", cwd=tmp_path)
+    proc = run_cli("-v", "plan", str(scene), "--out", "many", "--seeds", "0-1,4", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert sum("environment:" in ln for ln in proc.stderr.splitlines()) == 1  # built once
     summary = json.loads((tmp_path / "many" / "seeds.json").read_text())
@@ -166,7 +162,7 @@ def test_seeds_reuse_one_environment_and_match_single_runs(tmp_path):
     rows = [ln for ln in proc.stdout.splitlines() if ln.startswith("│")]
     assert [r.split("│")[1].strip() for r in rows] == ["0", "1", "4"]
     assert all("safe" in r for r in rows) and "L (m)" in proc.stdout
-    one = cli("plan", str(scene), "--out", "one", "--seed", "4", "--no-figures", cwd=tmp_path)
+    one = run_cli("plan", str(scene), "--out", "one", "--seed", "4", "--no-figures", cwd=tmp_path)
     assert one.returncode == 0, one.stderr
     single = json.loads((tmp_path / "one" / "plan.json").read_text())
     seeded = json.loads((tmp_path / "many" / "seed-4" / "plan.json").read_text())
@@ -174,7 +170,7 @@ def test_seeds_reuse_one_environment_and_match_single_runs(tmp_path):
     assert summary["runs"][2]["L_km"] == single["metrics"]["L_km"]
     assert proc.stderr.count("route.geojson skipped") == 1
     for bad in ("3-1", "x", "1,1", "-2"):
-        proc = cli("plan", str(scene), "--seeds", bad, cwd=tmp_path)
+        proc = run_cli("plan", str(scene), "--seeds", bad, cwd=tmp_path)
         assert proc.returncode == 2 and proc.stderr.startswith("error: --seeds"), bad
 
 
@@ -183,7 +179,7 @@ def test_seeds_exit_3_when_any_run_is_not_safe(tmp_path):
     s.uav.max_pitch_deg = 1.0
     scene = tmp_path / "steep.toml"
     scene.write_text(s.to_toml())
-    proc = cli("plan", str(scene), "--out", "o", "--seeds", "0,1", "--json", cwd=tmp_path)
+    proc = run_cli("plan", str(scene), "--out", "o", "--seeds", "0,1", "--json", cwd=tmp_path)
     assert proc.returncode == 3
     summary = json.loads(proc.stdout)
     assert [r["status"] for r in summary["runs"]] == ["unsafe", "unsafe"]

@@ -1,7 +1,7 @@
 """Batched runs (``minimize_batch``): each run's result depends on its own seed only, the budget
 and the box hold, and the final values are samples of the same distribution as single runs'.
 
-The statistical test: for each batched algorithm and problem, 40 single runs (seeds 0-39) and
+The statistical test: for each batched optimiser and problem, 40 single runs (seeds 0-39) and
 40 batched runs (seeds 1000-1039) on a small problem; the two samples of final values must pass
 a two-sided Mann-Whitney U test and a two-sample Kolmogorov-Smirnov test at ``P_MIN = 1e-3``
 each (24 cells x 2 tests: under equal distributions about 5 % of such suites would have one

@@ -1,4 +1,4 @@
-"""The minimize contract, checked for every registered algorithm."""
+"""The minimize contract, checked for every registered optimiser."""
 
 import numpy as np
 import pytest
@@ -13,7 +13,7 @@ from .conftest import Recorder, shifted_sphere_problem
 
 METHODS = ["amdbo", "dbo", "dbo1", "dbo2", "dbo3", "ga", "gwo", "igwo", "pso", "ssa"]
 
-#: iterations (pop 30) each algorithm needs to bring 5-D sphere on [-100, 100] below 1e-6 in
+#: iterations (pop 30) each optimiser needs to bring 5-D sphere on [-100, 100] below 1e-6 in
 #: every one of 20 seeds (measured); the test uses seeds 0-2. GA needs far more than the rest.
 SPHERE_BUDGET = {m: 100 for m in METHODS} | {"pso": 300, "ga": 2000}
 

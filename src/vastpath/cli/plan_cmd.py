@@ -121,7 +121,7 @@ def _plan_one(
                 typer.echo(json_line({"status": "infeasible", "status_reason": err.reason}))
             exit_unsafe("infeasible", err.reason)
         t0 = time.perf_counter()
-        _, written = write_outputs(result, out, geo_origin, figures, bar)
+        written = write_outputs(result, out, geo_origin, figures, bar)
         # the manifest names this run's files; an older run's other outputs are removed
         written.append(write_manifest(out, command="plan", scenario=s, seed=result.seed,
                                       files=written))  # fmt: skip
@@ -170,7 +170,7 @@ def _plan_seeds(
             else:
                 from vastpath.layer2.constraints import count_kinds
 
-                _, written = write_outputs(result, folder, geo_origin, figures, bar, note=k == 0)
+                written = write_outputs(result, folder, geo_origin, figures, bar, note=k == 0)
                 runs.append({"seed": seed, "status": result.status,
                              "status_reason": result.status_reason, "L_km": result.metrics["L_km"],
                              "T": result.metrics["T"], "cost": result.terms["F"],

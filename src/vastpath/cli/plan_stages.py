@@ -9,7 +9,7 @@ import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from rich.progress import (
     BarColumn,
@@ -99,10 +99,10 @@ def write_outputs(
     figures: bool,
     bar: Progress,
     note: bool = True,
-) -> tuple[dict[str, Any], list[Path]]:
+) -> list[Path]:
     """Write plan.json, route.geojson, map.json and, with ``figures``, the figures and
-    report.html, with a bar; returns the plan.json data and the files written. ``note``: say
-    why route.geojson is skipped."""
+    report.html, with a bar; returns the files written. ``note``: say why route.geojson is
+    skipped."""
     from vastpath.atomic import write_json
     from vastpath.missions import export_plan
 
@@ -128,7 +128,7 @@ def write_outputs(
         written += [step(p) for p in draw_figures(result, out)]
         written.append(step(report_stage(result, data, out)))
     bar.remove_task(task)
-    return data, written
+    return written
 
 
 def write_infeasible(s: sc.Scenario, method: str, seed: int | None, reason: str, out: Path) -> Path:

@@ -74,15 +74,12 @@ def _scenario(data: dict[str, Any], given: str | None) -> sc.Scenario:
     name = given or str(data.get("scenario", ""))
     if given is None and name not in sc.builtin_names():
         raise InputError("--scenario", f"the plan's scenario {name!r} is not built in; pass it")
-    s = sc.resolve(name)
+    import numpy as np
+
+    from vastpath.replanning.driver import scenario_started_at
+
     wp = data["waypoints"][0]
-    start = {
-        "start_km": (float(wp["x_km"]), float(wp["y_km"])),
-        "start_latlon": None,
-        "start_alt_m": float(wp["alt_m"]),
-    }
-    air = s.airspace.model_copy(update=start)
-    return s.model_copy(update={"airspace": air})
+    return scenario_started_at(sc.resolve(name), np.array([wp["x_km"], wp["y_km"], wp["alt_m"]]))
 
 
 @app.command("replan")
@@ -109,16 +106,17 @@ def replan_command(
     replan_plan(plan_file, start, update or [], scenario, out, seed)
 
 
-def _environment(plan_file: Path, data: dict[str, Any], scenario: str | None) -> Environment:
+def _environment(
+    plan_file: Path, data: dict[str, Any], scenario: str | None, earlier: list[str]
+) -> Environment:
     """The environment the plan was flying in: its scenario's, with a replanned plan's
-    earlier updates applied."""
+    ``earlier`` updates applied."""
     from vastpath.batch import build_dataset
     from vastpath.pipeline import prepare_environment
     from vastpath.replanning import apply_updates, load_update
 
     s = _scenario(data, scenario)
     env = prepare_environment(s, build_dataset(s))  # forecast-aware with [forecast]
-    earlier = _earlier_updates(data)
     if earlier:  # a replanned plan: its environment had these updates
         missing = [p for p in earlier if not Path(p).is_file()]
         if missing:
@@ -151,7 +149,8 @@ def replan_plan(
     data = read_plan(plan_file)
     if data.get("status") == "infeasible":
         raise InputError(str(plan_file), "is an infeasible plan: there is no route to replan")
-    env = _environment(plan_file, data, scenario)
+    earlier = _earlier_updates(data)
+    env = _environment(plan_file, data, scenario, earlier)
     previous = plan_from_json(env, data)
     updates = [load_update(p, env) for p in update]
     position = parse_position(start, env)
@@ -162,8 +161,8 @@ def replan_plan(
         console.print(f"[bold red]infeasible:[/] {escape(err.reason)}", highlight=False)
         raise typer.Exit(3) from None
     plan_json = result.to_json_dict()
-    earlier = [{"source": p} for p in _earlier_updates(data)]
-    plan_json["replan"]["updates"] = earlier + plan_json["replan"]["updates"]
+    replanned = plan_json["replan"]
+    replanned["updates"] = [{"source": p} for p in earlier] + replanned["updates"]
     written = [write_text(out / "plan.json", json_text(plan_json))]
     if "lat" in plan_json["waypoints"][0]:
         written.append(export_plan(plan_json, "geojson", out / "route.geojson"))

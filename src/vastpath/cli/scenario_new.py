@@ -102,8 +102,9 @@ def _checked_scenario(
     airspace: dict[str, float | None],
     units: dict[str, str],
 ) -> sc.Scenario:
-    """The scenario of ``scenario new``, its rasters read once on a coarse grid; what was read
-    and every warning on stderr. An error names the command-line option."""
+    """The scenario of ``scenario new``, its rasters read on a coarse grid (each is opened for
+    the point check, the read and the summary); what was read and every warning on stderr. An
+    error names the command-line option."""
     from vastpath.env.io import DataWarning
 
     try:
@@ -136,18 +137,18 @@ def _report(
 ) -> None:
     """On stderr: constant weather, what was read of each raster, the vehicle's limits, the
     proportion warnings and a terrain below the obstacle threshold."""
-    from vastpath.env.io import DEFAULTS
+    from vastpath.env.io import BASE_UNITS, DEFAULTS
 
     for kind in ("visibility", "wind"):
         if files[kind] is None:
             console.print(
                 f"[yellow]warning:[/] no --{kind}: {kind} is the constant {DEFAULTS[kind]:g} "
-                f"{'km' if kind == 'visibility' else 'm/s'}",
+                f"{BASE_UNITS[kind]}",
                 highlight=False,
             )
-    unit = {"elevation": "m", "visibility": "km", "wind": "m/s"}
     for kind, (lo, hi) in extremes.items():
-        line = f"read {kind}: {read[kind]}; over the airspace {lo:.4g} to {hi:.4g} {unit[kind]}"
+        span = f"{lo:.4g} to {hi:.4g} {BASE_UNITS[kind]}"
+        line = f"read {kind}: {read[kind]}; over the airspace {span}"
         console.print(escape(line), highlight=False, soft_wrap=True)
     u = s.uav
     console.print(

@@ -132,7 +132,7 @@ class BatchRun:
 
 BatchSteps = Iterator[None]
 BATCHED: dict[str, Callable[..., BatchSteps]] = {}
-"""Algorithms with a batched form: name -> ``run(batch, **options)`` generator (options as in
+"""Optimisers with a batched form: name -> ``run(batch, **options)`` generator (options as in
 ``OPTIMISERS``), yielding after each iteration like the single-run ``Optimiser.run``."""
 
 

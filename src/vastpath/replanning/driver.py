@@ -22,6 +22,7 @@ from vastpath.replanning.result import ReplanResult, plan_result
 from vastpath.replanning.updates import Update
 from vastpath.replanning.warm_start import warm_iterations, warm_route
 from vastpath.rng import RngLike, as_generator
+from vastpath.scenario import Scenario
 
 
 def split_route(route: np.ndarray, position: int | np.ndarray) -> np.ndarray:
@@ -69,16 +70,21 @@ class _Layer2:
     label: str
 
 
-def _started_at(env: Environment, here: np.ndarray) -> Environment:
-    """``env`` with its scenario's and its own start moved to the current position ``here``."""
-    air = env.scenario.airspace.model_copy(
+def scenario_started_at(scenario: Scenario, here: np.ndarray) -> Scenario:
+    """``scenario`` with its start at ``here`` ``(x_km, y_km, alt_m)``."""
+    air = scenario.airspace.model_copy(
         update={
             "start_km": (float(here[0]), float(here[1])),
             "start_latlon": None,
             "start_alt_m": float(here[2]),
         }
     )
-    return dataclasses.replace(env, scenario=env.scenario.model_copy(update={"airspace": air}),
+    return scenario.model_copy(update={"airspace": air})
+
+
+def _started_at(env: Environment, here: np.ndarray) -> Environment:
+    """``env`` with its scenario's and its own start moved to the current position ``here``."""
+    return dataclasses.replace(env, scenario=scenario_started_at(env.scenario, here),
                                start=here.copy())  # fmt: skip
 
 

@@ -94,7 +94,7 @@ class PathSettings(Strict):
     @field_validator("method")
     @classmethod
     def _known_method(cls, name: str) -> str:
-        from vastpath.optim import OPTIMISERS  # lazily: it imports this module
+        from vastpath.optim import OPTIMISERS  # lazily: keeps optim out of the import
 
         return _known(name, OPTIMISERS.names())
 

@@ -15,6 +15,7 @@ uses its first uniform so.
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -189,16 +190,7 @@ def run_dbo_batch(
         yield
 
 
-def _variant(switches: dict[str, bool]):
-    """``run_dbo_batch`` with the strategy switches of one variant."""
-
-    def run(batch: BatchRun, **options: Any) -> BatchSteps:
-        return run_dbo_batch(batch, **switches, **options)
-
-    return run
-
-
 for _name, _switches in VARIANTS.items():
-    register_batched(_name, _variant(_switches))
+    register_batched(_name, partial(run_dbo_batch, **_switches))
 
 __all__ = ["run_dbo_batch"]
