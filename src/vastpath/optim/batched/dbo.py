@@ -35,10 +35,11 @@ from vastpath.optim.optimisers.dbo_rules import (
     dance,
     forage,
     initial_roles,
+    roll,
     steal,
     storage,
 )
-from vastpath.optim.optimisers.strategies import reverse_point, tent_population
+from vastpath.optim.optimisers.strategies import keep_better, reverse_point, tent_population
 
 
 def _cosine(x: np.ndarray, best: np.ndarray) -> np.ndarray:
@@ -59,8 +60,7 @@ def _roll_or_dance(
 ) -> np.ndarray:
     """Eq. 4 where ``rolling[r]``, else Eq. 5, for beetles ``p[r, m, d]`` with one uniform
     ``u[r, m]`` each."""
-    signed_k = np.where(u > 0.1, k, -k)
-    rolled = p + b * np.abs(p - worst[:, None]) + signed_k[..., None] * prev
+    rolled = roll(p, prev, worst[:, None], k, b, np.where(u > 0.1, 1.0, -1.0))
     if rolling.all():
         return rolled
     danced = dance(p, prev, np.floor(u * 180.0) + 1.0)
@@ -86,9 +86,7 @@ def _reverse_learning(
     if varied.any():
         v = np.flatnonzero(varied)
         f_rev[v, nb:] = batch.evaluate(x_rev[v, nb:], v)
-    better = f_rev < fit[:, rev]
-    x[:, rev] = np.where(better[..., None], x_rev, x[:, rev])
-    fit[:, rev] = np.where(better, f_rev, fit[:, rev])
+    x[:, rev], fit[:, rev] = keep_better(x[:, rev], fit[:, rev], x_rev, f_rev)
 
 
 def run_dbo_batch(

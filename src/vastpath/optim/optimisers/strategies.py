@@ -35,9 +35,10 @@ def reverse_point(x: np.ndarray, lower: np.ndarray, upper: np.ndarray, rd: np.nd
 
 
 def keep_better(x: np.ndarray, f: np.ndarray, x_rev: np.ndarray, f_rev: np.ndarray):
-    """Eq. 30, second line: each row keeps the reverse solution only where it is strictly better."""
+    """Eq. 30, second line: each row keeps the reverse solution only where it is strictly better
+    (rows along the last axis but one: one run ``(n, d)`` or a batch ``(runs, n, d)``)."""
     better = f_rev < f
-    return np.where(better[:, None], x_rev, x), np.where(better, f_rev, f)
+    return np.where(better[..., None], x_rev, x), np.where(better, f_rev, f)
 
 
 def cosine_similarity(x: np.ndarray, best: np.ndarray) -> float:
