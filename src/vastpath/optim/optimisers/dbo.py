@@ -31,6 +31,7 @@ gives the measured effect). The foraging area of Eq. 8 is unordered in both, as 
 Greedy replacement keeps a personal best on ties (strict ``<``), as the reference.
 """
 
+from dataclasses import MISSING, fields
 from functools import partial
 from types import SimpleNamespace
 from typing import Any
@@ -240,9 +241,10 @@ def _evals_per_iter(pop_size: int, *, reverse: bool, adaptive: bool, **_: Any) -
     return pop_size + (_reverse_evals(pop_size, adaptive) if reverse else 0)
 
 
-_DBO_OPTIONS = {"k": 0.1, "b": 0.3, "s": 0.5, "roll_prob": 0.9, "brood_clip": "reference"}
-_TENT_OPTIONS = {"alpha": 0.7}
-_ADAPTIVE_OPTIONS = {"rotate_every": 50, "similarity_threshold": 0.5, "variation_limit": 10}
+_DEFAULTS = {f.name: f.default for f in fields(DBOOptions) if f.default is not MISSING}
+"""Every option's default (``DBOOptions``): DBO's, then Tent's, then the adaptive roles'."""
+_TENT_ONLY = ("alpha",)
+_ADAPTIVE_ONLY = ("rotate_every", "similarity_threshold", "variation_limit")
 
 
 def register_variant(name: str) -> None:
@@ -252,9 +254,12 @@ def register_variant(name: str) -> None:
         name,
         partial(run_dbo, **switches),
         partial(_evals_per_iter, reverse=switches["reverse"], adaptive=switches["adaptive"]),
-        **_DBO_OPTIONS,
-        **(_TENT_OPTIONS if switches["tent"] else {}),
-        **(_ADAPTIVE_OPTIONS if switches["adaptive"] else {}),
+        **{
+            name: value
+            for name, value in _DEFAULTS.items()
+            if (switches["tent"] or name not in _TENT_ONLY)
+            and (switches["adaptive"] or name not in _ADAPTIVE_ONLY)
+        },
     )
 
 

@@ -193,10 +193,10 @@ class DBOOptions:
     tent: bool
     reverse: bool
     adaptive: bool
-    k: float
-    b: float
-    s: float
-    roll_prob: float
+    k: float = 0.1
+    b: float = 0.3
+    s: float = 0.5
+    roll_prob: float = 0.9
     brood_clip: str = "reference"
     alpha: float = 0.7
     rotate_every: int = 50
