@@ -59,7 +59,7 @@ def all_sequences(prob_map: ProbabilityMap) -> np.ndarray:
 
 def ht_readings() -> None:
     """Min, max and the J optimum's value of each HT reading over every allowed sequence."""
-    from vastpath.experiments.table2 import heading_settings, scenario_map
+    from vastpath.experiments.heading_runs import heading_settings, scenario_map
 
     for name in ("m1", "m2", "paper"):
         pm = scenario_map(name)

@@ -62,6 +62,12 @@ def test_optimum_has_the_csgraph_cell_count_and_is_a_walk_of_its_graph():
     assert_walk_in(grid_graph(grid), best)
 
 
+def test_the_seeded_grids_optimum_is_23_cells_and_8_turns():
+    # the value docs/results.md quotes for Fig. 1; fewest cells first, then fewest turns
+    best = grid_path.optimal_path(world.obstacle_grid())
+    assert world.path_metrics(best) == (23, 8)
+
+
 def test_waypoints_on_the_diagonal_decode_to_the_straight_walk():
     x = np.repeat(np.linspace(3, 15, fig1.WAYPOINTS), 2)[None, :]
     walk = world.distinct_steps(fig1.decode_waypoints(x)[0])

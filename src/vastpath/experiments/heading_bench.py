@@ -29,6 +29,7 @@ from vastpath.errors import InputError
 from vastpath.experiments import report
 from vastpath.experiments.bench_maps import MAPS, bench_map, count_sequences
 from vastpath.experiments.experiment import Experiment, Record, Results, Settings, register
+from vastpath.experiments.heading_runs import VARIANTS
 from vastpath.experiments.random_walk import random_walk
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
@@ -39,9 +40,6 @@ NAMESPACE = "heading_bench"
 STOCHASTIC = ("iaco", "iaco-mean", "aco", "ga", "random")
 DETERMINISTIC = ("dstar",)
 METHODS = (*STOCHASTIC, *DETERMINISTIC)
-VARIANTS = {"iaco-mean": {"method": "iaco", "pooling": "mean"}}
-"""IACO with the other reading of Eq. 17 (several ants on a sub-region averaged)."""
-HIT_TOL = 1e-12
 
 
 def planner_settings(method: str, iterations: int) -> HeadingSettings:
@@ -146,7 +144,7 @@ def _stats(records: list[Record], j_star: np.ndarray) -> dict:
     gap = 100.0 * (j_star - J) / j_star
     return {
         "runs": len(J),
-        "hits": report.hits(J, j_star, HIT_TOL),
+        "hits": report.hits(J, j_star),
         "failed": int(sum(bool(r.get("failed", False)) for r in records)),
         "mean_gap_pct": float(np.mean(gap)),
         "worst_gap_pct": float(np.max(gap)),

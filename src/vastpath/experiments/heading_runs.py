@@ -51,10 +51,17 @@ def scenario_map(name: str) -> ProbabilityMap:
     return plan_corridor(prepare_environment(scenario), stage_generators(scenario)[0]).prob_map
 
 
+@functools.cache
+def _builtin_heading(name: str) -> HeadingSettings:
+    """A built-in scenario's heading settings, read once per process (never mutated: the
+    callers take copies)."""
+    return sc.builtin(name).planner.heading
+
+
 def heading_settings(name: str, method: str, iterations: int) -> HeadingSettings:
     """The scenario's heading settings with ``method`` (a planner or a variant's name) and
     ``iterations``."""
-    base = sc.builtin(name).planner.heading
+    base = _builtin_heading(name)
     update = VARIANTS.get(method, {"method": method})
     return base.model_copy(update={**update, "iterations": iterations})
 

@@ -56,9 +56,9 @@ def function_runs(cells: Cells) -> RunSet:
 
 RUN_SETS: dict[str, RunSet] = {
     "functions": function_runs(TABLE4_CELLS),
-    "ablation": function_runs(TABLE5_CELLS),
     "headings": RunSet(heading_runs.NAMESPACE, heading_runs.runs, heading_runs.execute, 30, 100),
     "two-layer": RunSet(plan_runs.NAMESPACE, plan_runs.runs, plan_runs.execute, 10, 300),
 }
-"""The shared run sets by name; "functions" and "ablation" share one namespace (Table 5's
-AMDBO runs are Table 4's)."""
+"""The shared run sets by name ("functions": Table 4's cells, shared with Fig. 10). Table 5's
+cells (:func:`function_runs` of ``TABLE5_CELLS``) share the functions' namespace, so its AMDBO
+runs are Table 4's."""
