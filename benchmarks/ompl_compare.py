@@ -91,10 +91,10 @@ def motion_checker(
     """``valid(p0, p1)`` of a straight motion in (x_km, y_km, alt_m), in numpy: the Eq. 28
     band in closed form along the segment (``band_profile``, the check ``check_route`` makes;
     with ``exact_band=False`` at points every ``resolution_km`` instead, 3D with altitude in
-    km) and the closed-form segment clearance (``pair_clearance_km``) to the cylinders that the
-    k-d tree finds near the track, against each cylinder's safety distance."""
-    from vastpath.env.obstacles import pair_clearance_km
+    km) and the closed-form segment clearance (``near_clearance_km``) to the cylinders near the
+    track, against each cylinder's safety distance."""
     from vastpath.layer2.band import band_profile
+    from vastpath.layer2.kernels import near_clearance_km
 
     terrain, band, cyl = env.terrain, env.vehicle.band, env.cylinders
     margins = cyl.margins(env.vehicle.safety_km)
@@ -113,12 +113,8 @@ def motion_checker(
     def valid(p0: np.ndarray, p1: np.ndarray) -> bool:
         if not band_ok(p0, p1):
             return False
-        _, which = cyl.near_segments(p0[None], p1[None], reach)
-        if len(which) == 0:
-            return True
-        gap = pair_clearance_km(np.repeat(p0[None], len(which), 0),
-                                np.repeat(p1[None], len(which), 0), cyl, which)  # fmt: skip
-        return bool(np.all(gap >= margins[which]))
+        gap = near_clearance_km(np.stack([p0, p1])[None], cyl, reach)[0]
+        return bool(np.all(gap >= margins))
 
     return valid
 

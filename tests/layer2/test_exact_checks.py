@@ -11,9 +11,10 @@ from tests.helpers.layer2_scenes import BAND, limits
 
 from vastpath.env.sampling import bilinear
 from vastpath.env.terrain import TerrainGrid
-from vastpath.layer2.band import band_profile, band_violation
+from vastpath.layer2.band import band_profile
 from vastpath.layer2.constraints import check_route
 from vastpath.layer2.geometry import pitch_changes, yaw_angles
+from vastpath.layer2.kernels import band_violation
 from vastpath.layer2.repair import drop_stacked, repair_route
 from vastpath.vehicle import AltitudeBand
 
@@ -112,7 +113,7 @@ def test_one_thousand_random_routes_match_dense_sampling():
         np.testing.assert_allclose(np.maximum(at[:, 2] - hi, 0), prof.above_m, atol=1e-6)
         # the cost's band measure is zero exactly for the routes the check finds clean
         clean = (seg_below + seg_above).reshape(n, waypoints - 1).max(axis=1) == 0
-        measure = band_violation(prof, grid.dx, 1.0)
+        measure = band_violation(routes, grid, band, grid.dx, 1.0)
         assert np.array_equal(measure == 0, clean)
     assert worst_gap > 0  # the oracle does miss peaks between its samples, by little
 

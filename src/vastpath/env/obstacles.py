@@ -16,7 +16,6 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 from scipy import ndimage
-from scipy.spatial import cKDTree
 
 from vastpath.env.factors import cause_masks
 from vastpath.errors import InputError
@@ -87,27 +86,12 @@ class Cylinders:
                          self.name[which])  # fmt: skip
 
     @functools.cached_property
-    def _tree(self) -> cKDTree:
-        return cKDTree(self.xy_km)
-
-    def near_segments(
-        self, p0: np.ndarray, p1: np.ndarray, reach_km: float
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Pairs ``(segment, cylinder)`` of the ground tracks ``p0 -> p1`` (``(S, 2+)``) that
-        may pass within ``reach_km`` of a cylinder's surface: every pair closer than that is
-        among them (the axis lies within half the track plus radius plus reach of its middle;
-        a k-d tree on the axes finds them)."""
-        a, b = np.asarray(p0, dtype=float)[:, :2], np.asarray(p1, dtype=float)[:, :2]
-        if len(self) == 0 or len(a) == 0:
-            return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
-        half = 0.5 * np.hypot(*(b - a).T)
-        hits = self._tree.query_ball_point(
-            0.5 * (a + b), half + self.radius_km.max() + reach_km, return_sorted=False
-        )
-        counts = np.fromiter((len(h) for h in hits), dtype=np.intp, count=len(hits))
-        if counts.sum() == 0:
-            return np.zeros(0, dtype=np.intp), np.zeros(0, dtype=np.intp)
-        return np.repeat(np.arange(len(a)), counts), np.concatenate(hits).astype(np.intp)
+    def by_x(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The cylinders in ascending order of axis x: ``(order, x, y)``, the window that
+        :func:`vastpath.layer2.kernels.near_clearance_km` searches."""
+        order = np.argsort(self.xy_km[:, 0], kind="stable")
+        xy = self.xy_km[order]
+        return order, np.ascontiguousarray(xy[:, 0]), np.ascontiguousarray(xy[:, 1])
 
     def near_box(self, lo_km: np.ndarray, hi_km: np.ndarray, margin_km: float = 0.0) -> Cylinders:
         """Coarse prefilter: the cylinders whose disc reaches the box ``[lo, hi]`` grown by
@@ -196,16 +180,6 @@ def segment_clearance_km(p0: np.ndarray, p1: np.ndarray, cyl: Cylinders) -> np.n
     a = np.asarray(p0, dtype=float)[..., None, :]
     b = np.asarray(p1, dtype=float)[..., None, :]
     return _clearance(a, b, cyl.xy_km, cyl.radius_km, cyl.bottom_m, cyl.top_m)
-
-
-def pair_clearance_km(
-    p0: np.ndarray, p1: np.ndarray, cyl: Cylinders, which: np.ndarray
-) -> np.ndarray:
-    """:func:`segment_clearance_km` of segment ``i`` to cylinder ``which[i]`` only, for
-    segments ``p0, p1 (P, 3)``: shape ``(P,)``."""
-    return _clearance(np.asarray(p0, dtype=float), np.asarray(p1, dtype=float),
-                      cyl.xy_km[which], cyl.radius_km[which], cyl.bottom_m[which],
-                      cyl.top_m[which])  # fmt: skip
 
 
 def slab_interval(

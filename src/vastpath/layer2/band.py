@@ -1,9 +1,9 @@
 """Eq. 28 in closed form: the altitude band along every segment of a route batch, exactly.
 
 The terrain along a segment is a quadratic on each grid piece (:meth:`TerrainGrid.pieces`), so
-the largest excess over the band on a piece lies at finitely many candidate points; the cost's
-band term (:func:`band_violation`), the repair and the exact report all read one
-:class:`BandProfile`.
+the largest excess over the band on a piece lies at finitely many candidate points. The repair
+and the exact report read one :class:`BandProfile`; the cost's band term is the compiled
+:func:`vastpath.layer2.kernels.band_violation`, which takes the same steps.
 """
 
 from __future__ import annotations
@@ -136,23 +136,3 @@ def band_profile(routes: np.ndarray, terrain: TerrainGrid, band: AltitudeBand) -
         segment_km=np.hypot(*(p1[:, :2] - p0[:, :2]).T),
         shape=(n, N - 1),
     )
-
-
-def band_violation(profile: BandProfile, cell_km: float, unit_km: float) -> np.ndarray:
-    """Eq. 28 violation of every route ``(n,)``: cells flown outside the band plus the excess.
-
-    From the exact :func:`band_profile`: ``outside / cell_km + excess / unit_km``, where
-    ``outside`` is the horizontal length (km) of the terrain pieces on which the route leaves
-    the band (counted in raster cells, so leaving the band over one cell weighs like entering
-    one obstacle, Eq. 25) and ``excess`` sums each such piece's length times its largest
-    excess (km), which grades how far outside the route is (``unit_km``: the straight start ->
-    target distance). Zero exactly when the exact check finds no band violation.
-    """
-    pc = profile.pieces
-    length = (pc.t1 - pc.t0) * profile.segment_km[pc.segment]
-    excess = profile.excess_m
-    route = profile.route_of_piece()
-    n = profile.shape[0]
-    outside = np.bincount(route, weights=length * (excess > 0), minlength=n)
-    graded = np.bincount(route, weights=length * excess * 1e-3, minlength=n)
-    return outside / cell_km + graded / unit_km

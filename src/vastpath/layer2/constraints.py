@@ -13,11 +13,12 @@ from typing import Any
 import numpy as np
 
 from vastpath.env.environment import Environment
-from vastpath.env.obstacles import Cylinders, pair_clearance_km, segment_clearance_km
+from vastpath.env.obstacles import Cylinders, segment_clearance_km
 from vastpath.env.terrain import TerrainGrid
 from vastpath.env.zones import Geofence, Prisms
 from vastpath.layer2.band import band_profile
 from vastpath.layer2.geometry import pitch_angles, yaw_angles
+from vastpath.layer2.kernels import near_clearance_km
 from vastpath.vehicle import AltitudeBand
 
 
@@ -82,20 +83,16 @@ def obstacle_clearance_km(
 
     Shape ``(n, m)``; negative inside a cylinder, ``+inf`` where the route passes above its top.
     With ``within_km`` only the segment-cylinder pairs that may come that close are computed
-    (:meth:`Cylinders.near_segments`); the others read ``+inf``, so every clearance below
-    ``within_km`` is exact and Eq. 25 (which only sees clearances below S) is unchanged.
+    (:func:`~vastpath.layer2.kernels.near_clearance_km`); the others read ``+inf``, so every
+    clearance below ``within_km`` is exact and Eq. 25 (which only sees clearances below S) is
+    unchanged.
     """
     n, m = len(routes), len(cylinders)
     if m == 0:
         return np.full((n, 0), np.inf)
     if within_km is None:
         return segment_clearance_km(routes[:, :-1], routes[:, 1:], cylinders).min(axis=1)
-    p0, p1 = routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3)
-    seg, k = cylinders.near_segments(p0, p1, within_km)
-    d = pair_clearance_km(p0[seg], p1[seg], cylinders, k)
-    out = np.full(n * m, np.inf)
-    np.minimum.at(out, seg // (routes.shape[1] - 1) * m + k, d)
-    return out.reshape(n, m)
+    return near_clearance_km(routes, cylinders, within_km)
 
 
 def pitch_excess(pitch_rad: np.ndarray, max_pitch_rad: float) -> np.ndarray:

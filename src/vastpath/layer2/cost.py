@@ -26,7 +26,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from vastpath.env.terrain import TerrainGrid
-from vastpath.layer2.band import band_profile, band_violation
 from vastpath.layer2.constraints import (
     Limits,
     geofence_excursion_km,
@@ -45,6 +44,7 @@ from vastpath.layer2.geometry import (
     straight_km,
     yaw_angles,
 )
+from vastpath.layer2.kernels import band_violation
 from vastpath.scenario import PathSettings
 
 Terms = dict[str, np.ndarray]
@@ -199,7 +199,7 @@ class RouteCost:
             "pitch_excess": pitch_excess(pitch_angles(routes), lim.max_pitch_rad),
             "yaw_excess": yaw_excess(yaw_rad, lim.max_yaw_rad),
             "band_violation": band_violation(
-                band_profile(routes, lim.terrain, lim.band), lim.step_km, self.straight_km
+                routes, lim.terrain, lim.band, lim.step_km, self.straight_km
             ),
             "geofence": geofence_excursion_km(routes, lim.geofence) / lim.safety_km,
             "F_h": np.zeros(len(routes)),
