@@ -5,7 +5,8 @@
 
 Part 1: one cost evaluation of a population of 30 random decision vectors in the two-layer
 corridor (median CPU ms over ``--repeats``, and microseconds per route), with its parts
-(decoding, obstacle clearances, the exact band check). With ``--baseline REV`` (default: the
+(decoding, obstacle clearances, the exact band check; "band array" is the array-code profile that
+the exact report and the repair read, not part of the cost). With ``--baseline REV`` (default: the
 last commit before the exact checks and the staged pipeline), a git worktree of REV runs its own
 ``benchmarks/plan_speed.py`` in a subprocess (its timer switched to CPU time), alternating with
 this one ``--rounds`` times, and the ratio of the medians is printed. Part 2
@@ -40,6 +41,7 @@ from vastpath.layer2.constraints import Limits, obstacle_clearance_km
 from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding
 from vastpath.layer2.geometry import straight_km
+from vastpath.layer2.kernels import band_violation
 from vastpath.pipeline import (
     corridor_box,
     plan,
@@ -88,7 +90,9 @@ def cost_rows(repeats: int) -> list[tuple[str, float]]:
         ("decode", median_ms(lambda: problem.routes(X), repeats)),
         ("clearance", median_ms(
             lambda: obstacle_clearance_km(routes, lim.cylinders, lim.safety_km), repeats)),
-        ("band", median_ms(lambda: band_profile(routes, lim.terrain, lim.band), repeats)),
+        ("band", median_ms(lambda: band_violation(routes, lim.terrain, lim.band, lim.step_km,
+                                                  problem.cost.straight_km), repeats)),
+        ("band array", median_ms(lambda: band_profile(routes, lim.terrain, lim.band), repeats)),
     ]  # fmt: skip
 
 
