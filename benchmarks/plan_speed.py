@@ -11,7 +11,9 @@ last commit before the exact checks and the staged pipeline), a git worktree of 
 ``benchmarks/plan_speed.py`` in a subprocess (its timer switched to CPU time), alternating with
 this one ``--rounds`` times, and the ratio of the medians is printed. Part 2
 (``--end-to-end``): wall time of the whole default ``vastpath plan --out DIR`` of this tree and
-of the baseline, alternating, and their ratio.
+of the baseline, alternating, and their ratio; the same for the outputs' seconds that the
+command prints (its figures are drawn by warmed-up worker processes now, in the baseline in
+the main process).
 ``--profile`` adds a cProfile of one two-layer plan. BLAS runs on one thread.
 """
 
@@ -137,8 +139,9 @@ def baseline_total_ms(tree: Path, repeats: int) -> float:
     return float(match.group(1))
 
 
-def plan_wall_s(src: Path) -> float:
-    """Wall time of ``vastpath plan --out DIR`` (the default job) with the package in ``src``."""
+def plan_wall_s(src: Path) -> tuple[float, float]:
+    """Wall time of ``vastpath plan --out DIR`` (the default job) with the package in ``src``,
+    and the seconds of its outputs as the command prints them (figures, report, JSON)."""
     with tempfile.TemporaryDirectory() as out:
         env = os.environ | {"PYTHONPATH": str(src)}
         t = time.perf_counter()
@@ -147,7 +150,8 @@ def plan_wall_s(src: Path) -> float:
         wall = time.perf_counter() - t
     if proc.returncode not in (0, 3):
         raise SystemExit(f"vastpath plan failed ({proc.returncode}):\n{proc.stderr}")
-    return wall
+    outputs = re.search(r"outputs[\s│]*([\d.]+)", proc.stdout)
+    return wall, float(outputs.group(1)) if outputs else float("nan")
 
 
 def main() -> None:
@@ -185,12 +189,13 @@ def main() -> None:
                 new_s.append(plan_wall_s(ROOT / "src"))
                 if tree is not None:
                     old_s.append(plan_wall_s(tree / "src"))
-            line = f"vastpath plan (default job), median wall of {args.rounds}: "
-            line += f"{np.median(new_s):.2f} s"
-            if old_s:
-                line += (f"; baseline {np.median(old_s):.2f} s; "
-                         f"ratio {np.median(old_s) / np.median(new_s):.2f}x")  # fmt: skip
-            print(line)
+            for k, what in enumerate(("wall", "outputs (as the command times them)")):
+                new = float(np.median([t[k] for t in new_s]))
+                line = f"vastpath plan (default job), median {what} of {args.rounds}: {new:.2f} s"
+                if old_s:
+                    old = float(np.median([t[k] for t in old_s]))
+                    line += f"; baseline {old:.2f} s; ratio {old / new:.2f}x"
+                print(line)
 
     if args.profile:
         s = sc.builtin("paper")

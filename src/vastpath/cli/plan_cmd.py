@@ -8,9 +8,10 @@ Every long stage shows progress on stderr (environment, layer 1, layer 2, output
 
 from __future__ import annotations
 
+import contextlib
 import time
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -34,6 +35,9 @@ from vastpath.cli.plan_summary import (
 )
 from vastpath.cli.root import app, check_output_folder
 from vastpath.errors import InputError
+
+if TYPE_CHECKING:
+    from vastpath.viz.workers import FigureWorkers
 
 
 def resolve_scenario(name: str) -> sc.Scenario:
@@ -94,6 +98,14 @@ def plan_command(
         _plan_seeds(s, method, seed_list, out, geo_origin, bool(figures), as_json)
 
 
+def figure_workers(figures: bool) -> contextlib.AbstractContextManager[FigureWorkers | None]:
+    """Figure workers, started now (before the bars' thread) so that they warm up while the
+    plan runs; none without figures."""
+    from vastpath.viz.workers import FigureWorkers
+
+    return FigureWorkers() if figures else contextlib.nullcontext()
+
+
 # --------------------------------------------------------------------------- one seed
 
 
@@ -110,7 +122,7 @@ def _plan_one(
     from vastpath.errors import PlanInfeasible
     from vastpath.manifest import write_manifest
 
-    with stage_bars() as bar:
+    with figure_workers(figures) as workers, stage_bars() as bar:
         env, t_env = environment_stage(s, bar)
         try:
             result = run_stage(s, method, seed, env, t_env, bar)
@@ -121,7 +133,7 @@ def _plan_one(
                 typer.echo(json_line({"status": "infeasible", "status_reason": err.reason}))
             exit_unsafe("infeasible", err.reason)
         t0 = time.perf_counter()
-        written = write_outputs(result, out, geo_origin, figures, bar)
+        written = write_outputs(result, out, geo_origin, workers, bar)
         # the manifest names this run's files; an older run's other outputs are removed
         written.append(write_manifest(out, command="plan", scenario=s, seed=result.seed,
                                       files=written))  # fmt: skip
@@ -152,7 +164,7 @@ def _plan_seeds(
     from vastpath.errors import PlanInfeasible
 
     runs: list[dict[str, Any]] = []
-    with stage_bars() as bar:
+    with figure_workers(figures) as workers, stage_bars() as bar:
         env, t_env = environment_stage(s, bar)
         overall = bar.add_task("seeds", total=len(seeds), info="")
         for k, seed in enumerate(seeds):
@@ -170,7 +182,7 @@ def _plan_seeds(
             else:
                 from vastpath.layer2.constraints import count_kinds
 
-                written = write_outputs(result, folder, geo_origin, figures, bar, note=k == 0)
+                written = write_outputs(result, folder, geo_origin, workers, bar, note=k == 0)
                 runs.append({"seed": seed, "status": result.status,
                              "status_reason": result.status_reason, "L_km": result.metrics["L_km"],
                              "T": result.metrics["T"], "cost": result.terms["F"],

@@ -27,6 +27,7 @@ from vastpath.cli.root import console
 if TYPE_CHECKING:
     from vastpath.env.environment import Environment
     from vastpath.pipeline import PlanResult
+    from vastpath.viz.workers import FigureWorkers, Job
 
 log = logging.getLogger("vastpath.cli.plan")
 
@@ -96,19 +97,19 @@ def write_outputs(
     result: PlanResult,
     out: Path,
     geo_origin: tuple[float, float] | None,
-    figures: bool,
+    workers: FigureWorkers | None,
     bar: Progress,
     note: bool = True,
 ) -> list[Path]:
-    """Write plan.json, route.geojson, map.json and, with ``figures``, the figures and
-    report.html, with a bar; returns the files written. ``note``: say why route.geojson is
-    skipped."""
+    """Write plan.json, route.geojson, map.json and, given figure ``workers``, the figures
+    (drawn by the workers while report.html is written here) and report.html, with a bar;
+    returns the files written. ``note``: say why route.geojson is skipped."""
     from vastpath.atomic import write_json
     from vastpath.missions import export_plan
 
     data = result.to_json_dict()
     geo = "lat" in data["waypoints"][0] or geo_origin is not None
-    steps = 1 + geo + (result.prob_map is not None) + (5 if figures else 0)
+    steps = 1 + geo + (result.prob_map is not None) + (5 if workers else 0)
     task = bar.add_task("outputs", total=steps, info="plan.json")
 
     def step(path: Path) -> Path:
@@ -124,9 +125,11 @@ def write_outputs(
         console.print("route.geojson skipped: the scenario is not geo-referenced (pass --origin)")
     if result.prob_map is not None:
         written.append(step(write_json(out / "map.json", result.prob_map.to_json_dict())))
-    if figures:
-        written += [step(p) for p in draw_figures(result, out)]
-        written.append(step(report_stage(result, data, out)))
+    if workers is not None:
+        figures = workers.start(figure_jobs(result, out))
+        report = report_stage(result, data, out)
+        written += [step(p) for p in figures()]
+        written.append(step(report))
     bar.remove_task(task)
     return written
 
@@ -140,7 +143,8 @@ def write_infeasible(s: sc.Scenario, method: str, seed: int | None, reason: str,
     return write_json(out / "plan.json", infeasible_json(s, method, run_seed, reason))
 
 
-def draw_figures(result: PlanResult, out: Path) -> list[Path]:
+def figure_jobs(result: PlanResult, out: Path) -> list[Job]:
+    """Figs. 13b (with a probability map), 14a, 14b and 16 of a plan, as drawing jobs."""
     from vastpath.viz.route import (
         plot_convergence,
         plot_route_2d,
@@ -149,19 +153,19 @@ def draw_figures(result: PlanResult, out: Path) -> list[Path]:
     )
 
     routes = {result.method: result.route}
-    ds, cyl = result.dataset, result.cylinders
-    paths = []
+    ds, cyl = result.dataset[["elevation"]], result.cylinders  # what the figures draw
+    jobs: list[Job] = []
     if result.prob_map is not None:
-        paths.append(plot_route_on_map(result.prob_map, result.heading.sequence, result.route,
-                                       out / "fig13b_route_map.png"))  # fmt: skip
-    paths.append(plot_route_2d(ds, routes, cyl, out / "fig14a_route_2d.png",
-                               title=f"{result.method}: route over the terrain"))  # fmt: skip
-    paths.append(plot_route_3d(ds, routes, cyl, out / "fig14b_route_3d.png",
-                               title=f"{result.method}: route in 3D"))  # fmt: skip
-    opt = result.optimisation
-    x = range(1, len(opt.history) + 1)
-    paths.append(plot_convergence({result.method: (x, opt.history)}, out / "fig16_convergence.png"))
-    return paths
+        jobs.append((plot_route_on_map, (result.prob_map, result.heading.sequence, result.route,
+                                         out / "fig13b_route_map.png")))  # fmt: skip
+    jobs.append((plot_route_2d, (ds, routes, cyl, out / "fig14a_route_2d.png",
+                                 f"{result.method}: route over the terrain")))  # fmt: skip
+    jobs.append((plot_route_3d, (ds, routes, cyl, out / "fig14b_route_3d.png",
+                                 f"{result.method}: route in 3D")))  # fmt: skip
+    history = result.optimisation.history
+    curves = {result.method: (range(1, len(history) + 1), history)}
+    jobs.append((plot_convergence, (curves, out / "fig16_convergence.png")))
+    return jobs
 
 
 def report_stage(result: PlanResult, data: dict, out: Path) -> Path:

@@ -1,0 +1,43 @@
+"""Figure workers: the same PNG bytes as drawing here, job order kept, errors raised here."""
+
+import sys
+
+import numpy as np
+import pytest
+
+from vastpath.viz.route import plot_convergence
+from vastpath.viz.workers import FigureWorkers
+
+
+def jobs(folder):
+    x = np.arange(1, 21)
+    return [
+        (plot_convergence, ({f"run {k}": (x, 10.0 ** (3 - 0.1 * k * x))}, folder / f"c{k}.png"))
+        for k in range(1, 4)
+    ]
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="workers fork on Linux only")
+def test_workers_draw_the_same_bytes_as_this_process_in_job_order(tmp_path):
+    (tmp_path / "here").mkdir()
+    (tmp_path / "workers").mkdir()
+    here = FigureWorkers(processes=1).start(jobs(tmp_path / "here"))()
+    with FigureWorkers(processes=2) as workers:
+        assert workers._pool is not None  # really in other processes
+        paths = workers.start(jobs(tmp_path / "workers"))()
+    assert [p.name for p in paths] == ["c1.png", "c2.png", "c3.png"]
+    for a, b in zip(here, paths, strict=True):
+        assert a.read_bytes() == b.read_bytes()
+
+
+def failing_job(path):
+    raise ValueError(f"cannot draw {path}")
+
+
+@pytest.mark.parametrize("processes", [1, 2])
+def test_a_failing_job_raises_here_and_the_workers_end(tmp_path, processes):
+    with FigureWorkers(processes=processes) as workers:
+        wait = workers.start([(failing_job, (tmp_path / "x.png",))])
+        with pytest.raises(ValueError, match="cannot draw"):
+            wait()
+    assert workers._pool is None
