@@ -1,5 +1,6 @@
 """Figure workers: the same PNG bytes as drawing here, job order kept, errors raised here."""
 
+import os
 import sys
 
 import numpy as np
@@ -32,6 +33,19 @@ def test_workers_draw_the_same_bytes_as_this_process_in_job_order(tmp_path):
 
 def failing_job(path):
     raise ValueError(f"cannot draw {path}")
+
+
+def dies_in_a_worker(path, parent):
+    if os.getpid() != parent:
+        os._exit(1)  # a worker killed mid-job
+    return path
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="workers fork on Linux only")
+def test_a_worker_that_dies_leaves_its_figures_to_this_process(tmp_path):
+    with FigureWorkers(processes=2) as workers:
+        paths = workers.start([(dies_in_a_worker, (tmp_path / "a.png", os.getpid()))])()
+    assert paths == [tmp_path / "a.png"]
 
 
 @pytest.mark.parametrize("processes", [1, 2])

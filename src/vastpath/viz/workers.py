@@ -14,9 +14,11 @@ from __future__ import annotations
 import io
 import multiprocessing
 import os
+import signal
 import sys
 from collections.abc import Callable, Sequence
-from multiprocessing.pool import Pool
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from types import TracebackType
 from typing import Any
@@ -26,7 +28,10 @@ Job = tuple[Callable[..., Path], tuple[Any, ...]]
 
 
 def _warm_up() -> None:
-    """Import what the figures draw with and draw once (loads fonts and projections)."""
+    """Leave signals to the command (SIGTERM ends a worker, Ctrl-C is the command's), import
+    what the figures draw with and draw once (loads fonts and projections)."""
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     from matplotlib.figure import Figure
     from mpl_toolkits import mplot3d  # noqa: F401
 
@@ -38,29 +43,49 @@ def _warm_up() -> None:
     fig.savefig(io.BytesIO(), format="png")
 
 
+def _ready() -> None:
+    """A first task: makes the pool start its workers (and their warm-up) now."""
+
+
+def _draw_here(jobs: Sequence[Job]) -> list[Path]:
+    return [fn(*args) for fn, args in jobs]
+
+
 class FigureWorkers:
     """Up to ``processes`` warmed-up workers for drawing figures (a context manager)."""
 
     def __init__(self, processes: int = 2) -> None:
         n = min(processes, os.cpu_count() or 1)
-        fork = sys.platform == "linux" and n > 1
-        self._pool: Pool | None = None
-        if fork:
-            self._pool = multiprocessing.get_context("fork").Pool(n, initializer=_warm_up)
+        self._pool: ProcessPoolExecutor | None = None
+        if sys.platform == "linux" and n > 1:
+            self._pool = ProcessPoolExecutor(n, multiprocessing.get_context("fork"),
+                                             initializer=_warm_up)  # fmt: skip
+            self._pool.submit(_ready)  # with fork, all workers start at the first task
 
     def start(self, jobs: Sequence[Job]) -> Callable[[], list[Path]]:
         """Start drawing every job in parallel on the workers; returns the call that waits for
-        them and gives their paths in job order, raising a job's error (without workers, that
-        call draws them here)."""
-        if self._pool is None:
-            return lambda: [fn(*args) for fn, args in jobs]
-        pending = [self._pool.apply_async(fn, args) for fn, args in jobs]
-        return lambda: [p.get() for p in pending]
+        them and gives their paths in job order, raising a job's error. Without workers, or
+        if a worker died, that call draws the jobs here."""
+        pool = self._pool
+        if pool is None:
+            return lambda: _draw_here(jobs)
+        try:
+            pending = [pool.submit(fn, *args) for fn, args in jobs]
+        except BrokenProcessPool:
+            return lambda: _draw_here(jobs)
+
+        def wait() -> list[Path]:
+            try:
+                return [p.result() for p in pending]
+            except BrokenProcessPool:
+                self.close()
+                return _draw_here(jobs)
+
+        return wait
 
     def close(self) -> None:
         if self._pool is not None:
-            self._pool.terminate()
-            self._pool.join()
+            self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
 
     def __enter__(self) -> FigureWorkers:
