@@ -102,14 +102,15 @@ def write_outputs(
     note: bool = True,
 ) -> list[Path]:
     """Write plan.json, route.geojson, map.json and, given figure ``workers``, the figures
-    (drawn by the workers while report.html is written here) and report.html, with a bar;
-    returns the files written. ``note``: say why route.geojson is skipped."""
+    (drawn by the workers while the other files are written here) and report.html, with a
+    bar; returns the files written. ``note``: say why route.geojson is skipped."""
+    figures = None if workers is None else workers.start(figure_jobs(result, out))
     from vastpath.atomic import write_json
     from vastpath.missions import export_plan
 
     data = result.to_json_dict()
     geo = "lat" in data["waypoints"][0] or geo_origin is not None
-    steps = 1 + geo + (result.prob_map is not None) + (5 if workers else 0)
+    steps = 1 + geo + (result.prob_map is not None) + (5 if figures else 0)
     task = bar.add_task("outputs", total=steps, info="plan.json")
 
     def step(path: Path) -> Path:
@@ -125,8 +126,7 @@ def write_outputs(
         console.print("route.geojson skipped: the scenario is not geo-referenced (pass --origin)")
     if result.prob_map is not None:
         written.append(step(write_json(out / "map.json", result.prob_map.to_json_dict())))
-    if workers is not None:
-        figures = workers.start(figure_jobs(result, out))
+    if figures is not None:
         report = report_stage(result, data, out)
         written += [step(p) for p in figures()]
         written.append(step(report))
