@@ -22,6 +22,7 @@ nav:
       - vastpath.layer2.cost: api/cost.md
       - vastpath.layer2.constraints: api/constraints.md
       - vastpath.layer2.band: api/band.md
+      - vastpath.layer2.kernels: api/kernels.md
 markdown_extensions:
   - admonition
   - tables

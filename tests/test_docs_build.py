@@ -38,6 +38,7 @@ def test_docs_site_builds_strict_with_the_api_reference(tmp_path):
         "api/scenario": ("PathSettings", "preferred_agl_m", "start_agl_m", "RasterField"),
         "api/cost": ("RouteCost", "height_cost", "from_settings"),
         "api/constraints": ("band_profile", "check_route"),
+        "api/kernels": ("band_violation", "near_clearance_km"),
         "cost": ("turn_km_per_rad", "clearance_km_per_unit", "scale_smoothness", "penalty"),
         "scenes": ("small-multirotor", "start_agl_m", "units"),
     }
