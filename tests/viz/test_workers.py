@@ -1,5 +1,6 @@
 """Figure workers: the same PNG bytes as drawing here, job order kept, errors raised here."""
 
+import multiprocessing
 import os
 import sys
 
@@ -55,3 +56,20 @@ def test_a_failing_job_raises_here_and_the_workers_end(tmp_path, processes):
         with pytest.raises(ValueError, match="cannot draw"):
             wait()
     assert workers._pool is None
+
+
+def draw_in_a_daemon(folder):
+    with FigureWorkers(processes=2) as workers:
+        (folder / "pool.txt").write_text(str(workers._pool is None))
+        workers.start(jobs(folder))()
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="workers fork on Linux only")
+def test_a_daemonic_process_draws_its_figures_itself(tmp_path):
+    proc = multiprocessing.get_context("fork").Process(target=draw_in_a_daemon, args=(tmp_path,),
+                                                      daemon=True)  # fmt: skip
+    proc.start()
+    proc.join(120)
+    assert proc.exitcode == 0
+    assert (tmp_path / "pool.txt").read_text() == "True"  # no children of a daemon
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == ["c1.png", "c2.png", "c3.png"]

@@ -5,8 +5,8 @@ CPU, more than any of ``vastpath plan``'s figures. :class:`FigureWorkers` forks 
 when the command starts, so that this warm-up runs on the other core while the environment and
 the two layers are computed; the figures are then drawn by the workers in parallel. Each figure
 is the same function call as a serial drawing, so the PNG files are byte-identical
-(``tests/viz/test_workers.py``). Where fork is not the platform's way (not Linux) or there is
-one core, :meth:`FigureWorkers.draw` draws in this process.
+(``tests/viz/test_workers.py``). Where fork is not the platform's way (not Linux), there is
+one core or this process is a daemonic worker itself, the figures are drawn in this process.
 """
 
 from __future__ import annotations
@@ -57,7 +57,8 @@ class FigureWorkers:
     def __init__(self, processes: int = 2) -> None:
         n = min(processes, os.cpu_count() or 1)
         self._pool: ProcessPoolExecutor | None = None
-        if sys.platform == "linux" and n > 1:
+        daemon = multiprocessing.current_process().daemon  # may not have children
+        if sys.platform == "linux" and n > 1 and not daemon:
             self._pool = ProcessPoolExecutor(n, multiprocessing.get_context("fork"),
                                              initializer=_warm_up)  # fmt: skip
             self._pool.submit(_ready)  # with fork, all workers start at the first task
