@@ -104,13 +104,14 @@ def write_outputs(
     """Write plan.json, route.geojson, map.json and, given figure ``workers``, the figures
     (drawn by the workers while the other files are written here) and report.html, with a
     bar; returns the files written. ``note``: say why route.geojson is skipped."""
+    # the figures first: the workers draw them while everything else is written here
     figures = None if workers is None else workers.start(figure_jobs(result, out))
     from vastpath.atomic import write_json
     from vastpath.missions import export_plan
 
     data = result.to_json_dict()
     geo = "lat" in data["waypoints"][0] or geo_origin is not None
-    steps = 1 + geo + (result.prob_map is not None) + (5 if figures else 0)
+    steps = 1 + geo + (result.prob_map is not None) + (5 if figures is not None else 0)
     task = bar.add_task("outputs", total=steps, info="plan.json")
 
     def step(path: Path) -> Path:
