@@ -9,16 +9,23 @@ from hypothesis import strategies as st
 
 from vastpath.errors import InputError
 from vastpath.optim import Problem, minimize
+from vastpath.optim.batch import keep_personal_bests
 from vastpath.optim.functions import rosenbrock, sphere
 from vastpath.optim.optimisers.dbo_rules import (
-    area_bounds,
+    area_bound,
     breed,
+    clip_to_box,
     dance,
+    dance_slope,
     forage,
     group_sizes,
     initial_roles,
+    move_by_areas,
+    move_rollers,
     roll,
+    spans_of,
     steal,
+    storage,
 )
 
 
@@ -35,45 +42,47 @@ def test_group_sizes_cover_the_population(n):
 
 
 def test_roll_eq4():
-    out = roll(np.array([[1.0, 2.0]]), np.array([[4.0, -2.0]]), np.array([3.0, 0.0]), 0.1, 0.3,
-               np.array([-1.0]))  # fmt: skip
+    # x = (1, 2), x_prev = (4, -2), worst = (3, 0), k = 0.1, b = 0.3, sign -1:
     # 1 + 0.3*2 - 0.1*4, 2 + 0.3*2 + 0.1*2
-    np.testing.assert_allclose(out, [[1.2, 2.8]])
+    assert roll(1.0, 4.0, 3.0, 0.3, -0.1) == pytest.approx(1.2)
+    assert roll(2.0, -2.0, 0.0, 0.3, -0.1) == pytest.approx(2.8)
 
 
 def test_dance_eq5():
-    x = np.tile([1.0, 2.0], (4, 1))
-    prev = np.tile([0.0, 4.0], (4, 1))  # |x - prev| = (1, 2)
-    out = dance(x, prev, np.array([45, 90, 135, 180]))
-    np.testing.assert_allclose(out, [[2.0, 4.0], [1.0, 2.0], [0.0, 0.0], [1.0, 2.0]], atol=1e-12)
+    # |x - prev| = 1 for x = 1, prev = 0
+    slopes = dance_slope(np.array([45, 90, 135, 180]))
+    np.testing.assert_allclose(slopes, [1.0, 0.0, -1.0, 0.0], atol=1e-12)
+    assert [dance(1.0, 0.0, m) for m in slopes] == pytest.approx([2.0, 1.0, 0.0, 1.0])
 
 
 def test_area_bounds_eq6_eq8_clip_to_box_and_stay_unordered():
-    lo, hi = area_bounds(np.array([2.0, -2.0, 90.0]), 0.5, np.full(3, -10.0), np.full(3, 100.0))
-    np.testing.assert_allclose(lo, [1.0, -1.0, 45.0])
-    np.testing.assert_allclose(hi, [3.0, -3.0, 100.0])
+    # R = 0.5: Lb = centre * 0.5, Ub = centre * 1.5, each clipped to [-10, 100]
+    lows = [area_bound(c, 0.5, -10.0, 100.0) for c in (2.0, -2.0, 90.0)]
+    highs = [area_bound(c, 1.5, -10.0, 100.0) for c in (2.0, -2.0, 90.0)]
+    assert lows == pytest.approx([1.0, -1.0, 45.0])
+    assert highs == pytest.approx([3.0, -3.0, 100.0])  # -1 > -3: unordered
+
+
+def test_clip_to_box_is_fmin_of_fmax_and_sends_nan_to_the_lower_bound():
+    for v in (-3.0, 0.5, 7.0, np.inf, -np.inf, np.nan):
+        assert clip_to_box(v, -1.0, 2.0) == np.fmin(np.fmax(v, -1.0), 2.0)
 
 
 def test_breed_eq7_clips_like_the_reference_bounds():
-    args = (np.array([2.0, -2.0]), np.array([[0.0, 0.0]]), np.array([1.0, -1.0]),
-            np.array([3.0, -3.0]), np.full((1, 2), 0.5), np.full((1, 2), 0.5))  # fmt: skip
     # unclipped: 2 - 0.5 - 1.5 = 0 and -2 + 0.5 + 1.5 = 0. Reference (Lb* = -1 > Ub* = -3 on
     # the second coordinate): raise to Lb*, then lower to Ub*, so Ub* = -3.
-    np.testing.assert_array_equal(breed(*args), [[1.0, -3.0]])
+    assert breed(2.0, 0.0, 1.0, 3.0, 0.5, 0.5, False) == 1.0
+    assert breed(-2.0, 0.0, -1.0, -3.0, 0.5, 0.5, False) == -3.0
     # ordered: clip to [-3, -1] gives -1
-    np.testing.assert_array_equal(breed(*args, clip="ordered"), [[1.0, -1.0]])
-    inside = breed(np.array([2.0]), np.array([[2.2]]), np.array([1.0]), np.array([3.0]),
-                   np.array([[0.5]]), np.array([[0.5]]))  # fmt: skip
-    np.testing.assert_allclose(inside, [[2.0 + (0.6 - 0.4)]])
+    assert breed(-2.0, 0.0, -1.0, -3.0, 0.5, 0.5, True) == -1.0
+    assert breed(2.0, 2.2, 1.0, 3.0, 0.5, 0.5, False) == pytest.approx(2.0 + (0.6 - 0.4))
 
 
 @given(st.floats(-50, 50), st.floats(-50, 50), st.floats(-50, 50))
 def test_breed_reference_clip_is_bounds_of_dbo_m(v, lo, hi):
     """``Bounds(s, Lb, Ub)``: ``s < Lb`` -> ``Lb``, then ``> Ub`` -> ``Ub``; never outside the
     ordered pair, and exactly ``Ub`` whenever ``Lb > Ub``."""
-    # b1 = b2 = 0: the unclipped ball is the local best v
-    out = breed(np.array([v]), np.zeros((1, 1)), np.array([lo]), np.array([hi]),
-                np.zeros((1, 1)), np.zeros((1, 1)))[0, 0]  # fmt: skip
+    out = breed(v, 0.0, lo, hi, 0.0, 0.0, False)  # b1 = b2 = 0: the unclipped ball is v
     expected = lo if v < lo else v
     expected = hi if expected > hi else expected
     assert out == expected
@@ -83,14 +92,75 @@ def test_breed_reference_clip_is_bounds_of_dbo_m(v, lo, hi):
 
 
 def test_forage_eq9_one_normal_per_beetle():
-    out = forage(np.array([[1.0, 1.0]]), np.array([0.0, 2.0]), np.array([2.0, 4.0]),
-                 np.array([2.0]), np.array([[0.5, 0.25]]))  # fmt: skip
-    np.testing.assert_allclose(out, [[1 + 2 * 1 + 0.5 * -1, 1 + 2 * -1 + 0.25 * -3]])
+    # x = 1, areas (0, 2) and (2, 4), C1 = 2, C2 = (0.5, 0.25)
+    assert forage(1.0, 0.0, 2.0, 2.0, 0.5) == pytest.approx(1 + 2 * 1 + 0.5 * -1)
+    assert forage(1.0, 2.0, 4.0, 2.0, 0.25) == pytest.approx(1 + 2 * -1 + 0.25 * -3)
 
 
 def test_steal_eq10():
-    out = steal(np.zeros(2), np.ones(2), np.array([[2.0, -1.0]]), np.array([[1.0, -2.0]]), 0.5)
-    np.testing.assert_allclose(out, [[0.5 * 1 * (2 + 1), 0.5 * -2 * (1 + 2)]])
+    # global best 0, local best 1, x = (2, -1), g = (1, -2), S = 0.5
+    assert steal(0.0, 1.0, 2.0, 1.0, 0.5) == pytest.approx(0.5 * 1 * (2 + 1))
+    assert steal(0.0, 1.0, -1.0, -2.0, 0.5) == pytest.approx(0.5 * -2 * (1 + 2))
+
+
+def test_move_rollers_moves_only_the_given_runs_and_rows():
+    """Three runs of four beetles in 2-D: rows 1-2 of runs 0 (rolling) and 2 (dancing) move by
+    Eq. 4 and 5 and are clipped to [-1, 1]; run 1 and rows 0, 3 are untouched."""
+    rng = np.random.default_rng(5)
+    p, prev = rng.uniform(-1, 1, (3, 4, 2)), rng.uniform(-1, 1, (3, 4, 2))
+    x = np.full((3, 4, 2), 9.0)
+    worst, coef = rng.uniform(-1, 1, (3, 2)), np.array([[0.1, -0.1], [5.0, 5.0], [3.0, -2.0]])
+    lo, hi = np.full(2, -1.0), np.ones(2)
+    move_rollers(p, prev, x, np.array([0, 2]), (1, 3), worst, np.array([True, True, False]),
+                 coef, 0.3, lo, hi)  # fmt: skip
+    for r, i, j in np.ndindex(3, 4, 2):
+        if r == 1 or i in (0, 3):
+            assert x[r, i, j] == 9.0
+        elif r == 0:
+            moved = p[0, i, j] + 0.3 * abs(p[0, i, j] - worst[0, j])
+            moved += coef[0, i - 1] * prev[0, i, j]
+            assert x[r, i, j] == pytest.approx(np.clip(moved, -1, 1))
+        else:
+            moved = p[2, i, j] + coef[2, i - 1] * abs(p[2, i, j] - prev[2, i, j])
+            assert x[r, i, j] == pytest.approx(np.clip(moved, -1, 1))
+
+
+def test_move_rollers_reads_the_worst_before_writing():
+    """The worst position may be a roller's own row of ``x``: it is read first."""
+    p, prev, x = np.ones((1, 2, 1)), np.zeros((1, 2, 1)), np.array([[[3.0], [5.0]]])
+    move_rollers(p, prev, x, np.zeros(1, dtype=np.intp), (0, 2), x[:, 1], np.ones(1, bool),
+                 np.zeros((1, 2)), 1.0, np.full(1, -9.0), np.full(1, 9.0))  # fmt: skip
+    np.testing.assert_array_equal(x, [[[1.0 + 4.0], [1.0 + 4.0]]])  # 1 + |1 - 5|
+
+
+def test_move_by_areas_eq6_to_10_and_the_plain_mask():
+    """Two runs, one beetle per group in 1-D, R = 0.5, box [-10, 10]: run 0 moves breeder,
+    forager and thief by hand-computed Eq. 6-10; run 1 (not plain) moves its thief only."""
+    _, groups = storage(initial_roles(4))  # rollers 0, breeders 1, thieves 2, foragers 3
+    p = np.array([[[0.0], [1.0], [2.0], [3.0]]] * 2)
+    x = np.full((2, 4, 1), 99.0)
+    local_best, best = np.full((2, 1), 2.0), np.full((2, 1), 4.0)
+    half = np.full((2, 1, 1), 0.5)
+    move_by_areas(p, x, spans_of(groups), local_best, best, 0.5, np.full(1, -10.0),
+                  np.full(1, 10.0), half, half, np.full((2, 1), 2.0), half, np.ones((2, 1, 1)),
+                  0.5, False, np.array([True, False]))  # fmt: skip
+    # spawning area (1, 3), foraging area (2, 6)
+    breeder = 2.0 + (0.5 * (1.0 - 1.0) + 0.5 * (1.0 - 3.0))  # 1.0, inside (1, 3)
+    forager = 3.0 + (2.0 * (3.0 - 2.0) + 0.5 * (3.0 - 6.0))  # 3.5
+    thief = 4.0 + 1.0 * (abs(2.0 - 2.0) + abs(2.0 - 4.0)) * 0.5  # 5.0
+    np.testing.assert_allclose(x[0, :, 0], [99.0, breeder, thief, forager])
+    np.testing.assert_allclose(x[1, :, 0], [99.0, 99.0, thief, 99.0])
+
+
+def test_keep_personal_bests_is_strict_and_takes_the_first_best():
+    x = np.arange(6.0).reshape(1, 3, 2)
+    fit, p_fit = np.array([[1.0, 2.0, 1.0]]), np.array([[1.0, 3.0, 5.0]])
+    p_x, best_x, best_f = np.zeros((1, 3, 2)), np.zeros((1, 2)), np.array([1.5])
+    new = keep_personal_bests(x, fit, p_x, p_fit, best_x, best_f)
+    np.testing.assert_array_equal(p_fit, [[1.0, 2.0, 1.0]])
+    np.testing.assert_array_equal(p_x[0], [[0.0, 0.0], [2.0, 3.0], [4.0, 5.0]])  # tie kept
+    assert new[0] and best_f[0] == 1.0
+    np.testing.assert_array_equal(best_x, [[0.0, 0.0]])  # the first of the two best
 
 
 class ReferenceDraws:

@@ -21,6 +21,7 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numba
 import numpy as np
 
 from vastpath.errors import InputError
@@ -212,6 +213,7 @@ def random_permutations(u: np.ndarray) -> np.ndarray:
     return np.argsort(u, axis=1, kind="stable")
 
 
+@numba.njit(cache=True, nogil=True)
 def keep_personal_bests(
     x: np.ndarray,
     fit: np.ndarray,
@@ -219,14 +221,23 @@ def keep_personal_bests(
     p_fit: np.ndarray,
     best_x: np.ndarray,
     best_f: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Greedy replacement per run: personal bests ``p_x``, ``p_fit`` take the new positions
-    where strictly better, the global best ``best_x`` (in place) the best personal best where
-    that improves on ``best_f``; returns the new ``best_f`` and which runs improved."""
-    np.copyto(p_x, x, where=(fit < p_fit)[..., None])
-    np.minimum(p_fit, fit, out=p_fit)
-    i = p_fit.argmin(axis=1)
-    cand = rows_of(p_fit, i)
-    new_best = cand < best_f
-    best_x[new_best] = rows_of(p_x, i)[new_best]
-    return np.where(new_best, cand, best_f), new_best
+) -> np.ndarray:
+    """Greedy replacement per run (in place): personal bests ``p_x``, ``p_fit`` take the new
+    positions where strictly better, the global best ``best_x``, ``best_f`` the best personal
+    best (the first, on ties) where that improves on ``best_f``; returns which runs improved.
+    Compiled: one call replaces five numpy calls, which a single DBO run pays every iteration."""
+    n_runs, n = fit.shape
+    new_best = np.zeros(n_runs, dtype=np.bool_)
+    for r in range(n_runs):
+        i_best = 0
+        for i in range(n):
+            if fit[r, i] < p_fit[r, i]:
+                p_fit[r, i] = fit[r, i]
+                p_x[r, i, :] = x[r, i, :]
+            if p_fit[r, i] < p_fit[r, i_best]:
+                i_best = i
+        if p_fit[r, i_best] < best_f[r]:
+            best_f[r] = p_fit[r, i_best]
+            best_x[r, :] = p_x[r, i_best, :]
+            new_best[r] = True
+    return new_best

@@ -30,13 +30,11 @@ from vastpath.optim.batch import (
 from vastpath.optim.optimisers.dbo_rules import (
     VARIANTS,
     DBOOptions,
-    area_bounds,
-    breed,
-    dance,
-    forage,
+    dance_slope,
     initial_roles,
-    roll,
-    steal,
+    move_by_areas,
+    move_rollers,
+    spans_of,
     storage,
 )
 from vastpath.optim.optimisers.strategies import keep_better, reverse_point, tent_population
@@ -49,22 +47,14 @@ def _cosine(x: np.ndarray, best: np.ndarray) -> np.ndarray:
     return np.mean(np.divide(dots, norms, out=np.zeros_like(dots), where=norms > 0), axis=1)
 
 
-def _roll_or_dance(
-    p: np.ndarray,
-    prev: np.ndarray,
-    worst: np.ndarray,
-    u: np.ndarray,
-    rolling: np.ndarray,
-    k: float,
-    b: float,
-) -> np.ndarray:
-    """Eq. 4 where ``rolling[r]``, else Eq. 5, for beetles ``p[r, m, d]`` with one uniform
-    ``u[r, m]`` each."""
-    rolled = roll(p, prev, worst[:, None], k, b, np.where(u > 0.1, 1.0, -1.0))
+def _roll_coef(u: np.ndarray, rolling: np.ndarray, k: float) -> np.ndarray:
+    """``coef`` of ``move_rollers`` from one uniform ``u[r, m]`` per beetle: the sign of Eq. 4
+    (``u > 0.1``) times ``k`` where ``rolling[r]``, else the slope of Eq. 5 at ``floor(180 u) +
+    1`` degrees."""
+    signed_k = np.where(u > 0.1, k, -k)
     if rolling.all():
-        return rolled
-    danced = dance(p, prev, np.floor(u * 180.0) + 1.0)
-    return np.where(rolling[:, None, None], rolled, danced)
+        return signed_k
+    return np.where(rolling[:, None], signed_k, dance_slope(np.floor(u * 180.0) + 1.0))
 
 
 def _reverse_learning(
@@ -129,36 +119,25 @@ def run_dbo_batch(
         u_forage = u[:, 1 + nr + 2 * nb * d :][:, : nf * d].reshape(n_runs, nf, d)
         rolling = u[:, 0] < o.roll_prob
         varied = varied_since >= 0
-        some_varied = bool(varied.any())
+        plain, some_varied = runs[~varied], bool(varied.any())
 
-        worst = rows_of(x, fit.argmax(axis=1)).copy()
-        x[:, rs] = batch.clip(_roll_or_dance(p_x[:, rs], prev_p_x[:, rs], worst, u_roll,
-                                             rolling, k, b))  # fmt: skip
+        worst = rows_of(x, fit.argmax(axis=1))
+        coef = _roll_coef(u_roll, rolling, k)
+        move_rollers(p_x, prev_p_x, x, runs, (rs.start, rs.stop), worst, rolling, coef, b,
+                     lower, upper)  # fmt: skip
         fit[:, rs] = evaluate(x[:, rs])
         if some_varied:  # their breeders and foragers roll too, before the local best is read
             v = runs[varied]
             for sl, uu in ((bs, u_breed[:, :, 0, 0]), (fs, u_forage[:, :, 0])):
-                moved = _roll_or_dance(p_x[v, sl], prev_p_x[v, sl], worst[v], uu[v],
-                                       rolling[v], k, b)  # fmt: skip
-                x[v, sl] = batch.clip(moved)
+                move_rollers(p_x, prev_p_x, x, v, (sl.start, sl.stop), worst, rolling,
+                             _roll_coef(uu, rolling, k), b, lower, upper)  # fmt: skip
                 fit[v, sl] = evaluate(x[v, sl], v)
 
-        local_best = rows_of(x, fit.argmin(axis=1)).copy()
-        centres = np.stack([local_best, best_x])[:, :, None]  # (2, runs, 1, d)
-        (spawn_lo, food_lo), (spawn_hi, food_hi) = area_bounds(
-            centres, 1.0 - t / batch.n_iter, lower, upper
-        )
-        plain = runs[~varied]
-        bred = breed(local_best[:, None], p_x[:, bs], spawn_lo, spawn_hi, u_breed[:, :, 0],
-                     u_breed[:, :, 1], clip=o.brood_clip)  # fmt: skip
-        foraged = forage(p_x[:, fs], food_lo, food_hi, z[:, :nf], u_forage)
-        g = z[:, nf:].reshape(n_runs, ns, d)
-        x[:, ss] = steal(best_x[:, None], local_best[:, None], p_x[:, ss], g, s)
-        if some_varied:
-            x[plain, bs], x[plain, fs] = bred[plain], foraged[plain]
-        else:
-            x[:, bs], x[:, fs] = bred, foraged
-        x[:, ss.start :] = batch.clip(x[:, ss.start :])
+        local_best = rows_of(x, fit.argmin(axis=1))
+        move_by_areas(p_x, x, spans_of(groups), local_best, best_x, 1.0 - t / batch.n_iter,
+                      lower, upper, u_breed[:, :, 0], u_breed[:, :, 1], z[:, :nf], u_forage,
+                      z[:, nf:].reshape(n_runs, ns, d), s, o.brood_clip == "ordered",
+                      ~varied)  # fmt: skip
         tail = slice(bs.start, fs.stop)
         if some_varied:
             fit[plain, tail] = evaluate(x[plain, tail], plain)
@@ -170,7 +149,7 @@ def run_dbo_batch(
             _reverse_learning(batch, x, fit, slice(bs.start, ss.stop), nb, rd, plain, varied)
 
         np.copyto(prev_p_x, p_x)
-        best_f, new_best = keep_personal_bests(x, fit, p_x, p_fit, best_x, best_f)
+        new_best = keep_personal_bests(x, fit, p_x, p_fit, best_x, best_f)
         if o.adaptive:
             diver = _cosine(x, best_x)
             ends = varied & (new_best | (t - varied_since >= o.variation_limit))

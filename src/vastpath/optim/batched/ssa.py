@@ -97,7 +97,7 @@ def run_ssa_batch(batch: BatchRun, *, st: float, pd: float, sd: float) -> BatchS
         )
         _move(batch, x, fit, vigilant, moved)
 
-        best_f, _ = keep_personal_bests(x, fit, p_x, p_fit, best_x, best_f)
+        keep_personal_bests(x, fit, p_x, p_fit, best_x, best_f)
         yield
 
 

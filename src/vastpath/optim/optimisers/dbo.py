@@ -38,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from vastpath.optim.batch import keep_personal_bests
 from vastpath.optim.optimiser import Run, Steps, register
 from vastpath.optim.optimisers.dbo_rules import (
     BREED,
@@ -45,12 +46,12 @@ from vastpath.optim.optimisers.dbo_rules import (
     ROLL,
     VARIANTS,
     DBOOptions,
-    breed,
-    dance,
-    forage,
+    dance_slope,
     group_sizes,
     initial_roles,
-    roll_into,
+    move_by_areas,
+    move_rollers,
+    spans_of,
     storage,
 )
 from vastpath.optim.optimisers.strategies import (
@@ -75,14 +76,14 @@ def run_dbo(
     positions of breeding and stealing beetles, in one extra evaluation call, before greedy
     replacement.
 
-    Beetles are stored group by group, so every group is a slice of the population arrays;
-    when roles change, all per-beetle arrays are permuted together.
+    Beetles are stored group by group as one run of ``X[runs, n, d]`` (the compiled rules'
+    shape), so every group is a slice; when roles change, all per-beetle arrays are permuted
+    together.
 
     Longer than 60 lines on purpose: the body follows ``DBO.m`` statement by statement (draws
     in the reference's order, tested bit-identical), so splitting it would hide that order.
     """
     o = DBOOptions(**options)
-    k, b, s = o.k, o.b, o.s
     problem, evaluate, rng = run.problem, run.evaluate, run.rng
     lower, upper = problem.bounds
     n, d = run.pop_size, problem.dim
@@ -92,7 +93,7 @@ def run_dbo(
         x = run.initial_population()
     fit = evaluate(x)
     i = fit.argmin()
-    best_x, best_f = x[i].copy(), fit[i]
+    best_x, best_f = x[i : i + 1].copy(), fit[i : i + 1].copy()  # the run's best, as (1, d), (1,)
     roles = initial_roles(n)
     schedule = None
     if o.adaptive:
@@ -103,131 +104,71 @@ def run_dbo(
             limit=o.variation_limit,
             explore=ROLL,
             switched=(BREED, FORAGE),
-            diver=cosine_similarity(x, best_x),
+            diver=cosine_similarity(x, best_x[0]),
         )
     perm, groups = storage(roles)
-    x, fit = x[perm], fit[perm]
-    p_x, p_fit = x.copy(), fit.copy()
-    prev_p_x = p_x.copy()
+    x, fit = x[perm][None], fit[perm][None]  # one run of X[runs, n, d]
+    p_x, p_fit, prev_p_x = x.copy(), fit.copy(), x.copy()
     if schedule is not None:
         schedule.reorder(perm)
-    loop = _Loop(n, d, lower, upper, best_x)
-    best_x = loop.best_x  # the global best, updated in place
-    v = loop.views(groups, x, fit, p_x, prev_p_x)
-    signed_k = np.array([-k, k])
-    sub, mul, add, fmax, fmin = np.subtract, np.multiply, np.add, np.fmax, np.fmin
+    v = _views(groups, x, fit)
+    the_run, rolls, dances = np.zeros(1, dtype=np.intp), np.ones(1, bool), np.zeros(1, bool)
+    signed_k = np.array([-o.k, o.k])
+    ordered = o.brood_clip == "ordered"
     for t in range(1, run.n_iter + 1):
         nr, nb, nf, ns = v.sizes
-        # Eq. 4 / Eq. 5, rollers; worst is a view: read before x[rs] is written
-        worst = x[fit.argmax()]
+        # Eq. 4 / Eq. 5, rollers; the worst is read before any roller is written
+        worst = x[:, fit[0].argmax()]
         if rng.random() < o.roll_prob:
             draws = rng.random(nr + 2 * nb * d)  # the rollers' signs, then b1 and b2 (Eq. 7)
-            coef = signed_k.take(draws[:nr] > 0.1)
-            moved = roll_into(v.p_r, v.prev_r, worst, b, coef, v.work_r, v.tmp_r)
-            b1, b2 = draws[nr:].reshape(2, nb, d)
+            rolling, coef = rolls, signed_k.take(draws[:nr] > 0.1)[None]
+            b1, b2 = draws[nr:].reshape(2, 1, nb, d)
         else:
-            moved = dance(v.p_r, v.prev_r, rng.integers(1, 181, nr), v.work_r)
-            b1, b2 = rng.random((2, nb, d))
-        fmax(moved, v.lo_r, moved)
-        evaluate(fmin(moved, v.hi_r, v.x_r), out=v.fit_r)
-
-        # Eq. 6 and 8 as full rows: C = local best for breeders and thieves, global best for
-        # foragers; L, H the area bounds of each row (the thieves' rows are not used)
-        c, lo, hi = v.c, v.l, v.h
-        c[: nb + ns] = x[fit.argmin()]
-        r = 1.0 - t / run.n_iter
-        fmin(fmax(mul(c, 1.0 - r, lo), v.lo_bsf, lo), v.hi_bsf, lo)
-        fmin(fmax(mul(c, 1.0 + r, hi), v.lo_bsf, hi), v.hi_bsf, hi)
-        # Eq. 7, breeders
-        breed(v.c_b, v.p_b, v.l_b, v.h_b, b1, b2, o.brood_clip, v.x_b, v.tmp_b)
-        # Eq. 9, foragers
-        c1 = rng.standard_normal(nf)
-        forage(v.p_f, v.l_f, v.h_f, c1, rng.random((nf, d)), v.x_f, v.tmp_f)
-        # Eq. 10, thieves
-        g = rng.standard_normal((ns, d))
-        ts, xs = v.tmp_s, v.x_s
-        np.abs(sub(v.p_s, v.c_s, ts), ts)
-        np.abs(sub(v.p_s, v.g_s, xs), xs)
-        mul(g, add(ts, xs, xs), xs)
-        add(v.g_s, mul(xs, s, xs), xs)
-        fmin(fmax(v.x_sf, v.lo_sf, v.x_sf), v.hi_sf, v.x_sf)
+            rolling, coef = dances, dance_slope(rng.integers(1, 181, nr))[None]
+            b1, b2 = rng.random((2, 1, nb, d))
+        move_rollers(p_x, prev_p_x, x, the_run, v.rollers, worst, rolling, coef, o.b, lower, upper)
+        evaluate(v.x_r, out=v.fit_r)
+        # Eq. 6-10: breeders and thieves around the local best, foragers the global best
+        local_best = x[:, fit[0].argmin()]
+        c1, c2 = rng.standard_normal((1, nf)), rng.random((1, nf, d))
+        g = rng.standard_normal((1, ns, d))
+        move_by_areas(p_x, x, v.spans, local_best, best_x, 1.0 - t / run.n_iter, lower, upper,
+                      b1, b2, c1, c2, g, o.s, ordered, rolls)  # fmt: skip
         evaluate(v.x_bsf, out=v.fit_bsf)
         if o.reverse:
-            rev = slice(nr, nr + nb + ns)
+            rev, x2, f2 = slice(nr, nr + nb + ns), x[0], fit[0]
             rd = rng.random((nb + ns, d))
-            x_rev = problem.clip(reverse_point(x[rev], lower, upper, rd))
-            x[rev], fit[rev] = keep_better(x[rev], fit[rev], x_rev, evaluate(x_rev))
+            x_rev = problem.clip(reverse_point(x2[rev], lower, upper, rd))
+            x2[rev], f2[rev] = keep_better(x2[rev], f2[rev], x_rev, evaluate(x_rev))
 
         np.copyto(prev_p_x, p_x)
-        np.copyto(p_x, x, where=np.less(fit, p_fit)[:, None])
-        np.minimum(p_fit, fit, out=p_fit)
-        i = p_fit.argmin()
-        new_best = p_fit[i] < best_f
-        if new_best:
-            best_f = p_fit[i]
-            loop.set_best(p_x[i], v)
-        if schedule is not None and schedule.update(t, cosine_similarity(x, best_x), new_best):
+        new_best = keep_personal_bests(x, fit, p_x, p_fit, best_x, best_f)[0]
+        if schedule is not None and schedule.update(
+            t, cosine_similarity(x[0], best_x[0]), new_best
+        ):
             perm, groups = storage(schedule.effective())
-            x, fit, p_x, p_fit, prev_p_x = (
-                x[perm],
-                fit[perm],
-                p_x[perm],
-                p_fit[perm],
-                prev_p_x[perm],
-            )
+            x, fit, p_x, p_fit, prev_p_x = (a[:, perm] for a in (x, fit, p_x, p_fit, prev_p_x))
             schedule.reorder(perm)
-            v = loop.views(groups, x, fit, p_x, prev_p_x)
+            v = _views(groups, x, fit)
         yield
 
 
-class _Loop:
-    """Buffers of one DBO run: full-shape box bounds, the best in every row, area centres and
-    bounds per row, scratch. Same-shape operands avoid numpy's (slower) broadcasting."""
-
-    def __init__(self, n: int, d: int, lower: np.ndarray, upper: np.ndarray, best: np.ndarray):
-        self.box_lo, self.box_hi = np.tile(lower, (n, 1)), np.tile(upper, (n, 1))
-        self.best_rows = np.tile(best, (n, 1))
-        self.best_x = self.best_rows[0]
-        self.c, self.l, self.h = np.zeros((n, d)), np.zeros((n, d)), np.zeros((n, d))
-        self.work, self.tmp = np.empty((n, d)), np.empty((n, d))
-
-    def set_best(self, row: np.ndarray, v: SimpleNamespace) -> None:
-        """The global best becomes ``row`` (in every row of ``best_rows`` and as the foragers'
-        centre)."""
-        self.best_rows[...] = row
-        v.c_f[...] = row
-
-    def views(self, groups, x, fit, p_x, prev_p_x) -> SimpleNamespace:
-        """Views of the population arrays and buffers per group (rollers ``_r``, breeders
-        ``_b``, thieves ``_s``, foragers ``_f``, and the spans ``_bsf``, ``_sf``)."""
-        rs, bs, ss, fs = groups
-        bsf, sf = slice(bs.start, fs.stop), slice(ss.start, fs.stop)
-        nr, nb, ns, nf = (g.stop - g.start for g in groups)
-        o = bs.start  # the area buffers hold rows bs.start: only
-        c, lo, hi = self.c[: nb + ns + nf], self.l[: nb + ns + nf], self.h[: nb + ns + nf]
-        sl = {
-            "b": (bs, slice(bs.start - o, bs.stop - o)),
-            "s": (ss, slice(ss.start - o, ss.stop - o)),
-            "f": (fs, slice(fs.start - o, fs.stop - o)),
-        }
-        v = SimpleNamespace(sizes=(nr, nb, nf, ns), c=c, l=lo, h=hi)
-        v.p_r, v.prev_r, v.x_r, v.fit_r = p_x[rs], prev_p_x[rs], x[rs], fit[rs]
-        v.work_r, v.tmp_r, v.lo_r, v.hi_r = (
-            self.work[rs],
-            self.tmp[rs],
-            self.box_lo[rs],
-            self.box_hi[rs],
-        )
-        for name, (rows, area_rows) in sl.items():
-            for key, arr in (("p", p_x), ("x", x), ("tmp", self.tmp), ("g", self.best_rows)):
-                setattr(v, f"{key}_{name}", arr[rows])
-            for key, arr in (("c", c), ("l", lo), ("h", hi)):
-                setattr(v, f"{key}_{name}", arr[area_rows])
-        v.lo_bsf, v.hi_bsf = self.box_lo[: nb + ns + nf], self.box_hi[: nb + ns + nf]
-        v.x_bsf, v.fit_bsf = x[bsf], fit[bsf]
-        v.x_sf, v.lo_sf, v.hi_sf = x[sf], self.box_lo[sf], self.box_hi[sf]
-        v.c_f[...] = self.best_x
-        return v
+def _views(groups: tuple[slice, ...], x: np.ndarray, fit: np.ndarray) -> SimpleNamespace:
+    """The groups' sizes (rollers, breeders, foragers, thieves), their spans for the compiled
+    rules, and the rows evaluated together: rollers ``x_r``, ``fit_r``, then breeders,
+    thieves and foragers ``x_bsf``, ``fit_bsf`` (views of the one run)."""
+    rs, bs, _, fs = groups
+    bsf = slice(bs.start, fs.stop)
+    nr, nb, ns, nf = (g.stop - g.start for g in groups)
+    return SimpleNamespace(
+        sizes=(nr, nb, nf, ns),
+        rollers=(rs.start, rs.stop),
+        spans=spans_of(groups),
+        x_r=x[0, rs],
+        fit_r=fit[0, rs],
+        x_bsf=x[0, bsf],
+        fit_bsf=fit[0, bsf],
+    )
 
 
 def _reverse_evals(pop_size: int, rotating: bool) -> int:

@@ -1,9 +1,18 @@
 """The update rules of DBO (Sec. 2.2, Eq. 4-10) and how beetles are grouped, shared by the single
 run (``dbo.py``) and the batched form (``optim/batched/dbo.py``); the options both check; the
-variants DBO, DBO1-3 and AMDBO as switches of the three strategies (``strategies.py``)."""
+variants DBO, DBO1-3 and AMDBO as switches of the three strategies (``strategies.py``).
+
+Each equation is a scalar function of one coordinate, compiled by numba; two loops apply them
+over beetles stored as ``X[runs, n, d]`` (a single run is one run), with the box clip fused in:
+``move_rollers`` (Eq. 4-5) and ``move_by_areas`` (Eq. 6-10). A DBO iteration of 30 beetles in
+30-D is a few microseconds of arithmetic but about 30 numpy calls, so one call per group of
+rules is what makes a single run fast (``docs/notes/optim.md``). Arithmetic follows the
+reference's order of operations (the bits of the earlier numpy form, and of ``DBO.m``).
+"""
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from vastpath.errors import InputError
@@ -13,6 +22,8 @@ ROLL, BREED, FORAGE, STEAL = range(4)
 
 #: values of the ``brood_clip`` option
 BROOD_CLIPS = ("reference", "ordered")
+
+_JIT = {"cache": True, "nogil": True}
 
 
 def group_sizes(n: int) -> tuple[int, int, int, int]:
@@ -27,133 +38,167 @@ def initial_roles(n: int) -> np.ndarray:
     return np.repeat(np.arange(4), group_sizes(n))
 
 
-def roll(
-    x: np.ndarray, x_prev: np.ndarray, worst: np.ndarray, k: float, b: float, sign: np.ndarray
-) -> np.ndarray:
-    """Eq. 4: ball rolling, ``x + b |x - x_worst| + sign k x_prev`` (``sign`` is +-1 per row)."""
-    return roll_into(x, x_prev, worst, b, sign * k, np.empty_like(x), np.empty_like(x))
+@numba.njit(**_JIT)
+def clip_to_box(v: float, lower: float, upper: float) -> float:
+    """``fmin(fmax(v, lower), upper)``: into the box, a NaN (``inf - inf``) to ``lower``."""
+    if not v >= lower:
+        v = lower
+    if v > upper:
+        v = upper
+    return v
 
 
-def roll_into(
-    x: np.ndarray,
-    x_prev: np.ndarray,
-    worst: np.ndarray,
-    b: float,
-    signed_k: np.ndarray,
-    out: np.ndarray,
-    tmp: np.ndarray,
-) -> np.ndarray:
-    """Eq. 4 written into ``out`` (``tmp``: scratch of the same shape; neither may alias an
-    input), with ``signed_k = sign k`` per row (``[..., None]`` broadcasts it over ``d``)."""
-    np.subtract(x, worst, out=out)
-    np.abs(out, out=out)
-    np.multiply(out, b, out=out)
-    np.add(x, out, out=out)
-    np.multiply(signed_k[..., None], x_prev, out=tmp)
-    return np.add(out, tmp, out=out)
+@numba.njit(**_JIT)
+def roll(x: float, x_prev: float, worst: float, b: float, signed_k: float) -> float:
+    """Eq. 4: ball rolling, ``x + b |x - x_worst| + sign k x_prev`` (``signed_k = sign k``)."""
+    return x + abs(x - worst) * b + signed_k * x_prev
 
 
-def dance(
-    x: np.ndarray, x_prev: np.ndarray, degrees: np.ndarray, out: np.ndarray | None = None
-) -> np.ndarray:
-    """Eq. 5: dancing, ``x + tan(theta) |x - x_prev|`` with ``theta`` in whole degrees per row
-    (``theta = degrees pi / 180`` as the reference computes it); at 90 and 180 degrees the
-    beetle stays. ``out`` may not alias an input."""
-    slope = np.where(degrees % 90 == 0, 0.0, np.tan(degrees * np.pi / 180.0))
-    out = np.abs(np.subtract(x, x_prev, out=out), out=out)
-    np.multiply(slope[..., None], out, out=out)
-    return np.add(x, out, out=out)
+@numba.njit(**_JIT)
+def dance(x: float, x_prev: float, slope: float) -> float:
+    """Eq. 5: dancing, ``x + tan(theta) |x - x_prev|`` (``slope = tan(theta)``, see
+    ``dance_slope``)."""
+    return x + slope * abs(x - x_prev)
 
 
-def area_bounds(
-    centre: np.ndarray,
-    r: float,
-    lower: np.ndarray,
-    upper: np.ndarray,
-    out: np.ndarray | None = None,
-) -> tuple[np.ndarray, np.ndarray]:
+def dance_slope(degrees: np.ndarray) -> np.ndarray:
+    """``tan(theta)`` of Eq. 5 per dancer, ``theta = degrees pi / 180`` in whole degrees as the
+    reference computes it; 0 at 90 and 180 degrees, where the beetle stays."""
+    return np.where(degrees % 90 == 0, 0.0, np.tan(degrees * np.pi / 180.0))
+
+
+@numba.njit(**_JIT)
+def area_bound(centre: float, factor: float, lower: float, upper: float) -> float:
     """Eq. 6 (centre = local best: spawning area) and Eq. 8 (centre = global best: foraging
-    area): ``Lb = max(centre (1 - R), lb)``, ``Ub = min(centre (1 + R), ub)``.
-
-    As in the paper and the reference, ``Lb > Ub`` where the centre is negative. ``out``
-    (shape ``(2, *centre.shape)``) receives ``Lb`` and ``Ub``.
-    """
-    if out is None:
-        out = np.empty((2, *np.shape(centre)))
-    for bound, factor in zip(out, (1.0 - r, 1.0 + r), strict=True):
-        np.multiply(centre, factor, out=bound)
-        np.maximum(bound, lower, out=bound)
-        np.minimum(bound, upper, out=bound)
-    return out[0], out[1]
+    area), one bound: ``Lb = max(centre (1 - R), lb)`` with ``factor = 1 - R``, ``Ub = min(centre
+    (1 + R), ub)`` with ``factor = 1 + R``, both clipped to the box. As in the paper and the
+    reference, ``Lb > Ub`` where the centre is negative."""
+    return clip_to_box(centre * factor, lower, upper)
 
 
+@numba.njit(**_JIT)
 def breed(
-    local_best: np.ndarray,
-    x: np.ndarray,
-    lo: np.ndarray,
-    hi: np.ndarray,
-    b1: np.ndarray,
-    b2: np.ndarray,
-    clip: str = "reference",
-    out: np.ndarray | None = None,
-    tmp: np.ndarray | None = None,
-) -> np.ndarray:
-    """Eq. 7: brood balls ``x_lbest + (b1 (x - Lb*) + b2 (x - Ub*))``, clipped to the spawning
-    area of Eq. 6 (into ``out``, with scratch ``tmp``; neither may alias an input).
+    local_best: float, x: float, lo: float, hi: float, b1: float, b2: float, ordered: bool
+) -> float:
+    """Eq. 7: a brood ball ``x_lbest + (b1 (x - Lb*) + b2 (x - Ub*))``, clipped to the spawning
+    area of Eq. 6.
 
-    ``clip="reference"``: raise to ``Lb*``, then lower to ``Ub*`` (``Bounds`` of the reference:
-    where ``Lb* > Ub*`` the result is ``Ub*``). ``clip="ordered"``: clip to
+    Reference clip (``ordered`` false): raise to ``Lb*``, then lower to ``Ub*`` (``Bounds`` of
+    the reference: where ``Lb* > Ub*`` the result is ``Ub*``). ``ordered``: clip to
     ``[min(Lb*, Ub*), max(Lb*, Ub*)]``.
     """
-    tmp = np.multiply(b1, np.subtract(x, lo, out=tmp), out=tmp)
-    out = np.multiply(b2, np.subtract(x, hi, out=out), out=out)
-    np.add(local_best, np.add(tmp, out, out=out), out=out)
-    if clip == "ordered":
-        lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
-    np.maximum(out, lo, out=out)
-    return np.minimum(out, hi, out=out)
+    v = local_best + (b1 * (x - lo) + b2 * (x - hi))
+    if ordered:
+        lo, hi = (lo, hi) if lo <= hi else (hi, lo)
+    if v < lo:
+        v = lo
+    if v > hi:
+        v = hi
+    return v
 
 
-def forage(
-    x: np.ndarray,
-    lo: np.ndarray,
-    hi: np.ndarray,
-    c1: np.ndarray,
-    c2: np.ndarray,
-    out: np.ndarray | None = None,
-    tmp: np.ndarray | None = None,
-) -> np.ndarray:
-    """Eq. 9: small beetles foraging, ``x + (C1 (x - Lb**) + C2 (x - Ub**))`` (into ``out``,
-    scratch ``tmp``; neither may alias an input).
+@numba.njit(**_JIT)
+def forage(x: float, lo: float, hi: float, c1: float, c2: float) -> float:
+    """Eq. 9: small beetles foraging, ``x + (C1 (x - Lb**) + C2 (x - Ub**))``.
 
     ``c1`` is one normal draw per beetle, as in the reference (the paper says a D-vector);
     ``c2`` is uniform per coordinate.
     """
-    tmp = np.multiply(c1[..., None], np.subtract(x, lo, out=tmp), out=tmp)
-    out = np.multiply(c2, np.subtract(x, hi, out=out), out=out)
-    return np.add(x, np.add(tmp, out, out=out), out=out)
+    return x + (c1 * (x - lo) + c2 * (x - hi))
 
 
-def steal(
-    global_best: np.ndarray,
-    local_best: np.ndarray,
-    x: np.ndarray,
-    g: np.ndarray,
-    s: float,
-    out: np.ndarray | None = None,
-    tmp: np.ndarray | None = None,
-) -> np.ndarray:
-    """Eq. 10: thieves, ``x_gbest + g (|x - x_lbest| + |x - x_gbest|) S`` with ``g`` normal
-    (into ``out``, scratch ``tmp``; neither may alias an input).
+@numba.njit(**_JIT)
+def steal(global_best: float, local_best: float, x: float, g: float, s: float) -> float:
+    """Eq. 10: thieves, ``x_gbest + g (|x - x_lbest| + |x - x_gbest|) S`` with ``g`` normal.
 
     Both distances are absolute, as in the reference (the paper drops the first ``| |``); the
     reference's ``./ 2`` is ``S = 0.5`` (the same bits).
     """
-    tmp = np.abs(np.subtract(x, local_best, out=tmp), out=tmp)
-    out = np.abs(np.subtract(x, global_best, out=out), out=out)
-    np.multiply(g, np.add(tmp, out, out=out), out=out)
-    np.multiply(out, s, out=out)
-    return np.add(global_best, out, out=out)
+    return global_best + g * (abs(x - local_best) + abs(x - global_best)) * s
+
+
+@numba.njit(**_JIT)
+def move_rollers(
+    p_x: np.ndarray,
+    prev_p_x: np.ndarray,
+    x: np.ndarray,
+    runs: np.ndarray,
+    rows: tuple[int, int],
+    worst: np.ndarray,
+    rolling: np.ndarray,
+    coef: np.ndarray,
+    b: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+) -> None:
+    """Eq. 4 (where ``rolling[r]``; ``coef[r, i] = sign k``) or Eq. 5 (``coef[r, i] = tan
+    theta``) from the personal bests ``p_x[r, i]`` of beetles ``i`` in ``rows = (start, stop)``
+    of the runs ``runs``, clipped to the box, into ``x``; ``worst[r]``: the run's worst
+    position (read before any is written)."""
+    start, stop = rows
+    for r in runs:
+        w = worst[r].copy()
+        for i in range(start, stop):
+            c = coef[r, i - start]
+            for j in range(x.shape[2]):
+                p = p_x[r, i, j]
+                if rolling[r]:
+                    v = roll(p, prev_p_x[r, i, j], w[j], b, c)
+                else:
+                    v = dance(p, prev_p_x[r, i, j], c)
+                x[r, i, j] = clip_to_box(v, lower[j], upper[j])
+
+
+@numba.njit(**_JIT)
+def move_by_areas(
+    p_x: np.ndarray,
+    x: np.ndarray,
+    spans: np.ndarray,
+    local_best: np.ndarray,
+    best_x: np.ndarray,
+    r: float,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    b1: np.ndarray,
+    b2: np.ndarray,
+    c1: np.ndarray,
+    c2: np.ndarray,
+    g: np.ndarray,
+    s: float,
+    ordered: bool,
+    plain: np.ndarray,
+) -> None:
+    """Eq. 6-10 in every run, into ``x``: the areas of Eq. 6 and 8 (``R = r``) around the
+    run's ``local_best`` and ``best_x``; breeders (Eq. 7, draws ``b1``, ``b2``) and foragers
+    (Eq. 9, ``c1``, ``c2``) only where ``plain[r]`` (a run in adaptive variation rolled
+    them); thieves (Eq. 10, ``g``) always. Foragers and thieves are clipped to the box.
+    ``spans[group] = (start, stop)`` for the groups in storage order (``storage``)."""
+    d = x.shape[2]
+    b0, b_end = spans[1, 0], spans[1, 1]
+    s0, s_end = spans[2, 0], spans[2, 1]
+    f0, f_end = spans[3, 0], spans[3, 1]
+    areas = np.empty((4, d))
+    for run in range(x.shape[0]):
+        lb, gb = local_best[run].copy(), best_x[run]
+        for j in range(d):
+            areas[0, j] = area_bound(lb[j], 1.0 - r, lower[j], upper[j])
+            areas[1, j] = area_bound(lb[j], 1.0 + r, lower[j], upper[j])
+            areas[2, j] = area_bound(gb[j], 1.0 - r, lower[j], upper[j])
+            areas[3, j] = area_bound(gb[j], 1.0 + r, lower[j], upper[j])
+        if plain[run]:
+            for i in range(b0, b_end):
+                for j in range(d):
+                    x[run, i, j] = breed(lb[j], p_x[run, i, j], areas[0, j], areas[1, j],
+                                         b1[run, i - b0, j], b2[run, i - b0, j], ordered)
+            for i in range(f0, f_end):
+                for j in range(d):
+                    v = forage(p_x[run, i, j], areas[2, j], areas[3, j], c1[run, i - f0],
+                               c2[run, i - f0, j])
+                    x[run, i, j] = clip_to_box(v, lower[j], upper[j])
+        for i in range(s0, s_end):
+            for j in range(d):
+                v = steal(gb[j], lb[j], p_x[run, i, j], g[run, i - s0, j], s)
+                x[run, i, j] = clip_to_box(v, lower[j], upper[j])
 
 
 #: storage position of each role: rollers, breeders, thieves, foragers (breeders and thieves
@@ -169,6 +214,11 @@ def storage(roles: np.ndarray) -> tuple[np.ndarray, tuple[slice, slice, slice, s
     ends = np.cumsum(counts[[ROLL, BREED, STEAL, FORAGE]])
     starts = np.r_[0, ends[:-1]]
     return perm, tuple(slice(int(a), int(b)) for a, b in zip(starts, ends, strict=True))
+
+
+def spans_of(groups: tuple[slice, ...]) -> np.ndarray:
+    """``(start, stop)`` of each group's slice, as ``move_by_areas`` reads them."""
+    return np.array([(g.start, g.stop) for g in groups], dtype=np.intp)
 
 
 #: the registered variants (Table 5): name -> switches of the three AMDBO strategies
