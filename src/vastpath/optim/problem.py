@@ -3,6 +3,7 @@
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -58,6 +59,17 @@ class Problem:
         """``x`` with every coordinate clipped into the box; a NaN coordinate (an update rule's
         ``inf - inf`` when every value is infinite) goes to the lower bound."""
         return np.fmin(np.fmax(x, self.lower), self.upper)
+
+
+@numba.njit(cache=True, nogil=True)
+def clip_to_box(v: float, lower: float, upper: float) -> float:
+    """``Problem.clip`` of one coordinate for compiled rules: ``fmin(fmax(v, lower), upper)``,
+    a NaN (``inf - inf``) to ``lower``."""
+    if not v >= lower:
+        v = lower
+    if v > upper:
+        v = upper
+    return v
 
 
 def as_problem(problem_or_func: Problem | Objective, bounds: tuple | None) -> Problem:

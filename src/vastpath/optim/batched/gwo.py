@@ -8,6 +8,7 @@ IGWO's neighbourhood (Eq. 10-11) compares squared distances from one batched mat
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from vastpath.errors import InputError
@@ -20,23 +21,52 @@ from vastpath.optim.batch import (
     rows_of,
 )
 from vastpath.optim.optimisers.gwo import LEADER_RULES
+from vastpath.optim.problem import clip_to_box
 
 
-def hunt_batch(x: np.ndarray, leaders: np.ndarray, a: float, r1: np.ndarray, r2: np.ndarray):
-    """GWO Eq. 3.3-3.7 per run: ``mean_k (L_k - A_k |C_k L_k - x|)`` for ``x[R, n, d]``,
-    ``leaders[R, 3, d]``, ``r1, r2[R, 3, n, d]`` (overwritten: they are scratch), as
-    ``(sum_k L_k - sum_k A_k |C_k L_k - x|) / 3``, one leader at a time so that the arrays
-    stay the size of the pack."""
-    two_lead = 2.0 * leaders  # C L = r2 (2 L)
-    acc = np.zeros_like(x)
-    for k in range(3):
-        dist = np.multiply(r2[:, k], two_lead[:, k, None, :], out=r2[:, k])
-        np.abs(np.subtract(dist, x, out=dist), out=dist)
-        big_a = np.multiply(r1[:, k], 2.0 * a, out=r1[:, k])  # A = 2 a r1 - a
-        np.subtract(big_a, a, out=big_a)
-        np.add(acc, np.multiply(big_a, dist, out=big_a), out=acc)
-    np.subtract(leaders.sum(axis=1)[:, None, :], acc, out=acc)
-    return np.divide(acc, 3.0, out=acc)
+@numba.njit(cache=True, nogil=True)
+def halfway_repair(v: float, x: float, lower: float, upper: float) -> float:
+    """``igwo.halfway_repair`` of one coordinate: below the box, halfway from ``x`` to the lower
+    bound; then above it, halfway to the upper bound (as I-GWO.m)."""
+    if v < lower:
+        v = (x + lower) / 2.0
+    if v > upper:
+        v = (x + upper) / 2.0
+    return v
+
+
+@numba.njit(cache=True, nogil=True)
+def hunt_into(
+    x: np.ndarray,
+    leaders: np.ndarray,
+    a: float,
+    r: np.ndarray,
+    halfway: bool,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    out: np.ndarray,
+) -> np.ndarray:
+    """GWO Eq. 3.3-3.7 per run into ``out``: ``mean_k (L_k - A_k |C_k L_k - x|)`` for
+    ``x[R, n, d]``, ``leaders[R, 3, d]``, ``r[R, 2, 3, n, d]`` (``r1`` then ``r2``), as
+    ``(sum_k L_k - sum_k A_k |C_k L_k - x|) / 3`` with ``A = 2 a r1 - a``, ``C L = r2 (2 L)``;
+    then into the box: the halfway repair (IGWO, ``halfway``) or the clip (GWO)."""
+    n_runs, n, d = x.shape
+    for run in range(n_runs):
+        lead = leaders[run]
+        for i in range(n):
+            for j in range(d):
+                xv = x[run, i, j]
+                acc = 0.0
+                for k in range(3):
+                    dist = abs(r[run, 1, k, i, j] * (2.0 * lead[k, j]) - xv)
+                    acc = acc + (r[run, 0, k, i, j] * (2.0 * a) - a) * dist
+                v = ((lead[0, j] + lead[1, j]) + lead[2, j] - acc) / 3.0
+                if halfway:
+                    v = halfway_repair(v, xv, lower[j], upper[j])
+                else:
+                    v = clip_to_box(v, lower[j], upper[j])
+                out[run, i, j] = v
+    return out
 
 
 class BatchLeaders:
@@ -78,13 +108,14 @@ def run_gwo_batch(batch: BatchRun, *, leaders: str) -> BatchSteps:
     """``run_gwo`` on every run of the batch."""
     problem, evaluate, draws = batch.problem, batch.evaluate, batch.draws
     n, d, n_runs = batch.pop_size, problem.dim, batch.n_runs
+    lower, upper = problem.bounds
     pack = BatchLeaders(leaders, n_runs, d)
     x = draws.population(problem, n)
     pack.update(x, evaluate(x), keep=False)
     for t in range(batch.n_iter):
         a = 2.0 - t * (2.0 / batch.n_iter)
         r = draws.uniform(6 * n * d).reshape(n_runs, 2, 3, n, d)
-        x = batch.clip(hunt_batch(x, pack.pos, a, r[:, 0], r[:, 1]))
+        x = hunt_into(x, pack.pos, a, r, False, lower, upper, np.empty_like(x))
         pack.update(x, evaluate(x))
         yield
 
@@ -99,13 +130,28 @@ def neighbourhood_batch(x: np.ndarray, x_gwo: np.ndarray) -> np.ndarray:
     return mask
 
 
-def halfway_repair_batch(v: np.ndarray, x: np.ndarray, lo: np.ndarray, hi: np.ndarray):
-    """``igwo.halfway_repair`` in place on the (few) coordinates outside the box, for ``v``,
-    ``x`` and full-shape bounds ``lo``, ``hi`` of one shape."""
-    for outside, bound in ((v < lo, lo), (v > hi, hi)):
-        if outside.any():
-            v[outside] = (x[outside] + bound[outside]) / 2.0
-    return v
+@numba.njit(cache=True, nogil=True)
+def dlh_into(
+    x: np.ndarray,
+    neighbour: np.ndarray,
+    partner: np.ndarray,
+    step: np.ndarray,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    out: np.ndarray,
+) -> np.ndarray:
+    """IGWO Eq. 12 per run into ``out``: ``x_i + r (x_neighbour - x_partner)`` per coordinate
+    (``neighbour[R, n, d]``, ``partner[R, n]`` wolf indices, ``step[R, n, d]`` uniforms), then
+    the halfway repair."""
+    n_runs, n, d = x.shape
+    for run in range(n_runs):
+        for i in range(n):
+            q = partner[run, i]
+            for j in range(d):
+                xv = x[run, i, j]
+                v = xv + step[run, i, j] * (x[run, neighbour[run, i, j], j] - x[run, q, j])
+                out[run, i, j] = halfway_repair(v, xv, lower[j], upper[j])
+    return out
 
 
 def pick_neighbours_batch(mask: np.ndarray, u: np.ndarray) -> np.ndarray:
@@ -121,10 +167,8 @@ def run_igwo_batch(batch: BatchRun, *, leaders: str) -> BatchSteps:
     """``run_igwo`` on every run of the batch."""
     problem, evaluate, draws = batch.problem, batch.evaluate, batch.draws
     n, d, n_runs = batch.pop_size, problem.dim, batch.n_runs
-    lo = np.broadcast_to(problem.lower, (n_runs, n, d))
-    hi = np.broadcast_to(problem.upper, (n_runs, n, d))
+    lower, upper = problem.bounds
     pack = BatchLeaders(leaders, n_runs, d)
-    runs = np.arange(n_runs)
     x = draws.population(problem, n)
     fit = evaluate(x)
     for t in range(batch.n_iter):
@@ -132,15 +176,13 @@ def run_igwo_batch(batch: BatchRun, *, leaders: str) -> BatchSteps:
         u = draws.uniform(8 * n * d + n)
         r = u[:, : 6 * n * d].reshape(n_runs, 2, 3, n, d)
         lead = pack.update(x, fit, keep=False)
-        x_gwo = halfway_repair_batch(hunt_batch(x, lead, a, r[:, 0], r[:, 1]), x, lo, hi)
+        x_gwo = hunt_into(x, lead, a, r, True, lower, upper, np.empty_like(x))
         f_gwo = evaluate(x_gwo)
         picks = u[:, 6 * n * d : 7 * n * d].reshape(n_runs, n, d)
         neighbour = pick_neighbours_batch(neighbourhood_batch(x, x_gwo), picks)
         partner = random_permutations(u[:, 7 * n * d : 7 * n * d + n])
         step = u[:, 7 * n * d + n :].reshape(n_runs, n, d)
-        flat = (neighbour + (runs * n)[:, None, None]) * d + np.arange(d)
-        x_dlh = x + step * (x.ravel()[flat] - row_take(x, partner))
-        x_dlh = halfway_repair_batch(x_dlh, x, lo, hi)
+        x_dlh = dlh_into(x, neighbour, partner, step, lower, upper, np.empty_like(x))
         f_dlh = evaluate(x_dlh)
         gwo_wins = f_gwo < f_dlh
         cand = np.where(gwo_wins[..., None], x_gwo, x_dlh)

@@ -3,8 +3,9 @@ run (``dbo.py``) and the batched form (``optim/batched/dbo.py``); the options bo
 variants DBO, DBO1-3 and AMDBO as switches of the three strategies (``strategies.py``).
 
 Each equation is a scalar function of one coordinate, compiled by numba; two loops apply them
-over beetles stored as ``X[runs, n, d]`` (a single run is one run), with the box clip fused in:
-``move_rollers`` (Eq. 4-5) and ``move_by_areas`` (Eq. 6-10). A DBO iteration of 30 beetles in
+over beetles stored as ``X[runs, n, d]`` (a single run is one run), with the box clip
+(``problem.clip_to_box``) fused in: ``move_rollers`` (Eq. 4-5) and ``move_by_areas``
+(Eq. 6-10). A DBO iteration of 30 beetles in
 30-D is a few microseconds of arithmetic but about 30 numpy calls, so one call per group of
 rules is what makes a single run fast (``docs/notes/optim.md``). Arithmetic follows the
 reference's order of operations (the bits of the earlier numpy form, and of ``DBO.m``).
@@ -16,6 +17,7 @@ import numba
 import numpy as np
 
 from vastpath.errors import InputError
+from vastpath.optim.problem import clip_to_box
 from vastpath.optim.rounding import round_half_up
 
 ROLL, BREED, FORAGE, STEAL = range(4)
@@ -36,16 +38,6 @@ def group_sizes(n: int) -> tuple[int, int, int, int]:
 def initial_roles(n: int) -> np.ndarray:
     """Role label of each beetle: the groups of ``group_sizes`` in index order."""
     return np.repeat(np.arange(4), group_sizes(n))
-
-
-@numba.njit(**_JIT)
-def clip_to_box(v: float, lower: float, upper: float) -> float:
-    """``fmin(fmax(v, lower), upper)``: into the box, a NaN (``inf - inf``) to ``lower``."""
-    if not v >= lower:
-        v = lower
-    if v > upper:
-        v = upper
-    return v
 
 
 @numba.njit(**_JIT)
