@@ -27,6 +27,7 @@ from vastpath.experiments.executors import (
 from vastpath.experiments.experiment import run_key, run_seed
 from vastpath.experiments.runner import chunk_size
 from vastpath.experiments.store import FILENAME, ResultStore
+from vastpath.worker_server import start_worker_server
 
 ROOT = Path(__file__).parents[2]  # tests.helpers is importable from here
 
@@ -122,6 +123,18 @@ def test_process_executor_matches_serial_bit_for_bit(tmp_path):
     run_experiment(exp, s, tmp_path / "process", ProcessExecutor(2), progress=False)
     assert stored(tmp_path / "process", exp, s) == serial
     assert (tmp_path / "serial/toy.csv").read_bytes() == (tmp_path / "process/toy.csv").read_bytes()
+
+
+def test_a_worker_server_started_early_serves_the_process_executor(tmp_path):
+    """``vastpath experiment`` starts the forkserver before its own imports; a pool opened
+    after that (or a second start) uses the same server and gives the serial records."""
+    exp = toy()
+    s = exp.settings(runs=6, iters=20)
+    serial = stored_after(exp, s, tmp_path / "serial")
+    start_worker_server()
+    start_worker_server()
+    run_experiment(exp, s, tmp_path / "process", ProcessExecutor(2), progress=False)
+    assert stored(tmp_path / "process", exp, s) == serial
 
 
 def test_dask_local_cluster_and_a_joined_scheduler_match_serial_bit_for_bit(tmp_path):

@@ -10,7 +10,6 @@ from __future__ import annotations
 import concurrent.futures as cf
 import contextlib
 import logging
-import multiprocessing
 import os
 import threading
 from collections.abc import Callable, Iterator, Sequence
@@ -19,6 +18,7 @@ from types import TracebackType
 from typing import Any, Protocol
 
 from vastpath.errors import InputError
+from vastpath.worker_server import forkserver_context
 
 EXECUTOR_NAMES = ("serial", "process", "batched", "dask")
 
@@ -70,8 +70,7 @@ class ProcessExecutor:
         self._lifeline: Connection | None = None
 
     def __enter__(self) -> ProcessExecutor:
-        context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload(["vastpath.experiments"])
+        context = forkserver_context()
         lifeline, self._lifeline = context.Pipe(duplex=False)
         self._pool = cf.ProcessPoolExecutor(
             self.workers, mp_context=context, initializer=_exit_with, initargs=(lifeline,)
