@@ -10,9 +10,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 import xarray as xr
 
-from vastpath.atomic import atomic_path
 from vastpath.env.factors import FACTORS, cause_masks
 from vastpath.env.obstacles import Cylinders
+from vastpath.viz.maps import save_figure
 
 if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by this module
     from matplotlib.axes import Axes
@@ -140,6 +140,4 @@ def plot_environment(
         f"{int(ds['obstacle'].values.sum()):,} obstacle cells",
         fontsize=12,
     )
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=110)
-    return Path(path)
+    return save_figure(fig, path)

@@ -14,21 +14,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from vastpath.atomic import atomic_path
 from vastpath.viz.headings import COLORS, LABELS
+from vastpath.viz.maps import save_figure
 
 if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by this module
     from matplotlib.axes import Axes
-    from matplotlib.figure import Figure
 
 Curve = tuple[np.ndarray, np.ndarray]
-
-
-def save_png(fig: Figure, path: str | os.PathLike[str]) -> Path:
-    """Write ``fig`` as PNG (120 dpi) to ``path``, atomically."""
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=120, format="png")
-    return Path(path)
 
 
 def _curve_axes(ax: Axes, xlabel: str, ylabel: str) -> None:
@@ -58,7 +50,7 @@ def plot_grid_paths(
         ax.set_xticks([])
         ax.set_yticks([])
     fig.suptitle(title)
-    return save_png(fig, path)
+    return save_figure(fig, path, dpi=120)
 
 
 def plot_sensitivity(
@@ -92,7 +84,7 @@ def plot_sensitivity(
         _curve_axes(bottom, "iteration", "mean best-so-far J")
         bottom.legend(fontsize=8)
     fig.suptitle(title)
-    return save_png(fig, path)
+    return save_figure(fig, path, dpi=120)
 
 
 def plot_heading_convergence(
@@ -115,7 +107,7 @@ def plot_heading_convergence(
         _curve_axes(ax, "iteration", "mean best-so-far J")
     axes[0].legend()
     fig.suptitle(title)
-    return save_png(fig, path)
+    return save_figure(fig, path, dpi=120)
 
 
 def plot_function_convergence(
@@ -143,4 +135,4 @@ def plot_function_convergence(
         _curve_axes(ax, xlabel, "mean best-so-far f")
     axes.flat[0].legend()
     fig.suptitle(title)
-    return save_png(fig, path)
+    return save_figure(fig, path, dpi=120)
