@@ -15,7 +15,9 @@ the same algorithm and for our DBO.
 ``--baseline SRC`` times the same runs of another source tree (for example a commit unpacked
 with ``git archive COMMIT src | tar -x -C /tmp/base``) in a child process with
 ``PYTHONPATH=SRC``, alternating round by round with this tree's (also in a child process), and
-prints the ratios. ``--batched`` adds the time per run of ``minimize_batch`` (30 runs at once).
+prints the ratios (``--baseline-methods igwo@batch`` compares ``minimize_batch`` of 30 runs
+on F1 and F3, time per run). ``--batched`` adds the time per run of ``minimize_batch`` (30
+runs at once).
 """
 
 import os
@@ -56,14 +58,14 @@ _CHILD = r"""
 import os, sys, json, time
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np
-from vastpath.optim import FUNCTIONS, Problem, minimize
+from vastpath.optim import FUNCTIONS, Problem, minimize, minimize_batch
 from vastpath.optim.functions import sphere
 methods, runs = sys.argv[1].split(","), int(sys.argv[3])
 dims = [int(d) for d in sys.argv[2].split(",")]
 out = {}
 for d in dims:
     box = FUNCTIONS.get("F1") if d == 30 else Problem(sphere, np.full(d, -100.0), np.full(d, 100.0))
-    for m in methods:
+    for m in (m for m in methods if not m.endswith("@batch")):
         minimize(box, m, pop_size=30, max_iter=500, rng=0)
         ts = []
         for seed in range(runs):
@@ -71,6 +73,16 @@ for d in dims:
             minimize(box, m, pop_size=30, max_iter=500, rng=seed)
             ts.append((time.perf_counter() - w, time.process_time() - c))
         out[f"{m} d={d}"] = np.median(ts, axis=0).tolist()
+for m in (m for m in methods if m.endswith("@batch")):  # 30 runs at once, time per run
+    for name in ("F1", "F3"):
+        box = FUNCTIONS.get(name)
+        minimize_batch(box, m[:-6], range(30), pop_size=30, max_iter=5)
+        ts = []
+        for _ in range(3):
+            w, c = time.perf_counter(), time.process_time()
+            minimize_batch(box, m[:-6], range(30), pop_size=30, max_iter=500)
+            ts.append(((time.perf_counter() - w) / 30, (time.process_time() - c) / 30))
+        out[f"{m} {name}"] = np.median(ts, axis=0).tolist()
 print(json.dumps(out))
 """
 
@@ -161,7 +173,8 @@ def main() -> None:
     parser.add_argument("--profile", action="store_true", help="also cProfile one DBO run")
     parser.add_argument("--baseline", metavar="SRC", help="source tree to compare with")
     parser.add_argument("--rounds", type=int, default=3, help="alternating rounds (baseline)")
-    parser.add_argument("--baseline-methods", default="dbo", help="comma-separated")
+    parser.add_argument("--baseline-methods", default="dbo",
+                        help="comma-separated; NAME@batch: minimize_batch of 30 runs on F1, F3")
     parser.add_argument("--batched", action="store_true", help="also time minimize_batch")
     args = parser.parse_args()
 
