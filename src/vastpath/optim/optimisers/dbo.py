@@ -112,7 +112,7 @@ def run_dbo(
     if schedule is not None:
         schedule.reorder(perm)
     v = _views(groups, x, fit)
-    the_run, rolls, dances = np.zeros(1, dtype=np.intp), np.ones(1, bool), np.zeros(1, bool)
+    the_run, always, never = np.zeros(1, dtype=np.intp), np.ones(1, bool), np.zeros(1, bool)
     signed_k = np.array([-o.k, o.k])
     ordered = o.brood_clip == "ordered"
     for t in range(1, run.n_iter + 1):
@@ -121,10 +121,10 @@ def run_dbo(
         worst = x[:, fit[0].argmax()]
         if rng.random() < o.roll_prob:
             draws = rng.random(nr + 2 * nb * d)  # the rollers' signs, then b1 and b2 (Eq. 7)
-            rolling, coef = rolls, signed_k.take(draws[:nr] > 0.1)[None]
+            rolling, coef = always, signed_k.take(draws[:nr] > 0.1)[None]
             b1, b2 = draws[nr:].reshape(2, 1, nb, d)
         else:
-            rolling, coef = dances, dance_slope(rng.integers(1, 181, nr))[None]
+            rolling, coef = never, dance_slope(rng.integers(1, 181, nr))[None]
             b1, b2 = rng.random((2, 1, nb, d))
         move_rollers(p_x, prev_p_x, x, the_run, v.rollers, worst, rolling, coef, o.b, lower, upper)
         evaluate(v.x_r, out=v.fit_r)
@@ -133,7 +133,7 @@ def run_dbo(
         c1, c2 = rng.standard_normal((1, nf)), rng.random((1, nf, d))
         g = rng.standard_normal((1, ns, d))
         move_by_areas(p_x, x, v.spans, local_best, best_x, 1.0 - t / run.n_iter, lower, upper,
-                      b1, b2, c1, c2, g, o.s, ordered, rolls)  # fmt: skip
+                      b1, b2, c1, c2, g, o.s, ordered, always)  # fmt: skip
         evaluate(v.x_bsf, out=v.fit_bsf)
         if o.reverse:
             rev, x2, f2 = slice(nr, nr + nb + ns), x[0], fit[0]
