@@ -5,9 +5,9 @@ variants DBO, DBO1-3 and AMDBO as switches of the three strategies (``strategies
 Each equation is a scalar function of one coordinate, compiled by numba; two loops apply them
 over beetles stored as ``X[runs, n, d]`` (a single run is one run), with the box clip
 (``problem.clip_to_box``) fused in: ``move_rollers`` (Eq. 4-5) and ``move_by_areas``
-(Eq. 6-10). A DBO iteration of 30 beetles in
-30-D is a few microseconds of arithmetic but about 30 numpy calls, so one call per group of
-rules is what makes a single run fast (``docs/notes/optim.md``). Arithmetic follows the
+(Eq. 6-10). A DBO iteration of 30 beetles in 30-D is a few microseconds of arithmetic but was
+about 30 numpy calls, so one call per group of rules is what makes a single run fast
+(``docs/notes/optim.md``). Arithmetic follows the
 reference's order of operations (the bits of the earlier numpy form, and of ``DBO.m``).
 """
 
