@@ -51,11 +51,11 @@ def experiment(
     list_all: Annotated[bool, typer.Option("--list", help="List the experiments.")] = False,
 ) -> None:
     """Run experiment NAME; finished runs are kept in OUT, so a rerun resumes where it stopped."""
-    if name is not None and not list_all and executor in (None, "process", "batched"):
-        if scheduler is None:  # the workers' server imports the experiments beside this process
-            from vastpath.worker_server import start_worker_server
+    pooled = executor in (None, "process", "batched") and scheduler is None
+    if name is not None and not list_all and pooled:
+        from vastpath.worker_server import start_worker_server
 
-            start_worker_server()
+        start_worker_server()  # its import of the experiments runs beside this process's own
     from rich.console import Console
     from rich.markup import escape
     from rich.table import Table
