@@ -14,7 +14,8 @@ this one ``--rounds`` times, and the ratio of the medians is printed. Part 2
 of the baseline, alternating, and their ratio; the same for the outputs' seconds that the
 command prints (its figures are drawn by warmed-up worker processes now, in the baseline in
 the main process).
-``--profile`` adds a cProfile of one two-layer plan. BLAS runs on one thread.
+``--profile`` adds a cProfile of one two-layer plan (the top entries by own time, then the
+stages and the cost by cumulative time). BLAS runs on one thread.
 """
 
 import os
@@ -202,7 +203,9 @@ def main() -> None:
         prof = cProfile.Profile()
         prof.runcall(plan, s, "two-layer", 0)
         buf = io.StringIO()
-        pstats.Stats(prof, stream=buf).sort_stats("tottime").print_stats(12)
+        stats = pstats.Stats(prof, stream=buf)
+        stats.sort_stats("tottime").print_stats(12)
+        stats.sort_stats("cumulative").print_stats(r"pipeline|minimize|run_dbo|cost\.py", 12)
         print(buf.getvalue())
 
 
