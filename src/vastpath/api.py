@@ -96,7 +96,7 @@ def replan(
 ) -> ReplanResult:
     """Replan a two-layer ``result`` from ``position`` (a waypoint index of its route, or a
     local point ``(x_km, y_km, alt_m)``) after ``updates``: weather rasters (NetCDF, GRIB,
-    GeoTIFF) or TOML fragments with ``[[no_fly]]`` zones (:mod:`vastpath.replanning`). The flown
+    GeoTIFF) or TOML fragments with ``[[zones]]`` (:mod:`vastpath.replanning`). The flown
     part stays as it was; the result carries ``status`` and ``to_json_dict()`` like a plan."""
     from vastpath.replanning import load_update
     from vastpath.replanning import replan as replan_route

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 from tests.helpers.pipeline_scenes import small_scenario
 
+from vastpath import scenario as sc
 from vastpath.env.obstacles import Cylinders, segment_clearance_km
 from vastpath.errors import InputError
 from vastpath.layer1.decomposition import map_from_sums, subregion_sums
 from vastpath.pipeline import plan
 from vastpath.replanning import (
-    NoFlyZone,
     Update,
     apply_updates,
     load_update,
@@ -34,15 +34,19 @@ def base():
     raise AssertionError("no safe plan of 5 waypoints of the small scenario in seeds 0-9")
 
 
-def zone_on(route: np.ndarray, i: int, radius_km: float = 4.0) -> NoFlyZone:
+def cylinder(x: float, y: float, radius_km: float, **extra) -> sc.Zone:
+    return sc.Zone(kind="cylinder", center_km=(x, y), radius_m=radius_km * 1e3, **extra)
+
+
+def zone_on(route: np.ndarray, i: int, radius_km: float = 4.0) -> sc.Zone:
     """A no-fly zone centred on the middle of segment ``i`` of ``route``."""
     c = 0.5 * (route[i, :2] + route[i + 1, :2])
-    return NoFlyZone((float(c[0]), float(c[1])), radius_km)
+    return cylinder(float(c[0]), float(c[1]), radius_km)
 
 
-def zone_clearance(route: np.ndarray, zone: NoFlyZone) -> float:
-    cyl = Cylinders(np.array([zone.center_km]), np.array([zone.radius_km]),
-                    np.array([np.inf]), np.array(["no-fly"]))  # fmt: skip
+def zone_clearance(route: np.ndarray, zone: sc.Zone) -> float:
+    cyl = Cylinders(np.array([zone.center_km]), np.array([zone.radius_m / 1e3]),
+                    np.array([np.inf]), np.array(["zone"]))  # fmt: skip
     return float(segment_clearance_km(route[:-1], route[1:], cyl).min())
 
 
@@ -56,7 +60,7 @@ def test_new_no_fly_zone_gives_a_safe_plan_around_it(base) -> None:
     k = 1
     zone = zone_on(base.route, crossed_segment(base.route, k))
     assert zone_clearance(base.route[k:], zone) < 0  # the old route flies through it
-    rr = replan(base, k, [Update(no_fly=(zone,), source="test")], rng=1)
+    rr = replan(base, k, [Update(zones=(zone,), source="test")], rng=1)
     assert rr.status == "safe", rr.plan.status_reason
     remaining = rr.plan.route[k:]
     assert zone_clearance(remaining, zone) >= base.env.vehicle.safety_km - 1e-9
@@ -64,7 +68,7 @@ def test_new_no_fly_zone_gives_a_safe_plan_around_it(base) -> None:
     assert np.array_equal(rr.plan.route[: k + 1], base.route[: k + 1])  # flown part unchanged
     data = rr.to_json_dict()
     assert data["status"] == "safe" and data["replan"]["flown_waypoints"] == k + 1
-    assert data["replan"]["updates"][0]["no_fly"][0]["top_m"] is None
+    assert "ceiling_m" not in data["replan"]["updates"][0]["zones"][0]  # no ceiling
 
 
 def test_flown_part_is_unchanged_from_a_point_mid_segment(base) -> None:
@@ -78,7 +82,7 @@ def test_flown_part_is_unchanged_from_a_point_mid_segment(base) -> None:
 
 def test_replan_is_deterministic(base) -> None:
     zone = zone_on(base.route, crossed_segment(base.route, 1))
-    runs = [replan(base, 1, [Update(no_fly=(zone,))], rng=5).plan.route for _ in range(2)]
+    runs = [replan(base, 1, [Update(zones=(zone,))], rng=5).plan.route for _ in range(2)]
     assert np.array_equal(runs[0], runs[1])
 
 
@@ -109,8 +113,8 @@ def test_change_off_the_corridor_keeps_the_sequence(base) -> None:
     ring = pm.ring_of[seq[2]]
     far = [k for k in range(pm.n_subregions) if k not in seq and pm.ring_of[k] == ring]
     c = pm.centroid_km[far[len(far) // 2]]
-    zone = NoFlyZone((float(c[0]), float(c[1])), 1.0)
-    rr = replan(base, 1, [Update(no_fly=(zone,))], rng=2)
+    zone = cylinder(float(c[0]), float(c[1]), 1.0)
+    rr = replan(base, 1, [Update(zones=(zone,))], rng=2)
     assert rr.repair.action == "kept"
     assert np.array_equal(rr.repair.plan.heading.sequence, rr.repair.old_remaining)
 
@@ -139,17 +143,23 @@ def test_bad_inputs_name_the_field(base, tmp_path) -> None:
         load_update(bad, base.env)
     frag = tmp_path / "v.toml"
     frag.write_text("[[no_fly]]\ncenter_km = [-40.0, 20.0]\nradius_km = 3\ntop_m = 4000\n")
-    u = load_update(frag, base.env)
-    assert u.no_fly == (NoFlyZone((-40.0, 20.0), 3.0, 4000.0),)
+    with pytest.warns(FutureWarning, match=r"\[\[no_fly\]\] is read as \[\[zones\]\]"):
+        u = load_update(frag, base.env)
+    assert u.zones == (cylinder(-40.0, 20.0, 3.0, ceiling_m=4000.0, name="no-fly"),)
+    same = tmp_path / "w.toml"
+    same.write_text('[[zones]]\nname = "no-fly"\ncenter_km = [-40.0, 20.0]\nradius_m = 3000\n'
+                    "ceiling_m = 4000\n")  # fmt: skip
+    assert load_update(same, base.env).zones == u.zones  # the one schema, the same zone
     with pytest.raises(InputError, match="--update"):
         load_update(tmp_path / "missing.nc", base.env)
 
 
 def test_a_second_update_keeps_the_first_zone(base) -> None:
-    z1, z2 = NoFlyZone((-40.0, 20.0), 3.0), NoFlyZone((-20.0, -10.0), 2.0)
-    env1, _ = apply_updates(base.env, [Update(no_fly=(z1,))])
-    env2, changed = apply_updates(env1, [Update(no_fly=(z2,))])
-    assert list(env2.cylinders.cause).count("no-fly") == 2
+    z1, z2 = cylinder(-40.0, 20.0, 3.0), cylinder(-20.0, -10.0, 2.0)
+    env1, _ = apply_updates(base.env, [Update(zones=(z1,))])
+    env2, changed = apply_updates(env1, [Update(zones=(z2,))])
+    assert list(env2.cylinders.cause).count("zone") == 2
+    assert env2.scenario.zones == [z1, z2]
     gx, gy = np.meshgrid(env2.dataset["x"], env2.dataset["y"])
     assert not changed[np.hypot(gx + 40, gy - 20) < 2].any()  # the first zone is no change
     assert dataclasses.replace(env2).start is env2.start
@@ -165,7 +175,7 @@ def test_replan_cli_writes_the_plan_and_keeps_the_flown_part(base, tmp_path, run
     (tmp_path / "plan.json").write_text(json_text(base.to_json_dict()))
     z = zone_on(base.route, crossed_segment(base.route, 1))
     (tmp_path / "nofly.toml").write_text(
-        f"[[no_fly]]\ncenter_km = [{z.center_km[0]}, {z.center_km[1]}]\nradius_km = 4.0\n"
+        f"[[zones]]\ncenter_km = [{z.center_km[0]}, {z.center_km[1]}]\nradius_m = 4000.0\n"
     )
 
     def run(*args: str) -> subprocess.CompletedProcess:
@@ -205,8 +215,8 @@ def test_the_api_replans_from_update_files(base, tmp_path) -> None:
     k = 1
     zone = zone_on(base.route, crossed_segment(base.route, k))
     frag = tmp_path / "zone.toml"
-    frag.write_text(f"[[no_fly]]\ncenter_km = [{zone.center_km[0]}, {zone.center_km[1]}]\n"
-                    f"radius_km = {zone.radius_km}\n")  # fmt: skip
+    frag.write_text(f"[[zones]]\ncenter_km = [{zone.center_km[0]}, {zone.center_km[1]}]\n"
+                    f"radius_m = {zone.radius_m}\n")  # fmt: skip
     rr = vastpath.replan(base, k, [frag], seed=1)
     direct = replan(base, k, [load_update(frag, base.env)], rng=1)
     assert np.array_equal(rr.plan.route, direct.plan.route)  # the same run, through the API

@@ -96,18 +96,12 @@ def prepare_environment(scenario: Scenario, dataset: xr.Dataset | None = None) -
     """Build (or take ``dataset``, already built for this scenario) the environment once."""
     ds = forecast_dataset(scenario) if dataset is None else dataset  # worst case if none
     terrain = TerrainGrid.from_dataset(ds)
-    cylinders = cylinders_from_mask(ds)
     vehicle = VehicleLimits.from_uav(scenario.uav)
     air = scenario.airspace
     frame = None
     if "target_lat" in ds.attrs:
         frame = Frame(float(ds.attrs["target_lat"]), float(ds.attrs["target_lon"]))
-    zone_cylinders, prisms = _zones(scenario.zones, frame)
-    cylinders = Cylinders.concat(cylinders, zone_cylinders)
-    fence = None
-    if scenario.geofence is not None:
-        g = scenario.geofence
-        fence = Geofence.from_vertices(_local(g.vertices_km, g.vertices_latlon, frame, "geofence"))
+    cylinders, prisms, fence = constraints(scenario, cylinders_from_mask(ds), frame)
     start_xy = np.array([ds.attrs["start_x_km"], ds.attrs["start_y_km"]], dtype=float)
     start = _end_point("start", start_xy, air.start_alt_m, terrain, vehicle, cylinders,
                        air.start_agl_m)  # fmt: skip
@@ -122,6 +116,20 @@ def prepare_environment(scenario: Scenario, dataset: xr.Dataset | None = None) -
             raise InputError("geofence", f"the {name} lies outside the geofence")
     return Environment(scenario, ds, terrain, cylinders, frame, vehicle, start, target, prisms,
                        fence, KeepIn.of(ds, fence))  # fmt: skip
+
+
+def constraints(
+    scenario: Scenario, grid_cylinders: Cylinders, frame: Frame | None
+) -> tuple[Cylinders, Prisms, Geofence | None]:
+    """The constraint objects of ``scenario``: the obstacle cylinders of its grids
+    (``grid_cylinders``) followed by its cylinder zones, its polygon zones as prisms, and its
+    geofence (None without one). Every command builds them here, so each checks the same set."""
+    zone_cylinders, prisms = _zones(scenario.zones, frame)
+    fence = None
+    if scenario.geofence is not None:
+        g = scenario.geofence
+        fence = Geofence.from_vertices(_local(g.vertices_km, g.vertices_latlon, frame, "geofence"))
+    return Cylinders.concat(grid_cylinders, zone_cylinders), prisms, fence
 
 
 def _local(

@@ -79,6 +79,11 @@ class Cylinders:
     def __len__(self) -> int:
         return len(self.radius_km)
 
+    @classmethod
+    def empty(cls) -> Cylinders:
+        """No cylinders."""
+        return cls(np.zeros((0, 2)), np.zeros(0), np.zeros(0), np.zeros(0, dtype=str))
+
     def select(self, which: np.ndarray) -> Cylinders:
         """The cylinders picked by a boolean mask or an index array."""
         return Cylinders(self.xy_km[which], self.radius_km[which], self.top_m[which],
@@ -150,7 +155,7 @@ def cylinders_from_mask(ds: xr.Dataset, max_radius_km: float = DEFAULT_MAX_RADIU
             top = np.full(len(start), np.inf)
         parts.append((np.stack([cx, cy], axis=-1), radius, top, np.full(len(start), cause)))
     if not parts:
-        return Cylinders(np.zeros((0, 2)), np.zeros(0), np.zeros(0), np.zeros(0, dtype=str))
+        return Cylinders.empty()
     xy, radius, top, cause = (np.concatenate(p) for p in zip(*parts, strict=True))
     return Cylinders(xy, radius, top, cause)
 

@@ -130,6 +130,29 @@ class Prisms:
         out = np.where(enters, -depth, dist)
         return np.where(t0 <= t1, out, np.inf)
 
+    def cells_within(self, x: np.ndarray, y: np.ndarray, reach_km: float | np.ndarray
+                     ) -> np.ndarray:  # fmt: skip
+        """``(ny, nx)`` bool: grid cells (centres ``x``, ``y`` km) whose centre lies inside a
+        polygon or within ``reach_km`` (scalar or one per polygon) of it, whatever the
+        altitude slab; each polygon is tested on its bounding box grown by its reach only."""
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        out = np.zeros((len(y), len(x)), dtype=bool)
+        reach = np.broadcast_to(np.asarray(reach_km, dtype=float), (len(self),))
+        for k in range(len(self)):
+            edges = self.edges[self.owner == k]
+            lo, hi = edges.min(axis=(0, 1)) - reach[k], edges.max(axis=(0, 1)) + reach[k]
+            ix = np.flatnonzero((x >= lo[0]) & (x <= hi[0]))
+            iy = np.flatnonzero((y >= lo[1]) & (y <= hi[1]))
+            if len(ix) == 0 or len(iy) == 0:
+                continue
+            one = Prisms(edges, np.zeros(len(edges), dtype=np.int64), np.array([-np.inf]),
+                         np.array([np.inf]), self.margin_km[k : k + 1], self.name[k : k + 1])
+            pts = np.stack(np.meshgrid(x[ix], y[iy]), axis=-1).reshape(-1, 2)
+            ends = np.column_stack([pts, np.zeros(len(pts))])
+            near = one.clearance_km(ends, ends)[:, 0] < reach[k]
+            out[np.ix_(iy, ix)] |= near.reshape(len(iy), len(ix))
+        return out
+
 
 def dist_to(prisms: Prisms, p: np.ndarray) -> np.ndarray:
     """Distance of points ``p (S, k, 2)`` (one per polygon) to each polygon's boundary."""

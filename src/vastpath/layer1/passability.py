@@ -79,25 +79,7 @@ def zone_cells(env: Environment) -> np.ndarray:
     if env.geofence is not None:
         closed |= ~env.geofence.contains(np.stack(np.meshgrid(x, y), axis=-1))
     prisms = env.prisms
-    for k in range(len(prisms)):
-        edges = prisms.edges[prisms.owner == k]
-        reach = float(prisms.margins(env.vehicle.safety_km)[k])
-        lo, hi = edges.min(axis=(0, 1)) - reach, edges.max(axis=(0, 1)) + reach
-        ix = np.flatnonzero((x >= lo[0]) & (x <= hi[0]))
-        iy = np.flatnonzero((y >= lo[1]) & (y <= hi[1]))
-        if len(ix) == 0 or len(iy) == 0:
-            continue
-        pts = np.stack(np.meshgrid(x[ix], y[iy]), axis=-1).reshape(-1, 2)
-        one = dataclasses.replace(
-            prisms, edges=edges, owner=np.zeros(len(edges), dtype=np.int64),
-            bottom_m=prisms.bottom_m[k : k + 1], top_m=prisms.top_m[k : k + 1],
-            margin_km=prisms.margin_km[k : k + 1], name=prisms.name[k : k + 1],
-        )  # fmt: skip
-        ends = np.column_stack([pts, np.zeros(len(pts))])
-        flat = dataclasses.replace(one, bottom_m=np.array([-np.inf]), top_m=np.array([np.inf]))
-        near = flat.clearance_km(ends, ends)[:, 0] < reach
-        closed[np.ix_(iy, ix)] |= near.reshape(len(iy), len(ix))
-    return closed
+    return closed | prisms.cells_within(x, y, prisms.margins(env.vehicle.safety_km))
 
 
 @dataclass(frozen=True)

@@ -2,8 +2,9 @@
 
 An *update* changes the airspace while the UAV flies: a weather raster (visibility and / or
 wind, NetCDF / GRIB / GeoTIFF, or a local-grid NetCDF as ``vastpath map`` writes it), a
-scenario fragment (TOML: ``[[no_fly]]`` zones, and a ``[scenario]`` table merged into the
-scenario, e.g. new obstacle thresholds or weather features), or both.
+scenario fragment (TOML: ``[[zones]]`` in the scenario's schema, ``[[no_fly]]`` read as older
+cylinder zones, and a ``[scenario]`` table merged into the scenario, e.g. new obstacle
+thresholds or weather features), or both.
 :func:`apply_updates` turns the environment and the updates into the new :class:`Environment`
 and the raster cells that changed.
 
@@ -35,7 +36,7 @@ from vastpath.replanning.corridor import CorridorRepair, repair_corridor, repair
 from vastpath.replanning.driver import replan, split_route
 from vastpath.replanning.plan_json import corridor_plan_from_json, plan_from_json
 from vastpath.replanning.result import ReplanResult
-from vastpath.replanning.updates import NO_FLY_CAUSE, WEATHER, NoFlyZone, Update, load_update
+from vastpath.replanning.updates import WEATHER, Update, load_update
 from vastpath.replanning.warm_start import (
     lead_out,
     seed_vector,
@@ -45,10 +46,8 @@ from vastpath.replanning.warm_start import (
 )
 
 __all__ = [
-    "NO_FLY_CAUSE",
     "WEATHER",
     "CorridorRepair",
-    "NoFlyZone",
     "ReplanResult",
     "Update",
     "apply_updates",

@@ -1,23 +1,24 @@
-"""Updates applied to an environment: merged scenario overrides, new weather grids and no-fly
-zones, and the cells that changed."""
+"""Updates applied to an environment: merged scenario overrides, new weather grids and zones,
+and the cells that changed."""
 
 from __future__ import annotations
 
 import dataclasses
 import json
-import math
 from typing import Any
 
 import numpy as np
 
 from vastpath import scenario as sc
 from vastpath.env.build import build_dataset, environment_dataset
-from vastpath.env.environment import Environment
+from vastpath.env.environment import Environment, constraints
 from vastpath.env.factors import FACTORS
+from vastpath.env.keep_in import KeepIn
 from vastpath.env.obstacles import Cylinders, cylinders_from_mask
 from vastpath.env.terrain import TerrainGrid
+from vastpath.env.zones import Prisms
 from vastpath.errors import InputError
-from vastpath.replanning.updates import NO_FLY_CAUSE, NoFlyZone, Update, finite_or_none
+from vastpath.replanning.updates import Update
 
 
 def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
@@ -27,16 +28,23 @@ def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def zone_mask(x: np.ndarray, y: np.ndarray, zone: NoFlyZone, res: float) -> np.ndarray:
-    """Cells ``(ny, nx)`` whose square reaches the zone's disc."""
-    d = np.hypot(x[None, :] - zone.center_km[0], y[:, None] - zone.center_km[1])
-    return d <= zone.radius_km + res / np.sqrt(2.0)
+def zone_mask(x: np.ndarray, y: np.ndarray, cylinders: Cylinders, prisms: Prisms,
+              res: float) -> np.ndarray:  # fmt: skip
+    """Cells ``(ny, nx)`` whose square reaches one of the zones (cylinder discs, polygons):
+    the cells layer 1 sees as obstacle cells where an update adds them."""
+    reach = res / np.sqrt(2.0)
+    mask = np.zeros((len(y), len(x)), dtype=bool)
+    for (cx, cy), r in zip(cylinders.xy_km, cylinders.radius_km, strict=True):
+        mask |= np.hypot(x[None, :] - cx, y[:, None] - cy) <= r + reach
+    return mask | prisms.cells_within(x, y, reach)
 
 
 def apply_updates(env: Environment, updates: list[Update]) -> tuple[Environment, np.ndarray]:
     """The environment after ``updates`` (in order) and the ``(ny, nx)`` cells that changed
-    (a field value or the obstacle factor). No-fly zones become obstacle cells (layer 1) and
-    exact cylinders of cause ``no-fly`` (layer 2); the start and target stay as they were."""
+    (a field value or the obstacle factor). An update's zones join the scenario's, so the
+    environment's constraints (:func:`~vastpath.env.environment.constraints`) hold every
+    zone of the plan and of every update; layer 1 also sees the added zones as obstacle cells.
+    The start and target stay as they were."""
     scenario, ds = env.scenario, env.dataset
     overrides: dict[str, Any] = {}
     for u in updates:
@@ -45,6 +53,9 @@ def apply_updates(env: Environment, updates: list[Update]) -> tuple[Environment,
         scenario = sc.from_dict(_merge(scenario.model_dump(mode="json", exclude_none=True),
                                        overrides))  # fmt: skip
         ds = build_dataset(scenario)
+    new_zones = [z for u in updates for z in u.zones]
+    if new_zones:
+        scenario = scenario.model_copy(update={"zones": [*scenario.zones, *new_zones]})
     x, y = ds["x"].values, ds["y"].values
     grids = {k: ds[k].values for k in FACTORS}
     for u in updates:
@@ -57,16 +68,17 @@ def apply_updates(env: Environment, updates: list[Update]) -> tuple[Environment,
     start = (float(ds.attrs["start_x_km"]), float(ds.attrs["start_y_km"]))
     new = environment_dataset(x, y, grids, scenario.obstacles, start, float(ds.attrs["radius_km"]),
                               attrs)  # fmt: skip
-    cyl = cylinders_from_mask(new)
-    zones = [z for u in updates for z in u.no_fly] + list(_env_zones(env))
-    if zones:
-        res = float(new.attrs["resolution_km"])
-        mask = new["obstacle"].values.copy()
-        for z in zones:
-            mask |= zone_mask(x, y, z, res)
+    added = [*_added_zones(env), *new_zones]
+    if added:
+        added_cyl, added_prisms, _ = constraints(
+            scenario.model_copy(update={"zones": added, "geofence": None}), Cylinders.empty(),
+            env.frame)  # fmt: skip
+        mask = new["obstacle"].values | zone_mask(x, y, added_cyl, added_prisms,
+                                                  float(new.attrs["resolution_km"]))  # fmt: skip
         new["obstacle"] = new["obstacle"].copy(data=mask)
-        cyl = _concat(cyl, zones)
-        new.attrs["no_fly"] = _zones_attr(zones)
+        new.attrs[ADDED_ZONES] = json.dumps([z.model_dump(mode="json", exclude_none=True)
+                                             for z in added])  # fmt: skip
+    cylinders, prisms, fence = constraints(scenario, cylinders_from_mask(new), env.frame)
     old = env.dataset
     changed = new["obstacle"].values != old["obstacle"].values
     for kind in FACTORS:
@@ -74,30 +86,17 @@ def apply_updates(env: Environment, updates: list[Update]) -> tuple[Environment,
     terrain = env.terrain
     if not np.array_equal(new["elevation"].values, old["elevation"].values):
         terrain = TerrainGrid.from_dataset(new)
-    out = dataclasses.replace(env, scenario=scenario, dataset=new, terrain=terrain, cylinders=cyl)
+    out = dataclasses.replace(env, scenario=scenario, dataset=new, terrain=terrain,
+                              cylinders=cylinders, prisms=prisms, geofence=fence,
+                              keep_in=KeepIn.of(new, fence))  # fmt: skip
     return out, changed
 
 
-def _zones_attr(zones: list[NoFlyZone]) -> str:
-    return json.dumps([[*z.center_km, z.radius_km, finite_or_none(z.top_m), z.name] for z in zones])
+ADDED_ZONES = "update_zones"
+"""The dataset attribute listing the zones that updates added (JSON, the ``[[zones]]`` keys)."""
 
 
-def _env_zones(env: Environment) -> tuple[NoFlyZone, ...]:
-    """No-fly zones already in ``env`` (from an earlier update)."""
-    text = env.dataset.attrs.get("no_fly")
-    if not text:
-        return ()
-    return tuple(
-        NoFlyZone((x, y), r, math.inf if t is None else t, n) for x, y, r, t, n in json.loads(text)
-    )
-
-
-def _concat(cyl: Cylinders, zones: list[NoFlyZone]) -> Cylinders:
-    keep = cyl.cause != NO_FLY_CAUSE
-    zc = np.array([z.center_km for z in zones], dtype=float)
-    return Cylinders(
-        np.vstack([cyl.xy_km[keep], zc]),
-        np.concatenate([cyl.radius_km[keep], [z.radius_km for z in zones]]),
-        np.concatenate([cyl.top_m[keep], [z.top_m for z in zones]]),
-        np.concatenate([cyl.cause[keep], [NO_FLY_CAUSE] * len(zones)]),
-    )
+def _added_zones(env: Environment) -> list[sc.Zone]:
+    """The zones earlier updates added to ``env``."""
+    text = env.dataset.attrs.get(ADDED_ZONES)
+    return [sc.Zone.model_validate(z) for z in json.loads(text)] if text else []

@@ -1,10 +1,10 @@
 """Updates read from files: weather rasters (local-grid NetCDF or geo-referenced) and TOML
-fragments (``[[no_fly]]`` zones, a ``[scenario]`` table)."""
+fragments (``[[zones]]`` as in a scenario, a ``[scenario]`` table)."""
 
 from __future__ import annotations
 
-import dataclasses
 import math
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
@@ -20,51 +20,46 @@ from vastpath.errors import InputError
 WEATHER = ("visibility", "wind")
 """The fields a weather raster may update."""
 
-NO_FLY_CAUSE = "no-fly"
-"""``Cylinders.cause`` of a no-fly zone."""
 
-
-class NoFlyModel(sc.Strict):
-    """One ``[[no_fly]]`` zone of an update fragment: a vertical cylinder."""
+class LegacyNoFly(sc.Strict):
+    """One ``[[no_fly]]`` entry of an older update fragment (``radius_km``, ``top_m``): read as
+    the cylinder zone :meth:`zone` (the keys of ``[[zones]]``)."""
 
     center_km: sc.Point2 | None = None
     center_latlon: sc.Point2 | None = None
     radius_km: sc.Positive
     top_m: sc.Finite | None = None
-    name: str = NO_FLY_CAUSE
+    name: str = "no-fly"
 
     @model_validator(mode="after")
-    def _check(self) -> NoFlyModel:
+    def _check(self) -> LegacyNoFly:
         if (self.center_km is None) == (self.center_latlon is None):
             raise ValueError("give exactly one of center_km and center_latlon")
         return self
 
+    def zone(self) -> sc.Zone:
+        return sc.Zone(name=self.name, kind="cylinder", center_km=self.center_km,
+                       center_latlon=self.center_latlon, radius_m=self.radius_km * 1e3,
+                       ceiling_m=self.top_m)  # fmt: skip
+
 
 class FragmentModel(sc.Strict):
-    """An update fragment: no-fly zones and a table merged into the scenario."""
+    """An update fragment: zones (the scenario's ``[[zones]]`` schema; ``[[no_fly]]`` is the
+    older spelling of a cylinder zone) and a table merged into the scenario."""
 
-    no_fly: list[NoFlyModel] = Field(default_factory=list)
+    zones: list[sc.Zone] = Field(default_factory=list)
+    no_fly: list[LegacyNoFly] = Field(default_factory=list)
     scenario: Annotated[dict[str, Any], Field(default_factory=dict)]
 
 
 @dataclass(frozen=True)
-class NoFlyZone:
-    """A no-fly zone in the local frame: axis ``center_km``, ``radius_km``, top (m, inf =
-    the whole column)."""
-
-    center_km: tuple[float, float]
-    radius_km: float
-    top_m: float = math.inf
-    name: str = NO_FLY_CAUSE
-
-
-@dataclass(frozen=True)
 class Update:
-    """One change of the airspace: new weather ``grids`` on the environment grid, no-fly
-    zones and scenario overrides (a nested dict merged into the scenario)."""
+    """One change of the airspace: new weather ``grids`` on the environment grid, new
+    ``zones`` (added to the scenario's, checked like them) and scenario overrides (a nested
+    dict merged into the scenario)."""
 
     grids: dict[str, np.ndarray] = field(default_factory=dict)
-    no_fly: tuple[NoFlyZone, ...] = ()
+    zones: tuple[sc.Zone, ...] = ()
     scenario: dict[str, Any] = field(default_factory=dict)
     source: str = ""
 
@@ -72,9 +67,7 @@ class Update:
         return {
             "source": self.source,
             "fields": sorted(self.grids),
-            "no_fly": [
-                dataclasses.asdict(z) | {"top_m": finite_or_none(z.top_m)} for z in self.no_fly
-            ],
+            "zones": [z.model_dump(mode="json", exclude_none=True) for z in self.zones],
             "scenario": self.scenario,
         }
 
@@ -84,21 +77,14 @@ def finite_or_none(v: float) -> float | None:
     return v if math.isfinite(v) else None
 
 
-def _fragment(path: Path, env: Environment) -> Update:
+def _fragment(path: Path) -> Update:
     frag = sc.validated(FragmentModel, sc.read_toml(path), str(path), "update")
-    zones = []
-    for i, z in enumerate(frag.no_fly):
-        if z.center_km is not None:
-            xy = (float(z.center_km[0]), float(z.center_km[1]))
-        elif env.frame is None:
-            raise InputError(f"{path}: no_fly[{i}].center_latlon", "the scenario has no geo frame")
-        else:
-            x, y = env.frame.from_latlon(np.array([z.center_latlon[0]]),
-                                         np.array([z.center_latlon[1]]))  # fmt: skip
-            xy = (float(x[0]), float(y[0]))
-        top = math.inf if z.top_m is None else float(z.top_m)
-        zones.append(NoFlyZone(xy, float(z.radius_km), top, z.name))
-    return Update(no_fly=tuple(zones), scenario=frag.scenario, source=str(path))
+    if frag.no_fly:
+        warnings.warn(f"{path}: [[no_fly]] is read as [[zones]] cylinders (radius_km -> "
+                      "radius_m, top_m -> ceiling_m); write [[zones]]", FutureWarning,
+                      stacklevel=2)  # fmt: skip
+    zones = (*frag.zones, *(z.zone() for z in frag.no_fly))
+    return Update(zones=zones, scenario=frag.scenario, source=str(path))
 
 
 def _local_raster(ds: xr.Dataset, env: Environment, path: Path) -> dict[str, np.ndarray]:
@@ -144,7 +130,7 @@ def load_update(path: str | Path, env: Environment) -> Update:
     if not p.is_file():
         raise InputError("--update", f"{p} does not exist")
     if p.suffix.lower() == ".toml":
-        return _fragment(p, env)
+        return _fragment(p)
     grids: dict[str, np.ndarray] = {}
     if p.suffix.lower() in (".nc", ".nc4", ".cdf"):
         try:
