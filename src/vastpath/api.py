@@ -40,11 +40,14 @@ def plan(
     *,
     progress: Progress | None = None,
     max_evals: int | None = None,
+    refine: bool | None = None,
 ) -> PlanResult:
     """Plan ``scenario`` (a :class:`~vastpath.scenario.Scenario`, a built-in name or a TOML
     path) with ``method`` (``two-layer``, ``direct-amdbo``, ``direct-dbo``); ``seed`` defaults
-    to the scenario's ``planner.seed``. Raises :class:`~vastpath.errors.PlanInfeasible` when
-    no route exists at all; otherwise check ``result.status``."""
+    to the scenario's ``planner.seed``; ``refine`` turns the refine stage on or off (None: the
+    scenario's ``planner.path.refine``, on by default). Raises
+    :class:`~vastpath.errors.PlanInfeasible` when no route exists at all; otherwise check
+    ``result.status``."""
     from vastpath import pipeline
     from vastpath.scenario import Scenario
 
@@ -52,7 +55,8 @@ def plan(
         scenario = load_scenario(scenario)
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or seed < 0):
         raise InputError("seed", f"must be a non-negative integer, got {seed!r}")
-    return pipeline.plan(scenario, method, rng=seed, progress=progress, max_evals=max_evals)
+    return pipeline.plan(scenario, method, rng=seed, progress=progress, max_evals=max_evals,
+                         refine=refine)  # fmt: skip
 
 
 def export(

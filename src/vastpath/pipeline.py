@@ -35,6 +35,7 @@ from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.metrics import table6_metrics
 from vastpath.layer2.repair import repair_route
 from vastpath.optim import OptimizeResult, minimize
+from vastpath.refine import refine_route
 from vastpath.rng import RngLike, as_generator
 from vastpath.scenario import Scenario
 
@@ -89,6 +90,8 @@ class PlanResult:
     timings_s: dict[str, float]
     env: Environment = field(repr=False)
     corridor_plan: CorridorPlan | None = None
+    unrefined: np.ndarray | None = None
+    """The route before the refine stage (:mod:`vastpath.refine`); None when it was off."""
 
     @property
     def status(self) -> str:
@@ -131,6 +134,11 @@ class PlanResult:
         return None if self.corridor_plan is None else self.corridor_plan.prob_map
 
     @property
+    def refined(self) -> bool:
+        """Whether the refine stage changed the route."""
+        return self.unrefined is not None and not np.array_equal(self.route, self.unrefined)
+
+    @property
     def repaired(self) -> bool:
         """Whether the repair changed the searched route."""
         return not np.array_equal(self.route, self.searched)
@@ -165,6 +173,7 @@ class PlanResult:
             "waypoints": waypoints,
             "decision_waypoints": self.decision_waypoints,
             "searched_route": [[float(v) for v in waypoint] for waypoint in self.searched],
+            "refine": {"on": self.unrefined is not None, "changed": self.refined},
             "metrics": self.metrics | {"cost": self.terms["F"], "T_unit": "rad"},
             "cost_terms": self.terms,
             "violations": [v.to_json_dict() for v in self.violations],
@@ -294,9 +303,12 @@ def plan_route(
     *,
     method: str = "two-layer",
     max_evals: int | None = None,
+    refine: bool | None = None,
 ) -> PlanResult:
     """Layer 2 on ``env``: waypoints in the corridor (``corridor_plan``; None for the direct
-    methods), searched by the optimiser, repaired, then checked exactly over every cylinder."""
+    methods), searched by the optimiser, repaired, refined (:func:`~vastpath.refine.
+    refine_route`, unless ``refine`` is False; None: ``planner.path.refine``), then checked
+    exactly over every cylinder."""
     t0 = time.perf_counter()
     path, veh = env.scenario.planner.path, env.vehicle
     if corridor_plan is not None:
@@ -316,6 +328,11 @@ def plan_route(
     searched = problem.routes(result.x[None])[0]
     final = Limits.of(env)  # every cylinder
     route = repair_route(searched, final, problem.cost)
+    t_refine = time.perf_counter()
+    unrefined = None
+    if path.refine if refine is None else refine:
+        unrefined, route = route, refine_route(route, final)
+    t_end = time.perf_counter()
     final_terms = RouteCost(env.start, env.target, final, weights).terms(route[None])
     return PlanResult(
         method=method,
@@ -329,9 +346,10 @@ def plan_route(
         violations=check_route(route, final),
         searched_violations=check_route(searched, final),
         optimisation=result,
-        timings_s={"layer2": time.perf_counter() - t0},
+        timings_s={"layer2": t_refine - t0, "refine": t_end - t_refine},
         env=env,
         corridor_plan=corridor_plan,
+        unrefined=unrefined,
     )
 
 
@@ -346,6 +364,7 @@ def plan(
     *,
     max_evals: int | None = None,
     environment: Environment | xr.Dataset | None = None,
+    refine: bool | None = None,
 ) -> PlanResult:
     """Plan a 3D route for ``scenario`` with ``method`` (``two-layer``, ``direct-amdbo``,
     ``direct-dbo``): the three stages in order.
@@ -353,8 +372,9 @@ def plan(
     ``rng`` defaults to ``scenario.planner.seed``; layer 1 and layer 2 draw from independent
     children of it (:func:`stage_generators`). ``max_evals`` replaces the iteration budget by
     an evaluation budget; ``environment`` reuses an already built environment (typed, or its
-    Dataset) of this scenario. Raises :class:`~vastpath.errors.PlanInfeasible` when layer 1
-    finds no heading sequence at all.
+    Dataset) of this scenario; ``refine`` turns the refine stage on or off (None:
+    ``planner.path.refine``; off, the route is the paper's method's). Raises
+    :class:`~vastpath.errors.PlanInfeasible` when layer 1 finds no heading sequence at all.
     """
     if method not in METHODS:
         raise InputError("method", f"unknown planner {method!r} (known: {', '.join(METHODS)})")
@@ -367,7 +387,8 @@ def plan(
     t_env = time.perf_counter()
     corridor_plan = plan_corridor(env, gen_l1) if method == "two-layer" else None
     t_l1 = time.perf_counter()
-    result = plan_route(env, corridor_plan, gen_l2, progress, method=method, max_evals=max_evals)
+    result = plan_route(env, corridor_plan, gen_l2, progress, method=method, max_evals=max_evals,
+                        refine=refine)  # fmt: skip
     timings = {"environment": t_env - t0, "layer1": t_l1 - t_env, **result.timings_s}
     timings["total"] = time.perf_counter() - t0
     return dataclasses.replace(result, seed=seed, timings_s=timings)

@@ -79,6 +79,10 @@ def plan_command(
     as_json: Annotated[
         bool, typer.Option("--json", help="Print the summary as JSON on stdout.")
     ] = False,
+    refine: Annotated[
+        bool,
+        typer.Option(help="Pull the route taut after the search (off: the paper's method)."),
+    ] = True,
 ) -> None:
     """Plan a 3D route (layer 1 + layer 2) and write plan.json, route.geojson, map.json,
     Figs. 13b, 14, 15 (2D and 3D route) and 16 (convergence) and report.html."""
@@ -91,6 +95,9 @@ def plan_command(
     seed_list = parse_seeds(seeds) if seeds is not None else None
     check_output_folder(out)
     s = resolve_scenario(scenario)
+    if not refine:
+        s = s.model_copy(deep=True)
+        s.planner.path.refine = False
     geo_origin = parse_latlon(origin, "--origin") if origin else None
     if seed_list is None:
         _plan_one(s, method, seed, out, geo_origin, True if figures is None else figures, as_json)

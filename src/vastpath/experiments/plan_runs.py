@@ -50,7 +50,7 @@ def execute(spec: PlanRun, settings: Settings, seed: np.random.SeedSequence) -> 
     s = sc.builtin(SCENARIO)
     s.planner.path.iterations = settings.iters
     evals = s.planner.path.population * settings.iters if settings.budget == "evals" else None
-    res = plan(s, spec.method, rng=seed, max_evals=evals)
+    res = plan(s, spec.method, rng=seed, max_evals=evals, refine=False)
     opt = res.optimisation
     return {
         "metrics": res.metrics,

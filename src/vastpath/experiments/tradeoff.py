@@ -49,7 +49,7 @@ def execute(spec: TradeoffRun, settings: Settings, seed: np.random.SeedSequence)
     s.planner.path.iterations = settings.iters
     s.planner.path.turn_km_per_rad = float(spec.km_per_rad)
     evals = s.planner.path.population * settings.iters if settings.budget == "evals" else None
-    res = plan(s, "two-layer", rng=seed, max_evals=evals)
+    res = plan(s, "two-layer", rng=seed, max_evals=evals, refine=False)
     return {"L_km": res.metrics["L_km"], "T": res.metrics["T"], "status": res.status,
             "F": res.terms["F"]}  # fmt: skip
 

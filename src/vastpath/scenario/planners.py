@@ -90,6 +90,9 @@ class PathSettings(Strict):
     preferred_agl_m: NonNegative | None = None
     preferred_agl_km_per_km: NonNegative = 1.0
     penalty: NonNegative = 1e4
+    # the refine stage after the search (vastpath.refine, beyond the paper): off, the route is
+    # the paper's method's exactly
+    refine: bool = True
 
     @field_validator("method")
     @classmethod

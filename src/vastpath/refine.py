@@ -1,0 +1,253 @@
+"""The refine stage after a planner: the route pulled taut, in plan and in profile, while every
+exact check still holds.
+
+A planner's route (layer 2's search, a direct baseline, the complete finder's grid path) bends
+where its waypoints happen to lie, not only where the airspace asks it to. The stage has two
+steps, then the exact checks decide:
+
+1. **Ground track** (:func:`taut_track`): the track is cut into pieces of at most a spacing,
+   and from each kept point the farthest later point that one straight 2D segment reaches
+   clear of everything no altitude of the band can clear (:func:`ground_blockers`: cylinders
+   whose top the Eq. 28 band cannot overfly, every polygon zone over its whole column, the
+   geofence; each kept at its margin, Eq. 25, in closed form) is kept next, as long as the turn
+   there stays within the Eq. 27 yaw limit; rounds repeat on the shorter track, the spacing
+   halved, until it stops shortening.
+2. **Profile** (:func:`taut_profile`): along that track the feasible altitudes form an envelope
+   (the band, raised over the overflown cylinders it passes within S of,
+   :func:`~vastpath.layer2.repair.altitude_envelope`), narrowed so that the Eq. 26 pitch limit
+   can follow it; the shortest altitude profile inside it from the start's altitude to the
+   target's (a taut string in the (distance, altitude) plane) gives the climbs and descents as
+   waypoints on the track, which change no heading. :func:`~vastpath.layer2.repair.follow_terrain`
+   then settles what the sampled envelope missed between samples.
+
+:func:`refine_route` keeps the refined route only when the exact checks
+(:func:`~vastpath.layer2.constraints.check_route`) find no more violations of any kind than on
+the route it was given and it is not longer, so the stage never makes a route worse (a vastpath
+addition, not in the paper; ``planner.path.refine = false`` and ``--no-refine`` skip it).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from vastpath.env.obstacles import Cylinders
+from vastpath.layer2.constraints import (
+    Limits,
+    check_route,
+    count_kinds,
+    geofence_excursion_km,
+    obstacle_clearance_km,
+    zone_clearance_km,
+)
+from vastpath.layer2.geometry import DEGENERATE_KM, horizontal_lengths_km, route_length_km
+from vastpath.layer2.repair import MARGIN_M, altitude_envelope, follow_terrain
+
+PIECES = 120
+"""Pieces the first round of :func:`taut_track` cuts the track into."""
+
+ROUNDS = 8
+"""Most rounds of :func:`taut_track`."""
+
+
+@dataclasses.dataclass(frozen=True)
+class GroundBlockers:
+    """What a ground track must keep its margin from at every altitude of the band: cylinders
+    (``top`` at infinity, ``bottom`` at minus infinity) and polygon zones over their whole
+    column, plus the geofence (:func:`ground_blockers`)."""
+
+    limits: Limits
+
+    def clear(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """``(M,)`` bool: whether each 2D segment ``a -> b`` ``(M, 2+)`` keeps every margin."""
+        lim = self.limits
+        routes = np.zeros((len(a), 2, 3))
+        routes[:, 0, :2], routes[:, 1, :2] = a[:, :2], b[:, :2]
+        ok = np.ones(len(a), dtype=bool)
+        cyl = lim.cylinders
+        if len(cyl):
+            margins = cyl.margins(lim.safety_km)
+            d = obstacle_clearance_km(routes, cyl, within_km=float(margins.max()))
+            ok &= (d >= margins).all(axis=1)
+        if lim.prisms is not None and len(lim.prisms):
+            ok &= (zone_clearance_km(routes, lim.prisms) >= lim.prisms.margins(lim.safety_km)).all(
+                axis=1
+            )
+        return ok & (geofence_excursion_km(routes, lim.geofence) == 0)
+
+
+def overflown(limits: Limits) -> np.ndarray:
+    """``(m,)`` bool: the cylinders the band can overfly: a top (plus the repair's margin) below
+    the band's top at the axis and on a ring of 16 points at radius + margin, no floor."""
+    cyl = limits.cylinders
+    if len(cyl) == 0:
+        return np.zeros(0, dtype=bool)
+    margins = cyl.margins(limits.safety_km)
+    angle = np.linspace(0.0, 2 * np.pi, 16, endpoint=False)
+    reach = (cyl.radius_km + margins)[:, None]
+    xs = np.concatenate([cyl.xy_km[:, :1], cyl.xy_km[:, :1] + reach * np.cos(angle)], axis=1)
+    ys = np.concatenate([cyl.xy_km[:, 1:], cyl.xy_km[:, 1:] + reach * np.sin(angle)], axis=1)
+    _, hi = limits.band.limits(limits.terrain(xs.ravel(), ys.ravel()))
+    lowest_top = hi.reshape(xs.shape).min(axis=1)
+    return (cyl.top_m + MARGIN_M < lowest_top) & (cyl.bottom_m == -np.inf)
+
+
+def ground_blockers(limits: Limits, over: np.ndarray) -> GroundBlockers:
+    """What no altitude of the band clears: the cylinders not ``over`` (:func:`overflown`) and
+    every polygon zone, all as full columns, and the geofence."""
+    keep = limits.cylinders.select(~over)
+    columns = Cylinders(keep.xy_km, keep.radius_km, np.full(len(keep), np.inf), keep.cause,
+                        None, keep.margin_km, keep.name)  # fmt: skip
+    prisms = limits.prisms
+    if prisms is not None and len(prisms):
+        prisms = dataclasses.replace(prisms, bottom_m=np.full(len(prisms), -np.inf),
+                                     top_m=np.full(len(prisms), np.inf))  # fmt: skip
+    return GroundBlockers(dataclasses.replace(limits, cylinders=columns, prisms=prisms))
+
+
+def _turn(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Yaw turn (rad) at ``b`` from ``a -> b`` to ``b -> c`` for many ``c`` ``(M, 2+)``; 0 where
+    a segment has no horizontal extent."""
+    u = b[:2] - a[:2]
+    v = c[:, :2] - b[:2]
+    nu, nv = np.hypot(*u), np.hypot(v[:, 0], v[:, 1])
+    ok = (nu > DEGENERATE_KM) & (nv > DEGENERATE_KM)
+    cos = np.divide(v @ u, nu * nv, out=np.ones(len(v)), where=ok)
+    return np.arccos(np.clip(cos, -1.0, 1.0))
+
+
+def densify(route: np.ndarray, spacing_km: float) -> np.ndarray:
+    """``route (N, D)`` with points inserted on each segment (linearly, as flown) so that no
+    piece is longer than ``spacing_km`` horizontally."""
+    length = np.hypot(*np.diff(route[:, :2], axis=0).T)
+    pieces = np.maximum(np.ceil(length / spacing_km).astype(np.int64), 1)
+    seg = np.repeat(np.arange(len(length)), pieces)
+    first = np.cumsum(pieces) - pieces
+    t = (np.arange(len(seg)) - first[seg]) / pieces[seg]
+    points = route[seg] + t[:, None] * (route[seg + 1] - route[seg])
+    return np.vstack([points, route[-1:]])
+
+
+def pull_taut(track: np.ndarray, blockers: GroundBlockers, max_yaw_rad: float) -> np.ndarray:
+    """One greedy pass over the points of ``track (N, 2)``: from each kept point, the farthest
+    later point joined by a clear segment (:meth:`GroundBlockers.clear`) with a turn within
+    ``max_yaw_rad`` at the kept point (the next point when none is: the track as it was)."""
+    kept = [0]
+    i = 0
+    while i < len(track) - 1:
+        later = np.arange(i + 1, len(track))
+        ok = blockers.clear(np.broadcast_to(track[i], (len(later), 2)), track[later])
+        if len(kept) > 1:
+            ok &= _turn(track[kept[-2]], track[i], track[later]) <= max_yaw_rad
+        ok[0] = True  # the segment the track already has
+        i = int(later[np.flatnonzero(ok)[-1]])
+        kept.append(i)
+    return track[kept]
+
+
+def _length_2d(track: np.ndarray) -> float:
+    return float(np.hypot(*np.diff(track, axis=0).T).sum())
+
+
+def taut_track(track: np.ndarray, blockers: GroundBlockers, max_yaw_rad: float,
+               min_spacing_km: float) -> np.ndarray:  # fmt: skip
+    """``track (N, 2)`` pulled taut by rounds of :func:`densify` and :func:`pull_taut`, the
+    first into :data:`PIECES` pieces, each next one twice as fine (down to ``min_spacing_km``),
+    until a round shortens it by less than a metre or after :data:`ROUNDS`."""
+    length = _length_2d(track)
+    spacing = max(length / PIECES, min_spacing_km)
+    for _ in range(ROUNDS):
+        pulled = pull_taut(densify(track, spacing), blockers, max_yaw_rad)
+        new_length = _length_2d(pulled)
+        if new_length > length - 1e-3:
+            break
+        track, length = pulled, new_length
+        spacing = max(0.5 * spacing, min_spacing_km)
+    return track
+
+
+def _bends(s: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> list[tuple[int, float]]:
+    """The taut string from ``(s[0], lo[0])`` to ``(s[-1], lo[-1])`` (``lo == hi`` at both
+    ends) inside ``lo <= z <= hi``: its vertices as (sample index, altitude). From each vertex
+    the feasible slopes to the samples ahead narrow (running max of the lower bound's slopes,
+    running min of the upper's); where they cross, the string bends at the sample that set
+    the bound that was crossed."""
+    bends = [(0, float(lo[0]))]
+    a, za = 0, float(lo[0])
+    last = len(s) - 1
+    while a < last:
+        ds = s[a + 1 :] - s[a]
+        low = np.maximum.accumulate((lo[a + 1 :] - za) / ds)
+        up = np.minimum.accumulate((hi[a + 1 :] - za) / ds)
+        crossed = np.flatnonzero(low > up)
+        if len(crossed) == 0:
+            bends.append((last, float(lo[last])))
+            break
+        j = int(crossed[0])  # offset of the first sample the string cannot reach straight
+        if j > 0 and up[j] < up[j - 1]:  # an upper bound came down: bend over the lower one
+            k = int(np.argmax((lo[a + 1 : a + 1 + j] - za) / ds[:j]))
+            a, za = a + 1 + k, float(lo[a + 1 + k])
+        else:  # a lower bound came up: bend under the upper one
+            k = int(np.argmin((hi[a + 1 : a + 1 + max(j, 1)] - za) / ds[: max(j, 1)]))
+            a, za = a + 1 + k, float(hi[a + 1 + k])
+        bends.append((a, za))
+    return bends
+
+
+def taut_profile(track: np.ndarray, z0: float, z1: float, limits: Limits) -> np.ndarray | None:
+    """The route ``(M, 3)`` along ``track (N, 2)`` from altitude ``z0`` to ``z1`` whose profile
+    is the shortest inside the altitude envelope sampled every half ``step_km`` (kept
+    :data:`~vastpath.layer2.repair.MARGIN_M` inside it, or a quarter of its width), narrowed so
+    that no slope beyond the Eq. 26 pitch limit is needed; None where the envelope is empty."""
+    dense = densify(track, 0.5 * limits.step_km)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(dense, axis=0).T))])
+    lo, hi = altitude_envelope(np.column_stack([dense, np.zeros(len(dense))]), limits)
+    margin = np.minimum(MARGIN_M, 0.25 * np.maximum(hi - lo, 0.0))
+    lo, hi = lo + margin, hi - margin
+    lo[0] = hi[0] = z0
+    lo[-1] = hi[-1] = z1
+    slope = np.tan(limits.max_pitch_rad) * 1e3 * 0.999  # m per km
+    # the pitch-feasible envelope, exactly: lo(s) >= lo(s') - slope |s - s'| for every s'
+    # (running maxima of lo +- slope s, forward and backward), hi the same way from above
+    rev = np.s_[::-1]
+    lo = np.maximum(np.maximum.accumulate(lo + slope * s) - slope * s,
+                    np.maximum.accumulate((lo - slope * s)[rev])[rev] + slope * s)
+    hi = np.minimum(np.minimum.accumulate(hi - slope * s) + slope * s,
+                    np.minimum.accumulate((hi + slope * s)[rev])[rev] - slope * s)
+    if np.any(lo > hi + 1e-9):
+        return None
+    bends = _bends(s, lo, np.maximum(hi, lo))
+    at = np.array([k for k, _ in bends])
+    z = np.array([v for _, v in bends])
+    corner_s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(track, axis=0).T))])
+    keep_s = np.union1d(s[at], corner_s)
+    xy = np.column_stack([np.interp(keep_s, s, dense[:, 0]), np.interp(keep_s, s, dense[:, 1])])
+    return np.column_stack([xy, np.interp(keep_s, s[at], z)])
+
+
+def _worse(a: list, b: list) -> bool:
+    """Whether violations ``a`` are worse than ``b``: more of some kind, or more in all."""
+    ca, cb = count_kinds(a), count_kinds(b)
+    return any(ca[k] > cb[k] for k in ca) or len(a) > len(b)
+
+
+def refine_route(route: np.ndarray, limits: Limits) -> np.ndarray:
+    """The refine stage on ``route (N, 3)`` against ``limits`` (every constraint): the taut
+    track (:func:`taut_track`), its taut profile (:func:`taut_profile`) settled by
+    :func:`~vastpath.layer2.repair.follow_terrain`; kept when the exact checks find no more
+    violations of any kind than on ``route`` and it is not longer, else ``route``."""
+    route = np.asarray(route, dtype=float)
+    if len(route) < 2 or horizontal_lengths_km(route[None]).sum() <= DEGENERATE_KM:
+        return route
+    over = overflown(limits)
+    blockers = ground_blockers(limits, over)
+    track = taut_track(route[:, :2], blockers, limits.max_yaw_rad, limits.step_km)
+    overflight = dataclasses.replace(limits, cylinders=limits.cylinders.select(over))
+    refined = taut_profile(track, float(route[0, 2]), float(route[-1, 2]), overflight)
+    if refined is None:
+        return route
+    refined = follow_terrain(refined, limits)
+    if route_length_km(refined[None])[0] > route_length_km(route[None])[0]:
+        return route
+    return route if _worse(check_route(refined, limits), check_route(route, limits)) else refined
