@@ -107,13 +107,14 @@ def ground_blockers(limits: Limits, over: np.ndarray) -> GroundBlockers:
 
 
 def _turn(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """Yaw turn (rad) at ``b`` from ``a -> b`` to ``b -> c`` for many ``c`` ``(M, 2+)``; 0 where
-    a segment has no horizontal extent."""
-    u = b[:2] - a[:2]
-    v = c[:, :2] - b[:2]
-    nu, nv = np.hypot(*u), np.hypot(v[:, 0], v[:, 1])
+    """Yaw turn (rad) at ``b`` from ``a -> b`` to ``b -> c`` (points ``(..., 2+)``, broadcast);
+    0 where a segment has no horizontal extent."""
+    u = b[..., :2] - a[..., :2]
+    v = c[..., :2] - b[..., :2]
+    nu, nv = np.hypot(u[..., 0], u[..., 1]), np.hypot(v[..., 0], v[..., 1])
     ok = (nu > DEGENERATE_KM) & (nv > DEGENERATE_KM)
-    cos = np.divide(v @ u, nu * nv, out=np.ones(len(v)), where=ok)
+    dot = u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1]
+    cos = np.divide(dot, nu * nv, out=np.ones(dot.shape), where=ok)
     return np.arccos(np.clip(cos, -1.0, 1.0))
 
 
@@ -131,15 +132,19 @@ def densify(route: np.ndarray, spacing_km: float) -> np.ndarray:
 
 def pull_taut(track: np.ndarray, blockers: GroundBlockers, max_yaw_rad: float) -> np.ndarray:
     """One greedy pass over the points of ``track (N, 2)``: from each kept point, the farthest
-    later point joined by a clear segment (:meth:`GroundBlockers.clear`) with a turn within
-    ``max_yaw_rad`` at the kept point (the next point when none is: the track as it was)."""
+    later point joined by a clear segment (:meth:`GroundBlockers.clear`) with turns within
+    ``max_yaw_rad`` at the kept point and at the later point onto the track's next segment (so
+    the pass can go on); the next point when none is (the track as it was)."""
     kept = [0]
     i = 0
-    while i < len(track) - 1:
+    last = len(track) - 1
+    while i < last:
         later = np.arange(i + 1, len(track))
         ok = blockers.clear(np.broadcast_to(track[i], (len(later), 2)), track[later])
         if len(kept) > 1:
             ok &= _turn(track[kept[-2]], track[i], track[later]) <= max_yaw_rad
+        onward = np.minimum(later + 1, last)
+        ok &= (later == last) | (_turn(track[i], track[later], track[onward]) <= max_yaw_rad)
         ok[0] = True  # the segment the track already has
         i = int(later[np.flatnonzero(ok)[-1]])
         kept.append(i)
