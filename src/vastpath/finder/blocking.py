@@ -1,0 +1,149 @@
+"""Why no route exists: the end that no route can leave, or the widest gap and what bounds it.
+
+:func:`end_blocker` tests a route's end exactly (as :func:`~vastpath.layer2.constraints.
+check_route` tests a segment's end): inside or within the margin of a cylinder below its top or
+of a zone within its slab, outside the geofence, over ground without data, outside the disc.
+
+:func:`widest_gap` is a bottleneck computation over the raster: every cell's *slack* is its
+distance to the nearest constraint (the :func:`~vastpath.finder.raster.closures` cores, by a
+distance transform per margin) minus that constraint's margin; adding cells by decreasing slack
+to a union-find (4-connected) until the start's and the target's cells join gives the way whose
+narrowest place is widest. At that cell the nearest constraint and the nearest one on the
+opposite side bound the gap; its width is their distance at this resolution (cell-centre
+distances less one cell).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+from scipy import ndimage
+
+from vastpath.env.environment import Environment
+from vastpath.env.obstacles import point_clearance_km
+from vastpath.env.sampling import nearest_index
+from vastpath.finder.raster import Closure
+
+
+def end_blocker(env: Environment, point: np.ndarray, name: str) -> str | None:
+    """Why no route can start or end at ``point (3,)`` (x_km, y_km, alt_m), None if one can;
+    ``name`` is ``start`` or ``target``."""
+    where = f"the {name} at ({point[0]:.2f}, {point[1]:.2f}) km"
+    cyl, s = env.cylinders, env.vehicle.safety_km
+    if len(cyl):
+        d = point_clearance_km(point, cyl) - cyl.margins(s)
+        k = int(np.argmin(d))
+        if d[k] < 0:
+            return _too_close(where, d[k] + cyl.margins(s)[k], cyl.margins(s)[k], cyl.label(k))
+    prisms = env.prisms
+    if len(prisms):
+        d = prisms.clearance_km(point[None], point[None])[0] - prisms.margins(s)
+        k = int(np.argmin(d))
+        if d[k] < 0:
+            m = prisms.margins(s)[k]
+            return _too_close(where, d[k] + m, m, f"zone {prisms.name[k]}")
+    if env.geofence is not None and not env.geofence.contains(point[None, :2])[0]:
+        return f"{where} lies outside the geofence"
+    ds = env.dataset
+    if np.hypot(point[0], point[1]) > env.radius_km:
+        return f"{where} lies outside the airspace ({env.radius_km:g} km)"
+    if "no_data" in ds:
+        i, j = nearest_index(ds["y"].values, point[1]), nearest_index(ds["x"].values, point[0])
+        if ds["no_data"].values[i, j]:
+            return f"{where} lies over ground without data (no-data)"
+    return None
+
+
+def _too_close(where: str, d: float, margin: float, label: str) -> str:
+    if d <= 0:
+        return f"{where} lies inside {label}"
+    return f"{where} lies {d:.2f} km from {label}, closer than its margin {margin:.2f} km"
+
+
+@dataclass(frozen=True)
+class Gap:
+    """The narrowest place of the widest way: its width and the width a route needs there (km),
+    its centre ``xy_km`` and the constraints on its two sides."""
+
+    width_km: float
+    need_km: float
+    xy_km: tuple[float, float]
+    sides: tuple[str, str]
+
+
+@numba.njit(cache=True, nogil=True)
+def _find(root: np.ndarray, a: int) -> int:
+    while root[a] != a:
+        root[a] = root[root[a]]
+        a = root[a]
+    return a
+
+
+@numba.njit(cache=True, nogil=True)
+def _bottleneck(order: np.ndarray, nx: int, ny: int, s: int, t: int) -> int:
+    """The cell whose addition (in ``order``) first joins cells ``s`` and ``t``."""
+    root = np.arange(nx * ny)
+    added = np.zeros(nx * ny, dtype=np.bool_)
+    for c in order:
+        added[c] = True
+        i, j = c // nx, c % nx
+        for di, dj in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+            a, b = i + di, j + dj
+            if 0 <= a < ny and 0 <= b < nx and added[a * nx + b]:
+                ra, rb = _find(root, c), _find(root, a * nx + b)
+                if ra != rb:
+                    root[ra] = rb
+        if added[s] and added[t] and _find(root, s) == _find(root, t):
+            return c
+    return -1
+
+
+def widest_gap(
+    env: Environment, cores: list[Closure], start_cell: tuple[int, int],
+    target_cell: tuple[int, int],
+) -> Gap:  # fmt: skip
+    """The bottleneck of the way from ``start_cell`` to ``target_cell`` (row, column) among the
+    constraint ``cores`` (:func:`~vastpath.finder.raster.closures` with ``core``)."""
+    ds, res = env.dataset, env.resolution_km
+    x, y = ds["x"].values, ds["y"].values
+    ny, nx = len(y), len(x)
+    slack = np.full((ny, nx), np.inf)
+    for m in sorted({c.margin_km for c in cores}):
+        core = np.logical_or.reduce([c.cells for c in cores if c.margin_km == m])
+        if core.any():
+            slack = np.minimum(slack, ndimage.distance_transform_edt(~core, sampling=res) - m)
+    order = np.argsort(-slack.ravel(), kind="stable")
+    s, t = start_cell[0] * nx + start_cell[1], target_cell[0] * nx + target_cell[1]
+    b = int(_bottleneck(order, nx, ny, s, t))
+    bi, bj = divmod(b, nx)
+    here = np.array([x[bj], y[bi]])
+    owner = np.full((ny, nx), -1)
+    for k, c in enumerate(cores):
+        owner[c.cells & (owner < 0)] = k
+    iy, ix = np.nonzero(owner >= 0)
+    v = np.column_stack([x[ix], y[iy]]) - here
+    dist = np.hypot(v[:, 0], v[:, 1])
+    first = int(np.argmin(dist))
+    opposite = v @ v[first] < 0
+    second = int(np.flatnonzero(opposite)[np.argmin(dist[opposite])]) if opposite.any() else first
+    a, c = cores[owner[iy[first], ix[first]]], cores[owner[iy[second], ix[second]]]
+    width = max(float(dist[first] + dist[second]) - res, 0.0) if opposite.any() else 0.0
+    return Gap(width, a.margin_km + c.margin_km, (float(here[0]), float(here[1])),
+               (a.name, c.name))  # fmt: skip
+
+
+def gap_reason(gap: Gap, res_km: float, safety_km: float) -> str:
+    """One line naming what blocks the way."""
+    a, b = gap.sides
+    between = f"two parts of {a}" if a == b else f"{a} and {b}"
+    where = f"({gap.xy_km[0]:.1f}, {gap.xy_km[1]:.1f}) km"
+    if gap.width_km <= 0:
+        return f"no passage at {res_km:g} km resolution: {between} close the way at {where}"
+    need = "2S" if np.isclose(gap.need_km, 2 * safety_km) else "their margins"
+    return (
+        f"no passage at {res_km:g} km resolution: the widest gap, {gap.width_km:.2f} km at "
+        f"{where} between {between}, is narrower than the {gap.need_km:.2f} km ({need}) a "
+        "route needs"
+    )

@@ -1,0 +1,105 @@
+"""The passable raster: the cells a route may cross at some altitude of the Eq. 28 band while
+keeping every clearance, and which constraint closes each of the others.
+
+A cell is *closed* by a :class:`Closure` when its centre lies within ``radius + margin`` of a
+cylinder that cannot be overflown (:func:`~vastpath.layer1.passability.open_cells`), inside a
+polygonal zone grown by its margin (:func:`~vastpath.layer1.passability.zone_cells`), outside
+the geofence, on or next to ground without data (``no_data``) or outside the airspace disc.
+
+Conservative: a zone's altitude slab and a cylinder's floor are not looked at (no route is
+counted on under or over them), and a cylinder counts as not overflyable when the band's top
+is not above it at some cell within its reach. Optimistic: only cell centres are tested, so a
+segment through open cells may pass up to half a cell diagonal closer than a margin. With
+``grow_km`` every margin grows (and the fence and the disc shrink) by that much; with half a
+cell diagonal every point of an open cell keeps its clearances, so any segment whose cells
+(:func:`~vastpath.finder.search.line_of_sight`) are open keeps them horizontally.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from vastpath.env.environment import Environment
+from vastpath.env.zones import Prisms
+from vastpath.layer1.passability import open_cells, zone_cells
+
+
+@dataclass(frozen=True)
+class Closure:
+    """The cells ``(ny, nx)`` one constraint closes, its name as a report gives it (``zone
+    tower``, ``visibility``, ``geofence``, ``no-data``, ``airspace edge``) and the clearance
+    (km) a route keeps from it."""
+
+    name: str
+    margin_km: float
+    cells: np.ndarray
+
+
+def safe_growth_km(env: Environment) -> float:
+    """Half a cell diagonal: the growth that makes every point of an open cell clear."""
+    return env.resolution_km / np.sqrt(2.0)
+
+
+def closures(env: Environment, grow_km: float = 0.0, *, core: bool = False) -> list[Closure]:
+    """Every constraint's closed cells, margins grown by ``grow_km``; with ``core`` the
+    constraints themselves (margins 0, no growth), the obstacles that gaps lie between."""
+    ds, veh = env.dataset, env.vehicle
+    x, y = ds["x"].values, ds["y"].values
+
+    def reach(margin: float) -> float:
+        return 0.0 if core else margin + grow_km
+
+    grow = 0.0 if core else grow_km
+    out = []
+    cyl = env.cylinders
+    if len(cyl):
+        band_top = veh.band.limits(env.terrain.values)[1]
+        margins = cyl.margins(veh.safety_km)
+        labels = np.array([cyl.label(k) for k in range(len(cyl))])
+        keys = sorted({(str(a), float(m)) for a, m in zip(labels, margins, strict=True)})
+        for name, m in keys:
+            group = cyl.select((labels == name) & (margins == m))
+            out.append(Closure(name, m, ~open_cells(ds, group, reach(m), band_top)))
+    prisms = env.prisms
+    margins = prisms.margins(veh.safety_km)
+    for k in range(len(prisms)):
+        one = Prisms.from_polygons(
+            [prisms.edges[prisms.owner == k][:, 0]], [prisms.bottom_m[k]], [prisms.top_m[k]],
+            [reach(float(margins[k]))], [prisms.name[k]],
+        )  # fmt: skip
+        alone = dataclasses.replace(env, prisms=one, geofence=None)
+        out.append(Closure(str(prisms.name[k]), float(margins[k]), zone_cells(alone)))
+    centres = np.stack(np.meshgrid(x, y), axis=-1)
+    res = env.resolution_km
+    if env.geofence is not None:
+        outside = ~env.geofence.contains(centres)
+        if grow > 0:
+            edt = ndimage.distance_transform_edt(~outside, sampling=res)
+            near = ~outside & (edt < grow + 2 * res)  # candidates for the exact distance
+            p = centres[near][:, None, :]
+            outside[near] = env.geofence.prism.boundary_distance(p, p)[0][:, 0] < grow
+        out.append(Closure("geofence", 0.0, outside))
+    if "no_data" in ds and ds["no_data"].values.any():
+        no_data = ds["no_data"].values.astype(bool)
+        # a no-data square reaches half a diagonal from its centre
+        edt = ndimage.distance_transform_edt(~no_data, sampling=res)
+        out.append(Closure("no-data", 0.0, no_data | (edt < grow + res / np.sqrt(2.0))
+                           if grow > 0 else no_data))  # fmt: skip
+    beyond = np.hypot(centres[..., 0], centres[..., 1]) > env.radius_km - grow
+    if beyond.any():
+        out.append(Closure("airspace edge", 0.0, beyond))
+    return out
+
+
+def passable_cells(env: Environment, grow_km: float = 0.0) -> np.ndarray:
+    """``(ny, nx)`` bool: the cells no :func:`closures` entry closes (see the module
+    docstring for what is conservative)."""
+    shape = (len(env.dataset["y"]), len(env.dataset["x"]))
+    closed = np.zeros(shape, dtype=bool)
+    for c in closures(env, grow_km):
+        closed |= c.cells
+    return ~closed

@@ -1,0 +1,102 @@
+"""The resolution-complete route finder: an any-angle search over the passable raster, lifted
+into the band and checked exactly.
+
+:func:`find_route` searches first the raster whose margins are grown by half a cell diagonal
+(:func:`~vastpath.finder.raster.safe_growth_km`: every segment it returns keeps its horizontal
+clearances) and, when that raster does not join the start to the target, the raster of the
+margins themselves. The path gets its turns cut and its altitudes (:mod:`vastpath.finder.
+profile`), is checked by :func:`~vastpath.layer2.constraints.check_route` and, where a check
+still fails (the raster tests cells, the checks the closed forms), repaired
+(:func:`~vastpath.layer2.repair.repair_route`: steered clear of cylinders, back inside the
+fence, terrain followed) when that leaves fewer violations. When neither raster joins the ends,
+or an end cannot be left at all, it raises :class:`~vastpath.errors.PlanInfeasible` with what
+blocks (:mod:`vastpath.finder.blocking`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from vastpath.env.environment import Environment
+from vastpath.errors import InputError, PlanInfeasible
+from vastpath.finder.blocking import end_blocker, gap_reason, widest_gap
+from vastpath.finder.profile import lift_route, rounded_path
+from vastpath.finder.raster import closures, passable_cells, safe_growth_km
+from vastpath.finder.search import any_angle_path
+from vastpath.layer1.passability import FOUR_CONNECTED
+from vastpath.layer2.constraints import Limits, Violation, check_route, count_kinds
+from vastpath.layer2.repair import repair_route
+
+
+@dataclass(frozen=True)
+class FoundRoute:
+    """A found route ``(N, 3)`` (x_km, y_km, alt_m) from the start to the target, the search's
+    path as cells ``grid_path (K, 2)`` (row, column; the ends' cells first and last), the
+    nodes the search expanded, the growth (km) of the raster searched and the exact checks'
+    ``violations`` (empty: safe)."""
+
+    route: np.ndarray
+    grid_path: np.ndarray
+    expanded: int
+    grow_km: float
+    violations: list[Violation]
+
+    @property
+    def safe(self) -> bool:
+        return not self.violations
+
+
+def _end(point: np.ndarray | None, default: np.ndarray, name: str) -> np.ndarray:
+    p = np.array(default if point is None else point, dtype=float)
+    if p.shape != (3,) or not np.isfinite(p).all():
+        raise InputError(name, f"needs three finite numbers (x_km, y_km, alt_m), got {point!r}")
+    return p
+
+
+def _severity(violations: list[Violation]) -> tuple[int, int, int, int]:
+    n = count_kinds(violations)
+    return n["penetration"] + n["band"] + n["geofence"], n["clearance"], n["yaw"], n["pitch"]
+
+
+def find_route(
+    env: Environment, *, start: np.ndarray | None = None, target: np.ndarray | None = None
+) -> FoundRoute:
+    """The route from ``start`` to ``target`` (3D points, default ``env.start``,
+    ``env.target``) found on the passable raster (see the module docstring)."""
+    start, target = _end(start, env.start, "start"), _end(target, env.target, "target")
+    for name, p in (("start", start), ("target", target)):
+        reason = end_blocker(env, p, name)
+        if reason is not None:
+            raise PlanInfeasible(reason)
+    ds, res = env.dataset, env.resolution_km
+    x0, y0 = float(ds["x"].values[0]), float(ds["y"].values[0])
+    ends = (np.array([start[0] - x0, start[1] - y0]) / res,
+            np.array([target[0] - x0, target[1] - y0]) / res)  # fmt: skip
+    cells = [tuple(int(v) for v in np.floor(e[::-1] + 0.5)) for e in ends]  # (row, column)
+    for grow in (safe_growth_km(env), 0.0):
+        is_open = passable_cells(env, grow)
+        for cell in cells:  # the ends' own test is exact (end_blocker)
+            is_open[cell] = True
+        labels, _ = ndimage.label(is_open, structure=FOUR_CONNECTED)
+        if labels[cells[0]] == labels[cells[1]]:
+            break
+    else:
+        gap = widest_gap(env, closures(env, core=True), cells[0], cells[1])
+        raise PlanInfeasible(gap_reason(gap, res, env.vehicle.safety_km))
+    path, expanded = any_angle_path(is_open, *ends)
+    assert path is not None  # the ends share a component
+    limits = Limits.of(env)
+    cut = max(grow, 0.5 * res) / 2
+    flat = rounded_path(np.array([x0, y0]) + path * res, limits.max_yaw_rad, cut)
+    route = lift_route(flat, start, target, limits)
+    violations = check_route(route, limits)
+    if violations:
+        repaired = repair_route(route, limits)
+        again = check_route(repaired, limits)
+        if _severity(again) < _severity(violations):
+            route, violations = repaired, again
+    grid_path = np.rint(path[:, ::-1]).astype(np.int64)
+    return FoundRoute(route, grid_path, expanded, grow, violations)
