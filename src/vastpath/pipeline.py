@@ -23,7 +23,8 @@ import xarray as xr
 from vastpath.atomic import json_text
 from vastpath.env.environment import Environment, prepare_environment
 from vastpath.env.obstacles import Cylinders
-from vastpath.errors import InputError
+from vastpath.errors import InputError, PlanInfeasible
+from vastpath.finder import FoundRoute, find_route
 from vastpath.layer1.corridor import Corridor
 from vastpath.layer1.passability import CorridorPlan, find_corridor
 from vastpath.layer1.planners import HeadingResult
@@ -92,6 +93,9 @@ class PlanResult:
     corridor_plan: CorridorPlan | None = None
     unrefined: np.ndarray | None = None
     """The route before the refine stage (:mod:`vastpath.refine`); None when it was off."""
+    route_from: str = "layer 2"
+    """Where ``route`` comes from: ``layer 2`` (the search, repaired) or ``complete finder``
+    (:func:`with_complete_route`)."""
 
     @property
     def status(self) -> str:
@@ -173,7 +177,8 @@ class PlanResult:
             "waypoints": waypoints,
             "decision_waypoints": self.decision_waypoints,
             "searched_route": [[float(v) for v in waypoint] for waypoint in self.searched],
-            "refine": {"on": self.unrefined is not None, "changed": self.refined},
+            "refine": {"on": self.unrefined is not None, "changed": self.refined,
+                       "route_from": self.route_from},
             "metrics": self.metrics | {"cost": self.terms["F"], "T_unit": "rad"},
             "cost_terms": self.terms,
             "violations": [v.to_json_dict() for v in self.violations],
@@ -387,8 +392,54 @@ def plan(
     t_env = time.perf_counter()
     corridor_plan = plan_corridor(env, gen_l1) if method == "two-layer" else None
     t_l1 = time.perf_counter()
+    complete = method == "two-layer" and (scenario.planner.path.refine if refine is None
+                                          else refine)  # fmt: skip
+    found = None
+    if complete and not corridor_plan.passable:  # a complete search decides before layer 2
+        found = find_route(env)  # PlanInfeasible: no passage at the scenario's resolution
+    t_found = time.perf_counter()
     result = plan_route(env, corridor_plan, gen_l2, progress, method=method, max_evals=max_evals,
                         refine=refine)  # fmt: skip
-    timings = {"environment": t_env - t0, "layer1": t_l1 - t_env, **result.timings_s}
+    timings = {"environment": t_env - t0, "layer1": t_l1 - t_env, **result.timings_s,
+               "finder": t_found - t_l1}  # fmt: skip
+    if complete:
+        result = with_complete_route(result, found)
+        timings["finder"] += result.timings_s["finder"]
     timings["total"] = time.perf_counter() - t0
     return dataclasses.replace(result, seed=seed, timings_s=timings)
+
+
+def _rank(route: np.ndarray, limits: Limits, cost: RouteCost) -> tuple:
+    """How a route ranks against another: by its violations (fewer of the worst kinds first),
+    then by the cost F."""
+    n = count_kinds(check_route(route, limits))
+    severe = sum(n[k] for k in ("penetration", "band", "geofence", "coverage") if k in n)
+    return severe, n["clearance"], n["yaw"], n["pitch"], float(cost.terms(route[None])["F"][0])
+
+
+def with_complete_route(result: PlanResult, found: FoundRoute | None = None) -> PlanResult:
+    """``result`` or, when it ranks better (:func:`_rank`), the complete finder's route
+    (:func:`~vastpath.finder.find_route`; ``found`` when already searched) refined
+    (:func:`~vastpath.refine.refine_route`): the default method's route is the better of the
+    two. Its timings gain ``finder``."""
+    t0 = time.perf_counter()
+    env = result.env
+    if found is None:
+        try:
+            found = find_route(env)
+        except PlanInfeasible:  # the raster closes what layer 1 let pass: keep layer 2's
+            return dataclasses.replace(result, timings_s=result.timings_s | {"finder": 0.0})
+    final = Limits.of(env)
+    weights = Weights.from_settings(env.scenario.planner.path, straight_km(env.start, env.target))
+    cost = RouteCost(env.start, env.target, final, weights)
+    candidate = refine_route(found.route, final)
+    timings = result.timings_s | {"finder": time.perf_counter() - t0}
+    if _rank(candidate, final, cost) >= _rank(result.route, final, cost):
+        return dataclasses.replace(result, timings_s=timings)
+    terms = cost.terms(candidate[None])
+    return dataclasses.replace(
+        result, route=candidate, unrefined=found.route, route_from="complete finder",
+        terms={k: float(v[0]) for k, v in terms.items()},
+        metrics=table6_metrics(candidate, env.cylinders),
+        violations=check_route(candidate, final), timings_s=timings,
+    )  # fmt: skip
