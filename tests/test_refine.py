@@ -80,12 +80,20 @@ def test_refine_never_adds_a_violation_nor_length(inner) -> None:
 
 
 def test_the_pipeline_refines_by_default_and_not_when_told() -> None:
+    from vastpath.pipeline import plan_corridor, plan_route, prepare_environment, stage_generators
+
     s = small_scenario()
-    on, off = plan(s, rng=2), plan(s, rng=2, refine=False)
+    env = prepare_environment(s)
+    g1, _ = stage_generators(s, 2)
+    cp = plan_corridor(env, g1)
+    on = plan_route(env, cp, np.random.default_rng(7))
+    off = plan_route(env, cp, np.random.default_rng(7), refine=False)
     assert off.unrefined is None and not off.refined
     assert np.array_equal(on.unrefined, off.route)  # the same search, then the stage
-    assert on.metrics["L_km"] <= off.metrics["L_km"]
-    data = on.to_json_dict()
-    assert data["refine"] == {"on": True, "changed": on.refined}
+    assert on.metrics["L_km"] <= off.metrics["L_km"] and on.terms["F"] <= off.terms["F"]
+    default = plan(s, rng=2)
+    assert default.to_json_dict()["refine"]["on"] is True
+    assert default.route_from in ("layer 2", "complete finder")
+    assert default.terms["F"] <= plan(s, rng=2, refine=False).terms["F"] + 1e-12
     s.planner.path.refine = False
-    assert np.array_equal(plan(s, rng=2).route, off.route)
+    assert np.array_equal(plan(s, rng=2).route, plan(s, rng=2, refine=False).route)

@@ -332,13 +332,14 @@ def plan_route(
     result = _minimize(problem, optimiser, env.scenario, as_generator(rng), max_evals, progress)
     searched = problem.routes(result.x[None])[0]
     final = Limits.of(env)  # every cylinder
+    final_cost = RouteCost(env.start, env.target, final, weights)
     route = repair_route(searched, final, problem.cost)
     t_refine = time.perf_counter()
     unrefined = None
     if path.refine if refine is None else refine:
-        unrefined, route = route, refine_route(route, final)
+        unrefined, route = route, refine_route(route, final, final_cost)
     t_end = time.perf_counter()
-    final_terms = RouteCost(env.start, env.target, final, weights).terms(route[None])
+    final_terms = final_cost.terms(route[None])
     return PlanResult(
         method=method,
         optimiser=optimiser,
@@ -432,7 +433,9 @@ def with_complete_route(result: PlanResult, found: FoundRoute | None = None) -> 
     final = Limits.of(env)
     weights = Weights.from_settings(env.scenario.planner.path, straight_km(env.start, env.target))
     cost = RouteCost(env.start, env.target, final, weights)
-    candidate = refine_route(found.route, final)
+    if not np.all(np.isfinite(found.route)):
+        return dataclasses.replace(result, timings_s=result.timings_s | {"finder": 0.0})
+    candidate = refine_route(found.route, final, cost)
     timings = result.timings_s | {"finder": time.perf_counter() - t0}
     if _rank(candidate, final, cost) >= _rank(result.route, final, cost):
         return dataclasses.replace(result, timings_s=timings)

@@ -22,7 +22,8 @@ steps, then the exact checks decide:
 
 :func:`refine_route` keeps the refined route only when the exact checks
 (:func:`~vastpath.layer2.constraints.check_route`) find no more violations of any kind than on
-the route it was given and it is not longer, so the stage never makes a route worse (a vastpath
+the route it was given, it is not longer and its cost F (Eq. 20, the objective the search
+minimised) is not higher, so the stage never makes a route worse (a vastpath
 addition, not in the paper; ``planner.path.refine = false`` and ``--no-refine`` skip it).
 """
 
@@ -41,6 +42,7 @@ from vastpath.layer2.constraints import (
     obstacle_clearance_km,
     zone_clearance_km,
 )
+from vastpath.layer2.cost import RouteCost
 from vastpath.layer2.geometry import DEGENERATE_KM, horizontal_lengths_km, route_length_km
 from vastpath.layer2.repair import MARGIN_M, altitude_envelope, follow_terrain
 
@@ -237,11 +239,12 @@ def _worse(a: list, b: list) -> bool:
     return any(ca[k] > cb[k] for k in ca) or len(a) > len(b)
 
 
-def refine_route(route: np.ndarray, limits: Limits) -> np.ndarray:
+def refine_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = None) -> np.ndarray:
     """The refine stage on ``route (N, 3)`` against ``limits`` (every constraint): the taut
     track (:func:`taut_track`), its taut profile (:func:`taut_profile`) settled by
     :func:`~vastpath.layer2.repair.follow_terrain`; kept when the exact checks find no more
-    violations of any kind than on ``route`` and it is not longer, else ``route``."""
+    violations of any kind than on ``route``, it is not longer and, given the objective
+    ``cost``, its F is not higher; else ``route``."""
     route = np.asarray(route, dtype=float)
     if len(route) < 2 or horizontal_lengths_km(route[None]).sum() <= DEGENERATE_KM:
         return route
@@ -254,5 +257,7 @@ def refine_route(route: np.ndarray, limits: Limits) -> np.ndarray:
         return route
     refined = follow_terrain(refined, limits)
     if route_length_km(refined[None])[0] > route_length_km(route[None])[0]:
+        return route
+    if cost is not None and cost(refined[None])[0] > cost(route[None])[0]:
         return route
     return route if _worse(check_route(refined, limits), check_route(route, limits)) else refined

@@ -69,9 +69,11 @@ def test_a_safe_plan_exits_0_and_says_so(tmp_path):
 
 
 def test_an_unsafe_plan_exits_3_with_one_line_and_keeps_its_violations(tmp_path):
-    # a 1 degree pitch limit over rugged terrain: no route keeps it
+    # a 1 degree pitch limit over rugged terrain: the paper's method (no refine stage, no
+    # complete finder) finds no route that keeps it
     s = small_scenario()
     s.uav.max_pitch_deg = 1.0
+    s.planner.path.refine = False
     scene = tmp_path / "steep.toml"
     scene.write_text(s.to_toml())
     proc = run(str(scene), "--out", "out", "--no-figures", cwd=tmp_path)
@@ -177,6 +179,7 @@ def test_seeds_reuse_one_environment_and_match_single_runs(tmp_path):
 def test_seeds_exit_3_when_any_run_is_not_safe(tmp_path):
     s = small_scenario()
     s.uav.max_pitch_deg = 1.0
+    s.planner.path.refine = False  # the paper's method: no route keeps the limit
     scene = tmp_path / "steep.toml"
     scene.write_text(s.to_toml())
     proc = run_cli("plan", str(scene), "--out", "o", "--seeds", "0,1", "--json", cwd=tmp_path)

@@ -27,8 +27,8 @@ from vastpath.replanning import (
 @pytest.fixture(scope="module")
 def base():
     """The first safe plan of at least 5 waypoints of the small scenario over seeds 0, 1, ..."""
-    for seed in range(10):
-        result = plan(small_scenario(), rng=seed)
+    for seed in range(10):  # the paper's method: a route inside its corridor
+        result = plan(small_scenario(), rng=seed, refine=False)
         if result.status == "safe" and len(result.route) >= 5:
             return result
     raise AssertionError("no safe plan of 5 waypoints of the small scenario in seeds 0-9")
