@@ -21,6 +21,7 @@ import numpy as np
 import xarray as xr
 
 from vastpath.atomic import json_text
+from vastpath.env.ends import require_open_ends
 from vastpath.env.environment import Environment, prepare_environment
 from vastpath.env.obstacles import Cylinders
 from vastpath.errors import InputError
@@ -298,6 +299,7 @@ def plan_route(
     """Layer 2 on ``env``: waypoints in the corridor (``corridor_plan``; None for the direct
     methods), searched by the optimiser, repaired, then checked exactly over every cylinder."""
     t0 = time.perf_counter()
+    require_open_ends(env)  # an end that blocks every route: infeasible before any search
     path, veh = env.scenario.planner.path, env.vehicle
     if corridor_plan is not None:
         corridor = corridor_plan.corridor
@@ -364,6 +366,7 @@ def plan(
     env = environment
     if not isinstance(env, Environment):
         env = prepare_environment(scenario, env)
+    require_open_ends(env)
     t_env = time.perf_counter()
     corridor_plan = plan_corridor(env, gen_l1) if method == "two-layer" else None
     t_l1 = time.perf_counter()

@@ -2,8 +2,9 @@
 
 :class:`Environment` bundles what both layers read: the Dataset of grids, the bilinear terrain
 surface, the obstacle cylinders (from the obstacle-factor cells, and the scenario's cylinder
-zones), the polygonal zones and the geofence, the geo frame, the vehicle limits and the start
-and target in 3D, checked against the terrain, the Eq. 28 band and the obstacles.
+zones), the polygonal zones, the geofence and the data coverage, the geo frame, the vehicle
+limits and the start and target in 3D, checked against the terrain and the Eq. 28 band (an end
+that obstacles, zones, the fence or the coverage block is for :mod:`vastpath.env.ends`).
 """
 
 from __future__ import annotations
@@ -13,10 +14,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
+from vastpath.env.coverage import Coverage
 from vastpath.env.forecast import forecast_dataset
 from vastpath.env.frame import Frame
 from vastpath.env.keep_in import KeepIn
-from vastpath.env.obstacles import Cylinders, cylinders_from_mask, point_clearance_km
+from vastpath.env.obstacles import Cylinders, cylinders_from_mask
 from vastpath.env.terrain import TerrainGrid
 from vastpath.env.zones import Geofence, Prisms
 from vastpath.errors import InputError
@@ -41,6 +43,8 @@ class Environment:
     geofence: Geofence | None = None
     keep_in: KeepIn | None = field(default=None, repr=False)
     """Where waypoints may lie (None: anywhere in the disc), :mod:`vastpath.env.keep_in`."""
+    coverage: Coverage | None = field(default=None, repr=False)
+    """The cells the data covers (None: all), :mod:`vastpath.env.coverage`."""
 
     @property
     def radius_km(self) -> float:
@@ -60,9 +64,9 @@ class Environment:
 
 def _end_point(
     name: str, xy: np.ndarray, alt: float | None, terrain: TerrainGrid, vehicle: VehicleLimits,
-    cylinders: Cylinders, agl: float | None = None,
+    agl: float | None = None,
 ) -> np.ndarray:  # fmt: skip
-    """The fixed start or target in 3D, checked against the terrain, band and obstacles;
+    """The fixed start or target in 3D, checked against the terrain and the band;
     ``alt`` is above sea level, ``agl`` above the terrain there (``alt`` wins: a replan sets
     it on a copy of the scenario)."""
     field_name = f"airspace.{name}_km"
@@ -80,16 +84,7 @@ def _end_point(
             alt_field if alt is not None else field_name,
             f"altitude {z:.0f} m is outside the Eq. 28 band there ({lo:.0f} to {hi:.0f} m)",
         )
-    p = np.array([xy[0], xy[1], z])
-    d = point_clearance_km(p, cylinders)
-    if np.any(d <= 0):
-        k = int(np.argmin(d))
-        raise InputError(
-            field_name,
-            f"({xy[0]:.1f}, {xy[1]:.1f}) km lies inside an obstacle "
-            f"({cylinders.cause[k]} cylinder of radius {cylinders.radius_km[k]:.2f} km)",
-        )
-    return p
+    return np.array([xy[0], xy[1], z])
 
 
 def prepare_environment(scenario: Scenario, dataset: xr.Dataset | None = None) -> Environment:
@@ -109,19 +104,11 @@ def prepare_environment(scenario: Scenario, dataset: xr.Dataset | None = None) -
         g = scenario.geofence
         fence = Geofence.from_vertices(_local(g.vertices_km, g.vertices_latlon, frame, "geofence"))
     start_xy = np.array([ds.attrs["start_x_km"], ds.attrs["start_y_km"]], dtype=float)
-    start = _end_point("start", start_xy, air.start_alt_m, terrain, vehicle, cylinders,
-                       air.start_agl_m)  # fmt: skip
-    target = _end_point("target", np.zeros(2), air.target_alt_m, terrain, vehicle, cylinders,
+    start = _end_point("start", start_xy, air.start_alt_m, terrain, vehicle, air.start_agl_m)
+    target = _end_point("target", np.zeros(2), air.target_alt_m, terrain, vehicle,
                         air.target_agl_m)  # fmt: skip
-    for name, p in (("start", start), ("target", target)):
-        inside = prisms.clearance_km(p[None], p[None])[0] <= 0
-        if inside.any():
-            k = int(np.flatnonzero(inside)[0])
-            raise InputError(f"zones[{k}]", f"the {name} lies inside this no-fly zone")
-        if fence is not None and not fence.contains(p[None, :2])[0]:
-            raise InputError("geofence", f"the {name} lies outside the geofence")
     return Environment(scenario, ds, terrain, cylinders, frame, vehicle, start, target, prisms,
-                       fence, KeepIn.of(ds, fence))  # fmt: skip
+                       fence, KeepIn.of(ds, fence), Coverage.of(ds))  # fmt: skip
 
 
 def _local(

@@ -66,7 +66,7 @@ def cause_masks(ds: xr.Dataset) -> dict[str, np.ndarray]:
     """Disjoint masks that split the obstacle factor by cause, weather first (visibility, then
     wind, then terrain): a cell that is both terrain and weather obstacle counts as weather,
     whose obstacle fills the whole column; cells outside the data (``no_data``) have the
-    cause ``no-data`` and fill the column too."""
+    cause ``no-data`` (no cylinders: :mod:`vastpath.env.coverage` checks them as cells)."""
     masks = factor_masks(ds)
     outside = ds["no_data"].values if "no_data" in ds else np.zeros_like(masks["wind"])
     visibility = masks["visibility"] & ~outside

@@ -108,8 +108,9 @@ class Cylinders:
 def cylinders_from_mask(ds: xr.Dataset, max_radius_km: float = DEFAULT_MAX_RADIUS_KM) -> Cylinders:
     """Cover every obstacle cell of ``ds`` (its full square) with vertical cylinders.
 
-    Cells are split by cause, then into 8-connected regions (``scipy.ndimage.label``), then
-    by square tiles of ``floor(sqrt(2) max_radius / resolution)`` cells aligned to the grid:
+    Cells outside the data (cause ``no-data``) stay cells (:mod:`vastpath.env.coverage`).
+    The others are split by cause, then into 8-connected regions (``scipy.ndimage.label``),
+    then by square tiles of ``floor(sqrt(2) max_radius / resolution)`` cells aligned to the grid:
     every (region, tile) group of cells becomes one cylinder centred on the group's bounding
     box, with the radius of the farthest cell corner, so no radius exceeds ``max_radius_km``.
     Terrain cylinders reach the highest elevation of their cells; weather ones have top +inf.
@@ -127,6 +128,8 @@ def cylinders_from_mask(ds: xr.Dataset, max_radius_km: float = DEFAULT_MAX_RADIU
     elevation = ds["elevation"].values
     parts = []
     for cause, mask in cause_masks(ds).items():
+        if cause == "no-data":
+            continue
         labels, _ = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
         iy, ix = np.nonzero(labels)
         if len(iy) == 0:

@@ -12,7 +12,9 @@ from typing import Any
 
 import numpy as np
 
+from vastpath.env.coverage import Coverage
 from vastpath.env.environment import Environment
+from vastpath.env.keep_in import KeepIn
 from vastpath.env.obstacles import Cylinders, segment_clearance_km
 from vastpath.env.terrain import TerrainGrid
 from vastpath.env.zones import Geofence, Prisms
@@ -35,11 +37,14 @@ class Limits:
     step_km: float
     prisms: Prisms | None = None
     geofence: Geofence | None = None
+    coverage: Coverage | None = None
+    keep_in: KeepIn | None = None
+    """Where the repair moves waypoints back to (not a check itself)."""
 
     @classmethod
     def of(cls, env: Environment, cylinders: Cylinders | None = None) -> Limits:
-        """The limits of an environment (its vehicle, terrain, zones and geofence), against
-        ``cylinders`` (default: all of the environment's)."""
+        """The limits of an environment (its vehicle, terrain, zones, geofence and coverage),
+        against ``cylinders`` (default: all of the environment's)."""
         veh = env.vehicle
         return cls(
             terrain=env.terrain,
@@ -51,6 +56,8 @@ class Limits:
             step_km=env.resolution_km,
             prisms=env.prisms,
             geofence=env.geofence,
+            coverage=env.coverage,
+            keep_in=env.keep_in,
         )
 
 
@@ -73,6 +80,16 @@ def geofence_excursion_km(routes: np.ndarray, geofence: Geofence | None) -> np.n
     if geofence is None:
         return np.zeros(n)
     e = geofence.excursion_km(routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3))
+    return e.reshape(n, N - 1).sum(axis=1)
+
+
+def uncovered_km(routes: np.ndarray, coverage: Coverage | None) -> np.ndarray:
+    """How far every route flies over ground outside the data, summed over its segments (km),
+    ``(n,)`` (:meth:`Coverage.uncovered_km`)."""
+    n, N = routes.shape[:2]
+    if coverage is None:
+        return np.zeros(n)
+    e = coverage.uncovered_km(routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3))
     return e.reshape(n, N - 1).sum(axis=1)
 
 
@@ -120,7 +137,8 @@ class Violation:
     """One violated constraint of one route.
 
     ``kind`` is ``penetration`` (inside a cylinder), ``clearance`` (closer than S), ``band``
-    (outside Eq. 28 somewhere on a segment), ``pitch`` (Eq. 26) or ``yaw`` (Eq. 27);
+    (outside Eq. 28 somewhere on a segment), ``geofence`` (leaves the fence), ``coverage``
+    (touches a cell outside the data), ``pitch`` (Eq. 26) or ``yaw`` (Eq. 27);
     ``segment`` numbers the segment (or, for yaw, the waypoint) from 0 at the start.
     """
 
@@ -213,7 +231,7 @@ def _angle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
     return records
 
 
-KINDS = ("penetration", "clearance", "geofence", "band", "pitch", "yaw")
+KINDS = ("penetration", "clearance", "geofence", "coverage", "band", "pitch", "yaw")
 """Every kind of :class:`Violation`, in report order."""
 
 
@@ -228,7 +246,8 @@ def check_route(route: np.ndarray, limits: Limits) -> list[Violation]:
     segment against each cylinder, the band along each segment on the bilinear terrain
     (:func:`band_profile`), pitch of each segment and the turn at each waypoint (segments of no
     horizontal extent skipped, :func:`~vastpath.layer2.geometry.yaw_angles`); each segment
-    against each polygonal zone and the geofence (:mod:`vastpath.env.zones`)."""
+    against each polygonal zone and the geofence (:mod:`vastpath.env.zones`); each segment's
+    cells (its supercover) against the data coverage (:mod:`vastpath.env.coverage`)."""
     route = np.asarray(route, dtype=float)
     return (
         _obstacle_records(route, limits)
@@ -239,7 +258,8 @@ def check_route(route: np.ndarray, limits: Limits) -> list[Violation]:
 
 
 def _zone_records(route: np.ndarray, limits: Limits) -> list[Violation]:
-    """Polygonal no-fly zones entered or passed closer than their margin; geofence exits."""
+    """Polygonal no-fly zones entered or passed closer than their margin; geofence exits;
+    segments over ground outside the data."""
     records = []
     prisms = limits.prisms
     if prisms is not None and len(prisms):
@@ -256,4 +276,9 @@ def _zone_records(route: np.ndarray, limits: Limits) -> list[Violation]:
         for seg in np.flatnonzero(e > 0):
             records.append(Violation("geofence", int(seg), float(e[seg]), 0.0, "km",
                                      "leaves the geofence"))  # fmt: skip
+    if limits.coverage is not None:
+        e = limits.coverage.uncovered_km(route[:-1], route[1:])
+        for seg in np.flatnonzero(e > 0):
+            records.append(Violation("coverage", int(seg), float(e[seg]), 0.0, "km",
+                                     "over ground outside the data"))  # fmt: skip
     return records

@@ -1,7 +1,7 @@
 """The layer-2 route cost F (Eq. 20-28) over whole populations, every term inspectable on its own.
 
 ``F = w1 F_l + lambda1 w2 F_e + lambda2 w3 F_s + P_f (penetration + pitch + yaw + band +
-geofence) + lambda_h F_h``
+geofence + coverage) + lambda_h F_h``
 
 - ``F_l`` (Eq. 21) is the 3D length divided by the straight start -> target distance ``D``,
   so a straight line scores 1 whatever the scene's size;
@@ -11,8 +11,9 @@ geofence) + lambda_h F_h``
 - the penalties of Eq. 26-28 are ``P_f`` times the violation measures of
   :mod:`vastpath.layer2.constraints`;
 - a scenario's polygonal no-fly zones add columns to Eq. 25 like cylinders (each with its own
-  margin in place of S), and leaving the geofence costs ``P_f`` times the excursion in units
-  of S (beyond the paper);
+  margin in place of S), leaving the geofence costs ``P_f`` times the excursion in units
+  of S, and flying over ground outside the data ``P_f`` times that length in units of S
+  (beyond the paper);
 - ``F_h`` (beyond the paper, off by default) is the flight's mean distance from a preferred
   height above ground, in units of 1000 m: ``(1 / D) * integral |AGL(s) - h_pref| / 1000 ds``
   over the route's 3D length; ``lambda_h = w1 * planner.path.preferred_agl_km_per_km``, so one
@@ -31,6 +32,7 @@ from vastpath.layer2.constraints import (
     geofence_excursion_km,
     obstacle_clearance_km,
     pitch_excess,
+    uncovered_km,
     yaw_excess,
     zone_clearance_km,
 )
@@ -149,7 +151,7 @@ def total_cost(terms: Terms, weights: Weights) -> np.ndarray:
     term is on): the total cost ``F`` of every route."""
     w1, w2, w3 = weights.w
     violation = terms["penetration"] + terms["pitch_excess"] + terms["yaw_excess"]
-    violation = violation + terms["band_violation"] + terms["geofence"]
+    violation = violation + terms["band_violation"] + terms["geofence"] + terms["coverage"]
     total = (
         w1 * terms["F_l"]
         + weights.scale_smoothness * w2 * terms["F_e"]
@@ -202,6 +204,7 @@ class RouteCost:
                 routes, lim.terrain, lim.band, lim.step_km, self.straight_km
             ),
             "geofence": geofence_excursion_km(routes, lim.geofence) / lim.safety_km,
+            "coverage": uncovered_km(routes, lim.coverage) / lim.safety_km,
             "F_h": np.zeros(len(routes)),
         }
         if self.weights.scale_agl > 0:

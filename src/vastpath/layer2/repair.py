@@ -16,6 +16,7 @@ band allows) nothing can be done by altitude, and the exact checks report it.
 
 :func:`steer_clear` bends a segment that passes closer than S to an obstacle out around it;
 :func:`steer_inside` bends a segment that leaves the geofence back inside it;
+:func:`steer_covered` bends a segment over ground outside the data back over covered cells;
 :func:`round_turns` cuts corners sharper than the Eq. 27 yaw limit; :func:`prune_waypoints`
 drops waypoints while the cost F falls (shortcutting); :func:`repair_route` tries the
 combinations and keeps the one the exact checks, then F, find best.
@@ -179,6 +180,33 @@ def steer_inside(route: np.ndarray, limits: Limits, max_rounds: int = 8) -> np.n
     return route
 
 
+def steer_covered(route: np.ndarray, limits: Limits, max_rounds: int = 8) -> np.ndarray:
+    """``route (N, 3)`` back over covered ground: every inner waypoint outside the keep-in
+    region moved into it (:meth:`KeepIn.project`, a cell inside its edge); then a waypoint
+    inserted on every segment still over uncovered cells, at the middle of the stretch that
+    touches them, projected the same way; repeated until every segment is covered or after
+    ``max_rounds``. Waypoints keep their altitude (or the segment's there)."""
+    route = np.array(route, dtype=float)
+    coverage, keep_in = limits.coverage, limits.keep_in
+    if coverage is None or keep_in is None:
+        return route
+    route[1:-1, :2] = keep_in.project(route[1:-1, :2])
+    for _ in range(max_rounds):
+        first, last = coverage.uncovered_span(route[:-1], route[1:])
+        seg = np.flatnonzero(first <= last)
+        if len(seg) == 0:
+            break
+        t = 0.5 * (first[seg] + last[seg])
+        mid = route[seg] + t[:, None] * (route[seg + 1] - route[seg])
+        moved = keep_in.project(mid[:, :2])
+        fresh = np.hypot(*(moved - mid[:, :2]).T) > 0  # a point already kept cannot help
+        if not fresh.any():
+            break
+        mid[:, :2] = moved
+        route = np.insert(route, seg[fresh] + 1, mid[fresh], axis=0)
+    return route
+
+
 def round_turns(route: np.ndarray, max_yaw_rad: float, max_rounds: int = 8) -> np.ndarray:
     """``route (N, 3)`` with every inner waypoint that turns by more than ``max_yaw_rad`` (Eq. 27)
     replaced by two waypoints on its two segments, ``CUT_KM`` from it (a symmetric chamfer halves
@@ -225,7 +253,8 @@ def prune_waypoints(route: np.ndarray, cost: RouteCost) -> np.ndarray:
 
 def _severity(route: np.ndarray, limits: Limits) -> tuple[int, int, int, int]:
     n = count_kinds(check_route(route, limits))
-    return n["penetration"] + n["band"] + n["geofence"], n["clearance"], n["yaw"], n["pitch"]
+    hard = n["penetration"] + n["band"] + n["geofence"] + n["coverage"]
+    return hard, n["clearance"], n["yaw"], n["pitch"]
 
 
 def repair_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = None) -> np.ndarray:
@@ -233,8 +262,9 @@ def repair_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = Non
     starting from the route as searched and, given ``cost``,
     from its :func:`prune_waypoints` shortcut, each with and without :func:`round_turns`, then
     :func:`follow_terrain`, and each of these once more after :func:`steer_clear` (and, with a
-    geofence, each once more after :func:`steer_inside`); ranked by the exact checks
-    (penetrations + band violations + geofence exits, then clearance, yaw, pitch records), then
+    geofence, each once more after :func:`steer_inside`; with uncovered ground, each once more
+    after :func:`steer_covered`); ranked by the exact checks (penetrations + band violations +
+    geofence exits + coverage records, then clearance, yaw, pitch records), then
     by F; ties keep the earlier (less changed) route."""
     route = drop_stacked(route)
     starts = [route] if cost is None else [route, prune_waypoints(route, cost)]
@@ -246,6 +276,8 @@ def repair_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = Non
     candidates += [follow_terrain(steer_clear(r, limits), limits) for r in candidates]
     if limits.geofence is not None:
         candidates += [follow_terrain(steer_inside(r, limits), limits) for r in candidates]
+    if limits.coverage is not None:
+        candidates += [follow_terrain(steer_covered(r, limits), limits) for r in candidates]
 
     def rank(r: np.ndarray) -> tuple[tuple[int, int, int, int], float]:
         f = 0.0 if cost is None else float(cost.terms(r[None])["F"][0])
