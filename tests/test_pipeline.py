@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from tests.helpers.pipeline_scenes import small_scenario
 
-from vastpath.errors import InputError
+from vastpath.errors import InputError, PlanInfeasible
 from vastpath.layer2.constraints import Limits
 from vastpath.layer2.cost import RouteCost, Weights
 from vastpath.layer2.geometry import straight_km
@@ -83,7 +83,7 @@ def test_terms_are_the_cost_of_the_returned_route(request, result):
     w1, w2, w3 = r.env.scenario.planner.path.weights
     weights = Weights.from_settings(r.env.scenario.planner.path, d)
     penalties = sum(r.terms[k] for k in ("penetration", "pitch_excess", "yaw_excess",
-                                         "band_violation", "geofence"))  # fmt: skip
+                                         "band_violation", "geofence", "coverage"))  # fmt: skip
     assert r.terms["F"] == pytest.approx(
         w1 * r.terms["F_l"] + weights.scale_smoothness * w2 * r.terms["F_e"]
         + weights.scale_safety * w3 * r.terms["F_s"] + weights.penalty * penalties
@@ -156,16 +156,15 @@ def test_start_below_the_terrain_is_an_input_error():
     assert err.value.field == "airspace.start_alt_m"
 
 
-def test_start_inside_an_obstacle_is_an_input_error():
+def test_start_inside_an_obstacle_is_infeasible():
     s = small_scenario()
     d = s.model_dump(mode="json", exclude_none=True)
     # a visibility hole of 0.1 km right on the start
     d["environment"]["visibility"]["features"] = [
         {"range_km": 92.2, "bearing_deg": 282.5, "arc_deg": 10.0, "width_km": 6.0, "value": 0.1}
     ]
-    with pytest.raises(InputError, match="inside an obstacle") as err:
+    with pytest.raises(PlanInfeasible, match=r"^the start lies inside obstacle \d+ \(visibility"):
         plan(type(s).model_validate(d), "two-layer", rng=0)
-    assert err.value.field == "airspace.start_km"
 
 
 def test_unknown_method_is_an_input_error(scene):

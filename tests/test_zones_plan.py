@@ -8,7 +8,7 @@ import pytest
 from tests.helpers.pipeline_scenes import small_scenario
 
 from vastpath import scenario as sc
-from vastpath.errors import InputError
+from vastpath.errors import InputError, PlanInfeasible
 from vastpath.pipeline import plan
 
 # on the straight line from the start (-90, 20) to the target
@@ -70,15 +70,27 @@ def test_a_geofence_keeps_the_route_inside():
         ({"zones": [{"kind": "cylinder", "center_km": [0, 0]}]}, "zones[0]"),
         ({"zones": [{"kind": "polygon", "vertices_km": [[0, 0], [1, 0]]}]}, "zones[0]"),
         ({"zones": [CYLINDER | {"floor_m": 500.0, "ceiling_m": 400.0}]}, "zones[0]"),
-        ({"zones": [{"kind": "cylinder", "center_latlon": [1, 2], "radius_m": 9.0}]},
-         "zones[0]"),
-        ({"zones": [CYLINDER | {"center_km": [-90.0, 20.0]}]}, "airspace.start_km"),
-        ({"zones": [SQUARE | {"vertices_km": [[-1, -1], [1, -1], [1, 1], [-1, 1]]}]},
-         "zones[0]"),
-        ({"geofence": {"vertices_km": [[-50, -50], [50, -50], [50, 50]]}}, "geofence"),
+        ({"zones": [{"kind": "cylinder", "center_latlon": [1, 2], "radius_m": 9.0}]}, "zones[0]"),
     ],
 )
 def test_bad_zones_name_their_field(extra, field):
     with pytest.raises(InputError) as err:
         plan(with_zones(**extra), "two-layer", rng=0)
     assert err.value.field.startswith(field), str(err.value)
+
+
+@pytest.mark.parametrize(
+    ("extra", "reason"),
+    [
+        ({"zones": [CYLINDER | {"center_km": [-90.0, 20.0]}]},
+         "the start lies inside zone 'tower'"),
+        ({"zones": [SQUARE | {"vertices_km": [[-1, -1], [1, -1], [1, 1], [-1, 1]]}]},
+         "the target lies inside zone 'range'"),
+        ({"geofence": {"vertices_km": [[-50, -50], [50, -50], [50, 50]]}},
+         "the start lies outside the geofence"),
+    ],
+)  # fmt: skip
+def test_ends_in_a_zone_or_outside_the_fence_are_infeasible(extra, reason):
+    with pytest.raises(PlanInfeasible) as err:
+        plan(with_zones(**extra), "two-layer", rng=0)
+    assert err.value.reason == reason

@@ -12,9 +12,10 @@ from tests.helpers.pipeline_scenes import small_scenario
 
 from vastpath import scenario as sc
 from vastpath.env.build import build_dataset
+from vastpath.env.ends import require_open_ends
 from vastpath.env.forecast import forecast_dataset, ring_intervals, steps_for
 from vastpath.env.frame import Frame
-from vastpath.errors import InputError
+from vastpath.errors import InputError, PlanInfeasible
 from vastpath.pipeline import plan, prepare_environment
 
 HOUR = 3600.0
@@ -107,8 +108,8 @@ def test_a_front_gone_before_the_uav_arrives_is_no_obstacle(tmp_path) -> None:
     assert not forecast["obstacle"].values[near].any()
     rec = json.loads(forecast.attrs["forecast"])
     assert 0 not in rec["visibility_steps"][0]
-    with pytest.raises(InputError, match="target"):  # worst case: the target is in the fog
-        prepare_environment(scene(path, None), worst)
+    with pytest.raises(PlanInfeasible, match=r"^the target lies inside obstacle"):  # worst case
+        require_open_ends(prepare_environment(scene(path, None), worst))  # it is in the fog
     s = scene(path, speed)
     result = plan(s, rng=0, environment=prepare_environment(s, forecast))
     assert result.status == "safe", result.status_reason

@@ -1,5 +1,7 @@
 """A DEM that covers only part of the airspace: the rest is no-fly, and the route avoids it."""
 
+import itertools
+
 import numpy as np
 from tests.helpers.rasters import geotiff, lonlat_grid
 
@@ -38,8 +40,42 @@ def test_cells_outside_the_dem_are_no_fly_and_the_route_keeps_out(tmp_path):
     outside = ds["no_data"].values
     assert outside[in_disc & (lat < SOUTH_EDGE - 0.01)].all()  # well south of the DEM
     assert not outside[in_disc & (lat > SOUTH_EDGE + 0.01)].any()  # well inside it
-    assert ds["obstacle"].values[outside].all()
-    assert "no-data" in set(res.env.cylinders.cause)
+    assert ds["obstacle"].values[outside].all()  # layer 1's map sees them as obstacle cells
+    assert "no-data" not in set(res.env.cylinders.cause)  # layer 2 checks them as cells
+    assert not res.env.coverage.covered[outside].any()
     assert res.status == "safe", res.status_reason
     route_lat, _ = frame.to_latlon(res.route[:, 0], res.route[:, 1])
     assert route_lat.min() > SOUTH_EDGE
+
+
+def small_disc(tmp_path) -> sc.Scenario:
+    """A 5 km airspace on a 0.1 km grid whose DEM (55 m pixels) stops 1.1 km south of the
+    target: the uncovered cells form one region wider than the disc."""
+    lon, lat = lonlat_grid(-124.08, -123.92, 48.99, 49.05, 0.0005)
+    hills = 200.0 + 80.0 * np.sin(lon[None, :] * 300.0) * np.cos(lat[:, None] * 200.0)
+    dem = geotiff(tmp_path / "dem.tif", hills, west=-124.08, north=49.05, step=0.0005, units="m")
+    weather = {"source": "synthetic", "mean": 10.0, "std": 0.0, "correlation_km": 5.0}
+    return sc.from_dict({
+        "name": "partial-dem-5km",
+        "airspace": {"target_latlon": [49.0, -124.0], "start_latlon": [49.01, -124.06],
+                     "radius_km": 5.0},
+        "environment": {"resolution_km": 0.1, "elevation": {"source": "file", "path": str(dem)},
+                        "visibility": weather, "wind": weather | {"mean": 5.0}},
+        "decomposition": {"sectors": [8, 16], "min_ring_km": 1.0, "max_ring_km": 2.0},
+        "planner": {"heading": {"ants": 10, "iterations": 10},
+                    "path": {"population": 12, "iterations": 30}},
+    })  # fmt: skip
+
+
+def test_a_disc_past_the_dem_plans_over_the_covered_part(tmp_path):
+    # once, every uncovered cell became one cylinder of radius 5.27 km over the whole disc:
+    # "target lies inside an obstacle (no-data cylinder ...)", exit 2
+    res = plan(small_disc(tmp_path), "two-layer", rng=0)
+    assert res.env.coverage is not None and not res.env.coverage.covered.all()
+    assert len(res.env.cylinders) == 0
+    assert res.status == "safe", res.status_reason
+    # oracle: 10 m samples of the route's track lie north of the DEM's southern edge
+    pts = np.concatenate([a + np.linspace(0, 1, 500)[:, None] * (b - a)
+                          for a, b in itertools.pairwise(res.route)])  # fmt: skip
+    lat, lon = Frame(49.0, -124.0).to_latlon(pts[:, 0], pts[:, 1])
+    assert lat.min() > 48.99 and -124.08 < lon.min() and lon.max() < -123.92

@@ -212,3 +212,43 @@ def test_repair_keeps_the_route_inside_a_non_convex_fence():
     route = np.array([[-20.0, 10.0, 1000.0], [-12.0, 6.0, 1000.0], [0.0, 0.0, 1000.0]])
     assert [v.kind for v in check_route(route, lim)] == ["geofence"]
     assert check_route(repair_route(route, lim), lim) == []
+
+
+def notched_limits():
+    """Flat ground whose data stops in a notch x in [-5, 5], y < 3 km across the line y = 0
+    (no-data cells of 0.5 km), with its keep-in region."""
+    import dataclasses
+
+    import xarray as xr
+
+    from vastpath.env.coverage import Coverage
+    from vastpath.env.keep_in import KeepIn
+
+    axis = np.arange(-29.75, 30.0, 0.5)
+    gx, gy = np.meshgrid(axis, axis)
+    ds = xr.Dataset(
+        {"no_data": (("y", "x"), (np.abs(gx) < 5) & (gy < 3))},
+        coords={"x": axis, "y": axis},
+        attrs={"radius_km": 30.0, "resolution_km": 0.5},
+    )
+    return dataclasses.replace(limits(), coverage=Coverage.of(ds), keep_in=KeepIn.of(ds, None))
+
+
+def test_steer_covered_bends_a_segment_around_a_data_gap():
+    from vastpath.layer2.repair import steer_covered
+
+    lim = notched_limits()
+    route = np.array([[-20.0, 0.0, 1000.0], [20.0, 0.0, 1000.0]])
+    assert [v.kind for v in check_route(route, lim)] == ["coverage"]
+    assert check_route(route, lim)[0].value == pytest.approx(10.0)  # the notch is 10 km wide
+    bent = steer_covered(route, lim)
+    assert np.array_equal(bent[[0, -1]], route)
+    assert not lim.coverage.uncovered_km(bent[:-1], bent[1:]).any()
+    assert np.all(bent[1:-1, 1] > 3.0)  # around the notch's northern end
+
+
+def test_repair_moves_a_waypoint_out_of_a_data_gap():
+    lim = notched_limits()
+    route = np.array([[-20.0, 0.0, 1000.0], [0.0, 0.0, 1000.0], [20.0, 0.0, 1000.0]])
+    assert {v.kind for v in check_route(route, lim)} == {"coverage"}
+    assert check_route(repair_route(route, lim), lim) == []
