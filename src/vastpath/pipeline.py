@@ -355,7 +355,8 @@ def plan(
     ``rng`` defaults to ``scenario.planner.seed``; layer 1 and layer 2 draw from independent
     children of it (:func:`stage_generators`). ``max_evals`` replaces the iteration budget by
     an evaluation budget; ``environment`` reuses an already built environment (typed, or its
-    Dataset) of this scenario. Raises :class:`~vastpath.errors.PlanInfeasible` when layer 1
+    Dataset) of this scenario. Raises :class:`~vastpath.errors.PlanInfeasible` when an end
+    blocks every route (:func:`~vastpath.env.ends.blocked_ends`, before any search) or layer 1
     finds no heading sequence at all.
     """
     if method not in METHODS:
