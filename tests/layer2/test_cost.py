@@ -256,3 +256,22 @@ def test_preferred_height_steers_a_plan():
     on, error_on = planned(1000.0)
     assert off.terms["F_h"] == 0.0 and on.terms["F_h"] == pytest.approx(error_on)
     assert error_on < 0.5 * error_off
+
+
+def test_flying_over_a_data_gap_costs_the_penalty_times_its_length_over_s():
+    import dataclasses
+
+    from vastpath.env.coverage import Coverage
+    from vastpath.layer2.cost import RouteCost
+
+    axis = np.arange(-19.75, 20.0, 0.5)  # 0.5 km cells; no data where 2 <= x < 5
+    covered = ~((axis[None, :] > 2) & (axis[None, :] < 5)).repeat(len(axis), axis=0)
+    base = cost_for([[0, 0, 500], [10, 0, 500]])
+    gap = Coverage.from_mask(axis, axis, covered, 0.5)
+    cost = RouteCost(base.start, base.target, dataclasses.replace(base.limits, coverage=gap),
+                     WEIGHTS)  # fmt: skip
+    routes = np.array([[[0, 0, 500], [10, 0, 500]], [[0, 0, 500], [1.5, 0.3, 500]]], float)
+    t, free = cost.terms(routes), base.terms(routes)
+    # the first crosses the 3 km gap: P_f x 3 / 0.8; the second stays short of it
+    assert t["coverage"] == pytest.approx([3.0 / 0.8, 0.0])
+    assert t["F"] - free["F"] == pytest.approx([WEIGHTS.penalty * 3.0 / 0.8, 0.0])
