@@ -53,9 +53,9 @@ def test_uncovered_length_by_hand(a, b, km):
     assert got == pytest.approx([km], abs=1e-12)
 
 
-def test_uncovered_span_by_hand():
-    first, last = hole().uncovered_span(np.array([[-1.4, 0.0], [-1.4, -0.7]]),
-                                        np.array([[1.4, 0.0], [1.4, -0.7]]))  # fmt: skip
+def test_the_uncovered_stretch_by_hand():
+    _, first, last = hole().uncovered(np.array([[-1.4, 0.0], [-1.4, -0.7]]),
+                                      np.array([[1.4, 0.0], [1.4, -0.7]]))  # fmt: skip
     assert first[0] == pytest.approx(0.9 / 2.8) and last[0] == pytest.approx(1.9 / 2.8)
     assert first[1] > last[1]  # covered
 

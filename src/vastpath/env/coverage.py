@@ -6,13 +6,17 @@ holds it is covered (a point on an edge touches the cells on both sides); a segm
 when every cell its 2D track touches is (the track's *supercover*). The track crosses the grid
 lines at parameters known in closed form; between two crossings it stays inside one cell (or
 on one grid line), so the cells of the crossings and of the pieces' midpoints are the whole
-supercover: no samples.
+supercover: no samples. The walk along each track is one compiled loop (numba, ``cache=True``)
+that visits the crossings in order, x and y lines merged (a DDA walk); a segment whose bounding
+box holds no uncovered cell (a summed-area table) is skipped.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import xarray as xr
 
@@ -55,102 +59,125 @@ class Coverage:
 
     def _grid(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Points ``(..., 2)`` km in cell units: column and row coordinates (cell i: [i, i+1])."""
-        return (xy[..., 0] - self.x0) / self.step_km, (xy[..., 1] - self.y0) / self.step_km
+        xy = np.asarray(xy, dtype=float)
+        u = np.ascontiguousarray((xy[..., 0] - self.x0) / self.step_km).reshape(-1)
+        v = np.ascontiguousarray((xy[..., 1] - self.y0) / self.step_km).reshape(-1)
+        return u, v
 
     def touches_uncovered(self, xy: np.ndarray) -> np.ndarray:
         """Whether points ``(..., 2)`` km touch an uncovered cell (or lie beyond the grid)."""
-        u, v = self._grid(np.asarray(xy, dtype=float))
-        ny, nx = self.covered.shape
-        eps = TOUCH_KM / self.step_km
-        bad = np.zeros(u.shape, dtype=bool)
-        for iu in (np.floor(u - eps), np.floor(u + eps)):
-            for iv in (np.floor(v - eps), np.floor(v + eps)):
-                inside = (iu >= 0) & (iu < nx) & (iv >= 0) & (iv < ny)
-                cell = self.covered[np.clip(iv, 0, ny - 1).astype(np.int64),
-                                    np.clip(iu, 0, nx - 1).astype(np.int64)]  # fmt: skip
-                bad |= ~(inside & cell)
-        return bad
+        u, v = self._grid(xy)
+        out = np.empty(len(u), dtype=bool)
+        _points_bad(u, v, self.covered, TOUCH_KM / self.step_km, out)
+        return out.reshape(np.shape(xy)[:-1])
 
     def contains(self, xy: np.ndarray) -> np.ndarray:
         """Whether points ``(..., 2)`` km are covered: every cell they touch is."""
         return ~self.touches_uncovered(xy)
 
-    def _clean(self, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """Segments ``(S, 2)`` in cell units whose bounding box, grown by a cell, lies in the
-        grid and holds no uncovered cell (the summed-area table): they need no traversal."""
-        ny, nx = self.covered.shape
-        lo_u, hi_u = np.floor(u.min(axis=1)) - 1, np.floor(u.max(axis=1)) + 2
-        lo_v, hi_v = np.floor(v.min(axis=1)) - 1, np.floor(v.max(axis=1)) + 2
-        inside = (lo_u >= 0) & (hi_u <= nx) & (lo_v >= 0) & (hi_v <= ny)
-        i0, i1 = np.clip(lo_u, 0, nx).astype(np.int64), np.clip(hi_u, 0, nx).astype(np.int64)
-        j0, j1 = np.clip(lo_v, 0, ny).astype(np.int64), np.clip(hi_v, 0, ny).astype(np.int64)
-        t = self.uncovered_sum
-        count = t[j1, i1] - t[j0, i1] - t[j1, i0] + t[j0, i0]
-        return inside & (count == 0)
-
-    def _pieces(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, ...]:
-        """The track's cuts at the grid lines, for 2D segments ``a -> b`` ``(S, 2)``: per piece
-        between two cuts its segment, parameters ``t0 <= t1`` and whether it touches an
-        uncovered cell; per cut its segment, parameter and whether it touches one."""
-        ua, va = self._grid(a)
-        ub, vb = self._grid(b)
-        seg, t = [np.arange(len(a))] * 2, [np.zeros(len(a)), np.ones(len(a))]
-        for c0, c1 in ((ua, ub), (va, vb)):  # the grid lines crossed in x, then in y
-            first = np.ceil(np.minimum(c0, c1))
-            dc = c1 - c0
-            n = np.where(dc != 0, np.maximum(np.floor(np.maximum(c0, c1)) - first + 1, 0), 0)
-            n = n.astype(np.int64)
-            s = np.repeat(np.arange(len(a)), n)
-            k = first[s] + np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)
-            seg.append(s)
-            t.append(np.clip((k - c0[s]) / dc[s], 0.0, 1.0))
-        seg_all, t_all = np.concatenate(seg), np.concatenate(t)
-        order = np.lexsort((t_all, seg_all))
-        seg_all, t_all = seg_all[order], t_all[order]
-        d = b - a
-        cut_bad = self.touches_uncovered(a[seg_all] + t_all[:, None] * d[seg_all])
-        piece = np.flatnonzero(seg_all[1:] == seg_all[:-1])
-        ps, t0, t1 = seg_all[piece], t_all[piece], t_all[piece + 1]
-        bad = self.touches_uncovered(a[ps] + (0.5 * (t0 + t1))[:, None] * d[ps])
-        return ps, t0, t1, bad, seg_all, t_all, cut_bad
-
-    def _todo(self, p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """2D ends of segments ``(S, 2+)`` and the indices of those that need a traversal."""
-        a = np.asarray(p0, dtype=float)[:, :2]
-        b = np.asarray(p1, dtype=float)[:, :2]
-        ua, va = self._grid(a)
-        ub, vb = self._grid(b)
-        return a, b, np.flatnonzero(~self._clean(np.stack([ua, ub], 1), np.stack([va, vb], 1)))
+    def uncovered(self, p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Segments ``p0 -> p1`` ``(S, 2+)`` against the coverage, each ``(S,)``: the horizontal
+        length (km) of the track's pieces that touch an uncovered cell (at least
+        ``TOUCH_MEASURE_KM`` where the track only touches one; 0 when it is covered), and the
+        parameters ``t_first <= t_last`` between which it touches them (``t_first > t_last``
+        when covered)."""
+        p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
+        ua, va = self._grid(p0[:, :2])
+        ub, vb = self._grid(p1[:, :2])
+        horizontal = np.hypot(p1[:, 0] - p0[:, 0], p1[:, 1] - p0[:, 1])
+        km, first, last = (np.empty(len(ua)) for _ in range(3))
+        _walk(ua, va, ub, vb, horizontal, self.covered, self.uncovered_sum,
+              TOUCH_KM / self.step_km, TOUCH_MEASURE_KM, km, first, last)  # fmt: skip
+        return km, first, last
 
     def uncovered_km(self, p0: np.ndarray, p1: np.ndarray) -> np.ndarray:
-        """How much of segments ``p0 -> p1`` ``(S, 2+)`` lies over uncovered ground, ``(S,)``:
-        the horizontal length (km) of the track's pieces that touch an uncovered cell, at
-        least ``TOUCH_MEASURE_KM`` where the track only touches one; 0 when it is covered."""
-        a, b, todo = self._todo(p0, p1)
-        out = np.zeros(len(a))
-        if len(todo) == 0:
-            return out
-        a, b = a[todo], b[todo]
-        ps, t0, t1, bad, cs, _, cut_bad = self._pieces(a, b)
-        length = (t1 - t0) * np.hypot(*(b - a)[ps].T)
-        over = np.bincount(ps[bad], weights=length[bad], minlength=len(a))
-        touched = np.bincount(np.concatenate([ps[bad], cs[cut_bad]]), minlength=len(a)) > 0
-        out[todo] = np.where(touched, np.maximum(over, TOUCH_MEASURE_KM), 0.0)
-        return out
+        """The first of :meth:`uncovered`: km of each segment over uncovered ground."""
+        return self.uncovered(p0, p1)[0]
 
-    def uncovered_span(self, p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Parameters ``(t_first, t_last)`` ``(S,)`` between which segments ``p0 -> p1`` touch
-        uncovered cells (its first and last such piece or cut); ``t_first > t_last`` where the
-        segment is covered."""
-        a, b, todo = self._todo(p0, p1)
-        first, last = np.full(len(a), 2.0), np.full(len(a), -1.0)
-        if len(todo) == 0:
-            return first, last
-        ps, t0, t1, bad, cs, ct, cut_bad = self._pieces(a[todo], b[todo])
-        lo, hi = np.full(len(todo), 2.0), np.full(len(todo), -1.0)
-        for seg, t_lo, t_hi in ((ps[bad], t0[bad], t1[bad]), (cs[cut_bad], ct[cut_bad],
-                                                              ct[cut_bad])):  # fmt: skip
-            np.minimum.at(lo, seg, t_lo)
-            np.maximum.at(hi, seg, t_hi)
-        first[todo], last[todo] = lo, hi
-        return first, last
+
+# --------------------------------------------------------------------------- compiled walk
+
+_JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
+
+
+@numba.njit(**_JIT)
+def _cell_bad(iu: int, iv: int, covered: np.ndarray) -> bool:
+    ny, nx = covered.shape
+    return iu < 0 or iu >= nx or iv < 0 or iv >= ny or not covered[iv, iu]
+
+
+@numba.njit(**_JIT)
+def _point_bad(u: float, v: float, covered: np.ndarray, eps: float) -> bool:
+    """Whether the point ``(u, v)`` (cell units) touches an uncovered cell: the cells of its
+    closed square's neighbourhood within ``eps``."""
+    u0, u1 = math.floor(u - eps), math.floor(u + eps)
+    v0, v1 = math.floor(v - eps), math.floor(v + eps)
+    return (_cell_bad(u0, v0, covered) or _cell_bad(u1, v0, covered)
+            or _cell_bad(u0, v1, covered) or _cell_bad(u1, v1, covered))  # fmt: skip
+
+
+@numba.njit(**_JIT)
+def _points_bad(u: np.ndarray, v: np.ndarray, covered: np.ndarray, eps: float,
+                out: np.ndarray) -> None:  # fmt: skip
+    for i in range(len(u)):
+        out[i] = _point_bad(u[i], v[i], covered, eps)
+
+
+@numba.njit(**_JIT)
+def _next_line(c: float, dc: float, n: int) -> float:
+    """The first grid line ``0 .. n`` beyond ``c`` in the direction ``dc`` (inf if none)."""
+    if dc > 0:
+        k = math.floor(c) + 1
+        return max(k, 0) if k <= n else np.inf
+    if dc < 0:
+        k = math.ceil(c) - 1
+        return min(k, n) if k >= 0 else np.inf
+    return np.inf
+
+
+@numba.njit(**_JIT)
+def _walk(ua: np.ndarray, va: np.ndarray, ub: np.ndarray, vb: np.ndarray,
+          horizontal: np.ndarray, covered: np.ndarray, table: np.ndarray, eps: float,
+          touch: float, km: np.ndarray, first: np.ndarray, last: np.ndarray) -> None:  # fmt: skip
+    """:meth:`Coverage.uncovered` segment by segment: from ``t = 0`` to the next crossing of a
+    vertical or horizontal grid line, whichever comes first, judging every crossing and every
+    piece's midpoint by :func:`_point_bad`."""
+    ny, nx = covered.shape
+    for s in range(len(ua)):
+        km[s], first[s], last[s] = 0.0, 2.0, -1.0
+        a_u, a_v, du, dv = ua[s], va[s], ub[s] - ua[s], vb[s] - va[s]
+        i0, i1 = math.floor(min(a_u, ub[s])) - 1, math.floor(max(a_u, ub[s])) + 2
+        j0, j1 = math.floor(min(a_v, vb[s])) - 1, math.floor(max(a_v, vb[s])) + 2
+        if i0 >= 0 and j0 >= 0 and i1 <= nx and j1 <= ny:
+            if table[j1, i1] - table[j0, i1] - table[j1, i0] + table[j0, i0] == 0:
+                continue  # no uncovered cell within a cell of the track
+        lu, lv = _next_line(a_u, du, nx), _next_line(a_v, dv, ny)
+        t = 0.0
+        touched = False
+        while True:
+            tu = (lu - a_u) / du if lu != np.inf else np.inf
+            tv = (lv - a_v) / dv if lv != np.inf else np.inf
+            t_next = min(tu, tv, 1.0)
+            if _point_bad(a_u + t * du, a_v + t * dv, covered, eps):
+                touched = True
+                first[s], last[s] = min(first[s], t), max(last[s], t)
+            if t_next > t:
+                mid = 0.5 * (t + t_next)
+                if _point_bad(a_u + mid * du, a_v + mid * dv, covered, eps):
+                    touched = True
+                    km[s] += (t_next - t) * horizontal[s]
+                    first[s], last[s] = min(first[s], t), max(last[s], t_next)
+            if t_next >= 1.0:
+                if _point_bad(a_u + du, a_v + dv, covered, eps):
+                    touched = True
+                    first[s], last[s] = min(first[s], 1.0), max(last[s], 1.0)
+                break
+            t = t_next
+            if tu <= t_next:
+                lu = lu + 1.0 if du > 0 else lu - 1.0
+                lu = lu if 0.0 <= lu <= nx else np.inf
+            if tv <= t_next:
+                lv = lv + 1.0 if dv > 0 else lv - 1.0
+                lv = lv if 0.0 <= lv <= ny else np.inf
+        if touched:
+            km[s] = max(km[s], touch)

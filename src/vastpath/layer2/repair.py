@@ -192,7 +192,7 @@ def steer_covered(route: np.ndarray, limits: Limits, max_rounds: int = 8) -> np.
         return route
     route[1:-1, :2] = keep_in.project(route[1:-1, :2])
     for _ in range(max_rounds):
-        first, last = coverage.uncovered_span(route[:-1], route[1:])
+        _, first, last = coverage.uncovered(route[:-1], route[1:])
         seg = np.flatnonzero(first <= last)
         if len(seg) == 0:
             break
