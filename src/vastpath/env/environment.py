@@ -3,8 +3,8 @@
 :class:`Environment` bundles what both layers read: the Dataset of grids, the bilinear terrain
 surface, the obstacle cylinders (from the obstacle-factor cells, and the scenario's cylinder
 zones), the polygonal zones, the geofence and the data coverage, the geo frame, the vehicle
-limits and the start and target in 3D, checked against the terrain and the Eq. 28 band (an end
-that obstacles, zones, the fence or the coverage block is for :mod:`vastpath.env.ends`).
+limits and the start and target in 3D, checked against the terrain and the Eq. 28 band (ends
+blocked by an obstacle, a zone, the fence or the coverage: :mod:`vastpath.env.ends`).
 """
 
 from __future__ import annotations
