@@ -21,6 +21,7 @@ import numpy as np
 import xarray as xr
 
 from vastpath.atomic import json_text
+from vastpath.env.ends import require_open_ends
 from vastpath.env.environment import Environment, prepare_environment
 from vastpath.env.obstacles import Cylinders
 from vastpath.errors import InputError, PlanInfeasible
@@ -315,6 +316,7 @@ def plan_route(
     refine_route`, unless ``refine`` is False; None: ``planner.path.refine``), then checked
     exactly over every cylinder."""
     t0 = time.perf_counter()
+    require_open_ends(env)  # an end that blocks every route: infeasible before any search
     path, veh = env.scenario.planner.path, env.vehicle
     if corridor_plan is not None:
         corridor = corridor_plan.corridor
@@ -380,7 +382,10 @@ def plan(
     an evaluation budget; ``environment`` reuses an already built environment (typed, or its
     Dataset) of this scenario; ``refine`` turns the refine stage on or off (None:
     ``planner.path.refine``; off, the route is the paper's method's). Raises
-    :class:`~vastpath.errors.PlanInfeasible` when layer 1 finds no heading sequence at all.
+    :class:`~vastpath.errors.PlanInfeasible` when an end blocks every route
+    (:func:`~vastpath.env.ends.blocked_ends`, before any search), when layer 1 finds no
+    heading sequence at all, or when layer 1's corridor does not pass and the complete finder
+    proves there is no passage.
     """
     if method not in METHODS:
         raise InputError("method", f"unknown planner {method!r} (known: {', '.join(METHODS)})")
@@ -390,6 +395,7 @@ def plan(
     env = environment
     if not isinstance(env, Environment):
         env = prepare_environment(scenario, env)
+    require_open_ends(env)
     t_env = time.perf_counter()
     corridor_plan = plan_corridor(env, gen_l1) if method == "two-layer" else None
     t_l1 = time.perf_counter()
