@@ -224,7 +224,8 @@ def build_dataset(scenario: sc.Scenario) -> xr.Dataset:
 
 def plan_mission(mission: Mission, env_file: str | None, seed: int) -> Record:
     """Plan one mission: its record with the whole ``plan.json``."""
-    from vastpath.pipeline import infeasible_json, plan, prepare_environment
+    from vastpath.pipeline import plan, prepare_environment
+    from vastpath.planfile import infeasible_document
 
     scenario = sc.from_dict(json.loads(mission.scenario_json))
     run_seed = mission.seed if mission.seed is not None else seed
@@ -237,10 +238,10 @@ def plan_mission(mission: Mission, env_file: str | None, seed: int) -> Record:
         result = plan(scenario, mission.method, rng=run_seed, environment=env)
         data = result.to_json_dict()
     except PlanInfeasible as err:
-        data = infeasible_json(scenario, mission.method, run_seed, err.reason)
+        data = infeasible_document(scenario, mission.method, run_seed, err.reason).to_json_dict()
     except InputError as err:
-        data = infeasible_json(scenario, mission.method, run_seed, str(err))
-        data["status"] = "invalid"
+        invalid = infeasible_document(scenario, mission.method, run_seed, str(err), "invalid")
+        data = invalid.to_json_dict()
     seconds = time.perf_counter() - t0
     return finite_json({"mission": mission.name, "plan": data, "seconds": seconds})
 

@@ -140,88 +140,10 @@ class PlanResult:
         return json_text(self.to_json_dict())
 
     def to_json_dict(self) -> dict[str, Any]:
-        """The plan as JSON-ready data (the ``plan.json`` layout)."""
-        ground = self.env.terrain(self.route[:, 0], self.route[:, 1])
-        waypoints = [
-            {"x_km": float(x), "y_km": float(y), "alt_m": float(z), "ground_m": float(g),
-             "agl_m": float(z - g)}
-            for (x, y, z), g in zip(self.route, ground, strict=True)
-        ]  # fmt: skip
-        latlon = self.latlon
-        if latlon is not None:
-            for wp, (lat, lon) in zip(waypoints, latlon, strict=True):
-                wp["lat"], wp["lon"] = float(lat), float(lon)
-        opt = self.optimisation
-        elev = self.env.scenario.environment.elevation
-        data: dict[str, Any] = {
-            "status": self.status,
-            "status_reason": self.status_reason,
-            "scenario": self.env.scenario.name,
-            "terrain": "synthetic" if elev.source == "synthetic" else "raster",
-            "method": self.method,
-            "optimiser": self.optimiser,
-            "seed": self.seed,
-            "frame": "local, target at origin, x east / y north (km), altitude above sea level (m)",
-            "waypoints": waypoints,
-            "decision_waypoints": self.decision_waypoints,
-            "searched_route": [[float(v) for v in waypoint] for waypoint in self.searched],
-            "metrics": self.metrics | {"cost": self.terms["F"], "T_unit": "rad"},
-            "cost_terms": self.terms,
-            "violations": [v.to_json_dict() for v in self.violations],
-            "searched_route_violations": count_kinds(self.searched_violations),
-            "timings_s": self.timings_s,
-            "history": {
-                "best_cost": [float(v) for v in opt.history],
-                "evaluations": [int(v) for v in opt.history_nfev],
-                "iterations": int(opt.nit),
-                "nfev": int(opt.nfev),
-                "best_f": float(opt.f),
-            },
-        }
-        data |= zones_json(self.env)
-        cp = self.corridor_plan
-        if cp is not None:
-            h = cp.heading
-            data["heading"] = {
-                "method": h.method,
-                "sequence": [int(k) for k in h.sequence],
-                "J": float(h.J),
-                "terms": {k: float(v) for k, v in h.terms.items()},
-                "evaluations": int(h.evaluations),
-                "impassable": [int(k) for k in cp.impassable],
-                "passable": cp.passable,
-                "adaptation": cp.adaptation,
-            }
-            data["corridor"] = cp.corridor.to_json_dict()
-        return data
+        """The plan as JSON-ready data (the ``plan.json`` layout, :mod:`vastpath.planfile`)."""
+        from vastpath.planfile import plan_document
 
-
-def zones_json(env: Environment) -> dict[str, Any]:
-    """The scenario's explicit zones and geofence in the local frame, for ``plan.json`` (the
-    mission exports turn them into a ground station's fence); empty when there are none."""
-    out: dict[str, Any] = {}
-    cyl, prisms = env.cylinders, env.prisms
-    zones: list[dict[str, Any]] = []
-    for k in np.flatnonzero(cyl.cause == "zone"):
-        zones.append({"name": str(cyl.name[k]), "kind": "cylinder",
-                      "center_km": [float(v) for v in cyl.xy_km[k]],
-                      "radius_m": float(cyl.radius_km[k] * 1e3)})  # fmt: skip
-    for k in range(len(prisms)):
-        ring = prisms.edges[prisms.owner == k][:, 0]
-        zones.append({"name": str(prisms.name[k]), "kind": "polygon",
-                      "vertices_km": [[float(x), float(y)] for x, y in ring]})  # fmt: skip
-    if zones:
-        out["zones"] = zones
-    if env.geofence is not None:
-        fence = env.geofence.prism.edges[:, 0]
-        out["geofence_km"] = [[float(x), float(y)] for x, y in fence]
-    return out
-
-
-def infeasible_json(scenario: Scenario, method: str, seed: int | None, reason: str) -> dict:
-    """The ``plan.json`` of a run that found no route."""
-    return {"status": "infeasible", "status_reason": reason, "scenario": scenario.name,
-            "method": method, "seed": seed, "waypoints": [], "violations": []}  # fmt: skip
+        return plan_document(self).to_json_dict()
 
 
 # --------------------------------------------------------------------------- stages

@@ -138,10 +138,11 @@ def write_outputs(
 def write_infeasible(s: sc.Scenario, method: str, seed: int | None, reason: str, out: Path) -> Path:
     """Write the plan.json of a run without a route."""
     from vastpath.atomic import write_json
-    from vastpath.pipeline import infeasible_json
+    from vastpath.planfile import infeasible_document
 
     run_seed = s.planner.seed if seed is None else seed
-    return write_json(out / "plan.json", infeasible_json(s, method, run_seed, reason))
+    plan = infeasible_document(s, method, run_seed, reason)
+    return write_json(out / "plan.json", plan.to_json_dict())
 
 
 def figure_jobs(result: PlanResult, out: Path) -> list[Job]:
