@@ -40,7 +40,8 @@ def test_the_route_avoids_explicit_zones():
     assert "zone tower" in zone_names and res.env.prisms.name.tolist() == ["range"]
     zones = res.to_json_dict()["zones"]  # plan.json carries them for the mission's fence
     assert zones[0] == {"name": "tower", "kind": "cylinder", "center_km": [-45.0, 10.0],
-                        "radius_m": 4000.0}  # fmt: skip
+                        "radius_m": 4000.0, "floor_m": None, "ceiling_m": None,
+                        "margin_m": None}  # fmt: skip
     assert zones[1]["kind"] == "polygon" and zones[1]["vertices_km"][0] == [-25.0, 0.0]
 
 

@@ -13,7 +13,6 @@ Errors from bad arguments are :class:`vastpath.errors.InputError` naming the arg
 
 from __future__ import annotations
 
-import json
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -22,6 +21,7 @@ from vastpath.errors import InputError
 
 if TYPE_CHECKING:
     from vastpath.pipeline import PlanResult, Progress
+    from vastpath.planfile import PlanFile
     from vastpath.replanning import ReplanResult
     from vastpath.scenario import Scenario
 
@@ -56,22 +56,28 @@ def plan(
 
 
 def export(
-    result: PlanResult | dict[str, Any],
+    result: PlanResult | PlanFile | dict[str, Any],
     fmt: str,
     path: str | os.PathLike[str],
     *,
     allow_violations: bool = False,
     **options: Any,
 ) -> Path:
-    """Write a plan (a :func:`plan` result or a ``plan.json`` dict) as ``fmt`` (``geojson``,
+    """Write a plan (a :func:`plan` result, a :class:`~vastpath.planfile.PlanFile` or a
+    ``plan.json`` dict, validated as one) as ``fmt`` (``geojson``,
     ``kml``, ``qgc``, ``wpl``) to ``path``. A plan that is not ``safe`` is refused unless
     ``allow_violations``, and then marked in the file; ``options`` go to
     :func:`vastpath.missions.export_plan` (``altitude`` amsl / relative / terrain, ``origin``,
     ``home_alt_m``, ``allow_synthetic``, ``vehicle``, ``firmware``, ``cruise_speed_ms``,
     ``hover_speed_ms``)."""
     from vastpath.missions import export_plan
+    from vastpath.planfile import PlanFile, plan_document, plan_file_of
 
-    data = result if isinstance(result, dict) else json.loads(result.to_json())
+    if isinstance(result, dict):
+        document = plan_file_of(result)
+    else:
+        document = result if isinstance(result, PlanFile) else plan_document(result)
+    data = document.to_json_dict()
     try:
         return export_plan(data, fmt, path, allow_violations=allow_violations, **options)
     except InputError as err:  # the exporters name the CLI's options: name the argument

@@ -251,7 +251,7 @@ BAD_PLANS = [  # (plan.json text, names in the line); {path} is the file
     (plan_text(waypoints="many"), ["{path}", "waypoints"]),
     (plan_text(waypoints=[]), ["{path}", "no waypoints"]),
     (plan_text().replace("2500.0", "1e400", 1), ["plan.waypoints[0].alt_m", "finite"]),
-    (plan_text(replan=[]), ["plan.replan.updates"]),
+    (plan_text(replan=[]), ["plan.replan", "object"]),
     (plan_text(replan={"updates": [{"source": 3}]}), ["plan.replan.updates"]),
 ]  # fmt: skip
 

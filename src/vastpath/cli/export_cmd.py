@@ -21,7 +21,6 @@ from rich.markup import escape
 
 from vastpath.cli import root
 from vastpath.cli.options import parse_home_alt, parse_latlon, parse_number
-from vastpath.cli.plan_file import read_plan
 from vastpath.cli.root import app, console
 from vastpath.errors import InputError
 
@@ -103,6 +102,7 @@ def export(
     """``vastpath export`` with the options as given (``speeds``: cruise and hover, text):
     write the mission file, or exit 3 when the export is refused."""
     from vastpath.missions import ExportRefused, default_path, export_plan, with_suffix
+    from vastpath.planfile import read_plan_file
 
     target = default_path(plan, fmt) if out is None else with_suffix(out, fmt)
     home_alt_m = parse_home_alt(home_alt)
@@ -110,7 +110,7 @@ def export(
                            for text, option in zip(speeds, ("--cruise-speed", "--hover-speed"),
                                                    strict=True))  # fmt: skip
     geo_origin = parse_latlon(origin, "--origin") if origin else None
-    data = read_plan(plan)
+    data = read_plan_file(plan).to_json_dict()
     if target.is_dir():
         raise InputError("--out", f"{target} is a folder; give the mission file's name")
     if target.exists() and plan.exists() and target.resolve() == plan.resolve():

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
 from rich.markup import escape
 
 from vastpath import scenario as sc
-from vastpath.cli.plan_file import read_plan as read_strict
 from vastpath.cli.root import app, check_output_folder, console
 from vastpath.errors import InputError
 
@@ -19,32 +18,8 @@ if TYPE_CHECKING:
     import numpy as np
 
     from vastpath.env.environment import Environment
+    from vastpath.planfile import PlanFile
     from vastpath.replanning import ReplanResult
-
-
-def read_plan(path: Path) -> dict[str, Any]:
-    """A ``plan.json`` as data, read as ``vastpath export`` reads it (strict JSON, bounded
-    size and depth), whose waypoints hold finite numbers; one-line InputError otherwise."""
-    from vastpath.missions.mission import _number
-
-    data = read_strict(path)
-    wps = data.get("waypoints")
-    if not isinstance(wps, list):
-        raise InputError(str(path), "is not a plan.json (no waypoints list)")
-    for i, wp in enumerate(wps):
-        if not isinstance(wp, dict):
-            raise InputError(f"plan.waypoints[{i}]", "must be an object")
-        for key in ("x_km", "y_km", "alt_m"):
-            _number(wp, key, i)
-    if not wps and data.get("status") != "infeasible":
-        raise InputError(str(path), "is not a plan.json (no waypoints)")
-    updates = data.get("replan", {})
-    updates = updates.get("updates", []) if isinstance(updates, dict) else None
-    if not isinstance(updates, list) or not all(
-        isinstance(u, dict) and isinstance(u.get("source", ""), str) for u in updates
-    ):
-        raise InputError("plan.replan.updates", "must be a list of objects with a source path")
-    return data
 
 
 def parse_position(text: str, env: Environment) -> int | np.ndarray:
@@ -68,18 +43,18 @@ def parse_position(text: str, env: Environment) -> int | np.ndarray:
     return np.array([float(x[0]), float(y[0]), alt])
 
 
-def _scenario(data: dict[str, Any], given: str | None) -> sc.Scenario:
+def _scenario(plan: PlanFile, given: str | None) -> sc.Scenario:
     """The plan's scenario (``--scenario``, else its built-in name), started where the plan
     starts."""
-    name = given or str(data.get("scenario", ""))
+    name = given or plan.scenario
     if given is None and name not in sc.builtin_names():
         raise InputError("--scenario", f"the plan's scenario {name!r} is not built in; pass it")
     import numpy as np
 
     from vastpath.replanning.driver import scenario_started_at
 
-    wp = data["waypoints"][0]
-    return scenario_started_at(sc.resolve(name), np.array([wp["x_km"], wp["y_km"], wp["alt_m"]]))
+    wp = plan.waypoints[0]
+    return scenario_started_at(sc.resolve(name), np.array([wp.x_km, wp.y_km, wp.alt_m]))
 
 
 @app.command("replan")
@@ -107,7 +82,7 @@ def replan_command(
 
 
 def _environment(
-    plan_file: Path, data: dict[str, Any], scenario: str | None, earlier: list[str]
+    plan_file: Path, plan: PlanFile, scenario: str | None, earlier: list[str]
 ) -> Environment:
     """The environment the plan was flying in: its scenario's, with a replanned plan's
     ``earlier`` updates applied."""
@@ -115,7 +90,7 @@ def _environment(
     from vastpath.pipeline import prepare_environment
     from vastpath.replanning import apply_updates, load_update
 
-    s = _scenario(data, scenario)
+    s = _scenario(plan, scenario)
     env = prepare_environment(s, build_dataset(s))  # forecast-aware with [forecast]
     if earlier:  # a replanned plan: its environment had these updates
         missing = [p for p in earlier if not Path(p).is_file()]
@@ -125,9 +100,9 @@ def _environment(
     return env
 
 
-def _earlier_updates(data: dict[str, Any]) -> list[str]:
+def _earlier_updates(plan: PlanFile) -> list[str]:
     """The update files a replanned plan was replanned with."""
-    return [u["source"] for u in data.get("replan", {}).get("updates", []) if u.get("source")]
+    return [] if plan.replan is None else [u.source for u in plan.replan.updates if u.source]
 
 
 def replan_plan(
@@ -143,15 +118,16 @@ def replan_plan(
     from vastpath.atomic import json_text, write_text
     from vastpath.errors import PlanInfeasible
     from vastpath.missions import export_plan
+    from vastpath.planfile import read_plan_file
     from vastpath.replanning import load_update, plan_from_json, replan
 
     check_output_folder(out)
-    data = read_plan(plan_file)
-    if data.get("status") == "infeasible":
-        raise InputError(str(plan_file), "is an infeasible plan: there is no route to replan")
-    earlier = _earlier_updates(data)
-    env = _environment(plan_file, data, scenario, earlier)
-    previous = plan_from_json(env, data)
+    plan = read_plan_file(plan_file)
+    if plan.status in ("infeasible", "invalid") or len(plan.waypoints) < 2:
+        raise InputError(str(plan_file), "holds no route (an infeasible plan): nothing to replan")
+    earlier = _earlier_updates(plan)
+    env = _environment(plan_file, plan, scenario, earlier)
+    previous = plan_from_json(env, plan)
     updates = [load_update(p, env) for p in update]
     position = parse_position(start, env)
     rng = seed if seed is not None else previous.seed
@@ -160,9 +136,7 @@ def replan_plan(
     except PlanInfeasible as err:
         console.print(f"[bold red]infeasible:[/] {escape(err.reason)}", highlight=False)
         raise typer.Exit(3) from None
-    plan_json = result.to_json_dict()
-    replanned = plan_json["replan"]
-    replanned["updates"] = [{"source": p} for p in earlier] + replanned["updates"]
+    plan_json = result.document(earlier).to_json_dict()
     written = [write_text(out / "plan.json", json_text(plan_json))]
     if "lat" in plan_json["waypoints"][0]:
         written.append(export_plan(plan_json, "geojson", out / "route.geojson"))

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -30,20 +31,53 @@ FRAME = "local, target at origin, x east / y north (km), altitude above sea leve
 """``plan.json`` ``frame``: what the local coordinates mean."""
 
 
-def plan_file_of(data: Any) -> PlanFile:
+def _shown(value: Any) -> str:
+    """How a message names a JSON value: ``true``, ``null``, ``the string '7'``, ``a list``."""
+    if isinstance(value, bool) or value is None:
+        return {True: "true", False: "false", None: "null"}[value]
+    if isinstance(value, str):
+        return f"the string {value[:20]!r}"
+    if isinstance(value, list | dict):
+        return "a list" if isinstance(value, list) else "an object"
+    return repr(value)[:30]
+
+
+def plan_file_of(data: Any, source: str = "") -> PlanFile:
     """``data`` (a ``plan.json`` parsed) as a :class:`PlanFile`; InputError naming the first
-    bad field (``plan.waypoints[2].alt_m``)."""
+    bad field (``plan.waypoints[2].alt_m``, after ``source: `` when given)."""
+    where = f"{source}: " if source else ""
     if not isinstance(data, Mapping):
-        raise InputError("plan", "is not a plan (a JSON object)")
+        raise InputError(source or "plan", f"is not a plan (a JSON object), got {_shown(data)}")
     try:
         plan = PlanFile.model_validate(data)
     except ValidationError as err:
-        raise first_error(err, "plan") from None
+        first, named = err.errors()[0], first_error(err, "plan")
+        problem = named.problem
+        if first["type"] in ("model_type", "dict_type", "model_attributes_type"):
+            problem = "must be an object"
+        if first["type"].endswith("_type") or first["type"] == "finite_number":
+            problem += f", got {_shown(first['input'])}"
+        raise InputError(where + named.field, problem) from None
     if plan.format_version >= 2:
         missing = [k for k in REQUIRED if k not in plan.model_fields_set]
         if missing:
-            raise InputError(f"plan.{missing[0]}", "is required in a plan of format_version 2")
+            raise InputError(f"{where}plan.{missing[0]}", "is required in format_version 2")
     return plan
+
+
+_SURROGATE = re.compile(r"\\u[dD][89a-fA-F]")
+
+
+def _whole_characters(value: Any) -> Any:
+    """``value`` with every lone UTF-16 surrogate of its strings (JSON can escape one; it is
+    no character) replaced by U+FFFD."""
+    if isinstance(value, str):
+        return value.encode("utf-16", "surrogatepass").decode("utf-16", "replace")
+    if isinstance(value, list):
+        return [_whole_characters(v) for v in value]
+    if isinstance(value, dict):
+        return {_whole_characters(k): _whole_characters(v) for k, v in value.items()}
+    return value
 
 
 def _reject_constant(name: str) -> Any:
@@ -69,9 +103,9 @@ def read_plan_file(path: str | os.PathLike[str]) -> PlanFile:
         raise InputError(field, str(err)) from None
     except RecursionError:
         raise InputError(field, "is nested too deeply to be a plan") from None
-    if not isinstance(data, dict):
-        raise InputError(field, "is not a plan (a JSON object)")
-    return plan_file_of(data)
+    if _SURROGATE.search(text):
+        data = _whole_characters(data)
+    return plan_file_of(data, field)
 
 
 def plan_document(result: PlanResult, **sections: Any) -> PlanFile:

@@ -136,24 +136,23 @@ class UpdateRecord(Strict):
 
     source: Text
     fields: Annotated[list[Text], Field(max_length=100)] = Field(default_factory=list)
-    no_fly: Annotated[list[NoFlyRecord], Field(max_length=MAX_ITEMS)] = Field(
-        default_factory=list
-    )
+    no_fly: Annotated[list[NoFlyRecord], Field(max_length=MAX_ITEMS)] = Field(default_factory=list)
     scenario: dict[str, Any] = Field(default_factory=dict)
 
 
 class Replan(Strict):
-    """What a replan changed (:class:`vastpath.replanning.ReplanResult`)."""
+    """What a replan changed (:class:`vastpath.replanning.ReplanResult`); a replan reads the
+    ``updates`` only (the files to apply again), the rest is a record."""
 
-    flown_waypoints: Count
-    position: Point3
+    flown_waypoints: Count | None = None
+    position: Point3 | None = None
     updates: Annotated[list[UpdateRecord], Field(max_length=10_000)]
-    changed_subregions: Indices
-    layer1: Text
-    layer2: Text
-    old_remaining_sequence: Indices
-    new_sequence: Indices
-    remaining_cost_terms: Named
+    changed_subregions: Indices | None = None
+    layer1: Text = ""
+    layer2: Text = ""
+    old_remaining_sequence: Indices | None = None
+    new_sequence: Indices | None = None
+    remaining_cost_terms: Named | None = None
 
 
 REQUIRED = ("status", "status_reason", "scenario", "method", "seed", "violations")
@@ -196,7 +195,8 @@ class PlanFile(Strict):
     def _a_route(cls, waypoints: list[Waypoint], info: ValidationInfo) -> list[Waypoint]:
         status = info.data.get("status")
         if status in ("safe", "unsafe") and len(waypoints) < 2:
-            raise ValueError(f"a {status} plan needs at least two waypoints")
+            held = f"{len(waypoints)} waypoint" if waypoints else "no waypoints"
+            raise ValueError(f"{held}: a {status} plan needs at least two")
         return waypoints
 
     def to_json_dict(self) -> dict[str, Any]:

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from vastpath.pipeline import PlanResult
+from vastpath.planfile import PlanFile, plan_document
 from vastpath.replanning.corridor import CorridorRepair
 from vastpath.replanning.updates import Update
 
@@ -33,13 +35,17 @@ class ReplanResult:
 
     def to_json_dict(self) -> dict[str, Any]:
         """The ``plan.json`` of the replanned plan, with a ``replan`` section."""
-        data = self.plan.to_json_dict()
+        return self.document().to_json_dict()
+
+    def document(self, earlier: Sequence[str] = ()) -> PlanFile:
+        """The :class:`~vastpath.planfile.PlanFile` of the replanned plan, with a ``replan``
+        section and the replan's timings; ``earlier`` are the update files of the replans
+        before this one (listed first, by their source only)."""
         r = self.repair
-        data["timings_s"] = self.timings_s
-        data["replan"] = {
+        replan = {
             "flown_waypoints": len(self.flown),
             "position": [float(v) for v in self.flown[-1]],
-            "updates": [u.describe() for u in self.updates],
+            "updates": [{"source": p} for p in earlier] + [u.describe() for u in self.updates],
             "changed_subregions": [int(k) for k in r.changed_subregions],
             "layer1": r.action,
             "layer2": self.layer2,
@@ -47,7 +53,7 @@ class ReplanResult:
             "new_sequence": [int(k) for k in r.plan.heading.sequence],
             "remaining_cost_terms": self.remaining_terms,
         }
-        return data
+        return plan_document(self.plan, timings_s=self.timings_s, replan=replan)
 
 
 def plan_result(**fields: Any) -> PlanResult:
