@@ -89,7 +89,8 @@ def test_a_replans_no_fly_zones_are_written_and_rebuilt(result):
     assert NO_FLY == NO_FLY_CAUSE
     zones = (NoFlyZone((-60.0, 12.0), 2.5, 3000.0, "storm"), NoFlyZone((-30.0, -4.0), 1.75))
     env, _ = apply_updates(result.env, [Update(no_fly=zones)])
-    data = json.loads(json.dumps(plan_document(dataclasses.replace(result, env=env)).to_json_dict()))
+    document = plan_document(dataclasses.replace(result, env=env))
+    data = json.loads(json.dumps(document.to_json_dict()))
     assert [z["center_km"] for z in data["no_fly"]] == [[-60.0, 12.0], [-30.0, -4.0]]
     assert [z["top_m"] for z in data["no_fly"]] == [3000.0, None]
     rebuilt = constraints(plan_file_of(data)).cylinders

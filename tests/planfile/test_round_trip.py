@@ -49,9 +49,12 @@ SUBREGION = {"index": index, "ring": index, "sector": index, "r_inner_km": finit
              "r_outer_km": finite, "phi0_rad": finite, "phi1_rad": finite, "P": finite,
              "centroid_km": point2}  # fmt: skip
 NO_FLY_ZONE = {"center_km": point2, "radius_km": positive, "top_m": number, "name": text}
-UPDATE = {"source": text, "fields": short(text), "no_fly": short(st.fixed_dictionaries(NO_FLY_ZONE)),
-          "scenario": st.dictionaries(text, st.none() | st.integers() | text, max_size=2)}  # fmt: skip
-REPLAN = {"flown_waypoints": count, "position": point3, "updates": short(st.fixed_dictionaries(UPDATE)),
+UPDATE = {"source": text, "fields": short(text),
+          "no_fly": short(st.fixed_dictionaries(NO_FLY_ZONE)),
+          "scenario": st.dictionaries(text, st.none() | st.integers() | text,
+                                      max_size=2)}  # fmt: skip
+REPLAN = {"flown_waypoints": count, "position": point3,
+          "updates": short(st.fixed_dictionaries(UPDATE)),
           "changed_subregions": short(index), "layer1": text, "layer2": text,
           "old_remaining_sequence": short(index), "new_sequence": short(index),
           "remaining_cost_terms": named}  # fmt: skip
