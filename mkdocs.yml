@@ -18,6 +18,7 @@ nav:
   - API reference:
       - vastpath.api: api/api.md
       - vastpath.pipeline: api/pipeline.md
+      - vastpath.planfile: api/planfile.md
       - vastpath.scenario: api/scenario.md
       - vastpath.layer2.cost: api/cost.md
       - vastpath.layer2.constraints: api/constraints.md

@@ -35,6 +35,7 @@ def test_docs_site_builds_strict_with_the_api_reference(tmp_path):
     pages = {
         "api/api": ("load_scenario", "export"),
         "api/pipeline": ("prepare_environment", "plan_route"),
+        "api/planfile": ("PlanFile", "read_plan_file", "plan_document", "constraints"),
         "api/scenario": ("PathSettings", "preferred_agl_m", "start_agl_m", "RasterField"),
         "api/cost": ("RouteCost", "height_cost", "from_settings"),
         "api/constraints": ("band_profile", "check_route"),
