@@ -2,12 +2,13 @@
 
 Version 2 (``format_version``) is what :func:`vastpath.planfile.plan_document` writes: version
 1's fields, each zone with all its fields, and the replan's ``no_fly`` zones. A file without
-``format_version`` is version 1 (files written before the field existed): there only
-``waypoints`` is required, as older files and hand-written plans lack the rest. Extra fields
-are errors, except in the name-keyed maps (``cost_terms``, ``timings_s``, the terms of
+``format_version`` is version 1 (written before the field existed); older files and
+hand-written plans lack fields, so only ``waypoints`` (and, in a record, what identifies it) is
+required, and a version-2 file must also hold :data:`REQUIRED` (checked by the reader). Extra
+fields are errors, except in the name-keyed maps (``cost_terms``, ``timings_s``, the terms of
 ``heading``, ``searched_route_violations``) and a replan update's ``scenario`` overrides.
 Numbers are finite (JSON has no NaN or infinity; a non-finite value is written as null where
-the field allows null), counts and indices are non-negative integers.
+the field allows null), counts and indices are non-negative integers, lists are bounded.
 """
 
 from __future__ import annotations

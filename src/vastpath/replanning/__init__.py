@@ -26,8 +26,8 @@ and the raster cells that changed.
 
 Modules: ``updates`` (reading update files), ``apply`` (the new environment), ``corridor``
 (layer-1 repair), ``warm_start`` (layer-2 search), ``driver`` (:func:`replan`), ``result``
-(:class:`ReplanResult`) and ``plan_json`` (a ``plan.json`` read back); the names are
-re-exported here (``vastpath.replanning.replan``).
+(:class:`ReplanResult`) and ``plan_json`` (a :class:`~vastpath.planfile.PlanFile` read back
+as a plan); the names are re-exported here (``vastpath.replanning.replan``).
 """
 
 from vastpath.replanning.apply import apply_updates, zone_mask
