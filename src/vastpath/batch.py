@@ -267,22 +267,25 @@ def execute_mission(
 
 
 def summary_row(record: Record) -> dict[str, Any]:
-    """One row of ``summary.csv``."""
-    data = record["plan"]
-    m = data.get("metrics", {})
+    """One row of ``summary.csv``, from the record's ``plan.json`` (read as one)."""
+    from vastpath.planfile import plan_file_of
+    from vastpath.planfile.model import Metrics
+
+    plan = plan_file_of(record["plan"], f"mission {record['mission']}")
+    m = plan.metrics or Metrics()
     return {
         "mission": record["mission"],
-        "status": data["status"],
-        "method": data.get("method"),
-        "seed": data.get("seed"),
-        "L_km": m.get("L_km"),
-        "H_m": m.get("H_m"),
-        "T": m.get("T"),
-        "Df_km": m.get("Df_km"),
-        "cost": m.get("cost"),
-        "violations": len(data.get("violations", [])),
+        "status": plan.status,
+        "method": plan.method,
+        "seed": plan.seed,
+        "L_km": m.L_km,
+        "H_m": m.H_m,
+        "T": m.T,
+        "Df_km": m.Df_km,
+        "cost": m.cost,
+        "violations": len(plan.violations or []),
         "seconds": round(float(record["seconds"]), 3),
-        "status_reason": data.get("status_reason", ""),
+        "status_reason": plan.status_reason,
     }
 
 
