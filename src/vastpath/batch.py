@@ -224,7 +224,8 @@ def build_dataset(scenario: sc.Scenario) -> xr.Dataset:
 
 def plan_mission(mission: Mission, env_file: str | None, seed: int) -> Record:
     """Plan one mission: its record with the whole ``plan.json``."""
-    from vastpath.pipeline import infeasible_json, plan, prepare_environment
+    from vastpath.pipeline import plan, prepare_environment
+    from vastpath.planfile import infeasible_document
 
     scenario = sc.from_dict(json.loads(mission.scenario_json))
     run_seed = mission.seed if mission.seed is not None else seed
@@ -237,10 +238,10 @@ def plan_mission(mission: Mission, env_file: str | None, seed: int) -> Record:
         result = plan(scenario, mission.method, rng=run_seed, environment=env)
         data = result.to_json_dict()
     except PlanInfeasible as err:
-        data = infeasible_json(scenario, mission.method, run_seed, err.reason)
+        data = infeasible_document(scenario, mission.method, run_seed, err.reason).to_json_dict()
     except InputError as err:
-        data = infeasible_json(scenario, mission.method, run_seed, str(err))
-        data["status"] = "invalid"
+        invalid = infeasible_document(scenario, mission.method, run_seed, str(err), "invalid")
+        data = invalid.to_json_dict()
     seconds = time.perf_counter() - t0
     return finite_json({"mission": mission.name, "plan": data, "seconds": seconds})
 
@@ -266,22 +267,25 @@ def execute_mission(
 
 
 def summary_row(record: Record) -> dict[str, Any]:
-    """One row of ``summary.csv``."""
-    data = record["plan"]
-    m = data.get("metrics", {})
+    """One row of ``summary.csv``, from the record's ``plan.json`` (read as one)."""
+    from vastpath.planfile import plan_file_of
+    from vastpath.planfile.model import Metrics
+
+    plan = plan_file_of(record["plan"], f"mission {record['mission']}")
+    m = plan.metrics or Metrics()
     return {
         "mission": record["mission"],
-        "status": data["status"],
-        "method": data.get("method"),
-        "seed": data.get("seed"),
-        "L_km": m.get("L_km"),
-        "H_m": m.get("H_m"),
-        "T": m.get("T"),
-        "Df_km": m.get("Df_km"),
-        "cost": m.get("cost"),
-        "violations": len(data.get("violations", [])),
+        "status": plan.status,
+        "method": plan.method,
+        "seed": plan.seed,
+        "L_km": m.L_km,
+        "H_m": m.H_m,
+        "T": m.T,
+        "Df_km": m.Df_km,
+        "cost": m.cost,
+        "violations": len(plan.violations or []),
         "seconds": round(float(record["seconds"]), 3),
-        "status_reason": data.get("status_reason", ""),
+        "status_reason": plan.status_reason,
     }
 
 

@@ -73,9 +73,11 @@ def open_cells(
 def zone_cells(env: Environment) -> np.ndarray:
     """``(ny, nx)`` bool: cells whose centre lies outside the geofence or inside a polygonal
     no-fly zone grown by its margin (the zone's altitude slab is not looked at: a corridor
-    may not count on flying over or under it)."""
+    may not count on flying over or under it), and cells no raster covers."""
     x, y = env.dataset["x"].values, env.dataset["y"].values
     closed = np.zeros((len(y), len(x)), dtype=bool)
+    if env.coverage is not None:
+        closed |= ~env.coverage.covered
     if env.geofence is not None:
         closed |= ~env.geofence.contains(np.stack(np.meshgrid(x, y), axis=-1))
     prisms = env.prisms
