@@ -6,11 +6,13 @@ of a zone within its slab, outside the geofence, over ground without data, outsi
 
 :func:`widest_gap` is a bottleneck computation over the raster: every cell's *slack* is its
 distance to the nearest constraint (the :func:`~vastpath.finder.raster.closures` cores, by a
-distance transform per margin) minus that constraint's margin; adding cells by decreasing slack
-to a union-find (4-connected) until the start's and the target's cells join gives the way whose
-narrowest place is widest. At that cell the nearest constraint and the nearest one on the
-opposite side bound the gap; its width is their distance at this resolution (cell-centre
-distances less one cell).
+distance transform per margin) minus that constraint's margin, and inside a constraint less
+than anywhere outside, the less the deeper; adding cells by decreasing slack to a union-find
+(4-connected) until the start's and the target's cells join gives the way whose narrowest
+place is widest. At that cell the nearest constraint and the nearest one on the opposite side
+bound the gap; its width is their distance at this resolution (cell-centre distances less one
+cell). Where that way has to cross a constraint, there is no gap: the reason names the
+constraint it crosses at its thinnest and the nearest other one it meets.
 """
 
 from __future__ import annotations
@@ -25,6 +27,9 @@ from vastpath.env.environment import Environment
 from vastpath.env.obstacles import point_clearance_km
 from vastpath.env.sampling import nearest_index
 from vastpath.finder.raster import Closure
+
+_THROUGH = 1e6
+"""Slack offset (km) that orders every cell inside a constraint after every cell outside."""
 
 
 def end_blocker(env: Environment, point: np.ndarray, name: str) -> str | None:
@@ -114,22 +119,32 @@ def widest_gap(
         core = np.logical_or.reduce([c.cells for c in cores if c.margin_km == m])
         if core.any():
             slack = np.minimum(slack, ndimage.distance_transform_edt(~core, sampling=res) - m)
-    order = np.argsort(-slack.ravel(), kind="stable")
-    s, t = start_cell[0] * nx + start_cell[1], target_cell[0] * nx + target_cell[1]
-    b = int(_bottleneck(order, nx, ny, s, t))
-    bi, bj = divmod(b, nx)
-    here = np.array([x[bj], y[bi]])
     owner = np.full((ny, nx), -1)
     for k, c in enumerate(cores):
         owner[c.cells & (owner < 0)] = k
-    iy, ix = np.nonzero(owner >= 0)
+    inside = owner >= 0  # a way through a constraint comes last, through its thinnest part
+    depth = ndimage.distance_transform_edt(inside, sampling=res)
+    slack = np.where(inside, -_THROUGH - depth, slack)
+    order = np.argsort(-slack.ravel(), kind="stable")
+    s, t = start_cell[0] * nx + start_cell[1], target_cell[0] * nx + target_cell[1]
+    bi, bj = divmod(int(_bottleneck(order, nx, ny, s, t)), nx)
+    here = np.array([x[bj], y[bi]])
+    iy, ix = np.nonzero(inside)
     v = np.column_stack([x[ix], y[iy]]) - here
     dist = np.hypot(v[:, 0], v[:, 1])
+    names = np.array([c.name for c in cores])[owner[iy, ix]]
     first = int(np.argmin(dist))
-    opposite = v @ v[first] < 0
-    second = int(np.flatnonzero(opposite)[np.argmin(dist[opposite])]) if opposite.any() else first
+    if inside[bi, bj]:  # no gap: the constraint there, and the nearest other one it meets
+        other = names != names[first]
+        second = int(np.flatnonzero(other)[np.argmin(dist[other])]) if other.any() else first
+        width = 0.0
+    else:  # the nearest constraint, and the nearest one on the opposite side
+        opposite = v @ v[first] < 0
+        if not opposite.any():
+            opposite[first] = True
+        second = int(np.flatnonzero(opposite)[np.argmin(dist[opposite])])
+        width = max(float(dist[first] + dist[second]) - res, 0.0)
     a, c = cores[owner[iy[first], ix[first]]], cores[owner[iy[second], ix[second]]]
-    width = max(float(dist[first] + dist[second]) - res, 0.0) if opposite.any() else 0.0
     return Gap(width, a.margin_km + c.margin_km, (float(here[0]), float(here[1])),
                (a.name, c.name))  # fmt: skip
 
@@ -140,10 +155,11 @@ def gap_reason(gap: Gap, res_km: float, safety_km: float) -> str:
     between = f"two parts of {a}" if a == b else f"{a} and {b}"
     where = f"({gap.xy_km[0]:.1f}, {gap.xy_km[1]:.1f}) km"
     if gap.width_km <= 0:
-        return f"no passage at {res_km:g} km resolution: {between} close the way at {where}"
+        meets = "" if a == b else f", meeting {b}"
+        return f"no passage at {res_km:g} km resolution: {a} closes the way at {where}{meets}"
     need = "2S" if np.isclose(gap.need_km, 2 * safety_km) else "their margins"
+    verdict = "is narrower than" if gap.width_km < gap.need_km else "leaves no open cell for"
     return (
         f"no passage at {res_km:g} km resolution: the widest gap, {gap.width_km:.2f} km at "
-        f"{where} between {between}, is narrower than the {gap.need_km:.2f} km ({need}) a "
-        "route needs"
+        f"{where} between {between}, {verdict} the {gap.need_km:.2f} km ({need}) a route needs"
     )

@@ -28,6 +28,17 @@ _DJ = np.array([-1, 0, 1, -1, 1, -1, 0, 1])
 
 
 @numba.njit(**_JIT)
+def _cell(v: float) -> int:
+    """The cell (row or column) a position in cell units lies in."""
+    return math.floor(v + 0.5)
+
+
+@numba.njit(**_JIT)
+def _node(pos: np.ndarray, nx: int) -> int:
+    return _cell(pos[1]) * nx + _cell(pos[0])
+
+
+@numba.njit(**_JIT)
 def _open(is_open: np.ndarray, i: int, j: int) -> bool:
     return 0 <= i < is_open.shape[0] and 0 <= j < is_open.shape[1] and is_open[i, j]
 
@@ -37,9 +48,8 @@ def line_of_sight(is_open: np.ndarray, c0: float, r0: float, c1: float, r1: floa
     """Whether every cell the segment ``(c0, r0) -> (c1, r1)`` touches is open (positions in
     cell units: column, row; cell ``(i, j)`` spans ``[j - 0.5, j + 0.5] x [i - 0.5, i + 0.5]``);
     a segment through a corner touches the four cells there (supercover)."""
-    j, i = int(math.floor(c0 + 0.5)), int(math.floor(r0 + 0.5))
-    j1, i1 = int(math.floor(c1 + 0.5)), int(math.floor(r1 + 0.5))
-    if not _open(is_open, i, j):
+    j, i = _cell(c0), _cell(r0)
+    if not (_open(is_open, i, j) and _open(is_open, _cell(r1), _cell(c1))):
         return False
     dc, dr = c1 - c0, r1 - r0
     sj = 1 if dc > 0 else -1
@@ -48,9 +58,7 @@ def line_of_sight(is_open: np.ndarray, c0: float, r0: float, c1: float, r1: floa
     t_dr = abs(1.0 / dr) if dr != 0 else math.inf
     t_c = ((j + 0.5 * sj) - c0) / dc if dc != 0 else math.inf
     t_r = ((i + 0.5 * si) - r0) / dr if dr != 0 else math.inf
-    for _ in range(abs(j1 - j) + abs(i1 - i) + 2):
-        if i == i1 and j == j1:
-            return True
+    while min(t_c, t_r) < 1.0 - _EPS:  # the next cell boundary lies before the end
         if abs(t_c - t_r) <= _EPS:  # through a corner: the two side cells are touched too
             if not (_open(is_open, i, j + sj) and _open(is_open, i + si, j)):
                 return False
@@ -61,7 +69,7 @@ def line_of_sight(is_open: np.ndarray, c0: float, r0: float, c1: float, r1: floa
             i, t_r = i + si, t_r + t_dr
         if not _open(is_open, i, j):
             return False
-    return i == i1 and j == j1
+    return True
 
 
 @numba.njit(**_JIT)
@@ -116,8 +124,7 @@ def _lazy_theta(is_open, s_pos, t_pos):
     """Parent of every node, whether the target was reached, and the expansions."""
     ny, nx = is_open.shape
     n = ny * nx
-    s_node = int(math.floor(s_pos[1] + 0.5)) * nx + int(math.floor(s_pos[0] + 0.5))
-    t_node = int(math.floor(t_pos[1] + 0.5)) * nx + int(math.floor(t_pos[0] + 0.5))
+    s_node, t_node = _node(s_pos, nx), _node(t_pos, nx)
     g = np.full(n, math.inf)
     parent = np.full(n, -1, dtype=np.int64)
     closed = np.zeros(n, dtype=np.bool_)
@@ -179,14 +186,13 @@ def any_angle_path(
     nodes; None for the path when the target is not reachable."""
     grid = np.ascontiguousarray(is_open, dtype=np.bool_)
     s, t = np.asarray(start, dtype=float), np.asarray(target, dtype=float)
-    if np.array_equal(np.floor(s + 0.5), np.floor(t + 0.5)):  # one cell: straight across
+    nx = grid.shape[1]
+    s_node, node = _node(s, nx), _node(t, nx)
+    if s_node == node:  # one cell: straight across
         return np.stack([s, t]), 0
     parent, found, expanded = _lazy_theta(grid, s, t)
     if not found:
         return None, int(expanded)
-    nx = grid.shape[1]
-    s_node = int(np.floor(s[1] + 0.5)) * nx + int(np.floor(s[0] + 0.5))
-    node = int(np.floor(t[1] + 0.5)) * nx + int(np.floor(t[0] + 0.5))
     chain = [node]
     while node != s_node:
         node = int(parent[node])

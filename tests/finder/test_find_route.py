@@ -1,0 +1,131 @@
+"""The route finder on hand-built scenes: open airspace, walls with gates, U and L fences; every
+route it returns passes the exact checks, and no route where none exists, with the reason."""
+
+import numpy as np
+import pytest
+from tests.helpers.finder_scenes import RES_KM, S_KM, box, flat_env, wall
+
+from vastpath.errors import InputError, PlanInfeasible
+from vastpath.finder import find_route, passable_cells
+from vastpath.layer2.constraints import Limits, check_route
+
+U_FENCE = [[-18, -6], [6, -6], [6, 16], [-2, 16], [-2, 2], [-10, 2], [-10, 16], [-18, 16]]
+L_FENCE = [[-18, -4], [4, -4], [4, 4], [-10, 4], [-10, 16], [-18, 16]]
+
+
+def horizontal_km(route):
+    return float(np.hypot(*np.diff(route[:, :2], axis=0).T).sum())
+
+
+def assert_safe(found, env):
+    assert found.violations == [] and found.safe
+    assert check_route(found.route, Limits.of(env)) == []
+    assert np.array_equal(found.route[0], env.start) and np.array_equal(found.route[-1], env.target)
+
+
+def test_open_airspace_gives_the_straight_line():
+    env = flat_env()
+    found = find_route(env)
+    assert_safe(found, env)
+    assert horizontal_km(found.route) <= 15.0 + RES_KM
+
+
+def crossing_y(route, x):
+    """Where the route's ground track crosses the vertical line at ``x``."""
+    a, b = route[:-1], route[1:]
+    k = np.flatnonzero((a[:, 0] - x) * (b[:, 0] - x) <= 0)[0]
+    t = (x - a[k, 0]) / (b[k, 0] - a[k, 0])
+    return a[k, 1] + t * (b[k, 1] - a[k, 1])
+
+
+def test_a_wall_is_passed_through_its_gate():
+    gate = 2 * S_KM + 1.0  # the gate spans y = 3.7 .. 6.3 km
+    env = flat_env(zones=wall(gate))
+    found = find_route(env)
+    assert_safe(found, env)
+    for x in (-8.0, -7.5, -7.0):  # through the wall S clear of both sides
+        assert 3.7 + S_KM - 1e-9 <= crossing_y(found.route, x) <= 6.3 - S_KM + 1e-9
+    # no longer than the two straight legs through the gate's centre plus a cell each
+    legs = np.hypot(-7.5 + 15.0, 5.0) + np.hypot(7.5, 5.0)
+    assert horizontal_km(found.route) <= legs + 2 * RES_KM
+
+
+def test_a_gate_narrower_than_2s_is_infeasible_and_named():
+    gate = 2 * S_KM - 0.4
+    with pytest.raises(PlanInfeasible) as err:
+        find_route(flat_env(zones=wall(gate)))
+    reason = err.value.reason
+    assert "wall north" in reason and "wall south" in reason and "(2S)" in reason, reason
+    width = float(reason.split("the widest gap, ")[1].split(" km")[0])
+    assert abs(width - gate) <= RES_KM, reason
+    x, y = (float(v) for v in reason.split(" km at (")[1].split(")")[0].split(","))
+    assert -8.0 <= x <= -7.0 and abs(y - 5.0) <= gate / 2, reason
+
+
+@pytest.mark.parametrize("fence", [U_FENCE, L_FENCE], ids=["U", "L"])
+def test_a_bent_geofence_is_followed(fence):
+    env = flat_env(start_km=[-14.0, 12.0], geofence={"vertices_km": fence})
+    found = find_route(env)
+    assert_safe(found, env)
+    straight = np.hypot(14.0, 12.0)
+    assert horizontal_km(found.route) > straight + 1.0  # the straight line leaves the fence
+
+
+def test_a_closed_fence_is_infeasible_and_names_the_fence():
+    # the U's arms joined at the top by a zone: the start's arm is cut off at its foot
+    env = flat_env(start_km=[-14.0, 12.0], geofence={"vertices_km": U_FENCE},
+                   zones=[box("dam", -19.0, -9.0, 4.0, 5.0)])  # fmt: skip
+    with pytest.raises(PlanInfeasible) as err:
+        find_route(env)
+    assert "dam" in err.value.reason and "geofence" in err.value.reason, err.value.reason
+
+
+def test_an_end_within_the_margin_of_a_zone_is_infeasible_before_any_search():
+    env = flat_env(zones=[box("range", -14.6, -12.0, -3.0, 3.0, margin_m=1000.0)])
+    with pytest.raises(PlanInfeasible) as err:
+        find_route(env)
+    assert err.value.reason == ("the start at (-15.00, 0.00) km lies 0.40 km from zone range, "
+                                "closer than its margin 1.00 km")  # fmt: skip
+    with pytest.raises(PlanInfeasible, match=r"the target at .* lies inside zone range"):
+        find_route(env, start=np.array([-15.0, 10.0, 500.0]), target=np.array([-13.0, 0.0, 500.0]))
+
+
+def test_a_bad_end_names_its_argument():
+    with pytest.raises(InputError) as err:
+        find_route(flat_env(), start=np.array([1.0, 2.0]))
+    assert err.value.field == "start"
+
+
+def test_the_ends_may_sit_where_the_raster_is_closed():
+    # the start 0.9 km from a zone: clear of it (S = 0.8 km), on a closed cell of the raster
+    env = flat_env(zones=[box("range", -14.1, -12.0, -3.0, 3.0)])
+    assert not passable_cells(env, RES_KM / np.sqrt(2))[80, 20]
+    found = find_route(env)
+    assert_safe(found, env)
+
+
+def test_the_finder_is_deterministic():
+    env = flat_env(start_km=[-14.0, 12.0], geofence={"vertices_km": U_FENCE})
+    a, b = find_route(env), find_route(env)
+    assert np.array_equal(a.route, b.route) and np.array_equal(a.grid_path, b.grid_path)
+    assert a.expanded == b.expanded > 0
+
+
+def test_a_target_ringed_by_zones_with_gaps_below_2s_is_infeasible():
+    # six 1 km cylinders 2.5 km from the target: 0.5 km between neighbours
+    angles = np.radians(np.arange(0, 360, 60))
+    zones = [
+        {
+            "name": f"mast {k}",
+            "kind": "cylinder",
+            "radius_m": 1000.0,
+            "center_km": [2.5 * np.cos(a), 2.5 * np.sin(a)],
+        }
+        for k, a in enumerate(angles)
+    ]
+    with pytest.raises(PlanInfeasible) as err:
+        find_route(flat_env(zones=zones))
+    reason = err.value.reason
+    assert "the widest gap, 0.50 km" in reason and reason.count("zone mast") == 2, reason
+    x, y = (float(v) for v in reason.split(" km at (")[1].split(")")[0].split(","))
+    assert 1.5 <= np.hypot(x, y) <= 2.5, reason  # between two masts
