@@ -1,6 +1,8 @@
 """The route finder on hand-built scenes: open airspace, walls with gates, U and L fences; every
 route it returns passes the exact checks, and no route where none exists, with the reason."""
 
+import itertools
+
 import numpy as np
 import pytest
 from tests.helpers.finder_scenes import RES_KM, S_KM, box, flat_env, wall
@@ -129,3 +131,21 @@ def test_a_target_ringed_by_zones_with_gaps_below_2s_is_infeasible():
     assert "the widest gap, 0.50 km" in reason and reason.count("zone mast") == 2, reason
     x, y = (float(v) for v in reason.split(" km at (")[1].split(")")[0].split(","))
     assert 1.5 <= np.hypot(x, y) <= 2.5, reason  # between two masts
+
+
+def test_hills_under_a_narrow_band_are_followed_within_the_band_and_the_pitch_limit():
+    hills = {"source": "synthetic", "seed": 3, "mean": 1500.0, "std": 800.0,
+             "correlation_km": 2.0, "min": 0.0}  # fmt: skip
+    env = flat_env(start_km=[-15.0, 4.0], elevation=hills,
+                   uav={"altitude_max_m": 700.0, "ceiling_m": 6000.0})  # fmt: skip
+    found = find_route(env)
+    assert_safe(found, env)
+    route = found.route
+    assert len(route) > 3  # the terrain is followed
+    t = np.linspace(0.0, 1.0, 4001)[:, None]  # a dense oracle of the band along every segment
+    for a, b in itertools.pairwise(route):
+        p = a + t * (b - a)
+        above = p[:, 2] - env.terrain(p[:, 0], p[:, 1])
+        assert above.min() >= 200.0 - 1e-6 and above.max() <= 700.0 + 1e-6
+    climb = np.diff(route[:, 2]) / (1e3 * np.hypot(*np.diff(route[:, :2], axis=0).T))
+    assert np.abs(climb).max() <= np.tan(np.radians(30.0))

@@ -9,15 +9,15 @@ S_KM = 0.8
 START_KM = [-15.0, 0.0]
 
 
-def flat_env(start_km=START_KM, **extra) -> Environment:
+def flat_env(start_km=START_KM, elevation=None, **extra) -> Environment:
     """The environment of a flat 20 km scene (target at the origin) with ``extra`` top-level
-    tables (``zones``, ``geofence``)."""
+    tables (``zones``, ``geofence``, ``uav``); ``elevation`` replaces the flat ground."""
     calm = {"source": "synthetic", "std": 0.0, "correlation_km": 5.0}
     d = {
         "name": "finder",
         "airspace": {"start_km": list(start_km), "radius_km": 20.0},
         "environment": {"resolution_km": RES_KM,
-                        "elevation": calm | {"mean": 300.0},
+                        "elevation": elevation or calm | {"mean": 300.0},
                         "visibility": calm | {"mean": 10.0},
                         "wind": calm | {"mean": 5.0}},
         "decomposition": {"sectors": [8, 16], "min_ring_km": 5.0, "max_ring_km": 10.0},
