@@ -39,6 +39,18 @@ class Closure:
     cells: np.ndarray
 
 
+def grid_position(env: Environment, xy_km: np.ndarray) -> np.ndarray:
+    """Points ``(..., 2)`` km in the raster's cell units ``(column, row)``: cell ``(i, j)``
+    spans ``[j - 0.5, j + 0.5] x [i - 0.5, i + 0.5]``."""
+    x, y = env.dataset["x"].values, env.dataset["y"].values
+    return (np.asarray(xy_km, dtype=float) - [x[0], y[0]]) / env.resolution_km
+
+
+def grid_cell(position: np.ndarray) -> np.ndarray:
+    """The cells ``(..., 2)`` (row, column) that positions ``(..., 2)`` in cell units lie in."""
+    return np.floor(np.asarray(position, dtype=float)[..., ::-1] + 0.5).astype(np.int64)
+
+
 def safe_growth_km(env: Environment) -> float:
     """Half a cell diagonal: the growth that makes every point of an open cell clear."""
     return env.resolution_km / np.sqrt(2.0)

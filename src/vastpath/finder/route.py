@@ -24,7 +24,13 @@ from vastpath.env.environment import Environment
 from vastpath.errors import InputError, PlanInfeasible
 from vastpath.finder.blocking import end_blocker, gap_reason, widest_gap
 from vastpath.finder.profile import lift_route, rounded_path
-from vastpath.finder.raster import closures, passable_cells, safe_growth_km
+from vastpath.finder.raster import (
+    closures,
+    grid_cell,
+    grid_position,
+    passable_cells,
+    safe_growth_km,
+)
 from vastpath.finder.search import any_angle_path
 from vastpath.layer1.passability import FOUR_CONNECTED
 from vastpath.layer2.constraints import Limits, Violation, check_route, count_kinds
@@ -71,11 +77,9 @@ def find_route(
         reason = end_blocker(env, p, name)
         if reason is not None:
             raise PlanInfeasible(reason)
-    ds, res = env.dataset, env.resolution_km
-    x0, y0 = float(ds["x"].values[0]), float(ds["y"].values[0])
-    ends = (np.array([start[0] - x0, start[1] - y0]) / res,
-            np.array([target[0] - x0, target[1] - y0]) / res)  # fmt: skip
-    cells = [tuple(int(v) for v in np.floor(e[::-1] + 0.5)) for e in ends]  # (row, column)
+    res = env.resolution_km
+    ends = [grid_position(env, p[:2]) for p in (start, target)]
+    cells = [tuple(grid_cell(e)) for e in ends]
     for grow in (safe_growth_km(env), 0.0):
         is_open = passable_cells(env, grow)
         for cell in cells:  # the ends' own test is exact (end_blocker)
@@ -90,7 +94,8 @@ def find_route(
     assert path is not None  # the ends share a component
     limits = Limits.of(env)
     cut = max(grow, 0.5 * res) / 2
-    flat = rounded_path(np.array([x0, y0]) + path * res, limits.max_yaw_rad, cut)
+    origin = np.array([env.dataset["x"].values[0], env.dataset["y"].values[0]])
+    flat = rounded_path(origin + path * res, limits.max_yaw_rad, cut)
     route = lift_route(flat, start, target, limits)
     violations = check_route(route, limits)
     if violations:
@@ -98,5 +103,4 @@ def find_route(
         again = check_route(repaired, limits)
         if _severity(again) < _severity(violations):
             route, violations = repaired, again
-    grid_path = np.rint(path[:, ::-1]).astype(np.int64)
-    return FoundRoute(route, grid_path, expanded, grow, violations)
+    return FoundRoute(route, grid_cell(path), expanded, grow, violations)
