@@ -31,10 +31,11 @@ def rounded_path(path_km: np.ndarray, max_yaw_rad: float, cut_km: float) -> np.n
     if not sharp.any():
         return path
     seg = path[1:] - path[:-1]
-    length = np.hypot(seg[:, 0], seg[:, 1])
-    room = length > 8 * cut_km  # round_turns cuts a quarter of the shorter segment
-    t_start = np.where(room & sharp[:-1], 4 * cut_km / np.maximum(length, 1e-12), np.nan)
-    t_end = np.where(room & sharp[1:], 1 - 4 * cut_km / np.maximum(length, 1e-12), np.nan)
+    reach = 4 * cut_km / np.maximum(np.hypot(seg[:, 0], seg[:, 1]), 1e-12)
+    # round_turns cuts a quarter of the shorter segment: split 4 cuts from the corner, or in
+    # the middle of a short segment (a split stacked on another is dropped by round_turns)
+    t_start = np.where(sharp[:-1], np.minimum(reach, 0.5), np.nan)
+    t_end = np.where(sharp[1:], np.maximum(1 - reach, 0.5), np.nan)
     keys = np.concatenate([np.arange(len(seg)) + t_start, np.arange(len(seg)) + t_end])
     keys = keys[~np.isnan(keys)]
     k = np.floor(keys).astype(np.int64)

@@ -1,4 +1,4 @@
-"""Any-angle search on the passable raster: Lazy Theta* (Nash, Daniel and Koenig 2010).
+"""Any-angle search on the passable raster: Lazy Theta* (Nash, Koenig and Tovey, AAAI 2010).
 
 Cells are the graph's nodes, 8-connected; a move, and every shortcut the search takes, is
 allowed when :func:`line_of_sight` finds every cell the segment touches open (an exact
