@@ -11,10 +11,12 @@ What OMPL is given (the terms of issue 10):
 - states (x_km, y_km, alt_km) in [-R, R]^2 x [0, ceiling], path length minimised;
 - a numpy validity checker (:func:`validity_checker`): the Eq. 28 band over the terrain (the
   environment's bilinear ``TerrainGrid``) and every cylinder grown by the safety distance S
-  (so a valid state keeps the clearance that Eq. 25 asks for);
+  (so a valid state keeps the clearance that Eq. 25 asks for), polygonal zones kept at their
+  margin and the geofence not left (:func:`zones_ok`);
 - a numpy motion validator (:func:`motion_checker`): the band in closed form along the motion
   (the check of ``check_route``; ``--band sampled``: every ``--resolution`` km, 0.1 by
-  default), the grown cylinders in closed form along the whole segment;
+  default), the grown cylinders, the zones and the geofence in closed form along the whole
+  segment;
 - a CPU-time budget (``time.process_time`` in a termination condition), ``--budget`` s;
 - then ``PathSimplifier``: vertex reduction, partial shortcuts and B-spline smoothing
   (``Problem.simplify``), whose CPU time counts too.
@@ -44,11 +46,12 @@ HERE = Path(__file__).resolve().parent
 VENV = HERE / ".venv-ompl"
 PYTHON = VENV / "bin" / "python"
 PLANNERS = ("RRTstar", "InformedRRTstar", "BITstar")
-KINDS = ("penetration", "clearance", "band", "pitch", "yaw")
+KINDS = ("penetration", "clearance", "geofence", "band", "pitch", "yaw")
 
 
 def ensure_ompl() -> None:
-    """Re-run this script in the OMPL venv (creating it first) unless ompl imports here."""
+    """Re-run the running script (this one, or one that imports it) in the OMPL venv, creating
+    it first, unless ompl imports here."""
     try:
         import ompl  # noqa: F401
     except ImportError:
@@ -58,7 +61,8 @@ def ensure_ompl() -> None:
             pip = [str(PYTHON), "-m", "pip", "install", "-q"]
             subprocess.run([*pip, "-r", str(HERE / "ompl_requirements.txt")], check=True)
             subprocess.run([*pip, "-e", str(HERE.parent)], check=True)
-        os.execv(str(PYTHON), [str(PYTHON), __file__, *sys.argv[1:]])
+        script = str(Path(sys.argv[0]).resolve())
+        os.execv(str(PYTHON), [str(PYTHON), script, *sys.argv[1:]])
 
 
 def full_limits(env):
@@ -68,9 +72,22 @@ def full_limits(env):
     return Limits.of(env)
 
 
+def zones_ok(env, p0: np.ndarray, p1: np.ndarray) -> bool:
+    """Whether the straight motion ``p0 -> p1`` (x_km, y_km, alt_m) keeps every polygonal zone
+    at its margin and stays inside the geofence, in closed form as ``check_route`` decides it
+    (``Prisms.clearance_km``, ``Geofence.excursion_km``; a point when ``p0`` is ``p1``)."""
+    prisms, fence = env.prisms, env.geofence
+    if len(prisms):
+        gap = prisms.clearance_km(p0[None], p1[None])[0]
+        if np.any(gap < prisms.margins(env.vehicle.safety_km)):
+            return False
+    return fence is None or fence.excursion_km(p0[None], p1[None])[0] == 0
+
+
 def validity_checker(env) -> Callable[[float, float, float], bool]:
-    """``valid(x_km, y_km, alt_m)``: inside the Eq. 28 band over the terrain and outside every
-    cylinder grown by its safety distance (``point_clearance_km`` >= the margin)."""
+    """``valid(x_km, y_km, alt_m)``: inside the Eq. 28 band over the terrain, outside every
+    cylinder grown by its safety distance (``point_clearance_km`` >= the margin), and
+    :func:`zones_ok`."""
     from vastpath.env.obstacles import point_clearance_km
 
     terrain, band, cyl = env.terrain, env.vehicle.band, env.cylinders
@@ -80,7 +97,8 @@ def validity_checker(env) -> Callable[[float, float, float], bool]:
         lo, hi = band.limits(terrain(np.asarray(x), np.asarray(y)))
         if not lo <= z_m <= hi:
             return False
-        return bool(np.all(point_clearance_km(np.array([x, y, z_m]), cyl) >= margins))
+        p = np.array([x, y, z_m])
+        return bool(np.all(point_clearance_km(p, cyl) >= margins)) and zones_ok(env, p, p)
 
     return valid
 
@@ -114,7 +132,7 @@ def motion_checker(
         if not band_ok(p0, p1):
             return False
         gap = near_clearance_km(np.stack([p0, p1])[None], cyl, reach)[0]
-        return bool(np.all(gap >= margins))
+        return bool(np.all(gap >= margins)) and zones_ok(env, p0, p1)
 
     return valid
 
