@@ -55,6 +55,7 @@ class Run:
 def load_index(names: str | None) -> list[dict]:
     """The index entries, in index order, of ``names`` (comma-separated; None: all)."""
     from vastpath import scenario as sc
+    from vastpath.errors import InputError
 
     index = sc.read_toml(SCENES / "index.toml")["scenes"]
     if names is None:
@@ -63,7 +64,7 @@ def load_index(names: str | None) -> list[dict]:
     wanted = names.split(",")
     unknown = [n for n in wanted if n not in known]
     if unknown:
-        raise SystemExit(f"--scenes: unknown {', '.join(unknown)} (known: {', '.join(known)})")
+        raise InputError("--scenes", f"unknown {', '.join(unknown)} (known: {', '.join(known)})")
     return [known[n] for n in wanted]
 
 
@@ -97,8 +98,8 @@ def plan_once(scenario, method: str, seed: int) -> Run:
 
 
 def warm_up(scenario, methods: list[str]) -> None:
-    """One untimed one-iteration plan per method (loads the kernels); exits naming an unknown
-    method."""
+    """One untimed one-iteration plan per method (loads the kernels); InputError naming
+    ``--methods`` for an unknown method."""
     from vastpath.errors import InputError
 
     quick = scenario.model_copy(deep=True)
@@ -107,7 +108,7 @@ def warm_up(scenario, methods: list[str]) -> None:
         try:
             plan_once(quick, method, 0)
         except InputError as err:
-            raise SystemExit(f"--methods: {err.problem}") from None
+            raise InputError("--methods", err.problem) from None
 
 
 class Ompl:
@@ -188,14 +189,18 @@ def main() -> None:
 
         ensure_ompl()
     from vastpath import scenario as sc
+    from vastpath.errors import InputError
 
     methods = [m for m in args.methods.split(",") if m]
-    entries = load_index(args.scenes)
-    scenarios = [sc.load(SCENES / e["file"]) for e in entries]
-    for s in scenarios:
-        if args.iterations is not None:
-            s.planner.path.iterations = args.iterations
-    warm_up(scenarios[0], methods)
+    try:
+        entries = load_index(args.scenes)
+        scenarios = [sc.load(SCENES / e["file"]) for e in entries]
+        for s in scenarios:
+            if args.iterations is not None:
+                s.planner.path.iterations = args.iterations
+        warm_up(scenarios[0], methods)
+    except InputError as err:
+        parser.error(str(err))
     ompl = Ompl(args.ompl_seed) if args.ompl else None
     print("| " + " | ".join(HEADER) + " |")
     print("|" + "|".join("---" for _ in HEADER) + "|", flush=True)
