@@ -44,12 +44,13 @@ SCENES = HERE / "scenes"
 @dataclass(frozen=True)
 class Run:
     """One seed's outcome: ``safe``, ``unsafe``, ``infeasible`` or ``refused``; L / D, T and
-    CPU seconds (L / D and T None without a route)."""
+    CPU seconds (L / D and T None without a route); why there is no route (one line)."""
 
     outcome: str
     length_ratio: float | None
     turns_rad: float | None
     cpu_s: float
+    reason: str = ""
 
 
 def load_index(names: str | None) -> list[dict]:
@@ -85,15 +86,15 @@ def plan_once(scenario, method: str, seed: int) -> Run:
     t0 = time.process_time()
     try:
         res = vastpath.plan(scenario, method=method, seed=seed)
-    except PlanInfeasible:
-        return Run("infeasible", None, None, time.process_time() - t0)
+    except PlanInfeasible as err:
+        return Run("infeasible", None, None, time.process_time() - t0, err.reason)
     except InputError as err:
         if err.field == "method":
             raise
-        return Run("refused", None, None, time.process_time() - t0)
+        return Run("refused", None, None, time.process_time() - t0, str(err))
     cpu = time.process_time() - t0
     if res.status not in ("safe", "unsafe"):
-        return Run(res.status, None, None, cpu)
+        return Run(res.status, None, None, cpu, res.status_reason)
     return run_from_route(res.status, res.route, res.env.start, res.env.target, cpu)
 
 
@@ -128,14 +129,14 @@ class Ompl:
 
         try:
             env = prepare_environment(scenario)
-        except InputError:
-            return [Run("refused", None, None, 0.0)] * seeds
+        except InputError as err:
+            return [Run("refused", None, None, 0.0, str(err))] * seeds
         problem, limits = Problem(env, env.resolution_km), Limits.of(env)
         out = []
         for _ in range(seeds):
             route, cpu = problem.solve("BITstar", budget_s)
             if route is None:
-                out.append(Run("infeasible", None, None, cpu))
+                out.append(Run("infeasible", None, None, cpu, f"no solution in {budget_s:.2f} s"))
                 continue
             outcome = "unsafe" if check_route(route, limits) else "safe"
             out.append(run_from_route(outcome, route, env.start, env.target, cpu))
@@ -205,24 +206,33 @@ def main() -> None:
     print("| " + " | ".join(HEADER) + " |")
     print("|" + "|".join("---" for _ in HEADER) + "|", flush=True)
     met: dict[str, list[bool]] = {}
+    reasons: list[str] = []
+
+    def report(entry: dict, method: str, runs: list[Run]) -> None:
+        line, ok = row(entry, method, runs)
+        print(line, flush=True)
+        met.setdefault(method, []).append(ok)
+        for outcome in ("infeasible", "refused"):
+            first = next((r for r in runs if r.outcome == outcome), None)
+            if first is not None:
+                reasons.append(f"- {entry['name']}, {method}, {outcome}: {first.reason}")
+
     for entry, s in zip(entries, scenarios, strict=True):
-        per_method = []
+        cpu = []
         for method in methods:
             runs = [plan_once(s, method, seed) for seed in range(args.seeds)]
-            per_method.append(runs)
-            line, ok = row(entry, method, runs)
-            met.setdefault(method, []).append(ok)
-            print(line, flush=True)
+            cpu.append(median([r.cpu_s for r in runs]))
+            report(entry, method, runs)
         if ompl is not None:
-            budget = args.budget or median([r.cpu_s for r in per_method[0]]) or 1.0
-            line, ok = row(entry, "OMPL BIT*", ompl.runs(s, args.seeds, budget))
-            met.setdefault("OMPL BIT*", []).append(ok)
-            print(line, flush=True)
+            budget = cpu[0] if args.budget is None else args.budget
+            report(entry, "OMPL BIT*", ompl.runs(s, args.seeds, budget))
     print(f"\n{args.seeds} seeds; ok = every solvable scene safe on every seed and every "
           "unsolvable one infeasible:")  # fmt: skip
     for method, oks in met.items():
         print(f"- {method}: {sum(oks)} of {len(oks)} scenes ok"
               + (" (all)" if all(oks) else ""))  # fmt: skip
+    if reasons:
+        print("\nwhy there is no route (the first seed of each outcome):", *reasons, sep="\n")
 
 
 if __name__ == "__main__":

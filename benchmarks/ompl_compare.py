@@ -2,9 +2,10 @@
 
     .venv/bin/python benchmarks/ompl_compare.py [--seeds 10] [--budget 5] [--scenario paper]
 
-OMPL runs in its own venv, ``benchmarks/.venv-ompl`` (created from
-``benchmarks/ompl_requirements.txt`` plus this project when missing); the script re-runs itself
-there. Both sides plan against the environment of ``vastpath.pipeline.prepare_environment``.
+OMPL runs in its own venv, ``benchmarks/.venv-ompl`` (created when missing from
+``benchmarks/ompl_requirements.txt`` plus this project with its ``geo`` extra, which DEM scenes
+need); the script re-runs itself there. Both sides plan against the environment of
+``vastpath.pipeline.prepare_environment``.
 
 What OMPL is given (the terms of issue 10):
 
@@ -60,7 +61,7 @@ def ensure_ompl() -> None:
             subprocess.run([sys.executable, "-m", "venv", str(VENV)], check=True)
             pip = [str(PYTHON), "-m", "pip", "install", "-q"]
             subprocess.run([*pip, "-r", str(HERE / "ompl_requirements.txt")], check=True)
-            subprocess.run([*pip, "-e", str(HERE.parent)], check=True)
+            subprocess.run([*pip, "-e", f"{HERE.parent}[geo]"], check=True)  # DEM scenes
         script = str(Path(sys.argv[0]).resolve())
         os.execv(str(PYTHON), [str(PYTHON), script, *sys.argv[1:]])
 
@@ -81,7 +82,7 @@ def zones_ok(env, p0: np.ndarray, p1: np.ndarray) -> bool:
         gap = prisms.clearance_km(p0[None], p1[None])[0]
         if np.any(gap < prisms.margins(env.vehicle.safety_km)):
             return False
-    return fence is None or fence.excursion_km(p0[None], p1[None])[0] == 0
+    return fence is None or bool(fence.excursion_km(p0[None], p1[None])[0] == 0)
 
 
 def validity_checker(env) -> Callable[[float, float, float], bool]:
