@@ -175,8 +175,8 @@ REQUIRED = ("status", "status_reason", "scenario", "method", "seed", "violations
 class PlanFile(Strict):
     """A ``plan.json``: the route's waypoints (start and target included), its status and
     why, the exact checks' violations, the constraints it was checked against (``zones``,
-    ``geofence_km``), what the refine stage did (``refine``), layer 1's ``heading`` and ``corridor``, the search's
-    ``history``, and a replan's ``replan`` section."""
+    ``geofence_km``), what the refine stage did (``refine``), layer 1's ``heading`` and
+    ``corridor``, the search's ``history``, and a replan's ``replan`` section."""
 
     format_version: Literal[1, 2] = 1
     status: Status | None = None
