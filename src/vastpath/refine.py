@@ -14,7 +14,8 @@ steps, then the exact checks decide:
    halved, until it stops shortening.
 2. **Profile** (:func:`taut_profile`): along that track the feasible altitudes form an envelope
    (the band, raised over the overflown cylinders it passes within S of,
-   :func:`~vastpath.layer2.repair.altitude_envelope`), narrowed so that the Eq. 26 pitch limit
+   :func:`~vastpath.layer2.repair.altitude_envelope`, and over the polygon zones it passes
+   within their margin of, :func:`overflown_prisms`), narrowed so that the Eq. 26 pitch limit
    can follow it; the shortest altitude profile inside it from the start's altitude to the
    target's (a taut string in the (distance, altitude) plane) gives the climbs and descents as
    waypoints on the track, which change no heading. :func:`~vastpath.layer2.repair.follow_terrain`
@@ -95,6 +96,25 @@ def overflown(limits: Limits) -> np.ndarray:
     return (cyl.top_m + MARGIN_M < lowest_top) & (cyl.bottom_m == -np.inf)
 
 
+def overflown_prisms(limits: Limits) -> np.ndarray:
+    """``(k,)`` bool: the polygon zones the band can overfly: a ceiling (plus the repair's
+    margin) below the band's top on a 9 x 9 lattice over the zone's box grown by its margin,
+    no floor."""
+    prisms = limits.prisms
+    if prisms is None or len(prisms) == 0:
+        return np.zeros(0, dtype=bool)
+    margins = prisms.margins(limits.safety_km)
+    out = np.zeros(len(prisms), dtype=bool)
+    u = np.linspace(0.0, 1.0, 9)
+    for k in range(len(prisms)):
+        edges = prisms.edges[prisms.owner == k]
+        lo, hi = edges.min(axis=(0, 1)) - margins[k], edges.max(axis=(0, 1)) + margins[k]
+        gx, gy = np.meshgrid(lo[0] + u * (hi[0] - lo[0]), lo[1] + u * (hi[1] - lo[1]))
+        _, top = limits.band.limits(limits.terrain(gx.ravel(), gy.ravel()))
+        out[k] = prisms.top_m[k] + MARGIN_M < top.min() and prisms.bottom_m[k] == -np.inf
+    return out
+
+
 def ground_blockers(limits: Limits, over: np.ndarray) -> GroundBlockers:
     """What no altitude of the band clears: the cylinders not ``over`` (:func:`overflown`) and
     every polygon zone, all as full columns, and the geofence."""
@@ -103,8 +123,9 @@ def ground_blockers(limits: Limits, over: np.ndarray) -> GroundBlockers:
                         None, keep.margin_km, keep.name)  # fmt: skip
     prisms = limits.prisms
     if prisms is not None and len(prisms):
-        prisms = dataclasses.replace(prisms, bottom_m=np.full(len(prisms), -np.inf),
-                                     top_m=np.full(len(prisms), np.inf))  # fmt: skip
+        # the overflown zones lose their ceiling: the track may cross them, the profile climbs
+        top = np.where(overflown_prisms(limits), -np.inf, np.inf)
+        prisms = dataclasses.replace(prisms, bottom_m=np.full(len(prisms), -np.inf), top_m=top)
     return GroundBlockers(dataclasses.replace(limits, cylinders=columns, prisms=prisms))
 
 
@@ -210,6 +231,14 @@ def taut_profile(track: np.ndarray, z0: float, z1: float, limits: Limits) -> np.
     dense = densify(track, 0.5 * limits.step_km)
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(dense, axis=0).T))])
     lo, hi = altitude_envelope(np.column_stack([dense, np.zeros(len(dense))]), limits)
+    prisms = limits.prisms
+    if prisms is not None and len(prisms):  # over the polygon zones it passes within margin of
+        flat = dataclasses.replace(prisms, bottom_m=np.full(len(prisms), -np.inf),
+                                   top_m=np.full(len(prisms), np.inf))  # fmt: skip
+        ends = np.column_stack([dense, np.zeros(len(dense))])
+        near = flat.clearance_km(ends, ends) < prisms.margins(limits.safety_km) + limits.step_km
+        over = np.where(near, prisms.top_m + MARGIN_M, -np.inf).max(axis=1)
+        lo = np.maximum(lo, over)
     margin = np.minimum(MARGIN_M, 0.25 * np.maximum(hi - lo, 0.0))
     lo, hi = lo + margin, hi - margin
     lo[0] = hi[0] = z0

@@ -26,6 +26,8 @@ from scipy import ndimage
 from vastpath.env.environment import Environment
 from vastpath.env.zones import Prisms
 from vastpath.layer1.passability import open_cells, zone_cells
+from vastpath.layer2.constraints import Limits
+from vastpath.refine import overflown_prisms
 
 
 @dataclass(frozen=True)
@@ -78,7 +80,8 @@ def closures(env: Environment, grow_km: float = 0.0, *, core: bool = False) -> l
             out.append(Closure(name, m, ~open_cells(ds, group, reach(m), band_top)))
     prisms = env.prisms
     margins = prisms.margins(veh.safety_km)
-    for k in range(len(prisms)):
+    over = overflown_prisms(Limits.of(env))
+    for k in np.flatnonzero(~over):  # a zone the band overflies closes no cell
         one = Prisms.from_polygons(
             [prisms.edges[prisms.owner == k][:, 0]], [prisms.bottom_m[k]], [prisms.top_m[k]],
             [reach(float(margins[k]))], [prisms.name[k]],
