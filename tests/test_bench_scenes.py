@@ -1,6 +1,7 @@
 """The hard scenes of benchmarks/scenes: every file a valid scenario, every index entry a file
-with a boolean label that the file's description repeats, and the narrow places of the
-unsolvable scenes narrower than the safety distance asks (no planning here)."""
+with a boolean label that the file's description repeats; each solvable scene has a witness
+route the exact checks pass, and the narrow places of the unsolvable ones are narrower than the
+safety distance asks (no planning here)."""
 
 from __future__ import annotations
 
@@ -11,10 +12,14 @@ import numpy as np
 import pytest
 
 from vastpath import scenario as sc
+from vastpath.env.environment import prepare_environment
+from vastpath.layer2.constraints import Limits, check_route
 
 SCENES = Path(__file__).resolve().parent.parent / "benchmarks" / "scenes"
 INDEX = sc.read_toml(SCENES / "index.toml")["scenes"]
 BY_NAME = {entry["name"]: entry for entry in INDEX}
+WITNESSES = sc.read_toml(SCENES / "witnesses.toml")
+SOLVABLE = [e["name"] for e in INDEX if e["solvable"]]
 
 
 def scene(name: str) -> sc.Scenario:
@@ -22,8 +27,8 @@ def scene(name: str) -> sc.Scenario:
 
 
 def test_the_index_lists_every_scene_file_once_with_a_label():
-    files = sorted(p.name for p in SCENES.glob("*.toml") if p.name != "index.toml")
-    assert sorted(entry["file"] for entry in INDEX) == files
+    files = sorted(p.name for p in SCENES.glob("*.toml"))
+    assert sorted([entry["file"] for entry in INDEX] + ["index.toml", "witnesses.toml"]) == files
     assert len(BY_NAME) == len(INDEX) >= 14
     for entry in INDEX:
         assert set(entry) == {"name", "file", "solvable", "tests"}, entry
@@ -40,6 +45,17 @@ def test_every_scene_validates_and_repeats_its_label(entry):
     for kind in ("elevation", "visibility", "wind"):  # a relative DEM path is resolved
         src = getattr(s.environment, kind)
         assert not isinstance(src, sc.RasterField) or src.path.is_file()
+
+
+def test_the_solvable_scenes_and_only_they_have_witnesses():
+    assert sorted(WITNESSES) == sorted(SOLVABLE)
+
+
+@pytest.mark.parametrize("name", SOLVABLE)
+def test_each_witness_passes_the_exact_checks(name):
+    env = prepare_environment(scene(name))
+    route = np.vstack([env.start, WITNESSES[name]["waypoints"], env.target])
+    assert check_route(route, Limits.of(env)) == []
 
 
 def wall_gaps_km(s: sc.Scenario) -> list[float]:
