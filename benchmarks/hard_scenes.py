@@ -18,13 +18,17 @@ with the known ones), and one row of a markdown table:
   first run once untimed, so the numba kernels are loaded before the first timed plan);
 - ``ok``: every seed got a safe route (a solvable scene) or ``infeasible`` (an unsolvable one).
 
+Under the table: how many scenes each method got right, and for each scene and method the reason
+given by the first seed that was infeasible or refused.
+
 ``--iterations N`` sets layer 2's iterations (``planner.path.iterations``) for a quick run.
 ``--ompl`` adds OMPL BIT* with its simplifier on equal terms, as ``ompl_compare.py`` sets it up
 (its venv, validity checker and motion validator: band, cylinders, polygonal zones and geofence
 in closed form; no pitch or yaw limits), on the scenes whose environment builds, one run a seed.
 Its budget is ``--budget`` CPU seconds, by default the median CPU of the first method on that
-scene (equal CPU). Its ``safe`` is a route the same exact checks find no violation on, its
-``infeasible`` no solution within the budget (OMPL cannot prove there is none). CPU-bounded
+scene (equal CPU); its ``cpu s`` is the solve and the simplifier. Its ``safe`` is a route the
+same exact checks find no violation on, its ``infeasible`` no solution within the budget (OMPL
+cannot prove there is none). CPU-bounded
 OMPL runs depend on the machine's speed and are not replayable.
 """
 
