@@ -304,12 +304,14 @@ def main() -> None:
         if not ms:
             print(f"{name:22s} no solution in {len(cpus)} runs")
             continue
-        med = {k: float(np.median([m[k] for m in ms])) for k in ("L_km", "T", "Df_km")}
+        med = {k: float(np.median([m[k] for m in ms])) for k in ("L_km", "T")}
+        dfs = [m["Df_km"] for m in ms if m["Df_km"] is not None]  # None: no cylinder passed
+        df = f"{np.median(dfs):.2f} km" if dfs else "-"
         clean = sum(1 for m in ms if not any(m[k] for k in KINDS))
         total = {k: sum(int(m[k]) for m in ms) for k in KINDS}
         print(
             f"{name:22s} solved {len(ms)}/{len(cpus)} clean {clean}  L {med['L_km']:.1f} km  "
-            f"T {med['T']:.3f} rad  Df {med['Df_km']:.2f} km  violations "
+            f"T {med['T']:.3f} rad  Df {df}  violations "
             + " ".join(f"{k} {v}" for k, v in total.items())
             + f"  cpu {np.median(cpus):.2f} s"
         )
