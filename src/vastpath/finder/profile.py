@@ -7,15 +7,16 @@ the cuts stay within ``cut_km`` of the corner (the search leaves that much room,
 the altitude envelope (the band raised over overflown cylinders,
 :func:`~vastpath.layer2.repair.altitude_envelope`), follows the terrain between them
 (:func:`~vastpath.layer2.repair.follow_terrain`), and raises waypoints so that no segment
-climbs or descends steeper than the Eq. 26 limit where the band's top and the fixed ends allow.
+climbs or descends steeper than the Eq. 26 limit where the band's top and the fixed ends allow
+(a few rounds of raising and following again; the round that pitches least is kept).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from vastpath.layer2.constraints import Limits
-from vastpath.layer2.geometry import yaw_angles
+from vastpath.layer2.constraints import Limits, pitch_excess
+from vastpath.layer2.geometry import pitch_angles, yaw_angles
 from vastpath.layer2.repair import MARGIN_M, altitude_envelope, follow_terrain, round_turns
 
 PITCH_SAFETY = 0.999
@@ -72,9 +73,17 @@ def lift_route(path_km: np.ndarray, start: np.ndarray, target: np.ndarray,
     points[:, 2] = np.maximum(np.minimum(lo + MARGIN_M, hi), lo)
     points[0], points[-1] = start, target
     route = follow_terrain(points, limits)
+    best = route
     for _ in range(rounds):
         lifted = follow_terrain(limit_pitch(route, limits), limits)
         if np.array_equal(lifted, route):
             break
         route = lifted
-    return route
+        if _steepness(route, limits) < _steepness(best, limits):
+            best = route
+    return best
+
+
+def _steepness(route: np.ndarray, limits: Limits) -> float:
+    """Eq. 26's violation of one route (rad, summed over its segments)."""
+    return float(pitch_excess(pitch_angles(route[None]), limits.max_pitch_rad)[0])
