@@ -60,10 +60,18 @@ def test_a_gate_narrower_than_2s_is_infeasible_and_named():
         find_route(flat_env(zones=wall(gate)))
     reason = err.value.reason
     assert "wall north" in reason and "wall south" in reason and "(2S)" in reason, reason
-    width = float(reason.split("the widest gap, ")[1].split(" km")[0])
-    assert abs(width - gate) <= RES_KM, reason
+    assert f"the widest gap, {gate:.2f} km" in reason, reason  # the wall's own edges, exactly
     x, y = (float(v) for v in reason.split(" km at (")[1].split(")")[0].split(","))
     assert -8.0 <= x <= -7.0 and abs(y - 5.0) <= gate / 2, reason
+
+
+def test_a_gate_of_2s_with_no_open_cell_centre_says_so():
+    # 1.75 km centred on y = 5: the centres 0.8 km clear of both edges would lie in
+    # [4.925, 5.075] km, between the cell centres 4.875 and 5.125 km
+    with pytest.raises(PlanInfeasible) as err:
+        find_route(flat_env(zones=wall(1.75)))
+    assert "the widest gap, 1.75 km" in err.value.reason, err.value.reason
+    assert "leaves no open cell for the 1.60 km (2S)" in err.value.reason, err.value.reason
 
 
 @pytest.mark.parametrize("fence", [U_FENCE, L_FENCE], ids=["U", "L"])
@@ -130,6 +138,7 @@ def test_a_target_ringed_by_zones_with_gaps_below_2s_is_infeasible():
     with pytest.raises(PlanInfeasible) as err:
         find_route(flat_env(zones=zones))
     reason = err.value.reason
+    # neighbours 2.5 km apart (a hexagon's side), less two radii
     assert "the widest gap, 0.50 km" in reason and reason.count("zone mast") == 2, reason
     x, y = (float(v) for v in reason.split(" km at (")[1].split(")")[0].split(","))
     assert 1.5 <= np.hypot(x, y) <= 2.5, reason  # between two masts

@@ -10,9 +10,10 @@ distance transform per margin) minus that constraint's margin, and inside a cons
 than anywhere outside, the less the deeper; adding cells by decreasing slack to a union-find
 (4-connected) until the start's and the target's cells join gives the way whose narrowest
 place is widest. At that cell the nearest constraint and the nearest one on the opposite side
-bound the gap; its width is their distance at this resolution (cell-centre distances less one
-cell). Where that way has to cross a constraint, there is no gap: the reason names the
-constraint it crosses at its thinnest and the nearest other one it meets.
+bound the gap; its width is their exact distance nearby (for the same constraint on both sides,
+and for no-data and the disc, from cell-centre distances, within a cell). Where that way has to
+cross a constraint, there is no gap: the reason names the constraint it crosses at its thinnest
+and the nearest other one it meets.
 """
 
 from __future__ import annotations
@@ -134,19 +135,34 @@ def widest_gap(
     dist = np.hypot(v[:, 0], v[:, 1])
     names = np.array([c.name for c in cores])[owner[iy, ix]]
     first = int(np.argmin(dist))
-    if inside[bi, bj]:  # no gap: the constraint there, and the nearest other one it meets
+    through = bool(inside[bi, bj])
+    if through:  # no gap: the constraint there, and the nearest other one it meets
         other = names != names[first]
-        second = int(np.flatnonzero(other)[np.argmin(dist[other])]) if other.any() else first
-        width = 0.0
     else:  # the nearest constraint, and the nearest one on the opposite side
-        opposite = v @ v[first] < 0
-        if not opposite.any():
-            opposite[first] = True
-        second = int(np.flatnonzero(opposite)[np.argmin(dist[opposite])])
-        width = max(float(dist[first] + dist[second]) - res, 0.0)
+        other = v @ v[first] < 0
+    second = int(np.flatnonzero(other)[np.argmin(dist[other])]) if other.any() else first
     a, c = cores[owner[iy[first], ix[first]]], cores[owner[iy[second], ix[second]]]
+    width = 0.0 if through else _width_km(a, c, here, dist[first], dist[second], x, y, res)
     return Gap(width, a.margin_km + c.margin_km, (float(here[0]), float(here[1])),
                (a.name, c.name))  # fmt: skip
+
+
+def _width_km(
+    a: Closure, c: Closure, here: np.ndarray, to_a: float, to_c: float, x: np.ndarray,
+    y: np.ndarray, res: float,
+) -> float:  # fmt: skip
+    """The width of the gap between ``a`` and ``c`` near ``here``: where both know their exact
+    distance and differ, the least sum of the two over the cell centres around ``here`` (by
+    the triangle inequality, the two constraints' distance there); otherwise the distances to
+    the nearest cell centres inside them (``to_a``, ``to_c``) less half a cell each."""
+    if a is c or a.distance_km is None or c.distance_km is None:
+        return max(to_a - res / 2, 0.0) + max(to_c - res / 2, 0.0)
+    reach = to_a + to_c
+    ix = np.flatnonzero(np.abs(x - here[0]) <= reach)
+    iy = np.flatnonzero(np.abs(y - here[1]) <= reach)
+    p = np.stack(np.meshgrid(x[ix], y[iy]), axis=-1).reshape(-1, 2)
+    p = np.concatenate([here[None], p[np.hypot(*(p - here).T) <= reach]])
+    return float((a.distance_km(p) + c.distance_km(p)).min())
 
 
 def gap_reason(gap: Gap, res_km: float, safety_km: float) -> str:

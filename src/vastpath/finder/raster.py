@@ -18,13 +18,16 @@ cell diagonal every point of an open cell keeps its clearances, so any segment w
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
+import functools
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy import ndimage
 
 from vastpath.env.environment import Environment
-from vastpath.env.zones import Prisms
+from vastpath.env.obstacles import Cylinders
+from vastpath.env.zones import Geofence, Prisms
 from vastpath.layer1.passability import open_cells, zone_cells
 
 
@@ -37,6 +40,9 @@ class Closure:
     name: str
     margin_km: float
     cells: np.ndarray
+    distance_km: Callable[[np.ndarray], np.ndarray] | None = field(default=None, repr=False)
+    """Exact horizontal distance (km) of points ``(P, 2)`` to the constraint (0 inside it),
+    None where only its cells are known (no-data, the disc)."""
 
 
 def grid_position(env: Environment, xy_km: np.ndarray) -> np.ndarray:
@@ -75,7 +81,8 @@ def closures(env: Environment, grow_km: float = 0.0, *, core: bool = False) -> l
         keys = sorted({(str(a), float(m)) for a, m in zip(labels, margins, strict=True)})
         for name, m in keys:
             group = cyl.select((labels == name) & (margins == m))
-            out.append(Closure(name, m, ~open_cells(ds, group, reach(m), band_top)))
+            cells = ~open_cells(ds, group, reach(m), band_top)
+            out.append(Closure(name, m, cells, functools.partial(_to_cylinders, group)))
     prisms = env.prisms
     margins = prisms.margins(veh.safety_km)
     for k in range(len(prisms)):
@@ -84,7 +91,8 @@ def closures(env: Environment, grow_km: float = 0.0, *, core: bool = False) -> l
             [reach(float(margins[k]))], [prisms.name[k]],
         )  # fmt: skip
         alone = dataclasses.replace(env, prisms=one, geofence=None)
-        out.append(Closure(str(prisms.name[k]), float(margins[k]), zone_cells(alone)))
+        out.append(Closure(str(prisms.name[k]), float(margins[k]), zone_cells(alone),
+                           functools.partial(_to_prism, one)))  # fmt: skip
     centres = np.stack(np.meshgrid(x, y), axis=-1)
     res = env.resolution_km
     if env.geofence is not None:
@@ -94,7 +102,7 @@ def closures(env: Environment, grow_km: float = 0.0, *, core: bool = False) -> l
             near = ~outside & (edt < grow + 2 * res)  # candidates for the exact distance
             p = centres[near][:, None, :]
             outside[near] = env.geofence.prism.boundary_distance(p, p)[0][:, 0] < grow
-        out.append(Closure("geofence", 0.0, outside))
+        out.append(Closure("geofence", 0.0, outside, functools.partial(_to_fence, env.geofence)))
     if "no_data" in ds and ds["no_data"].values.any():
         no_data = ds["no_data"].values.astype(bool)
         # a no-data square reaches half a diagonal from its centre
@@ -105,6 +113,23 @@ def closures(env: Environment, grow_km: float = 0.0, *, core: bool = False) -> l
     if beyond.any():
         out.append(Closure("airspace edge", 0.0, beyond))
     return out
+
+
+def _to_cylinders(cyl: Cylinders, p: np.ndarray) -> np.ndarray:
+    d = np.hypot(p[:, None, 0] - cyl.xy_km[:, 0], p[:, None, 1] - cyl.xy_km[:, 1])
+    return np.maximum(d - cyl.radius_km, 0.0).min(axis=1)
+
+
+def _to_prism(prism: Prisms, p: np.ndarray) -> np.ndarray:
+    flat = dataclasses.replace(prism, bottom_m=np.array([-np.inf]), top_m=np.array([np.inf]))
+    ends = np.column_stack([p, np.zeros(len(p))])
+    return np.maximum(flat.clearance_km(ends, ends)[:, 0], 0.0)
+
+
+def _to_fence(fence: Geofence, p: np.ndarray) -> np.ndarray:
+    """Distance to the outside of the fence."""
+    d = fence.prism.boundary_distance(p[:, None, :], p[:, None, :])[0][:, 0]
+    return np.where(fence.contains(p), d, 0.0)
 
 
 def passable_cells(env: Environment, grow_km: float = 0.0) -> np.ndarray:
