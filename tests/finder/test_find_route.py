@@ -9,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from tests.helpers.finder_scenes import RES_KM, S_KM, box, flat_env, wall
 
+from vastpath.env.environment import prepare_environment
 from vastpath.errors import InputError, PlanInfeasible
 from vastpath.finder import find_route, passable_cells
 from vastpath.layer2.constraints import Limits, check_route
@@ -193,3 +194,40 @@ def test_on_flat_ground_a_route_is_safe_or_none_exists(seed):
         assert err.reason.startswith(("no passage at 0.25 km", "the start at", "the target at"))
         return
     assert_safe(found, env)
+
+
+def with_no_data(env, mask):
+    """``env`` rebuilt on its Dataset with the cells ``mask`` marked as not covered by data."""
+    ds = env.dataset.copy()
+    ds["no_data"] = (("y", "x"), mask)
+    return prepare_environment(env.scenario, ds)
+
+
+def band_of_no_data(env, gap_y_km=None):
+    """No data over x = -8 .. -7 km, except over ``gap_y_km`` (y from, to)."""
+    x, y = np.meshgrid(env.dataset["x"].values, env.dataset["y"].values)
+    mask = (x > -8.0) & (x < -7.0)
+    if gap_y_km is not None:
+        mask &= (y < gap_y_km[0]) | (y > gap_y_km[1])
+    return mask
+
+
+def test_ground_without_data_is_passed_through_a_covered_gap():
+    base = flat_env()
+    env = with_no_data(base, band_of_no_data(base, (2.0, 8.0)))
+    found = find_route(env)
+    assert_safe(found, env)
+    t = np.linspace(0.0, 1.0, 2001)[:, None]
+    points = np.concatenate([a + t * (b - a) for a, b in itertools.pairwise(found.route)])
+    x, y = env.dataset["x"].values, env.dataset["y"].values
+    col = np.rint((points[:, 0] - x[0]) / RES_KM).astype(int)
+    row = np.rint((points[:, 1] - y[0]) / RES_KM).astype(int)
+    assert not env.dataset["no_data"].values[row, col].any()
+    assert 2.0 <= crossing_y(found.route, -7.5) <= 8.0
+
+
+def test_a_band_without_data_across_the_way_is_infeasible_and_named():
+    base = flat_env()
+    with pytest.raises(PlanInfeasible) as err:
+        find_route(with_no_data(base, band_of_no_data(base)))
+    assert "no-data" in err.value.reason, err.value.reason
