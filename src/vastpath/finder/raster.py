@@ -52,6 +52,12 @@ def grid_position(env: Environment, xy_km: np.ndarray) -> np.ndarray:
     return (np.asarray(xy_km, dtype=float) - [x[0], y[0]]) / env.resolution_km
 
 
+def grid_km(env: Environment, position: np.ndarray) -> np.ndarray:
+    """Positions ``(..., 2)`` in cell units back in km (:func:`grid_position`'s inverse)."""
+    x, y = env.dataset["x"].values, env.dataset["y"].values
+    return np.asarray(position, dtype=float) * env.resolution_km + [x[0], y[0]]
+
+
 def grid_cell(position: np.ndarray) -> np.ndarray:
     """The cells ``(..., 2)`` (row, column) that positions ``(..., 2)`` in cell units lie in."""
     return np.floor(np.asarray(position, dtype=float)[..., ::-1] + 0.5).astype(np.int64)

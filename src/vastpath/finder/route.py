@@ -8,9 +8,9 @@ margins themselves. The path gets its turns cut and its altitudes (:mod:`vastpat
 profile`), is checked by :func:`~vastpath.layer2.constraints.check_route` and, where a check
 still fails (the raster tests cells, the checks the closed forms), repaired
 (:func:`~vastpath.layer2.repair.repair_route`: steered clear of cylinders, back inside the
-fence, terrain followed) when that leaves fewer violations. When neither raster joins the ends,
-or an end cannot be left at all, it raises :class:`~vastpath.errors.PlanInfeasible` with what
-blocks (:mod:`vastpath.finder.blocking`).
+fence, terrain followed; the route as it is stays when no repair is better). When neither
+raster joins the ends, or an end cannot be left at all, it raises
+:class:`~vastpath.errors.PlanInfeasible` with what blocks (:mod:`vastpath.finder.blocking`).
 """
 
 from __future__ import annotations
@@ -27,13 +27,14 @@ from vastpath.finder.profile import lift_route, rounded_path
 from vastpath.finder.raster import (
     closures,
     grid_cell,
+    grid_km,
     grid_position,
     passable_cells,
     safe_growth_km,
 )
 from vastpath.finder.search import any_angle_path
 from vastpath.layer1.passability import FOUR_CONNECTED
-from vastpath.layer2.constraints import Limits, Violation, check_route, count_kinds
+from vastpath.layer2.constraints import Limits, Violation, check_route
 from vastpath.layer2.repair import repair_route
 
 
@@ -60,11 +61,6 @@ def _end(point: np.ndarray | None, default: np.ndarray, name: str) -> np.ndarray
     if p.shape != (3,) or not np.isfinite(p).all():
         raise InputError(name, f"needs three finite numbers (x_km, y_km, alt_m), got {point!r}")
     return p
-
-
-def _severity(violations: list[Violation]) -> tuple[int, int, int, int]:
-    n = count_kinds(violations)
-    return n["penetration"] + n["band"] + n["geofence"], n["clearance"], n["yaw"], n["pitch"]
 
 
 def find_route(
@@ -94,13 +90,10 @@ def find_route(
     assert path is not None  # the ends share a component
     limits = Limits.of(env)
     cut = max(grow, 0.5 * res) / 2
-    origin = np.array([env.dataset["x"].values[0], env.dataset["y"].values[0]])
-    flat = rounded_path(origin + path * res, limits.max_yaw_rad, cut)
+    flat = rounded_path(grid_km(env, path), limits.max_yaw_rad, cut)
     route = lift_route(flat, start, target, limits)
     violations = check_route(route, limits)
-    if violations:
-        repaired = repair_route(route, limits)
-        again = check_route(repaired, limits)
-        if _severity(again) < _severity(violations):
-            route, violations = repaired, again
+    if violations:  # ranked by the exact checks, the route as it is among the candidates
+        route = repair_route(route, limits)
+        violations = check_route(route, limits)
     return FoundRoute(route, grid_cell(path), expanded, grow, violations)
