@@ -231,3 +231,17 @@ def test_a_band_without_data_across_the_way_is_infeasible_and_named():
     with pytest.raises(PlanInfeasible) as err:
         find_route(with_no_data(base, band_of_no_data(base)))
     assert "no-data" in err.value.reason, err.value.reason
+
+
+def test_a_ridge_too_steep_to_climb_in_the_band_is_flown_around():
+    # 2000 m high and about 1 km wide at x = -8 km, north of y = -4 km, under a 200-700 m band:
+    # over it a route would pitch at 70 deg; around its end it stays level
+    base = flat_env(uav={"altitude_max_m": 700.0})
+    ds = base.dataset.copy()
+    x, y = np.meshgrid(ds["x"].values, ds["y"].values)
+    ridge = 300.0 + 2000.0 * np.exp(-(((x + 8.0) / 0.5) ** 2)) * (y > -4.0)
+    ds["elevation"] = (("y", "x"), ridge.astype(np.float32))
+    env = prepare_environment(base.scenario, ds)
+    found = find_route(env)
+    assert_safe(found, env)
+    assert crossing_y(found.route, -8.0) < -4.0

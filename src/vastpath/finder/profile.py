@@ -50,7 +50,8 @@ def rounded_path(path_km: np.ndarray, max_yaw_rad: float, cut_km: float) -> np.n
 def limit_pitch(route: np.ndarray, limits: Limits) -> np.ndarray:
     """``route (N, 3)`` with inner waypoints raised to the lowest profile that climbs and
     descends within the Eq. 26 limit (the upper envelope of cones of that slope, by two running
-    maxima), capped at the band's top over each waypoint; the ends stay."""
+    maxima), capped at the band's top over each waypoint, and lowered (not below the altitude
+    envelope's floor) to what the fixed ends can reach at that slope; the ends stay."""
     route = np.array(route, dtype=float)
     step = np.hypot(*np.diff(route[:, :2], axis=0).T)
     s = np.concatenate([[0.0], np.cumsum(step)])
@@ -58,9 +59,10 @@ def limit_pitch(route: np.ndarray, limits: Limits) -> np.ndarray:
     z = route[:, 2]
     ahead = np.maximum.accumulate(z + slope * s) - slope * s
     behind = (np.maximum.accumulate((z - slope * s)[::-1]) + slope * s[::-1])[::-1]
-    hi = limits.band.limits(limits.terrain(route[:, 0], route[:, 1]))[1]
+    lo, hi = altitude_envelope(route, limits)
     lifted = np.maximum(z, np.minimum(np.maximum(ahead, behind), hi))
-    route[1:-1, 2] = lifted[1:-1]
+    reach = np.minimum(z[0] + slope * s, z[-1] + slope * (s[-1] - s))
+    route[1:-1, 2] = np.maximum(np.minimum(lifted, reach), lo)[1:-1]
     return route
 
 

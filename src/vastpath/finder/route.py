@@ -8,13 +8,17 @@ margins themselves. The path gets its turns cut and its altitudes (:mod:`vastpat
 profile`), is checked by :func:`~vastpath.layer2.constraints.check_route` and, where a check
 still fails (the raster tests cells, the checks the closed forms), repaired
 (:func:`~vastpath.layer2.repair.repair_route`: steered clear of cylinders, back inside the
-fence, terrain followed; the route as it is stays when no repair is better). When neither
+fence, terrain followed; the route as it is stays when no repair is better). Where only the
+pitch limit is broken (terrain too steep along the path for the band), the cells near the
+steep segments (within one cell, then two, four, ...) where the terrain slopes more than the
+limit are closed and the search runs again, up to ``PITCH_DETOURS`` times. When neither
 raster joins the ends, or an end cannot be left at all, it raises
 :class:`~vastpath.errors.PlanInfeasible` with what blocks (:mod:`vastpath.finder.blocking`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,6 +40,10 @@ from vastpath.finder.search import any_angle_path
 from vastpath.layer1.passability import FOUR_CONNECTED
 from vastpath.layer2.constraints import Limits, Violation, check_route
 from vastpath.layer2.repair import repair_route
+
+PITCH_DETOURS = 8
+"""How many times a route whose only violations are pitch records is searched again with the
+cells near its steep segments closed (the least violating route is kept)."""
 
 
 @dataclass(frozen=True)
@@ -86,14 +94,58 @@ def find_route(
     else:
         gap = widest_gap(env, closures(env, core=True), cells[0], cells[1])
         raise PlanInfeasible(gap_reason(gap, res, env.vehicle.safety_km))
-    path, expanded = any_angle_path(is_open, *ends)
-    assert path is not None  # the ends share a component
     limits = Limits.of(env)
     cut = max(grow, 0.5 * res) / 2
-    flat = rounded_path(grid_km(env, path), limits.max_yaw_rad, cut)
-    route = lift_route(flat, start, target, limits)
-    violations = check_route(route, limits)
-    if violations:  # ranked by the exact checks, the route as it is among the candidates
-        route = repair_route(route, limits)
+    best, expanded = None, 0
+    for detour in range(1 + PITCH_DETOURS):
+        path, n = any_angle_path(is_open, *ends)
+        expanded += n
+        if path is None:  # the detours cut the ends apart
+            break
+        route = lift_route(rounded_path(grid_km(env, path), limits.max_yaw_rad, cut), start,
+                           target, limits)  # fmt: skip
         violations = check_route(route, limits)
-    return FoundRoute(route, grid_cell(path), expanded, grow, violations)
+        if violations:  # ranked by the exact checks, the route as it is among the candidates
+            route = repair_route(route, limits)
+            violations = check_route(route, limits)
+        found = FoundRoute(route, grid_cell(path), expanded, grow, violations)
+        if best is None or _rank(found) < _rank(best):
+            best = found
+        steep = [v.segment for v in violations if v.kind == "pitch"]
+        if not steep or len(steep) < len(violations):
+            break
+        near = _cells_near(env, route, np.array(steep), res * 2.0**detour)
+        is_open &= ~(near & _steep_cells(env))
+        for cell in cells:
+            is_open[cell] = True
+    assert best is not None  # the ends share a component: the first search finds a path
+    return dataclasses.replace(best, expanded=expanded)
+
+
+def _rank(found: FoundRoute) -> tuple[int, float]:
+    """Violations other than pitch, then the pitch excess (deg)."""
+    pitch = [v.value - v.limit for v in found.violations if v.kind == "pitch"]
+    return len(found.violations) - len(pitch), float(sum(pitch))
+
+
+def _steep_cells(env: Environment) -> np.ndarray:
+    """``(ny, nx)`` bool: the cells where the terrain slopes more steeply than the pitch
+    limit."""
+    gy, gx = np.gradient(env.terrain.values, env.resolution_km * 1e3)
+    return np.hypot(gx, gy) > np.tan(env.vehicle.max_pitch_rad)
+
+
+def _cells_near(
+    env: Environment, route: np.ndarray, segments: np.ndarray, reach_km: float
+) -> np.ndarray:
+    """``(ny, nx)`` bool: the cells within ``reach_km`` of the ground track of ``segments`` of
+    ``route`` (sampled every half cell: these cells only steer the next search)."""
+    a, b = route[segments, :2], route[segments + 1, :2]
+    n = int(np.ceil(np.hypot(*(b - a).T).max() / (0.5 * env.resolution_km))) + 1
+    t = np.linspace(0.0, 1.0, n)[None, :, None]
+    cells = grid_cell(grid_position(env, a[:, None] + t * (b - a)[:, None])).reshape(-1, 2)
+    shape = (len(env.dataset["y"]), len(env.dataset["x"]))
+    under = np.zeros(shape, dtype=bool)
+    inside = (cells >= 0).all(axis=1) & (cells < shape).all(axis=1)
+    under[cells[inside, 0], cells[inside, 1]] = True
+    return ndimage.distance_transform_edt(~under, sampling=env.resolution_km) <= reach_km
