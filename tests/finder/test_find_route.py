@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from tests.helpers.finder_scenes import RES_KM, S_KM, box, flat_env, wall
+from tests.helpers.finder_scenes import RES_KM, S_KM, box, flat_env, random_zones, wall
 
 from vastpath.env.environment import prepare_environment
 from vastpath.errors import InputError, PlanInfeasible
@@ -161,24 +161,6 @@ def test_hills_under_a_narrow_band_are_followed_within_the_band_and_the_pitch_li
         assert above.min() >= 200.0 - 1e-6 and above.max() <= 700.0 + 1e-6
     climb = np.diff(route[:, 2]) / (1e3 * np.hypot(*np.diff(route[:, :2], axis=0).T))
     assert np.abs(climb).max() <= np.tan(np.radians(30.0))
-
-
-def random_zones(rng):
-    """Cylinders (some with their own margin) and rotated rectangles between the ends."""
-    zones = []
-    for k in range(int(rng.integers(3, 14))):
-        c = rng.uniform(-14.0, 6.0, 2)
-        if rng.random() < 0.5:
-            extra = {"margin_m": float(rng.uniform(100, 1500))} if rng.random() < 0.3 else {}
-            zones.append({"name": f"c{k}", "kind": "cylinder", "center_km": c.tolist(),
-                          "radius_m": float(rng.uniform(300, 2500))} | extra)  # fmt: skip
-        else:
-            w, h = rng.uniform(0.5, 6.0, 2)
-            a = rng.uniform(0.0, np.pi)
-            turn = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
-            v = np.array([[-w, -h], [w, -h], [w, h], [-w, h]]) / 2 @ turn.T + c
-            zones.append({"name": f"p{k}", "kind": "polygon", "vertices_km": v.tolist()})
-    return zones
 
 
 @settings(derandomize=True, max_examples=20, deadline=None)

@@ -1,6 +1,8 @@
 """Small flat scenes for the route finder: a 20 km airspace on a 0.25 km grid, weather that
 closes nothing, zones and fences by hand."""
 
+import numpy as np
+
 from vastpath import scenario as sc
 from vastpath.env.environment import Environment, prepare_environment
 
@@ -37,3 +39,21 @@ def wall(gate_km: float, centre_y_km: float = 5.0) -> list[dict]:
     half = gate_km / 2
     return [box("wall north", -8.0, -7.0, centre_y_km + half, 25.0),
             box("wall south", -8.0, -7.0, -25.0, centre_y_km - half)]  # fmt: skip
+
+
+def random_zones(rng):
+    """Cylinders (some with their own margin) and rotated rectangles between the ends."""
+    zones = []
+    for k in range(int(rng.integers(3, 14))):
+        c = rng.uniform(-14.0, 6.0, 2)
+        if rng.random() < 0.5:
+            extra = {"margin_m": float(rng.uniform(100, 1500))} if rng.random() < 0.3 else {}
+            zones.append({"name": f"c{k}", "kind": "cylinder", "center_km": c.tolist(),
+                          "radius_m": float(rng.uniform(300, 2500))} | extra)  # fmt: skip
+        else:
+            w, h = rng.uniform(0.5, 6.0, 2)
+            a = rng.uniform(0.0, np.pi)
+            turn = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+            v = np.array([[-w, -h], [w, -h], [w, h], [-w, h]]) / 2 @ turn.T + c
+            zones.append({"name": f"p{k}", "kind": "polygon", "vertices_km": v.tolist()})
+    return zones
