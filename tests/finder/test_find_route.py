@@ -5,8 +5,11 @@ import itertools
 
 import numpy as np
 import pytest
-from tests.helpers.finder_scenes import RES_KM, S_KM, box, flat_env, wall
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from tests.helpers.finder_scenes import RES_KM, S_KM, box, flat_env, random_zones, wall
 
+from vastpath.env.environment import prepare_environment
 from vastpath.errors import InputError, PlanInfeasible
 from vastpath.finder import find_route, passable_cells
 from vastpath.layer2.constraints import Limits, check_route
@@ -58,10 +61,18 @@ def test_a_gate_narrower_than_2s_is_infeasible_and_named():
         find_route(flat_env(zones=wall(gate)))
     reason = err.value.reason
     assert "wall north" in reason and "wall south" in reason and "(2S)" in reason, reason
-    width = float(reason.split("the widest gap, ")[1].split(" km")[0])
-    assert abs(width - gate) <= RES_KM, reason
+    assert f"the widest gap, {gate:.2f} km" in reason, reason  # the wall's own edges, exactly
     x, y = (float(v) for v in reason.split(" km at (")[1].split(")")[0].split(","))
     assert -8.0 <= x <= -7.0 and abs(y - 5.0) <= gate / 2, reason
+
+
+def test_a_gate_of_2s_with_no_open_cell_centre_says_so():
+    # 1.75 km centred on y = 5: the centres 0.8 km clear of both edges would lie in
+    # [4.925, 5.075] km, between the cell centres 4.875 and 5.125 km
+    with pytest.raises(PlanInfeasible) as err:
+        find_route(flat_env(zones=wall(1.75)))
+    assert "the widest gap, 1.75 km" in err.value.reason, err.value.reason
+    assert "leaves no open cell for the 1.60 km (2S)" in err.value.reason, err.value.reason
 
 
 @pytest.mark.parametrize("fence", [U_FENCE, L_FENCE], ids=["U", "L"])
@@ -128,6 +139,7 @@ def test_a_target_ringed_by_zones_with_gaps_below_2s_is_infeasible():
     with pytest.raises(PlanInfeasible) as err:
         find_route(flat_env(zones=zones))
     reason = err.value.reason
+    # neighbours 2.5 km apart (a hexagon's side), less two radii
     assert "the widest gap, 0.50 km" in reason and reason.count("zone mast") == 2, reason
     x, y = (float(v) for v in reason.split(" km at (")[1].split(")")[0].split(","))
     assert 1.5 <= np.hypot(x, y) <= 2.5, reason  # between two masts
@@ -149,3 +161,69 @@ def test_hills_under_a_narrow_band_are_followed_within_the_band_and_the_pitch_li
         assert above.min() >= 200.0 - 1e-6 and above.max() <= 700.0 + 1e-6
     climb = np.diff(route[:, 2]) / (1e3 * np.hypot(*np.diff(route[:, :2], axis=0).T))
     assert np.abs(climb).max() <= np.tan(np.radians(30.0))
+
+
+@settings(derandomize=True, max_examples=20, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_on_flat_ground_a_route_is_safe_or_none_exists(seed):
+    try:
+        env = flat_env(zones=random_zones(np.random.default_rng(seed)))
+    except InputError:  # an end inside a zone: the scene is refused before any search
+        return
+    try:
+        found = find_route(env)
+    except PlanInfeasible as err:
+        assert err.reason.startswith(("no passage at 0.25 km", "the start at", "the target at"))
+        return
+    assert_safe(found, env)
+
+
+def with_no_data(env, mask):
+    """``env`` rebuilt on its Dataset with the cells ``mask`` marked as not covered by data."""
+    ds = env.dataset.copy()
+    ds["no_data"] = (("y", "x"), mask)
+    return prepare_environment(env.scenario, ds)
+
+
+def band_of_no_data(env, gap_y_km=None):
+    """No data over x = -8 .. -7 km, except over ``gap_y_km`` (y from, to)."""
+    x, y = np.meshgrid(env.dataset["x"].values, env.dataset["y"].values)
+    mask = (x > -8.0) & (x < -7.0)
+    if gap_y_km is not None:
+        mask &= (y < gap_y_km[0]) | (y > gap_y_km[1])
+    return mask
+
+
+def test_ground_without_data_is_passed_through_a_covered_gap():
+    base = flat_env()
+    env = with_no_data(base, band_of_no_data(base, (2.0, 8.0)))
+    found = find_route(env)
+    assert_safe(found, env)
+    t = np.linspace(0.0, 1.0, 2001)[:, None]
+    points = np.concatenate([a + t * (b - a) for a, b in itertools.pairwise(found.route)])
+    x, y = env.dataset["x"].values, env.dataset["y"].values
+    col = np.rint((points[:, 0] - x[0]) / RES_KM).astype(int)
+    row = np.rint((points[:, 1] - y[0]) / RES_KM).astype(int)
+    assert not env.dataset["no_data"].values[row, col].any()
+    assert 2.0 <= crossing_y(found.route, -7.5) <= 8.0
+
+
+def test_a_band_without_data_across_the_way_is_infeasible_and_named():
+    base = flat_env()
+    with pytest.raises(PlanInfeasible) as err:
+        find_route(with_no_data(base, band_of_no_data(base)))
+    assert "no-data" in err.value.reason, err.value.reason
+
+
+def test_a_ridge_too_steep_to_climb_in_the_band_is_flown_around():
+    # 2000 m high and about 1 km wide at x = -8 km, north of y = -4 km, under a 200-700 m band:
+    # over it a route would pitch at 70 deg; around its end it stays level
+    base = flat_env(uav={"altitude_max_m": 700.0})
+    ds = base.dataset.copy()
+    x, y = np.meshgrid(ds["x"].values, ds["y"].values)
+    ridge = 300.0 + 2000.0 * np.exp(-(((x + 8.0) / 0.5) ** 2)) * (y > -4.0)
+    ds["elevation"] = (("y", "x"), ridge.astype(np.float32))
+    env = prepare_environment(base.scenario, ds)
+    found = find_route(env)
+    assert_safe(found, env)
+    assert crossing_y(found.route, -8.0) < -4.0

@@ -7,15 +7,16 @@ the cuts stay within ``cut_km`` of the corner (the search leaves that much room,
 the altitude envelope (the band raised over overflown cylinders,
 :func:`~vastpath.layer2.repair.altitude_envelope`), follows the terrain between them
 (:func:`~vastpath.layer2.repair.follow_terrain`), and raises waypoints so that no segment
-climbs or descends steeper than the Eq. 26 limit where the band's top and the fixed ends allow.
+climbs or descends steeper than the Eq. 26 limit where the band's top and the fixed ends allow
+(a few rounds of raising and following again; the round that pitches least is kept).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from vastpath.layer2.constraints import Limits
-from vastpath.layer2.geometry import yaw_angles
+from vastpath.layer2.constraints import Limits, pitch_excess
+from vastpath.layer2.geometry import pitch_angles, yaw_angles
 from vastpath.layer2.repair import MARGIN_M, altitude_envelope, follow_terrain, round_turns
 
 PITCH_SAFETY = 0.999
@@ -49,7 +50,8 @@ def rounded_path(path_km: np.ndarray, max_yaw_rad: float, cut_km: float) -> np.n
 def limit_pitch(route: np.ndarray, limits: Limits) -> np.ndarray:
     """``route (N, 3)`` with inner waypoints raised to the lowest profile that climbs and
     descends within the Eq. 26 limit (the upper envelope of cones of that slope, by two running
-    maxima), capped at the band's top over each waypoint; the ends stay."""
+    maxima), capped at the band's top over each waypoint, and lowered (not below the altitude
+    envelope's floor) to what the fixed ends can reach at that slope; the ends stay."""
     route = np.array(route, dtype=float)
     step = np.hypot(*np.diff(route[:, :2], axis=0).T)
     s = np.concatenate([[0.0], np.cumsum(step)])
@@ -57,9 +59,10 @@ def limit_pitch(route: np.ndarray, limits: Limits) -> np.ndarray:
     z = route[:, 2]
     ahead = np.maximum.accumulate(z + slope * s) - slope * s
     behind = (np.maximum.accumulate((z - slope * s)[::-1]) + slope * s[::-1])[::-1]
-    hi = limits.band.limits(limits.terrain(route[:, 0], route[:, 1]))[1]
+    lo, hi = altitude_envelope(route, limits)
     lifted = np.maximum(z, np.minimum(np.maximum(ahead, behind), hi))
-    route[1:-1, 2] = lifted[1:-1]
+    reach = np.minimum(z[0] + slope * s, z[-1] + slope * (s[-1] - s))
+    route[1:-1, 2] = np.maximum(np.minimum(lifted, reach), lo)[1:-1]
     return route
 
 
@@ -72,9 +75,17 @@ def lift_route(path_km: np.ndarray, start: np.ndarray, target: np.ndarray,
     points[:, 2] = np.maximum(np.minimum(lo + MARGIN_M, hi), lo)
     points[0], points[-1] = start, target
     route = follow_terrain(points, limits)
+    best = route
     for _ in range(rounds):
         lifted = follow_terrain(limit_pitch(route, limits), limits)
         if np.array_equal(lifted, route):
             break
         route = lifted
-    return route
+        if _steepness(route, limits) < _steepness(best, limits):
+            best = route
+    return best
+
+
+def _steepness(route: np.ndarray, limits: Limits) -> float:
+    """Eq. 26's violation of one route (rad, summed over its segments)."""
+    return float(pitch_excess(pitch_angles(route[None]), limits.max_pitch_rad)[0])
