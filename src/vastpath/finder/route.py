@@ -81,22 +81,12 @@ def find_route(
         reason = end_blocker(env, p, name)
         if reason is not None:
             raise PlanInfeasible(reason)
-    res = env.resolution_km
     ends = [grid_position(env, p[:2]) for p in (start, target)]
     cells = [tuple(grid_cell(e)) for e in ends]
-    for grow in (safe_growth_km(env), 0.0):
-        is_open = passable_cells(env, grow)
-        for cell in cells:  # the ends' own test is exact (end_blocker)
-            is_open[cell] = True
-        labels, _ = ndimage.label(is_open, structure=FOUR_CONNECTED)
-        if labels[cells[0]] == labels[cells[1]]:
-            break
-    else:
-        gap = widest_gap(env, closures(env, core=True), cells[0], cells[1])
-        raise PlanInfeasible(gap_reason(gap, res, env.vehicle.safety_km))
+    is_open, grow = _joining_raster(env, cells)
     limits = Limits.of(env)
-    cut = max(grow, 0.5 * res) / 2
-    best, expanded = None, 0
+    cut = max(grow, 0.5 * env.resolution_km) / 2
+    best, expanded, steep_cells = None, 0, None
     for detour in range(1 + PITCH_DETOURS):
         path, n = any_angle_path(is_open, *ends)
         expanded += n
@@ -114,12 +104,28 @@ def find_route(
         steep = [v.segment for v in violations if v.kind == "pitch"]
         if not steep or len(steep) < len(violations):
             break
-        near = _cells_near(env, route, np.array(steep), res * 2.0**detour)
-        is_open &= ~(near & _steep_cells(env))
+        steep_cells = _steep_cells(env) if steep_cells is None else steep_cells
+        reach = env.resolution_km * 2.0**detour
+        is_open &= ~(_cells_near(env, route, np.array(steep), reach) & steep_cells)
         for cell in cells:
             is_open[cell] = True
     assert best is not None  # the ends share a component: the first search finds a path
     return dataclasses.replace(best, expanded=expanded)
+
+
+def _joining_raster(env: Environment, cells: list[tuple[int, int]]) -> tuple[np.ndarray, float]:
+    """The first of the grown and the ungrown passable rasters (the ends' ``cells`` open: their
+    own test is exact, :func:`end_blocker`) whose open cells join the ends, with its growth;
+    :class:`PlanInfeasible` naming the widest gap when neither does."""
+    for grow in (safe_growth_km(env), 0.0):
+        is_open = passable_cells(env, grow)
+        for cell in cells:
+            is_open[cell] = True
+        labels, _ = ndimage.label(is_open, structure=FOUR_CONNECTED)
+        if labels[cells[0]] == labels[cells[1]]:
+            return is_open, grow
+    gap = widest_gap(env, closures(env, core=True), cells[0], cells[1])
+    raise PlanInfeasible(gap_reason(gap, env.resolution_km, env.vehicle.safety_km))
 
 
 def _rank(found: FoundRoute) -> tuple[int, float]:
