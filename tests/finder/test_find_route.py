@@ -126,7 +126,7 @@ def test_the_finder_is_deterministic():
 
 def test_a_target_ringed_by_zones_with_gaps_below_2s_is_infeasible():
     # six 1 km cylinders 2.5 km from the target: 0.5 km between neighbours
-    angles = np.radians(np.arange(0, 360, 60))
+    angles = np.radians(np.arange(0, 360, 60) + 17.0)  # gaps off the grid axes
     zones = [
         {
             "name": f"mast {k}",

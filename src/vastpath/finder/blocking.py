@@ -29,6 +29,8 @@ from vastpath.env.obstacles import point_clearance_km
 from vastpath.env.sampling import nearest_index
 from vastpath.finder.raster import Closure
 
+_PATTERN = np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1], [1, 1], [1, -1], [-1, 1], [-1, -1]])
+_REFINE_STEPS = 30
 _THROUGH = 1e6
 """Slack offset (km) that orders every cell inside a constraint after every cell outside."""
 
@@ -152,8 +154,9 @@ def _width_km(
     y: np.ndarray, res: float,
 ) -> float:  # fmt: skip
     """The width of the gap between ``a`` and ``c`` near ``here``: where both know their exact
-    distance and differ, the least sum of the two over the cell centres around ``here`` (by
-    the triangle inequality, the two constraints' distance there); otherwise the distances to
+    distance and differ, the least sum of the two around ``here`` (over the cell centres, then
+    refined by a pattern search; by the triangle inequality, the two constraints' distance
+    there); otherwise the distances to
     the nearest cell centres inside them (``to_a``, ``to_c``) less half a cell each."""
     if a is c or a.distance_km is None or c.distance_km is None:
         return max(to_a - res / 2, 0.0) + max(to_c - res / 2, 0.0)
@@ -162,7 +165,15 @@ def _width_km(
     iy = np.flatnonzero(np.abs(y - here[1]) <= reach)
     p = np.stack(np.meshgrid(x[ix], y[iy]), axis=-1).reshape(-1, 2)
     p = np.concatenate([here[None], p[np.hypot(*(p - here).T) <= reach]])
-    return float((a.distance_km(p) + c.distance_km(p)).min())
+    width = a.distance_km(p) + c.distance_km(p)
+    best, step = p[int(np.argmin(width))], res / 2
+    for _ in range(_REFINE_STEPS):  # a pattern search off the cell centres, halving its step
+        trial = best + step * _PATTERN
+        width = a.distance_km(trial) + c.distance_km(trial)
+        if width.argmin() == 0:
+            step /= 2
+        best = trial[int(width.argmin())]
+    return float((a.distance_km(best[None]) + c.distance_km(best[None]))[0])
 
 
 def gap_reason(gap: Gap, res_km: float, safety_km: float) -> str:
