@@ -153,19 +153,22 @@ def densify(route: np.ndarray, spacing_km: float) -> np.ndarray:
     return np.vstack([points, route[-1:]])
 
 
-def pull_taut(track: np.ndarray, blockers: GroundBlockers, max_yaw_rad: float) -> np.ndarray:
+def pull_taut(track: np.ndarray, blockers: GroundBlockers, max_yaw_rad: float,
+              prev: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
     """One greedy pass over the points of ``track (N, 2)``: from each kept point, the farthest
     later point joined by a clear segment (:meth:`GroundBlockers.clear`) with turns within
     ``max_yaw_rad`` at the kept point and at the later point onto the track's next segment (so
-    the pass can go on); the next point when none is (the track as it was)."""
+    the pass can go on; at the first point from ``prev``, the heading flown into it, when
+    given); the next point when none is (the track as it was)."""
     kept = [0]
     i = 0
     last = len(track) - 1
     while i < last:
         later = np.arange(i + 1, len(track))
         ok = blockers.clear(np.broadcast_to(track[i], (len(later), 2)), track[later])
-        if len(kept) > 1:
-            ok &= _turn(track[kept[-2]], track[i], track[later]) <= max_yaw_rad
+        before = track[kept[-2]] if len(kept) > 1 else prev
+        if before is not None:
+            ok &= _turn(before, track[i], track[later]) <= max_yaw_rad
         onward = np.minimum(later + 1, last)
         ok &= (later == last) | (_turn(track[i], track[later], track[onward]) <= max_yaw_rad)
         ok[0] = True  # the segment the track already has
@@ -179,14 +182,15 @@ def _length_2d(track: np.ndarray) -> float:
 
 
 def taut_track(track: np.ndarray, blockers: GroundBlockers, max_yaw_rad: float,
-               min_spacing_km: float) -> np.ndarray:  # fmt: skip
-    """``track (N, 2)`` pulled taut by rounds of :func:`densify` and :func:`pull_taut`, the
-    first into :data:`PIECES` pieces, each next one twice as fine (down to ``min_spacing_km``),
-    until a round shortens it by less than a metre or after :data:`ROUNDS`."""
+               min_spacing_km: float, prev: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
+    """``track (N, 2)`` pulled taut by rounds of :func:`densify` and :func:`pull_taut` (``prev``:
+    the point flown before the track's first), the first into :data:`PIECES` pieces, each next
+    one twice as fine (down to ``min_spacing_km``), until a round shortens it by less than a
+    metre or after :data:`ROUNDS`."""
     length = _length_2d(track)
     spacing = max(length / PIECES, min_spacing_km)
     for _ in range(ROUNDS):
-        pulled = pull_taut(densify(track, spacing), blockers, max_yaw_rad)
+        pulled = pull_taut(densify(track, spacing), blockers, max_yaw_rad, prev)
         new_length = _length_2d(pulled)
         if new_length > length - 1e-3:
             break
@@ -268,18 +272,22 @@ def _worse(a: list, b: list) -> bool:
     return any(ca[k] > cb[k] for k in ca) or len(a) > len(b)
 
 
-def refine_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = None) -> np.ndarray:
+def refine_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = None,
+                 prev: np.ndarray | None = None) -> np.ndarray:  # fmt: skip
     """The refine stage on ``route (N, 3)`` against ``limits`` (every constraint): the taut
     track (:func:`taut_track`), its taut profile (:func:`taut_profile`) settled by
     :func:`~vastpath.layer2.repair.follow_terrain`; kept when the exact checks find no more
-    violations of any kind than on ``route``, it is not longer and, given the objective
+    violations of any kind than on ``route`` (with ``prev``, the point flown before it, in
+    front: the turn at the route's start counts), it is not longer and, given the objective
     ``cost``, its F is not higher; else ``route``."""
     route = np.asarray(route, dtype=float)
     if len(route) < 2 or horizontal_lengths_km(route[None]).sum() <= DEGENERATE_KM:
         return route
     over = overflown(limits)
     blockers = ground_blockers(limits, over)
-    track = taut_track(route[:, :2], blockers, limits.max_yaw_rad, limits.step_km)
+    prev = None if prev is None else np.asarray(prev, dtype=float)
+    head = None if prev is None else prev[:2]
+    track = taut_track(route[:, :2], blockers, limits.max_yaw_rad, limits.step_km, head)
     overflight = dataclasses.replace(limits, cylinders=limits.cylinders.select(over))
     refined = taut_profile(track, float(route[0, 2]), float(route[-1, 2]), overflight)
     if refined is None:
@@ -289,4 +297,7 @@ def refine_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = Non
         return route
     if cost is not None and cost(refined[None])[0] > cost(route[None])[0]:
         return route
-    return route if _worse(check_route(refined, limits), check_route(route, limits)) else refined
+    def checked(r: np.ndarray) -> list:
+        return check_route(r if prev is None else np.vstack([prev[None], r]), limits)
+
+    return route if _worse(checked(refined), checked(route)) else refined

@@ -77,3 +77,25 @@ def test_a_route_through_a_scenario_zone_is_not_safe_after_a_replan(planned) -> 
     through = np.array([planned.env.start, [-45.0, 10.0, 3000.0], planned.env.target])
     hits = [v for v in check_route(through, Limits.of(env)) if v.kind == "penetration"]
     assert any("tower" in v.detail for v in hits)
+
+
+def test_a_replan_takes_the_complete_finders_route_when_it_is_safe(planned) -> None:
+    """A new zone on the remaining route: the finder's route from the position, refined with
+    the flown heading kept, is safe, so no layer-1 repair and no search run; the turn at the
+    position is within the yaw limit and the flown part is unchanged."""
+    from vastpath.layer2.geometry import yaw_angles
+
+    k = 1
+    a, b = planned.route[k], planned.route[k + 1]
+    mid = a + 0.5 * (b - a)
+    zone = sc.Zone(name="crane", kind="cylinder", center_km=(float(mid[0]), float(mid[1])),
+                   radius_m=2000.0)  # fmt: skip
+    rr = replan(planned, k, [Update(zones=(zone,))], rng=0)
+    assert rr.status == "safe", rr.plan.status_reason
+    assert rr.layer2 == "complete finder, refined" and rr.repair.action == "not needed"
+    assert np.array_equal(rr.plan.route[: k + 1], planned.route[: k + 1])
+    turn = yaw_angles(rr.plan.route[None])[0][k - 1]  # at the position
+    assert turn <= planned.env.vehicle.max_yaw_rad
+    assert check_route(rr.plan.route, Limits.of(rr.plan.env)) == []
+    searched = replan(planned, k, [Update(zones=(zone,))], rng=0, iterations=2)
+    assert searched.layer2 != "complete finder, refined"  # a fixed budget searches

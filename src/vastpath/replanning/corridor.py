@@ -83,6 +83,21 @@ def _grid(
     return PassabilityGrid(is_open | ends, labels, ends, cell(*prob_map.start_km), cell(0.0, 0.0))
 
 
+def kept_corridor(env: Environment, old: CorridorPlan, position_km: np.ndarray) -> CorridorRepair:
+    """The plan's own corridor from the current position's sub-region on, its map not
+    recomputed: the layer-1 record of a replan whose route did not need layer 1 (the complete
+    finder's, :func:`~vastpath.replanning.driver.replan`). Action ``not needed``."""
+    prob_map = dataclasses.replace(old.prob_map, start_km=np.asarray(position_km, dtype=float))
+    seq = np.asarray(old.heading.sequence)
+    here = np.flatnonzero(seq == prob_map.start_subregion)
+    remaining = seq[int(here[0]) :] if len(here) else seq[-1:]
+    objective = HeadingObjective.from_settings(prob_map, env.scenario.planner.heading)
+    heading = make_result(objective, remaining, 0, "kept")
+    cp = CorridorPlan(heading, prob_map, heading.corridor(prob_map), old.impassable,
+                      old.passable, "kept")  # fmt: skip
+    return CorridorRepair(cp, np.zeros(0, dtype=np.int64), remaining, "not needed")
+
+
 def repair_corridor(
     env: Environment,
     old: CorridorPlan,

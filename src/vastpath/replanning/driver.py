@@ -10,17 +10,21 @@ from typing import Any
 import numpy as np
 
 from vastpath.env.environment import Environment
-from vastpath.errors import InputError
+from vastpath.errors import InputError, PlanInfeasible
+from vastpath.finder import find_route
 from vastpath.layer1.passability import CorridorPlan
 from vastpath.layer2.constraints import Limits, Violation, check_route
-from vastpath.layer2.cost import RouteCost
+from vastpath.layer2.cost import RouteCost, Weights
+from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.metrics import table6_metrics
+from vastpath.optim.result import OptimizeResult
 from vastpath.pipeline import PlanResult
+from vastpath.refine import refine_route
 from vastpath.replanning.apply import apply_updates
-from vastpath.replanning.corridor import repair_corridor
+from vastpath.replanning.corridor import kept_corridor, repair_corridor
 from vastpath.replanning.result import ReplanResult, plan_result
 from vastpath.replanning.updates import Update
-from vastpath.replanning.warm_start import warm_iterations, warm_route
+from vastpath.replanning.warm_start import lead_out, warm_iterations, warm_route
 from vastpath.rng import RngLike, as_generator
 from vastpath.scenario import Scenario
 
@@ -88,6 +92,33 @@ def _started_at(env: Environment, here: np.ndarray) -> Environment:
                                start=here.copy())  # fmt: skip
 
 
+def _complete_remaining(env: Environment, flown: np.ndarray) -> _Layer2 | None:
+    """The remaining route by the complete finder from the current position
+    (:func:`~vastpath.finder.find_route`), led out of the flown heading (:func:`lead_out`)
+    and refined with that heading kept (:func:`~vastpath.refine.refine_route`); None unless
+    the whole route is safe from the current position on (then no layer-1 repair and no
+    search is needed), or when the finder proves no passage (the search then tries)."""
+    prev = flown[-2] if len(flown) > 1 else None
+    final = Limits.of(env)
+    weights = Weights.from_settings(env.scenario.planner.path, straight_km(env.start, env.target))
+    cost = RouteCost(env.start, env.target, final, weights)
+    try:
+        found = find_route(env)
+    except PlanInfeasible:
+        return None
+    route = found.route if prev is None else lead_out(found.route, prev, final)
+    route = refine_route(route, final, cost, prev)
+    junction = len(flown) - 1
+    full = np.vstack([flown[:-1], route])
+    violations = [v for v in check_route(full, final) if v.segment >= junction]
+    if violations:
+        return None
+    nothing = OptimizeResult(x=np.zeros(0), f=float(cost(route[None])[0]), nfev=0, nit=0,
+                             history=np.zeros(0), history_nfev=np.zeros(0, dtype=np.int64),
+                             method="")  # fmt: skip
+    return _Layer2(route, found.route, nothing, cost, final, [], "complete finder, refined")
+
+
 def _search_remaining(
     env: Environment,
     corridor_plan: CorridorPlan,
@@ -124,7 +155,10 @@ def replan(
 ) -> ReplanResult:
     """Replan ``result`` (a two-layer plan) from ``position`` (a waypoint index of its route,
     or a 3D local point ``(x_km, y_km, alt_m)``) after ``updates``; ``rng`` defaults to the
-    plan's seed. ``iterations`` overrides the warm start's layer-2 budget."""
+    plan's seed. The complete finder's route from the position, refined with the flown heading
+    kept, is taken when it is safe (:func:`_complete_remaining`); otherwise both layers are
+    repaired and searched. ``iterations`` fixes the warm start's layer-2 budget (and skips the
+    finder)."""
     if result.corridor_plan is None:
         raise InputError("plan", "replanning needs a two-layer plan (it has no corridor)")
     t0 = time.perf_counter()
@@ -136,18 +170,21 @@ def replan(
     _check_position(env, here)
     env = _started_at(env, here)
     t_env = time.perf_counter()
-    repair = repair_corridor(env, result.corridor_plan, changed_cells, here[:2], gen_l1)
+    fast = _complete_remaining(env, flown) if iterations is None else None
+    t_fast = time.perf_counter()
+    repair = kept_corridor(env, result.corridor_plan, here[:2]) if fast else repair_corridor(
+        env, result.corridor_plan, changed_cells, here[:2], gen_l1)  # fmt: skip
     t_l1 = time.perf_counter()
     rest = result.route[len(flown) - (1 if isinstance(position, int | np.integer) else 2) + 1 :]
     remaining_old = np.vstack([here[None], rest])
-    l2 = _search_remaining(env, repair.plan, flown, remaining_old, gen_l2, iterations)
+    l2 = fast or _search_remaining(env, repair.plan, flown, remaining_old, gen_l2, iterations)
     remaining_terms = {k: float(v[0]) for k, v in l2.cost.terms(l2.route[None]).items()}
     full = np.vstack([flown[:-1], l2.route])
     full_cost = dataclasses.replace(l2.cost, start=full[0])
     terms = {k: float(v[0]) for k, v in full_cost.terms(full[None]).items()}
     t_end = time.perf_counter()
-    timings = {"environment": t_env - t0, "layer1": t_l1 - t_env, "layer2": t_end - t_l1,
-               "total": t_end - t0}  # fmt: skip
+    timings = {"environment": t_env - t0, "finder": t_fast - t_env, "layer1": t_l1 - t_fast,
+               "layer2": t_end - t_l1, "total": t_end - t0}  # fmt: skip
     searched_full = np.vstack([flown[:-1], l2.searched])
     junction = len(flown) - 1
     plan = plan_result(
