@@ -97,3 +97,20 @@ def test_the_pipeline_refines_by_default_and_not_when_told() -> None:
     assert default.terms["F"] <= plan(s, rng=2, refine=False).terms["F"] + 1e-12
     s.planner.path.refine = False
     assert np.array_equal(plan(s, rng=2).route, plan(s, rng=2, refine=False).route)
+
+
+def test_a_right_angle_in_open_ground_is_spread_over_a_fillet() -> None:
+    from vastpath.refine import fillet_track, ground_blockers, overflown
+
+    lim = limits()
+    blockers = ground_blockers(lim, overflown(lim))
+    track = np.array([[-10.0, 0.0], [0.0, 0.0], [0.0, 10.0]])
+    spread = math.radians(15.0)
+    out = fillet_track(track, blockers, spread, 2.0)
+    turns = yaw_angles(np.column_stack([out, np.zeros(len(out))])[None])[0]
+    assert turns.max() <= spread + 1e-12
+    assert turns.sum() == pytest.approx(math.pi / 2, abs=1e-12)  # the corner's whole turn
+    # the arc of radius 2 km replaces 4 km of legs by a quarter circle
+    length = float(np.hypot(*np.diff(out, axis=0).T).sum())
+    chord_arc = 6 * 2 * 2.0 * math.sin(math.pi / 24)  # 6 chords of the quarter circle
+    assert length == pytest.approx(20.0 - 4.0 + chord_arc, abs=1e-9)

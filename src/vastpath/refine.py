@@ -11,7 +11,9 @@ steps, then the exact checks decide:
    whose top the Eq. 28 band cannot overfly, every polygon zone over its whole column, the
    geofence; each kept at its margin, Eq. 25, in closed form) is kept next, as long as the turn
    there stays within the Eq. 27 yaw limit; rounds repeat on the shorter track, the spacing
-   halved, until it stops shortening.
+   halved, until it stops shortening; then its corners are spread over circular fillets of
+   short chords where those stay clear (:func:`fillet_track`: the same turn, in steps of at
+   most a quarter of the yaw limit).
 2. **Profile** (:func:`taut_profile`): along that track the feasible altitudes form an envelope
    (the band, raised over the overflown cylinders it passes within S of,
    :func:`~vastpath.layer2.repair.altitude_envelope`, and over the polygon zones it passes
@@ -52,6 +54,12 @@ PIECES = 120
 
 ROUNDS = 8
 """Most rounds of :func:`taut_track`."""
+
+SPREAD = 0.25
+"""Largest turn at one point of a fillet (:func:`fillet_track`), as a share of the yaw limit."""
+
+CUT_STEPS = 4.0
+"""How far a fillet cuts back along each leg at most, in grid steps."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -199,6 +207,41 @@ def taut_track(track: np.ndarray, blockers: GroundBlockers, max_yaw_rad: float,
     return track
 
 
+def fillet_track(track: np.ndarray, blockers: GroundBlockers, spread_rad: float,
+                 cut_km: float) -> np.ndarray:  # fmt: skip
+    """``track (N, 2)`` with every corner that turns by more than ``spread_rad`` replaced by
+    points on a circular arc tangent to its two legs, ``k = ceil(turn / spread_rad)`` chords
+    (so no point turns by more than ``turn / k``; the corner's whole turn is kept), cut back
+    ``cut_km`` along each leg (at most 0.45 of it), halved up to four times until every chord
+    is clear (:meth:`GroundBlockers.clear`); a corner with no clear fillet stays."""
+    out = [track[0]]
+    for i in range(1, len(track) - 1):
+        a, b, c = track[i - 1], track[i], track[i + 1]
+        la, lc = float(np.hypot(*(b - a))), float(np.hypot(*(c - b)))
+        turn = float(_turn(a, b, c))
+        if turn <= spread_rad or la <= DEGENERATE_KM or lc <= DEGENERATE_KM:
+            out.append(b)
+            continue
+        u, v = (b - a) / la, (c - b) / lc
+        side = np.sign(u[0] * v[1] - u[1] * v[0])
+        k = int(np.ceil(turn / spread_rad))
+        d = min(cut_km, 0.45 * la, 0.45 * lc)
+        arc = None
+        for _ in range(5):
+            r = d / np.tan(0.5 * turn)
+            centre = b - d * u + side * r * np.array([-u[1], u[0]])
+            start = np.arctan2(*(b - d * u - centre)[::-1])
+            angles = start + side * turn * np.arange(k + 1) / k
+            points = centre + r * np.column_stack([np.cos(angles), np.sin(angles)])
+            if blockers.clear(points[:-1], points[1:]).all():
+                arc = points
+                break
+            d *= 0.5
+        out.extend([b] if arc is None else arc)
+    out.append(track[-1])
+    return np.asarray(out)
+
+
 def _bends(s: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> list[tuple[int, float]]:
     """The taut string from ``(s[0], lo[0])`` to ``(s[-1], lo[-1])`` (``lo == hi`` at both
     ends) inside ``lo <= z <= hi``: its vertices as (sample index, altitude). From each vertex
@@ -288,6 +331,7 @@ def refine_route(route: np.ndarray, limits: Limits, cost: RouteCost | None = Non
     prev = None if prev is None else np.asarray(prev, dtype=float)
     head = None if prev is None else prev[:2]
     track = taut_track(route[:, :2], blockers, limits.max_yaw_rad, limits.step_km, head)
+    track = fillet_track(track, blockers, SPREAD * limits.max_yaw_rad, CUT_STEPS * limits.step_km)
     overflight = dataclasses.replace(limits, cylinders=limits.cylinders.select(over))
     refined = taut_profile(track, float(route[0, 2]), float(route[-1, 2]), overflight)
     if refined is None:
