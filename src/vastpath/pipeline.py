@@ -346,9 +346,9 @@ def _rank(route: np.ndarray, limits: Limits, cost: RouteCost) -> tuple:
 
 def with_complete_route(result: PlanResult, found: FoundRoute | None = None) -> PlanResult:
     """``result`` or, when it ranks better (:func:`_rank`), the complete finder's route
-    (:func:`~vastpath.finder.find_route`; ``found`` when already searched) refined
-    (:func:`~vastpath.refine.refine_route`): the default method's route is the better of the
-    two. Its timings gain ``finder``."""
+    (:func:`~vastpath.finder.find_route`; ``found`` when already searched; found on the grown
+    raster, the ungrown raster's route too) refined (:func:`~vastpath.refine.refine_route`):
+    the default method's route is the best of them. Its timings gain ``finder``."""
     t0 = time.perf_counter()
     env = result.env
     if found is None:
@@ -359,10 +359,18 @@ def with_complete_route(result: PlanResult, found: FoundRoute | None = None) -> 
     final = Limits.of(env)
     weights = Weights.from_settings(env.scenario.planner.path, straight_km(env.start, env.target))
     cost = RouteCost(env.start, env.target, final, weights)
-    if not np.all(np.isfinite(found.route)):
-        return dataclasses.replace(result, timings_s=result.timings_s | {"finder": 0.0})
-    candidate = refine_route(found.route, final, cost)
+    founds = [found]
+    if found.grow_km > 0:  # the grown raster may have closed a shorter way: the ungrown too
+        try:
+            founds.append(find_route(env, grow_km=0.0))
+        except PlanInfeasible:
+            pass
+    refined = [(refine_route(f.route, final, cost), f) for f in founds
+               if np.all(np.isfinite(f.route))]  # fmt: skip
     timings = result.timings_s | {"finder": time.perf_counter() - t0}
+    if not refined:
+        return dataclasses.replace(result, timings_s=timings)
+    candidate, found = min(refined, key=lambda c: _rank(c[0], final, cost))
     if _rank(candidate, final, cost) >= _rank(result.route, final, cost):
         return dataclasses.replace(result, timings_s=timings)
     terms = cost.terms(candidate[None])

@@ -13,11 +13,14 @@ climbs or descends steeper than the Eq. 26 limit where the band's top and the fi
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from vastpath.layer2.constraints import Limits, pitch_excess
 from vastpath.layer2.geometry import pitch_angles, yaw_angles
 from vastpath.layer2.repair import MARGIN_M, altitude_envelope, follow_terrain, round_turns
+from vastpath.refine import overflown
 
 PITCH_SAFETY = 0.999
 """Fraction of the pitch limit the raised profile uses (rounding stays inside the limit)."""
@@ -70,6 +73,8 @@ def lift_route(path_km: np.ndarray, start: np.ndarray, target: np.ndarray,
                limits: Limits, rounds: int = 3) -> np.ndarray:  # fmt: skip
     """The 3D route ``(N, 3)`` from ``start`` to ``target`` (3D, fixed) along ``path_km (K, 2)``
     (see the module docstring)."""
+    # the columns no altitude clears are the raster's to keep off; the envelope sees the rest
+    limits = dataclasses.replace(limits, cylinders=limits.cylinders.select(overflown(limits)))
     points = np.column_stack([path_km, np.zeros(len(path_km))])
     lo, hi = altitude_envelope(points, limits)
     points[:, 2] = np.maximum(np.minimum(lo + MARGIN_M, hi), lo)

@@ -72,10 +72,12 @@ def _end(point: np.ndarray | None, default: np.ndarray, name: str) -> np.ndarray
 
 
 def find_route(
-    env: Environment, *, start: np.ndarray | None = None, target: np.ndarray | None = None
-) -> FoundRoute:
+    env: Environment, *, start: np.ndarray | None = None, target: np.ndarray | None = None,
+    grow_km: float | None = None,
+) -> FoundRoute:  # fmt: skip
     """The route from ``start`` to ``target`` (3D points, default ``env.start``,
-    ``env.target``) found on the passable raster (see the module docstring)."""
+    ``env.target``) found on the passable raster (see the module docstring): the first of the
+    grown and the ungrown rasters that joins the ends, or the raster grown by ``grow_km``."""
     start, target = _end(start, env.start, "start"), _end(target, env.target, "target")
     for name, p in (("start", start), ("target", target)):
         reason = end_blocker(env, p, name)
@@ -83,7 +85,8 @@ def find_route(
             raise PlanInfeasible(reason)
     ends = [grid_position(env, p[:2]) for p in (start, target)]
     cells = [tuple(grid_cell(e)) for e in ends]
-    is_open, grow = _joining_raster(env, cells)
+    grows = (safe_growth_km(env), 0.0) if grow_km is None else (float(grow_km),)
+    is_open, grow = _joining_raster(env, cells, grows)
     limits = Limits.of(env)
     cut = max(grow, 0.5 * env.resolution_km) / 2
     best, expanded, steep_cells = None, 0, None
@@ -113,11 +116,13 @@ def find_route(
     return dataclasses.replace(best, expanded=expanded)
 
 
-def _joining_raster(env: Environment, cells: list[tuple[int, int]]) -> tuple[np.ndarray, float]:
-    """The first of the grown and the ungrown passable rasters (the ends' ``cells`` open: their
+def _joining_raster(
+    env: Environment, cells: list[tuple[int, int]], grows: tuple[float, ...]
+) -> tuple[np.ndarray, float]:
+    """The first of the passable rasters grown by ``grows`` (the ends' ``cells`` open: their
     own test is exact, :func:`end_blocker`) whose open cells join the ends, with its growth;
-    :class:`PlanInfeasible` naming the widest gap when neither does."""
-    for grow in (safe_growth_km(env), 0.0):
+    :class:`PlanInfeasible` naming the widest gap when none does."""
+    for grow in grows:
         is_open = passable_cells(env, grow)
         for cell in cells:
             is_open[cell] = True
