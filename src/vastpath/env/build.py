@@ -19,7 +19,7 @@ from xarray.indexes import PandasIndex
 
 from vastpath.atomic import atomic_path
 from vastpath.env.factors import FACTORS, factor_masks, obstacle_factor
-from vastpath.env.fields import check_correlation, synthetic_field
+from vastpath.env.fields import check_correlation, synthetic_field, wind_direction_deg
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
 from vastpath.scenario import LIMITS, ObstacleThresholds, Scenario, SyntheticField, limit
@@ -33,6 +33,7 @@ __all__ = [
     "factor_masks",
     "grid_axis_km",
     "read_environment",
+    "wind_from_deg",
     "write_environment",
 ]
 
@@ -154,10 +155,13 @@ def environment_dataset(
     radius_km: float,
     attrs: dict[str, float | str] | None = None,
     no_data: np.ndarray | None = None,
+    wind_from: np.ndarray | None = None,
 ) -> xr.Dataset:
     """Assemble the environment Dataset from grids ``(len(y), len(x))`` keyed by factor name,
     adding the obstacle factor of Sec. 3.2.1 and the attributes of :func:`build_dataset`;
-    ``no_data`` marks the cells no raster covers (no-fly, part of the obstacle factor).
+    ``no_data`` marks the cells no raster covers (no-fly, part of the obstacle factor);
+    ``wind_from`` (deg clockwise from north, NaN: unknown) adds the wind's east and north
+    components ``wind_u = -s sin(theta)``, ``wind_v = -s cos(theta)`` of the speed s.
     Also handy for hand-made environments in tests."""
     x_km, y_km = np.asarray(x_km, dtype=float), np.asarray(y_km, dtype=float)
     all_attrs: dict[str, float | str] = {
@@ -185,6 +189,12 @@ def environment_dataset(
     if no_data is not None:
         data["no_data"] = _variable(("y", "x"), np.asarray(no_data, dtype=bool),
                                     {"long_name": "outside the data (no-fly)", "units": "1"})
+    if wind_from is not None:
+        theta = np.radians(np.asarray(wind_from, dtype=float))
+        speed = np.asarray(grids["wind"], dtype=float)
+        for name, part, axis in (("wind_u", np.sin, "east"), ("wind_v", np.cos, "north")):
+            data[name] = _variable(("y", "x"), -speed * part(theta),
+                                   {"units": "m/s", "long_name": f"wind towards {axis}"})  # fmt: skip
     ds = xr.Dataset(data, coords=xr.Coordinates(axes, indexes=indexes), attrs=all_attrs)
     ds["obstacle"] = _variable(
         ("y", "x"),
@@ -224,8 +234,23 @@ def build_dataset(scenario: Scenario) -> xr.Dataset:
         if np.ma.isMaskedArray(grid):
             no_data |= np.ma.getmaskarray(grid)
             grids[kind] = np.ma.getdata(grid)
+    wind = scenario.environment.wind
+    if isinstance(wind, SyntheticField):
+        wind_from = wind_direction_deg(wind, x, x)
+    else:  # a file's direction is not kept: unknown, flown as a head wind (vastpath.flight)
+        wind_from = np.full((len(x), len(x)), np.nan)
     return environment_dataset(x, x, grids, scenario.obstacles, start, radius, attrs,
-                               no_data if no_data.any() else None)  # fmt: skip
+                               no_data if no_data.any() else None, wind_from)  # fmt: skip
+
+
+def wind_from_deg(ds: xr.Dataset) -> np.ndarray | None:
+    """Where the wind of ``ds`` blows from (deg clockwise from north; NaN where unknown or
+    calm), None when ``ds`` has no wind components: what a rebuilt environment passes on."""
+    if "wind_u" not in ds:
+        return None
+    u, v = ds["wind_u"].values, ds["wind_v"].values
+    calm = (u == 0) & (v == 0)
+    return np.where(calm, np.nan, np.degrees(np.arctan2(-u, -v)))
 
 
 def write_environment(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:

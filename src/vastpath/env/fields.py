@@ -272,6 +272,9 @@ def synthetic_field(
     """
     name = f"environment.{factor.name}"
     _check_spec(spec, factor, threshold, name)
+    for key in ("direction_deg", "direction_std_deg"):
+        if factor.name != "wind" and getattr(spec, key) is not None:
+            raise InputError(f"{name}.{key}", "a direction is for the wind only")
     make = ridged_terrain if factor.name == "elevation" else gaussian_random_field
     stream = STREAMS_PER_FACTOR * list(FACTORS).index(factor.name)
     field = standardise(make(x_km, y_km, spec.correlation_km, spec.seed, stream))
@@ -281,6 +284,28 @@ def synthetic_field(
     field = soft_limit(field, spec.mean + KNEE_FRACTION * (limit - spec.mean), limit)
     field = plant_features(field, spec.features, x_km, y_km, factor, threshold)
     return np.clip(field, *_bounds(spec, factor), out=field)
+
+
+WIND_FROM_DEG = 270.0
+"""Default mean direction a synthetic wind blows from (deg clockwise from north: westerly)."""
+
+WIND_DIRECTION_STD_DEG = 30.0
+"""Default std of a synthetic wind's direction about its mean (deg)."""
+
+DIRECTION_STREAM = STREAMS_PER_FACTOR - 1
+"""Noise stream of the wind's direction, after the wind speed's own (offset in its block)."""
+
+
+def wind_direction_deg(spec: SyntheticField, x_km: np.ndarray, y_km: np.ndarray) -> np.ndarray:
+    """Where a synthetic wind blows from (deg clockwise from north) on the grid
+    ``(len(y), len(x))``: ``direction_deg`` plus ``direction_std_deg`` times a unit Gaussian
+    random field of the speed's ``correlation_km`` and seed on its own noise stream, so the
+    direction turns smoothly over the airspace and the speed grid is untouched."""
+    mean = WIND_FROM_DEG if spec.direction_deg is None else spec.direction_deg
+    std = WIND_DIRECTION_STD_DEG if spec.direction_std_deg is None else spec.direction_std_deg
+    stream = STREAMS_PER_FACTOR * list(FACTORS).index("wind") + DIRECTION_STREAM
+    g = standardise(gaussian_random_field(x_km, y_km, spec.correlation_km, spec.seed, stream))
+    return mean + std * g.astype(float)
 
 
 def _bounds(spec: SyntheticField, factor: Factor) -> tuple[float, float]:

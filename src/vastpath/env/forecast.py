@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from vastpath.env.build import build_dataset, environment_dataset
+from vastpath.env.build import build_dataset, environment_dataset, wind_from_deg
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
 from vastpath.scenario import RasterField, Scenario
@@ -182,4 +182,5 @@ def forecast_dataset(scenario: Scenario) -> xr.Dataset:
             attrs[key] = worst.attrs[key]
     start_xy = (float(worst.attrs["start_x_km"]), float(worst.attrs["start_y_km"]))
     return environment_dataset(x, y, grids, scenario.obstacles, start_xy,
-                               float(worst.attrs["radius_km"]), attrs)  # fmt: skip
+                               float(worst.attrs["radius_km"]), attrs,
+                               wind_from=wind_from_deg(worst))  # fmt: skip

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from vastpath import scenario as sc
-from vastpath.env.build import build_dataset, environment_dataset
+from vastpath.env.build import build_dataset, environment_dataset, wind_from_deg
 from vastpath.env.environment import Environment, constraints
 from vastpath.env.factors import FACTORS
 from vastpath.env.keep_in import KeepIn
@@ -67,7 +67,7 @@ def apply_updates(env: Environment, updates: list[Update]) -> tuple[Environment,
     attrs = {k: v for k, v in ds.attrs.items() if k not in thresholds}
     start = (float(ds.attrs["start_x_km"]), float(ds.attrs["start_y_km"]))
     new = environment_dataset(x, y, grids, scenario.obstacles, start, float(ds.attrs["radius_km"]),
-                              attrs)  # fmt: skip
+                              attrs, wind_from=wind_from_deg(ds))  # fmt: skip
     added = [*_added_zones(env), *new_zones]
     if added:
         added_cyl, added_prisms, _ = constraints(

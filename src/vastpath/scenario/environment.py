@@ -39,6 +39,10 @@ class SyntheticField(Strict):
     min: Finite | None = None
     max: Finite | None = None
     features: list[Feature] = Field(default_factory=list, max_length=1000)
+    # wind only: the direction the wind blows from (deg clockwise from north; unset 270, from
+    # the west) and the std of its smooth seeded perturbation (vastpath.env.fields.wind_uv)
+    direction_deg: Finite | None = None
+    direction_std_deg: NonNegative | None = None
 
 
 class RasterField(Strict):

@@ -21,13 +21,33 @@ class UAV(Strict):
     safety_distance_m: Positive = 800.0
     # no decision waypoint closer to the target than this (m); unset: (max - min) / tan(pitch)
     approach_radius_m: NonNegative | None = None
-    # cruise ground speed (m/s): when the UAV is expected in each ring (forecast mode)
+    # cruise air speed (m/s): when the UAV is expected in each ring (forecast mode, as the
+    # still-air ground speed) and the air speed of the wind triangle (vastpath.flight; unset:
+    # 25 for a fixed wing, 12 for a multirotor)
     cruise_speed_ms: Positive | None = None
+    # the power model of vastpath.flight: "fixed-wing" (drag power at cruise from the
+    # lift-to-drag ratio) or "multirotor" (momentum-theory hover power, parasite drag)
+    profile: Literal["fixed-wing", "multirotor"] = "fixed-wing"
+    mass_kg: Positive = 25.0
+    # set: a route needing more than usable_energy_wh * (1 - reserve_fraction) (or, with
+    # reserve_wh, usable - reserve_wh) is an endurance violation
+    usable_energy_wh: Positive | None = None
+    reserve_fraction: Annotated[float, Field(strict=True, ge=0, lt=1)] = 0.2
+    reserve_wh: NonNegative | None = None
+    air_density_kgm3: Positive = 1.225
+    propulsive_efficiency: Annotated[float, Field(strict=True, gt=0, le=1)] = 0.7
+    lift_to_drag: Positive = 12.0  # fixed wing
+    rotor_area_m2: Positive = 0.8  # multirotor: total disc area of the rotors
+    figure_of_merit: Annotated[float, Field(strict=True, gt=0, le=1)] = 0.7  # multirotor
+    drag_area_m2: Positive = 0.05  # multirotor: C_D times the frontal area
 
     @model_validator(mode="after")
     def _check(self) -> UAV:
         if self.altitude_max_m <= self.altitude_min_m:
             raise ValueError("altitude_max_m must exceed altitude_min_m")
+        if self.reserve_wh is not None and self.usable_energy_wh is not None:
+            if self.reserve_wh >= self.usable_energy_wh:
+                raise ValueError("reserve_wh must be below usable_energy_wh")
         return self
 
 
