@@ -193,8 +193,8 @@ def environment_dataset(
         theta = np.radians(np.asarray(wind_from, dtype=float))
         speed = np.asarray(grids["wind"], dtype=float)
         for name, part, axis in (("wind_u", np.sin, "east"), ("wind_v", np.cos, "north")):
-            data[name] = _variable(("y", "x"), -speed * part(theta),
-                                   {"units": "m/s", "long_name": f"wind towards {axis}"})  # fmt: skip
+            attrs_uv = {"units": "m/s", "long_name": f"wind towards {axis}"}
+            data[name] = _variable(("y", "x"), -speed * part(theta), attrs_uv)
     ds = xr.Dataset(data, coords=xr.Coordinates(axes, indexes=indexes), attrs=all_attrs)
     ds["obstacle"] = _variable(
         ("y", "x"),
