@@ -39,6 +39,28 @@ def length_text(km: float | None, small: bool) -> str:
     return f"{km * 1000:.0f}" if small else f"{km:.2f}" if km < 10 else f"{km:.1f}"
 
 
+def flight_total(result: PlanResult) -> dict[str, float | None]:
+    """The route's time (s), energy (Wh) and energy left of the usable (Wh, None: unset)."""
+    from vastpath.flight import Flight
+    from vastpath.planfile.io import flight_record
+
+    env = result.env
+    return flight_record(result.route, Flight.of(env.dataset, env.scenario.uav))["total"]
+
+
+def flight_text(total: dict[str, float | None]) -> str:
+    """``1 h 02 min / 812 Wh / 388 Wh left`` for the summary (``-`` where not finite)."""
+    t, e, left = total["time_s"], total["energy_wh"], total["reserve_wh"]
+    if t is None or not t < float("inf"):
+        time = "no way against the wind"
+    else:
+        h, rem = divmod(round(t / 60.0), 60)
+        time = f"{h} h {rem:02d} min" if h else f"{rem} min"
+    energy = "-" if e is None or not e < float("inf") else f"{e:.0f} Wh"
+    reserve = "no usable energy set" if left is None else f"{left:.0f} Wh left"
+    return f"{time} / {energy} / {reserve}"
+
+
 def summary_dict(
     name: str, result: PlanResult, t_out: float, written: list[Path]
 ) -> dict[str, Any]:
@@ -61,6 +83,7 @@ def summary_dict(
         "evaluations": result.optimisation.nfev,
         "violations": count_kinds(result.violations),
         "violation_list": [v.to_json_dict() for v in result.violations],
+        "flight": flight_total(result),
         "timings_s": result.timings_s | {"outputs": t_out},
         "written": [str(p) for p in written],
     }
@@ -88,6 +111,7 @@ def print_summary(name: str, result: PlanResult, t_out: float, written: list[Pat
         ("optimiser best F (before repair)", f"{result.optimisation.f:.4g}"),
         ("waypoints (searched -> returned)", f"{len(result.searched)} -> {len(result.route)}"),
         ("iterations / evaluations", f"{result.optimisation.nit} / {result.optimisation.nfev}"),
+        ("time / energy / reserve", escape(flight_text(flight_total(result)))),
     ]  # fmt: skip
     counts = count_kinds(result.violations)
     rows.append(("violations", ", ".join(f"{k} {n}" for k, n in counts.items())))

@@ -18,6 +18,7 @@ from vastpath.env.keep_in import KeepIn
 from vastpath.env.obstacles import Cylinders, segment_clearance_km
 from vastpath.env.terrain import TerrainGrid
 from vastpath.env.zones import Geofence, Prisms
+from vastpath.flight import Flight, flight_legs
 from vastpath.layer2.band import band_profile
 from vastpath.layer2.geometry import pitch_angles, yaw_angles
 from vastpath.layer2.kernels import near_clearance_km
@@ -40,12 +41,16 @@ class Limits:
     coverage: Coverage | None = None
     keep_in: KeepIn | None = None
     """Where the repair moves waypoints back to (not a check itself)."""
+    flight: Flight | None = None
+    """The energy budget and wind (None: no endurance check), :mod:`vastpath.flight`."""
 
     @classmethod
     def of(cls, env: Environment, cylinders: Cylinders | None = None) -> Limits:
         """The limits of an environment (its vehicle, terrain, zones, geofence and coverage),
         against ``cylinders`` (default: all of the environment's)."""
         veh = env.vehicle
+        uav = env.scenario.uav
+        flight = Flight.of(env.dataset, uav) if uav.usable_energy_wh is not None else None
         return cls(
             terrain=env.terrain,
             band=veh.band,
@@ -58,6 +63,7 @@ class Limits:
             geofence=env.geofence,
             coverage=env.coverage,
             keep_in=env.keep_in,
+            flight=flight,
         )
 
 
@@ -138,7 +144,8 @@ class Violation:
 
     ``kind`` is ``penetration`` (inside a cylinder), ``clearance`` (closer than S), ``band``
     (outside Eq. 28 somewhere on a segment), ``geofence`` (leaves the fence), ``coverage``
-    (touches a cell outside the data), ``pitch`` (Eq. 26) or ``yaw`` (Eq. 27);
+    (touches a cell outside the data), ``pitch`` (Eq. 26), ``yaw`` (Eq. 27) or ``endurance``
+    (a leg the wind lets make no way, or the route's energy eating into the reserve);
     ``segment`` numbers the segment (or, for yaw, the waypoint) from 0 at the start.
     """
 
@@ -231,7 +238,31 @@ def _angle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
     return records
 
 
-KINDS = ("penetration", "clearance", "geofence", "coverage", "band", "pitch", "yaw")
+def _endurance_records(route: np.ndarray, flight: Flight | None) -> list[Violation]:
+    """Legs that make no way against the wind; the first leg at which the energy used passes
+    the budget (usable less reserve), with the route's total (:mod:`vastpath.flight`)."""
+    if flight is None or len(route) < 2:
+        return []
+    legs = flight_legs(route[None], flight)
+    air = flight.power.air_speed_ms
+    no_way = "the wind exceeds the air speed: cannot make way"
+    records = [
+        Violation("endurance", int(seg), float(legs.worst_wind_ms[0, seg]), air, "m/s", no_way)
+        for seg in np.flatnonzero(np.isinf(legs.time_s[0]))
+    ]
+    used = np.cumsum(legs.energy_wh[0])
+    budget = flight.budget_wh
+    if not records and used[-1] > budget:
+        seg = int(np.argmax(used > budget))
+        records.append(Violation(
+            "endurance", seg, float(used[-1]), float(budget), "Wh",
+            f"the route needs {used[-1]:.4g} Wh of {flight.usable_wh:.4g} Wh usable: "
+            f"{flight.usable_wh - used[-1]:.4g} Wh left, reserve {flight.reserve_wh:.4g} Wh",
+        ))  # fmt: skip
+    return records
+
+
+KINDS = ("penetration", "clearance", "geofence", "coverage", "band", "pitch", "yaw", "endurance")
 """Every kind of :class:`Violation`, in report order."""
 
 
@@ -247,13 +278,15 @@ def check_route(route: np.ndarray, limits: Limits) -> list[Violation]:
     (:func:`band_profile`), pitch of each segment and the turn at each waypoint (segments of no
     horizontal extent skipped, :func:`~vastpath.layer2.geometry.yaw_angles`); each segment
     against each polygonal zone and the geofence (:mod:`vastpath.env.zones`); each segment's
-    cells (its supercover) against the data coverage (:mod:`vastpath.env.coverage`)."""
+    cells (its supercover) against the data coverage (:mod:`vastpath.env.coverage`); with an
+    energy budget, every leg's wind triangle and the route's energy (:mod:`vastpath.flight`)."""
     route = np.asarray(route, dtype=float)
     return (
         _obstacle_records(route, limits)
         + _zone_records(route, limits)
         + _band_records(route, limits)
         + _angle_records(route, limits)
+        + _endurance_records(route, limits.flight)
     )
 
 

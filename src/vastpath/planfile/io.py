@@ -11,10 +11,12 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
 from pydantic import ValidationError
 
 from vastpath.atomic import finite_json
 from vastpath.errors import InputError
+from vastpath.flight import Flight, flight_legs
 from vastpath.layer2.constraints import count_kinds
 from vastpath.planfile.model import FORMAT_VERSION, REQUIRED, PlanFile
 from vastpath.planfile.zones import constraint_records
@@ -146,6 +148,7 @@ def plan_document(result: PlanResult, **sections: Any) -> PlanFile:
         "timings_s": result.timings_s,
         "history": history,
         **constraint_records(env),
+        "flight": flight_record(route, Flight.of(env.dataset, env.scenario.uav)),
     }
     cp = result.corridor_plan
     if cp is not None:
@@ -155,6 +158,22 @@ def plan_document(result: PlanResult, **sections: Any) -> PlanFile:
                            "passable": cp.passable, "adaptation": cp.adaptation}  # fmt: skip
         data["corridor"] = cp.corridor.to_json_dict()
     return PlanFile.model_validate(finite_json(data | sections))
+
+
+def flight_record(route: np.ndarray, flight: Flight) -> dict[str, Any]:
+    """The ``flight`` section of ``plan.json`` for ``route`` ``(N, 3)``: every leg's wind
+    triangle, time and energy, and the totals (non-finite values become null)."""
+    legs = flight_legs(np.asarray(route, dtype=float)[None], flight)
+    air = flight.power.air_speed_ms
+    names = ("ground_speed_ms", "heading_deg", "wind_u_ms", "wind_v_ms", "time_s", "energy_wh")
+    columns = [getattr(legs, name)[0].tolist() for name in names]
+    records = [dict(zip(names, row, strict=True)) | {"air_speed_ms": air}
+               for row in zip(*columns, strict=True)]  # fmt: skip
+    energy = float(legs.energy_wh.sum())
+    left = None if flight.usable_wh is None else flight.usable_wh - energy
+    return {"profile": flight.power.profile, "cruise_air_speed_ms": air, "legs": records,
+            "total": {"time_s": float(legs.time_s.sum()), "energy_wh": energy,
+                      "reserve_wh": left}}  # fmt: skip
 
 
 def infeasible_document(

@@ -168,6 +168,39 @@ class Replan(Strict):
     remaining_cost_terms: Named | None = None
 
 
+class FlightLeg(Strict):
+    """One leg's wind triangle (:func:`vastpath.flight.flight_legs`): ground and air speed,
+    heading to fly (deg clockwise from north), the leg's mean wind (m/s east, north), time,
+    energy; null speeds, heading and time where the wind lets the leg make no way."""
+
+    ground_speed_ms: Number = None
+    air_speed_ms: Number = None
+    heading_deg: Number = None
+    wind_u_ms: Number = None
+    wind_v_ms: Number = None
+    time_s: Number = None
+    energy_wh: Number = None
+
+
+class FlightTotal(Strict):
+    """The route's time and energy, and the energy left beyond the budget's use (``reserve_wh``:
+    usable less used; null without ``uav.usable_energy_wh``)."""
+
+    time_s: Number = None
+    energy_wh: Number = None
+    reserve_wh: Number = None
+
+
+class FlightRecord(Strict):
+    """Time, energy and wind along the route (:mod:`vastpath.flight`): the power model's
+    ``profile``, the cruise air speed, every leg and the total."""
+
+    profile: Literal["fixed-wing", "multirotor"]
+    cruise_air_speed_ms: Finite
+    legs: Annotated[list[FlightLeg], Field(max_length=MAX_WAYPOINTS)]
+    total: FlightTotal
+
+
 REQUIRED = ("status", "status_reason", "scenario", "method", "seed", "violations")
 """Fields a version-2 file must hold beside ``waypoints`` (checked by the reader)."""
 
@@ -176,7 +209,8 @@ class PlanFile(Strict):
     """A ``plan.json``: the route's waypoints (start and target included), its status and
     why, the exact checks' violations, the constraints it was checked against (``zones``,
     ``geofence_km``), what the refine stage did (``refine``), layer 1's ``heading`` and
-    ``corridor``, the search's ``history``, and a replan's ``replan`` section."""
+    ``corridor``, the search's ``history``, a replan's ``replan`` section and the time, energy
+    and wind along the route (``flight``)."""
 
     format_version: Literal[1, 2] = 1
     status: Status | None = None
@@ -202,6 +236,7 @@ class PlanFile(Strict):
     heading: Heading | None = None
     corridor: CorridorRecord | None = None
     replan: Replan | None = None
+    flight: FlightRecord | None = None
 
     @field_validator("waypoints")
     @classmethod
