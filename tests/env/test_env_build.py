@@ -34,11 +34,12 @@ def test_grid_axis_covers_the_square_symmetrically(radius, res, n):
 
 def test_dataset_layout(paper_env):
     ds = paper_env
-    assert set(ds.data_vars) == {"elevation", "visibility", "wind", "obstacle"}
+    assert set(ds.data_vars) == {"elevation", "visibility", "wind", "wind_u", "wind_v", "obstacle"}
     for name in ds.data_vars:
         assert ds[name].dims == ("y", "x")
     assert ds["obstacle"].dtype == bool
     assert {ds[v].attrs["units"] for v in ("elevation", "visibility", "wind")} == {"m", "km", "m/s"}
+    assert ds["wind_u"].attrs["units"] == ds["wind_v"].attrs["units"] == "m/s"
     assert ds["x"].attrs["units"] == "km" and ds["y"].attrs["units"] == "km"
     assert np.all(np.diff(ds["x"].values) > 0) and np.all(np.diff(ds["y"].values) > 0)
     a = ds.attrs

@@ -66,6 +66,12 @@ SLAB = {"name": text, "floor_m": number, "ceiling_m": number,
 CYLINDER = SLAB | {"kind": st.just("cylinder"), "center_km": point2, "radius_m": positive}
 POLYGON = SLAB | {"kind": st.just("polygon"), "vertices_km": ring}
 REFINE = {"on": st.booleans(), "changed": st.booleans(), "route_from": text}
+FLIGHT_LEG = {k: number for k in ("ground_speed_ms", "air_speed_ms", "heading_deg", "wind_u_ms",
+                                   "wind_v_ms", "time_s", "energy_wh")}  # fmt: skip
+FLIGHT_TOTAL = {"time_s": number, "energy_wh": number, "reserve_wh": number}
+FLIGHT = {"profile": st.sampled_from(["fixed-wing", "multirotor"]), "cruise_air_speed_ms": finite,
+          "legs": short(st.fixed_dictionaries(FLIGHT_LEG)),
+          "total": st.fixed_dictionaries(FLIGHT_TOTAL)}  # fmt: skip
 PLAN = {
     "format_version": st.just(2), "status": st.sampled_from(["safe", "unsafe"]),
     "status_reason": text, "scenario": text, "terrain": st.sampled_from(["synthetic", "raster"]),
@@ -82,6 +88,7 @@ PLAN = {
     "corridor": st.fixed_dictionaries({"start_km": point2,
                                        "subregions": short(st.fixed_dictionaries(SUBREGION))}),
     "replan": st.fixed_dictionaries(REPLAN),
+    "flight": st.fixed_dictionaries(FLIGHT),
 }  # fmt: skip
 
 
@@ -89,7 +96,8 @@ def test_the_strategies_cover_every_field_of_every_model():
     pairs = [(WAYPOINT, m.Waypoint), (METRICS, m.Metrics), (VIOLATION, m.ViolationRecord),
              (HISTORY, m.History), (HEADING, m.Heading), (SUBREGION, m.Subregion),
              (NO_FLY_ZONE, NoFlyRecord), (UPDATE, m.UpdateRecord), (REPLAN, m.Replan),
-             (REFINE, m.Refine),
+             (REFINE, m.Refine), (FLIGHT_LEG, m.FlightLeg), (FLIGHT_TOTAL, m.FlightTotal),
+             (FLIGHT, m.FlightRecord),
              (CYLINDER | POLYGON, ZoneRecord), (PLAN, PlanFile)]  # fmt: skip
     for strategies, model in pairs:
         assert set(strategies) == set(model.model_fields), model.__name__
