@@ -234,13 +234,22 @@ def build_dataset(scenario: Scenario) -> xr.Dataset:
         if np.ma.isMaskedArray(grid):
             no_data |= np.ma.getmaskarray(grid)
             grids[kind] = np.ma.getdata(grid)
-    wind = scenario.environment.wind
-    if isinstance(wind, SyntheticField):
-        wind_from = wind_direction_deg(wind, x, x)
-    else:  # a file's direction is not kept: unknown, flown as a head wind (vastpath.flight)
-        wind_from = np.full((len(x), len(x)), np.nan)
+    wind_from = _wind_from(scenario, x, frame)
     return environment_dataset(x, x, grids, scenario.obstacles, start, radius, attrs,
                                no_data if no_data.any() else None, wind_from)  # fmt: skip
+
+
+def _wind_from(scenario: Scenario, x_km: np.ndarray, frame: Frame | None) -> np.ndarray:
+    """Where the wind blows from on the grid: the synthetic direction field, or a file's u / v
+    components; NaN (unknown: flown as a head wind, :mod:`vastpath.flight`) for a file that
+    gives only a speed."""
+    wind = scenario.environment.wind
+    if isinstance(wind, SyntheticField):
+        return wind_direction_deg(wind, x_km, x_km)
+    from vastpath.env.io import read_wind_direction
+
+    theta = None if frame is None else read_wind_direction(wind, x_km, x_km, frame)
+    return np.full((len(x_km), len(x_km)), np.nan) if theta is None else theta
 
 
 def wind_from_deg(ds: xr.Dataset) -> np.ndarray | None:

@@ -48,11 +48,13 @@ interpolator of this module). Rules, in order:
 
 One module per step: ``opening`` (paths, readers, errors), ``gdal`` (its safe configuration),
 ``variables`` (which arrays), ``grid`` (CRS and axes), ``units``, ``blocks`` (block means),
-``resample`` (sampling at local points) and ``reader`` (the field on the grid); the names are
+``resample`` (sampling at local points), ``reader`` (the field on the grid) and ``direction``
+(the wind's direction from u / v components, :func:`read_wind_direction`); the names are
 re-exported here (``vastpath.env.io.read_field``).
 """
 
 from vastpath.env.io.blocks import block_means
+from vastpath.env.io.direction import read_wind_direction
 from vastpath.env.io.gdal import (
     GDAL_CACHE_MB,
     GDAL_DRIVERS,
@@ -128,6 +130,7 @@ __all__ = [
     "parse_unit",
     "raster_crs",
     "read_field",
+    "read_wind_direction",
     "reading",
     "restrict_gdal",
     "sample",
