@@ -125,3 +125,47 @@ def test_forecast_mode_needs_a_cruise_speed_and_a_time_axis(tmp_path) -> None:
     plain = plain.model_copy(update={"uav": plain.uav.model_copy(update={"cruise_speed_ms": 9.0})})
     with pytest.raises(InputError, match="time axis"):
         forecast_dataset(plain)
+
+
+def wind_file(path: Path) -> Path:
+    """u / v at 4 hourly steps: step k blows from 90 k deg at 5 + k m/s (the last step of a
+    ring is its worst), on the grid of :func:`weather_file`."""
+    lon = np.arange(88.5, 91.5, 0.05)
+    lat = np.arange(31.25, 28.75, -0.05)
+    theta = np.radians(90.0 * np.arange(4))[:, None, None]
+    speed = (5.0 + np.arange(4))[:, None, None] + np.zeros((4, len(lat), len(lon)))
+    times = np.datetime64("2026-05-01T06:00", "s") + np.arange(4) * np.timedelta64(1, "h")
+    dims = ("time", "latitude", "longitude")
+    ds = xr.Dataset(
+        {"u10": (dims, -speed * np.sin(theta), {"units": "m s-1"}),
+         "v10": (dims, -speed * np.cos(theta), {"units": "m s-1"})},
+        coords={"time": times, "latitude": ("latitude", lat, {"units": "degrees_north"}),
+                "longitude": ("longitude", lon, {"units": "degrees_east"})},
+    )  # fmt: skip
+    ds.to_netcdf(path, engine="h5netcdf")
+    return path
+
+
+def test_each_ring_blows_from_the_direction_of_its_worst_step(tmp_path) -> None:
+    """Ring r's worst step is its last, floor(t1 / 1 h): its wind blows from 90 deg times
+    that step, turned by the grid's convergence (pyproj), at the step's speed."""
+    import pyproj
+
+    from vastpath.env.build import wind_from_deg
+
+    s = scene(weather_file(tmp_path / "vis.nc", fog_steps=()), START_KM / 2.5)
+    d = s.model_dump(mode="json", exclude_none=True)
+    d["environment"]["wind"] = {"source": "file", "path": str(wind_file(tmp_path / "uv.nc"))}
+    ds = forecast_dataset(sc.from_dict(d))
+    rec = json.loads(ds.attrs["forecast"])
+    gx, gy = np.meshgrid(ds["x"].values, ds["y"].values)
+    frame = Frame(*TARGET)
+    lat, lon = frame.to_latlon(gx, gy)
+    turn = -pyproj.Proj(frame.crs).get_factors(lon, lat).meridian_convergence
+    theta, rho, edges = wind_from_deg(ds), np.hypot(gx, gy), np.asarray(rec["edges_km"])
+    for r, (_t0, t1) in enumerate(rec["intervals_s"]):
+        cells = (rho >= edges[r]) & (rho < edges[r + 1])
+        step = min(3, int(np.floor(t1 / HOUR + 1e-9)))
+        np.testing.assert_allclose(ds["wind"].values[cells], 5.0 + step, atol=1e-6)
+        off = (theta[cells] - 90.0 * step - turn[cells] + 180.0) % 360.0 - 180.0
+        np.testing.assert_allclose(off, 0.0, atol=1e-4)

@@ -11,7 +11,8 @@ times. With a ``[forecast]`` table in the scenario this module keeps the time ax
 3. forecast step ``k`` at valid time ``T_k`` holds from ``T_k`` until ``T_{k+1}`` (the first
    also before ``T_0``, the last for ever after); a ring takes the steps whose validity
    overlaps its interval (:func:`steps_for`) and, if several, their worst case per cell
-   (minimum visibility, maximum wind), as io does over the whole axis;
+   (minimum visibility, maximum wind), as io does over the whole axis; a wind of u / v
+   components blows, in each cell, from where the wind of that worst step blows from;
 4. the cells of each ring get their ring's values, and the obstacle factor follows.
 
 The straight line is the shortest route, so the times are the earliest the UAV can be in
@@ -41,10 +42,12 @@ WEATHER = ("visibility", "wind")
 @dataclass(frozen=True)
 class TimeSlices:
     """One weather field at every forecast time on the local grid: ``valid`` (T,) datetime64,
-    ``values`` (T, ny, nx) in the base unit."""
+    ``values`` (T, ny, nx) in the base unit; for a wind of u / v components, ``wind_from``
+    (T, ny, nx) where it blows from (deg, :func:`vastpath.env.io.read_wind_direction`)."""
 
     valid: np.ndarray
     values: np.ndarray
+    wind_from: np.ndarray | None = None
 
 
 def ring_intervals(edges_km: np.ndarray, start_km: float, speed_ms: float) -> np.ndarray:
@@ -96,7 +99,7 @@ def read_slices(
         if axis is None:
             return None
         tdim, valid = axis
-        out = []
+        out, directions = [], []
         with tempfile.TemporaryDirectory(prefix="vastpath-forecast-") as tmp:
             for k in range(ds.sizes[tdim]):
                 step = ds.isel({tdim: k}).load()
@@ -106,8 +109,13 @@ def read_slices(
                 step.to_netcdf(path, engine="h5netcdf")
                 one = src.model_copy(update={"path": path})
                 out.append(np.asarray(io.read_field(one, kind, x_km, y_km, frame), dtype=float))
+                if kind == "wind":
+                    directions.append(io.read_wind_direction(one, x_km, y_km, frame))
     order = np.argsort(valid, kind="stable")
-    return TimeSlices(valid[order], np.stack(out)[order])
+    wind_from = None
+    if directions and directions[0] is not None:
+        wind_from = np.stack(directions)[order]
+    return TimeSlices(valid[order], np.stack(out)[order], wind_from)
 
 
 def compose(
@@ -118,21 +126,27 @@ def compose(
     edges_km: np.ndarray,
     intervals_s: np.ndarray,
     departure: np.datetime64,
-) -> tuple[np.ndarray, list[list[int]]]:
+) -> tuple[np.ndarray, list[list[int]], np.ndarray | None]:
     """The field whose ring ``r`` cells hold the worst case over the steps valid during
-    ``intervals_s[r]``, and those steps per ring."""
+    ``intervals_s[r]``, those steps per ring, and (a wind with directions) where the wind of
+    each cell's worst step blows from."""
     offsets = (slices.valid - departure).astype("timedelta64[s]").astype(float)
     rho = np.hypot(x_km[None, :], y_km[:, None])
     ring = np.clip(np.searchsorted(edges_km[1:-1], rho, side="right"), 0, len(edges_km) - 2)
     reduce = np.min if kind == "visibility" else np.max
+    pick = np.argmin if kind == "visibility" else np.argmax
     out = np.empty(rho.shape)
+    wind_from = None if slices.wind_from is None else np.empty(rho.shape)
     chosen = []
     for r, (t0, t1) in enumerate(intervals_s):
         steps = steps_for(offsets, float(t0), float(t1))
         chosen.append([int(k) for k in steps])
         cells = ring == r
         out[cells] = reduce(slices.values[steps][:, cells], axis=0)
-    return out, chosen
+        if wind_from is not None:
+            worst = steps[pick(slices.values[steps][:, cells], axis=0)]
+            wind_from[cells] = np.take_along_axis(slices.wind_from[:, cells], worst[None], 0)[0]
+    return out, chosen, wind_from
 
 
 def forecast_dataset(scenario: Scenario) -> xr.Dataset:
@@ -171,8 +185,10 @@ def forecast_dataset(scenario: Scenario) -> xr.Dataset:
         "departure": str(departure), "cruise_speed_ms": speed, "edges_km": edges.tolist(),
         "intervals_s": intervals.tolist(),
     }  # fmt: skip
+    wind_from = wind_from_deg(worst)
     for kind, slices in read.items():
-        grids[kind], chosen = compose(slices, kind, x, y, edges, intervals, departure)
+        grids[kind], chosen, step_from = compose(slices, kind, x, y, edges, intervals, departure)
+        wind_from = wind_from if step_from is None else step_from
         record[f"{kind}_steps"] = chosen
         record[f"{kind}_valid"] = [str(v) for v in slices.valid]
     attrs = {"resolution_km": float(worst.attrs["resolution_km"]),
@@ -183,4 +199,4 @@ def forecast_dataset(scenario: Scenario) -> xr.Dataset:
     start_xy = (float(worst.attrs["start_x_km"]), float(worst.attrs["start_y_km"]))
     return environment_dataset(x, y, grids, scenario.obstacles, start_xy,
                                float(worst.attrs["radius_km"]), attrs,
-                               wind_from=wind_from_deg(worst))  # fmt: skip
+                               wind_from=wind_from)  # fmt: skip
