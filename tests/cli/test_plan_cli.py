@@ -145,6 +145,7 @@ def test_json_summary_is_the_run_and_lengths_are_in_m_on_small_scenes(tmp_path):
     assert summary["status"] == plan["status"] == "safe"
     assert summary["seed"] == plan["seed"] and summary["cost"] == plan["metrics"]["cost"]
     assert summary["metrics"]["L_km"] == plan["metrics"]["L_km"]
+    assert summary["flight"] == plan["flight"]["total"]
     assert summary["nodes_returned"] == len(plan["waypoints"])
     assert set(summary["timings_s"]) >= {"environment", "layer1", "layer2", "total", "outputs"}
     assert plan["terrain"] == "synthetic"
@@ -152,6 +153,9 @@ def test_json_summary_is_the_run_and_lengths_are_in_m_on_small_scenes(tmp_path):
     assert "L (m)" in proc.stdout and "Df (m)" in proc.stdout and "L (km)" not in proc.stdout
     row = next(ln for ln in proc.stdout.splitlines() if "L (m)" in ln)
     assert int(row.split("│")[2]) == round(plan["metrics"]["L_km"] * 1000)
+    row = next(ln for ln in proc.stdout.splitlines() if "time / energy / reserve" in ln)
+    energy = round(plan["flight"]["total"]["energy_wh"])
+    assert f"{energy} Wh / no usable energy set" in row
 
 
 def test_seeds_reuse_one_environment_and_match_single_runs(tmp_path):
