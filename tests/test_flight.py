@@ -175,3 +175,20 @@ def test_midpoint_pieces_converge_within_the_stated_bound():
     assert abs(coarse - fine) / fine < 1e-4
     uniform = [flight_time_s(route, flight(uniform_wind(3, -2), piece_km=p))[0] for p in (50, 0.1)]
     assert uniform[0] == pytest.approx(uniform[1], rel=1e-12)  # exact for a uniform wind
+
+
+def test_an_environment_without_components_flies_its_wind_as_a_head_wind():
+    from vastpath.env.build import environment_dataset
+    from vastpath.scenario import UAV, ObstacleThresholds
+
+    x = np.arange(-10.0, 10.01, 1.0)
+    grids = {"elevation": np.zeros((21, 21)), "visibility": np.full((21, 21), 10.0),
+             "wind": np.full((21, 21), 5.0)}  # fmt: skip
+    uav = UAV(cruise_speed_ms=20.0)
+    route = np.array([[[-5.0, 0.0, 500.0], [5.0, 0.0, 500.0]]])
+    for wind_from, ground in ((None, 15.0), (np.full((21, 21), 270.0), 25.0)):  # unknown, west
+        ds = environment_dataset(x, x, grids, ObstacleThresholds(), (-9.0, 0.0), 10.0,
+                                 wind_from=wind_from)  # fmt: skip
+        legs = flight_legs(route, Flight.of(ds, uav))
+        assert legs.ground_speed_ms[0, 0] == pytest.approx(ground)
+        assert legs.time_s[0, 0] == pytest.approx(10_000.0 / ground)

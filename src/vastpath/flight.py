@@ -120,12 +120,18 @@ class WindField:
     @classmethod
     def of(cls, ds: xr.Dataset) -> WindField:
         """The wind of an environment Dataset (no ``wind_u``: every direction unknown)."""
-        speed = TerrainGrid.from_dataset(ds.assign(elevation=ds["wind"]))
+        x, y = ds["x"].values, ds["y"].values
+
+        def bilinear(values: np.ndarray) -> TerrainGrid:
+            return TerrainGrid(float(x[0]), float(y[0]), float(x[1] - x[0]),
+                               float(y[1] - y[0]), np.asarray(values, dtype=float))  # fmt: skip
+
+        speed = ds["wind"].transpose("y", "x").values
         if "wind_u" not in ds:
-            unknown = ds["wind"] * np.nan
-            return cls(*(TerrainGrid.from_dataset(ds.assign(elevation=unknown)),) * 2, speed)
-        u, v = (TerrainGrid.from_dataset(ds.assign(elevation=ds[k])) for k in ("wind_u", "wind_v"))
-        return cls(u, v, speed)
+            unknown = bilinear(np.full(speed.shape, np.nan))
+            return cls(unknown, unknown, bilinear(speed))
+        u, v = (ds[k].transpose("y", "x").values for k in ("wind_u", "wind_v"))
+        return cls(bilinear(u), bilinear(v), bilinear(speed))
 
     def along_across(
         self, x_km: np.ndarray, y_km: np.ndarray, ex: np.ndarray, ey: np.ndarray
