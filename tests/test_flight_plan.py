@@ -70,7 +70,7 @@ def test_a_direction_on_another_factor_is_refused():
         ({"mass_kg": -1.0}, "uav.mass_kg"),
         ({"reserve_fraction": 1.0}, "uav.reserve_fraction"),
         ({"propulsive_efficiency": 1.5}, "uav.propulsive_efficiency"),
-        ({"usable_energy_wh": 100.0, "reserve_wh": 100.0}, "uav"),
+        ({"usable_energy_wh": 100.0, "reserve_wh": 100.0}, "uav.reserve_wh"),
     ],
 )
 def test_bad_vehicle_fields_are_named(uav, field):

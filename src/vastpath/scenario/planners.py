@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import Field, StrictBool, field_validator, model_validator
+from pydantic import Field, StrictBool, ValidationInfo, field_validator, model_validator
 
 from vastpath.scenario.base import NonNegative, Positive, Seed, Strict
 
@@ -41,13 +41,18 @@ class UAV(Strict):
     figure_of_merit: Annotated[float, Field(strict=True, gt=0, le=1)] = 0.7  # multirotor
     drag_area_m2: Positive = 0.05  # multirotor: C_D times the frontal area
 
+    @field_validator("reserve_wh")
+    @classmethod
+    def _reserve_below_usable(cls, reserve: float | None, info: ValidationInfo) -> float | None:
+        usable = info.data.get("usable_energy_wh")
+        if reserve is not None and usable is not None and reserve >= usable:
+            raise ValueError(f"{reserve:g} Wh is not below usable_energy_wh {usable:g} Wh")
+        return reserve
+
     @model_validator(mode="after")
     def _check(self) -> UAV:
         if self.altitude_max_m <= self.altitude_min_m:
             raise ValueError("altitude_max_m must exceed altitude_min_m")
-        if self.reserve_wh is not None and self.usable_energy_wh is not None:
-            if self.reserve_wh >= self.usable_energy_wh:
-                raise ValueError("reserve_wh must be below usable_energy_wh")
         return self
 
 
