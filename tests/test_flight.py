@@ -192,3 +192,20 @@ def test_an_environment_without_components_flies_its_wind_as_a_head_wind():
         legs = flight_legs(route, Flight.of(ds, uav))
         assert legs.ground_speed_ms[0, 0] == pytest.approx(ground)
         assert legs.time_s[0, 0] == pytest.approx(10_000.0 / ground)
+
+
+@settings(derandomize=True, max_examples=200, deadline=None)
+@given(
+    st.floats(-15.0, 15.0), st.floats(-15.0, 15.0), st.floats(0.0, 2 * math.pi),
+    st.floats(1.0, 30.0),
+)  # fmt: skip
+def test_the_air_vector_has_the_air_speed_and_the_ground_vector_follows_the_track(u, v, a, V):
+    ex, ey = math.sin(a), math.cos(a)  # track bearing a from north
+    along, across = u * ex + v * ey, v * ex - u * ey
+    g = wind_triangle(V, np.array([along]), np.array([across]))[0]
+    if abs(across) >= V or along + math.sqrt(max(V * V - across * across, 0.0)) <= 0:
+        assert np.isnan(g)
+        return
+    air = (g * ex - u, g * ey - v)  # ground = air + wind, along the track
+    assert math.hypot(*air) == pytest.approx(V, rel=1e-9)
+    assert g > 0
