@@ -1,5 +1,6 @@
-"""The package's imports run one way: scenario -> environment -> layer 1 / layer 2 -> refine
--> finder -> plan file -> pipeline -> replanning / figures -> experiments / batch -> API -> CLI.
+"""The package's imports run one way: scenario -> environment -> flight -> layer 1 / layer 2 ->
+refine -> finder -> plan file -> pipeline -> replanning / figures -> experiments / batch -> API
+-> CLI.
 
 Every import of every module (lazy ones inside functions too; those under ``TYPE_CHECKING``
 are annotations, not dependencies) is read with ``ast``; an import may name its own package
@@ -19,6 +20,7 @@ FLOORS = [
     {"scenario"},
     {"vehicle", "manifest"},
     {"env"},
+    {"flight"},
     {"layer1"},
     {"layer2"},
     {"missions"},

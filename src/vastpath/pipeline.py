@@ -340,8 +340,9 @@ def _rank(route: np.ndarray, limits: Limits, cost: RouteCost) -> tuple:
     """How a route ranks against another: by its violations (fewer of the worst kinds first),
     then by the cost F."""
     n = count_kinds(check_route(route, limits))
-    severe = sum(n[k] for k in ("penetration", "band", "geofence", "coverage") if k in n)
-    return severe, n["clearance"], n["yaw"], n["pitch"], float(cost.terms(route[None])["F"][0])
+    severe = n["penetration"] + n["band"] + n["geofence"] + n["coverage"]
+    limits_broken = n["clearance"], n["yaw"], n["pitch"], n["endurance"]
+    return severe, *limits_broken, float(cost.terms(route[None])["F"][0])
 
 
 def with_complete_route(result: PlanResult, found: FoundRoute | None = None) -> PlanResult:
