@@ -46,7 +46,6 @@ from vastpath.layer2.encoding import CorridorEncoding
 from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.kernels import band_violation
 from vastpath.pipeline import (
-    corridor_box,
     plan,
     plan_corridor,
     prepare_environment,
@@ -75,7 +74,7 @@ def corridor_problem() -> tuple[RouteProblem, np.ndarray]:
     env = prepare_environment(s)
     cp = plan_corridor(env, stage_generators(s, 0)[0])
     veh, path = env.vehicle, s.planner.path
-    lo, hi = corridor_box(cp.corridor, env.start)
+    lo, hi = cp.corridor.box(env.start)
     near = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
     limits = Limits.of(env, near)
     weights = Weights.from_settings(path, straight_km(env.start, env.target))

@@ -10,7 +10,7 @@ from vastpath.errors import InputError, PlanInfeasible
 from vastpath.layer2.constraints import Limits
 from vastpath.layer2.cost import RouteCost, Weights
 from vastpath.layer2.geometry import straight_km
-from vastpath.pipeline import corridor_box, plan
+from vastpath.pipeline import plan
 
 
 @pytest.fixture(scope="module")
@@ -99,7 +99,7 @@ def test_the_optimisers_best_is_the_cost_of_the_searched_route(request, result):
     r = request.getfixturevalue(result)
     cylinders = r.env.cylinders  # the direct methods search over every cylinder
     if r.corridor is not None:  # the two-layer search, over those near its corridor
-        lo, hi = corridor_box(r.corridor, r.env.start)
+        lo, hi = r.corridor.box(r.env.start)
         cylinders = cylinders.near_box(lo, hi, margin_km=r.env.vehicle.safety_km)
     assert len(cylinders) < len(r.env.cylinders) or r.corridor is None
     assert cost_of(r, r.searched[None], cylinders)["F"][0] == pytest.approx(r.optimisation.f)

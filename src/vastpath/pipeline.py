@@ -27,9 +27,9 @@ from vastpath.env.obstacles import Cylinders
 from vastpath.errors import InputError, PlanInfeasible
 from vastpath.finder import FoundRoute, find_route
 from vastpath.layer1.corridor import Corridor
-from vastpath.layer1.passability import CorridorPlan, find_corridor
 from vastpath.layer1.planners import HeadingResult
 from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.layer1.stage import CorridorPlan, find_corridor
 from vastpath.layer2.constraints import Limits, Violation, check_route, count_kinds
 from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding, DirectEncoding
@@ -175,20 +175,6 @@ def plan_corridor(env: Environment, rng: RngLike = None) -> CorridorPlan:
     return find_corridor(env, as_generator(rng))
 
 
-def corridor_box(corridor: Corridor, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Bounding box (km) of the corridor's sub-regions, the start and the target.
-
-    Every waypoint lies in the corridor, so every segment lies in this (convex) box.
-    """
-    pts = [start[:2], np.zeros(2)]
-    for r_in, r_out, phi0, phi1 in corridor.bounds:
-        phi = np.linspace(phi0, phi1, 33)
-        for r in (r_in, r_out):
-            pts.append(np.stack([r * np.cos(phi), r * np.sin(phi)], axis=-1))
-    allp = np.vstack([np.atleast_2d(p) for p in pts])
-    return allp.min(axis=0), allp.max(axis=0)
-
-
 def _minimize(
     problem: RouteProblem,
     optimiser: str,
@@ -197,14 +183,12 @@ def _minimize(
     max_evals: int | None,
     progress: Progress | None,
 ) -> OptimizeResult:
-    """The layer-2 search; the direct methods start around the straight line."""
+    """The layer-2 search, from its encoding's initial population (the direct methods start
+    around the straight line)."""
     path = scenario.planner.path
     total = path.iterations
     callback = None if progress is None else (lambda nit, best: progress(nit, total, best))
-    encoding = problem.encoding
-    init = None
-    if isinstance(encoding, DirectEncoding):
-        init = encoding.straight_population(path.population, rng)
+    init = problem.encoding.initial_population(path.population, rng)
     return minimize(
         problem,
         optimiser,
@@ -230,18 +214,19 @@ def plan_route(
     method: str = "two-layer",
     max_evals: int | None = None,
     refine: bool | None = None,
+    seed: int | None = None,
 ) -> PlanResult:
     """Layer 2 on ``env``: waypoints in the corridor (``corridor_plan``; None for the direct
     methods), searched by the optimiser, repaired, refined (:func:`~vastpath.refine.
     refine_route`, unless ``refine`` is False; None: ``planner.path.refine``), then checked
-    exactly over every cylinder."""
+    exactly over every cylinder; ``seed`` is the run's seed as the plan records it."""
     t0 = time.perf_counter()
     require_open_ends(env)  # an end that blocks every route: infeasible before any search
     path, veh = env.scenario.planner.path, env.vehicle
     if corridor_plan is not None:
         corridor = corridor_plan.corridor
         encoding: CorridorEncoding | DirectEncoding = CorridorEncoding.of(env, corridor)
-        lo, hi = corridor_box(corridor, env.start)
+        lo, hi = corridor.box(env.start)
         relevant = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
         optimiser = path.method
     else:
@@ -265,7 +250,7 @@ def plan_route(
     return PlanResult(
         method=method,
         optimiser=optimiser,
-        seed=None,
+        seed=seed,
         route=route,
         decision_waypoints=encoding.n_waypoints,
         searched=searched,
@@ -326,14 +311,14 @@ def plan(
         found = find_route(env)  # PlanInfeasible: no passage at the scenario's resolution
     t_found = time.perf_counter()
     result = plan_route(env, corridor_plan, gen_l2, progress, method=method, max_evals=max_evals,
-                        refine=refine)  # fmt: skip
+                        refine=refine, seed=seed)  # fmt: skip
     timings = {"environment": t_env - t0, "layer1": t_l1 - t_env, **result.timings_s,
                "finder": t_found - t_l1}  # fmt: skip
     if complete:
         result = with_complete_route(result, found)
         timings["finder"] += result.timings_s["finder"]
     timings["total"] = time.perf_counter() - t0
-    return dataclasses.replace(result, seed=seed, timings_s=timings)
+    return dataclasses.replace(result, timings_s=timings)
 
 
 def _rank(route: np.ndarray, limits: Limits, cost: RouteCost) -> tuple:

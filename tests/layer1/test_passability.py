@@ -5,13 +5,9 @@ import numpy as np
 import xarray as xr
 
 from vastpath.env.obstacles import Cylinders
-from vastpath.layer1.passability import (
-    PassabilityGrid,
-    adapted_decompositions,
-    open_cells,
-    passable_headings,
-)
+from vastpath.layer1.passability import PassabilityGrid, open_cells, passable_headings
 from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.layer1.stage import adapted_decompositions
 from vastpath.rng import as_generator
 from vastpath.scenario import Decomposition, HeadingSettings
 

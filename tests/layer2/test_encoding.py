@@ -106,7 +106,7 @@ def test_direct_decoding_by_hand_and_the_straight_population():
     half = np.sqrt(60.0**2 - 25.0**2)
     assert np.allclose(wp[1], [*(foot + half * np.array([0.8, 0.6])), 3000.0])
     assert np.isclose(np.hypot(*wp[1, :2]), 60.0)  # on the airspace's edge
-    X = enc.straight_population(2000, np.random.default_rng(0)).reshape(2000, 2, 3)
+    X = enc.initial_population(2000, np.random.default_rng(0)).reshape(2000, 2, 3)
     assert abs(X[..., 1].mean() - 0.5) < 0.005 and 0.045 < X[..., 1].std() < 0.055
     assert 0.45 < X[..., 0].mean() < 0.55 and np.all((X >= 0) & (X <= 1))
 

@@ -26,6 +26,17 @@ class Corridor:
     centroid_km: np.ndarray
     start_km: np.ndarray
 
+    def box(self, start: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Bounding box (km) of the sub-regions, the start and the target: every waypoint lies
+        in the corridor, so every segment lies in this (convex) box."""
+        pts = [np.atleast_2d(start[:2]), np.zeros((1, 2))]
+        for r_in, r_out, phi0, phi1 in self.bounds:
+            phi = np.linspace(phi0, phi1, 33)
+            for r in (r_in, r_out):
+                pts.append(np.stack([r * np.cos(phi), r * np.sin(phi)], axis=-1))
+        allp = np.vstack(pts)
+        return allp.min(axis=0), allp.max(axis=0)
+
     @classmethod
     def from_sequence(cls, prob_map: ProbabilityMap, sequence: np.ndarray) -> Corridor:
         """The corridor of a heading sequence (flat sub-region indices, outermost first)."""

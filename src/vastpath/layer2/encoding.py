@@ -23,7 +23,7 @@ approach radius), each anywhere across the airspace disc: the first number place
 along its slice, the second across the disc's chord there (0.5 = on the straight line), so every
 vector decodes to a route inside the airspace that moves towards the target, like the corridor
 mode's ordered slices. The search starts from a population around the straight line
-(:meth:`DirectEncoding.straight_population`).
+(:meth:`DirectEncoding.initial_population`).
 
 Keep-in (both modes): with a geofence or ground no raster covers, every waypoint is moved into
 the environment's keep-in region before its altitude is placed (:mod:`vastpath.env.keep_in`),
@@ -107,6 +107,10 @@ class CorridorEncoding:
         alt = self.band.altitude(self.terrain(xy[..., 0], xy[..., 1]), U[..., 2])
         return np.concatenate([xy, alt[..., None]], axis=-1)
 
+    def initial_population(self, size: int, rng: np.random.Generator) -> np.ndarray | None:
+        """None: the optimiser's own uniform start over the corridor (the paper's)."""
+        return None
+
 
 @dataclass(frozen=True)
 class DirectEncoding:
@@ -150,7 +154,7 @@ class DirectEncoding:
         alt = self.band.altitude(self.terrain(xy[..., 0], xy[..., 1]), U[..., 2])
         return np.concatenate([xy, alt[..., None]], axis=-1)
 
-    def straight_population(self, size: int, rng: np.random.Generator) -> np.ndarray:
+    def initial_population(self, size: int, rng: np.random.Generator) -> np.ndarray:
         """An initial population ``(size, dim)`` around the straight start -> target line:
         positions along the axis and altitudes uniform, offsets across it normal with a
         standard deviation of 5% of the chord (a fair start for a search of the whole disc)."""

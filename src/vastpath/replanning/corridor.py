@@ -12,15 +12,11 @@ from vastpath.env.sampling import nearest_index
 from vastpath.errors import InputError, PlanInfeasible
 from vastpath.layer1.decomposition import subregion_statistics, subregion_sums
 from vastpath.layer1.objective import HeadingObjective
-from vastpath.layer1.passability import (
-    CorridorPlan,
-    PassabilityGrid,
-    open_cells,
-    passable_headings,
-)
+from vastpath.layer1.passability import PassabilityGrid, open_cells, passable_headings
 from vastpath.layer1.planners.base import make_result
 from vastpath.layer1.probability import is_blocked, selection_probability
 from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
+from vastpath.layer1.stage import CorridorPlan
 
 
 @dataclasses.dataclass(frozen=True)

@@ -12,7 +12,7 @@ import numpy as np
 from vastpath.env.environment import Environment
 from vastpath.errors import InputError, PlanInfeasible
 from vastpath.finder import find_route
-from vastpath.layer1.passability import CorridorPlan
+from vastpath.layer1.stage import CorridorPlan
 from vastpath.layer2.constraints import Limits, Violation, check_route
 from vastpath.layer2.cost import RouteCost, Weights
 from vastpath.layer2.geometry import straight_km

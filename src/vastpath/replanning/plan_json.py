@@ -11,8 +11,8 @@ import numpy as np
 from vastpath.env.environment import Environment
 from vastpath.errors import InputError
 from vastpath.layer1.objective import HeadingObjective
-from vastpath.layer1.passability import CorridorPlan, adapted_decompositions
 from vastpath.layer1.planners.base import make_result
+from vastpath.layer1.stage import CorridorPlan, adapted_decompositions
 from vastpath.pipeline import PlanResult
 from vastpath.planfile import PlanFile, plan_file_of
 from vastpath.replanning.result import plan_result

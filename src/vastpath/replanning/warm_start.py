@@ -10,14 +10,13 @@ import numpy as np
 
 from vastpath.env.environment import Environment
 from vastpath.layer1.corridor import Corridor
-from vastpath.layer1.passability import CorridorPlan
+from vastpath.layer1.stage import CorridorPlan
 from vastpath.layer2.constraints import Limits, check_route
 from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding
 from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.repair import follow_terrain, repair_route, round_turns, steer_clear
 from vastpath.optim import minimize
-from vastpath.pipeline import corridor_box
 
 WARM_FRACTION = 10
 """The warm start runs ``iterations // WARM_FRACTION`` layer-2 iterations (a tenth), at least
@@ -143,7 +142,7 @@ def warm_route(
     path, veh = env.scenario.planner.path, env.vehicle
     corridor: Corridor = corridor_plan.corridor
     encoding = CorridorEncoding.of(env, corridor)
-    lo, hi = corridor_box(corridor, env.start)
+    lo, hi = corridor.box(env.start)
     # the zones and the geofence too, as plan_route (they were left out before)
     limits = Limits.of(env, env.cylinders.near_box(lo, hi, margin_km=veh.safety_km))
     weights = Weights.from_settings(path, straight_km(env.start, env.target))
