@@ -31,9 +31,8 @@ from vastpath.layer1.passability import CorridorPlan, find_corridor
 from vastpath.layer1.planners import HeadingResult
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.layer2.constraints import Limits, Violation, check_route, count_kinds
-from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
+from vastpath.layer2.cost import RouteCost, RouteProblem
 from vastpath.layer2.encoding import CorridorEncoding, DirectEncoding
-from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.metrics import table6_metrics
 from vastpath.layer2.repair import repair_route
 from vastpath.optim import OptimizeResult, minimize
@@ -249,12 +248,11 @@ def plan_route(
         relevant = env.cylinders
         optimiser = METHODS[method]
     limits = Limits.of(env, relevant)
-    weights = Weights.from_settings(path, straight_km(env.start, env.target))
-    problem = RouteProblem(encoding, RouteCost(env.start, env.target, limits, weights))
+    problem = RouteProblem(encoding, RouteCost.of(env.start, env.target, limits, path))
     result = _minimize(problem, optimiser, env.scenario, as_generator(rng), max_evals, progress)
     searched = problem.routes(result.x[None])[0]
     final = Limits.of(env)  # every cylinder
-    final_cost = RouteCost(env.start, env.target, final, weights)
+    final_cost = dataclasses.replace(problem.cost, limits=final)
     route = repair_route(searched, final, problem.cost)
     t_refine = time.perf_counter()
     unrefined = None
@@ -357,8 +355,7 @@ def with_complete_route(result: PlanResult, found: FoundRoute | None = None) -> 
         except PlanInfeasible:  # the raster closes what layer 1 let pass: keep layer 2's
             return dataclasses.replace(result, timings_s=result.timings_s | {"finder": 0.0})
     final = Limits.of(env)
-    weights = Weights.from_settings(env.scenario.planner.path, straight_km(env.start, env.target))
-    cost = RouteCost(env.start, env.target, final, weights)
+    cost = RouteCost.of(env.start, env.target, final, env.scenario.planner.path)
     if not np.all(np.isfinite(found.route)):
         return dataclasses.replace(result, timings_s=result.timings_s | {"finder": 0.0})
     candidate = refine_route(found.route, final, cost)

@@ -1,7 +1,7 @@
 """The layer-2 route cost F (Eq. 20-28) over whole populations, every term inspectable on its own.
 
 ``F = w1 F_l + lambda1 w2 F_e + lambda2 w3 F_s + P_f (penetration + pitch + yaw + band +
-geofence + coverage) + lambda_h F_h``
+geofence + coverage) + lambda_h F_h + sum_j w_j T_j``
 
 - ``F_l`` (Eq. 21) is the 3D length divided by the straight start -> target distance ``D``,
   so a straight line scores 1 whatever the scene's size;
@@ -17,7 +17,10 @@ geofence + coverage) + lambda_h F_h``
 - ``F_h`` (beyond the paper, off by default) is the flight's mean distance from a preferred
   height above ground, in units of 1000 m: ``(1 / D) * integral |AGL(s) - h_pref| / 1000 ds``
   over the route's 3D length; ``lambda_h = w1 * planner.path.preferred_agl_km_per_km``, so one
-  km flown 1000 m off the preferred height costs as much as one km of detour at that setting.
+  km flown 1000 m off the preferred height costs as much as one km of detour at that setting;
+- ``T_j`` are added terms (:mod:`vastpath.layer2.terms`, a scenario's
+  ``[[planner.path.terms]]``) with their weights ``w_j``, summed after Eq. 20's
+  (:class:`~vastpath.layer2.objective.Objective`).
 """
 
 from __future__ import annotations
@@ -27,26 +30,26 @@ from dataclasses import dataclass
 import numpy as np
 
 from vastpath.env.terrain import TerrainGrid
+from vastpath.errors import InputError
 from vastpath.layer2.constraints import (
     Limits,
     geofence_excursion_km,
-    obstacle_clearance_km,
     pitch_excess,
     uncovered_km,
     yaw_excess,
-    zone_clearance_km,
 )
 from vastpath.layer2.encoding import Encoding, full_route
 from vastpath.layer2.geometry import (
     norm,
     pitch_angles,
     pitch_changes,
-    route_length_km,
     segment_vectors_km,
     straight_km,
     yaw_angles,
 )
 from vastpath.layer2.kernels import band_violation
+from vastpath.layer2.objective import Objective, RouteView, Term
+from vastpath.layer2.terms import make_term
 from vastpath.scenario import PathSettings
 
 Terms = dict[str, np.ndarray]
@@ -163,58 +166,111 @@ def total_cost(terms: Terms, weights: Weights) -> np.ndarray:
     return total
 
 
+def _eq20(view: RouteView) -> Terms:
+    """Eq. 21-28's terms and their parts (every key but ``F_h`` and ``F``), once per view."""
+    lim, routes = view.limits, view.routes
+    yaw, pitch_change = smoothness_cost(routes, view.yaw_rad)
+    f_s, penetration = safety_cost(*view.clearance())
+    return {
+        "length_km": view.length_km,
+        "F_l": view.length_km / view.straight_km,
+        "yaw_sum": yaw,
+        "pitch_change_sum": pitch_change,
+        "F_e": yaw + pitch_change,
+        "F_s": f_s,
+        "penetration": penetration,
+        "pitch_excess": pitch_excess(pitch_angles(routes), lim.max_pitch_rad),
+        "yaw_excess": yaw_excess(view.yaw_rad, lim.max_yaw_rad),
+        "band_violation": band_violation(
+            routes, lim.terrain, lim.band, lim.step_km, view.straight_km
+        ),
+        "geofence": geofence_excursion_km(routes, lim.geofence) / lim.safety_km,
+        "coverage": uncovered_km(routes, lim.coverage) / lim.safety_km,
+    }
+
+
+def eq20_parts(view: RouteView) -> Terms:
+    """Eq. 21-28's terms of the routes in ``view`` (computed once per view)."""
+    return view.cached("eq20", lambda: _eq20(view))
+
+
+def _violation(view: RouteView) -> np.ndarray:
+    t = eq20_parts(view)
+    violation = t["penetration"] + t["pitch_excess"] + t["yaw_excess"]
+    return violation + t["band_violation"] + t["geofence"] + t["coverage"]
+
+
+def paper_terms(weights: Weights) -> tuple[Term, ...]:
+    """Eq. 20 as an objective's terms: ``F_l`` (w1), ``F_e`` (lambda1 w2), ``F_s`` (lambda2 w3),
+    ``penalty`` (P_f, the Eq. 25-28 violation measures' sum), and ``F_h`` (lambda_h) when on;
+    their sum is :func:`total_cost` bit for bit."""
+    w1, w2, w3 = weights.w
+    terms = (
+        Term("F_l", w1, lambda v: eq20_parts(v)["F_l"]),
+        Term("F_e", weights.scale_smoothness * w2, lambda v: eq20_parts(v)["F_e"]),
+        Term("F_s", weights.scale_safety * w3, lambda v: eq20_parts(v)["F_s"]),
+        Term("penalty", weights.penalty, _violation),
+    )
+    if weights.scale_agl > 0:
+        agl = weights.preferred_agl_m
+        terms += (Term("F_h", weights.scale_agl, lambda v: height_cost(
+            v.routes, v.limits.terrain, agl, v.limits.step_km, v.straight_km)),)  # fmt: skip
+    return terms
+
+
+RESERVED = ("length_km", "F_l", "yaw_sum", "pitch_change_sum", "F_e", "F_s", "penetration",
+            "pitch_excess", "yaw_excess", "band_violation", "geofence", "coverage", "F_h",
+            "penalty", "F")  # fmt: skip
+"""The names of Eq. 20's terms and parts, which an added term may not take."""
+
+
 @dataclass(frozen=True)
 class RouteCost:
-    """The cost of routes from ``start`` to ``target`` (waypoints ``(x_km, y_km, alt_m)``)."""
+    """The cost of routes from ``start`` to ``target`` (waypoints ``(x_km, y_km, alt_m)``):
+    Eq. 20's terms with ``weights``, then the ``extra`` terms."""
 
     start: np.ndarray
     target: np.ndarray
     limits: Limits
     weights: Weights
+    extra: tuple[Term, ...] = ()
+
+    def __post_init__(self) -> None:
+        taken = sorted({t.name for t in self.extra} & set(RESERVED))
+        if taken:
+            raise InputError("terms", f"names taken by Eq. 20: {', '.join(taken)}")
+
+    @classmethod
+    def of(cls, start: np.ndarray, target: np.ndarray, limits: Limits,
+           path: PathSettings) -> RouteCost:  # fmt: skip
+        """The cost a scenario's ``planner.path`` sets: its weights and its added terms."""
+        weights = Weights.from_settings(path, straight_km(start, target))
+        extra = tuple(make_term(t.kind, t.weight, t.params, t.name) for t in path.terms or ())
+        return cls(start, target, limits, weights, extra)
 
     @property
     def straight_km(self) -> float:
         """D: the 3D straight-line distance from start to target, the unit of ``F_l``."""
         return straight_km(self.start, self.target)
 
+    @property
+    def objective(self) -> Objective:
+        """Eq. 20's terms, then the added ones."""
+        return Objective(paper_terms(self.weights) + self.extra)
+
     def terms(self, routes: np.ndarray) -> Terms:
-        """Every term of the cost of ``routes (n, N, 3)`` (start and target included), ``(n,)``."""
-        lim = self.limits
-        length = route_length_km(routes)
-        yaw_rad = yaw_angles(routes)
-        yaw, pitch_change = smoothness_cost(routes, yaw_rad)
-        margins = lim.cylinders.margins(lim.safety_km)
-        within = float(margins.max(initial=lim.safety_km))
-        clearance = obstacle_clearance_km(routes, lim.cylinders, within_km=within)
-        if lim.prisms is not None and len(lim.prisms):  # polygonal zones: more columns of d_k
-            clearance = np.hstack([clearance, zone_clearance_km(routes, lim.prisms)])
-            margins = np.concatenate([margins, lim.prisms.margins(lim.safety_km)])
-        f_s, penetration = safety_cost(clearance, margins)
-        terms = {
-            "length_km": length,
-            "F_l": length / self.straight_km,
-            "yaw_sum": yaw,
-            "pitch_change_sum": pitch_change,
-            "F_e": yaw + pitch_change,
-            "F_s": f_s,
-            "penetration": penetration,
-            "pitch_excess": pitch_excess(pitch_angles(routes), lim.max_pitch_rad),
-            "yaw_excess": yaw_excess(yaw_rad, lim.max_yaw_rad),
-            "band_violation": band_violation(
-                routes, lim.terrain, lim.band, lim.step_km, self.straight_km
-            ),
-            "geofence": geofence_excursion_km(routes, lim.geofence) / lim.safety_km,
-            "coverage": uncovered_km(routes, lim.coverage) / lim.safety_km,
-            "F_h": np.zeros(len(routes)),
-        }
-        if self.weights.scale_agl > 0:
-            terms["F_h"] = height_cost(routes, lim.terrain, self.weights.preferred_agl_m,
-                                       lim.step_km, self.straight_km)  # fmt: skip
-        terms["F"] = total_cost(terms, self.weights)
+        """Every term of the cost of ``routes (n, N, 3)`` (start and target included), ``(n,)``:
+        Eq. 21-28's parts, ``F_h``, each added term by name, and ``F``."""
+        view = RouteView(routes, self.limits, self.straight_km)
+        values = self.objective.values(view)
+        terms = dict(eq20_parts(view))
+        terms["F_h"] = values.get("F_h", np.zeros(len(routes)))
+        terms.update({t.name: values[t.name] for t in self.extra})
+        terms["F"] = values["F"]
         return terms
 
     def __call__(self, routes: np.ndarray) -> np.ndarray:
-        return self.terms(routes)["F"]
+        return self.objective(routes, self.limits, self.straight_km)
 
 
 @dataclass(frozen=True)

@@ -12,9 +12,8 @@ from vastpath.env.environment import Environment
 from vastpath.layer1.corridor import Corridor
 from vastpath.layer1.passability import CorridorPlan
 from vastpath.layer2.constraints import Limits, check_route
-from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
+from vastpath.layer2.cost import RouteCost, RouteProblem
 from vastpath.layer2.encoding import CorridorEncoding
-from vastpath.layer2.geometry import straight_km
 from vastpath.layer2.repair import follow_terrain, repair_route, round_turns, steer_clear
 from vastpath.optim import minimize
 from vastpath.pipeline import corridor_box
@@ -146,11 +145,10 @@ def warm_route(
     lo, hi = corridor_box(corridor, env.start)
     # the zones and the geofence too, as plan_route (they were left out before)
     limits = Limits.of(env, env.cylinders.near_box(lo, hi, margin_km=veh.safety_km))
-    weights = Weights.from_settings(path, straight_km(env.start, env.target))
-    problem = RouteProblem(encoding, RouteCost(env.start, env.target, limits, weights))
+    problem = RouteProblem(encoding, RouteCost.of(env.start, env.target, limits, path))
     objective = problem
     if prev is not None:
-        prefixed = RouteCost(prev, env.target, limits, weights)
+        prefixed = dataclasses.replace(problem.cost, start=prev)
 
         def objective(X: np.ndarray) -> np.ndarray:
             routes = problem.routes(X)
@@ -164,7 +162,7 @@ def warm_route(
     result = minimize(objective, path.method, bounds=problem.bounds, pop_size=path.population,
                       max_iter=n_iter, rng=rng, init=init)  # fmt: skip
     searched = problem.routes(result.x[None])[0]
-    cost = RouteCost(env.start, env.target, final, weights)
+    cost = dataclasses.replace(problem.cost, limits=final)
 
     def repaired(r: np.ndarray, pruned: bool = True) -> np.ndarray:
         r = repair_route(r, final, cost if pruned else None)

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, StrictBool, field_validator, model_validator
+from pydantic import ConfigDict, Field, StrictBool, field_validator, model_validator
 
 from vastpath.scenario.base import NonNegative, Positive, Seed, Strict
 
@@ -67,6 +67,29 @@ class HeadingSettings(Strict):
         return self
 
 
+class TermSettings(Strict):
+    """A term added to the route cost: a kind of ``vastpath.layer2.terms.TERM_KINDS``, its
+    weight in F, an optional name (default: the kind) and the kind's parameters."""
+
+    model_config = ConfigDict(extra="allow", validate_assignment=True)
+
+    kind: str
+    weight: NonNegative
+    name: Annotated[str, Field(min_length=1, max_length=64)] | None = None
+
+    @property
+    def params(self) -> dict[str, Any]:
+        """The kind's parameters: every field but ``kind``, ``weight`` and ``name``."""
+        return dict(self.model_extra or {})
+
+    @model_validator(mode="after")
+    def _check(self) -> TermSettings:
+        from vastpath.layer2.terms import check_params  # lazily: layer2 imports this module
+
+        check_params(self.kind, self.params)
+        return self
+
+
 class PathSettings(Strict):
     """Layer-2 path optimiser settings (Eq. 20-28, Sec. 3.4)."""
 
@@ -90,6 +113,8 @@ class PathSettings(Strict):
     preferred_agl_m: NonNegative | None = None
     preferred_agl_km_per_km: NonNegative = 1.0
     penalty: NonNegative = 1e4
+    # terms added after Eq. 20's ([[planner.path.terms]], beyond the paper); unset: none
+    terms: list[TermSettings] | None = None
     # the refine stage after the search (vastpath.refine, beyond the paper): off, the route is
     # the paper's method's exactly
     refine: bool = True
