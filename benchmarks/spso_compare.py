@@ -1,0 +1,319 @@
+"""vastpath's AMDBO beside a port of SPSO (Phung and Ha 2021) on a scene of SPSO's shape, both
+scored by SPSO's own cost through vastpath's objective of named, weighted terms.
+
+    .venv/bin/python benchmarks/spso_compare.py [--seeds 5] [--budgets 9000,100500]
+
+Scene (``CreateModel.m`` of duongpm/SPSO): a 1000 x 1000 map of unit cells (1 unit = 1 m here;
+vastpath's frame is centred on the map, ``x_km = (x - 500.5) / 1000``), six threat cylinders
+(centre, radius), start (200, 100) and end (800, 800) 150 m above ground, heights above ground
+in [100, 200], ``n = 10`` nodes. SPSO's terrain file is not available: the terrain is vastpath's
+synthetic ridged terrain (:func:`vastpath.env.fields.ridged_terrain`, seed 7, 0-250 m) on a
+5 m bilinear grid; heights are read off it bilinearly where ``MyCost.m`` rounds to a cell.
+
+Cost (``MyCost.m``): ``5 J1 + J2 + 10 J3 + J4``, as four terms of a
+:class:`vastpath.layer2.objective.Objective`: J1 the 3D length (m); J2 over every threat and
+segment, 0 beyond ``R + 11`` m of the centre (horizontally), infinite within ``R + 1``, else
+``R + 11 - dist``; J3 the shipped ``altitude`` term (150 m above ground at the nodes); J4 the
+turns and climb-angle changes over 45 degrees, in degrees, skipping segments of no horizontal
+length as ``MyCost.m`` does.
+
+SPSO (:func:`spso`, ported from ``SPSO_MAIN.m``, ``SphericalToCart.m``,
+``CreateRandomSolution.m``): particles of ``(r, psi, phi)`` per node, ``r`` in
+``[0, 2 |start - end| / n]``, ``psi`` in ``[-pi/4, pi/4]``, ``phi`` within ``pi/4`` of the
+start -> end azimuth; velocities clamped to half the range, mirrored when a position leaves
+it, positions clamped; inertia ``w = 1`` damped by 0.98 per iteration, ``c1 = c2 = 1.5``;
+particles updated one after the other, the global best at once; the initial swarm redrawn
+until one particle has a finite cost; 500 particles, 200 iterations (100,500 evaluations).
+
+vastpath: AMDBO (population 30) over the direct encoding
+(:class:`vastpath.layer2.encoding.DirectEncoding`: 10 waypoints in ordered slices of the
+start -> end axis, across the airspace disc, here the disc inscribed in the map, heights in
+the band 100-200 m above ground), started around the straight line as the direct planner is
+("AMDBO direct"); and AMDBO over SPSO's own encoding, ``(r, psi, phi)`` scaled to [0, 1]
+("AMDBO spherical"), which tells the optimiser from the encoding.
+
+Budgets: ``--budgets`` evaluations for both (default: 9000, vastpath's 30 x 300, and
+SPSO's own 100,500). Printed per budget: the median, best and worst SPSO cost over the seeds,
+the evaluations used and CPU seconds.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from vastpath.env.fields import ridged_terrain
+from vastpath.env.obstacles import Cylinders
+from vastpath.env.terrain import TerrainGrid
+from vastpath.layer2.constraints import Limits
+from vastpath.layer2.encoding import DirectEncoding, full_route
+from vastpath.layer2.objective import Objective, RouteView, Term
+from vastpath.layer2.terms import make_term
+from vastpath.optim import minimize
+from vastpath.vehicle import AltitudeBand
+
+# ---------------------------------------------------------------- the scene (CreateModel.m)
+MAP = 1000  # MAPSIZE_X = MAPSIZE_Y; xmin = ymin = 1
+CENTRE = (1 + MAP) / 2
+THREATS = np.array([[400, 500, 80], [600, 200, 70], [500, 350, 80],
+                    [350, 200, 70], [700, 550, 70], [650, 750, 80]], dtype=float)  # fmt: skip
+START, END = np.array([200.0, 100.0, 150.0]), np.array([800.0, 800.0, 150.0])
+Z_MIN, Z_MAX, NODES = 100.0, 200.0, 10
+DRONE, DANGER = 1.0, 10.0  # drone_size, danger_dist (m)
+WEIGHTS = (5.0, 1.0, 10.0, 1.0)  # b1..b4
+ANGLE_MAX_DEG = 45.0  # turning_max = climb_max
+
+
+def km(v: np.ndarray) -> np.ndarray:
+    """Map units (m, 1..1000) -> vastpath's km, the frame centred on the map."""
+    return (np.asarray(v, dtype=float) - CENTRE) / 1000.0
+
+
+def terrain(seed: int = 7, relief_m: float = 250.0) -> TerrainGrid:
+    """Synthetic ridged terrain over the map, 0..relief_m, on a 5 m bilinear grid."""
+    axis = km(np.linspace(1, MAP, 200))
+    h = np.asarray(ridged_terrain(axis, axis, 0.3, seed), dtype=float)
+    h = relief_m * (h - h.min()) / (h.max() - h.min())
+    return TerrainGrid(float(axis[0]), float(axis[0]), float(axis[1] - axis[0]),
+                       float(axis[1] - axis[0]), h)  # fmt: skip
+
+
+def scene_limits(ground: TerrainGrid) -> Limits:
+    """The scene as vastpath limits: the threats as columns, the band of the nodes' heights."""
+    n = len(THREATS)
+    cyl = Cylinders(km(THREATS[:, :2]), THREATS[:, 2] / 1000.0, np.full(n, np.inf),
+                    np.full(n, "zone"))  # fmt: skip
+    return Limits(terrain=ground, band=AltitudeBand(Z_MIN, Z_MAX, math.inf), cylinders=cyl,
+                  safety_km=DRONE / 1000.0, max_pitch_rad=math.radians(ANGLE_MAX_DEG),
+                  max_yaw_rad=math.radians(ANGLE_MAX_DEG), step_km=0.005)  # fmt: skip
+
+
+def ends(ground: TerrainGrid) -> tuple[np.ndarray, np.ndarray]:
+    """Start and end as vastpath waypoints ``(x_km, y_km, alt_m)``."""
+    out = []
+    for p in (START, END):
+        x, y = km(p[0]), km(p[1])
+        out.append(np.array([x, y, p[2] + float(ground(x, y))]))
+    return out[0], out[1]
+
+
+# ---------------------------------------------------------------- the cost (MyCost.m)
+def length_m(view: RouteView) -> np.ndarray:
+    """J1: the 3D length (m)."""
+    return view.length_km * 1000.0
+
+
+def threat_cost(view: RouteView) -> np.ndarray:
+    """J2 over every threat and segment: the horizontal distance of the threat's centre to the
+    segment (DistP2S.m), 0 beyond ``R + 1 + 10`` m, infinite within ``R + 1``, else the gap."""
+    p = view.routes[..., :2] * 1000.0  # m
+    a, b = p[:, :-1, None, :], p[:, 1:, None, :]
+    c = view.limits.cylinders.xy_km * 1000.0
+    r = view.limits.cylinders.radius_km * 1000.0
+    ab = b - a
+    den = np.sum(ab * ab, axis=-1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.where(den > 0, np.sum((c - a) * ab, axis=-1) / den, 0.0)
+    dist = np.linalg.norm(a + np.clip(t, 0.0, 1.0)[..., None] * ab - c, axis=-1)
+    outer = r + DRONE + DANGER
+    cost = np.where(dist > outer, 0.0, np.where(dist < r + DRONE, np.inf, outer - dist))
+    return cost.sum(axis=(1, 2))
+
+
+def smooth_cost(view: RouteView) -> np.ndarray:
+    """J4: ``sum |turn|`` over the turns above 45 degrees and ``sum |climb change|`` over the
+    climb-angle changes above 45 degrees, in degrees. Each node's turn is between the nearest
+    segments of nonzero horizontal length before and after it (else the first / the last)."""
+    xy = view.routes[..., :2] * 1000.0
+    z = view.routes[..., 2]
+    seg = np.diff(xy, axis=1)  # (n, S, 2)
+    s = seg.shape[1]
+    nonzero = np.any(seg != 0, axis=-1)
+    idx = np.arange(s)
+    back = np.maximum.accumulate(np.where(nonzero, idx, -1), axis=1)[:, :-1]
+    back = np.maximum(back, 0)
+    fwd = np.minimum.accumulate(np.where(nonzero, idx, s)[:, ::-1], axis=1)[:, ::-1][:, 1:]
+    fwd = np.minimum(fwd, s - 1)
+    s1 = np.take_along_axis(seg, back[..., None], axis=1)
+    s2 = np.take_along_axis(seg, fwd[..., None], axis=1)
+    dz = np.diff(z, axis=1)
+    climb1 = np.degrees(np.arctan2(dz[:, :-1], np.linalg.norm(s1, axis=-1)))
+    climb2 = np.degrees(np.arctan2(dz[:, 1:], np.linalg.norm(s2, axis=-1)))
+    cross = np.abs(s1[..., 0] * s2[..., 1] - s1[..., 1] * s2[..., 0])
+    turn = np.abs(np.degrees(np.arctan2(cross, np.sum(s1 * s2, axis=-1))))
+    climb = np.abs(climb2 - climb1)
+    return (np.where(turn > ANGLE_MAX_DEG, turn, 0.0)
+            + np.where(climb > ANGLE_MAX_DEG, climb, 0.0)).sum(axis=1)  # fmt: skip
+
+
+def spso_objective() -> Objective:
+    """SPSO's cost ``5 J1 + J2 + 10 J3 + J4`` as named terms (J3 in units of 1000 m)."""
+    b1, b2, b3, b4 = WEIGHTS
+    height = make_term("altitude", b3 * 1000.0, {"agl_m": (Z_MIN + Z_MAX) / 2}, name="J3")
+    return Objective((Term("J1", b1, length_m), Term("J2", b2, threat_cost), height,
+                      Term("J4", b4, smooth_cost)))  # fmt: skip
+
+
+# ---------------------------------------------------------------- SPSO (SPSO_MAIN.m)
+@dataclass(frozen=True)
+class Box:
+    """The bounds of ``r``, ``psi``, ``phi`` (rows) as ``SPSO_MAIN.m`` sets them."""
+
+    lo: np.ndarray
+    hi: np.ndarray
+
+    @classmethod
+    def of(cls, start: np.ndarray, end: np.ndarray, n: int) -> Box:
+        r_max = 2 * np.linalg.norm(start - end) / n
+        angle = math.pi / 4
+        phi0 = math.atan2(end[1] - start[1], end[0] - start[0])
+        return cls(np.array([0.0, -angle, phi0 - angle]), np.array([r_max, angle, phi0 + angle]))
+
+    @property
+    def vmax(self) -> np.ndarray:
+        return 0.5 * (self.hi - self.lo)  # alpha = 0.5
+
+
+def spherical_to_cart(pos: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """SphericalToCart.m for positions ``(..., 3, n)`` (rows r, psi, phi): nodes ``(..., n, 3)``
+    in map units, each step from the previous node, each coordinate clamped to the map and
+    the height band as it is made (so a clamp carries on)."""
+    r, psi, phi = pos[..., 0, :], pos[..., 1, :], pos[..., 2, :]
+    step = np.stack([r * np.cos(psi) * np.sin(phi), r * np.cos(psi) * np.cos(phi),
+                     r * np.sin(psi)], axis=-1)  # fmt: skip
+    lo, hi = np.array([1.0, 1.0, Z_MIN]), np.array([MAP, MAP, Z_MAX], dtype=float)
+    out = np.empty(step.shape)
+    prev = np.broadcast_to(start, step[..., 0, :].shape)
+    for i in range(step.shape[-2]):
+        prev = np.clip(prev + step[..., i, :], lo, hi)
+        out[..., i, :] = prev
+    return out
+
+
+def to_routes(nodes: np.ndarray, ground: TerrainGrid, start: np.ndarray,
+              end: np.ndarray) -> np.ndarray:  # fmt: skip
+    """Nodes ``(m, n, 3)`` in map units (height above ground) -> vastpath routes."""
+    x, y = km(nodes[..., 0]), km(nodes[..., 1])
+    wp = np.stack([x, y, nodes[..., 2] + ground(x, y)], axis=-1)
+    return full_route(wp, start, end)
+
+
+def pso_step(
+    x: np.ndarray, v: np.ndarray, best: np.ndarray, gbest: np.ndarray, w: float,
+    draws: np.ndarray, box: Box, c1: float = 1.5, c2: float = 1.5,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """One particle's move (SPSO_MAIN.m's main loop, per part r, psi, phi): the velocity
+    ``w v + c1 u1 (best - x) + c2 u2 (gbest - x)`` clamped to ``+-vmax``, the position moved,
+    the velocity mirrored where the position left the box, the position clamped. ``x``, ``v``
+    ``(3, n)``; ``draws`` ``(2, 3, n)`` uniform."""
+    lo, hi, vmax = box.lo[:, None], box.hi[:, None], box.vmax[:, None]
+    v = w * v + c1 * draws[0] * (best - x) + c2 * draws[1] * (gbest - x)
+    v = np.minimum(np.maximum(v, -vmax), vmax)
+    x = x + v
+    v = np.where((x < lo) | (x > hi), -v, v)
+    return np.minimum(np.maximum(x, lo), hi), v
+
+
+def spso(
+    cost: callable, start: np.ndarray, rng: np.random.Generator, *, n_pop: int = 500,
+    max_it: int = 200, max_evals: int | None = None, w: float = 1.0, wdamp: float = 0.98,
+) -> tuple[np.ndarray, float, int]:  # fmt: skip
+    """SPSO_MAIN.m: ``(best position (3, n), its cost, evaluations)``; ``cost`` maps positions
+    ``(m, 3, n)`` to ``(m,)``. ``max_evals`` stops before an iteration that would pass it."""
+    box = Box.of(START, END, NODES)
+    size = (n_pop, 3, NODES)
+    nfev = 0
+    while True:  # the initialisation loop: until one particle has a finite cost
+        x = rng.uniform(box.lo[:, None], box.hi[:, None], size)
+        f = cost(x)
+        nfev += n_pop
+        if np.isfinite(f).any():
+            break
+    v = np.zeros(size)
+    best, best_f = x.copy(), f.copy()
+    g = int(np.argmin(best_f))
+    gbest, gbest_f = best[g].copy(), float(best_f[g])
+    for _ in range(max_it):
+        if max_evals is not None and nfev + n_pop > max_evals:
+            break
+        for i in range(n_pop):
+            x[i], v[i] = pso_step(x[i], v[i], best[i], gbest, w, rng.random((2, 3, NODES)), box)
+            fi = float(cost(x[i][None])[0])
+            nfev += 1
+            if fi < best_f[i]:
+                best[i], best_f[i] = x[i], fi
+                if fi < gbest_f:
+                    gbest, gbest_f = x[i].copy(), fi
+        w *= wdamp
+    return gbest, gbest_f, nfev
+
+
+# ---------------------------------------------------------------- the comparison
+PLANNERS = ("SPSO (port)", "AMDBO direct", "AMDBO spherical")
+
+
+def run(seeds: int, budgets: list[int]) -> None:
+    ground = terrain()
+    lim = scene_limits(ground)
+    start, end = ends(ground)
+    objective = spso_objective()
+    d = float(np.linalg.norm(end - start))
+
+    def spso_cost(pos: np.ndarray) -> np.ndarray:
+        routes = to_routes(spherical_to_cart(pos, START), ground, start, end)
+        return objective(routes, lim, d)
+
+    enc = DirectEncoding(NODES, 0.5, start[:2], end[:2], ground, lim.band)
+
+    def amdbo_cost(X: np.ndarray) -> np.ndarray:
+        return objective(full_route(enc.decode(X), start, end), lim, d)
+
+    box = Box.of(START, END, NODES)
+
+    def amdbo_spherical_cost(X: np.ndarray) -> np.ndarray:  # SPSO's encoding on [0, 1]^30
+        pos = box.lo[:, None] + X.reshape(-1, 3, NODES) * (box.hi - box.lo)[:, None]
+        return spso_cost(pos)
+
+    print(f"SPSO scene: {len(THREATS)} threats, {NODES} nodes; cost 5 J1 + J2 + 10 J3 + J4 "
+          f"(straight line: {objective(np.stack([start, end])[None], lim, d)[0]:.1f})")  # fmt: skip
+    print(f"{'budget':>8} {'planner':<16} {'median':>10} {'best':>10} {'worst':>10} "
+          f"{'evals':>8} {'cpu s':>7}")  # fmt: skip
+    for budget in budgets:
+        rows: dict[str, list[tuple[float, int, float]]] = {n: [] for n in PLANNERS}
+        for seed in range(seeds):
+            rng = np.random.default_rng(seed)
+            t = time.process_time()
+            _, f, nfev = spso(spso_cost, START, rng, max_evals=budget)
+            rows[PLANNERS[0]].append((f, nfev, time.process_time() - t))
+            rng = np.random.default_rng(seed)
+            t = time.process_time()
+            res = minimize(amdbo_cost, "amdbo", bounds=(np.zeros(enc.dim), np.ones(enc.dim)),
+                           pop_size=30, max_evals=budget, rng=rng,
+                           init=enc.straight_population(30, rng))  # fmt: skip
+            rows[PLANNERS[1]].append((res.f, res.nfev, time.process_time() - t))
+            t = time.process_time()
+            res = minimize(amdbo_spherical_cost, "amdbo", bounds=(np.zeros(enc.dim),
+                           np.ones(enc.dim)), pop_size=30, max_evals=budget,
+                           rng=np.random.default_rng(seed))  # fmt: skip
+            rows[PLANNERS[2]].append((res.f, res.nfev, time.process_time() - t))
+        for name, r in rows.items():
+            f = np.array([x[0] for x in r])
+            print(f"{budget:>8} {name:<16} {np.median(f):>10.1f} {f.min():>10.1f} "
+                  f"{f.max():>10.1f} {max(x[1] for x in r):>8} "
+                  f"{np.median([x[2] for x in r]):>7.1f}")  # fmt: skip
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=5)
+    ap.add_argument("--budgets", default="9000,100500")
+    args = ap.parse_args()
+    run(args.seeds, [int(b) for b in args.budgets.split(",")])
+
+
+if __name__ == "__main__":
+    main()
