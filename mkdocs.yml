@@ -21,6 +21,8 @@ nav:
       - vastpath.planfile: api/planfile.md
       - vastpath.scenario: api/scenario.md
       - vastpath.layer2.cost: api/cost.md
+      - vastpath.layer2.objective: api/objective.md
+      - vastpath.layer2.terms: api/terms.md
       - vastpath.layer2.constraints: api/constraints.md
       - vastpath.layer2.band: api/band.md
       - vastpath.layer2.kernels: api/kernels.md
