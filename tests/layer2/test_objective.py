@@ -196,6 +196,8 @@ agl_m = 400.0
     assert t["cruise_height"][0] == pytest.approx(np.abs(route[0, 1:-1, 2] - ground - 400).sum()
                                                   / 1000)  # fmt: skip
     assert "terms" not in PAPER_TOML  # unset by default: `scenario show` is unchanged
+    assert loads(scenario.to_toml()).planner.path.terms == scenario.planner.path.terms
+    assert scenario.planner.path.terms[1].params == {"agl_m": 400.0}
 
 
 @pytest.mark.parametrize(

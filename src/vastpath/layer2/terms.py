@@ -15,6 +15,7 @@ import numpy as np
 from pydantic import BaseModel, ValidationError
 
 from vastpath.env.terrain import TerrainGrid
+from vastpath.errors import InputError
 from vastpath.layer2.objective import RouteView, Term, TermValue
 from vastpath.registry import Registry
 from vastpath.scenario.base import NonNegative, Positive, Strict
@@ -42,14 +43,27 @@ def term_kind(name: str, params: type[BaseModel]) -> Callable[[Callable], Callab
     return add
 
 
-def make_term(kind: str, weight: float, params: Mapping[str, Any], name: str | None = None) -> Term:
-    """A term of ``kind`` (named ``name``, else the kind) with validated ``params``."""
-    spec = TERM_KINDS.get(kind)
+def _validated(kind: str, params: Mapping[str, Any]) -> Any:
+    """``params`` as the model of ``kind``; an InputError names ``kind.field`` otherwise."""
     try:
-        p = spec.params.model_validate(dict(params))
+        return TERM_KINDS.get(kind).params.model_validate(dict(params))
     except ValidationError as err:
         raise first_error(err, root=kind) from None
-    return Term(name or kind, float(weight), spec.build(p))
+
+
+def make_term(kind: str, weight: float, params: Mapping[str, Any], name: str | None = None) -> Term:
+    """A term of ``kind`` (named ``name``, else the kind) with validated ``params``."""
+    return Term(name or kind, float(weight), TERM_KINDS.get(kind).build(_validated(kind, params)))
+
+
+def check_params(kind: str, params: Mapping[str, Any]) -> None:
+    """Raise ``ValueError`` naming the parameter when ``params`` do not fit ``kind``."""
+    if kind not in TERM_KINDS:
+        raise ValueError(f"unknown kind {kind!r} (known: {', '.join(TERM_KINDS.names())})")
+    try:
+        _validated(kind, params)
+    except InputError as err:
+        raise ValueError(f"{err.field.removeprefix(kind + '.')}: {err.problem}") from None
 
 
 # --------------------------------------------------------------------------- stand-off
@@ -106,14 +120,3 @@ def _altitude(p: AltitudeParams) -> TermValue:
         return waypoint_altitude_cost(view.routes, view.limits.terrain, p.agl_m)
 
     return value
-
-
-def check_params(kind: str, params: Mapping[str, Any]) -> None:
-    """Raise ``ValueError`` naming the parameter when ``params`` do not fit ``kind``."""
-    if kind not in TERM_KINDS:
-        raise ValueError(f"unknown kind {kind!r} (known: {', '.join(TERM_KINDS.names())})")
-    try:
-        TERM_KINDS.get(kind).params.model_validate(dict(params))
-    except ValidationError as err:
-        e = first_error(err, root=kind)
-        raise ValueError(f"{e.field}: {e.problem}") from None
