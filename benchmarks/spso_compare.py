@@ -34,7 +34,7 @@ the band 100-200 m above ground), started around the straight line as the direct
 
 Budgets: ``--budgets`` evaluations for both (default: 9000, vastpath's 30 x 300, and
 SPSO's own 100,500). Printed per budget: the median, best and worst SPSO cost over the seeds,
-the evaluations used and CPU seconds.
+the weighted terms (medians), the evaluations used (most) and CPU seconds.
 """
 
 from __future__ import annotations
@@ -262,49 +262,55 @@ def run(seeds: int, budgets: list[int]) -> None:
     start, end = ends(ground)
     objective = spso_objective()
     d = float(np.linalg.norm(end - start))
-
-    def spso_cost(pos: np.ndarray) -> np.ndarray:
-        routes = to_routes(spherical_to_cart(pos, START), ground, start, end)
-        return objective(routes, lim, d)
-
     enc = DirectEncoding(NODES, 0.5, start[:2], end[:2], ground, lim.band)
-
-    def amdbo_cost(X: np.ndarray) -> np.ndarray:
-        return objective(full_route(enc.decode(X), start, end), lim, d)
-
     box = Box.of(START, END, NODES)
+    unit = (np.zeros(enc.dim), np.ones(enc.dim))
 
-    def amdbo_spherical_cost(X: np.ndarray) -> np.ndarray:  # SPSO's encoding on [0, 1]^30
+    def spherical_routes(pos: np.ndarray) -> np.ndarray:
+        return to_routes(spherical_to_cart(pos, START), ground, start, end)
+
+    def unit_routes(X: np.ndarray) -> np.ndarray:  # SPSO's encoding on [0, 1]^30
         pos = box.lo[:, None] + X.reshape(-1, 3, NODES) * (box.hi - box.lo)[:, None]
-        return spso_cost(pos)
+        return spherical_routes(pos)
 
-    print(f"SPSO scene: {len(THREATS)} threats, {NODES} nodes; cost 5 J1 + J2 + 10 J3 + J4 "
-          f"(straight line: {objective(np.stack([start, end])[None], lim, d)[0]:.1f})")  # fmt: skip
-    print(f"{'budget':>8} {'planner':<16} {'median':>10} {'best':>10} {'worst':>10} "
-          f"{'evals':>8} {'cpu s':>7}")  # fmt: skip
+    def direct_routes(X: np.ndarray) -> np.ndarray:
+        return full_route(enc.decode(X), start, end)
+
+    def cost_of(routes_of):
+        return lambda X: objective(routes_of(X), lim, d)
+
+    def plan(name: str, seed: int, budget: int) -> tuple[np.ndarray, int]:
+        rng = np.random.default_rng(seed)
+        if name == PLANNERS[0]:
+            best, _, nfev = spso(cost_of(spherical_routes), START, rng, max_evals=budget)
+            return spherical_routes(best[None])[0], nfev
+        routes_of = direct_routes if name == PLANNERS[1] else unit_routes
+        init = enc.straight_population(30, rng) if name == PLANNERS[1] else None
+        res = minimize(cost_of(routes_of), "amdbo", bounds=unit, pop_size=30, max_evals=budget,
+                       rng=rng, init=init)  # fmt: skip
+        return routes_of(res.x[None])[0], res.nfev
+
+    straight = objective(np.stack([start, end])[None], lim, d)[0]
+    print(f"SPSO scene: {len(THREATS)} threats, {NODES} nodes; cost F = 5 J1 + J2 + 10 J3 + J4 "
+          f"(straight line: {straight}); medians over {seeds} seeds")  # fmt: skip
+    head = ("budget", "planner", "F", "best F", "worst F", "5 J1", "J2", "10 J3", "J4",
+            "evals", "cpu s")  # fmt: skip
+    print("{:>7} {:<16} {:>8} {:>8} {:>8} {:>7} {:>6} {:>7} {:>6} {:>7} {:>6}".format(*head))
     for budget in budgets:
-        rows: dict[str, list[tuple[float, int, float]]] = {n: [] for n in PLANNERS}
-        for seed in range(seeds):
-            rng = np.random.default_rng(seed)
-            t = time.process_time()
-            _, f, nfev = spso(spso_cost, START, rng, max_evals=budget)
-            rows[PLANNERS[0]].append((f, nfev, time.process_time() - t))
-            rng = np.random.default_rng(seed)
-            t = time.process_time()
-            res = minimize(amdbo_cost, "amdbo", bounds=(np.zeros(enc.dim), np.ones(enc.dim)),
-                           pop_size=30, max_evals=budget, rng=rng,
-                           init=enc.straight_population(30, rng))  # fmt: skip
-            rows[PLANNERS[1]].append((res.f, res.nfev, time.process_time() - t))
-            t = time.process_time()
-            res = minimize(amdbo_spherical_cost, "amdbo", bounds=(np.zeros(enc.dim),
-                           np.ones(enc.dim)), pop_size=30, max_evals=budget,
-                           rng=np.random.default_rng(seed))  # fmt: skip
-            rows[PLANNERS[2]].append((res.f, res.nfev, time.process_time() - t))
-        for name, r in rows.items():
-            f = np.array([x[0] for x in r])
-            print(f"{budget:>8} {name:<16} {np.median(f):>10.1f} {f.min():>10.1f} "
-                  f"{f.max():>10.1f} {max(x[1] for x in r):>8} "
-                  f"{np.median([x[2] for x in r]):>7.1f}")  # fmt: skip
+        for name in PLANNERS:
+            rows = []
+            for seed in range(seeds):
+                t = time.process_time()
+                route, nfev = plan(name, seed, budget)
+                cpu = time.process_time() - t
+                v = objective.values(RouteView(route[None], lim, d))
+                parts = [w.weight * v[w.name][0] for w in objective.terms]
+                rows.append([v["F"][0], *parts, nfev, cpu])
+            a = np.array(rows)
+            med = np.median(a, axis=0)
+            print(f"{budget:>7} {name:<16} {med[0]:>8.1f} {a[:, 0].min():>8.1f} "
+                  f"{a[:, 0].max():>8.1f} {med[1]:>7.1f} {med[2]:>6.1f} {med[3]:>7.1f} "
+                  f"{med[4]:>6.1f} {int(a[:, 5].max()):>7} {med[6]:>6.1f}")  # fmt: skip
 
 
 def main() -> None:
