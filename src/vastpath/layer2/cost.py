@@ -149,17 +149,21 @@ def height_cost(
     return (length * error).sum(axis=-1) / straight_km
 
 
+def violation_sum(terms: Terms) -> np.ndarray:
+    """The Eq. 25-28 violation measures' sum, the factor of ``P_f`` in F."""
+    violation = terms["penetration"] + terms["pitch_excess"] + terms["yaw_excess"]
+    return violation + terms["band_violation"] + terms["geofence"] + terms["coverage"]
+
+
 def total_cost(terms: Terms, weights: Weights) -> np.ndarray:
     """Eq. 20 plus the Eq. 25-28 penalties (and ``lambda_h F_h`` when the preferred-height
     term is on): the total cost ``F`` of every route."""
     w1, w2, w3 = weights.w
-    violation = terms["penetration"] + terms["pitch_excess"] + terms["yaw_excess"]
-    violation = violation + terms["band_violation"] + terms["geofence"] + terms["coverage"]
     total = (
         w1 * terms["F_l"]
         + weights.scale_smoothness * w2 * terms["F_e"]
         + weights.scale_safety * w3 * terms["F_s"]
-        + weights.penalty * violation
+        + weights.penalty * violation_sum(terms)
     )
     if weights.scale_agl > 0 and "F_h" in terms:
         total = total + weights.scale_agl * terms["F_h"]
@@ -194,12 +198,6 @@ def eq20_parts(view: RouteView) -> Terms:
     return view.cached("eq20", lambda: _eq20(view))
 
 
-def _violation(view: RouteView) -> np.ndarray:
-    t = eq20_parts(view)
-    violation = t["penetration"] + t["pitch_excess"] + t["yaw_excess"]
-    return violation + t["band_violation"] + t["geofence"] + t["coverage"]
-
-
 def paper_terms(weights: Weights) -> tuple[Term, ...]:
     """Eq. 20 as an objective's terms: ``F_l`` (w1), ``F_e`` (lambda1 w2), ``F_s`` (lambda2 w3),
     ``penalty`` (P_f, the Eq. 25-28 violation measures' sum), and ``F_h`` (lambda_h) when on;
@@ -209,7 +207,7 @@ def paper_terms(weights: Weights) -> tuple[Term, ...]:
         Term("F_l", w1, lambda v: eq20_parts(v)["F_l"]),
         Term("F_e", weights.scale_smoothness * w2, lambda v: eq20_parts(v)["F_e"]),
         Term("F_s", weights.scale_safety * w3, lambda v: eq20_parts(v)["F_s"]),
-        Term("penalty", weights.penalty, _violation),
+        Term("penalty", weights.penalty, lambda v: violation_sum(eq20_parts(v))),
     )
     if weights.scale_agl > 0:
         agl = weights.preferred_agl_m
