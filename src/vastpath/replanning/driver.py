@@ -14,8 +14,7 @@ from vastpath.errors import InputError, PlanInfeasible
 from vastpath.finder import find_route
 from vastpath.layer1.stage import CorridorPlan
 from vastpath.layer2.constraints import Limits, Violation, check_route
-from vastpath.layer2.cost import RouteCost, Weights
-from vastpath.layer2.geometry import straight_km
+from vastpath.layer2.cost import RouteCost
 from vastpath.layer2.metrics import table6_metrics
 from vastpath.optim.result import OptimizeResult
 from vastpath.pipeline import PlanResult
@@ -100,8 +99,7 @@ def _complete_remaining(env: Environment, flown: np.ndarray) -> _Layer2 | None:
     search is needed), or when the finder proves no passage (the search then tries)."""
     prev = flown[-2] if len(flown) > 1 else None
     final = Limits.of(env)
-    weights = Weights.from_settings(env.scenario.planner.path, straight_km(env.start, env.target))
-    cost = RouteCost(env.start, env.target, final, weights)
+    cost = RouteCost.of(env.start, env.target, final, env.scenario.planner.path)
     try:
         found = find_route(env)
     except PlanInfeasible:
