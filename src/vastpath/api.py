@@ -73,7 +73,7 @@ def export(
     ``allow_violations``, and then marked in the file; ``options`` go to
     :func:`vastpath.missions.export_plan` (``altitude`` amsl / relative / terrain, ``origin``,
     ``home_alt_m``, ``allow_synthetic``, ``vehicle``, ``firmware``, ``cruise_speed_ms``,
-    ``hover_speed_ms``)."""
+    ``hover_speed_ms``, ``end``)."""
     from vastpath.missions import export_plan
     from vastpath.planfile import PlanFile, plan_document, plan_file_of
 
@@ -93,7 +93,7 @@ def export(
 EXPORT_ARGUMENTS = {
     "--format": "fmt", "--out": "path", "--altitude": "altitude", "--home-alt": "home_alt_m",
     "--origin": "origin", "--vehicle": "vehicle", "--firmware": "firmware",
-    "--cruise-speed": "cruise_speed_ms", "--hover-speed": "hover_speed_ms",
+    "--cruise-speed": "cruise_speed_ms", "--hover-speed": "hover_speed_ms", "--end": "end",
 }  # fmt: skip
 """The option of ``vastpath export`` -> the argument of :func:`export` it stands for."""
 

@@ -53,11 +53,12 @@ def test_wpl_round_trips_through_pymavlink(tmp_path, altitude, frame, offset):
     path = export_plan(plan, "wpl", tmp_path / "m.waypoints", altitude=altitude, home_alt_m=150)
     items = wpl_items(path)
     wps = plan["waypoints"]
-    assert len(items) == len(wps) + 1
+    assert len(items) == len(wps) + 2  # home, the waypoints, return to launch
+    assert (items[-1].command, items[-1].frame) == (20, 2)
     home = items[0]
     assert (home.seq, home.frame, home.command, home.current) == (0, 0, 16, 1)
     assert home.z == pytest.approx(150.0, abs=0.01)
-    for k, (item, wp) in enumerate(zip(items[1:], wps, strict=True), start=1):
+    for k, (item, wp) in enumerate(zip(items[1:-1], wps, strict=True), start=1):
         assert item.seq == k and item.frame == frame and item.autocontinue == 1
         assert item.command == (22 if k == 1 else 16)
         assert np.isnan(item.param4)  # yaw: keep the current heading
@@ -77,7 +78,7 @@ def test_wpl_round_trip_holds_for_any_waypoints(tmp_path_factory, points):
     wps = [{"x_km": 0.0, "y_km": 0.0, "alt_m": a, "lat": la, "lon": lo} for la, lo, a in points]
     plan = {"waypoints": wps, "violations": []}
     path = export_plan(plan, "wpl", tmp_path_factory.mktemp("w") / "m.waypoints")
-    for item, (la, lo, a) in zip(wpl_items(path)[1:], points, strict=True):
+    for item, (la, lo, a) in zip(wpl_items(path)[1:-1], points, strict=True):
         assert abs(item.x - la) < 1e-7 and abs(item.y - lo) < 1e-7 and abs(item.z - a) < 0.01
 
 
@@ -94,8 +95,8 @@ def test_qgc_plan_has_the_plan_file_structure(tmp_path):
         assert isinstance(mission[key], int | float)
     wps = plan["waypoints"]
     assert mission["plannedHomePosition"] == pytest.approx([wps[0]["lat"], wps[0]["lon"], 120.0])
-    items = mission["items"]
-    assert len(items) == len(wps)
+    *items, end = mission["items"]
+    assert (end["command"], end["frame"], end["doJumpId"]) == (20, 2, len(wps) + 1)
     assert [it["command"] for it in items] == [22] + [16] * (len(wps) - 1)
     assert [it["doJumpId"] for it in items] == list(range(1, len(wps) + 1))
     for it, wp in zip(items, wps, strict=True):
@@ -185,7 +186,7 @@ def test_cli_export_writes_each_format_and_rejects_bad_input(tmp_path, run_cli):
     proc = run_cli("export", str(local), "--origin", "49.165,-123.94", "-f", "wpl", "-o",
                    str(tmp_path / "o.waypoints"))  # fmt: skip
     assert proc.returncode == 0, proc.stderr
-    assert wpl_items(tmp_path / "o.waypoints")[-1].x == pytest.approx(TARGET[0], abs=1e-7)
+    assert wpl_items(tmp_path / "o.waypoints")[-2].x == pytest.approx(TARGET[0], abs=1e-7)
 
 
 # --------------------------------------------------------------------------- home is the ground
@@ -222,7 +223,7 @@ def test_relative_needs_no_home_alt_and_warns_below_home(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no warning: the route stays above home
         items = wpl_items(export_plan(plan, "wpl", tmp_path / "r.waypoints", altitude="relative"))
-    for item, wp in zip(items[1:], plan["waypoints"], strict=True):
+    for item, wp in zip(items[1:-1], plan["waypoints"], strict=True):
         assert item.frame == 3 and item.z == pytest.approx(wp["alt_m"] - 120.0, abs=1e-3)
     plan["waypoints"][3]["alt_m"] = 100.0  # 20 m below the ground at home
     with pytest.warns(MissionWarning, match=r"-20\.0 m \(waypoint 3\)"):
@@ -233,10 +234,10 @@ def test_terrain_frame_is_mav_frame_global_terrain_alt_from_agl(tmp_path):
     plan = ground_plan()
     items = wpl_items(export_plan(plan, "wpl", tmp_path / "t.waypoints", altitude="terrain"))
     assert items[0].frame == 0  # home stays AMSL
-    for item, wp in zip(items[1:], plan["waypoints"], strict=True):
+    for item, wp in zip(items[1:-1], plan["waypoints"], strict=True):
         assert item.frame == 10 and item.z == pytest.approx(wp["agl_m"], abs=1e-3)
     qgc = json.loads(export_plan(plan, "qgc", tmp_path / "t.plan", altitude="terrain").read_text())
-    assert {it["frame"] for it in qgc["mission"]["items"]} == {10}
+    assert {it["frame"] for it in qgc["mission"]["items"][:-1]} == {10}
     with pytest.raises(InputError, match="agl_m"):
         export_plan(geo_plan(), "qgc", tmp_path / "x.plan", altitude="terrain")
 
@@ -283,7 +284,7 @@ def test_synthetic_terrain_is_marked_in_every_export(tmp_path, run_cli):
     assert not (tmp_path / "plan.waypoints").exists()
     proc = run_cli("export", str(path), "-f", "wpl", "--allow-synthetic")
     assert proc.returncode == 0 and "synthetic terrain" in proc.stderr
-    assert len(wpl_items(tmp_path / "plan.waypoints")) == len(plan["waypoints"]) + 1
+    assert len(wpl_items(tmp_path / "plan.waypoints")) == len(plan["waypoints"]) + 2
     # a raster plan carries no mark
     raster = json.loads(export_plan(ground_plan(), "qgc", tmp_path / "r.plan").read_text())
     assert raster["vastpath"]["terrain"] == "raster" and "terrain_warning" not in raster["vastpath"]

@@ -31,13 +31,16 @@ TOWER = {"name": "tower", "kind": "cylinder", "center_km": [-45.0, 10.0], "radiu
          "floor_m": 812.25, "ceiling_m": 4100.0}  # fmt: skip
 RANGE = {"name": "range", "kind": "polygon", "margin_m": 1234.5,
          "vertices_km": [[-25.0, 0.0], [-15.0, 0.3], [-15.0, 10.0], [-25.0, 10.0]]}  # fmt: skip
+RALLY = {"x_km": -30.0, "y_km": 12.5, "alt_m": 900.0}
 FENCE = {"vertices_km": [[-95.0, -10.0], [5.0, -10.0], [5.0, 30.0], [-95.0, 30.0]]}
 
 
 @pytest.fixture(scope="module")
 def result():
     d = small_scenario().model_dump(mode="json", exclude_none=True)
-    return plan(sc.from_dict(d | {"zones": [TOWER, RANGE], "geofence": FENCE}), rng=5)
+    d["uav"] = d.get("uav", {}) | {"cruise_speed_ms": 18.0}
+    scenario = d | {"zones": [TOWER, RANGE], "geofence": FENCE, "rally": [RALLY]}
+    return plan(sc.from_dict(scenario), rng=5)
 
 
 @pytest.fixture
@@ -73,6 +76,14 @@ def test_the_plan_file_rebuilds_the_environments_constraints_exactly(result, tmp
                                prisms=rebuilt.prisms, geofence=rebuilt.geofence)  # fmt: skip
     assert check_route(result.route, Limits.of(same)) == result.violations
     assert document.route().tobytes() == result.route.tobytes()
+
+
+def test_the_plan_file_carries_the_cruise_speed_and_the_rally_points(result):
+    data = json.loads(result.to_json())
+    assert data["vehicle"] == {"cruise_speed_ms": 18.0}
+    (rally,) = data["rally"]
+    assert (rally["x_km"], rally["y_km"], rally["alt_m"]) == (-30.0, 12.5, 900.0)
+    assert ("lat" in rally) == (result.env.frame is not None)
 
 
 def test_the_written_file_is_the_model_of_it(result, written):

@@ -66,6 +66,9 @@ SLAB = {"name": text, "floor_m": number, "ceiling_m": number,
 CYLINDER = SLAB | {"kind": st.just("cylinder"), "center_km": point2, "radius_m": positive}
 POLYGON = SLAB | {"kind": st.just("polygon"), "vertices_km": ring}
 REFINE = {"on": st.booleans(), "changed": st.booleans(), "route_from": text}
+VEHICLE = {"cruise_speed_ms": st.none() | positive}
+RALLY = {"x_km": finite, "y_km": finite, "lat": st.none() | st.floats(-90, 90),
+         "lon": st.none() | finite, "alt_m": number}  # fmt: skip
 PLAN = {
     "format_version": st.just(2), "status": st.sampled_from(["safe", "unsafe"]),
     "status_reason": text, "scenario": text, "terrain": st.sampled_from(["synthetic", "raster"]),
@@ -78,6 +81,8 @@ PLAN = {
     "zones": short(st.fixed_dictionaries(CYLINDER) | st.fixed_dictionaries(POLYGON)),
     "geofence_km": ring,
     "refine": st.fixed_dictionaries(REFINE),
+    "vehicle": st.fixed_dictionaries(VEHICLE),
+    "rally": short(st.fixed_dictionaries(RALLY)),
     "heading": st.fixed_dictionaries(HEADING),
     "corridor": st.fixed_dictionaries({"start_km": point2,
                                        "subregions": short(st.fixed_dictionaries(SUBREGION))}),
@@ -89,7 +94,7 @@ def test_the_strategies_cover_every_field_of_every_model():
     pairs = [(WAYPOINT, m.Waypoint), (METRICS, m.Metrics), (VIOLATION, m.ViolationRecord),
              (HISTORY, m.History), (HEADING, m.Heading), (SUBREGION, m.Subregion),
              (NO_FLY_ZONE, NoFlyRecord), (UPDATE, m.UpdateRecord), (REPLAN, m.Replan),
-             (REFINE, m.Refine),
+             (REFINE, m.Refine), (VEHICLE, m.VehicleRecord), (RALLY, m.RallyRecord),
              (CYLINDER | POLYGON, ZoneRecord), (PLAN, PlanFile)]  # fmt: skip
     for strategies, model in pairs:
         assert set(strategies) == set(model.model_fields), model.__name__

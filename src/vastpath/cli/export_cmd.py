@@ -56,11 +56,22 @@ def export_command(
     ] = "fixed-wing",
     firmware: Annotated[str, typer.Option(help="qgc: generic | ardupilot | px4.")] = "generic",
     cruise_speed: Annotated[
-        str, typer.Option(metavar="M/S", help="qgc: cruise speed, m/s.")
-    ] = "25",
+        str | None,
+        typer.Option(
+            metavar="M/S",
+            help="qgc: cruise speed, m/s (default: the scenario's uav.cruise_speed_ms, else 25).",
+        ),
+    ] = None,
     hover_speed: Annotated[
         str, typer.Option(metavar="M/S", help="qgc: hover speed, m/s (multirotor, vtol).")
     ] = "5",
+    end: Annotated[
+        str,
+        typer.Option(
+            metavar="return|land|loiter",
+            help="qgc, wpl: the last item: return to launch, land at the target or loiter over it.",
+        ),
+    ] = "return",
     origin: Annotated[
         str | None, typer.Option(help="LAT,LON of the target, for a plan without lat/lon.")
     ] = None,
@@ -81,7 +92,7 @@ def export_command(
 ) -> None:
     """Export a plan's route as a mission file (a plan that is not safe only when allowed)."""
     speeds = (cruise_speed, hover_speed)
-    export(plan, fmt, out, altitude, home_alt, vehicle, firmware, speeds, origin,
+    export(plan, fmt, out, altitude, home_alt, vehicle, firmware, speeds, origin, end=end,
            allow_violations=allow_violations, allow_synthetic=allow_synthetic)  # fmt: skip
 
 
@@ -93,9 +104,10 @@ def export(
     home_alt: str | None,
     vehicle: str,
     firmware: str,
-    speeds: tuple[str, str],
+    speeds: tuple[str | None, str],
     origin: str | None,
     *,
+    end: str = "return",
     allow_violations: bool,
     allow_synthetic: bool,
 ) -> None:
@@ -106,7 +118,7 @@ def export(
 
     target = default_path(plan, fmt) if out is None else with_suffix(out, fmt)
     home_alt_m = parse_home_alt(home_alt)
-    cruise_ms, hover_ms = (parse_number(text, option, "speed in m/s")
+    cruise_ms, hover_ms = (None if text is None else parse_number(text, option, "speed in m/s")
                            for text, option in zip(speeds, ("--cruise-speed", "--hover-speed"),
                                                    strict=True))  # fmt: skip
     geo_origin = parse_latlon(origin, "--origin") if origin else None
@@ -129,6 +141,7 @@ def export(
             firmware=firmware,
             cruise_speed_ms=cruise_ms,
             hover_speed_ms=hover_ms,
+            end=end,
         )
     except ExportRefused as err:
         console.print(f"[bold red]refused:[/] {escape(str(err))}", highlight=False, soft_wrap=True)

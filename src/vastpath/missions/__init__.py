@@ -22,6 +22,7 @@ it (:func:`default_path`); an output name without a suffix gets the format's.
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -38,10 +39,19 @@ from vastpath.missions.mission import (
     mission_from_plan,
     plan_status,
 )
-from vastpath.missions.qgc import FIRMWARES, VEHICLES, VehicleOptions, to_qgc_plan, to_wpl
+from vastpath.missions.qgc import (
+    ENDS,
+    FIRMWARES,
+    VEHICLES,
+    VehicleOptions,
+    format_notes,
+    to_qgc_plan,
+    to_wpl,
+)
 
 __all__ = [
     "ALTITUDE_FRAMES",
+    "ENDS",
     "FIRMWARES",
     "SUFFIXES",
     "VEHICLES",
@@ -117,8 +127,9 @@ def export_plan(
     allow_synthetic: bool = False,
     vehicle: str = "fixed-wing",
     firmware: str = "generic",
-    cruise_speed_ms: float = 25.0,
+    cruise_speed_ms: float | None = None,
     hover_speed_ms: float = 5.0,
+    end: str = "return",
 ) -> Path:
     """Write ``plan`` (a plan.json dict) as ``fmt`` to ``path``, atomically.
 
@@ -126,8 +137,11 @@ def export_plan(
     a plan over synthetic terrain only when ``allow_synthetic`` (see the module docstring);
     nothing is written when anything is refused. Home is the plan's ground under the start
     unless ``home_alt_m`` (m AMSL) is given. ``vehicle`` (:data:`VEHICLES`), ``firmware``
-    (:data:`FIRMWARES`) and the speeds (m/s) go into a ``.plan``. A relative mission that
-    descends below home warns (:class:`MissionWarning`).
+    (:data:`FIRMWARES`) and the speeds (m/s; cruise None: the plan's ``vehicle``) go into a
+    ``.plan``, the end item (:data:`ENDS`) into both MAVLink formats. A relative mission that
+    descends below home warns (:class:`MissionWarning`), and so does what the format cannot
+    carry (:func:`~vastpath.missions.qgc.format_notes`: zone floors and ceilings in a ``.plan``,
+    noted in the file too; zones, fence and rally points in a WPL).
     """
     if fmt not in SUFFIXES:
         raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
@@ -135,7 +149,7 @@ def export_plan(
         raise InputError("--altitude", f"{altitude!r} is not one of {', '.join(ALTITUDE_FRAMES)}")
     if fmt in ("geojson", "kml") and altitude != "amsl":
         raise InputError("--altitude", f"{fmt} altitudes are above mean sea level only")
-    options = VehicleOptions(vehicle, firmware, cruise_speed_ms, hover_speed_ms)
+    options = VehicleOptions(vehicle, firmware, cruise_speed_ms, hover_speed_ms, end)
     if home_alt_m is not None:
         check_home_alt(home_alt_m)
     status = plan_status(plan)
@@ -158,4 +172,7 @@ def export_plan(
             "--allow-synthetic exports it anyway, or export --format qgc",
             "plan.terrain",
         )
-    return write_text(path, render(mission, fmt, altitude, options))
+    text = render(mission, fmt, altitude, options)
+    for note in format_notes(mission, fmt):
+        warnings.warn(note, MissionWarning, stacklevel=2)
+    return write_text(path, text)

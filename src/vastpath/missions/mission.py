@@ -43,10 +43,26 @@ class MissionWarning(UserWarning):
 
 
 @dataclass(frozen=True)
+class MissionZone:
+    """A no-fly zone placed on the globe: its ``ring`` (lat/lon, counter-clockwise, not
+    closed; a cylinder's circle as a polygon), ``circle`` ``(lat, lon, radius_m)`` for a
+    cylinder, and its altitude slab (m AMSL, None: from the ground / without top)."""
+
+    name: str
+    ring: np.ndarray
+    circle: tuple[float, float, float] | None
+    floor_m: float | None
+    ceiling_m: float | None
+
+
+@dataclass(frozen=True)
 class Mission:
     """Waypoints from start (index 0) to target; ``home_alt_m`` is the ground (AMSL) under the
     start when known, ``agl_m`` each waypoint's height above the terrain when known;
-    ``terrain`` is the plan's ``terrain`` (``synthetic``, ``raster``, or None: unknown)."""
+    ``terrain`` is the plan's ``terrain`` (``synthetic``, ``raster``, or None: unknown).
+    ``zones`` and ``keep_in`` (the geofence, a counter-clockwise lat/lon ring) are the plan's
+    constraints, ``rally`` its rally points ``(R, 3)`` lat, lon, alt AMSL (NaN: not given),
+    ``cruise_speed_ms`` the scenario's, ``leg_speeds_ms`` the ground speed of each leg."""
 
     lat: np.ndarray
     lon: np.ndarray
@@ -56,9 +72,11 @@ class Mission:
     status: PlanStatus | None = None
     agl_m: np.ndarray | None = None
     terrain: str | None = None
-    no_fly_circles: tuple[tuple[float, float, float], ...] = ()
-    no_fly_polygons: tuple[np.ndarray, ...] = ()
+    zones: tuple[MissionZone, ...] = ()
     keep_in: np.ndarray | None = None
+    rally: np.ndarray | None = None
+    cruise_speed_ms: float | None = None
+    leg_speeds_ms: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.lat)
@@ -201,12 +219,13 @@ def _kind(value: object) -> str:
     return clean_text(repr(value), 30)
 
 
-def _number(wp: dict[str, Any], key: str, index: int) -> float:
+def _number(wp: dict[str, Any], key: str, index: int, where: str = "") -> float:
     """``wp[key]`` as a finite float; a bool, string, null, list, object or non-finite
-    number is an error naming the waypoint and the field."""
-    field = f"plan.waypoints[{index}].{key}"
+    number is an error naming the waypoint (or ``where``) and the field."""
+    field = f"{where or f'plan.waypoints[{index}]'}.{key}"
     if key not in wp:
-        raise InputError(field, "is missing (a waypoint needs numbers x_km, y_km and alt_m)")
+        need = "" if where else " (a waypoint needs numbers x_km, y_km and alt_m)"
+        raise InputError(field, f"is missing{need}")
     value = wp[key]
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise InputError(field, f"must be a number, got {_kind(value)}")
@@ -275,9 +294,14 @@ def mission_from_plan(
     lon = (lon + 180.0) % 360.0 - 180.0
     # the target is the local frame's origin: the zones' km go to lat/lon through it
     frame = Frame(float(lat[-1]), float(lon[-1]))
-    circles, polygons, keep_in = plan_zones(plan, frame)
+    zones, keep_in = plan_zones(plan, frame)
+    vehicle = plan.get("vehicle")
+    cruise = vehicle.get("cruise_speed_ms") if isinstance(vehicle, dict) else None
+    if cruise is not None:
+        cruise = _number(vehicle, "cruise_speed_ms", 0, "plan.vehicle")
     return Mission(lat, lon, alt, home_alt_m, name, plan_status(plan), agl, plan_terrain(plan),
-                   circles, polygons, keep_in)  # fmt: skip
+                   zones, keep_in, _rally(plan, frame), cruise,
+                   _leg_speeds(plan, len(waypoints) - 1))  # fmt: skip
 
 
 def _points(value: Any, field: str) -> np.ndarray:
@@ -292,11 +316,32 @@ def _points(value: Any, field: str) -> np.ndarray:
     return np.asarray(value, dtype=float)
 
 
+CIRCLE_VERTICES = 72
+"""Vertices of the polygon that draws a cylinder zone's circle (KML, GeoJSON): 5 degrees."""
+
+
+def counter_clockwise(ring: np.ndarray) -> np.ndarray:
+    """``ring`` (lat/lon rows) ordered counter-clockwise in lon/lat (RFC 7946's right-hand
+    rule for an exterior ring): reversed when its signed area (shoelace) is negative."""
+    lon, lat = ring[:, 1], ring[:, 0]
+    area2 = np.sum(lon * np.roll(lat, -1) - np.roll(lon, -1) * lat)
+    return ring[::-1].copy() if area2 < 0 else ring
+
+
+def _slab(z: dict[str, Any], key: str, field: str) -> float | None:
+    value = z.get(key)
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise InputError(f"{field}.{key}", f"must be a finite number or null, got {_kind(value)}")
+    return float(value)
+
+
 def plan_zones(
     plan: dict[str, Any], frame: Frame
-) -> tuple[tuple[tuple[float, float, float], ...], tuple[np.ndarray, ...], np.ndarray | None]:
-    """The plan's no-fly circles ``(lat, lon, radius_m)``, no-fly polygons ``(V, 2)`` lat/lon
-    and keep-in polygon (the geofence), from its ``zones`` / ``geofence_km`` (local km)."""
+) -> tuple[tuple[MissionZone, ...], np.ndarray | None]:
+    """The plan's no-fly zones and keep-in polygon (the geofence, counter-clockwise lat/lon),
+    from its ``zones`` / ``geofence_km`` (local km)."""
 
     def latlon(points_km: np.ndarray) -> np.ndarray:
         lat, lon = frame.to_latlon(points_km[:, 0], points_km[:, 1])
@@ -305,22 +350,77 @@ def plan_zones(
     zones = plan.get("zones", [])
     if not isinstance(zones, list):
         raise InputError("plan.zones", f"must be a list, got {_kind(zones)}")
-    circles, polygons = [], []
+    placed = []
+    angles = np.linspace(0.0, 2.0 * np.pi, CIRCLE_VERTICES, endpoint=False)
     for i, z in enumerate(zones):
         field = f"plan.zones[{i}]"
         if not isinstance(z, dict) or z.get("kind") not in ("cylinder", "polygon"):
             raise InputError(field, "must be an object of kind cylinder or polygon")
+        circle = None
         if z["kind"] == "cylinder":
-            center = latlon(_points([z.get("center_km")], f"{field}.center_km"))[0]
+            center_km = _points([z.get("center_km")], f"{field}.center_km")
             r = z.get("radius_m")
             if isinstance(r, bool) or not isinstance(r, int | float) or not 0 < r < math.inf:
                 raise InputError(f"{field}.radius_m", f"must be a positive number, got {_kind(r)}")
-            circles.append((float(center[0]), float(center[1]), float(r)))
+            center = latlon(center_km)[0]
+            circle = (float(center[0]), float(center[1]), float(r))
+            around = center_km + r / 1e3 * np.column_stack([np.cos(angles), np.sin(angles)])
+            ring = latlon(around)
         else:
-            polygons.append(latlon(_points(z.get("vertices_km"), f"{field}.vertices_km")))
+            ring = latlon(_points(z.get("vertices_km"), f"{field}.vertices_km"))
+        name = z.get("name", "")
+        name = clean_text(name, 100) if isinstance(name, str) else ""
+        slab = _slab(z, "floor_m", field), _slab(z, "ceiling_m", field)
+        placed.append(MissionZone(name, counter_clockwise(ring), circle, *slab))
     fence = plan.get("geofence_km")
-    keep_in = None if fence is None else latlon(_points(fence, "plan.geofence_km"))
-    return tuple(circles), tuple(polygons), keep_in
+    keep_in = None
+    if fence is not None:
+        keep_in = counter_clockwise(latlon(_points(fence, "plan.geofence_km")))
+    return tuple(placed), keep_in
+
+
+def _rally(plan: dict[str, Any], frame: Frame) -> np.ndarray | None:
+    """The plan's rally points ``(R, 3)``: lat, lon (from x/y km when absent), alt (NaN)."""
+    rally = plan.get("rally")
+    if not rally:
+        return None
+    if not isinstance(rally, list):
+        raise InputError("plan.rally", f"must be a list, got {_kind(rally)}")
+    rows = []
+    for i, p in enumerate(rally):
+        if not isinstance(p, dict):
+            raise InputError(f"plan.rally[{i}]", f"must be an object, got {_kind(p)}")
+        field = f"plan.rally[{i}]"
+        if "lat" in p and "lon" in p:
+            lat, lon = _number(p, "lat", i, field), _number(p, "lon", i, field)
+        else:
+            x, y = _number(p, "x_km", i, field), _number(p, "y_km", i, field)
+            la, lo = frame.to_latlon(np.array([x]), np.array([y]))
+            lat, lon = float(la[0]), float(lo[0])
+        alt = _number(p, "alt_m", i, field) if p.get("alt_m") is not None else math.nan
+        rows.append((lat, (lon + 180.0) % 360.0 - 180.0, alt))
+    return np.array(rows, dtype=float)
+
+
+def _leg_speeds(plan: dict[str, Any], legs_expected: int) -> np.ndarray | None:
+    """``flight.legs[i].ground_speed_ms`` of every leg (m/s), None when the plan has none."""
+    flight = plan.get("flight")
+    legs = flight.get("legs") if isinstance(flight, dict) else None
+    if not isinstance(legs, list) or not legs:
+        return None
+    if len(legs) != legs_expected:
+        raise InputError("plan.flight.legs", f"holds {len(legs)} legs, the route has "
+                         f"{legs_expected}")  # fmt: skip
+    speeds = []
+    for i, leg in enumerate(legs):
+        field = f"plan.flight.legs[{i}]"
+        if not isinstance(leg, dict) or leg.get("ground_speed_ms") is None:
+            return None
+        v = _number(leg, "ground_speed_ms", i, field)
+        if not v > 0:
+            raise InputError(f"{field}.ground_speed_ms", f"must be positive, got {v:g}")
+        speeds.append(v)
+    return np.array(speeds)
 
 
 def plan_terrain(plan: dict[str, Any]) -> str | None:

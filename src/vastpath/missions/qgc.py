@@ -3,11 +3,18 @@
 Home (``plannedHomePosition``, WPL line 0) is the ground under the start (the plan's
 ``ground_m``), so the first item, a takeoff (MAV_CMD_NAV_TAKEOFF, 22; MAV_CMD_NAV_VTOL_TAKEOFF,
 84, for a VTOL) to the start's altitude, climbs. Then one MAV_CMD_NAV_WAYPOINT (16) per further
-waypoint, the last at the target. The altitude frame is MAV_FRAME_GLOBAL (0, above mean sea
+waypoint, the last at the target, a MAV_CMD_DO_CHANGE_SPEED (178, ground speed) before each
+leg whose speed the plan gives (``flight.legs[i].ground_speed_ms``) and differs from the leg
+before, and the end item (:data:`ENDS`): MAV_CMD_NAV_RETURN_TO_LAUNCH (20), MAV_CMD_NAV_LAND
+(21; MAV_CMD_NAV_VTOL_LAND, 85) at the target or MAV_CMD_NAV_LOITER_UNLIM (17) over it. The
+altitude frame is MAV_FRAME_GLOBAL (0, above mean sea
 level), MAV_FRAME_GLOBAL_RELATIVE_ALT (3, above home) or MAV_FRAME_GLOBAL_TERRAIN_ALT (10, above
 the terrain under each waypoint). The vehicle type, the firmware and the cruise / hover speeds
-of a ``.plan`` are options (:class:`VehicleOptions`). A ``.plan`` records the plan's status and
-terrain in a top-level ``vastpath`` object; WPL cannot hold either (so
+of a ``.plan`` are options (:class:`VehicleOptions`; the cruise speed defaults to the plan's
+``vehicle.cruise_speed_ms``). A ``.plan`` carries the zones and the geofence (``geoFence``) and
+the rally points (``rallyPoints`` version 2: altitudes relative to home), and records the plan's
+status, its terrain and what the format cannot carry (:func:`format_notes`: zone floors and
+ceilings) in a top-level ``vastpath`` object; WPL cannot hold any of these (so
 :func:`vastpath.missions.export_plan` refuses a WPL export of a plan that is not safe, or of one
 over synthetic terrain unless allowed).
 """
@@ -18,12 +25,25 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from vastpath.errors import InputError
 from vastpath.missions.mission import AltitudeFrame, Mission
 
 MAV_CMD_NAV_WAYPOINT = 16
+MAV_CMD_NAV_LOITER_UNLIM = 17
+MAV_CMD_NAV_RETURN_TO_LAUNCH = 20
+MAV_CMD_NAV_LAND = 21
 MAV_CMD_NAV_TAKEOFF = 22
 MAV_CMD_NAV_VTOL_TAKEOFF = 84
+MAV_CMD_NAV_VTOL_LAND = 85
+MAV_CMD_DO_CHANGE_SPEED = 178
+MAV_FRAME_MISSION = 2
+"""The frame of items without a position (speed change, return to launch)."""
+ENDS = ("return", "land", "loiter")
+"""``--end``: return to launch, land at the target, loiter over it without end."""
+DEFAULT_CRUISE_MS = 25.0
+"""Cruise speed of a ``.plan`` when neither the option nor the plan gives one (m/s)."""
 MAV_FRAME = {"amsl": 0, "relative": 3, "terrain": 10}
 """Altitude frame -> MAV_FRAME (GLOBAL, GLOBAL_RELATIVE_ALT, GLOBAL_TERRAIN_ALT)."""
 
@@ -39,12 +59,14 @@ MAX_SPEED_MS = 350.0
 
 @dataclass(frozen=True)
 class VehicleOptions:
-    """What a ``.plan`` says about the vehicle: type, firmware, cruise and hover speed (m/s)."""
+    """What a mission says about the vehicle: type, firmware, cruise and hover speed (m/s;
+    cruise None: the plan's, else :data:`DEFAULT_CRUISE_MS`) and the end item (:data:`ENDS`)."""
 
     vehicle: str = "fixed-wing"
     firmware: str = "generic"
-    cruise_speed_ms: float = 25.0
+    cruise_speed_ms: float | None = None
     hover_speed_ms: float = 5.0
+    end: str = "return"
 
     def __post_init__(self) -> None:
         if self.vehicle not in VEHICLES:
@@ -53,39 +75,101 @@ class VehicleOptions:
             raise InputError(
                 "--firmware", f"{self.firmware!r} is not one of {', '.join(FIRMWARES)}"
             )
+        if self.end not in ENDS:
+            raise InputError("--end", f"{self.end!r} is not one of {', '.join(ENDS)}")
         for option, value in (("--cruise-speed", self.cruise_speed_ms),
                               ("--hover-speed", self.hover_speed_ms)):  # fmt: skip
+            if value is None and option == "--cruise-speed":
+                continue
             ok = isinstance(value, int | float) and not isinstance(value, bool)
             if not (ok and math.isfinite(value) and 0 < value <= MAX_SPEED_MS):
                 raise InputError(option, f"must be a speed in (0, {MAX_SPEED_MS:g}] m/s, "
                                  f"got {value!r}")  # fmt: skip
 
 
+def _end_item(mission: Mission, alts: np.ndarray, frame: int, options: VehicleOptions) -> dict:
+    """The last item: return to launch, land at the target (on the ground under it when the
+    plan gives it) or loiter over it."""
+    if options.end == "return":
+        return {"command": MAV_CMD_NAV_RETURN_TO_LAUNCH, "frame": MAV_FRAME_MISSION,
+                "params": [0.0] * 7}  # fmt: skip
+    lat, lon, alt = float(mission.lat[-1]), float(mission.lon[-1]), float(alts[-1])
+    if options.end == "loiter":
+        return {"command": MAV_CMD_NAV_LOITER_UNLIM, "frame": frame,
+                "params": [0.0, 0.0, 0.0, None, lat, lon, alt]}  # fmt: skip
+    if mission.agl_m is not None:
+        alt -= float(mission.agl_m[-1])
+    land = MAV_CMD_NAV_VTOL_LAND if options.vehicle == "vtol" else MAV_CMD_NAV_LAND
+    return {"command": land, "frame": frame, "params": [0.0, 0.0, 0.0, None, lat, lon, alt]}
+
+
 def mission_items(
-    mission: Mission, altitude: AltitudeFrame, vehicle: str = "fixed-wing"
+    mission: Mission, altitude: AltitudeFrame, options: VehicleOptions | None = None
 ) -> list[dict[str, Any]]:
-    """MISSION_ITEM fields (seq from 1) shared by the .plan and WPL exports."""
+    """MISSION_ITEM fields (seq from 1) shared by the .plan and WPL exports: takeoff, a speed
+    change before each leg of a new speed, the waypoints, the end item."""
+    options = options or VehicleOptions()
     alts = mission.altitudes(altitude)
-    takeoff = MAV_CMD_NAV_VTOL_TAKEOFF if vehicle == "vtol" else MAV_CMD_NAV_TAKEOFF
-    return [
-        {
-            "seq": i + 1,
-            "command": takeoff if i == 0 else MAV_CMD_NAV_WAYPOINT,
-            "frame": MAV_FRAME[altitude],
-            "params": [0.0, 0.0, 0.0, None, float(lat), float(lon), float(alt)],
-        }
-        for i, (lat, lon, alt) in enumerate(zip(mission.lat, mission.lon, alts, strict=True))
-    ]
+    frame = MAV_FRAME[altitude]
+    takeoff = MAV_CMD_NAV_VTOL_TAKEOFF if options.vehicle == "vtol" else MAV_CMD_NAV_TAKEOFF
+    speeds = mission.leg_speeds_ms
+    changes = np.zeros(len(mission), dtype=bool)  # a change before waypoint i (leg i - 1)
+    if speeds is not None:
+        changes[1:] = np.r_[True, speeds[1:] != speeds[:-1]]
+    items: list[dict[str, Any]] = []
+    for i, (lat, lon, alt) in enumerate(zip(mission.lat, mission.lon, alts, strict=True)):
+        if changes[i]:
+            params = [1.0, float(speeds[i - 1]), -1.0, 0.0, 0.0, 0.0, 0.0]  # ground speed
+            items.append({"command": MAV_CMD_DO_CHANGE_SPEED, "frame": MAV_FRAME_MISSION,
+                          "params": params})  # fmt: skip
+        command = takeoff if i == 0 else MAV_CMD_NAV_WAYPOINT
+        point = [0.0, 0.0, 0.0, None, float(lat), float(lon), float(alt)]
+        items.append({"command": command, "frame": frame, "params": point})
+    items.append(_end_item(mission, alts, frame, options))
+    return [{"seq": k, **item} for k, item in enumerate(items, start=1)]
+
+
+def format_notes(mission: Mission, fmt: str) -> list[str]:
+    """What ``fmt`` (``qgc`` or ``wpl``) cannot carry of the mission, one line each."""
+    notes = []
+    if fmt == "qgc":
+        slabs = [z for z in mission.zones if z.floor_m is not None or z.ceiling_m is not None]
+        if slabs:
+            shown = ", ".join(
+                f"'{z.name or f'#{k}'}' ({_slab_text(z.floor_m, z.ceiling_m)})"
+                for k, z in enumerate(slabs[:5])
+            ) + (f" and {len(slabs) - 5} more" if len(slabs) > 5 else "")
+            notes.append(
+                "QGroundControl geofences have no altitude: the floor and ceiling of "
+                f"zone {shown} are not carried (the fence bars the whole column)"
+            )
+    elif fmt == "wpl":
+        rally = 0 if mission.rally is None else len(mission.rally)
+        parts = [(f"{len(mission.zones)} zones", bool(mission.zones)),
+                 ("the geofence", mission.keep_in is not None),
+                 (f"{rally} rally points", rally > 0)]  # fmt: skip
+        held = ", ".join(p for p, shown in parts if shown)
+        if held:
+            notes.append(f"QGC WPL 110 holds mission items only: {held} not carried "
+                         "(export --format qgc for them)")  # fmt: skip
+    return notes
+
+
+def _slab_text(floor_m: float | None, ceiling_m: float | None) -> str:
+    low = "ground" if floor_m is None else f"{floor_m:g} m"
+    high = "no top" if ceiling_m is None else f"{ceiling_m:g} m"
+    return f"{low} to {high} AMSL"
 
 
 def geofence(mission: Mission) -> dict[str, Any]:
     """QGroundControl's ``geoFence``: the no-fly zones as exclusion circles and polygons, the
     geofence as an inclusion polygon (QGC fences have no altitude: a zone's floor and ceiling
     are not carried)."""
-    circles = [{"circle": {"center": [lat, lon], "radius": r}, "inclusion": False, "version": 1}
-               for lat, lon, r in mission.no_fly_circles]  # fmt: skip
-    polygons = [{"inclusion": False, "polygon": p.tolist(), "version": 1}
-                for p in mission.no_fly_polygons]  # fmt: skip
+    circles = [{"circle": {"center": [z.circle[0], z.circle[1]], "radius": z.circle[2]},
+                "inclusion": False, "version": 1}
+               for z in mission.zones if z.circle is not None]  # fmt: skip
+    polygons = [{"inclusion": False, "polygon": z.ring.tolist(), "version": 1}
+                for z in mission.zones if z.circle is None]  # fmt: skip
     if mission.keep_in is not None:
         polygons.append({"inclusion": True, "polygon": mission.keep_in.tolist(), "version": 1})
     return {"circles": circles, "polygons": polygons, "version": 2}
@@ -105,8 +189,9 @@ def to_qgc_plan(
             "frame": item["frame"],
             "params": item["params"],
         }
-        for item in mission_items(mission, altitude, options.vehicle)
+        for item in mission_items(mission, altitude, options)
     ]
+    cruise = options.cruise_speed_ms or mission.cruise_speed_ms or DEFAULT_CRUISE_MS
     return {
         "fileType": "Plan",
         "version": 1,
@@ -115,23 +200,34 @@ def to_qgc_plan(
             "version": 2,
             "firmwareType": FIRMWARES[options.firmware],
             "vehicleType": VEHICLES[options.vehicle],
-            "cruiseSpeed": float(options.cruise_speed_ms),
+            "cruiseSpeed": float(cruise),
             "hoverSpeed": float(options.hover_speed_ms),
             "plannedHomePosition": list(mission.planned_home),
             "items": items,
         },
         "geoFence": geofence(mission),
-        "rallyPoints": {"points": [], "version": 2},
+        "rallyPoints": {"points": rally_points(mission), "version": 2},
         **_status(mission),
     }
 
 
+def rally_points(mission: Mission) -> list[list[float]]:
+    """QGroundControl's rally points (version 2): ``[lat, lon, alt]``, the altitude relative to
+    home (a point without one at the start's altitude)."""
+    if mission.rally is None:
+        return []
+    home = mission.planned_home[2]
+    alt = np.where(np.isnan(mission.rally[:, 2]), mission.alt_m[0], mission.rally[:, 2]) - home
+    return np.column_stack([mission.rally[:, :2], alt]).tolist()
+
+
 def _status(mission: Mission) -> dict[str, Any]:
-    """The top-level ``vastpath`` object of a .plan: the plan's status and terrain (QGC
-    ignores it)."""
-    if mission.status is None and mission.terrain is None:
+    """The top-level ``vastpath`` object of a .plan: the plan's status and terrain and what the
+    format cannot carry (QGC ignores it)."""
+    notes = format_notes(mission, "qgc")
+    if mission.status is None and mission.terrain is None and not notes:
         return {}
-    info: dict[str, Any] = {}
+    info: dict[str, Any] = {"notes": notes} if notes else {}
     if mission.status is not None:
         status = mission.status
         info |= {
@@ -158,10 +254,9 @@ def to_wpl(
     mission: Mission, altitude: AltitudeFrame = "amsl", options: VehicleOptions | None = None
 ) -> str:
     """The mission as ``QGC WPL 110`` text: line 0 is home (the ground under the start, AMSL),
-    then the mission items (WPL has no field for the vehicle or the speeds)."""
-    vehicle = (options or VehicleOptions()).vehicle
+    then the mission items (WPL has no field for the vehicle or the cruise speed)."""
     home = [0.0, 0.0, 0.0, 0.0, *mission.planned_home]
     lines = ["QGC WPL 110", _wpl_line(0, 1, MAV_FRAME["amsl"], MAV_CMD_NAV_WAYPOINT, home)]
-    for item in mission_items(mission, altitude, vehicle):
+    for item in mission_items(mission, altitude, options):
         lines.append(_wpl_line(item["seq"], 0, item["frame"], item["command"], item["params"]))
     return "\n".join(lines) + "\n"

@@ -11,6 +11,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
 from pydantic import ValidationError
 
 from vastpath.atomic import finite_json
@@ -21,6 +22,7 @@ from vastpath.planfile.zones import constraint_records
 from vastpath.scenario.validation import first_error
 
 if TYPE_CHECKING:
+    from vastpath.env.environment import Environment
     from vastpath.pipeline import PlanResult
     from vastpath.scenario import Scenario
 
@@ -108,6 +110,29 @@ def read_plan_file(path: str | os.PathLike[str]) -> PlanFile:
     return plan_file_of(data, field)
 
 
+def rally_records(env: Environment) -> list[dict[str, Any]]:
+    """The scenario's ``[[rally]]`` points as ``plan.json`` data: local km and, geo-referenced,
+    lat/lon; a lat/lon point of a scenario without a frame is an error naming it."""
+    records = []
+    for i, point in enumerate(env.scenario.rally):
+        if point.lat is not None and point.lon is not None:
+            if env.frame is None:
+                raise InputError(f"rally[{i}].lat", "needs a geo-referenced scenario "
+                                 "(or give x_km / y_km)")  # fmt: skip
+            x, y = env.frame.from_latlon(np.array([point.lat]), np.array([point.lon]))
+            xy = [float(x[0]), float(y[0])]
+        else:
+            xy = [float(point.x_km), float(point.y_km)]
+        record: dict[str, Any] = {"x_km": xy[0], "y_km": xy[1]}
+        latlon = env.to_latlon(np.array([xy]))
+        if latlon is not None:
+            record["lat"], record["lon"] = (float(v) for v in latlon[0])
+        if point.alt_m is not None:
+            record["alt_m"] = float(point.alt_m)
+        records.append(record)
+    return records
+
+
 def plan_document(result: PlanResult, **sections: Any) -> PlanFile:
     """The ``plan.json`` of ``result`` (``sections`` add or replace top-level fields: a
     replan's ``replan`` and ``timings_s``)."""
@@ -146,7 +171,11 @@ def plan_document(result: PlanResult, **sections: Any) -> PlanFile:
         "timings_s": result.timings_s,
         "history": history,
         **constraint_records(env),
+        "vehicle": {"cruise_speed_ms": env.scenario.uav.cruise_speed_ms},
     }
+    rally = rally_records(env)
+    if rally:
+        data["rally"] = rally
     cp = result.corridor_plan
     if cp is not None:
         h = cp.heading

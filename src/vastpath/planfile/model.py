@@ -62,6 +62,24 @@ class Waypoint(Strict):
     lon: Finite | None = None
 
 
+class VehicleRecord(Strict):
+    """What the exports need of the vehicle: the scenario's ``uav.cruise_speed_ms`` (null:
+    not set)."""
+
+    cruise_speed_ms: Annotated[float, Field(strict=True, gt=0, allow_inf_nan=False)] | None = None
+
+
+class RallyRecord(Strict):
+    """A scenario rally point: local ``x_km`` / ``y_km``, ``lat`` / ``lon`` when
+    geo-referenced, ``alt_m`` above sea level (null: the start's altitude)."""
+
+    x_km: Finite
+    y_km: Finite
+    lat: Annotated[float, Field(strict=True, ge=-90, le=90, allow_inf_nan=False)] | None = None
+    lon: Finite | None = None
+    alt_m: Finite | None = None
+
+
 class Metrics(Strict):
     """Table 6 of the route (``T`` in ``T_unit``) and its cost F."""
 
@@ -175,7 +193,8 @@ REQUIRED = ("status", "status_reason", "scenario", "method", "seed", "violations
 class PlanFile(Strict):
     """A ``plan.json``: the route's waypoints (start and target included), its status and
     why, the exact checks' violations, the constraints it was checked against (``zones``,
-    ``geofence_km``), what the refine stage did (``refine``), layer 1's ``heading`` and
+    ``geofence_km``), the vehicle's cruise speed (``vehicle``), the scenario's ``rally``
+    points, what the refine stage did (``refine``), layer 1's ``heading`` and
     ``corridor``, the search's ``history``, and a replan's ``replan`` section."""
 
     format_version: Literal[1, 2] = 1
@@ -199,6 +218,8 @@ class PlanFile(Strict):
     zones: Annotated[list[ZoneRecord], Field(max_length=MAX_ITEMS)] | None = None
     geofence_km: Annotated[list[Point2], Field(min_length=3, max_length=MAX_ITEMS)] | None = None
     refine: Refine | None = None
+    vehicle: VehicleRecord | None = None
+    rally: Annotated[list[RallyRecord], Field(max_length=1000)] | None = None
     heading: Heading | None = None
     corridor: CorridorRecord | None = None
     replan: Replan | None = None

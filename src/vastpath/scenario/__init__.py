@@ -42,7 +42,7 @@ from vastpath.scenario.map import Decomposition, Probability
 from vastpath.scenario.model import Scenario
 from vastpath.scenario.planners import UAV, HeadingSettings, PathSettings, PlannerSettings
 from vastpath.scenario.validation import validated
-from vastpath.scenario.zones import GeofenceSettings, Zone
+from vastpath.scenario.zones import GeofenceSettings, RallyPoint, Zone
 
 __all__ = [
     "LIMITS",
@@ -65,6 +65,7 @@ __all__ = [
     "Point2",
     "Positive",
     "Probability",
+    "RallyPoint",
     "RasterField",
     "Scenario",
     "Seed",

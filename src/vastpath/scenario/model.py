@@ -11,7 +11,7 @@ from vastpath.scenario.environment import EnvironmentSettings, Forecast, Obstacl
 from vastpath.scenario.limits import SizeLimits
 from vastpath.scenario.map import Decomposition, Probability
 from vastpath.scenario.planners import UAV, PlannerSettings
-from vastpath.scenario.zones import GeofenceSettings, Zone
+from vastpath.scenario.zones import GeofenceSettings, RallyPoint, Zone
 
 
 class Scenario(Strict):
@@ -29,6 +29,7 @@ class Scenario(Strict):
     forecast: Forecast | None = None
     zones: list[Zone] = Field(default_factory=list, max_length=10_000)
     geofence: GeofenceSettings | None = None
+    rally: list[RallyPoint] = Field(default_factory=list, max_length=1000)
     limits: SizeLimits | None = None
 
     def to_toml(self) -> str:

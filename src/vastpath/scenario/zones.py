@@ -1,10 +1,11 @@
-"""The ``[[zones]]`` and ``[geofence]`` sections: explicit no-fly zones and the fence."""
+"""The ``[[zones]]``, ``[geofence]`` and ``[[rally]]`` sections: explicit no-fly zones, the
+fence, and the rally points a ground station may divert to."""
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import model_validator
+from pydantic import Field, model_validator
 
 from vastpath.scenario.base import Finite, NonNegative, Point2, Positive, Strict, Vertices
 
@@ -59,4 +60,25 @@ class GeofenceSettings(Strict):
     @model_validator(mode="after")
     def _check(self) -> GeofenceSettings:
         check_ring("a geofence", self.vertices_km, self.vertices_latlon)
+        return self
+
+
+class RallyPoint(Strict):
+    """A rally point (a safe place to divert to), as ``lat`` / ``lon`` (the scenario must be
+    geo-referenced) or local ``x_km`` / ``y_km``; ``alt_m`` (m above sea level, default: the
+    start's altitude)."""
+
+    lat: Annotated[float, Field(strict=True, ge=-90, le=90, allow_inf_nan=False)] | None = None
+    lon: Finite | None = None
+    x_km: Finite | None = None
+    y_km: Finite | None = None
+    alt_m: Finite | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> RallyPoint:
+        geo, local = (self.lat, self.lon), (self.x_km, self.y_km)
+        if any(v is None for v in geo) and any(v is None for v in local):
+            raise ValueError("a rally point needs lat and lon, or x_km and y_km")
+        if all(v is not None for v in geo) and any(v is not None for v in local):
+            raise ValueError("a rally point needs lat/lon or x_km/y_km, not both")
         return self
