@@ -1,4 +1,8 @@
-"""GeoJSON (RFC 7946) export: a LineString of the route plus one Point per waypoint.
+"""GeoJSON (RFC 7946) export: a LineString of the route, one Point per waypoint, one Polygon
+per no-fly zone (``role`` ``zone``; ``floor_m`` / ``ceiling_m`` in m AMSL, null: from the ground
+/ without top; a cylinder's circle as a polygon, with its ``radius_m``) and the geofence
+(``role`` ``geofence``). Rings are closed and counter-clockwise (the right-hand rule of RFC 7946
+Sec. 3.1.6).
 
 Positions are ``[lon, lat, alt]``. The third coordinate is the altitude above mean sea level
 (the DEM's datum); RFC 7946 reads it as height above the WGS 84 ellipsoid, which differs by the
@@ -10,6 +14,8 @@ that is not safe a ``warning``, and its ``terrain`` (with a ``terrain_warning`` 
 from __future__ import annotations
 
 from typing import Any
+
+import numpy as np
 
 from vastpath.missions.mission import Mission
 
@@ -58,4 +64,26 @@ def to_geojson(mission: Mission) -> dict[str, Any]:
         "geometry": {"type": "LineString", "coordinates": positions},
         "properties": {"name": mission.name, "altitude": ALTITUDE_NOTE, **_status(mission)},
     }
-    return {"type": "FeatureCollection", "features": [route, *points]}
+    return {"type": "FeatureCollection", "features": [route, *points, *_areas(mission)]}
+
+
+def _polygon(ring: np.ndarray, properties: dict[str, Any]) -> dict[str, Any]:
+    """A Polygon feature of a counter-clockwise lat/lon ``ring`` (closed here)."""
+    positions = [[float(lon), float(lat)] for lat, lon in ring]
+    geometry = {"type": "Polygon", "coordinates": [[*positions, positions[0]]]}
+    return {"type": "Feature", "geometry": geometry, "properties": properties}
+
+
+def _areas(mission: Mission) -> list[dict[str, Any]]:
+    """The zones and the geofence as Polygon features."""
+    features = []
+    for zone in mission.zones:
+        props: dict[str, Any] = {"role": "zone", "name": zone.name,
+                                 "kind": "polygon" if zone.circle is None else "cylinder",
+                                 "floor_m": zone.floor_m, "ceiling_m": zone.ceiling_m}  # fmt: skip
+        if zone.circle is not None:
+            props["radius_m"] = zone.circle[2]
+        features.append(_polygon(zone.ring, props))
+    if mission.keep_in is not None:
+        features.append(_polygon(mission.keep_in, {"role": "geofence", "name": "geofence"}))
+    return features

@@ -1,4 +1,9 @@
-"""KML 2.2 export: the route as a LineString and the waypoints as Points.
+"""KML 2.2 export: the route as a LineString, the waypoints as Points, the no-fly zones as
+extruded Polygons and the geofence as a Polygon on the ground.
+
+A zone is drawn at its ceiling (a zone without top at the highest waypoint) and extruded to
+the ground, ``altitudeMode`` ``absolute``; its ``floor_m`` and ``ceiling_m`` (m AMSL, empty: from
+the ground / without top) are in its ``ExtendedData``. Rings are closed and counter-clockwise.
 
 ``altitudeMode`` is ``absolute``: altitudes are metres above mean sea level, as in plan.json.
 Text from the plan is reduced to characters XML 1.0 can hold (:func:`clean_text`), so the file
@@ -10,6 +15,8 @@ in ``[SYNTHETIC TERRAIN]`` (and the description says so).
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+
+import numpy as np
 
 from vastpath.missions.mission import Mission, clean_text
 
@@ -51,5 +58,44 @@ def to_kml(mission: Mission) -> str:
         point = sub(mark, "Point")
         sub(point, "altitudeMode", "absolute")
         sub(point, "coordinates", c)
+    _areas(doc, mission, sub)
     ET.indent(root)
     return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
+
+
+def _ring(ring: np.ndarray, alt: float | None) -> str:
+    """A closed KML ring of lat/lon rows (at ``alt`` m, or without altitude)."""
+    rows = [*ring, ring[0]]
+    if alt is None:
+        return " ".join(f"{lon:.9f},{lat:.9f}" for lat, lon in rows)
+    return " ".join(f"{lon:.9f},{lat:.9f},{alt:.3f}" for lat, lon in rows)
+
+
+def _areas(doc: ET.Element, mission: Mission, sub) -> None:
+    """The zones (extruded to the ground from their ceiling) and the geofence."""
+    if mission.zones:
+        folder = sub(doc, "Folder")
+        sub(folder, "name", "zones")
+        top = float(np.max(mission.alt_m))
+        for k, zone in enumerate(mission.zones):
+            mark = sub(folder, "Placemark")
+            sub(mark, "name", clean_text(zone.name or f"zone {k}"))
+            data = sub(mark, "ExtendedData")
+            for key, value in (("floor_m", zone.floor_m), ("ceiling_m", zone.ceiling_m)):
+                item = sub(data, "Data")
+                item.set("name", key)
+                sub(item, "value", "" if value is None else f"{value:g}")
+            polygon = sub(mark, "Polygon")
+            sub(polygon, "extrude", "1")
+            sub(polygon, "altitudeMode", "absolute")
+            alt = top if zone.ceiling_m is None else zone.ceiling_m
+            boundary = sub(sub(polygon, "outerBoundaryIs"), "LinearRing")
+            sub(boundary, "coordinates", _ring(zone.ring, alt))
+    if mission.keep_in is not None:
+        mark = sub(doc, "Placemark")
+        sub(mark, "name", "geofence")
+        polygon = sub(mark, "Polygon")
+        sub(polygon, "tessellate", "1")
+        sub(polygon, "altitudeMode", "clampToGround")
+        boundary = sub(sub(polygon, "outerBoundaryIs"), "LinearRing")
+        sub(boundary, "coordinates", _ring(mission.keep_in, None))
