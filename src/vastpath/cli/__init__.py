@@ -6,7 +6,6 @@ import sys
 import warnings
 
 import typer
-from rich.markup import escape
 
 from vastpath.cli import (
     batch_cmd,  # noqa: F401  (registers its command)
@@ -18,15 +17,14 @@ from vastpath.cli import (
     scenario_cmd,  # noqa: F401
     scenario_new,  # noqa: F401
 )
-from vastpath.cli.root import app, console
+from vastpath.cli.root import app, console, hoist_global_options, real_metavars, shown
 from vastpath.errors import InputError
 
 __all__ = ["app", "main"]
 
 
 def _warn_one_line(message, category, filename, lineno, file=None, line=None) -> None:
-    console.print(f"[bold yellow]warning:[/] {escape(str(message))}", highlight=False,
-                  soft_wrap=True)  # fmt: skip
+    console.print(f"[bold yellow]warning:[/] {shown(message)}", highlight=False, soft_wrap=True)
 
 
 def _terminate(signum: int, frame: object) -> None:
@@ -43,17 +41,21 @@ def main() -> None:
     warnings.filterwarnings("ignore", category=PendingDeprecationWarning)
     signal.signal(signal.SIGTERM, _terminate)  # clean up temporaries as on Ctrl-C
     try:
-        code = app(standalone_mode=False)  # not standalone: typer returns typer.Exit's code
+        command = typer.main.get_command(app)
+        real_metavars(command)
+        # not standalone: click returns typer.Exit's code
+        code = command.main(args=hoist_global_options(sys.argv[1:]), prog_name="vastpath",
+                            standalone_mode=False)  # fmt: skip
         if code == 130:  # Ctrl-C
             raise KeyboardInterrupt
         if isinstance(code, int) and code:
             sys.exit(code)
     except InputError as err:
-        console.print(f"[bold red]error:[/] {escape(str(err))}", highlight=False, soft_wrap=True)
+        console.print(f"[bold red]error:[/] {shown(str(err))}", highlight=False, soft_wrap=True)
         sys.exit(2)
     except OSError as err:  # an output folder that is a file, no permission, disk full, ...
         where = f"{err.filename}: " if err.filename else ""
-        console.print(f"[bold red]error:[/] {escape(f'{where}{err.strerror or err}')}",
+        console.print(f"[bold red]error:[/] {shown(f'{where}{err.strerror or err}')}",
                       highlight=False, soft_wrap=True)  # fmt: skip
         sys.exit(2)
     except (typer.Abort, KeyboardInterrupt):

@@ -7,10 +7,10 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from vastpath.cli import root
 from vastpath.cli.root import app, check_output_folder, console
 from vastpath.errors import InputError
 
@@ -55,7 +55,7 @@ def plan_batch_command(
         length = "-" if row["L_km"] is None else f"{row['L_km']:.1f}"
         table.add_row(escape(row["mission"]), f"[{style}]{row['status']}[/]", length, cost,
                       f"{row['seconds']:.2f}")  # fmt: skip
-    stdout = Console()
+    stdout = root.results_console()
     stdout.print(table)
     stdout.print(escape(f"planned {report.planned} (the others were stored), "
                         f"{report.environments_built} shared environments, "

@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from vastpath.cli.root import app, check_output_folder
+from vastpath.cli.root import app, check_output_folder, shown
 from vastpath.errors import InputError
 
 
@@ -57,7 +57,6 @@ def experiment(
 
         start_worker_server()  # its import of the experiments runs beside this process's own
     from rich.console import Console
-    from rich.markup import escape
     from rich.table import Table
 
     from vastpath.experiments import EXPERIMENTS, run_experiment
@@ -67,7 +66,7 @@ def experiment(
         table = Table("name", "description", "runs", "iters")
         for known in EXPERIMENTS:
             exp = EXPERIMENTS.get(known)
-            table.add_row(escape(known), escape(exp.description), str(exp.default_runs),
+            table.add_row(shown(known), shown(exp.description), str(exp.default_runs),
                           str(exp.default_iters))  # fmt: skip
         Console().print(table)
         return

@@ -17,11 +17,10 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.markup import escape
 
 from vastpath.cli import root
 from vastpath.cli.options import parse_home_alt, parse_latlon, parse_number
-from vastpath.cli.root import app, console
+from vastpath.cli.root import app, console, shown
 from vastpath.errors import InputError
 
 log = logging.getLogger("vastpath.cli.export")
@@ -144,11 +143,11 @@ def export(
             end=end,
         )
     except ExportRefused as err:
-        console.print(f"[bold red]refused:[/] {escape(str(err))}", highlight=False, soft_wrap=True)
+        console.print(f"[bold red]refused:[/] {shown(str(err))}", highlight=False, soft_wrap=True)
         sys.exit(3)
     _warnings(data, fmt, home_alt_m)
     if root.verbosity >= 0:
-        console.print(f"wrote {escape(str(written))}", highlight=False, soft_wrap=True)
+        console.print(f"wrote {shown(str(written))}", highlight=False, soft_wrap=True)
 
 
 def _warnings(data: dict[str, Any], fmt: str, home_alt_m: float | None) -> None:

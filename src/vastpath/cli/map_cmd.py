@@ -8,13 +8,12 @@ from pathlib import Path
 from typing import Annotated, TypeVar
 
 import typer
-from rich.console import Console
-from rich.markup import escape
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from vastpath import scenario as sc
-from vastpath.cli.root import app, check_output_folder, console
+from vastpath.cli import root
+from vastpath.cli.root import app, check_output_folder, console, shown
 from vastpath.layer1.probmap import ProbabilityMap
 
 T = TypeVar("T")
@@ -52,7 +51,9 @@ def map_command(
     timings: dict[str, float] = {}
     columns = (SpinnerColumn(), TextColumn("{task.description}"), TimeElapsedColumn())
     # transient: the summary has the timings; an error stays one line
-    with Progress(*columns, console=console, transient=True) as progress:
+    with Progress(
+        *columns, console=console, transient=True, disable=root.verbosity < 0
+    ) as progress:
 
         def step(name: str, fn: Callable[[], T]) -> T:
             task = progress.add_task(name, total=1)
@@ -104,9 +105,9 @@ def _summary(name: str, prob_map: ProbabilityMap, timings: dict[str, float], out
             f"{prob_map.P[sel].min():.2f}",
             f"{prob_map.P[sel].max():.2f}",
         )
-    stdout = Console()
+    stdout = root.results_console()
     stdout.print(
-        f"[bold]{escape(name)}[/]: {prob_map.n_rings} rings, {prob_map.n_subregions} sub-regions"
+        f"[bold]{shown(name)}[/]: {prob_map.n_rings} rings, {prob_map.n_subregions} sub-regions"
     )
     stdout.print(table)
     stdout.print(
@@ -114,4 +115,4 @@ def _summary(name: str, prob_map: ProbabilityMap, timings: dict[str, float], out
         f"start in ring {prob_map.start_ring}"
     )
     stdout.print("timings: " + ", ".join(f"{k} {v:.2f} s" for k, v in timings.items()))
-    stdout.print(escape(f"wrote {', '.join(MAP_FILES)}, manifest.json to {out}"))
+    stdout.print(shown(f"wrote {', '.join(MAP_FILES)}, manifest.json to {out}"))

@@ -83,9 +83,19 @@ def plan_command(
         bool,
         typer.Option(help="Pull the route taut after the search (off: the paper's method)."),
     ] = True,
+    iterations: Annotated[
+        int | None,
+        typer.Option(
+            min=1,
+            max=1_000_000,
+            metavar="N",
+            help="Layer-2 iterations, for a quick look (default: the scenario's "
+            "planner.path.iterations).",
+        ),
+    ] = None,
 ) -> None:
     """Plan a 3D route (layer 1 + layer 2) and write plan.json, route.geojson, map.json,
-    Figs. 13b, 14, 15 (2D and 3D route) and 16 (convergence) and report.html."""
+    Figs. 13b (corridor), 14a / 14b (2D and 3D route) and 16 (convergence) and report.html."""
     from vastpath.pipeline import METHODS
 
     if method not in METHODS:
@@ -95,9 +105,12 @@ def plan_command(
     seed_list = parse_seeds(seeds) if seeds is not None else None
     check_output_folder(out)
     s = resolve_scenario(scenario)
-    if not refine:
+    if not refine or iterations is not None:
         s = s.model_copy(deep=True)
-        s.planner.path.refine = False
+        if not refine:
+            s.planner.path.refine = False
+        if iterations is not None:
+            s.planner.path.iterations = iterations
     geo_origin = parse_latlon(origin, "--origin") if origin else None
     if seed_list is None:
         _plan_one(s, method, seed, out, geo_origin, True if figures is None else figures, as_json)

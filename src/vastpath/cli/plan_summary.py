@@ -8,10 +8,9 @@ from typing import TYPE_CHECKING, Any
 
 import typer
 from rich.console import Console
-from rich.markup import escape
 from rich.table import Table
 
-from vastpath.cli.root import console
+from vastpath.cli.root import console, shown
 
 if TYPE_CHECKING:
     from vastpath.pipeline import PlanResult
@@ -28,7 +27,7 @@ def json_line(data: dict[str, Any]) -> str:
 
 def exit_unsafe(status: str, reason: str) -> None:
     """One line on stderr, exit status 3: the plan is not ``safe``."""
-    console.print(f"[bold red]{status}:[/] {escape(reason)}", highlight=False, soft_wrap=True)
+    console.print(f"[bold red]{status}:[/] {shown(reason)}", highlight=False, soft_wrap=True)
     raise typer.Exit(3)
 
 
@@ -74,12 +73,12 @@ def print_summary(name: str, result: PlanResult, t_out: float, written: list[Pat
     small = result.env.radius_km < SMALL_SCENE_KM
     unit = "m" if small else "km"
     title = f"{name}: {result.method} ({result.optimiser}, seed {result.seed})"
-    table = Table(title=escape(title))
+    table = Table(title=shown(title))
     table.add_column("metric")
     table.add_column("value", justify="right")
     style = "green" if result.status == "safe" else "bold red"
     rows = [
-        ("status", f"[{style}]{result.status}[/]: {escape(result.status_reason)}"),
+        ("status", f"[{style}]{result.status}[/]: {shown(result.status_reason)}"),
         (f"L ({unit})", length_text(m["L_km"], small)),
         ("H (m)", f"{m['H_m']:.0f}"),
         ("T (rad)", f"{m['T']:.3f}"),
@@ -97,8 +96,8 @@ def print_summary(name: str, result: PlanResult, t_out: float, written: list[Pat
         table.add_row(*row)
     stdout.print(table)
     for v in result.violations:
-        stdout.print(f"  [red]{escape(str(v))}[/]")
-    stdout.print(escape(f"wrote {', '.join(p.name for p in written)} to {written[0].parent}"))
+        stdout.print(f"  [red]{shown(str(v))}[/]")
+    stdout.print(shown(f"wrote {', '.join(p.name for p in written)} to {written[0].parent}"))
 
 
 def print_seeds_table(
@@ -107,7 +106,7 @@ def print_seeds_table(
     """The runs of ``--seeds`` as a table on stdout."""
     stdout = Console()
     unit = "m" if small else "km"
-    table = Table(title=escape(f"{name}: {method}, {len(runs)} seeds"))
+    table = Table(title=shown(f"{name}: {method}, {len(runs)} seeds"))
     for column in ("seed", "status", f"L ({unit})", "T (rad)", "violations"):
         table.add_column(column, justify="left" if column == "status" else "right")
     for r in runs:
@@ -115,8 +114,8 @@ def print_seeds_table(
         counts = ", ".join(f"{k} {n}" for k, n in r["violations"].items() if n) or "none"
         t = "-" if r["T"] is None else f"{r['T']:.3f}"
         length = "-" if r["L_km"] is None else length_text(r["L_km"], small)
-        table.add_row(str(r["seed"]), f"[{style}]{r['status']}[/]", length, t, escape(counts))
+        table.add_row(str(r["seed"]), f"[{style}]{r['status']}[/]", length, t, shown(counts))
     stdout.print(table)
     safe = sum(r["status"] == "safe" for r in runs)
-    stdout.print(escape(f"{safe} of {len(runs)} safe; wrote seed-N/plan.json and {path.name} "
+    stdout.print(shown(f"{safe} of {len(runs)} safe; wrote seed-N/plan.json and {path.name} "
                         f"to {path.parent}"))  # fmt: skip

@@ -7,11 +7,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
-from rich.console import Console
-from rich.markup import escape
 
 from vastpath import scenario as sc
-from vastpath.cli.root import app, check_output_folder, console
+from vastpath.cli import root
+from vastpath.cli.root import app, check_output_folder, console, shown
 from vastpath.errors import InputError
 
 if TYPE_CHECKING:
@@ -77,7 +76,7 @@ def replan_command(
 ) -> None:
     """Replan PLAN.JSON from where the UAV is, after the updates: the flown part stays, the
     rest is repaired (layer 1 from the current ring, layer 2 warm-started). Writes OUT/plan.json
-    (with a ``replan`` section) and route.geojson; exits 3 unless the plan is safe."""
+    (with a replan section) and route.geojson; exits 3 unless the plan is safe."""
     replan_plan(plan_file, start, update or [], scenario, out, seed)
 
 
@@ -134,7 +133,7 @@ def replan_plan(
     try:
         result = replan(previous, position, updates, rng)
     except PlanInfeasible as err:
-        console.print(f"[bold red]infeasible:[/] {escape(err.reason)}", highlight=False)
+        console.print(f"[bold red]infeasible:[/] {shown(err.reason)}", highlight=False)
         raise typer.Exit(3) from None
     plan_json = result.document(earlier).to_json_dict()
     written = [write_text(out / "plan.json", json_text(plan_json))]
@@ -146,17 +145,17 @@ def replan_plan(
 def _report(result: ReplanResult, written: list[Path], out: Path) -> None:
     """The replan in one line on stdout, the files written; exit 3 unless safe."""
     r = result.repair
-    stdout = Console()
+    stdout = root.results_console()
     style = "green" if result.status == "safe" else "bold red"
     stdout.print(
-        f"[{style}]{result.status}[/]: {escape(result.plan.status_reason)}; "
+        f"[{style}]{result.status}[/]: {shown(result.plan.status_reason)}; "
         f"flown {len(result.flown)} waypoints kept; layer 1 {r.action} "
         f"({len(r.changed_subregions)} sub-regions recomputed); remaining cost "
         f"{result.remaining_terms['F']:.4g}; {result.timings_s['total']:.2f} s",
         highlight=False,
     )
-    stdout.print(escape(f"wrote {', '.join(p.name for p in written)} to {out}"))
+    stdout.print(shown(f"wrote {', '.join(p.name for p in written)} to {out}"))
     if result.status != "safe":
-        console.print(f"[bold red]{result.status}:[/] {escape(result.plan.status_reason)}",
+        console.print(f"[bold red]{result.status}:[/] {shown(result.plan.status_reason)}",
                       highlight=False, soft_wrap=True)  # fmt: skip
         raise typer.Exit(3)

@@ -3,11 +3,10 @@
 from typing import Annotated
 
 import typer
-from rich.markup import escape
 from rich.table import Table
 
 from vastpath import scenario as sc
-from vastpath.cli.root import app
+from vastpath.cli.root import app, shown
 
 scenario_app = typer.Typer(help="Built-in and user scenarios.", no_args_is_help=True)
 app.add_typer(scenario_app, name="scenario")
@@ -20,7 +19,7 @@ def list_scenarios() -> None:
 
     table = Table("name", "description")
     for name in sc.builtin_names():
-        table.add_row(escape(name), escape(sc.builtin(name).description))
+        table.add_row(shown(name), shown(sc.builtin(name).description))
     Console().print(table)
 
 

@@ -8,11 +8,10 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.markup import escape
 
 from vastpath import scenario as sc
 from vastpath.cli.options import parse_latlon
-from vastpath.cli.root import console
+from vastpath.cli.root import console, shown
 from vastpath.cli.scenario_build import (
     CELLS_ACROSS,
     DEFAULT_SAFETY_SHARE,
@@ -121,7 +120,7 @@ def _checked_scenario(
             raise InputError(_option_of(err.field, err.problem), err.problem) from None
         read = {k: describe_field(getattr(s.environment, k), k) for k in extremes}
     for w in caught:
-        console.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False,
+        console.print(f"[yellow]warning:[/] {shown(str(w.message))}", highlight=False,
                       soft_wrap=True)  # fmt: skip
     _report(s, vehicle, uav["safety_distance_m"] is not None, files, extremes, read)
     return s
@@ -149,7 +148,7 @@ def _report(
     for kind, (lo, hi) in extremes.items():
         span = f"{lo:.4g} to {hi:.4g} {BASE_UNITS[kind]}"
         line = f"read {kind}: {read[kind]}; over the airspace {span}"
-        console.print(escape(line), highlight=False, soft_wrap=True)
+        console.print(shown(line), highlight=False, soft_wrap=True)
     u = s.uav
     console.print(
         f"vehicle {vehicle}: band {u.altitude_min_m:g}-{u.altitude_max_m:g} m above ground, "
@@ -162,7 +161,7 @@ def _report(
         highlight=False, soft_wrap=True,
     )  # fmt: skip
     for text in proportion_warnings(s, extremes):
-        console.print(f"[yellow]warning:[/] {escape(text)}", highlight=False, soft_wrap=True)
+        console.print(f"[yellow]warning:[/] {shown(text)}", highlight=False, soft_wrap=True)
     threshold = s.obstacles.elevation_m
     if extremes["elevation"][1] <= threshold:
         console.print(
