@@ -55,7 +55,8 @@ def test_the_checks_report_a_route_through_a_zone():
     z = env.start[2] + 500
     straight = np.array([[-90.0, 20.0, z], [-20.0, 5.0, z], [0.0, 0.0, z]])
     details = [v.detail for v in check_route(straight, limits) if v.kind == "penetration"]
-    assert "no-fly zone range" in details
+    assert "along the segment inside no-fly zone 'range'" in details
+    assert "into zone 'tower'" in details
 
 
 def test_a_geofence_keeps_the_route_inside():

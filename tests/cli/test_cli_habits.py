@@ -80,3 +80,12 @@ def test_iterations_and_q_on_plan_and_replan(tmp_path, run_cli):
     assert proc.stdout == "" and proc.stderr == ""
     proc = run_cli("plan", "m1", "--iterations", "0", "--out", str(out))
     assert proc.returncode == 2 and "--iterations" in proc.stderr
+
+
+def test_the_summary_title_names_the_units(tmp_path, run_cli):
+    proc = run_cli("plan", "m1", "--iterations", "2", "--no-figures", "--out", str(tmp_path))
+    assert proc.returncode == 0, proc.stderr
+    text = " ".join(proc.stdout.split())
+    unit = "m" if "lengths in m," in text else "km"
+    assert f"lengths in {unit}, heights in m, angles in rad" in text
+    assert f"L ({unit})" in text and f"Df ({unit})" in text

@@ -19,7 +19,7 @@ def test_segment_through_a_cylinder_between_two_safe_waypoints_is_caught():
     assert np.all(point_clearance_km(route, cyl) > 0.8)  # both waypoints are far from it
     records = check_route(route, limits(cyl=cyl))
     assert kinds(records) == ["penetration"]
-    assert records[0].value == -1.0 and records[0].segment == 0
+    assert (records[0].value, records[0].unit, records[0].segment) == (1000.0, "m", 0)  # 1 km deep
     assert "obstacle 0" in str(records[0])
 
 

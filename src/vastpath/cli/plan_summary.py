@@ -72,7 +72,8 @@ def print_summary(name: str, result: PlanResult, t_out: float, written: list[Pat
     m = result.metrics
     small = result.env.radius_km < SMALL_SCENE_KM
     unit = "m" if small else "km"
-    title = f"{name}: {result.method} ({result.optimiser}, seed {result.seed})"
+    title = (f"{name}: {result.method} ({result.optimiser}, seed {result.seed}); lengths in "
+             f"{unit}, heights in m, angles in rad")  # fmt: skip
     table = Table(title=shown(title))
     table.add_column("metric")
     table.add_column("value", justify="right")
@@ -106,7 +107,7 @@ def print_seeds_table(
     """The runs of ``--seeds`` as a table on stdout."""
     stdout = Console()
     unit = "m" if small else "km"
-    table = Table(title=shown(f"{name}: {method}, {len(runs)} seeds"))
+    table = Table(title=shown(f"{name}: {method}, {len(runs)} seeds; L in {unit}, T in rad"))
     for column in ("seed", "status", f"L ({unit})", "T (rad)", "violations"):
         table.add_column(column, justify="left" if column == "status" else "right")
     for r in runs:

@@ -130,6 +130,29 @@ class Prisms:
         out = np.where(enters, -depth, dist)
         return np.where(t0 <= t1, out, np.inf)
 
+    def inside_length_km(self, p0: np.ndarray, p1: np.ndarray, k: int) -> float:
+        """Length (km, horizontal) of the 3D segment ``p0 -> p1`` inside prism ``k``: its part
+        in the slab, cut at every crossing of the polygon's edges, the pieces whose midpoint
+        is inside summed (exact: the pieces between crossings are wholly in or out)."""
+        p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
+        t0, t1 = slab_interval(p0[2], p1[2], self.bottom_m[k], self.top_m[k])
+        lo, hi = max(float(t0), 0.0), min(float(t1), 1.0)
+        if hi <= lo:
+            return 0.0
+        a, d = p0[:2], p1[:2] - p0[:2]
+        edges = self.edges[self.owner == k]
+        e0, e = edges[:, 0], edges[:, 1] - edges[:, 0]
+        denom = d[0] * e[:, 1] - d[1] * e[:, 0]
+        w = e0 - a
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / denom
+            u = (w[:, 0] * d[1] - w[:, 1] * d[0]) / denom
+        hit = (denom != 0) & (u >= 0) & (u <= 1) & (t > lo) & (t < hi)
+        cuts = np.unique(np.r_[lo, t[hit], hi])
+        mids = a + 0.5 * (cuts[:-1] + cuts[1:])[:, None] * d
+        inside = self.contains(mids)[:, k]
+        return float(np.sum(np.diff(cuts)[inside]) * np.hypot(*d))
+
     def cells_within(self, x: np.ndarray, y: np.ndarray, reach_km: float | np.ndarray
                      ) -> np.ndarray:  # fmt: skip
         """``(ny, nx)`` bool: grid cells (centres ``x``, ``y`` km) whose centre lies inside a

@@ -136,7 +136,8 @@ def yaw_excess(yaw_rad: np.ndarray, max_yaw_rad: float) -> np.ndarray:
 class Violation:
     """One violated constraint of one route.
 
-    ``kind`` is ``penetration`` (inside a cylinder), ``clearance`` (closer than S), ``band``
+    ``kind`` is ``penetration`` (inside a cylinder: ``value`` the depth in m; inside a polygonal
+    zone: the length in m the segment runs inside it), ``clearance`` (closer than S), ``band``
     (outside Eq. 28 somewhere on a segment), ``geofence`` (leaves the fence), ``coverage``
     (touches a cell outside the data), ``pitch`` (Eq. 26) or ``yaw`` (Eq. 27);
     ``segment`` numbers the segment (or, for yaw, the waypoint) from 0 at the start.
@@ -150,9 +151,10 @@ class Violation:
     detail: str
 
     def __str__(self) -> str:
+        limit = "" if self.kind == "penetration" else f"(limit {self.limit:.4g}) "
         return (
-            f"{self.kind} at segment {self.segment}: {self.value:.4g} {self.unit} "
-            f"(limit {self.limit:.4g}) {self.detail}"
+            f"{self.kind} at segment {self.segment}: {self.value:.4g} {self.unit} {limit}"
+            f"{self.detail}"
         ).rstrip()
 
     def to_json_dict(self) -> dict[str, Any]:
@@ -167,13 +169,18 @@ def _obstacle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
     records = []
     margins = cyl.margins(limits.safety_km)
     for seg, k in zip(*np.nonzero(d < margins), strict=True):
-        inside = d[seg, k] <= 0
+        if d[seg, k] <= 0:  # the depth inside: the radius minus the distance to the axis
+            named = f"{cyl.cause[k]} '{cyl.name[k]}'" if cyl.name[k] else f"obstacle {int(k)} "
+            detail = f"into {named}" + ("" if cyl.name[k] else f"({cyl.cause[k]})")
+            records.append(Violation("penetration", int(seg), float(-d[seg, k] * 1e3), 0.0,
+                                     "m", detail))  # fmt: skip
+            continue
         records.append(
             Violation(
-                kind="penetration" if inside else "clearance",
+                kind="clearance",
                 segment=int(seg),
                 value=float(d[seg, k]),
-                limit=0.0 if inside else float(margins[k]),
+                limit=float(margins[k]),
                 unit="km",
                 detail=f"obstacle {int(k)} ({cyl.label(k)})",
             )
@@ -266,11 +273,14 @@ def _zone_records(route: np.ndarray, limits: Limits) -> list[Violation]:
         d = prisms.clearance_km(route[:-1], route[1:])
         margins = prisms.margins(limits.safety_km)
         for seg, k in zip(*np.nonzero(d < margins), strict=True):
-            inside = d[seg, k] <= 0
-            records.append(Violation(
-                "penetration" if inside else "clearance", int(seg), float(d[seg, k]),
-                0.0 if inside else float(margins[k]), "km", f"no-fly zone {prisms.name[k]}",
-            ))  # fmt: skip
+            if d[seg, k] <= 0:  # how far the segment runs inside
+                run_m = prisms.inside_length_km(route[seg], route[seg + 1], int(k)) * 1e3
+                records.append(Violation("penetration", int(seg), run_m, 0.0, "m",
+                                         f"along the segment inside no-fly zone "
+                                         f"'{prisms.name[k]}'"))  # fmt: skip
+                continue
+            records.append(Violation("clearance", int(seg), float(d[seg, k]), float(margins[k]),
+                                     "km", f"no-fly zone {prisms.name[k]}"))  # fmt: skip
     if limits.geofence is not None:
         e = limits.geofence.excursion_km(route[:-1], route[1:])
         for seg in np.flatnonzero(e > 0):
