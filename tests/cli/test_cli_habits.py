@@ -4,6 +4,7 @@ real metavars and no markup, and user text printed without terminal control sequ
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 from tests.missions.test_export import ground_plan
@@ -60,6 +61,7 @@ def test_help_has_real_metavars_and_no_markup(command, run_cli):
     text = proc.stdout
     for leak in ("<bool>", "<str>", "<int>", "<float>", "<path>", "``", ":func:", ":class:"):
         assert leak not in text, (leak, text)
+    assert not re.search(r"--help\s+HELP", text)  # a flag takes no value
 
 
 def test_plan_help_promises_only_what_plan_writes(run_cli):

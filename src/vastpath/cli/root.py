@@ -109,7 +109,8 @@ def real_metavars(command: click.Command) -> None:
     own name (``--out OUT``), and flags none, instead of typer's ``<str>`` / ``<bool>``."""
     help_option = command.get_help_option(click.Context(command))  # cached by click
     for param in [*command.params, *([help_option] if help_option else [])]:
-        if isinstance(param, click.Option) and (param.is_flag or param.count):
+        flag = param is help_option or (isinstance(param, click.Option) and param.is_flag)
+        if flag or getattr(param, "count", False):
             param.metavar = ""
         elif param.metavar is None:
             param.metavar = (param.name or "value").upper()

@@ -62,6 +62,8 @@ def new_scenario(
     uav: dict[str, float] | None = None,
     airspace: dict[str, float] | None = None,
     units: dict[str, str] | None = None,
+    zones: list[sc.Zone] | None = None,
+    fence: sc.GeofenceSettings | None = None,
 ) -> sc.Scenario:
     """A scenario with the target-centred frame at ``target``; missing weather is constant
     (:data:`vastpath.env.io.DEFAULTS`). Ring widths and resolution scale with the radius.
@@ -70,7 +72,8 @@ def new_scenario(
     taken as they are). Unless given, the safety distance is capped at
     :data:`DEFAULT_SAFETY_SHARE` of the radius. ``airspace`` adds fields such as
     ``start_agl_m``; ``units`` maps a field kind to the unit of its raster (``{"elevation":
-    "ft"}``)."""
+    "ft"}``); ``zones`` and ``fence`` (:mod:`vastpath.scenario.zone_files`) are the
+    scenario's ``[[zones]]`` and ``[geofence]``."""
     from vastpath.env.frame import Frame
 
     frame = Frame(*target)
@@ -104,6 +107,9 @@ def new_scenario(
                 "min_ring_km": _round2(PAPER_MIN_RING_KM * scale),
                 "max_ring_km": _round2(PAPER_MAX_RING_KM * scale),
             },
+            "zones": [z.model_dump(mode="json", exclude_none=True) for z in zones or []],
+            **({} if fence is None else {"geofence": fence.model_dump(mode="json",
+                                                                      exclude_none=True)}),
         }
     )
 

@@ -74,6 +74,20 @@ def new(
     ] = None,
     wind_units: Annotated[str | None, _opt("Unit of the wind file (m/s, km/h, knot).")] = None,
     visibility_units: Annotated[str | None, _opt("Unit of the visibility file (km, m).")] = None,
+    zones: Annotated[
+        Path | None,
+        typer.Option(
+            metavar="FILE",
+            help="No-fly zones: TOML (zones tables, as in a scenario) "
+            "or GeoJSON polygons (lat/lon).",
+        ),
+    ] = None,
+    fence: Annotated[
+        Path | None,
+        typer.Option(
+            metavar="FILE", help="Geofence: TOML (a geofence table) or one GeoJSON polygon."
+        ),
+    ] = None,
 ) -> None:
     """Write a scenario TOML to stdout: `vastpath scenario new --target ... > my.toml`."""
     uav = {"altitude_min_m": altitude_min_m, "altitude_max_m": altitude_max_m,
@@ -83,9 +97,13 @@ def new(
     units = {k: v for k, v in (("elevation", dem_units), ("wind", wind_units),
                                ("visibility", visibility_units)) if v is not None}  # fmt: skip
     airspace = {"start_agl_m": start_agl_m, "target_agl_m": target_agl_m}
+    from vastpath.scenario.zone_files import read_fence, read_zones
+
     files = {"dem": dem, "wind": wind, "visibility": visibility}
+    areas = (None if zones is None else read_zones(zones),
+             None if fence is None else read_fence(fence))  # fmt: skip
     s = _checked_scenario(target, start, files, name, radius_km, resolution_km, vehicle, uav,
-                          airspace, units)  # fmt: skip
+                          airspace, units, areas)  # fmt: skip
     typer.echo(s.to_toml(), nl=False)
 
 
@@ -100,6 +118,7 @@ def _checked_scenario(
     uav: dict[str, float | None],
     airspace: dict[str, float | None],
     units: dict[str, str],
+    areas: tuple[list[sc.Zone] | None, sc.GeofenceSettings | None] = (None, None),
 ) -> sc.Scenario:
     """The scenario of ``scenario new``, its rasters read on a coarse grid (each is opened for
     the point check, the read and the summary); what was read and every warning on stderr. An
@@ -109,7 +128,7 @@ def _checked_scenario(
     try:
         s = new_scenario(parse_latlon(target, "--target"), parse_latlon(start, "--start"),
                          files["dem"], files["wind"], files["visibility"], name, radius_km,
-                         resolution_km, vehicle, uav, airspace, units)  # fmt: skip
+                         resolution_km, vehicle, uav, airspace, units, *areas)  # fmt: skip
     except InputError as err:
         raise InputError(_option_of(err.field, err.problem), err.problem) from None
     with warnings.catch_warnings(record=True) as caught, console.status("reading the rasters"):
