@@ -182,16 +182,20 @@ def test_walk_through(scene: Path, tmp_path: Path) -> None:
     assert mission["plannedHomePosition"] == pytest.approx([start["lat"], start["lon"], ground],
                                                            abs=1.0)  # fmt: skip
     assert (mission["vehicleType"], mission["cruiseSpeed"]) == (2, 12.0)
+    (note,) = qgc["vastpath"].pop("notes")  # the scene's zones have ceilings QGC cannot hold
+    assert note.startswith("QGroundControl geofences have no altitude")
     assert qgc["vastpath"] == {"status": "safe", "status_reason": plan["status_reason"],
                                "violations": 0, "warning": None, "terrain": "raster"}  # fmt: skip
     items = mission["items"]
     assert items[0]["command"] == 22 and items[0]["params"][6] > ground + 50
-    for item, wp in zip(items, plan["waypoints"], strict=True):
+    assert items[-1]["command"] == 20  # return to launch
+    for item, wp in zip(items[:-1], plan["waypoints"], strict=True):
         assert item["params"][4:] == pytest.approx([wp["lat"], wp["lon"], wp["alt_m"]])
 
     loader = mavwp.MAVWPLoader()
     n = loader.load(str(tmp_path / "out" / "plan.waypoints"))
-    home, *wps = [loader.wp(i) for i in range(n)]
+    home, *wps, end = [loader.wp(i) for i in range(n)]
+    assert end.command == 20
     assert home.frame == 0 and home.z == pytest.approx(ground, abs=1.0)
     assert len(wps) == len(plan["waypoints"]) and wps[0].command == 22
     for item, wp in zip(wps, plan["waypoints"], strict=True):
@@ -202,7 +206,7 @@ def test_walk_through(scene: Path, tmp_path: Path) -> None:
     assert wps[0].z > 50  # the takeoff climbs from the ground
     loader = mavwp.MAVWPLoader()
     n = loader.load(str(tmp_path / "out" / "terrain.waypoints"))
-    terrain = [loader.wp(i) for i in range(1, n)]
+    terrain = [loader.wp(i) for i in range(1, n - 1)]
     assert [w.frame for w in terrain] == [10] * len(terrain)
     assert [w.z for w in terrain] == pytest.approx([wp["agl_m"] for wp in plan["waypoints"]],
                                                    abs=0.01)  # fmt: skip

@@ -34,6 +34,7 @@ from vastpath.cli.plan_summary import (
     summary_dict,
 )
 from vastpath.cli.root import app, check_output_folder
+from vastpath.cli.scenario_checks import dem_warnings
 from vastpath.errors import InputError
 
 if TYPE_CHECKING:
@@ -105,6 +106,8 @@ def plan_command(
     seed_list = parse_seeds(seeds) if seeds is not None else None
     check_output_folder(out)
     s = resolve_scenario(scenario)
+    for text in dem_warnings(s):
+        root.warn(text)
     if not refine or iterations is not None:
         s = s.model_copy(deep=True)
         if not refine:

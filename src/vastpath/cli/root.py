@@ -98,6 +98,11 @@ def shown(text: object) -> str:
     return escape(printable(text))
 
 
+def warn(text: object) -> None:
+    """One ``warning:`` line on stderr (also with ``-q``)."""
+    console.print(f"[bold yellow]warning:[/] {shown(text)}", highlight=False, soft_wrap=True)
+
+
 def results_console() -> Console:
     """The stdout console of a command's results: silent with ``-q`` (errors and warnings
     still go to stderr)."""

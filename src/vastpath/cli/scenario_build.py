@@ -108,8 +108,7 @@ def new_scenario(
                 "max_ring_km": _round2(PAPER_MAX_RING_KM * scale),
             },
             "zones": [z.model_dump(mode="json", exclude_none=True) for z in zones or []],
-            **({} if fence is None else {"geofence": fence.model_dump(mode="json",
-                                                                      exclude_none=True)}),
+            "geofence": None if fence is None else fence.model_dump(mode="json", exclude_none=True),
         }
     )
 

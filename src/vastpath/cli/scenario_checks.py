@@ -118,3 +118,70 @@ def proportion_warnings(s: sc.Scenario, extremes: dict[str, tuple[float, float]]
             "(--resolution-km)"
         )
     return out
+
+
+MAX_RISE_PIXELS = 4_000_000
+"""Most DEM samples the neighbour-difference check reads (a larger window is strided)."""
+
+
+def dem_warnings(s: sc.Scenario) -> list[str]:
+    """A DEM coarser than the planning grid, or whose neighbouring samples over the airspace
+    differ by more than the band floor (``uav.altitude_min_m``: the ground between samples is
+    then unknown to about the height the route keeps above it); the numbers said, each naming
+    the scenario fields. Nothing for a synthetic DEM."""
+    src = s.environment.elevation
+    if not isinstance(src, sc.RasterField) or s.airspace.target_latlon is None:
+        return []
+    from pyproj import Geod, Transformer
+
+    from vastpath.env.frame import Frame
+    from vastpath.env.io import open_raster, raster_crs, reading, select, spatial_dims
+    from vastpath.env.io.grid import horizontal
+
+    field, path = "environment.elevation", Path(src.path)
+    lat0, lon0 = s.airspace.target_latlon
+    with reading(path, field), open_raster(path, field) as ds:
+        (da,) = select(ds, src, "elevation", field)[:1]
+        xdim, ydim = spatial_dims(da, path, field)
+        crs = horizontal(raster_crs(da, path, field))
+        to_dem = Transformer.from_crs("EPSG:4326", crs, always_xy=True)
+        to_geo = Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
+        xs, ys = da[xdim].values.astype(float), da[ydim].values.astype(float)
+        dx, dy = xs[1] - xs[0], ys[1] - ys[0]
+        x0, y0 = to_dem.transform(lon0, lat0)
+        lon, lat = to_geo.transform([x0, x0 + dx, x0], [y0, y0, y0 + dy])
+        geod = Geod(ellps="WGS84")
+        cell_km = [geod.inv(lon[0], lat[0], lon[k], lat[k])[2] / 1e3 for k in (1, 2)]
+        # the DEM window over the airspace: its bounding box in the DEM's CRS
+        frame, r = Frame(lat0, lon0), s.airspace.radius_km
+        ring = np.linspace(0, 2 * np.pi, 73)
+        blat, blon = frame.to_latlon(r * np.cos(ring), r * np.sin(ring))
+        bx, by = to_dem.transform(blon, blat)
+        ix = np.flatnonzero((xs >= np.min(bx)) & (xs <= np.max(bx)))
+        iy = np.flatnonzero((ys >= np.min(by)) & (ys <= np.max(by)))
+        rise = None
+        if len(ix) >= 2 and len(iy) >= 2:
+            window = da.isel({xdim: slice(ix[0], ix[-1] + 1), ydim: slice(iy[0], iy[-1] + 1)})
+            window = window.squeeze(drop=True) if window.ndim > 2 else window
+            stride = max(1, int(np.ceil(np.sqrt(window.size / MAX_RISE_PIXELS))))
+            z = np.asarray(window.values[::stride, ::stride], dtype=float)
+            steps = [np.abs(np.diff(z, axis=a)) for a in (0, 1)]
+            rise = max(float(np.nanmax(v)) if np.isfinite(v).any() else 0.0 for v in steps)
+    out = []
+    grid_km = s.environment.resolution_km
+    coarse = max(cell_km)
+    if coarse > grid_km:
+        out.append(
+            f"environment.elevation: the DEM's cells are {cell_km[0]:.3g} x {cell_km[1]:.3g} km "
+            f"at the target, coarser than the {grid_km:g} km planning grid "
+            "(environment.resolution_km): the terrain is interpolated between samples"
+        )
+    floor = s.uav.altitude_min_m
+    if rise is not None and rise > floor:
+        out.append(
+            f"environment.elevation: neighbouring DEM samples ({coarse:.3g} km apart) differ "
+            f"by up to {rise:.0f} m over the airspace, more than the band floor "
+            f"uav.altitude_min_m {floor:g} m: the ground between samples is known no better "
+            "than the height the route keeps above it (a finer DEM, or a higher floor)"
+        )
+    return out

@@ -6,7 +6,7 @@ import typer
 from rich.table import Table
 
 from vastpath import scenario as sc
-from vastpath.cli.root import app, shown
+from vastpath.cli.root import app, printable, shown, warn
 
 scenario_app = typer.Typer(help="Built-in and user scenarios.", no_args_is_help=True)
 app.add_typer(scenario_app, name="scenario")
@@ -35,8 +35,11 @@ def show(
 def check(path: Annotated[str, typer.Argument(help="Scenario TOML file.")]) -> None:
     """Validate a scenario file and its sizes against the limits; prints 'ok' or the first
     bad field (exit 2)."""
+    from vastpath.cli.scenario_checks import dem_warnings
     from vastpath.env.build import check_scenario_sizes
 
     s = sc.resolve(path)
     check_scenario_sizes(s)
-    typer.echo(f"ok: {s.name}")
+    for text in dem_warnings(s):
+        warn(text)
+    typer.echo(f"ok: {printable(s.name)}")

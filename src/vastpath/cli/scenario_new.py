@@ -19,7 +19,12 @@ from vastpath.cli.scenario_build import (
     VEHICLES,
     new_scenario,
 )
-from vastpath.cli.scenario_checks import check_scenario, describe_field, proportion_warnings
+from vastpath.cli.scenario_checks import (
+    check_scenario,
+    dem_warnings,
+    describe_field,
+    proportion_warnings,
+)
 from vastpath.cli.scenario_cmd import scenario_app
 from vastpath.errors import InputError
 
@@ -179,7 +184,7 @@ def _report(
                 f"{DEFAULT_SAFETY_SHARE:.0%} of the radius)"),
         highlight=False, soft_wrap=True,
     )  # fmt: skip
-    for text in proportion_warnings(s, extremes):
+    for text in [*proportion_warnings(s, extremes), *dem_warnings(s)]:
         console.print(f"[yellow]warning:[/] {shown(text)}", highlight=False, soft_wrap=True)
     threshold = s.obstacles.elevation_m
     if extremes["elevation"][1] <= threshold:
