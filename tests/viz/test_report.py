@@ -25,6 +25,7 @@ from vastpath.viz.report import (
     convergence_figure,
     cylinder_lines,
     cylinder_wireframe,
+    map_figure,
     p_level,
     plotly_bundle,
     probability_figure,
@@ -172,7 +173,7 @@ def test_report_is_self_contained_and_light(report):
     text = report.read_text(encoding="utf-8")
     assert not re.search(r"<script[^>]+src=", text)  # nothing fetched: plotly.js is inlined
     assert f"plotly.js (gl3d - minified) v{get_plotlyjs_version()}" in text
-    assert text.count('class="plotly-graph-div"') == 3
+    assert text.count('class="plotly-graph-div"') == 4  # scene, map, probability, convergence
     assert len(text.encode()) < 3_000_000  # was 6.7 MB with the full bundle and a mesh
     types = {trace["type"] for data in page_data(text) for trace in data}
     assert types and types <= BUNDLE_TRACES  # every trace can be drawn by the gl3d bundle
@@ -244,7 +245,7 @@ def test_report_of_a_direct_plan_has_no_map(salish_result, tmp_path):
                         corridor=None, cylinders=None, plan=r.to_json_dict(),
                         histories={"a": [3.0, 2.0], "b": [4.0, 1.0]})  # fmt: skip
     text = path.read_text(encoding="utf-8")
-    assert text.count('class="plotly-graph-div"') == 2
+    assert text.count('class="plotly-graph-div"') == 3  # no probability map
 
 
 def test_the_report_shows_the_status_every_violation_the_costs_and_the_waypoints():
@@ -272,3 +273,40 @@ def test_the_report_shows_the_status_every_violation_the_costs_and_the_waypoints
     assert "<th>AGL (m)</th>" in page and "<td>250</td>" in page
     safe = plan_summary_html({"status": "safe", "status_reason": "ok", "violations": []})
     assert 'class="status safe"' in safe and "Violations" not in safe
+
+
+def test_the_map_holds_the_route_zones_fence_and_the_cells_outside_the_data():
+    import xarray as xr
+
+    x = y = np.arange(-9.5, 10.0, 1.0)  # 20 x 20 cells of 1 km
+    no_data = np.zeros((20, 20), dtype=bool)
+    no_data[:3, :5] = True  # 15 cells in the south-west corner
+    ds = xr.Dataset({"elevation": (("y", "x"), np.zeros((20, 20))),
+                     "no_data": (("y", "x"), no_data)}, coords={"x": x, "y": y})  # fmt: skip
+    square = [[1.0, 1.0], [3.0, 1.0], [3.0, 3.0], [1.0, 3.0]]
+    plan = {"waypoints": [{"x_km": -8.0, "y_km": 5.0, "alt_m": 300.0},
+                          {"x_km": -2.0, "y_km": 4.0, "alt_m": 350.0},
+                          {"x_km": 0.0, "y_km": 0.0, "alt_m": 200.0}],
+            "zones": [{"name": "tower", "kind": "cylinder", "center_km": [-5.0, -2.0],
+                       "radius_m": 1500.0, "ceiling_m": 400.0},
+                      {"name": "range", "kind": "polygon", "vertices_km": square}],
+            "geofence_km": [[-9.0, -9.0], [9.0, -9.0], [9.0, 9.0], [-9.0, 9.0]]}  # fmt: skip
+    fig = map_figure(ds, plan)
+    go.Figure(fig)
+    traces = {t["name"]: t for t in fig["data"]}
+    assert list(traces) == ["outside the data", "zones", "zone names", "geofence", "route"]
+    gone = traces["outside the data"]
+    cells = set(zip(values(gone["x"]).tolist(), values(gone["y"]).tolist(), strict=True))
+    assert cells == {(float(a), float(b)) for a in x[:5] for b in y[:3]}
+    zx, zy = values(traces["zones"]["x"]), values(traces["zones"]["y"])
+    breaks = np.flatnonzero(np.isnan(zx))
+    circle = np.c_[zx[: breaks[0]], zy[: breaks[0]]]
+    assert np.allclose(np.hypot(circle[:, 0] + 5.0, circle[:, 1] + 2.0), 1.5)  # 1500 m
+    assert np.array_equal(circle[0], circle[-1])  # closed
+    poly = np.c_[zx[breaks[0] + 1 : breaks[1]], zy[breaks[0] + 1 : breaks[1]]]
+    assert poly.tolist() == [*square, square[0]]
+    assert traces["zone names"]["hovertext"] == ["tower: ground to 400 m AMSL",
+                                                 "range: ground to no top AMSL"]  # fmt: skip
+    assert len(values(traces["geofence"]["x"])) == 6  # 4 corners, closed, a gap
+    np.testing.assert_array_equal(values(traces["route"]["x"]), [-8.0, -2.0, 0.0])
+    assert {t["type"] for t in fig["data"]} <= BUNDLE_TRACES

@@ -1,8 +1,10 @@
 """The interactive report: one self-contained HTML page (plotly.js inlined, works offline).
 
-Three figures: the 3D scene (downsampled terrain surface, obstacle cylinders as one wireframe
-trace, corridor outline, route), the layer-1 probability map (one filled annular sector per
-sub-region, coloured by P) and the convergence curves of the runs.
+Four figures: the 3D scene (downsampled terrain surface, obstacle cylinders as one wireframe
+trace, corridor outline, route), a 2D map (route, the plan's zones and geofence, the cells
+outside the data coverage), the layer-1 probability map (one filled annular sector per
+sub-region, coloured by P) and the convergence curves of the runs. No tile server: the map is
+drawn on the local frame's axes.
 
 The page inlines plotly.js's *gl3d* partial bundle (1.75 MB instead of the 4.8 MB full bundle),
 shipped gzipped beside this module (``plotly-gl3d.min.js.gz``, the npm package
@@ -216,6 +218,81 @@ def scene_figure(
     return {"data": data, "layout": layout}
 
 
+def _rings(points: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Closed rings (x, y km) one after another, each followed by a NaN gap."""
+    xs, ys = [], []
+    for p in points:
+        xs += [p[:, 0], p[:1, 0], [np.nan]]
+        ys += [p[:, 1], p[:1, 1], [np.nan]]
+    return np.concatenate(xs or [[]]), np.concatenate(ys or [[]])
+
+
+def _zone_ring(zone: Mapping[str, Any]) -> np.ndarray:
+    """A plan.json zone's outline (km): its polygon, or its cylinder's circle."""
+    if zone["kind"] == "polygon":
+        return np.asarray(zone["vertices_km"], dtype=float)
+    phi = np.linspace(0.0, 2.0 * np.pi, 4 * CYLINDER_SIDES, endpoint=False)
+    r = zone["radius_m"] / 1e3
+    return np.asarray(zone["center_km"], float) + r * np.column_stack([np.cos(phi), np.sin(phi)])
+
+
+def _slab(zone: Mapping[str, Any]) -> str:
+    low, high = zone.get("floor_m"), zone.get("ceiling_m")
+    return (f"{'ground' if low is None else f'{low:g} m'} to "
+            f"{'no top' if high is None else f'{high:g} m'} AMSL")  # fmt: skip
+
+
+def map_figure(ds: xr.Dataset, plan: Mapping[str, Any]) -> Figure:
+    """The route on a 2D map with the plan's zones (filled, named with their floor and
+    ceiling on hover), its geofence (dashed) and the cells no raster covers (grey squares)."""
+    data: list[dict[str, Any]] = []
+    if "no_data" in ds and ds["no_data"].values.any():
+        mask = ds["no_data"].transpose("y", "x").values.astype(bool)
+        step = max(1, int(np.ceil(max(mask.shape) / SURFACE_CELLS)))
+        iy, ix = np.nonzero(mask[::step, ::step])
+        x, y = ds["x"].values[::step][ix], ds["y"].values[::step][iy]
+        cell = float(abs(ds["x"].values[1] - ds["x"].values[0])) * step
+        data.append({"type": "scatter", "mode": "markers", "name": "outside the data",
+                     "x": typed(x, "float32"), "y": typed(y, "float32"), "hoverinfo": "name",
+                     "marker": {"symbol": "square", "color": "grey", "opacity": 0.5,
+                                "size": 4}, "text": f"cells of {cell:.3g} km"})  # fmt: skip
+    zones = plan.get("zones") or []
+    if zones:
+        rings = [_zone_ring(z) for z in zones]
+        x, y = _rings(rings)
+        data.append({"type": "scatter", "mode": "lines", "name": "zones", "fill": "toself",
+                     "x": typed(x), "y": typed(y), "hoverinfo": "skip", "connectgaps": False,
+                     "fillcolor": "rgba(178, 34, 34, 0.3)",
+                     "line": {"color": "firebrick", "width": 1}})  # fmt: skip
+        centres = np.array([r.mean(axis=0) for r in rings])
+        text = [f"{z.get('name') or f'zone {i}'}: {_slab(z)}" for i, z in enumerate(zones)]
+        data.append({"type": "scatter", "mode": "markers", "name": "zone names",
+                     "x": typed(centres[:, 0]), "y": typed(centres[:, 1]), "hovertext": text,
+                     "hoverinfo": "text", "showlegend": False,
+                     "marker": {"size": 8, "opacity": 0}})  # fmt: skip
+    fence = plan.get("geofence_km")
+    if fence:
+        x, y = _rings([np.asarray(fence, dtype=float)])
+        data.append({"type": "scatter", "mode": "lines", "name": "geofence", "x": typed(x),
+                     "y": typed(y), "line": {"color": "darkorange", "width": 2, "dash": "dash"},
+                     "hoverinfo": "name"})  # fmt: skip
+    route = route_array(plan)
+    data.append({"type": "scatter", "mode": "lines+markers", "name": "route",
+                 "x": typed(route[:, 0]), "y": typed(route[:, 1]),
+                 "hovertemplate": "x %{x:.2f} km<br>y %{y:.2f} km<extra>route</extra>",
+                 "line": {"color": "black", "width": 3},
+                 "marker": {"size": 5, "color": "gold"}})  # fmt: skip
+    layout = {
+        "title": _title("Map: route, zones, geofence and data coverage (km from the target)"),
+        "xaxis": {"title": _title("x east of target (km)"), "zeroline": False},
+        "yaxis": {"title": _title("y north of target (km)"), "zeroline": False,
+                  "scaleanchor": "x", "scaleratio": 1},
+        "height": 650,
+        "legend": {"x": 0, "y": 1},
+    }  # fmt: skip
+    return {"data": data, "layout": layout}
+
+
 def p_level(P: np.ndarray) -> np.ndarray:
     """The colour level (0 .. P_LEVELS - 1) of each probability in [0, 1]."""
     return np.clip((np.asarray(P) * P_LEVELS).astype(int), 0, P_LEVELS - 1)
@@ -351,10 +428,10 @@ def write_report(
     plan: Mapping[str, Any],
     histories: Mapping[str, Sequence[float]],
 ) -> Path:
-    """Write ``report.html``: the 3D scene, the probability map (if any) and the convergence
-    curves, with plotly.js (:func:`plotly_bundle`) inlined; atomically."""
+    """Write ``report.html``: the 3D scene, the 2D map, the probability map (if any) and the
+    convergence curves, with plotly.js (:func:`plotly_bundle`) inlined; atomically."""
     route = route_array(plan)
-    figures = [scene_figure(ds, cylinders, corridor, route)]
+    figures = [scene_figure(ds, cylinders, corridor, route), map_figure(ds, plan)]
     if prob_map is not None:
         figures.append(probability_figure(prob_map, corridor))
     figures.append(convergence_figure(histories))
