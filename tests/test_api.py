@@ -58,7 +58,8 @@ def test_the_readme_example_runs(tmp_path, monkeypatch):
 
 def test_export_errors_name_the_argument_not_the_cli_option(tmp_path, result):
     for kwargs, field in (({"altitude": "sky"}, "altitude"), ({"vehicle": "balloon"}, "vehicle"),
-                          ({"home_alt_m": float("nan")}, "home_alt_m")):  # fmt: skip
+                          ({"home_alt_m": float("nan")}, "home_alt_m"),
+                          ({"end": "crash"}, "end")):  # fmt: skip
         with pytest.raises(InputError) as err:
             vastpath.export(result, "qgc", tmp_path / "m.plan", allow_violations=True, **kwargs)
         assert err.value.field == field

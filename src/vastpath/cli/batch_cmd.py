@@ -7,11 +7,10 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.markup import escape
 from rich.table import Table
 
 from vastpath.cli import root
-from vastpath.cli.root import app, check_output_folder, console
+from vastpath.cli.root import app, check_output_folder, console, shown
 from vastpath.errors import InputError
 
 
@@ -46,18 +45,18 @@ def plan_batch_command(
     loaded = load_missions(missions)
     signal.signal(signal.SIGTERM, _interrupt)  # stop workers cleanly, as on Ctrl-C
     report = run_batch(loaded, out, pool, progress=True)
-    table = Table(title=escape(f"{missions.name}: {len(report.rows)} missions"))
+    table = Table(title=shown(f"{missions.name}: {len(report.rows)} missions"))
     for col in ("mission", "status", "L (km)", "cost", "s"):
         table.add_column(col, justify="left" if col in ("mission", "status") else "right")
     for row in report.rows:
         style = "green" if row["status"] == "safe" else "bold red"
         cost = "-" if row["cost"] is None else f"{row['cost']:.4g}"
         length = "-" if row["L_km"] is None else f"{row['L_km']:.1f}"
-        table.add_row(escape(row["mission"]), f"[{style}]{row['status']}[/]", length, cost,
+        table.add_row(shown(row["mission"]), f"[{style}]{row['status']}[/]", length, cost,
                       f"{row['seconds']:.2f}")  # fmt: skip
     stdout = root.results_console()
     stdout.print(table)
-    stdout.print(escape(f"planned {report.planned} (the others were stored), "
+    stdout.print(shown(f"planned {report.planned} (the others were stored), "
                         f"{report.environments_built} shared environments, "
                         f"{report.seconds:.1f} s; wrote summary.csv and "
                         f"{len(report.rows)} plan.json to {out}"))  # fmt: skip
@@ -66,5 +65,5 @@ def plan_batch_command(
         names = ", ".join(f"{r['mission']} ({r['status']})" for r in bad[:5])
         more = f" and {len(bad) - 5} more" if len(bad) > 5 else ""
         console.print(f"[bold red]not safe:[/] {len(bad)} of {len(report.rows)} missions: "
-                      f"{escape(names)}{more}", highlight=False, soft_wrap=True)  # fmt: skip
+                      f"{shown(names)}{more}", highlight=False, soft_wrap=True)  # fmt: skip
         raise typer.Exit(3)
