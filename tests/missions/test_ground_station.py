@@ -74,6 +74,9 @@ def test_leg_speeds_become_speed_changes_where_they_change(tmp_path):
         (1.0, 20.0, -1.0), (1.0, 15.0, -1.0), (1.0, 22.0, -1.0)]  # fmt: skip
     assert [it.seq for it in items] == list(range(1, len(items) + 1))
     mission = qgc(plan, tmp_path)["mission"]
+    for item in mission["items"]:  # QGroundControl's SimpleItem keys (MissionItem::load)
+        assert {"type", "autoContinue", "command", "doJumpId", "frame", "params"} <= set(item)
+        assert item["type"] == "SimpleItem" and len(item["params"]) == 7
     assert [it["command"] for it in mission["items"]] == commands
     assert [it["doJumpId"] for it in mission["items"]] == list(range(1, len(items) + 1))
     # no section: no speed change; a wrong count names the field
