@@ -91,3 +91,13 @@ def test_the_summary_title_names_the_units(tmp_path, run_cli):
     unit = "m" if "lengths in m," in text else "km"
     assert f"lengths in {unit}, heights in m, angles in rad" in text
     assert f"L ({unit})" in text and f"Df ({unit})" in text
+
+
+def test_q_silences_an_experiment_but_keeps_its_files(tmp_path, run_cli):
+    args = ("experiment", "table4", "--runs", "1", "--iters", "5", "--executor", "serial")
+    proc = run_cli(*args, "--out", str(tmp_path), "-q")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "" and proc.stderr == ""
+    assert (tmp_path / "table4.csv").is_file()
+    proc = run_cli(*args, "--out", str(tmp_path / "loud"))
+    assert str(tmp_path / "loud" / "table4.csv") in proc.stdout

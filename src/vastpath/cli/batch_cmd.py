@@ -44,7 +44,7 @@ def plan_batch_command(
         pool = ProcessExecutor(workers) if executor == "process" else DaskExecutor(None, workers)
     loaded = load_missions(missions)
     signal.signal(signal.SIGTERM, _interrupt)  # stop workers cleanly, as on Ctrl-C
-    report = run_batch(loaded, out, pool, progress=True)
+    report = run_batch(loaded, out, pool, progress=root.verbosity >= 0)
     table = Table(title=shown(f"{missions.name}: {len(report.rows)} missions"))
     for col in ("mission", "status", "L (km)", "cost", "s"):
         table.add_column(col, justify="left" if col in ("mission", "status") else "right")

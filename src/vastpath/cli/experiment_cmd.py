@@ -6,6 +6,7 @@ from typing import Annotated
 
 import typer
 
+from vastpath.cli import root
 from vastpath.cli.root import app, check_output_folder, shown
 from vastpath.errors import InputError
 
@@ -84,5 +85,6 @@ def experiment(
         executor = "dask" if scheduler else "process"
     pool = make_executor(executor, scheduler)
     signal.signal(signal.SIGTERM, _interrupt)  # stop workers cleanly, as on Ctrl-C
-    for path in run_experiment(chosen, settings, out, pool):
-        typer.echo(path)
+    for path in run_experiment(chosen, settings, out, pool, progress=root.verbosity >= 0):
+        if root.verbosity >= 0:
+            typer.echo(path)
