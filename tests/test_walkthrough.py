@@ -196,6 +196,9 @@ def test_walk_through(scene: Path, tmp_path: Path) -> None:
     n = loader.load(str(tmp_path / "out" / "plan.waypoints"))
     home, *wps, end = [loader.wp(i) for i in range(n)]
     assert end.command == 20
+    (speed,) = [w for w in wps if w.command == 178]  # the profile's cruise, before leg 0
+    assert speed.seq == 2 and (speed.param1, speed.param2) == (1.0, 10.0)
+    wps = [w for w in wps if w.command != 178]
     assert home.frame == 0 and home.z == pytest.approx(ground, abs=1.0)
     assert len(wps) == len(plan["waypoints"]) and wps[0].command == 22
     for item, wp in zip(wps, plan["waypoints"], strict=True):
@@ -206,7 +209,7 @@ def test_walk_through(scene: Path, tmp_path: Path) -> None:
     assert wps[0].z > 50  # the takeoff climbs from the ground
     loader = mavwp.MAVWPLoader()
     n = loader.load(str(tmp_path / "out" / "terrain.waypoints"))
-    terrain = [loader.wp(i) for i in range(1, n - 1)]
+    terrain = [loader.wp(i) for i in range(1, n - 1) if loader.wp(i).command != 178]
     assert [w.frame for w in terrain] == [10] * len(terrain)
     assert [w.z for w in terrain] == pytest.approx([wp["agl_m"] for wp in plan["waypoints"]],
                                                    abs=0.01)  # fmt: skip

@@ -29,6 +29,13 @@ def test_cruise_speed_is_the_plans_unless_given(tmp_path):
     assert qgc(plan, tmp_path)["mission"]["cruiseSpeed"] == 18.0
     assert qgc(plan, tmp_path, cruise_speed_ms=12.5)["mission"]["cruiseSpeed"] == 12.5
     assert qgc(ground_plan(), tmp_path)["mission"]["cruiseSpeed"] == 25.0  # neither gives one
+    # WPL has no cruise field: one ground-speed change before the first leg
+    for options, speed in (({}, 18.0), ({"cruise_speed_ms": 12.5}, 12.5)):
+        items = wpl_items(export_plan(plan, "wpl", tmp_path / "c.waypoints", **options))
+        changes = [it for it in items if it.command == MAV.MAV_CMD_DO_CHANGE_SPEED]
+        assert [(it.seq, it.param1, it.param2) for it in changes] == [(2, 1.0, speed)]
+    items = wpl_items(export_plan(ground_plan(), "wpl", tmp_path / "n.waypoints"))
+    assert MAV.MAV_CMD_DO_CHANGE_SPEED not in [it.command for it in items]
 
 
 @pytest.mark.parametrize(

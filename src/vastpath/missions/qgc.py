@@ -104,15 +104,21 @@ def _end_item(mission: Mission, alts: np.ndarray, frame: int, options: VehicleOp
 
 
 def mission_items(
-    mission: Mission, altitude: AltitudeFrame, options: VehicleOptions | None = None
+    mission: Mission,
+    altitude: AltitudeFrame,
+    options: VehicleOptions | None = None,
+    cruise_speed_ms: float | None = None,
 ) -> list[dict[str, Any]]:
     """MISSION_ITEM fields (seq from 1) shared by the .plan and WPL exports: takeoff, a speed
-    change before each leg of a new speed, the waypoints, the end item."""
+    change before each leg of a new speed (the plan's leg speeds, else ``cruise_speed_ms`` on
+    every leg when given), the waypoints, the end item."""
     options = options or VehicleOptions()
     alts = mission.altitudes(altitude)
     frame = MAV_FRAME[altitude]
     takeoff = MAV_CMD_NAV_VTOL_TAKEOFF if options.vehicle == "vtol" else MAV_CMD_NAV_TAKEOFF
     speeds = mission.leg_speeds_ms
+    if speeds is None and cruise_speed_ms is not None:
+        speeds = np.full(len(mission) - 1, float(cruise_speed_ms))
     changes = np.zeros(len(mission), dtype=bool)  # a change before waypoint i (leg i - 1)
     if speeds is not None:
         changes[1:] = np.r_[True, speeds[1:] != speeds[:-1]]
@@ -254,9 +260,13 @@ def to_wpl(
     mission: Mission, altitude: AltitudeFrame = "amsl", options: VehicleOptions | None = None
 ) -> str:
     """The mission as ``QGC WPL 110`` text: line 0 is home (the ground under the start, AMSL),
-    then the mission items (WPL has no field for the vehicle or the cruise speed)."""
+    then the mission items. WPL has no field for the vehicle or the cruise speed: without leg
+    speeds the cruise speed (the option's, else the plan's) is a speed change before the
+    first leg."""
+    options = options or VehicleOptions()
     home = [0.0, 0.0, 0.0, 0.0, *mission.planned_home]
     lines = ["QGC WPL 110", _wpl_line(0, 1, MAV_FRAME["amsl"], MAV_CMD_NAV_WAYPOINT, home)]
-    for item in mission_items(mission, altitude, options):
+    cruise = options.cruise_speed_ms or mission.cruise_speed_ms
+    for item in mission_items(mission, altitude, options, cruise):
         lines.append(_wpl_line(item["seq"], 0, item["frame"], item["command"], item["params"]))
     return "\n".join(lines) + "\n"
