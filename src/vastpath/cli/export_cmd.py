@@ -58,7 +58,8 @@ def export_command(
         str | None,
         typer.Option(
             metavar="M/S",
-            help="qgc: cruise speed, m/s (default: the scenario's uav.cruise_speed_ms, else 25).",
+            help="qgc, wpl: cruise speed, m/s (default: the scenario's uav.cruise_speed_ms; "
+            "qgc: else 25).",
         ),
     ] = None,
     hover_speed: Annotated[
