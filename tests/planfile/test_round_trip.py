@@ -72,6 +72,9 @@ FLIGHT_TOTAL = {"time_s": number, "energy_wh": number, "reserve_wh": number}
 FLIGHT = {"profile": st.sampled_from(["fixed-wing", "multirotor"]), "cruise_air_speed_ms": finite,
           "legs": short(st.fixed_dictionaries(FLIGHT_LEG)),
           "total": st.fixed_dictionaries(FLIGHT_TOTAL)}  # fmt: skip
+VEHICLE = {"cruise_speed_ms": st.none() | positive}
+RALLY = {"x_km": finite, "y_km": finite, "lat": st.none() | st.floats(-90, 90),
+         "lon": st.none() | finite, "alt_m": number}  # fmt: skip
 PLAN = {
     "format_version": st.just(2), "status": st.sampled_from(["safe", "unsafe"]),
     "status_reason": text, "scenario": text, "terrain": st.sampled_from(["synthetic", "raster"]),
@@ -84,6 +87,8 @@ PLAN = {
     "zones": short(st.fixed_dictionaries(CYLINDER) | st.fixed_dictionaries(POLYGON)),
     "geofence_km": ring,
     "refine": st.fixed_dictionaries(REFINE),
+    "vehicle": st.fixed_dictionaries(VEHICLE),
+    "rally": short(st.fixed_dictionaries(RALLY)),
     "heading": st.fixed_dictionaries(HEADING),
     "corridor": st.fixed_dictionaries({"start_km": point2,
                                        "subregions": short(st.fixed_dictionaries(SUBREGION))}),
@@ -98,6 +103,7 @@ def test_the_strategies_cover_every_field_of_every_model():
              (NO_FLY_ZONE, NoFlyRecord), (UPDATE, m.UpdateRecord), (REPLAN, m.Replan),
              (REFINE, m.Refine), (FLIGHT_LEG, m.FlightLeg), (FLIGHT_TOTAL, m.FlightTotal),
              (FLIGHT, m.FlightRecord),
+             (VEHICLE, m.VehicleRecord), (RALLY, m.RallyRecord),
              (CYLINDER | POLYGON, ZoneRecord), (PLAN, PlanFile)]  # fmt: skip
     for strategies, model in pairs:
         assert set(strategies) == set(model.model_fields), model.__name__

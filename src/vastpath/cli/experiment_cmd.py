@@ -6,7 +6,8 @@ from typing import Annotated
 
 import typer
 
-from vastpath.cli.root import app, check_output_folder
+from vastpath.cli import root
+from vastpath.cli.root import app, check_output_folder, shown
 from vastpath.errors import InputError
 
 
@@ -57,7 +58,6 @@ def experiment(
 
         start_worker_server()  # its import of the experiments runs beside this process's own
     from rich.console import Console
-    from rich.markup import escape
     from rich.table import Table
 
     from vastpath.experiments import EXPERIMENTS, run_experiment
@@ -67,7 +67,7 @@ def experiment(
         table = Table("name", "description", "runs", "iters")
         for known in EXPERIMENTS:
             exp = EXPERIMENTS.get(known)
-            table.add_row(escape(known), escape(exp.description), str(exp.default_runs),
+            table.add_row(shown(known), shown(exp.description), str(exp.default_runs),
                           str(exp.default_iters))  # fmt: skip
         Console().print(table)
         return
@@ -85,5 +85,6 @@ def experiment(
         executor = "dask" if scheduler else "process"
     pool = make_executor(executor, scheduler)
     signal.signal(signal.SIGTERM, _interrupt)  # stop workers cleanly, as on Ctrl-C
-    for path in run_experiment(chosen, settings, out, pool):
-        typer.echo(path)
+    for path in run_experiment(chosen, settings, out, pool, progress=root.verbosity >= 0):
+        if root.verbosity >= 0:
+            typer.echo(path)

@@ -8,11 +8,10 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-from rich.markup import escape
 
 from vastpath import scenario as sc
 from vastpath.cli.options import parse_latlon
-from vastpath.cli.root import console
+from vastpath.cli.root import console, shown
 from vastpath.cli.scenario_build import (
     CELLS_ACROSS,
     DEFAULT_SAFETY_SHARE,
@@ -20,7 +19,12 @@ from vastpath.cli.scenario_build import (
     VEHICLES,
     new_scenario,
 )
-from vastpath.cli.scenario_checks import check_scenario, describe_field, proportion_warnings
+from vastpath.cli.scenario_checks import (
+    check_scenario,
+    dem_warnings,
+    describe_field,
+    proportion_warnings,
+)
 from vastpath.cli.scenario_cmd import scenario_app
 from vastpath.errors import InputError
 
@@ -75,6 +79,20 @@ def new(
     ] = None,
     wind_units: Annotated[str | None, _opt("Unit of the wind file (m/s, km/h, knot).")] = None,
     visibility_units: Annotated[str | None, _opt("Unit of the visibility file (km, m).")] = None,
+    zones: Annotated[
+        Path | None,
+        typer.Option(
+            metavar="FILE",
+            help="No-fly zones: TOML (zones tables, as in a scenario) "
+            "or GeoJSON polygons (lat/lon).",
+        ),
+    ] = None,
+    fence: Annotated[
+        Path | None,
+        typer.Option(
+            metavar="FILE", help="Geofence: TOML (a geofence table) or one GeoJSON polygon."
+        ),
+    ] = None,
 ) -> None:
     """Write a scenario TOML to stdout: `vastpath scenario new --target ... > my.toml`."""
     uav = {"altitude_min_m": altitude_min_m, "altitude_max_m": altitude_max_m,
@@ -84,9 +102,13 @@ def new(
     units = {k: v for k, v in (("elevation", dem_units), ("wind", wind_units),
                                ("visibility", visibility_units)) if v is not None}  # fmt: skip
     airspace = {"start_agl_m": start_agl_m, "target_agl_m": target_agl_m}
+    from vastpath.scenario.zone_files import read_fence, read_zones
+
     files = {"dem": dem, "wind": wind, "visibility": visibility}
+    areas = (None if zones is None else read_zones(zones),
+             None if fence is None else read_fence(fence))  # fmt: skip
     s = _checked_scenario(target, start, files, name, radius_km, resolution_km, vehicle, uav,
-                          airspace, units)  # fmt: skip
+                          airspace, units, areas)  # fmt: skip
     typer.echo(s.to_toml(), nl=False)
 
 
@@ -101,6 +123,7 @@ def _checked_scenario(
     uav: dict[str, float | None],
     airspace: dict[str, float | None],
     units: dict[str, str],
+    areas: tuple[list[sc.Zone] | None, sc.GeofenceSettings | None] = (None, None),
 ) -> sc.Scenario:
     """The scenario of ``scenario new``, its rasters read on a coarse grid (each is opened for
     the point check, the read and the summary); what was read and every warning on stderr. An
@@ -110,7 +133,7 @@ def _checked_scenario(
     try:
         s = new_scenario(parse_latlon(target, "--target"), parse_latlon(start, "--start"),
                          files["dem"], files["wind"], files["visibility"], name, radius_km,
-                         resolution_km, vehicle, uav, airspace, units)  # fmt: skip
+                         resolution_km, vehicle, uav, airspace, units, *areas)  # fmt: skip
     except InputError as err:
         raise InputError(_option_of(err.field, err.problem), err.problem) from None
     with warnings.catch_warnings(record=True) as caught, console.status("reading the rasters"):
@@ -121,7 +144,7 @@ def _checked_scenario(
             raise InputError(_option_of(err.field, err.problem), err.problem) from None
         read = {k: describe_field(getattr(s.environment, k), k) for k in extremes}
     for w in caught:
-        console.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False,
+        console.print(f"[yellow]warning:[/] {shown(str(w.message))}", highlight=False,
                       soft_wrap=True)  # fmt: skip
     _report(s, vehicle, uav["safety_distance_m"] is not None, files, extremes, read)
     return s
@@ -149,7 +172,7 @@ def _report(
     for kind, (lo, hi) in extremes.items():
         span = f"{lo:.4g} to {hi:.4g} {BASE_UNITS[kind]}"
         line = f"read {kind}: {read[kind]}; over the airspace {span}"
-        console.print(escape(line), highlight=False, soft_wrap=True)
+        console.print(shown(line), highlight=False, soft_wrap=True)
     u = s.uav
     console.print(
         f"vehicle {vehicle}: band {u.altitude_min_m:g}-{u.altitude_max_m:g} m above ground, "
@@ -161,8 +184,8 @@ def _report(
                 f"{DEFAULT_SAFETY_SHARE:.0%} of the radius)"),
         highlight=False, soft_wrap=True,
     )  # fmt: skip
-    for text in proportion_warnings(s, extremes):
-        console.print(f"[yellow]warning:[/] {escape(text)}", highlight=False, soft_wrap=True)
+    for text in [*proportion_warnings(s, extremes), *dem_warnings(s)]:
+        console.print(f"[yellow]warning:[/] {shown(text)}", highlight=False, soft_wrap=True)
     threshold = s.obstacles.elevation_m
     if extremes["elevation"][1] <= threshold:
         console.print(
