@@ -51,11 +51,15 @@ def test_salish_plan_exports_read_back(tmp_path, salish_result):
     wps = data["waypoints"]
     loader = mavwp.MAVWPLoader()
     n = loader.load(str(export_plan(data, "wpl", tmp_path / "p.waypoints")))
-    assert n == len(wps) + 2  # home, the waypoints, return to launch
-    assert loader.wp(n - 1).command == 20
-    got = np.array([[loader.wp(i).x, loader.wp(i).y, loader.wp(i).z] for i in range(1, n - 1)])
+    items = [loader.wp(i) for i in range(n) if loader.wp(i).command != 178]  # no speed changes
+    speeds = [loader.wp(i) for i in range(n) if loader.wp(i).command == 178]
+    assert len(items) == len(wps) + 2  # home, the waypoints, return to launch
+    assert speeds and all(w.param2 > 0 for w in speeds)  # the legs' ground speeds
+    assert items[-1].command == 20
+    got = np.array([[w.x, w.y, w.z] for w in items[1:-1]])
     want = np.array([[wp["lat"], wp["lon"], wp["alt_m"]] for wp in wps])
     assert np.abs(got[:, :2] - want[:, :2]).max() < 1e-7
     assert np.abs(got[:, 2] - want[:, 2]).max() < 0.01
     qgc = json.loads(export_plan(data, "qgc", tmp_path / "p.plan").read_text())
-    assert len(qgc["mission"]["items"]) == len(wps) + 1
+    nav = [i for i in qgc["mission"]["items"] if i["command"] != 178]  # no speed changes
+    assert len(nav) == len(wps) + 1

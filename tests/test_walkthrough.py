@@ -186,7 +186,8 @@ def test_walk_through(scene: Path, tmp_path: Path) -> None:
     assert note.startswith("QGroundControl geofences have no altitude")
     assert qgc["vastpath"] == {"status": "safe", "status_reason": plan["status_reason"],
                                "violations": 0, "warning": None, "terrain": "raster"}  # fmt: skip
-    items = mission["items"]
+    items = [i for i in mission["items"] if i["command"] != 178]  # the legs' speed changes
+    assert any(i["command"] == 178 for i in mission["items"])
     assert items[0]["command"] == 22 and items[0]["params"][6] > ground + 50
     assert items[-1]["command"] == 20  # return to launch
     for item, wp in zip(items[:-1], plan["waypoints"], strict=True):
@@ -196,8 +197,10 @@ def test_walk_through(scene: Path, tmp_path: Path) -> None:
     n = loader.load(str(tmp_path / "out" / "plan.waypoints"))
     home, *wps, end = [loader.wp(i) for i in range(n)]
     assert end.command == 20
-    (speed,) = [w for w in wps if w.command == 178]  # the profile's cruise, before leg 0
-    assert speed.seq == 2 and (speed.param1, speed.param2) == (1.0, 10.0)
+    speeds = [w for w in wps if w.command == 178]  # the legs' ground speeds, from leg 0 on
+    assert speeds[0].seq == 2 and all(w.param1 == 1.0 and w.param2 > 0 for w in speeds)
+    legs = plan["flight"]["legs"]
+    assert speeds[0].param2 == pytest.approx(legs[0]["ground_speed_ms"])
     wps = [w for w in wps if w.command != 178]
     assert home.frame == 0 and home.z == pytest.approx(ground, abs=1.0)
     assert len(wps) == len(plan["waypoints"]) and wps[0].command == 22

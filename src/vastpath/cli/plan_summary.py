@@ -111,7 +111,7 @@ def print_summary(name: str, result: PlanResult, t_out: float, written: list[Pat
         ("optimiser best F (before repair)", f"{result.optimisation.f:.4g}"),
         ("waypoints (searched -> returned)", f"{len(result.searched)} -> {len(result.route)}"),
         ("iterations / evaluations", f"{result.optimisation.nit} / {result.optimisation.nfev}"),
-        ("time / energy / reserve", escape(flight_text(flight_total(result)))),
+        ("time / energy / reserve", shown(flight_text(flight_total(result)))),
     ]  # fmt: skip
     counts = count_kinds(result.violations)
     rows.append(("violations", ", ".join(f"{k} {n}" for k, n in counts.items())))
