@@ -21,7 +21,7 @@ import numpy as np
 from vastpath import scenario as sc
 from vastpath.atomic import write_json
 from vastpath.batch import load_missions, run_batch
-from vastpath.experiments.executors import DaskExecutor, ProcessExecutor, SerialExecutor
+from vastpath.runs.executors import DaskExecutor, ProcessExecutor, SerialExecutor
 
 
 def missions_text(n: int, seed: int, iterations: int | None, folder: Path) -> Path:

@@ -66,8 +66,10 @@ def main() -> None:
     rest = total - objective - draws
     print(f"{'all':<12}{total:>8.2f}{objective:>11.2f}{draws:>8.2f}{rest:>10.2f}")
     floor = objective + draws
-    print(f"objective + draws: {floor:.2f} CPU s of {total:.2f} ({floor / total:.0%}); "
-          f"on 2 cores at least {floor / 2:.2f} s")
+    print(
+        f"objective + draws: {floor:.2f} CPU s of {total:.2f} ({floor / total:.0%}); "
+        f"on 2 cores at least {floor / 2:.2f} s"
+    )
 
 
 if __name__ == "__main__":

@@ -30,7 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from vastpath.experiments.store import FILENAME
+from vastpath.runs.store import FILENAME
 
 
 def wall_time(

@@ -173,8 +173,11 @@ def main() -> None:
     parser.add_argument("--profile", action="store_true", help="also cProfile one DBO run")
     parser.add_argument("--baseline", metavar="SRC", help="source tree to compare with")
     parser.add_argument("--rounds", type=int, default=3, help="alternating rounds (baseline)")
-    parser.add_argument("--baseline-methods", default="dbo",
-                        help="comma-separated; NAME@batch: minimize_batch of 30 runs on F1, F3")
+    parser.add_argument(
+        "--baseline-methods",
+        default="dbo",
+        help="comma-separated; NAME@batch: minimize_batch of 30 runs on F1, F3",
+    )
     parser.add_argument("--batched", action="store_true", help="also time minimize_batch")
     args = parser.parse_args()
 

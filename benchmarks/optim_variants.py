@@ -21,9 +21,9 @@ from typing import Any
 
 import numpy as np
 
-from vastpath.experiments.experiment import run_key, run_seed
 from vastpath.experiments.function_suite import NAMESPACE, POP_SIZE, OptimRun
 from vastpath.optim import FUNCTIONS, OPTIMISERS, minimize
+from vastpath.runs.campaign import run_key, run_seed
 
 
 def parse_option(text: str) -> tuple[str, Any]:

@@ -12,8 +12,8 @@ from tests.helpers.pipeline_scenes import small_scenario
 
 from vastpath import batch
 from vastpath.errors import InputError
-from vastpath.experiments.executors import SerialExecutor
 from vastpath.pipeline import plan
+from vastpath.runs.executors import SerialExecutor
 
 MISSIONS = """scenario = "small.toml"
 seed = 3

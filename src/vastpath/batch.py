@@ -42,10 +42,10 @@ from pydantic import Field, model_validator
 from vastpath import scenario as sc
 from vastpath.atomic import finite_json, json_text, write_text
 from vastpath.errors import InputError, PlanInfeasible
-from vastpath.experiments.executors import Executor
-from vastpath.experiments.experiment import Experiment, Record, Settings
-from vastpath.experiments.runner import run_experiment
-from vastpath.experiments.store import ResultStore
+from vastpath.runs.campaign import Campaign, Record, Settings
+from vastpath.runs.executors import Executor
+from vastpath.runs.runner import run_campaign
+from vastpath.runs.store import ResultStore
 
 NAMESPACE = "plan-batch"
 NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
@@ -331,8 +331,8 @@ def run_batch(
 ) -> BatchReport:
     """Plan every mission not stored in ``out`` yet, then write the summary and plans."""
     from vastpath.env.build import write_environment
-    from vastpath.experiments.executors import SerialExecutor
-    from vastpath.experiments.experiment import run_key
+    from vastpath.runs.campaign import run_key
+    from vastpath.runs.executors import SerialExecutor
 
     t0 = time.perf_counter()
     out = Path(out)
@@ -355,14 +355,14 @@ def run_batch(
                               path)  # fmt: skip
         env_files[key] = str(path.resolve())
     context = BatchContext({m.digest: m for m in missions}, env_files)
-    experiment = Experiment(
+    experiment = Campaign(
         name=NAMESPACE,
         description="plan every mission of a missions file",
         runs=lambda _settings: specs,
         execute=functools.partial(execute_mission, context),
         summarize=functools.partial(summarize, missions),
     )
-    written = run_experiment(experiment, settings, out, executor or SerialExecutor(), progress)
+    written = run_campaign(experiment, settings, out, executor or SerialExecutor(), progress)
     with ResultStore(out, NAMESPACE, settings) as store:
         records = store.records([run_key(s) for s in specs])
     return BatchReport([summary_row(r) for r in records], written, len(pending),

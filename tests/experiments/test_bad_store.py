@@ -17,9 +17,9 @@ from tests.helpers.exp_toy import toy
 
 from vastpath.cli import main
 from vastpath.errors import InputError
-from vastpath.experiments import run_experiment
-from vastpath.experiments.executors import SerialExecutor
-from vastpath.experiments.store import FILENAME, ResultStore
+from vastpath.runs import run_campaign
+from vastpath.runs.executors import SerialExecutor
+from vastpath.runs.store import FILENAME, ResultStore
 
 ROOT = Path(__file__).parents[2]  # tests.helpers is importable from here
 
@@ -53,7 +53,7 @@ def snapshot(folder: Path) -> dict[str, bytes | str]:
 
 
 def good_db(path: Path) -> None:
-    run_experiment(toy(), toy().settings(runs=1), path.parent, SerialExecutor(), progress=False)
+    run_campaign(toy(), toy().settings(runs=1), path.parent, SerialExecutor(), progress=False)
     assert path.name == FILENAME and path.exists()
 
 
@@ -166,11 +166,11 @@ def test_a_failed_first_run_leaves_no_results_file_and_no_folder(tmp_path):
 
     broken = type(exp)(**{**exp.__dict__, "execute": fail})
     with pytest.raises(RuntimeError):
-        run_experiment(broken, exp.settings(runs=2), tmp_path / "out", SerialExecutor(), False)
+        run_campaign(broken, exp.settings(runs=2), tmp_path / "out", SerialExecutor(), False)
     assert not (tmp_path / "out").exists()
     (tmp_path / "out").mkdir()
     with pytest.raises(RuntimeError):
-        run_experiment(broken, exp.settings(runs=2), tmp_path / "out", SerialExecutor(), False)
+        run_campaign(broken, exp.settings(runs=2), tmp_path / "out", SerialExecutor(), False)
     assert snapshot(tmp_path / "out") == {}
 
 
@@ -179,10 +179,10 @@ def test_a_run_killed_before_its_first_result_leaves_no_results_file(tmp_path):
     out.mkdir()
     code = (
         "import sys\nfrom tests.helpers import exp_toy\n"
-        "from vastpath.experiments import run_experiment\n"
-        "from vastpath.experiments.executors import SerialExecutor\n"
+        "from vastpath.runs import run_campaign\n"
+        "from vastpath.runs.executors import SerialExecutor\n"
         "exp = exp_toy.toy(log=sys.argv[2], sleep=60)\n"
-        "run_experiment(exp, exp.settings(runs=1), sys.argv[1], SerialExecutor(), False)\n"
+        "run_campaign(exp, exp.settings(runs=1), sys.argv[1], SerialExecutor(), False)\n"
     )
     env = {
         **os.environ,

@@ -17,16 +17,16 @@ from hypothesis import strategies as st
 from tests.helpers.exp_toy import ToyRun, executions, toy
 
 from vastpath.errors import InputError
-from vastpath.experiments import Settings, run_experiment
-from vastpath.experiments.executors import (
+from vastpath.runs import Settings, run_campaign
+from vastpath.runs.campaign import run_key, run_seed
+from vastpath.runs.executors import (
     DaskExecutor,
     ProcessExecutor,
     SerialExecutor,
     make_executor,
 )
-from vastpath.experiments.experiment import run_key, run_seed
-from vastpath.experiments.runner import chunk_size
-from vastpath.experiments.store import FILENAME, ResultStore
+from vastpath.runs.runner import chunk_size
+from vastpath.runs.store import FILENAME, ResultStore
 from vastpath.worker_server import start_worker_server
 
 ROOT = Path(__file__).parents[2]  # tests.helpers is importable from here
@@ -85,14 +85,14 @@ def test_rerun_recomputes_nothing_and_settings_never_mix(tmp_path):
     log = tmp_path / "log"
     exp = toy(log=str(log))
     small = exp.settings(runs=2)
-    run_experiment(exp, small, tmp_path, SerialExecutor(), progress=False)
+    run_campaign(exp, small, tmp_path, SerialExecutor(), progress=False)
     assert len(executions(log)) == 4
-    run_experiment(exp, small, tmp_path, SerialExecutor(), progress=False)
+    run_campaign(exp, small, tmp_path, SerialExecutor(), progress=False)
     assert len(executions(log)) == 4  # nothing recomputed
-    run_experiment(exp, exp.settings(runs=3), tmp_path, SerialExecutor(), progress=False)
+    run_campaign(exp, exp.settings(runs=3), tmp_path, SerialExecutor(), progress=False)
     assert executions(log)[4:] == ["group=a/index=2", "group=b/index=2"]  # only the new runs
     other = exp.settings(runs=2, iters=9)
-    run_experiment(exp, other, tmp_path, SerialExecutor(), progress=False)
+    run_campaign(exp, other, tmp_path, SerialExecutor(), progress=False)
     assert len(executions(log)) == 10  # new settings: all runs again, stored apart
     assert len(stored(tmp_path, exp, small)) == 6
     assert all(len(r["history"]) == 9 for r in stored(tmp_path, exp, other).values())
@@ -102,8 +102,8 @@ def test_rerun_recomputes_nothing_and_settings_never_mix(tmp_path):
 def test_seeded_records_are_reproducible_and_differ_between_runs(tmp_path):
     exp = toy()
     s = exp.settings(runs=4)
-    run_experiment(exp, s, tmp_path / "one", SerialExecutor(), progress=False)
-    run_experiment(exp, s, tmp_path / "two", SerialExecutor(), progress=False)
+    run_campaign(exp, s, tmp_path / "one", SerialExecutor(), progress=False)
+    run_campaign(exp, s, tmp_path / "two", SerialExecutor(), progress=False)
     one, two = stored(tmp_path / "one", exp, s), stored(tmp_path / "two", exp, s)
     assert one == two
     assert len({r["final"] for r in one.values()}) == len(one)
@@ -112,7 +112,7 @@ def test_seeded_records_are_reproducible_and_differ_between_runs(tmp_path):
 
 
 def stored_after(exp, s, out):
-    run_experiment(exp, s, out, SerialExecutor(), progress=False)
+    run_campaign(exp, s, out, SerialExecutor(), progress=False)
     return stored(out, exp, s)
 
 
@@ -120,7 +120,7 @@ def test_process_executor_matches_serial_bit_for_bit(tmp_path):
     exp = toy()
     s = exp.settings(runs=20, iters=50)
     serial = stored_after(exp, s, tmp_path / "serial")
-    run_experiment(exp, s, tmp_path / "process", ProcessExecutor(2), progress=False)
+    run_campaign(exp, s, tmp_path / "process", ProcessExecutor(2), progress=False)
     assert stored(tmp_path / "process", exp, s) == serial
     assert (tmp_path / "serial/toy.csv").read_bytes() == (tmp_path / "process/toy.csv").read_bytes()
 
@@ -133,7 +133,7 @@ def test_a_worker_server_started_early_serves_the_process_executor(tmp_path):
     serial = stored_after(exp, s, tmp_path / "serial")
     start_worker_server()
     start_worker_server()
-    run_experiment(exp, s, tmp_path / "process", ProcessExecutor(2), progress=False)
+    run_campaign(exp, s, tmp_path / "process", ProcessExecutor(2), progress=False)
     assert stored(tmp_path / "process", exp, s) == serial
 
 
@@ -144,11 +144,11 @@ def test_dask_local_cluster_and_a_joined_scheduler_match_serial_bit_for_bit(tmp_
     s = exp.settings(runs=5, iters=30)
     serial = stored_after(exp, s, tmp_path / "serial")
     dask = DaskExecutor(workers=2, processes=False)
-    run_experiment(exp, s, tmp_path / "dask", dask, progress=False)
+    run_campaign(exp, s, tmp_path / "dask", dask, progress=False)
     assert stored(tmp_path / "dask", exp, s) == serial
     with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster:
         joined = DaskExecutor(address=cluster.scheduler_address)
-        run_experiment(exp, s, tmp_path / "joined", joined, progress=False)
+        run_campaign(exp, s, tmp_path / "joined", joined, progress=False)
     assert stored(tmp_path / "joined", exp, s) == serial
 
 
@@ -163,7 +163,7 @@ def test_duplicate_runs_are_refused(tmp_path):
     exp = toy()
     twice = type(exp)(**{**exp.__dict__, "runs": lambda s: [ToyRun("a", 0)] * 2})
     with pytest.raises(ValueError, match="twice"):
-        run_experiment(twice, exp.settings(), tmp_path, SerialExecutor(), progress=False)
+        run_campaign(twice, exp.settings(), tmp_path, SerialExecutor(), progress=False)
 
 
 def workers_end(group: int, within: float) -> bool:
@@ -214,12 +214,12 @@ def test_killed_runner_resumes_without_losing_or_recomputing_runs(tmp_path):
     s = exp.settings(runs=runs)
     before = set(stored(out, exp, s))
     assert 10 <= len(before) < total
-    run_experiment(exp, s, out, SerialExecutor(), progress=False)
+    run_campaign(exp, s, out, SerialExecutor(), progress=False)
     after_kill = executions(log2)
     assert sorted(after_kill) == sorted(set(after_kill))  # each remaining run once
     assert not before & set(after_kill)  # no stored run executed again
     assert len(before) + len(after_kill) == total
-    run_experiment(exp, s, tmp_path / "whole", SerialExecutor(), progress=False)
+    run_campaign(exp, s, tmp_path / "whole", SerialExecutor(), progress=False)
     assert (out / "toy.csv").read_bytes() == (tmp_path / "whole/toy.csv").read_bytes()
     assert stored(out, exp, s) == stored(tmp_path / "whole", exp, s)
 
@@ -228,21 +228,21 @@ def test_runs_stored_by_other_code_are_not_reused(tmp_path, monkeypatch):
     log = tmp_path / "log"
     exp = toy(log=str(log))
     s = exp.settings(runs=1)
-    run_experiment(exp, s, tmp_path, SerialExecutor(), progress=False)
+    run_campaign(exp, s, tmp_path, SerialExecutor(), progress=False)
     assert len(executions(log)) == 2
-    monkeypatch.setattr("vastpath.experiments.experiment.code_fingerprint", lambda: "edited")
-    run_experiment(exp, s, tmp_path, SerialExecutor(), progress=False)
+    monkeypatch.setattr("vastpath.runs.campaign.code_fingerprint", lambda: "edited")
+    run_campaign(exp, s, tmp_path, SerialExecutor(), progress=False)
     assert len(executions(log)) == 4  # the edited code recomputes its runs
 
 
 def test_batched_executor_runs_unbatchable_experiments_one_by_one(tmp_path):
     """An experiment without a batched form runs as usual under the batched executor, with
     the same records as the serial executor."""
-    from vastpath.experiments.executors import BatchedExecutor
+    from vastpath.runs.executors import BatchedExecutor
 
     exp = toy()
     s = exp.settings(runs=3, iters=10)
     serial = stored_after(exp, s, tmp_path / "serial")
-    run_experiment(exp, s, tmp_path / "batched", BatchedExecutor(SerialExecutor()), progress=False)
+    run_campaign(exp, s, tmp_path / "batched", BatchedExecutor(SerialExecutor()), progress=False)
     assert stored(tmp_path / "batched", exp, s) == serial
     assert make_executor("batched").workers >= 1

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.stats import ranksums
 
-from vastpath.experiments import EXPERIMENTS, run_experiment
+from vastpath.experiments import EXPERIMENTS
 from vastpath.experiments import table3 as t3
 from vastpath.experiments.comparison import (
     CSV_COLUMNS,
@@ -20,10 +20,11 @@ from vastpath.experiments.comparison import (
     rows_markdown,
 )
 from vastpath.experiments.curves import mean_curve
-from vastpath.experiments.executors import ProcessExecutor, SerialExecutor
 from vastpath.experiments.function_suite import OptimRun
 from vastpath.experiments.paper_values import POP_SIZE, TABLE4, TABLE5
-from vastpath.experiments.store import ResultStore
+from vastpath.runs import run_campaign
+from vastpath.runs.executors import ProcessExecutor, SerialExecutor
+from vastpath.runs.store import ResultStore
 
 
 def fake_results(finals: dict[tuple[str, str], list[float]]):
@@ -116,7 +117,7 @@ def test_printed_precision_check():
 
 def test_table3_evaluates_every_function_at_its_minimiser(tmp_path):
     exp = EXPERIMENTS.get("table3")
-    run_experiment(exp, exp.settings(), tmp_path, SerialExecutor(), progress=False)
+    run_campaign(exp, exp.settings(), tmp_path, SerialExecutor(), progress=False)
     rows = {r["function"]: r for r in csv.DictReader((tmp_path / "table3.csv").open())}
     assert list(rows) == ["F1", "F2", "F3", "F4", "F5", "F6"]
     for r in rows.values():
@@ -172,12 +173,12 @@ class NoExecutor:
 def test_fig10_and_table5_reuse_the_stored_runs(tmp_path):
     table4, table5, fig10 = (EXPERIMENTS.get(n) for n in ("table4", "table5", "fig10"))
     s = table4.settings(runs=2, iters=15)
-    run_experiment(table4, s, tmp_path, SerialExecutor(), progress=False)
-    (png,) = run_experiment(fig10, s, tmp_path, NoExecutor(), progress=False)
+    run_campaign(table4, s, tmp_path, SerialExecutor(), progress=False)
+    (png,) = run_campaign(fig10, s, tmp_path, NoExecutor(), progress=False)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with ResultStore(tmp_path, fig10.namespace, s) as store:
         before = store.done_keys()
-    run_experiment(table5, s, tmp_path, SerialExecutor(), progress=False)
+    run_campaign(table5, s, tmp_path, SerialExecutor(), progress=False)
     with ResultStore(tmp_path, fig10.namespace, s) as store:
         added = store.done_keys() - before
     assert len(before) == 6 * 4 * 2
@@ -188,8 +189,8 @@ def test_fig10_and_table5_reuse_the_stored_runs(tmp_path):
 def test_optimiser_runs_agree_between_serial_and_process(tmp_path):
     table5 = EXPERIMENTS.get("table5")
     s = table5.settings(runs=2, iters=10)
-    run_experiment(table5, s, tmp_path / "serial", SerialExecutor(), progress=False)
-    run_experiment(table5, s, tmp_path / "process", ProcessExecutor(2), progress=False)
+    run_campaign(table5, s, tmp_path / "serial", SerialExecutor(), progress=False)
+    run_campaign(table5, s, tmp_path / "process", ProcessExecutor(2), progress=False)
     serial = (tmp_path / "serial/table5.csv").read_text()
     assert serial == (tmp_path / "process/table5.csv").read_text()
     assert len(serial.splitlines()) == 1 + 3 * 4
@@ -198,7 +199,7 @@ def test_optimiser_runs_agree_between_serial_and_process(tmp_path):
 def test_evaluation_budget_is_equal_and_never_exceeded(tmp_path):
     table5 = EXPERIMENTS.get("table5")
     s = table5.settings(runs=2, iters=12, budget="evals")
-    run_experiment(table5, s, tmp_path, SerialExecutor(), progress=False)
+    run_campaign(table5, s, tmp_path, SerialExecutor(), progress=False)
     with ResultStore(tmp_path, table5.namespace, s) as store:
         keys = sorted(store.done_keys())
         records = dict(zip(keys, store.records(keys), strict=True))
@@ -219,19 +220,19 @@ def test_batched_runs_are_stored_apart_name_their_stream_and_never_mix(tmp_path,
     """``--executor batched``: records in ``functions@batched-v1`` with ``stream``; a rerun
     computes nothing; the process executor afterwards recomputes every run in its own stream
     (and says so) instead of reusing the batched ones."""
-    from vastpath.experiments.executors import BatchedExecutor
+    from vastpath.runs.executors import BatchedExecutor
 
     exp = EXPERIMENTS.get("table4")
     s = exp.settings(runs=2, iters=6)
     batched = BatchedExecutor(SerialExecutor())
-    run_experiment(exp, s, tmp_path, batched, progress=False)
+    run_campaign(exp, s, tmp_path, batched, progress=False)
     records = stored_records(tmp_path, "functions@batched-v1", s)
     assert len(records) == 48 and {r["stream"] for r in records.values()} == {"batched-v1"}
     assert stored_records(tmp_path, "functions", s) == {}
-    run_experiment(exp, s, tmp_path, batched, progress=False)
+    run_campaign(exp, s, tmp_path, batched, progress=False)
     assert stored_records(tmp_path, "functions@batched-v1", s) == records
     capsys.readouterr()
-    run_experiment(exp, s, tmp_path, SerialExecutor(), progress=False)
+    run_campaign(exp, s, tmp_path, SerialExecutor(), progress=False)
     assert "48 runs of table4 are stored under 'functions@batched-v1'" in capsys.readouterr().err
     single = stored_records(tmp_path, "functions", s)
     assert set(single) == set(records) and {r["stream"] for r in single.values()} == {"single"}
@@ -241,16 +242,14 @@ def test_batched_runs_are_stored_apart_name_their_stream_and_never_mix(tmp_path,
 def test_batched_records_depend_only_on_the_run(tmp_path):
     """A batched run's record is the same whether its cell is computed at once or resumed in
     parts (other batch sizes), and on a process pool."""
-    from vastpath.experiments.executors import BatchedExecutor
+    from vastpath.runs.executors import BatchedExecutor
 
     exp = EXPERIMENTS.get("table5")
     whole = exp.settings(runs=4, iters=5)
-    run_experiment(
-        exp, whole, tmp_path / "whole", BatchedExecutor(SerialExecutor()), progress=False
-    )
-    run_experiment(exp, exp.settings(runs=1, iters=5), tmp_path / "parts",
+    run_campaign(exp, whole, tmp_path / "whole", BatchedExecutor(SerialExecutor()), progress=False)
+    run_campaign(exp, exp.settings(runs=1, iters=5), tmp_path / "parts",
                    BatchedExecutor(SerialExecutor()), progress=False)  # fmt: skip
-    run_experiment(exp, whole, tmp_path / "parts", BatchedExecutor(ProcessExecutor(2)),
+    run_campaign(exp, whole, tmp_path / "parts", BatchedExecutor(ProcessExecutor(2)),
                    progress=False)  # fmt: skip
     a = stored_records(tmp_path / "whole", "functions@batched-v1", whole)
     b = stored_records(tmp_path / "parts", "functions@batched-v1", whole)

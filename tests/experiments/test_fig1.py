@@ -9,9 +9,10 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
 
-from vastpath.experiments import EXPERIMENTS, fig1, grid_aco, grid_path, run_experiment
+from vastpath.experiments import EXPERIMENTS, fig1, grid_aco, grid_path
 from vastpath.experiments import grid_world as world
-from vastpath.experiments.executors import SerialExecutor
+from vastpath.runs import run_campaign
+from vastpath.runs.executors import SerialExecutor
 
 
 def test_path_metrics_by_hand():
@@ -111,7 +112,7 @@ def test_grid_aco_on_a_one_way_corridor_walks_the_csgraph_path():
 
 def test_fig1_experiment_writes_the_comparison(tmp_path):
     exp = EXPERIMENTS.get("fig1")
-    csv_path, png = run_experiment(
+    csv_path, png = run_campaign(
         exp, exp.settings(runs=1, iters=3), tmp_path, SerialExecutor(), progress=False
     )
     rows = list(csv.DictReader(csv_path.open()))

@@ -8,14 +8,15 @@ import itertools
 import numpy as np
 import pytest
 
-from vastpath.experiments import EXPERIMENTS, bench_maps, heading_bench, run_experiment
+from vastpath.experiments import EXPERIMENTS, bench_maps, heading_bench
 from vastpath.experiments.bench_maps import count_sequences
-from vastpath.experiments.executors import SerialExecutor
 from vastpath.experiments.heading_bench import BenchRun
 from vastpath.experiments.random_walk import random_walk, uniform_walks
 from vastpath.layer1.graph import successor_table
 from vastpath.layer1.planners.base import viable_subregions
 from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.runs import run_campaign
+from vastpath.runs.executors import SerialExecutor
 from vastpath.scenario import HeadingSettings
 
 
@@ -120,7 +121,7 @@ def test_experiment_is_registered_resumable_and_writes_the_tables(tmp_path, monk
     settings = exp.settings(runs=2, iters=3)
     specs = exp.runs(settings)
     assert len(specs) == 2 * (len(heading_bench.STOCHASTIC) * 2 + 1)
-    paths = run_experiment(exp, settings, tmp_path, SerialExecutor(), progress=False)
+    paths = run_campaign(exp, settings, tmp_path, SerialExecutor(), progress=False)
     assert {p.name for p in paths} == {
         "heading_bench.md",
         "heading_bench.csv",
@@ -137,4 +138,4 @@ def test_experiment_is_registered_resumable_and_writes_the_tables(tmp_path, monk
         raise AssertionError("a stored run was recomputed")
 
     monkeypatch.setattr(heading_bench, "run_method", boom)
-    run_experiment(exp, settings, tmp_path, SerialExecutor(), progress=False)  # all stored
+    run_campaign(exp, settings, tmp_path, SerialExecutor(), progress=False)  # all stored

@@ -9,12 +9,13 @@ import statistics
 import numpy as np
 import pytest
 
-from vastpath.experiments import EXPERIMENTS, fig6, heading_runs, run_experiment, table2
-from vastpath.experiments.executors import SerialExecutor
+from vastpath.experiments import EXPERIMENTS, fig6, heading_runs, table2
 from vastpath.experiments.heading_runs import HeadingRun
 from vastpath.experiments.paper_values import TABLE2
-from vastpath.experiments.store import ResultStore
 from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.runs import run_campaign
+from vastpath.runs.executors import SerialExecutor
+from vastpath.runs.store import ResultStore
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -77,7 +78,7 @@ class NoExecutor:
 def test_table2_end_to_end_and_figures_reuse_its_runs(tmp_path):
     exp = EXPERIMENTS.get("table2")
     s = exp.settings(runs=2, iters=4)
-    csv_path, md_path = run_experiment(exp, s, tmp_path, SerialExecutor(), progress=False)
+    csv_path, md_path = run_campaign(exp, s, tmp_path, SerialExecutor(), progress=False)
     with csv_path.open() as handle:
         reader = csv.DictReader(handle)
         assert tuple(reader.fieldnames) == table2.CSV_COLUMNS
@@ -90,7 +91,7 @@ def test_table2_end_to_end_and_figures_reuse_its_runs(tmp_path):
     assert "| m2 | iaco |" in md_path.read_text()
     for name in ("fig8", "fig9"):  # fig7 is the same code on m1
         fig = EXPERIMENTS.get(name)
-        (png,) = run_experiment(fig, s, tmp_path, NoExecutor(), progress=False)
+        (png,) = run_campaign(fig, s, tmp_path, NoExecutor(), progress=False)
         assert png.read_bytes()[:8] == PNG
     with ResultStore(tmp_path, heading_runs.NAMESPACE, s) as store:
         assert len(store.done_keys()) == 2 * 5 * 2
@@ -102,7 +103,7 @@ def test_fig6_varies_one_parameter_at_a_time(tmp_path, monkeypatch):
     monkeypatch.setattr(fig6, "VALUES", {"alpha": ("1", "3")})
     exp = EXPERIMENTS.get("fig6")
     s = exp.settings(runs=2, iters=3)
-    csv_path, png = run_experiment(exp, s, tmp_path, SerialExecutor(), progress=False)
+    csv_path, png = run_campaign(exp, s, tmp_path, SerialExecutor(), progress=False)
     rows = list(csv.DictReader(csv_path.open()))
     assert [(r["parameter"], r["value"]) for r in rows] == [("alpha", "1"), ("alpha", "3")]
     for r in rows:

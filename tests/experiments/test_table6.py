@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from vastpath.experiments import plan_runs, table6
-from vastpath.experiments.experiment import Settings
 from vastpath.layer2.constraints import KINDS
+from vastpath.runs.campaign import Settings
 
 
 def test_iterations_to_converge_is_the_first_within_one_percent():

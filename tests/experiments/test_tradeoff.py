@@ -1,7 +1,7 @@
 """The trade-off sweep's summary on hand-made records."""
 
 from vastpath.experiments import tradeoff
-from vastpath.experiments.experiment import Settings
+from vastpath.runs.campaign import Settings
 
 
 def test_table_and_outputs(tmp_path):

@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.atomic import write_text
-from vastpath.experiments import Experiment, Settings
-from vastpath.experiments.experiment import run_key
+from vastpath.runs import Campaign, Settings
+from vastpath.runs.campaign import run_key
 
 
 @dataclass(frozen=True)
@@ -47,9 +47,9 @@ def summarize(settings: Settings, results, out: Path) -> list[Path]:
     return [write_text(out / "toy.csv", buffer.getvalue())]
 
 
-def toy(log: str = "", sleep: float = 0.0) -> Experiment:
+def toy(log: str = "", sleep: float = 0.0) -> Campaign:
     """The toy experiment; ``log`` collects one line per execution."""
-    return Experiment(
+    return Campaign(
         name="toy",
         description="tests only",
         runs=runs,
@@ -67,9 +67,9 @@ def executions(log: str | Path) -> list[str]:
 
 def main(argv: list[str]) -> None:
     """The resume test's runner process: ``OUT LOG RUNS`` on two local worker processes."""
-    from vastpath.experiments import run_experiment
-    from vastpath.experiments.executors import ProcessExecutor
+    from vastpath.runs import run_campaign
+    from vastpath.runs.executors import ProcessExecutor
 
     out, log, n = argv[0], argv[1], int(argv[2])
     experiment = toy(log=log, sleep=0.02)
-    run_experiment(experiment, experiment.settings(runs=n), out, ProcessExecutor(2), False)
+    run_campaign(experiment, experiment.settings(runs=n), out, ProcessExecutor(2), False)

@@ -35,7 +35,7 @@ def plan_batch_command(
     rerun plans only the rest. Writes OUT/summary.csv and OUT/missions/NAME/plan.json; exits
     3 when a mission is not safe."""
     from vastpath.batch import load_missions, run_batch
-    from vastpath.experiments.executors import DaskExecutor, ProcessExecutor, make_executor
+    from vastpath.runs.executors import DaskExecutor, ProcessExecutor, make_executor
 
     check_output_folder(out)
     pool = make_executor(executor, scheduler)  # checks the names

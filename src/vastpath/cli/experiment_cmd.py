@@ -24,7 +24,7 @@ def _interrupt(signum: int, frame: object) -> None:
 
 @app.command("experiment")
 def experiment(
-    name: Annotated[str | None, typer.Argument(help="Experiment to run (see --list).")] = None,
+    name: Annotated[str | None, typer.Argument(help="Campaign to run (see --list).")] = None,
     runs: Annotated[
         str | None, typer.Option(metavar="N", help="Independent runs (default: the paper's).")
     ] = None,
@@ -60,8 +60,9 @@ def experiment(
     from rich.markup import escape
     from rich.table import Table
 
-    from vastpath.experiments import EXPERIMENTS, run_experiment
-    from vastpath.experiments.executors import make_executor
+    from vastpath.experiments import EXPERIMENTS
+    from vastpath.runs import run_campaign
+    from vastpath.runs.executors import make_executor
 
     if list_all:
         table = Table("name", "description", "runs", "iters")
@@ -85,5 +86,5 @@ def experiment(
         executor = "dask" if scheduler else "process"
     pool = make_executor(executor, scheduler)
     signal.signal(signal.SIGTERM, _interrupt)  # stop workers cleanly, as on Ctrl-C
-    for path in run_experiment(chosen, settings, out, pool):
+    for path in run_campaign(chosen, settings, out, pool):
         typer.echo(path)

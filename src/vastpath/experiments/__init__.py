@@ -1,4 +1,4 @@
-"""Paper tables and figures as experiments: seeded runs, a resumable store, executors.
+"""Paper tables and figures as experiments: run sets (``vastpath.runs``) filed by name.
 
 Importing this package registers every experiment module listed in ``MODULES`` in
 :data:`EXPERIMENTS`. A new experiment module adds its name to that list.
@@ -6,8 +6,7 @@ Importing this package registers every experiment module listed in ``MODULES`` i
 
 import importlib
 
-from vastpath.experiments.experiment import EXPERIMENTS, Experiment, Settings, register
-from vastpath.experiments.runner import run_experiment
+from vastpath.experiments.experiment import EXPERIMENTS, register
 
 MODULES: list[str] = [
     "table3",
@@ -28,4 +27,4 @@ MODULES: list[str] = [
 for _module in MODULES:
     importlib.import_module(f"{__name__}.{_module}")
 
-__all__ = ["EXPERIMENTS", "MODULES", "Experiment", "Settings", "register", "run_experiment"]
+__all__ = ["EXPERIMENTS", "MODULES", "register"]

@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Experiment, Results, Settings
 from vastpath.experiments.function_suite import Cells, OptimRun
 from vastpath.experiments.paper_values import POP_SIZE
 from vastpath.experiments.run_sets import function_runs
+from vastpath.runs.campaign import Campaign, Results, Settings
 
 REFERENCE = "amdbo"
 """The algorithm every other one is tested against."""
@@ -176,7 +176,7 @@ def rows_markdown(title: str, rows: Sequence[Row], settings: Settings) -> str:
 
 def comparison_experiment(
     name: str, title: str, description: str, cells: Cells, paper: Paper
-) -> Experiment:
+) -> Campaign:
     """A table like Table 4 or 5: ``<name>.csv`` and ``<name>.md`` from the shared runs
     (``<name>_evals.*`` under the evaluation budget)."""
 

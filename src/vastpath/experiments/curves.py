@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from vastpath.experiments.experiment import Record
+from vastpath.runs.campaign import Record
 
 
 def mean_curve(records: Sequence[Record], by: str) -> tuple[np.ndarray, np.ndarray]:

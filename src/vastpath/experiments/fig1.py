@@ -23,13 +23,7 @@ import numpy as np
 
 from vastpath.atomic import write_text
 from vastpath.experiments import report
-from vastpath.experiments.experiment import (
-    Experiment,
-    Record,
-    Settings,
-    register,
-    repeated,
-)
+from vastpath.experiments.experiment import register, repeated
 from vastpath.experiments.grid_aco import run_aco
 from vastpath.experiments.grid_path import optimal_path
 from vastpath.experiments.grid_world import (
@@ -44,6 +38,7 @@ from vastpath.experiments.grid_world import (
     walk_record,
 )
 from vastpath.experiments.paper_values import FIG1, FIG1_GA, FIG1_POPULATION, FIG1_PSO
+from vastpath.runs.campaign import Campaign, Record, Settings
 
 WAYPOINTS = 8
 """Enough corners for the optimal path of the grid (8 turns)."""
@@ -65,8 +60,11 @@ def decode_waypoints(x: np.ndarray) -> np.ndarray:
     repeats where a segment is shorter; repeats are not steps)."""
     n = len(x)
     pts = np.concatenate(
-        [np.tile(START, (n, 1, 1)), np.rint(x.reshape(n, WAYPOINTS, 2)),
-         np.tile(TARGET, (n, 1, 1))],
+        [
+            np.tile(START, (n, 1, 1)),
+            np.rint(x.reshape(n, WAYPOINTS, 2)),
+            np.tile(TARGET, (n, 1, 1)),
+        ],
         axis=1,
     )
     a, b = pts[:, :-1, None, :], pts[:, 1:, None, :]
@@ -153,4 +151,4 @@ def summarize(
 
 
 DESCRIPTION = "Fig. 1: PSO, GA, ACO on a 20 x 20 grid beside the true shortest path"
-register(Experiment("fig1", DESCRIPTION, runs, execute, summarize, 10, 50))
+register(Campaign("fig1", DESCRIPTION, runs, execute, summarize, 10, 50))

@@ -12,10 +12,11 @@ from pathlib import Path
 
 from vastpath.experiments import report
 from vastpath.experiments.curves import mean_curve
-from vastpath.experiments.experiment import Results, Settings, register
+from vastpath.experiments.experiment import register
 from vastpath.experiments.function_suite import OptimRun
 from vastpath.experiments.paper_values import POP_SIZE
 from vastpath.experiments.run_sets import RUN_SETS, TABLE4_CELLS
+from vastpath.runs.campaign import Results, Settings
 
 
 def summarize(settings: Settings, results: Results[OptimRun], out: Path) -> list[Path]:

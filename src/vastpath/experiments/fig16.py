@@ -10,9 +10,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from vastpath.experiments.curves import envelope, mean_curve
-from vastpath.experiments.experiment import Results, Settings, register
+from vastpath.experiments.experiment import register
 from vastpath.experiments.plan_runs import PlanRun, by_method
 from vastpath.experiments.run_sets import RUN_SETS
+from vastpath.runs.campaign import Results, Settings
 
 
 def summarize(settings: Settings, results: Results[PlanRun], out: Path) -> list[Path]:

@@ -21,16 +21,11 @@ import numpy as np
 from vastpath.atomic import write_text
 from vastpath.experiments import report
 from vastpath.experiments.curves import mean_curve
-from vastpath.experiments.experiment import (
-    Experiment,
-    Record,
-    Settings,
-    register,
-    repeated,
-)
+from vastpath.experiments.experiment import register, repeated
 from vastpath.experiments.paper_values import FIG6_BASE, FIG6_VALUES
 from vastpath.layer1.planners import plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.runs.campaign import Campaign, Record, Settings
 from vastpath.scenario import HeadingSettings
 
 BASE = FIG6_BASE
@@ -109,4 +104,4 @@ def summarize(
 
 
 DESCRIPTION = "Fig. 6: IACO sensitivity to alpha, rho, beta on random maps (CSV + PNG)"
-register(Experiment("fig6", DESCRIPTION, runs, execute, summarize, 20, 100))
+register(Campaign("fig6", DESCRIPTION, runs, execute, summarize, 20, 100))

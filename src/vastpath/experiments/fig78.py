@@ -11,12 +11,13 @@ from pathlib import Path
 
 import numpy as np
 
-from vastpath.experiments.experiment import Experiment, Results, Settings, register
+from vastpath.experiments.experiment import register
 from vastpath.experiments.heading_runs import METHODS, HeadingRun, scenario_map
 from vastpath.experiments.run_sets import RUN_SETS
+from vastpath.runs.campaign import Campaign, Results, Settings
 
 
-def figure(number: int, name: str) -> Experiment:
+def figure(number: int, name: str) -> Campaign:
     """The experiment that draws ``fig{number}.png`` for map ``name``."""
 
     def summarize(settings: Settings, results: Results[HeadingRun], out: Path) -> list[Path]:

@@ -10,9 +10,10 @@ from pathlib import Path
 
 from vastpath.experiments import report
 from vastpath.experiments.curves import mean_curve
-from vastpath.experiments.experiment import Results, Settings, register
+from vastpath.experiments.experiment import register
 from vastpath.experiments.heading_runs import MAPS, HeadingRun, exact_record
 from vastpath.experiments.run_sets import RUN_SETS
+from vastpath.runs.campaign import Results, Settings
 
 METHODS = ("ga", "aco", "iaco", "iaco-mean")
 

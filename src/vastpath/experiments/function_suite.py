@@ -14,9 +14,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from vastpath.experiments.experiment import Record, Settings, repeated
+from vastpath.experiments.experiment import repeated
 from vastpath.experiments.paper_values import POP_SIZE
-from vastpath.experiments.runner import register_batching
+from vastpath.runs.campaign import Record, Settings
+from vastpath.runs.runner import register_batching
 
 if TYPE_CHECKING:
     from vastpath.optim import OptimizeResult

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from vastpath.experiments.experiment import Record
 from vastpath.experiments.grid_world import (
     SIZE,
     START,
@@ -22,6 +21,7 @@ from vastpath.experiments.grid_world import (
     walk_record,
 )
 from vastpath.experiments.paper_values import FIG1_ACO
+from vastpath.runs.campaign import Record
 
 
 def colony_walks(

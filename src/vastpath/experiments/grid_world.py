@@ -13,7 +13,7 @@ import functools
 
 import numpy as np
 
-from vastpath.experiments.experiment import Record
+from vastpath.runs.campaign import Record
 
 SIZE = 20
 DENSITY = 0.3

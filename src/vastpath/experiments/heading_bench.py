@@ -28,12 +28,13 @@ from vastpath.atomic import write_text
 from vastpath.errors import InputError
 from vastpath.experiments import report
 from vastpath.experiments.bench_maps import MAPS, bench_map, count_sequences
-from vastpath.experiments.experiment import Experiment, Record, Results, Settings, register
+from vastpath.experiments.experiment import register
 from vastpath.experiments.heading_runs import VARIANTS
 from vastpath.experiments.random_walk import random_walk
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
 from vastpath.rng import RngLike
+from vastpath.runs.campaign import Campaign, Record, Results, Settings
 from vastpath.scenario import HeadingSettings
 
 NAMESPACE = "heading_bench"
@@ -265,4 +266,4 @@ def summarize(settings: Settings, results: Results[BenchRun], out: Path) -> list
 
 
 DESCRIPTION = "Heading benchmark: 24 maps of >= 1e5 sequences, planners vs the DP optimum"
-register(Experiment("heading_bench", DESCRIPTION, runs, execute, summarize, 30, 100, NAMESPACE))
+register(Campaign("heading_bench", DESCRIPTION, runs, execute, summarize, 30, 100, NAMESPACE))

@@ -19,9 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from vastpath import scenario as sc
-from vastpath.experiments.experiment import Record, Settings, repeated
+from vastpath.experiments.experiment import repeated
 from vastpath.layer1.planners import HeadingResult, plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.runs.campaign import Record, Settings
 from vastpath.scenario import HeadingSettings
 
 NAMESPACE = "headings"

@@ -13,8 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vastpath.experiments.experiment import Record, Results, Settings, repeated
+from vastpath.experiments.experiment import repeated
 from vastpath.experiments.report import grouped
+from vastpath.runs.campaign import Record, Results, Settings
 
 NAMESPACE = "plan3d"
 METHODS = ("two-layer", "direct-amdbo", "direct-dbo")

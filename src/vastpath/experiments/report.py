@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from vastpath.atomic import write_text
-from vastpath.experiments.experiment import Record, Results
+from vastpath.runs.campaign import Record, Results
 
 DDOF = 1
 """Standard deviations are sample standard deviations over the runs."""

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from vastpath.experiments import function_suite, heading_runs, plan_runs
-from vastpath.experiments.experiment import Execute, Experiment, Settings, Summarize
 from vastpath.experiments.function_suite import Cells
+from vastpath.runs.campaign import Campaign, Execute, Settings, Summarize
 
 
 @dataclass(frozen=True)
@@ -36,9 +36,9 @@ class RunSet:
 
         return dataclasses.replace(self, runs=runs)
 
-    def experiment(self, name: str, description: str, summarize: Summarize) -> Experiment:
+    def experiment(self, name: str, description: str, summarize: Summarize) -> Campaign:
         """The experiment ``name`` that summarises these runs with ``summarize``."""
-        return Experiment(name, description, self.runs, self.execute, summarize,
+        return Campaign(name, description, self.runs, self.execute, summarize,
                           self.default_runs, self.default_iters, self.namespace)  # fmt: skip
 
 

@@ -14,10 +14,11 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.experiments import heading_runs, report
-from vastpath.experiments.experiment import Results, Settings, register
+from vastpath.experiments.experiment import register
 from vastpath.experiments.heading_runs import HeadingRun
 from vastpath.experiments.paper_values import TABLE2
 from vastpath.experiments.run_sets import RUN_SETS
+from vastpath.runs.campaign import Results, Settings
 
 CSV_COLUMNS = ("map", "method", "HL", "HT", "HP", "J", "J_std", "J_exact", "paper_HL",
                "paper_HT", "paper_HP")  # fmt: skip

@@ -10,8 +10,9 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Experiment, Record, Results, Settings, register
+from vastpath.experiments.experiment import register
 from vastpath.experiments.paper_values import TABLE3
+from vastpath.runs.campaign import Campaign, Record, Results, Settings
 
 FUNCTIONS = ("F1", "F2", "F3", "F4", "F5", "F6")
 RTOL = 1e-9
@@ -143,4 +144,4 @@ def summarize(settings: Settings, results: Results[FunctionCheck], out: Path) ->
 
 
 DESCRIPTION = "Test functions F1-F6: bounds, optimum, value at the known minimiser"
-register(Experiment("table3", DESCRIPTION, runs, execute, summarize, 1, 1))
+register(Campaign("table3", DESCRIPTION, runs, execute, summarize, 1, 1))

@@ -18,10 +18,11 @@ import numpy as np
 from scipy.stats import wilcoxon
 
 from vastpath.experiments import report
-from vastpath.experiments.experiment import Record, Results, Settings, register
+from vastpath.experiments.experiment import register
 from vastpath.experiments.paper_values import CLAIM, FIG16, TABLE6, TABLE6_COLUMN
 from vastpath.experiments.plan_runs import METHODS, SCENARIO, PlanRun, by_method
 from vastpath.experiments.run_sets import RUN_SETS
+from vastpath.runs.campaign import Record, Results, Settings
 
 DIRECT = ("direct-amdbo", "direct-dbo")
 COSTS = (("best_f", "the best F before the repair"),

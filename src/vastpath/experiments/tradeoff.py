@@ -17,13 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from vastpath.experiments import report
-from vastpath.experiments.experiment import (
-    Experiment,
-    Record,
-    Settings,
-    register,
-    repeated,
-)
+from vastpath.experiments.experiment import register, repeated
+from vastpath.runs.campaign import Campaign, Record, Settings
 
 SCENARIO = "paper"
 VALUES_KM_PER_RAD = (1, 3, 10, 30, 100, 1000, 10000)
@@ -102,4 +97,4 @@ def summarize(
 
 
 DESCRIPTION = "Beyond the paper: route length against turn sum over turn_km_per_rad"
-EXPERIMENT = register(Experiment("tradeoff", DESCRIPTION, runs, execute, summarize, 5, 300))
+EXPERIMENT = register(Campaign("tradeoff", DESCRIPTION, runs, execute, summarize, 5, 300))

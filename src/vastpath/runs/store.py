@@ -1,6 +1,6 @@
 """Results file: one SQLite row per finished run, written the moment the run ends.
 
-Rows are keyed by (namespace, run key, settings fingerprint), so an interrupted experiment
+Rows are keyed by (namespace, run key, settings fingerprint), so an interrupted campaign
 resumes where it stopped, a finished one recomputes nothing, and runs made with different
 settings never mix. The database runs in WAL mode and commits every row on its own.
 
@@ -30,7 +30,7 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from vastpath.errors import InputError
-from vastpath.experiments.experiment import Record, Settings
+from vastpath.runs.campaign import Record, Settings
 
 FILENAME = "results.sqlite"
 COMPANIONS = ("-wal", "-shm", "-journal")

@@ -1,6 +1,6 @@
-"""Run an experiment: skip the stored runs, execute the rest in chunks, store each, summarise.
+"""Run a campaign: skip the stored runs, execute the rest in chunks, store each, summarise.
 
-Under a batching executor (``--executor batched``), runs that an experiment can batch (its
+Under a batching executor (``--executor batched``), runs that a campaign can batch (its
 ``execute`` is filed with :func:`register_batching`) go to the workers group by group, each
 group computed as one array (``vastpath.optim.minimize_batch``). Batched runs use another
 random stream than single runs: they are stored in their own namespace,
@@ -30,16 +30,9 @@ from rich.progress import (
     TimeRemainingColumn,
 )
 
-from vastpath.experiments.executors import Executor, ProcessExecutor
-from vastpath.experiments.experiment import (
-    Execute,
-    Experiment,
-    Record,
-    Settings,
-    run_key,
-    run_seed,
-)
-from vastpath.experiments.store import FILENAME, ResultStore
+from vastpath.runs.campaign import Campaign, Execute, Record, Settings, run_key, run_seed
+from vastpath.runs.executors import Executor, ProcessExecutor
+from vastpath.runs.store import FILENAME, ResultStore
 
 MAX_CHUNK = 16
 """At most this many runs travel to a worker together (and are redone if it is killed)."""
@@ -63,7 +56,7 @@ BatchExecute = Callable[[Sequence[Any], Settings, Sequence[np.random.SeedSequenc
 
 @dataclass(frozen=True)
 class Batching:
-    """How an experiment's runs are batched: ``execute(specs, settings, seeds)`` computes a
+    """How a campaign's runs are batched: ``execute(specs, settings, seeds)`` computes a
     group of runs whose specs share ``group(spec)``; ``stream`` names their random stream;
     ``cost(spec)``, a rough relative cost of one run, sends the dearest groups first (so the
     last task to finish is a cheap one)."""
@@ -99,11 +92,11 @@ def run_batch(task: tuple[BatchExecute, Settings, list[Job]]) -> list[tuple[str,
     return [(key, json.dumps(r), seconds) for (key, _, _), r in zip(jobs, records, strict=True)]
 
 
-def batching_of(experiment: Experiment, executor: Executor) -> Batching | None:
-    """The batching used for ``experiment`` under ``executor`` (None: runs one by one)."""
+def batching_of(campaign: Campaign, executor: Executor) -> Batching | None:
+    """The batching used for ``campaign`` under ``executor`` (None: runs one by one)."""
     if not getattr(executor, "batched", False):
         return None
-    return BATCHINGS.get(experiment.execute)
+    return BATCHINGS.get(campaign.execute)
 
 
 def chunk_size(pending: int, workers: int) -> int:
@@ -113,42 +106,42 @@ def chunk_size(pending: int, workers: int) -> int:
     return max(1, min(MAX_CHUNK, math.ceil(pending / (16 * workers))))
 
 
-def run_experiment(
-    experiment: Experiment,
+def run_campaign(
+    campaign: Campaign,
     settings: Settings,
     out: str | Path,
     executor: Executor | None = None,
     progress: bool = True,
 ) -> list[Path]:
-    """Compute the runs of ``experiment`` not yet stored in ``out``, then write its outputs.
+    """Compute the runs of ``campaign`` not yet stored in ``out``, then write its outputs.
 
     Every finished run is stored at once in ``out/results.sqlite``; returns the written files.
     """
     out = Path(out)
-    specs = experiment.runs(settings)
+    specs = campaign.runs(settings)
     keys = [run_key(spec) for spec in specs]
     if len(set(keys)) != len(keys):
-        raise ValueError(f"experiment {experiment.name!r} declares the same run twice")
+        raise ValueError(f"campaign {campaign.name!r} declares the same run twice")
     executor = executor or ProcessExecutor()
-    batching = batching_of(experiment, executor)
-    namespace = experiment.namespace
+    batching = batching_of(campaign, executor)
+    namespace = campaign.namespace
     if batching is not None:
         namespace = f"{namespace}@{batching.stream}"
     with ResultStore(out, namespace, settings) as store:
         done = store.done_keys()
         pending = [
-            (key, spec, run_seed(settings.seed, experiment.namespace, key))
+            (key, spec, run_seed(settings.seed, campaign.namespace, key))
             for key, spec in zip(keys, specs, strict=True)
             if key not in done
         ]
         if pending:
-            _note_other_stream(out, experiment, settings, namespace, keys, len(pending))
+            _note_other_stream(out, campaign, settings, namespace, keys, len(pending))
             tasks: list[Any]
             if batching is None:
                 size = chunk_size(len(pending), executor.workers)
                 work: Callable[[Any], Any] = run_chunk
                 tasks = [
-                    (experiment.execute, settings, pending[i : i + size])
+                    (campaign.execute, settings, pending[i : i + size])
                     for i in range(0, len(pending), size)
                 ]
             else:
@@ -163,18 +156,18 @@ def run_experiment(
                 tasks = [(batching.execute, settings, jobs) for jobs in batches]
             with executor, _progress_bar(progress) as bar:
                 already = len(keys) - len(pending)
-                task = bar.add_task(experiment.name, total=len(keys), completed=already)
+                task = bar.add_task(campaign.name, total=len(keys), completed=already)
                 for results in executor.map_unordered(work, tasks):
                     for key, record_json, seconds in results:
                         store.add(key, record_json, seconds)
                     bar.advance(task, len(results))
         records = store.records(keys)
-    return experiment.summarize(settings, list(zip(specs, records, strict=True)), out)
+    return campaign.summarize(settings, list(zip(specs, records, strict=True)), out)
 
 
 def _note_other_stream(
     out: Path,
-    experiment: Experiment,
+    campaign: Campaign,
     settings: Settings,
     namespace: str,
     keys: Sequence[str],
@@ -184,8 +177,8 @@ def _note_other_stream(
     keys: they are not reused, the pending runs are computed in this stream."""
     if not (out / FILENAME).exists():
         return
-    others = [experiment.namespace] if namespace != experiment.namespace else []
-    others += [f"{experiment.namespace}@{b.stream}" for b in {*BATCHINGS.values()}]
+    others = [campaign.namespace] if namespace != campaign.namespace else []
+    others += [f"{campaign.namespace}@{b.stream}" for b in {*BATCHINGS.values()}]
     wanted = set(keys)
     for other in others:
         if other == namespace:
@@ -194,7 +187,7 @@ def _note_other_stream(
             found = len(store.done_keys() & wanted)
         if found:
             print(
-                f"note: {found} runs of {experiment.name} are stored under {other!r}, another "
+                f"note: {found} runs of {campaign.name} are stored under {other!r}, another "
                 f"random stream; computing {pending} runs under {namespace!r} instead",
                 file=sys.stderr,
             )
