@@ -82,20 +82,7 @@ def export(
     else:
         document = result if isinstance(result, PlanFile) else plan_document(result)
     data = document.to_json_dict()
-    try:
-        return export_plan(data, fmt, path, allow_violations=allow_violations, **options)
-    except InputError as err:  # the exporters name the CLI's options: name the argument
-        if err.field not in EXPORT_ARGUMENTS:
-            raise
-        raise InputError(EXPORT_ARGUMENTS[err.field], err.problem) from None
-
-
-EXPORT_ARGUMENTS = {
-    "--format": "fmt", "--out": "path", "--altitude": "altitude", "--home-alt": "home_alt_m",
-    "--origin": "origin", "--vehicle": "vehicle", "--firmware": "firmware",
-    "--cruise-speed": "cruise_speed_ms", "--hover-speed": "hover_speed_ms",
-}  # fmt: skip
-"""The option of ``vastpath export`` -> the argument of :func:`export` it stands for."""
+    return export_plan(data, fmt, path, allow_violations=allow_violations, **options)
 
 
 def replan(

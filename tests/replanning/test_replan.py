@@ -135,7 +135,7 @@ def test_seed_vector_decodes_onto_the_old_route(base) -> None:
 
 
 def test_bad_inputs_name_the_field(base, tmp_path) -> None:
-    with pytest.raises(InputError, match="--from"):
+    with pytest.raises(InputError, match=r"^position: "):
         replan(base, len(base.route) - 1, [])
     bad = tmp_path / "u.toml"
     bad.write_text("[[no_fly]]\ncenter_km = [1, 2]\n")
@@ -150,7 +150,7 @@ def test_bad_inputs_name_the_field(base, tmp_path) -> None:
     same.write_text('[[zones]]\nname = "no-fly"\ncenter_km = [-40.0, 20.0]\nradius_m = 3000\n'
                     "ceiling_m = 4000\n")  # fmt: skip
     assert load_update(same, base.env).zones == u.zones  # the one schema, the same zone
-    with pytest.raises(InputError, match="--update"):
+    with pytest.raises(InputError, match=r"^updates: "):
         load_update(tmp_path / "missing.nc", base.env)
 
 

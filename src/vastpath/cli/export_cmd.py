@@ -20,6 +20,7 @@ import typer
 from rich.markup import escape
 
 from vastpath.cli import root
+from vastpath.cli.flags import in_flags
 from vastpath.cli.options import parse_home_alt, parse_latlon, parse_number
 from vastpath.cli.root import app, console
 from vastpath.errors import InputError
@@ -81,8 +82,9 @@ def export_command(
 ) -> None:
     """Export a plan's route as a mission file (a plan that is not safe only when allowed)."""
     speeds = (cruise_speed, hover_speed)
-    export(plan, fmt, out, altitude, home_alt, vehicle, firmware, speeds, origin,
-           allow_violations=allow_violations, allow_synthetic=allow_synthetic)  # fmt: skip
+    with in_flags("export"):
+        export(plan, fmt, out, altitude, home_alt, vehicle, firmware, speeds, origin,
+               allow_violations=allow_violations, allow_synthetic=allow_synthetic)  # fmt: skip
 
 
 def export(

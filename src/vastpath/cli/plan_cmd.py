@@ -17,6 +17,7 @@ import typer
 
 from vastpath import scenario as sc
 from vastpath.cli import root
+from vastpath.cli.flags import in_flags
 from vastpath.cli.options import parse_latlon, parse_seeds
 from vastpath.cli.plan_stages import (
     environment_stage,
@@ -99,10 +100,11 @@ def plan_command(
         s = s.model_copy(deep=True)
         s.planner.path.refine = False
     geo_origin = parse_latlon(origin, "--origin") if origin else None
-    if seed_list is None:
-        _plan_one(s, method, seed, out, geo_origin, True if figures is None else figures, as_json)
-    else:
-        _plan_seeds(s, method, seed_list, out, geo_origin, bool(figures), as_json)
+    with in_flags("plan"):
+        if seed_list is None:
+            _plan_one(s, method, seed, out, geo_origin, figures is not False, as_json)
+        else:
+            _plan_seeds(s, method, seed_list, out, geo_origin, bool(figures), as_json)
 
 
 def figure_workers(figures: bool) -> contextlib.AbstractContextManager[FigureWorkers | None]:

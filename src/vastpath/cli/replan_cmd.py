@@ -11,6 +11,7 @@ from rich.console import Console
 from rich.markup import escape
 
 from vastpath import scenario as sc
+from vastpath.cli.flags import in_flags
 from vastpath.cli.root import app, check_output_folder, console
 from vastpath.errors import InputError
 
@@ -78,7 +79,8 @@ def replan_command(
     """Replan PLAN.JSON from where the UAV is, after the updates: the flown part stays, the
     rest is repaired (layer 1 from the current ring, layer 2 warm-started). Writes OUT/plan.json
     (with a ``replan`` section) and route.geojson; exits 3 unless the plan is safe."""
-    replan_plan(plan_file, start, update or [], scenario, out, seed)
+    with in_flags("replan"):
+        replan_plan(plan_file, start, update or [], scenario, out, seed)
 
 
 def _environment(

@@ -11,6 +11,7 @@ import typer
 from rich.markup import escape
 
 from vastpath import scenario as sc
+from vastpath.cli.flags import flag_of
 from vastpath.cli.options import parse_latlon
 from vastpath.cli.root import console
 from vastpath.cli.scenario_build import (
@@ -112,13 +113,13 @@ def _checked_scenario(
                          files["dem"], files["wind"], files["visibility"], name, radius_km,
                          resolution_km, vehicle, uav, airspace, units)  # fmt: skip
     except InputError as err:
-        raise InputError(_option_of(err.field, err.problem), err.problem) from None
+        raise InputError(flag_of("scenario new", err.field, err.problem), err.problem) from None
     with warnings.catch_warnings(record=True) as caught, console.status("reading the rasters"):
         warnings.simplefilter("always", DataWarning)
         try:
             extremes = check_scenario(s)
         except InputError as err:
-            raise InputError(_option_of(err.field, err.problem), err.problem) from None
+            raise InputError(flag_of("scenario new", err.field, err.problem), err.problem) from None
         read = {k: describe_field(getattr(s.environment, k), k) for k in extremes}
     for w in caught:
         console.print(f"[yellow]warning:[/] {escape(str(w.message))}", highlight=False,
@@ -172,22 +173,3 @@ def _report(
             highlight=False,
             soft_wrap=True,
         )
-
-
-_OPTIONS = {
-    **{f"uav.{k}": "--" + k.replace("_", "-") for k in VEHICLES[DEFAULT_VEHICLE]},
-    "uav.approach_radius_m": "--approach-radius-m",
-    "airspace.start_agl_m": "--start-agl-m",
-    "airspace.target_agl_m": "--target-agl-m",
-    "environment.elevation.units": "--dem-units",
-    "environment.wind.units": "--wind-units",
-    "environment.visibility.units": "--visibility-units",
-}
-
-
-def _option_of(field: str, problem: str = "") -> str:
-    """The command-line option that sets a scenario field (else the field); a raster's unit
-    problem (``environment.wind``: ``units ...``) names its ``--...-units`` option."""
-    if problem.startswith("units") and f"{field}.units" in _OPTIONS:
-        return _OPTIONS[f"{field}.units"]
-    return _OPTIONS.get(field, field)

@@ -67,7 +67,7 @@ class ExportRefused(InputError):
 def default_path(plan_path: str | os.PathLike[str], fmt: str) -> Path:
     """The mission file of ``fmt`` named after the plan file: ``<stem><suffix>`` beside it."""
     if fmt not in SUFFIXES:
-        raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
+        raise InputError("fmt", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
     return Path(plan_path).with_suffix(SUFFIXES[fmt])
 
 
@@ -82,7 +82,7 @@ def with_suffix(path: str | os.PathLike[str], fmt: str) -> Path:
     other = {v: k for k, v in SUFFIXES.items()}.get(p.suffix.lower())
     if other is not None and other != fmt:
         raise InputError(
-            "--out", f"{p.name} has the suffix of {other}, not of {fmt} ({SUFFIXES[fmt]})"
+            "path", f"{p.name} has the suffix of {other}, not of {fmt} ({SUFFIXES[fmt]})"
         )
     return p
 
@@ -102,7 +102,7 @@ def render(
         return json_text(to_qgc_plan(mission, altitude, options))
     if fmt == "wpl":
         return to_wpl(mission, altitude, options)
-    raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
+    raise InputError("fmt", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
 
 
 def export_plan(
@@ -130,11 +130,11 @@ def export_plan(
     descends below home warns (:class:`MissionWarning`).
     """
     if fmt not in SUFFIXES:
-        raise InputError("--format", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
+        raise InputError("fmt", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
     if altitude not in ALTITUDE_FRAMES:
-        raise InputError("--altitude", f"{altitude!r} is not one of {', '.join(ALTITUDE_FRAMES)}")
+        raise InputError("altitude", f"{altitude!r} is not one of {', '.join(ALTITUDE_FRAMES)}")
     if fmt in ("geojson", "kml") and altitude != "amsl":
-        raise InputError("--altitude", f"{fmt} altitudes are above mean sea level only")
+        raise InputError("altitude", f"{fmt} altitudes are above mean sea level only")
     options = VehicleOptions(vehicle, firmware, cruise_speed_ms, hover_speed_ms)
     if home_alt_m is not None:
         check_home_alt(home_alt_m)

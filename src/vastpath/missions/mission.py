@@ -70,13 +70,13 @@ class Mission:
         if frame == "terrain":
             if self.agl_m is None:
                 raise InputError(
-                    "--altitude", "terrain altitudes need the plan's agl_m on every waypoint "
+                    "altitude", "terrain altitudes need the plan's agl_m on every waypoint "
                     "(plan it again with this vastpath)"
                 )  # fmt: skip
             return self.agl_m
         if self.home_alt_m is None:
             raise InputError(
-                "--home-alt", "relative altitudes need the ground altitude at home: the plan "
+                "home_alt_m", "relative altitudes need the ground altitude at home: the plan "
                 "has no ground_m under the start, give --home-alt M"
             )  # fmt: skip
         rel = self.alt_m - self.home_alt_m
@@ -247,7 +247,7 @@ def mission_from_plan(
     values = {k: np.array([_number(wp, k, i) for i, wp in enumerate(waypoints)]) for k in keys}
     alt = values["alt_m"]
     if geo and origin is not None:
-        raise InputError("--origin", "the plan has lat/lon already; --origin is for local plans")
+        raise InputError("origin", "the plan has lat/lon already; an origin is for local plans")
     if geo:
         lat, lon = values["lat"], values["lon"]
         bad = np.flatnonzero(np.abs(lat) > 90)
@@ -334,7 +334,7 @@ def plan_terrain(plan: dict[str, Any]) -> str | None:
     return terrain
 
 
-def check_home_alt(home_alt_m: float, field: str = "--home-alt") -> float:
+def check_home_alt(home_alt_m: float, field: str = "home_alt_m") -> float:
     """``home_alt_m`` if it is a finite, plausible ground altitude (m AMSL), else an error
     naming ``field``."""
     lo, hi = HOME_ALT_RANGE_M

@@ -48,13 +48,13 @@ class VehicleOptions:
 
     def __post_init__(self) -> None:
         if self.vehicle not in VEHICLES:
-            raise InputError("--vehicle", f"{self.vehicle!r} is not one of {', '.join(VEHICLES)}")
+            raise InputError("vehicle", f"{self.vehicle!r} is not one of {', '.join(VEHICLES)}")
         if self.firmware not in FIRMWARES:
             raise InputError(
-                "--firmware", f"{self.firmware!r} is not one of {', '.join(FIRMWARES)}"
+                "firmware", f"{self.firmware!r} is not one of {', '.join(FIRMWARES)}"
             )
-        for option, value in (("--cruise-speed", self.cruise_speed_ms),
-                              ("--hover-speed", self.hover_speed_ms)):  # fmt: skip
+        for option, value in (("cruise_speed_ms", self.cruise_speed_ms),
+                              ("hover_speed_ms", self.hover_speed_ms)):  # fmt: skip
             ok = isinstance(value, int | float) and not isinstance(value, bool)
             if not (ok and math.isfinite(value) and 0 < value <= MAX_SPEED_MS):
                 raise InputError(option, f"must be a speed in (0, {MAX_SPEED_MS:g}] m/s, "

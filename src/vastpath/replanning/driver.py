@@ -32,7 +32,7 @@ def split_route(route: np.ndarray, position: int | np.ndarray) -> np.ndarray:
     if isinstance(position, int | np.integer):
         i = int(position)
         if not 0 <= i < len(route) - 1:
-            raise InputError("--from", f"waypoint {i} is not in 0..{len(route) - 2}")
+            raise InputError("position", f"waypoint {i} is not in 0..{len(route) - 2}")
         return route[: i + 1].copy()
     p = np.asarray(position, dtype=float)
     a, b = route[:-1, :2], route[1:, :2]
@@ -41,18 +41,17 @@ def split_route(route: np.ndarray, position: int | np.ndarray) -> np.ndarray:
     d = np.hypot(*(a + t[:, None] * ab - p[:2]).T)
     k = int(np.argmin(d))
     if np.hypot(*p[:2]) < 1e-9:
-        raise InputError("--from", "the position is the target: nothing is left to plan")
+        raise InputError("position", "the position is the target: nothing is left to plan")
     return np.vstack([route[: k + 1], p[None]])
 
 
 def _check_position(env: Environment, p: np.ndarray) -> None:
     if np.hypot(*p[:2]) > env.radius_km:
-        raise InputError("--from", f"({p[0]:.1f}, {p[1]:.1f}) km lies outside the airspace")
+        raise InputError("position", f"({p[0]:.1f}, {p[1]:.1f}) km lies outside the airspace")
     lo, hi = (float(v) for v in env.vehicle.band.limits(np.asarray(env.terrain(p[0], p[1]))))
     if not lo - 1e-6 <= p[2] <= hi + 1e-6:
-        raise InputError(
-            "--from", f"altitude {p[2]:.0f} m is outside the Eq. 28 band there ({lo:.0f}-{hi:.0f})"
-        )
+        band = f"({lo:.0f}-{hi:.0f})"
+        raise InputError("position", f"altitude {p[2]:.0f} m is outside the Eq. 28 band {band}")
 
 
 @dataclasses.dataclass(frozen=True)

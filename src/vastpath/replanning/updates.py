@@ -128,7 +128,7 @@ def load_update(path: str | Path, env: Environment) -> Update:
     """Read one update file: ``.toml`` is a fragment, anything else a weather raster."""
     p = Path(path)
     if not p.is_file():
-        raise InputError("--update", f"{p} does not exist")
+        raise InputError("updates", f"{p} does not exist")
     if p.suffix.lower() == ".toml":
         return _fragment(p)
     grids: dict[str, np.ndarray] = {}
