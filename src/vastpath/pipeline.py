@@ -61,8 +61,10 @@ STATUSES = ("safe", "unsafe", "infeasible")
 """A plan's outcome: ``safe`` (the exact checks find no violation), ``unsafe`` (a route, with
 its violations) or ``infeasible`` (no route; :class:`~vastpath.errors.PlanInfeasible`)."""
 
-Progress = Callable[[int, int, float], None]
-"""``progress(iteration, total_iterations, best_cost)`` after every layer-2 iteration."""
+Progress = Callable[[float, float], None]
+"""``progress(fraction, best_cost)`` after every layer-2 iteration: the fraction of the
+search done under its budget (iterations or evaluations, :meth:`Termination.progress
+<vastpath.optim.termination.Termination.progress>`), 1 when it stops."""
 
 
 @dataclass(frozen=True)
@@ -199,8 +201,7 @@ def _minimize(
 ) -> OptimizeResult:
     """The layer-2 search; the direct methods start around the straight line."""
     path = scenario.planner.path
-    total = path.iterations
-    callback = None if progress is None else (lambda nit, best: progress(nit, total, best))
+    callback = None if progress is None else (lambda _nit, best, done: progress(done, best))
     encoding = problem.encoding
     init = None
     if isinstance(encoding, DirectEncoding):

@@ -99,10 +99,35 @@ def test_callback_sees_each_iteration():
         "dbo",
         max_iter=6,
         rng=0,
-        callback=lambda i, f: seen.append((i, f)),
+        callback=lambda i, f, done: seen.append((i, f, done)),
     )
-    assert [i for i, _ in seen] == [1, 2, 3, 4, 5, 6]
-    assert [f for _, f in seen] == list(res.history)
+    assert [i for i, _, _ in seen] == [1, 2, 3, 4, 5, 6]
+    assert [f for _, f, _ in seen] == list(res.history)
+    assert [done for _, _, done in seen] == [i / 6 for i in range(1, 7)]
+
+
+@pytest.mark.parametrize("method", ["dbo", "amdbo", "ssa"])
+def test_progress_ends_full_under_an_evaluation_budget(method):
+    """Under max_evals the run does fewer iterations than any setting says; the progress it
+    reports still rises evenly to 1 (the bar showed 3 of 25 when its total was a setting)."""
+    seen: list[float] = []
+    pop = 10
+    per_iter = OPTIMISERS.get(method).evals_per_iter(pop, **OPTIMISERS.get(method).options)
+    res = minimize(shifted_sphere_problem(), method, pop_size=pop, max_evals=pop + 3 * per_iter,
+                   rng=0, callback=lambda i, f, done: seen.append(done))  # fmt: skip
+    assert res.nit == 3 and seen == [1 / 3, 2 / 3, 1.0]
+    assert res.status == "done"
+    assert res.message == f"max_evals={pop + 3 * per_iter} spent as whole iterations: " \
+        f"3 iterations, {res.nfev} evaluations"  # fmt: skip
+
+
+def test_status_and_message_say_how_the_run_ended():
+    res = minimize(sphere, "pso", bounds=([-1, -1], [1, 1]), max_iter=4, rng=0)
+    assert (res.status, res.message) == ("done", f"max_iter=4 reached: 4 iterations, {res.nfev} "
+                                         "evaluations")  # fmt: skip
+    flat = minimize(lambda x: np.full(len(x), np.nan), "dbo", bounds=([-1], [1]), max_iter=2,
+                    rng=0)  # fmt: skip
+    assert flat.status == "nonfinite" and flat.message.startswith("no finite value found")
 
 
 def test_plain_function_with_bounds_and_init():

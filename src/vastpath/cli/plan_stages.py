@@ -13,9 +13,9 @@ from typing import TYPE_CHECKING
 
 from rich.progress import (
     BarColumn,
-    MofNCompleteColumn,
     Progress,
     TaskID,
+    TaskProgressColumn,
     TextColumn,
     TimeElapsedColumn,
 )
@@ -35,7 +35,7 @@ log = logging.getLogger("vastpath.cli.plan")
 @contextmanager
 def stage_bars() -> Iterator[Progress]:
     """Stage bars on stderr, removed when done; none with ``vastpath -q``."""
-    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+    columns = (TextColumn("{task.description}"), BarColumn(), TaskProgressColumn(),
                TextColumn("{task.fields[info]}"), TimeElapsedColumn())  # fmt: skip
     with Progress(*columns, console=console, transient=True, disable=root.verbosity < 0) as bar:
         yield bar
@@ -72,12 +72,12 @@ def run_stage(
     layer1: list[TaskID] = []
     if method == "two-layer":
         layer1.append(bar.add_task(f"{label}layer 1", total=1, info="heading corridor"))
-    layer2 = bar.add_task(f"{label}layer 2", total=s.planner.path.iterations, info="starting")
+    layer2 = bar.add_task(f"{label}layer 2", total=1, info="starting")
 
-    def progress(nit: int, total: int, best: float) -> None:
+    def progress(done: float, best: float) -> None:
         while layer1:  # layer 2 reports: layer 1 is done
             bar.update(layer1.pop(), completed=1, info="done")
-        bar.update(layer2, completed=nit, total=total, info=f"best F {best:.4g}")
+        bar.update(layer2, completed=done, info=f"best F {best:.4g}")
 
     t0 = time.perf_counter()
     try:

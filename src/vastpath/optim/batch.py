@@ -28,8 +28,8 @@ from vastpath.errors import InputError
 from vastpath.optim.minimize import MIN_POP
 from vastpath.optim.optimiser import OPTIMISERS
 from vastpath.optim.problem import Problem
-from vastpath.optim.result import OptimizeResult
-from vastpath.optim.termination import iteration_count
+from vastpath.optim.result import OptimizeResult, outcome
+from vastpath.optim.termination import Termination
 from vastpath.rng import RngLike
 
 #: name of the batched random stream, stored with every batched record
@@ -161,9 +161,10 @@ def minimize_batch(
     if pop_size < MIN_POP:
         raise InputError("pop_size", f"must be >= {MIN_POP}, got {pop_size}")
     opts = optimiser.with_defaults(options)
-    n_iter = iteration_count(
+    termination = Termination.of(
         max_iter, max_evals, pop_size, optimiser.evals_per_iter(pop_size, **opts)
     )
+    n_iter = termination.n_iter
     draws = Draws([batch_generator(seed) for seed in seeds])
     evaluate = BatchEvaluator(problem, len(draws.rngs), max_evals)
     batch = BatchRun(problem, evaluate, pop_size, n_iter, draws)
@@ -173,18 +174,16 @@ def minimize_batch(
     for nit, _ in enumerate(BATCHED[method](batch, **opts), start=1):
         history[:, nit - 1] = evaluate.best_f
         history_nfev[:, nit - 1] = evaluate.nfev
-    return [
-        OptimizeResult(
-            x=evaluate.best_x[r].copy(),
-            f=float(evaluate.best_f[r]),
-            nfev=int(evaluate.nfev[r]),
-            nit=nit,
-            history=history[r, :nit].copy(),
-            history_nfev=history_nfev[r, :nit].copy(),
-            method=method,
-        )
-        for r in range(batch.n_runs)
-    ]
+    results = []
+    for r in range(batch.n_runs):
+        f, nfev = float(evaluate.best_f[r]), int(evaluate.nfev[r])
+        status, message = outcome(f, termination.message(nit, nfev))
+        results.append(OptimizeResult(
+            x=evaluate.best_x[r].copy(), f=f, nfev=nfev, nit=nit,
+            history=history[r, :nit].copy(), history_nfev=history_nfev[r, :nit].copy(),
+            method=method, status=status, message=message,
+        ))  # fmt: skip
+    return results
 
 
 def row_take(a: np.ndarray, idx: np.ndarray) -> np.ndarray:

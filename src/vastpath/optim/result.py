@@ -1,17 +1,23 @@
 """What a run of ``minimize`` returns."""
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
+
+Status = Literal["done", "nonfinite"]
+"""``done``: the budget was spent and a finite value found; ``nonfinite``: every value the run
+evaluated was infinite or NaN, so ``x`` is no better than any other point."""
 
 
 @dataclass(frozen=True)
 class OptimizeResult:
-    """Best point and value of a run, with its cost and convergence history.
+    """Best point and value of a run, with its cost, convergence history and outcome.
 
     ``x`` and ``f`` are the best point ever evaluated; ``nfev`` counts every evaluation
     (reverse-learning ones included); ``history[i]`` is the best-so-far value after iteration
-    ``i + 1`` and ``history_nfev[i]`` the evaluations spent by then.
+    ``i + 1`` and ``history_nfev[i]`` the evaluations spent by then. ``status`` and ``message``
+    say how the run ended, as in ``scipy.optimize.OptimizeResult``.
     """
 
     x: np.ndarray
@@ -21,3 +27,12 @@ class OptimizeResult:
     history: np.ndarray
     history_nfev: np.ndarray
     method: str
+    status: Status
+    message: str
+
+
+def outcome(f: float, termination_message: str) -> tuple[Status, str]:
+    """The ``status`` and ``message`` of a run whose best value is ``f``."""
+    if np.isfinite(f):
+        return "done", termination_message
+    return "nonfinite", f"no finite value found ({termination_message})"

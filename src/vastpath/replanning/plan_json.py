@@ -60,7 +60,8 @@ def plan_from_json(env: Environment, plan: PlanFile | Mapping[str, Any]) -> Plan
         raise InputError("plan.waypoints", "hold no route (an infeasible plan cannot be replanned)")
     route = plan.route()
     opt = OptimizeResult(x=np.zeros(0), f=float("nan"), nfev=0, nit=0, history=np.zeros(0),
-                         history_nfev=np.zeros(0, dtype=np.int64), method="")  # fmt: skip
+                         history_nfev=np.zeros(0, dtype=np.int64), method="", status="nonfinite",
+                         message="read from a plan file: no search was run")  # fmt: skip
     return plan_result(
         method=plan.method or "two-layer", optimiser=plan.optimiser, seed=plan.seed,
         route=route, decision_waypoints=0, searched=route, terms={}, metrics={}, violations=[],
