@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 import sqlite3
 from pathlib import Path
 
@@ -122,5 +123,54 @@ def test_cli_exits_3_when_a_mission_is_not_safe(missions_file, tmp_path, run_cli
     proc = run_cli("plan-batch", str(missions_file), "--out", "o", cwd=tmp_path)
     data = json.loads((tmp_path / "o" / "missions" / "w" / "plan.json").read_text())
     assert proc.returncode == (0 if data["status"] == "safe" else 3), proc.stderr
+    assert any("mission" in line and "seed" in line for line in proc.stdout.splitlines())
+    assert re.search(rf"│ w +│ \w+ +│ +{data['seed']} │", proc.stdout)  # each mission's seed
     bad = run_cli("plan-batch", "nope.toml", "--executor", "ray", cwd=tmp_path)
     assert bad.returncode == 2 and "executor" in bad.stderr
+
+
+def test_seed_same_gives_every_mission_the_seed_of_plan(missions_file, tmp_path) -> None:
+    planner_seed = small_scenario().planner.seed
+    text = MISSIONS.replace("seed = 3\n", 'seed = "same"\n')
+    text += '\n[[mission]]\nname = "own"\nstart_km = [10.0, 90.0]\nseed = 11\n'
+    missions_file.write_text(text)
+    seeds = {m.name: m.seed for m in batch.load_missions(missions_file)}
+    assert seeds == {"west": planner_seed, "south": planner_seed, "east": planner_seed, "own": 11}
+    by_mission = MISSIONS + '\n[[mission]]\nname = "like-plan"\nstart_km = [10.0, 90.0]\n'
+    missions_file.write_text(by_mission + 'seed = "same"\n')
+    seeds = {m.name: m.seed for m in batch.load_missions(missions_file)}
+    assert seeds["like-plan"] == planner_seed and seeds["west"] is None  # derived from seed 3
+    missions_file.write_text(MISSIONS.replace("seed = 3\n", 'seed = "other"\n'))
+    with pytest.raises(InputError, match="seed"):
+        batch.load_missions(missions_file)
+
+
+def test_the_plan_of_seed_same_is_the_plan_of_plan(missions_file, tmp_path) -> None:
+    missions_file.write_text(MISSIONS.replace("seed = 3\n", 'seed = "same"\n').split(
+        '[[mission]]\nname = "south"')[0])  # fmt: skip
+    report = batch.run_batch(batch.load_missions(missions_file), tmp_path / "out")
+    (row,) = report.rows
+    alone = plan(small_scenario(start_km=[-90.0, 20.0]))  # plan's default seed
+    assert int(row["seed"]) == small_scenario().planner.seed
+    assert alone.terms["F"] == pytest.approx(row["cost"], rel=1e-12)
+
+
+class Seen(SerialExecutor):
+    """Records the runner's tasks and computes none of them."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tasks: list = []
+
+    def map_unordered(self, fn, items):
+        self.tasks.extend(items)
+        raise KeyboardInterrupt
+
+
+def test_the_files_base_seed_seeds_the_missions(missions_file, tmp_path) -> None:
+    missions = batch.load_missions(missions_file)
+    assert {m.base_seed for m in missions} == {3}
+    seen = Seen()
+    with pytest.raises(KeyboardInterrupt):
+        batch.run_batch(missions, tmp_path / "out", seen)
+    assert seen.tasks and all(settings.seed == 3 for _, settings, _ in seen.tasks)

@@ -1,11 +1,13 @@
-"""Many missions: plan every mission of a ``missions.toml`` through the experiment runner.
+"""Many missions: plan every mission of a ``missions.toml`` through :mod:`vastpath.runs`.
 
 A missions file names a default scenario and lists missions, each a start (and optionally its
 own scenario, target, method or seed)::
 
     scenario = "paper"        # built-in name or TOML path (relative to this file)
     method = "two-layer"
-    seed = 0                  # base seed; a mission without ``seed`` gets one from its key
+    seed = 0                  # base seed; a mission without ``seed`` gets one from its key;
+                              # "same": every mission gets its scenario's planner.seed, the
+                              # seed ``vastpath plan`` uses (a mission may say so too)
 
     [[mission]]
     name = "north"
@@ -17,7 +19,8 @@ once (per process) and sets the mission's start on it. (An unset ``airspace.radi
 start distance, so missions share an environment only when the scenario fixes the radius;
 forecast-mode scenarios read the weather at the start's ring times, so each has its own.)
 Every finished mission is stored in ``OUT/results.sqlite`` at once (resumable: a rerun
-plans only the missions not stored yet); the summary writes ``OUT/summary.csv`` and
+plans only the missions not stored yet; two processes on one ``OUT`` share the missions,
+each claiming a mission before planning it); the summary writes ``OUT/summary.csv`` and
 ``OUT/missions/<name>/plan.json`` for every mission.
 """
 
@@ -33,7 +36,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import numpy as np
 import xarray as xr
@@ -68,7 +71,7 @@ class MissionModel(sc.Strict):
     start_alt_m: sc.Finite | None = None
     target_latlon: sc.Point2 | None = None
     method: str | None = None
-    seed: sc.Seed | None = None
+    seed: sc.Seed | Literal["same"] | None = None
 
     @model_validator(mode="after")
     def _check(self) -> MissionModel:
@@ -84,14 +87,15 @@ class MissionsModel(sc.Strict):
 
     scenario: str = "paper"
     method: str = "two-layer"
-    seed: sc.Seed = 0
+    seed: sc.Seed | Literal["same"] = 0
     mission: Annotated[list[MissionModel], Field(min_length=1)]
 
 
 @dataclass(frozen=True)
 class Mission:
-    """A resolved mission: its full scenario (as JSON), method, seed, environment key and the
-    digest that keys its stored run (what it computes)."""
+    """A resolved mission: its full scenario (as JSON), method, seed (None: derived from the
+    file's ``base_seed`` and its key), environment key and the digest that keys its stored
+    run (what it computes)."""
 
     name: str
     scenario_json: str
@@ -99,6 +103,7 @@ class Mission:
     seed: int | None
     env_key: str
     digest: str
+    base_seed: int = 0
 
 
 @dataclass(frozen=True)
@@ -182,8 +187,13 @@ def load_missions(path: str | Path) -> list[Mission]:
             raise InputError(f"{p}: {field}", str(err)) from None
         text = json.dumps(ms.model_dump(mode="json", exclude_none=True), sort_keys=True)
         seed = m.seed
-        digest = _hash(json.dumps([text, method, seed, model.seed]))
-        missions.append(Mission(name, text, method, seed, env_key(ms), digest))
+        if seed is None and model.seed == "same":
+            seed = "same"
+        if seed == "same":
+            seed = ms.planner.seed
+        base_seed = 0 if model.seed == "same" else model.seed
+        digest = _hash(json.dumps([text, method, seed, base_seed]))
+        missions.append(Mission(name, text, method, seed, env_key(ms), digest, base_seed))
     return missions
 
 
@@ -326,16 +336,22 @@ def run_batch(
     missions: list[Mission],
     out: str | Path,
     executor: Executor | None = None,
-    base_seed: int = 0,
+    base_seed: int | None = None,
     progress: bool = False,
 ) -> BatchReport:
-    """Plan every mission not stored in ``out`` yet, then write the summary and plans."""
+    """Plan every mission not stored in ``out`` yet, then write the summary and plans.
+
+    ``base_seed`` (default: the missions file's ``seed``) seeds the missions without their
+    own. Processes running the same missions into one ``out`` share them, each mission
+    planned by one (:mod:`vastpath.runs.claims`)."""
     from vastpath.env.build import write_environment
     from vastpath.runs.campaign import run_key
     from vastpath.runs.executors import SerialExecutor
 
     t0 = time.perf_counter()
     out = Path(out)
+    if base_seed is None:
+        base_seed = missions[0].base_seed
     settings = Settings(runs=len(missions), iters=1, seed=base_seed)
     specs = [MissionSpec(m.name, m.digest) for m in missions]
     with ResultStore(out, NAMESPACE, settings) as store:
@@ -355,14 +371,15 @@ def run_batch(
                               path)  # fmt: skip
         env_files[key] = str(path.resolve())
     context = BatchContext({m.digest: m for m in missions}, env_files)
-    experiment = Campaign(
+    campaign = Campaign(
         name=NAMESPACE,
         description="plan every mission of a missions file",
         runs=lambda _settings: specs,
         execute=functools.partial(execute_mission, context),
         summarize=functools.partial(summarize, missions),
     )
-    written = run_campaign(experiment, settings, out, executor or SerialExecutor(), progress)
+    written = run_campaign(campaign, settings, out, executor or SerialExecutor(), progress,
+                           share=True)  # fmt: skip
     with ResultStore(out, NAMESPACE, settings) as store:
         records = store.records([run_key(s) for s in specs])
     return BatchReport([summary_row(r) for r in records], written, len(pending),

@@ -73,3 +73,14 @@ def main(argv: list[str]) -> None:
     out, log, n = argv[0], argv[1], int(argv[2])
     experiment = toy(log=log, sleep=0.02)
     run_campaign(experiment, experiment.settings(runs=n), out, ProcessExecutor(2), False)
+
+
+def shared(argv: list[str]) -> None:
+    """A sharing runner process: ``OUT LOG RUNS``, serial, claiming runs one at a time."""
+    from vastpath.runs import run_campaign
+    from vastpath.runs.executors import SerialExecutor
+
+    out, log, n = argv[0], argv[1], int(argv[2])
+    experiment = toy(log=log, sleep=0.05)
+    settings = experiment.settings(runs=n)
+    run_campaign(experiment, settings, out, SerialExecutor(), False, share=True)

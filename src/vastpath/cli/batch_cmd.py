@@ -32,8 +32,10 @@ def plan_batch_command(
     ] = None,
 ) -> None:
     """Plan every mission of MISSIONS; finished missions are kept in OUT/results.sqlite, so a
-    rerun plans only the rest. Writes OUT/summary.csv and OUT/missions/NAME/plan.json; exits
-    3 when a mission is not safe."""
+    rerun plans only the rest, and several plan-batch processes on one OUT share the missions.
+    Prints each mission's seed (seed = "same" in MISSIONS gives every mission the seed of
+    vastpath plan). Writes OUT/summary.csv and OUT/missions/NAME/plan.json; exits 3 when a
+    mission is not safe."""
     from vastpath.batch import load_missions, run_batch
     from vastpath.runs.executors import DaskExecutor, ProcessExecutor, make_executor
 
@@ -47,14 +49,14 @@ def plan_batch_command(
     signal.signal(signal.SIGTERM, _interrupt)  # stop workers cleanly, as on Ctrl-C
     report = run_batch(loaded, out, pool, progress=True)
     table = Table(title=escape(f"{missions.name}: {len(report.rows)} missions"))
-    for col in ("mission", "status", "L (km)", "cost", "s"):
+    for col in ("mission", "status", "seed", "L (km)", "cost", "s"):
         table.add_column(col, justify="left" if col in ("mission", "status") else "right")
     for row in report.rows:
         style = "green" if row["status"] == "safe" else "bold red"
         cost = "-" if row["cost"] is None else f"{row['cost']:.4g}"
         length = "-" if row["L_km"] is None else f"{row['L_km']:.1f}"
-        table.add_row(escape(row["mission"]), f"[{style}]{row['status']}[/]", length, cost,
-                      f"{row['seconds']:.2f}")  # fmt: skip
+        table.add_row(escape(row["mission"]), f"[{style}]{row['status']}[/]", str(row["seed"]),
+                      length, cost, f"{row['seconds']:.2f}")  # fmt: skip
     stdout = Console()
     stdout.print(table)
     stdout.print(escape(f"planned {report.planned} (the others were stored), "

@@ -10,6 +10,7 @@ other executor recomputes instead of mixing the two.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import sys
@@ -31,11 +32,14 @@ from rich.progress import (
 )
 
 from vastpath.runs.campaign import Campaign, Execute, Record, Settings, run_key, run_seed
+from vastpath.runs.claims import Claims
 from vastpath.runs.executors import Executor, ProcessExecutor
 from vastpath.runs.store import FILENAME, ResultStore
 
 MAX_CHUNK = 16
 """At most this many runs travel to a worker together (and are redone if it is killed)."""
+POLL_S = 0.5
+"""How often a shared campaign looks again for runs that other processes hold."""
 
 Job = tuple[str, Any, np.random.SeedSequence]
 
@@ -112,10 +116,14 @@ def run_campaign(
     out: str | Path,
     executor: Executor | None = None,
     progress: bool = True,
+    share: bool = False,
 ) -> list[Path]:
     """Compute the runs of ``campaign`` not yet stored in ``out``, then write its outputs.
 
     Every finished run is stored at once in ``out/results.sqlite``; returns the written files.
+    With ``share``, processes running the same campaign into ``out`` share its runs: each
+    claims a few runs at a time (:mod:`vastpath.runs.claims`), computes them, and waits for
+    the runs others hold until they are stored (or their claimant is gone).
     """
     out = Path(out)
     specs = campaign.runs(settings)
@@ -136,33 +144,83 @@ def run_campaign(
         ]
         if pending:
             _note_other_stream(out, campaign, settings, namespace, keys, len(pending))
-            tasks: list[Any]
-            if batching is None:
-                size = chunk_size(len(pending), executor.workers)
-                work: Callable[[Any], Any] = run_chunk
-                tasks = [
-                    (campaign.execute, settings, pending[i : i + size])
-                    for i in range(0, len(pending), size)
-                ]
-            else:
-                groups: dict[Hashable, list[Job]] = {}
-                for job in pending:
-                    groups.setdefault(batching.group(job[1]), []).append(job)
-                work = run_batch
-                batches = list(groups.values())
-                if batching.cost is not None:
-                    cost = batching.cost
-                    batches.sort(key=lambda jobs: -cost(jobs[0][1]) * len(jobs))
-                tasks = [(batching.execute, settings, jobs) for jobs in batches]
+            already = len(keys) - len(pending)
             with executor, _progress_bar(progress) as bar:
-                already = len(keys) - len(pending)
                 task = bar.add_task(campaign.name, total=len(keys), completed=already)
-                for results in executor.map_unordered(work, tasks):
-                    for key, record_json, seconds in results:
-                        store.add(key, record_json, seconds)
-                    bar.advance(task, len(results))
+                compute = functools.partial(
+                    _compute, campaign.execute, settings, batching, executor, store,
+                    lambda n: bar.advance(task, n),
+                )  # fmt: skip
+                if not share:
+                    compute(pending)
+                else:
+                    claims = Claims(out, namespace)
+                    while pending:
+                        _compute_claimed(pending, claims, store, compute, executor.workers)
+                        done = store.done_keys()
+                        pending = [job for job in pending if job[0] not in done]
+                        bar.update(task, completed=len(keys) - len(pending))
         records = store.records(keys)
     return campaign.summarize(settings, list(zip(specs, records, strict=True)), out)
+
+
+def _compute(
+    execute: Execute,
+    settings: Settings,
+    batching: Batching | None,
+    executor: Executor,
+    store: ResultStore,
+    advance: Callable[[int], None],
+    pending: list[Job],
+) -> None:
+    """Compute ``pending`` on ``executor`` in chunks (or batches), storing each result."""
+    tasks: list[Any]
+    if batching is None:
+        size = chunk_size(len(pending), executor.workers)
+        work: Callable[[Any], Any] = run_chunk
+        tasks = [(execute, settings, pending[i : i + size]) for i in range(0, len(pending), size)]
+    else:
+        groups: dict[Hashable, list[Job]] = {}
+        for job in pending:
+            groups.setdefault(batching.group(job[1]), []).append(job)
+        work = run_batch
+        batches = list(groups.values())
+        if batching.cost is not None:
+            cost = batching.cost
+            batches.sort(key=lambda jobs: -cost(jobs[0][1]) * len(jobs))
+        tasks = [(batching.execute, settings, jobs) for jobs in batches]
+    for results in executor.map_unordered(work, tasks):
+        for key, record_json, seconds in results:
+            store.add(key, record_json, seconds)
+        advance(len(results))
+
+
+def _compute_claimed(
+    pending: list[Job],
+    claims: Claims,
+    store: ResultStore,
+    compute: Callable[[list[Job]], None],
+    workers: int,
+) -> None:
+    """One round of a shared campaign: claim up to a round of the pending runs (a chunk for
+    every worker), compute those not stored meanwhile, release; wait a moment when another
+    process holds every pending run."""
+    size = max(1, workers) * chunk_size(len(pending), workers)
+    mine: list[Job] = []
+    try:
+        for job in pending:
+            if len(mine) == size:
+                break
+            if claims.take(job[0]):
+                mine.append(job)
+        done = store.done_keys()  # stored by the claimant that released it just now
+        todo = [job for job in mine if job[0] not in done]
+        if todo:
+            compute(todo)
+        else:
+            time.sleep(POLL_S)
+    finally:
+        claims.release([key for key, _, _ in mine])
 
 
 def _note_other_stream(

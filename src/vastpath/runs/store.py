@@ -165,9 +165,16 @@ class ResultStore:
         check_location(self.folder, self.path)
         return self._connect()
 
+    def _opened(self) -> sqlite3.Connection | None:
+        """The database, opened if another process has created it since."""
+        if self._db is None and self.path.exists():
+            check_location(self.folder, self.path)
+            self._db = self._connect()
+        return self._db
+
     def done_keys(self) -> set[str]:
-        """Keys of the runs already stored."""
-        if self._db is None:
+        """Keys of the runs already stored (by this process or another)."""
+        if self._opened() is None:
             return set()
         with self._errors():
             rows = self._db.execute(
@@ -189,7 +196,7 @@ class ResultStore:
     def records(self, keys: Iterable[str]) -> list[Record]:
         """Records of ``keys``, in that order (a missing key is a KeyError)."""
         stored: dict[str, str] = {}
-        if self._db is not None:
+        if self._opened() is not None:
             with self._errors():
                 rows = self._db.execute(
                     "SELECT key, record FROM runs WHERE namespace = ? AND settings = ?",
