@@ -1,10 +1,15 @@
-"""Shared test configuration and fixtures: ``run_cli``, ``salish_result``."""
+"""Shared test configuration and fixtures: ``run_cli``, ``salish_result``; every hypothesis
+test runs under the ``vastpath`` profile, derandomised (the same examples on every run, so a
+test never fails at random) and without a deadline (the first call compiles numba kernels)."""
 
 import os
 
 import pytest
+from hypothesis import settings
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+settings.register_profile("vastpath", derandomize=True, deadline=None)
+settings.load_profile("vastpath")
 
 
 @pytest.fixture

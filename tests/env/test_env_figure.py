@@ -1,7 +1,6 @@
 """Fig. 11: the four-panel environment figure is written whole, with the right categories;
 the figure modules load matplotlib only to draw, and the environment loads no dask.array."""
 
-import importlib.util
 import subprocess
 import sys
 
@@ -56,22 +55,16 @@ def test_the_viz_modules_import_matplotlib_only_when_they_draw():
 
 
 def test_building_the_environment_imports_no_dask_array():
-    """xarray imports dask.array (and pint) for every Variable made from a raw array, and dask
-    for every index made from one; the environment's are made without those probes (nothing
-    here is chunked)."""
+    """The environment is built without xarray's probes of raw arrays for dask.array and pint
+    (they import both, about a second at start-up; nothing here is chunked)."""
     code = (
         "import sys\n"
-        "import numpy as np, xarray as xr\n"
         "from vastpath.env.build import build_dataset\n"
         "from vastpath.scenario import builtin\n"
         "s = builtin('paper')\n"
         "s.environment.resolution_km = 20.0\n"
-        "build_dataset(s)\n"
-        "before = 'dask' in sys.modules or 'pint' in sys.modules\n"
-        "xr.Variable(('x',), np.zeros(3))  # the generic path, for contrast\n"
-        "print(before, 'dask.array' in sys.modules)\n"
+        "ds = build_dataset(s)\n"
+        "print(sorted(m for m in ('dask', 'dask.array', 'pint') if m in sys.modules), len(ds))\n"
     )
-    before, after = _in_fresh_python(code).split()
-    assert before == "False"
-    if importlib.util.find_spec("dask") is not None:
-        assert after == "True"  # the probe is real where dask is installed: the check can fail
+    loaded, variables = _in_fresh_python(code).rsplit(" ", 1)
+    assert loaded == "[]" and int(variables) >= 4  # the environment was built, without them

@@ -14,7 +14,6 @@ from scipy.stats import ranksums
 from vastpath.experiments import EXPERIMENTS
 from vastpath.experiments import table3 as t3
 from vastpath.experiments.comparison import (
-    CSV_COLUMNS,
     comparison_rows,
     rows_csv,
     rows_markdown,
@@ -78,9 +77,16 @@ def test_csv_has_exactly_the_columns_and_markdown_names_budget_and_ddof():
     paper = {"F1": {"dbo": ("1.59E-109", "b", "c"), "amdbo": ("d", "e", "f")}}
     rows = comparison_rows(results, ["F1"], ["dbo", "amdbo"], paper)
     table = list(csv.reader(rows_csv(rows).splitlines()))
-    assert tuple(table[0]) == CSV_COLUMNS
-    assert table[1][5] == "1.59E-109" and table[2][-1] == ""
-    assert float(table[2][2]) == 0.375
+    assert table[0] == ["function", "algorithm", "ave", "best", "std", "paper_ave",
+                        "paper_best", "paper_std", "p_value"]  # fmt: skip
+    dbo, amdbo = ({k: v for k, v in zip(table[0], row, strict=True)} for row in table[1:])
+    assert (dbo["function"], dbo["algorithm"], amdbo["algorithm"]) == ("F1", "dbo", "amdbo")
+    assert [float(dbo[k]) for k in ("ave", "best", "std")] == [1.5, 1.0, 0.5**0.5]  # ddof=1
+    assert [float(amdbo[k]) for k in ("ave", "best")] == [0.375, 0.25]
+    assert float(amdbo["std"]) == pytest.approx(0.125 * 2**0.5, rel=1e-15)
+    assert (dbo["paper_ave"], dbo["paper_best"], dbo["paper_std"]) == ("1.59E-109", "b", "c")
+    assert float(dbo["p_value"]) == ranksums([1.0, 2.0], [0.5, 0.25]).pvalue
+    assert amdbo["p_value"] == ""  # AMDBO is the reference of the test
     s = EXPERIMENTS.get("table4").settings(runs=2, iters=20, budget="evals")
     text = rows_markdown("Table 4", rows, s)
     assert "600 function evaluations per run" in text and "ddof=1" in text

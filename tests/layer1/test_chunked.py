@@ -73,8 +73,10 @@ def test_local_frame_geotiff_read_in_chunks(tmp_path):
     ds = with_weather(ds, s, visibility_km=10.0, wind_ms=5.0)
     start = (-60.0, 20.0)
     chunked = chunked_map(ds, s, start, 70.0)
-    whole = chunked_map(ds.load().chunk(), s, start, 70.0)  # one chunk: the in-memory pass
-    assert_same_map(chunked, whole)
+    loaded = ds.load()  # the in-memory pass of build_map, an independent implementation
+    loaded.attrs.update(radius_km=70.0, resolution_km=0.5, start_x_km=start[0], start_y_km=start[1])
+    s.airspace.start_km = None
+    assert_same_map(chunked, build_map(loaded, s))
     assert 0 < chunked.stats["free_fraction"].min() < 1  # the 1500 m threshold bites
 
 
