@@ -13,14 +13,18 @@ from vastpath.scenario import UAV
 
 @dataclass(frozen=True)
 class AltitudeBand:
-    """Eq. 28 band: ``h_min + h_f <= h <= min(h_max + h_f, ceiling)`` (metres)."""
+    """Eq. 28 band above terrain heights ``h_f`` (metres): from the floor ``h_f + h_min`` to
+    ``min(h_f + h_max, ceiling)``; where the floor is above the ceiling the band is the floor
+    alone (the clearance above ground wins: the top is never below the floor, so with terrain
+    at 950 m, ``h_min`` 100 m and a 1000 m ceiling it is 1050 m). ``vastpath scenario check``
+    warns when the ceiling leaves no band over the highest ground."""
 
     h_min_m: float
     h_max_m: float
     ceiling_m: float
 
     def limits(self, h_f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Lowest and highest allowed altitude above terrain heights ``h_f``."""
+        """Lowest and highest allowed altitude above terrain heights ``h_f`` (top >= bottom)."""
         lo = h_f + self.h_min_m
         return lo, np.maximum(lo, np.minimum(h_f + self.h_max_m, self.ceiling_m))
 
