@@ -230,9 +230,9 @@ class Problem:
 
 def measure(route: np.ndarray, limits) -> dict[str, object]:
     from vastpath.layer2.constraints import check_route, count_kinds
-    from vastpath.layer2.metrics import table6_metrics
+    from vastpath.layer2.metrics import route_metrics
 
-    m = table6_metrics(route, limits.cylinders)
+    m = route_metrics(route, limits.cylinders)
     return m | count_kinds(check_route(route, limits)) | {"nodes": len(route)}
 
 

@@ -34,7 +34,7 @@ from vastpath.layer2.constraints import Limits, Violation, check_route, count_ki
 from vastpath.layer2.cost import RouteCost, RouteProblem, Weights
 from vastpath.layer2.encoding import CorridorEncoding, DirectEncoding
 from vastpath.layer2.geometry import straight_km
-from vastpath.layer2.metrics import table6_metrics
+from vastpath.layer2.metrics import route_metrics as table6_metrics
 from vastpath.layer2.repair import repair_route
 from vastpath.optim import OptimizeResult, minimize
 from vastpath.refine import refine_route

@@ -8,7 +8,7 @@ from tests.helpers.layer2_scenes import cost_for, cylinders, limits
 
 from vastpath.layer2.constraints import check_route
 from vastpath.layer2.geometry import yaw_angles
-from vastpath.layer2.metrics import mean_altitude_m, table6_metrics
+from vastpath.layer2.metrics import mean_altitude_m, route_metrics
 from vastpath.layer2.repair import (
     follow_terrain,
     prune_waypoints,
@@ -22,9 +22,9 @@ def ridge(x, y):
     return 2000.0 * np.exp(-(((np.asarray(x) - 5.0) / 1.0) ** 2)) + 0 * np.asarray(y)
 
 
-def test_table6_metrics_of_a_hand_route():
+def test_route_metrics_of_a_hand_route():
     route = np.array([[0, 0, 1000], [3, 0, 1000], [3, 4, 2000]], dtype=float)
-    m = table6_metrics(route, cylinders((6.0, 0.0, 1.0, np.inf)))
+    m = route_metrics(route, cylinders((6.0, 0.0, 1.0, np.inf)))
     seg2 = math.sqrt(16 + 1)
     assert m["L_km"] == pytest.approx(3 + seg2)
     assert m["H_m"] == pytest.approx((3 * 1000 + seg2 * 1500) / (3 + seg2))
@@ -34,7 +34,7 @@ def test_table6_metrics_of_a_hand_route():
 
 def test_df_is_none_when_no_cylinder_is_below_the_route():
     route = np.array([[0, 0, 7000], [10, 0, 7000]], dtype=float)
-    assert table6_metrics(route, cylinders((5.0, 0.0, 1.0, 6000.0)))["Df_km"] is None
+    assert route_metrics(route, cylinders((5.0, 0.0, 1.0, 6000.0)))["Df_km"] is None
 
 
 def test_mean_altitude_is_vectorised():

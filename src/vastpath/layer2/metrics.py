@@ -1,4 +1,4 @@
-"""Table 6 metrics of a route: L (km), H (m), T (rad), Df (km)."""
+"""The metrics of a route (those of the paper's Table 6): L (km), H (m), T (rad), Df (km)."""
 
 from __future__ import annotations
 
@@ -17,8 +17,8 @@ def mean_altitude_m(routes: np.ndarray) -> np.ndarray:
     return (seg * mid).sum(axis=-1) / seg.sum(axis=-1)
 
 
-def table6_metrics(route: np.ndarray, cylinders: Cylinders) -> dict[str, float | None]:
-    """Table 6 of one route ``(N, 3)``.
+def route_metrics(route: np.ndarray, cylinders: Cylinders) -> dict[str, float | None]:
+    """The metrics of one route ``(N, 3)``, as the paper's Table 6 reports them.
 
     ``L_km`` 3D length (Eq. 21); ``H_m`` length-weighted mean altitude; ``T`` sum of the Eq. 22
     yaw turns in radians; ``Df_km`` the smallest Eq. 25 clearance to any cylinder (km; ``None``

@@ -14,7 +14,7 @@ from vastpath.errors import InputError
 from vastpath.layer1.passability import CorridorPlan
 from vastpath.layer2.constraints import Limits, Violation, check_route
 from vastpath.layer2.cost import RouteCost
-from vastpath.layer2.metrics import table6_metrics
+from vastpath.layer2.metrics import route_metrics
 from vastpath.pipeline import PlanResult
 from vastpath.replanning.apply import apply_updates
 from vastpath.replanning.corridor import repair_corridor
@@ -152,7 +152,7 @@ def replan(
     plan = plan_result(
         method="two-layer (replan)", optimiser=l2.optimisation.method, seed=result.seed,
         route=full, decision_waypoints=len(l2.searched) - 2, searched=searched_full,
-        terms=terms, metrics=table6_metrics(full, env.cylinders), violations=l2.violations,
+        terms=terms, metrics=route_metrics(full, env.cylinders), violations=l2.violations,
         optimisation=l2.optimisation, timings_s=timings, env=env, corridor_plan=repair.plan,
         searched_violations=lambda: [
             v for v in check_route(searched_full, l2.final) if v.segment >= junction

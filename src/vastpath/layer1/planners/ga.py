@@ -43,11 +43,12 @@ def decode(genes: np.ndarray, successors: np.ndarray, viable: np.ndarray, start:
     return seqs
 
 
-def tournament(fitness: np.ndarray, gen: np.random.Generator) -> np.ndarray:
-    """Parents by binary tournament: the fitter of two random individuals, ``n`` times."""
-    n = len(fitness)
+def tournament(j: np.ndarray, gen: np.random.Generator) -> np.ndarray:
+    """Parents by binary tournament: of two random individuals the one of higher heading
+    objective ``J`` (Eq. 13-16, maximised), ``n`` times."""
+    n = len(j)
     a, b = gen.integers(0, n, n), gen.integers(0, n, n)
-    return np.where(fitness[a] >= fitness[b], a, b)
+    return np.where(j[a] >= j[b], a, b)
 
 
 def one_point_crossover(parents: np.ndarray, rate: float, gen: np.random.Generator) -> np.ndarray:
@@ -91,12 +92,12 @@ class GAPlanner(SettingsPlanner):
         best_seq, best_j = None, -np.inf
         for t in range(s.iterations):
             seqs = decode(genes, successors, viable, start)
-            fitness = objective(seqs)
-            elite = int(np.argmax(fitness))
-            if fitness[elite] > best_j:
-                best_seq, best_j = seqs[elite].copy(), float(fitness[elite])
+            j = objective(seqs)  # J of every chromosome
+            elite = int(np.argmax(j))
+            if j[elite] > best_j:
+                best_seq, best_j = seqs[elite].copy(), float(j[elite])
             history[t] = best_j
-            children = one_point_crossover(genes[tournament(fitness, gen)], CROSSOVER_RATE, gen)
+            children = one_point_crossover(genes[tournament(j, gen)], CROSSOVER_RATE, gen)
             children = mutate(children, MUTATION_RATE, width, gen)
             children[0] = genes[elite]
             genes = children
