@@ -50,9 +50,7 @@ class VehicleOptions:
         if self.vehicle not in VEHICLES:
             raise InputError("vehicle", f"{self.vehicle!r} is not one of {', '.join(VEHICLES)}")
         if self.firmware not in FIRMWARES:
-            raise InputError(
-                "firmware", f"{self.firmware!r} is not one of {', '.join(FIRMWARES)}"
-            )
+            raise InputError("firmware", f"{self.firmware!r} is not one of {', '.join(FIRMWARES)}")
         for option, value in (("cruise_speed_ms", self.cruise_speed_ms),
                               ("hover_speed_ms", self.hover_speed_ms)):  # fmt: skip
             ok = isinstance(value, int | float) and not isinstance(value, bool)
