@@ -322,8 +322,9 @@ def summarize(
 
 @dataclass(frozen=True)
 class BatchReport:
-    """What a batch did: the rows of the summary, the files written, the missions planned now
-    (the others were stored already) and the environments built."""
+    """What a batch did: the rows of the summary, the files written, the missions this process
+    planned now (the others were stored already, or planned by another process sharing the
+    folder) and the environments built."""
 
     rows: list[dict[str, Any]]
     written: list[Path]
@@ -378,9 +379,10 @@ def run_batch(
         execute=functools.partial(execute_mission, context),
         summarize=functools.partial(summarize, missions),
     )
+    planned: list[str] = []
     written = run_campaign(campaign, settings, out, executor or SerialExecutor(), progress,
-                           share=True)  # fmt: skip
+                           share=True, on_stored=planned.append)  # fmt: skip
     with ResultStore(out, NAMESPACE, settings) as store:
         records = store.records([run_key(s) for s in specs])
-    return BatchReport([summary_row(r) for r in records], written, len(pending),
+    return BatchReport([summary_row(r) for r in records], written, len(planned),
                        len(env_files), time.perf_counter() - t0)  # fmt: skip

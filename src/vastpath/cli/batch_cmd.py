@@ -59,8 +59,8 @@ def plan_batch_command(
                       length, cost, f"{row['seconds']:.2f}")  # fmt: skip
     stdout = Console()
     stdout.print(table)
-    stdout.print(escape(f"planned {report.planned} (the others were stored), "
-                        f"{report.environments_built} shared environments, "
+    stdout.print(escape(f"planned {report.planned} here (the others were stored, or planned "
+                        f"by another process), {report.environments_built} shared environments, "
                         f"{report.seconds:.1f} s; wrote summary.csv and "
                         f"{len(report.rows)} plan.json to {out}"))  # fmt: skip
     bad = [r for r in report.rows if r["status"] != "safe"]

@@ -117,13 +117,15 @@ def run_campaign(
     executor: Executor | None = None,
     progress: bool = True,
     share: bool = False,
+    on_stored: Callable[[str], None] | None = None,
 ) -> list[Path]:
     """Compute the runs of ``campaign`` not yet stored in ``out``, then write its outputs.
 
     Every finished run is stored at once in ``out/results.sqlite``; returns the written files.
     With ``share``, processes running the same campaign into ``out`` share its runs: each
     claims a few runs at a time (:mod:`vastpath.runs.claims`), computes them, and waits for
-    the runs others hold until they are stored (or their claimant is gone).
+    the runs others hold until they are stored (or their claimant is gone). ``on_stored(key)``
+    is called for every run this process computed and stored.
     """
     out = Path(out)
     specs = campaign.runs(settings)
@@ -147,10 +149,15 @@ def run_campaign(
             already = len(keys) - len(pending)
             with executor, _progress_bar(progress) as bar:
                 task = bar.add_task(campaign.name, total=len(keys), completed=already)
+
+                def stored(key: str) -> None:
+                    bar.advance(task, 1)
+                    if on_stored is not None:
+                        on_stored(key)
+
                 compute = functools.partial(
-                    _compute, campaign.execute, settings, batching, executor, store,
-                    lambda n: bar.advance(task, n),
-                )  # fmt: skip
+                    _compute, campaign.execute, settings, batching, executor, store, stored
+                )
                 if not share:
                     compute(pending)
                 else:
@@ -170,10 +177,11 @@ def _compute(
     batching: Batching | None,
     executor: Executor,
     store: ResultStore,
-    advance: Callable[[int], None],
+    stored: Callable[[str], None],
     pending: list[Job],
 ) -> None:
-    """Compute ``pending`` on ``executor`` in chunks (or batches), storing each result."""
+    """Compute ``pending`` on ``executor`` in chunks (or batches), storing each result (and
+    telling ``stored`` its key)."""
     tasks: list[Any]
     if batching is None:
         size = chunk_size(len(pending), executor.workers)
@@ -192,7 +200,7 @@ def _compute(
     for results in executor.map_unordered(work, tasks):
         for key, record_json, seconds in results:
             store.add(key, record_json, seconds)
-        advance(len(results))
+            stored(key)
 
 
 def _compute_claimed(
