@@ -42,7 +42,8 @@ BACK_UP = {
     ("scenario", "optim"): "scenario validation looks optimiser names up in optim's registry",
     ("env", "layer1"): "forecast mode times each of layer 1's rings (Sec. 3.2.1) to pick the "
     "weather step the UAV meets there",
-    ("batch", "experiments"): "plan-batch still runs on the experiments' runner and store",
+    ("scenario", "layer2"): "scenario validation checks added cost terms against layer 2's "
+    "term kinds",
 }
 """Imports that run back up (or across a floor), each with why."""
 

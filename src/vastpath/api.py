@@ -45,7 +45,9 @@ def plan(
     """Plan ``scenario`` (a :class:`~vastpath.scenario.Scenario`, a built-in name or a TOML
     path) with ``method`` (``two-layer``, ``direct-amdbo``, ``direct-dbo``); ``seed`` defaults
     to the scenario's ``planner.seed``; ``refine`` turns the refine stage on or off (None: the
-    scenario's ``planner.path.refine``, on by default). Raises
+    scenario's ``planner.path.refine``, on by default); ``progress(fraction, best_cost)`` is
+    called after every layer-2 iteration, ``fraction`` of the search done under its budget
+    (``planner.path.iterations``, or ``max_evals`` evaluations). Raises
     :class:`~vastpath.errors.PlanInfeasible` when no route exists at all; otherwise check
     ``result.status``."""
     from vastpath import pipeline
@@ -82,20 +84,7 @@ def export(
     else:
         document = result if isinstance(result, PlanFile) else plan_document(result)
     data = document.to_json_dict()
-    try:
-        return export_plan(data, fmt, path, allow_violations=allow_violations, **options)
-    except InputError as err:  # the exporters name the CLI's options: name the argument
-        if err.field not in EXPORT_ARGUMENTS:
-            raise
-        raise InputError(EXPORT_ARGUMENTS[err.field], err.problem) from None
-
-
-EXPORT_ARGUMENTS = {
-    "--format": "fmt", "--out": "path", "--altitude": "altitude", "--home-alt": "home_alt_m",
-    "--origin": "origin", "--vehicle": "vehicle", "--firmware": "firmware",
-    "--cruise-speed": "cruise_speed_ms", "--hover-speed": "hover_speed_ms", "--end": "end",
-}  # fmt: skip
-"""The option of ``vastpath export`` -> the argument of :func:`export` it stands for."""
+    return export_plan(data, fmt, path, allow_violations=allow_violations, **options)
 
 
 def replan(

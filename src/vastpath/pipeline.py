@@ -33,7 +33,7 @@ from vastpath.layer1.stage import CorridorPlan, find_corridor
 from vastpath.layer2.constraints import Limits, Violation, check_route, count_kinds
 from vastpath.layer2.cost import RouteCost, RouteProblem
 from vastpath.layer2.encoding import CorridorEncoding, DirectEncoding
-from vastpath.layer2.metrics import table6_metrics
+from vastpath.layer2.metrics import route_metrics
 from vastpath.layer2.repair import repair_route
 from vastpath.optim import OptimizeResult, minimize
 from vastpath.refine import refine_route
@@ -60,8 +60,10 @@ STATUSES = ("safe", "unsafe", "infeasible")
 """A plan's outcome: ``safe`` (the exact checks find no violation), ``unsafe`` (a route, with
 its violations) or ``infeasible`` (no route; :class:`~vastpath.errors.PlanInfeasible`)."""
 
-Progress = Callable[[int, int, float], None]
-"""``progress(iteration, total_iterations, best_cost)`` after every layer-2 iteration."""
+Progress = Callable[[float, float], None]
+"""``progress(fraction, best_cost)`` after every layer-2 iteration: the fraction of the
+search done under its budget (iterations or evaluations, :meth:`Termination.progress
+<vastpath.optim.termination.Termination.progress>`), 1 when it stops."""
 
 
 @dataclass(frozen=True)
@@ -185,8 +187,7 @@ def _minimize(
     """The layer-2 search, from its encoding's initial population (the direct methods start
     around the straight line)."""
     path = scenario.planner.path
-    total = path.iterations
-    callback = None if progress is None else (lambda nit, best: progress(nit, total, best))
+    callback = None if progress is None else (lambda _nit, best, done: progress(done, best))
     init = problem.encoding.initial_population(path.population, rng)
     return minimize(
         problem,
@@ -253,7 +254,7 @@ def plan_route(
         decision_waypoints=encoding.n_waypoints,
         searched=searched,
         terms={k: float(v[0]) for k, v in final_terms.items()},
-        metrics=table6_metrics(route, env.cylinders),
+        metrics=route_metrics(route, env.cylinders),
         violations=check_route(route, final),
         searched_violations=check_route(searched, final),
         optimisation=result,
@@ -360,6 +361,6 @@ def with_complete_route(result: PlanResult, found: FoundRoute | None = None) -> 
     return dataclasses.replace(
         result, route=candidate, unrefined=found.route, route_from="complete finder",
         terms={k: float(v[0]) for k, v in terms.items()},
-        metrics=table6_metrics(candidate, env.cylinders),
+        metrics=route_metrics(candidate, env.cylinders),
         violations=check_route(candidate, final), timings_s=timings,
     )  # fmt: skip

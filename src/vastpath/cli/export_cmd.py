@@ -19,6 +19,7 @@ from typing import Annotated, Any
 import typer
 
 from vastpath.cli import root
+from vastpath.cli.flags import in_flags
 from vastpath.cli.options import parse_home_alt, parse_latlon, parse_number
 from vastpath.cli.root import app, console, shown
 from vastpath.errors import InputError
@@ -92,8 +93,9 @@ def export_command(
 ) -> None:
     """Export a plan's route as a mission file (a plan that is not safe only when allowed)."""
     speeds = (cruise_speed, hover_speed)
-    export(plan, fmt, out, altitude, home_alt, vehicle, firmware, speeds, origin, end=end,
-           allow_violations=allow_violations, allow_synthetic=allow_synthetic)  # fmt: skip
+    with in_flags("export"):
+        export(plan, fmt, out, altitude, home_alt, vehicle, firmware, speeds, origin, end=end,
+               allow_violations=allow_violations, allow_synthetic=allow_synthetic)  # fmt: skip
 
 
 def export(

@@ -10,6 +10,7 @@ import typer
 
 from vastpath import scenario as sc
 from vastpath.cli import root
+from vastpath.cli.flags import in_flags
 from vastpath.cli.root import app, check_output_folder, console, shown
 from vastpath.errors import InputError
 
@@ -77,7 +78,8 @@ def replan_command(
     """Replan PLAN.JSON from where the UAV is, after the updates: the flown part stays, the
     rest is repaired (layer 1 from the current ring, layer 2 warm-started). Writes OUT/plan.json
     (with a replan section) and route.geojson; exits 3 unless the plan is safe."""
-    replan_plan(plan_file, start, update or [], scenario, out, seed)
+    with in_flags("replan"):
+        replan_plan(plan_file, start, update or [], scenario, out, seed)
 
 
 def _environment(

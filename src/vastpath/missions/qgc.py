@@ -70,16 +70,14 @@ class VehicleOptions:
 
     def __post_init__(self) -> None:
         if self.vehicle not in VEHICLES:
-            raise InputError("--vehicle", f"{self.vehicle!r} is not one of {', '.join(VEHICLES)}")
+            raise InputError("vehicle", f"{self.vehicle!r} is not one of {', '.join(VEHICLES)}")
         if self.firmware not in FIRMWARES:
-            raise InputError(
-                "--firmware", f"{self.firmware!r} is not one of {', '.join(FIRMWARES)}"
-            )
+            raise InputError("firmware", f"{self.firmware!r} is not one of {', '.join(FIRMWARES)}")
         if self.end not in ENDS:
-            raise InputError("--end", f"{self.end!r} is not one of {', '.join(ENDS)}")
-        for option, value in (("--cruise-speed", self.cruise_speed_ms),
-                              ("--hover-speed", self.hover_speed_ms)):  # fmt: skip
-            if value is None and option == "--cruise-speed":
+            raise InputError("end", f"{self.end!r} is not one of {', '.join(ENDS)}")
+        for option, value in (("cruise_speed_ms", self.cruise_speed_ms),
+                              ("hover_speed_ms", self.hover_speed_ms)):  # fmt: skip
+            if value is None and option == "cruise_speed_ms":
                 continue
             ok = isinstance(value, int | float) and not isinstance(value, bool)
             if not (ok and math.isfinite(value) and 0 < value <= MAX_SPEED_MS):

@@ -15,7 +15,7 @@ from vastpath.finder import find_route
 from vastpath.layer1.stage import CorridorPlan
 from vastpath.layer2.constraints import Limits, Violation, check_route
 from vastpath.layer2.cost import RouteCost
-from vastpath.layer2.metrics import table6_metrics
+from vastpath.layer2.metrics import route_metrics
 from vastpath.optim.result import OptimizeResult
 from vastpath.pipeline import PlanResult
 from vastpath.refine import refine_route
@@ -35,7 +35,7 @@ def split_route(route: np.ndarray, position: int | np.ndarray) -> np.ndarray:
     if isinstance(position, int | np.integer):
         i = int(position)
         if not 0 <= i < len(route) - 1:
-            raise InputError("--from", f"waypoint {i} is not in 0..{len(route) - 2}")
+            raise InputError("position", f"waypoint {i} is not in 0..{len(route) - 2}")
         return route[: i + 1].copy()
     p = np.asarray(position, dtype=float)
     a, b = route[:-1, :2], route[1:, :2]
@@ -44,18 +44,17 @@ def split_route(route: np.ndarray, position: int | np.ndarray) -> np.ndarray:
     d = np.hypot(*(a + t[:, None] * ab - p[:2]).T)
     k = int(np.argmin(d))
     if np.hypot(*p[:2]) < 1e-9:
-        raise InputError("--from", "the position is the target: nothing is left to plan")
+        raise InputError("position", "the position is the target: nothing is left to plan")
     return np.vstack([route[: k + 1], p[None]])
 
 
 def _check_position(env: Environment, p: np.ndarray) -> None:
     if np.hypot(*p[:2]) > env.radius_km:
-        raise InputError("--from", f"({p[0]:.1f}, {p[1]:.1f}) km lies outside the airspace")
+        raise InputError("position", f"({p[0]:.1f}, {p[1]:.1f}) km lies outside the airspace")
     lo, hi = (float(v) for v in env.vehicle.band.limits(np.asarray(env.terrain(p[0], p[1]))))
     if not lo - 1e-6 <= p[2] <= hi + 1e-6:
-        raise InputError(
-            "--from", f"altitude {p[2]:.0f} m is outside the Eq. 28 band there ({lo:.0f}-{hi:.0f})"
-        )
+        band = f"({lo:.0f}-{hi:.0f})"
+        raise InputError("position", f"altitude {p[2]:.0f} m is outside the Eq. 28 band {band}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -113,7 +112,8 @@ def _complete_remaining(env: Environment, flown: np.ndarray) -> _Layer2 | None:
         return None
     nothing = OptimizeResult(x=np.zeros(0), f=float(cost(route[None])[0]), nfev=0, nit=0,
                              history=np.zeros(0), history_nfev=np.zeros(0, dtype=np.int64),
-                             method="")  # fmt: skip
+                             method="", status="done",
+                             message="no search: the complete finder's route")  # fmt: skip
     return _Layer2(route, found.route, nothing, cost, final, [], "complete finder, refined")
 
 
@@ -188,7 +188,7 @@ def replan(
     plan = plan_result(
         method="two-layer (replan)", optimiser=l2.optimisation.method, seed=result.seed,
         route=full, decision_waypoints=len(l2.searched) - 2, searched=searched_full,
-        terms=terms, metrics=table6_metrics(full, env.cylinders), violations=l2.violations,
+        terms=terms, metrics=route_metrics(full, env.cylinders), violations=l2.violations,
         optimisation=l2.optimisation, timings_s=timings, env=env, corridor_plan=repair.plan,
         searched_violations=lambda: [
             v for v in check_route(searched_full, l2.final) if v.segment >= junction
