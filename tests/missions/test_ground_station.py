@@ -62,7 +62,7 @@ def test_the_end_item_in_both_mavlink_formats(tmp_path, end, vehicle, command):
     assert item.z == pytest.approx(expected, abs=1e-3) and last["params"][6] == pytest.approx(
         expected
     )
-    with pytest.raises(InputError, match="--end"):
+    with pytest.raises(InputError, match="^end: "):
         qgc(plan, tmp_path, end="crash")
 
 

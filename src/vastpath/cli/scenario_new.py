@@ -106,8 +106,8 @@ def new(
     from vastpath.scenario.zone_files import read_fence, read_zones
 
     files = {"dem": dem, "wind": wind, "visibility": visibility}
-    areas = (None if zones is None else read_zones(zones),
-             None if fence is None else read_fence(fence))  # fmt: skip
+    areas = (None if zones is None else read_zones(zones, "--zones"),
+             None if fence is None else read_fence(fence, "--fence"))  # fmt: skip
     s = _checked_scenario(target, start, files, name, radius_km, resolution_km, vehicle, uav,
                           airspace, units, areas)  # fmt: skip
     typer.echo(s.to_toml(), nl=False)

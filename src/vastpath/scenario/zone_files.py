@@ -85,7 +85,7 @@ def _validated(model: type, data: dict[str, Any], field: str) -> Any:
         raise InputError(named.field, named.problem) from None
 
 
-def read_zones(path: str | os.PathLike[str], field: str = "--zones") -> list[Zone]:
+def read_zones(path: str | os.PathLike[str], field: str = "zones") -> list[Zone]:
     """The zones of a TOML ``[[zones]]`` file or of GeoJSON polygons."""
     path = Path(path)
     data = _load(path, field)
@@ -104,7 +104,7 @@ def read_zones(path: str | os.PathLike[str], field: str = "--zones") -> list[Zon
     return [_validated(Zone, z, f"{field} {path.name} zone {i}") for i, z in enumerate(zones)]
 
 
-def read_fence(path: str | os.PathLike[str], field: str = "--fence") -> GeofenceSettings:
+def read_fence(path: str | os.PathLike[str], field: str = "geofence") -> GeofenceSettings:
     """The geofence of a TOML ``[geofence]`` file or of one GeoJSON polygon."""
     path = Path(path)
     data = _load(path, field)
