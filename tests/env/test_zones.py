@@ -1,10 +1,13 @@
 """Polygonal no-fly prisms and the geofence: closed form against hand values and dense
 sampling."""
 
+from unittest import mock
+
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from vastpath.env import zones
 from vastpath.env.zones import Geofence, Prisms, segment_distance
 
 SQUARE = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]])
@@ -83,3 +86,70 @@ def test_geofence_excursion():
     assert e[1] >= 1e-3  # cuts the inner corner: out and back
     assert np.isclose(e[2], 2.0)  # ends 2 km beyond the top edge
     assert fence.contains(np.array([[1.0, 1.0], [5.0, 5.0]])).tolist() == [True, False]
+
+
+def star(gen, n, centre=(0.0, 0.0), scale=5.0):
+    """A random simple polygon: ``n`` vertices at sorted angles and random radii."""
+    angles = np.sort(gen.uniform(0, 2 * np.pi, n))
+    radii = scale * gen.uniform(0.3, 1.0, n)
+    return np.column_stack([centre[0] + radii * np.cos(angles), centre[1] + radii * np.sin(angles)])
+
+
+def even_odd(poly, p):
+    """Brute-force even-odd containment of points ``(P, 2)`` in one vertex ring."""
+    a, b = poly, np.roll(poly, -1, axis=0)
+    px, py = p[:, None, 0], p[:, None, 1]
+    up = (a[:, 1] <= py) != (b[:, 1] <= py)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x_at = a[:, 0] + (py - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return (up & (px < x_at)).sum(axis=1) % 2 == 1
+
+
+def dense(fn, *args):
+    with mock.patch.object(zones, "DENSE_PAIRS", np.inf):
+        return fn(*args)
+
+
+def indexed(fn, *args):
+    with mock.patch.object(zones, "DENSE_PAIRS", 0):
+        return fn(*args)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.integers(0, 2**32 - 1), st.integers(3, 300))
+def test_indexed_checks_equal_the_dense_ones(seed, n):
+    gen = np.random.default_rng(seed)
+    polys = [star(gen, n), star(gen, max(3, n // 3), centre=(4.0, 1.0), scale=3.0)]
+    z = Prisms.from_polygons(polys, [500.0, -np.inf], [2500.0, np.inf], [np.nan, 0.5], ["a", "b"])
+    p0 = np.column_stack([gen.uniform(-7, 9, 200), gen.uniform(-7, 7, 200),
+                          gen.uniform(0, 3000, 200)])  # fmt: skip
+    p1 = p0 + np.column_stack([gen.normal(0, 3, (200, 2)), gen.normal(0, 500, 200)])
+    p1[:20] = p0[:20]  # zero-length segments too
+    assert np.allclose(indexed(z.clearance_km, p0, p1), dense(z.clearance_km, p0, p1),
+                       rtol=0, atol=1e-12)  # fmt: skip
+    fence = Geofence.from_vertices(polys[0])
+    assert np.allclose(indexed(fence.excursion_km, p0, p1), dense(fence.excursion_km, p0, p1),
+                       rtol=0, atol=1e-12)  # fmt: skip
+    inside = z.contains(p0[:, :2])
+    assert (inside[:, 0] == even_odd(polys[0], p0[:, :2])).all()
+    assert (inside[:, 1] == even_odd(polys[1], p0[:, :2])).all()
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(st.integers(0, 2**32 - 1), st.integers(3, 200), st.floats(0.0, 2.0))
+def test_cells_within_equals_the_clearance_of_every_cell(seed, n, reach):
+    gen = np.random.default_rng(seed)
+    poly = star(gen, n, centre=tuple(gen.uniform(-3, 3, 2)))
+    z = prisms(poly, bottom=1000.0, top=2000.0)
+    x, y = np.linspace(-10, 10, 41), np.linspace(-9, 9, 37)
+    pts = np.stack(np.meshgrid(x, y), axis=-1).reshape(-1, 2)
+    ends = np.column_stack([pts, np.full(len(pts), 1500.0)])
+    oracle = dense(z.clearance_km, ends, ends)[:, 0] < reach
+    assert (z.cells_within(x, y, reach).ravel() == oracle).all()
+
+
+def test_the_boundary_is_outside():
+    z = prisms(SQUARE)
+    on = np.array([[0.0, 2.0], [4.0, 2.0], [2.0, 0.0], [2.0, 4.0], [0.0, 0.0]])
+    assert not z.contains(on).any()
+    assert z.contains(np.array([[2.0, 2.0]]))[0, 0]

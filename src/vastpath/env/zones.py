@@ -4,17 +4,29 @@ A route penetrates a prism where a segment, within the prism's altitude slab, en
 polygon; it leaves the geofence where a segment crosses the fence's edges or has an end
 outside. Both are decided in closed form: the part of a segment inside a slab is one parameter
 interval (altitude is linear along the segment), and a 2D segment against a polygon needs only
-segment-segment distances, crossings and an even-odd containment test. Units: km for positions
-and clearances, m for altitudes.
+segment-segment distances, crossings and a containment test. Units: km for positions and
+clearances, m for altitudes.
+
+At scale (polygons of up to 10^5 vertices) every query goes through shapely: containment by
+``shapely.contains_xy`` on the prepared polygon, and the edges a segment may be nearest to or
+cross are found by an STRtree over each polygon's edges, so the closed-form distances are
+computed for those few edges only and the results are the dense ones.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
+import shapely
 
 from vastpath.env.obstacles import slab_interval
+
+DENSE_PAIRS = 1 << 18
+"""Segment-edge pairs up to which every pair is computed at once (no index)."""
+CHUNK = 1 << 16
+"""Queries handed to an STRtree at once, so the geometries built for them stay bounded."""
 
 
 def _segment_foot(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -89,24 +101,54 @@ class Prisms:
     def _starts(self) -> np.ndarray:
         return np.flatnonzero(np.concatenate([[True], self.owner[1:] != self.owner[:-1]]))
 
+    @functools.cached_property
+    def _shapes(self) -> list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]]:
+        """Per polygon: its edges ``(E, 2, 2)``, the prepared polygon and an STRtree over the
+        edges."""
+        out = []
+        for edges in np.split(self.edges, self._starts()[1:]) if len(self) else []:
+            polygon = shapely.Polygon(edges[:, 0])
+            shapely.prepare(polygon)
+            out.append((edges, polygon, shapely.STRtree(shapely.linestrings(edges))))
+        return out
+
     def contains(self, xy: np.ndarray) -> np.ndarray:
-        """Even-odd containment of points ``(..., 2)`` in each polygon: ``(..., k)``."""
-        p = np.asarray(xy, dtype=float)[..., None, :]
-        a, b = self.edges[:, 0], self.edges[:, 1]
-        up = (a[:, 1] <= p[..., 1]) != (b[:, 1] <= p[..., 1])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x_at = a[:, 0] + (p[..., 1] - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
-        hits = (up & (p[..., 0] < x_at)).astype(np.int64)
-        return np.add.reduceat(hits, self._starts(), axis=-1) % 2 == 1
+        """Whether points ``(..., 2)`` lie inside each polygon (its boundary is outside):
+        ``(..., k)``."""
+        p = np.asarray(xy, dtype=float)
+        out = [shapely.contains_xy(poly, p[..., 0], p[..., 1]) for _, poly, _ in self._shapes]
+        return np.stack(out, axis=-1) if out else np.zeros((*p.shape[:-1], 0), dtype=bool)
+
+    def _contains_own(self, p: np.ndarray) -> np.ndarray:
+        """Whether points ``p (S, k, 2)`` (one per polygon) lie inside their polygon."""
+        return np.stack([shapely.contains_xy(poly, p[:, k, 0], p[:, k, 1])
+                         for k, (_, poly, _) in enumerate(self._shapes)], axis=-1)  # fmt: skip
 
     def boundary_distance(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Distance from 2D segments ``a -> b`` ``(S, k, 2)`` (one per polygon) to each
-        polygon's boundary and whether they cross it, each ``(S, k)``."""
+        polygon's boundary and whether they cross it, each ``(S, k)``: every segment against
+        every edge for few pairs (:data:`DENSE_PAIRS`), else through each polygon's STRtree."""
+        if len(a) * len(self.edges) <= DENSE_PAIRS:
+            return self._dense_boundary_distance(a, b)
+        return self._indexed_boundary_distance(a, b)
+
+    def _dense_boundary_distance(self, a: np.ndarray, b: np.ndarray
+                                 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         e0, e1 = self.edges[:, 0], self.edges[:, 1]
         dist, cross = segment_distance(a[:, self.owner], b[:, self.owner], e0, e1)
         starts = self._starts()
         return (np.minimum.reduceat(dist, starts, axis=1),
                 np.maximum.reduceat(cross, starts, axis=1))  # fmt: skip
+
+    def _indexed_boundary_distance(self, a: np.ndarray, b: np.ndarray
+                                   ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        dist, cross = np.empty(a.shape[:2]), np.empty(a.shape[:2], dtype=bool)
+        for k, (edges, _, tree) in enumerate(self._shapes):
+            for lo in range(0, len(a), CHUNK):
+                part = slice(lo, lo + CHUNK)
+                dist[part, k], cross[part, k] = _nearest_edges(tree, edges, a[part, k],
+                                                               b[part, k])  # fmt: skip
+        return dist, cross
 
     def clearance_km(self, p0: np.ndarray, p1: np.ndarray) -> np.ndarray:
         """Clearance (km) of 3D segments ``p0 -> p1`` ``(S, 3)`` to each prism ``(S, k)``: the
@@ -121,9 +163,7 @@ class Prisms:
         a = p0[:, None, :2] + np.clip(t0, 0, 1)[..., None] * d
         b = p0[:, None, :2] + np.clip(t1, 0, 1)[..., None] * d
         dist, cross = self.boundary_distance(a, b)
-        k = np.arange(len(self))
-        inside_a = self.contains(a)[:, k, k]
-        inside_b = self.contains(b)[:, k, k]
+        inside_a, inside_b = self._contains_own(a), self._contains_own(b)
         depth = np.maximum(np.where(inside_a, dist_to(self, a), 0.0),
                            np.where(inside_b, dist_to(self, b), 0.0))  # fmt: skip
         enters = cross | inside_a | inside_b
@@ -134,24 +174,47 @@ class Prisms:
                      ) -> np.ndarray:  # fmt: skip
         """``(ny, nx)`` bool: grid cells (centres ``x``, ``y`` km) whose centre lies inside a
         polygon or within ``reach_km`` (scalar or one per polygon) of it, whatever the
-        altitude slab; each polygon is tested on its bounding box grown by its reach only."""
+        altitude slab; each polygon is tested on its bounding box grown by its reach only,
+        the centres outside it against the nearest edge the polygon's STRtree finds within
+        the reach."""
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         out = np.zeros((len(y), len(x)), dtype=bool)
         reach = np.broadcast_to(np.asarray(reach_km, dtype=float), (len(self),))
-        for k in range(len(self)):
-            edges = self.edges[self.owner == k]
-            lo, hi = edges.min(axis=(0, 1)) - reach[k], edges.max(axis=(0, 1)) + reach[k]
+        for (edges, polygon, tree), r in zip(self._shapes, reach, strict=True):
+            lo, hi = edges.min(axis=(0, 1)) - r, edges.max(axis=(0, 1)) + r
             ix = np.flatnonzero((x >= lo[0]) & (x <= hi[0]))
             iy = np.flatnonzero((y >= lo[1]) & (y <= hi[1]))
             if len(ix) == 0 or len(iy) == 0:
                 continue
-            one = Prisms(edges, np.zeros(len(edges), dtype=np.int64), np.array([-np.inf]),
-                         np.array([np.inf]), self.margin_km[k : k + 1], self.name[k : k + 1])
             pts = np.stack(np.meshgrid(x[ix], y[iy]), axis=-1).reshape(-1, 2)
-            ends = np.column_stack([pts, np.zeros(len(pts))])
-            near = one.clearance_km(ends, ends)[:, 0] < reach[k]
+            near = shapely.contains_xy(polygon, pts[:, 0], pts[:, 1])
+            rest = np.flatnonzero(~near)
+            for part in np.array_split(rest, -(-len(rest) // CHUNK)) if len(rest) else []:
+                (s, e) = tree.query_nearest(shapely.points(pts[part]), all_matches=False,
+                                            max_distance=r * (1 + 1e-9) + 1e-12)  # fmt: skip
+                d = _point_segment_distance(pts[part[s]], edges[e, 0], edges[e, 1])
+                near[part[s[d < r]]] = True
             out[np.ix_(iy, ix)] |= near.reshape(len(iy), len(ix))
         return out
+
+
+def _nearest_edges(tree: shapely.STRtree, edges: np.ndarray, a: np.ndarray, b: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Distance from 2D segments ``a -> b`` ``(S, 2)`` to the nearest of ``edges (E, 2, 2)``
+    (``tree`` indexes them) and whether they cross one: closed form on the nearest edge the
+    tree finds and, for a segment that meets the boundary, on every edge its box meets."""
+    geoms = shapely.linestrings(np.stack([a, b], axis=1))
+    point = (a == b).all(axis=1)
+    geoms[point] = shapely.points(a[point])  # a zero-length line has no extent in GEOS
+    (s, e), near = tree.query_nearest(geoms, all_matches=False, return_distance=True)
+    meets = np.flatnonzero(near == 0)
+    ms, me = tree.query(geoms[s[meets]], predicate="intersects")
+    s, e = np.concatenate([s, s[meets][ms]]), np.concatenate([e, me])
+    d, c = segment_distance(a[s], b[s], edges[e, 0], edges[e, 1])
+    dist, cross = np.full(len(a), np.inf), np.zeros(len(a), dtype=bool)
+    np.minimum.at(dist, s, d)
+    np.logical_or.at(cross, s, c)
+    return dist, cross
 
 
 def dist_to(prisms: Prisms, p: np.ndarray) -> np.ndarray:
