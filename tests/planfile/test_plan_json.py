@@ -31,6 +31,7 @@ TOWER = {"name": "tower", "kind": "cylinder", "center_km": [-45.0, 10.0], "radiu
          "floor_m": 812.25, "ceiling_m": 4100.0}  # fmt: skip
 RANGE = {"name": "range", "kind": "polygon", "margin_m": 1234.5,
          "vertices_km": [[-25.0, 0.0], [-15.0, 0.3], [-15.0, 10.0], [-25.0, 10.0]]}  # fmt: skip
+BOW_TIE = [[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 2.0]]  # a ring that crosses itself
 FENCE = {"vertices_km": [[-95.0, -10.0], [5.0, -10.0], [5.0, 30.0], [-95.0, 30.0]]}
 
 
@@ -137,6 +138,8 @@ def damaged(data: dict, path: tuple, value) -> dict:
         (("zones", 0, "radius_m"), 1e400, "plan.zones[0].radius_m"),
         (("zones", 1, "vertices_km", 2), [1e400, 0.0], "plan.zones[1].vertices_km[2][0]"),
         (("geofence_km", 0, 1), "east", "plan.geofence_km[0][1]"),
+        (("geofence_km",), BOW_TIE, "plan.geofence_km"),
+        (("zones", 1, "vertices_km"), BOW_TIE, "plan.zones[1].vertices_km"),
         (("decision_waypoints",), True, "plan.decision_waypoints"),
         (("seed",), -1, "plan.seed"),
         (("format_version",), 3, "plan.format_version"),

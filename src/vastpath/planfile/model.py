@@ -16,11 +16,11 @@ from __future__ import annotations
 from typing import Annotated, Any, Literal, get_args
 
 import numpy as np
-from pydantic import AliasChoices, Field, ValidationInfo, field_validator
+from pydantic import AfterValidator, AliasChoices, Field, ValidationInfo, field_validator
 
 from vastpath.planfile.zones import NoFlyRecord, ZoneRecord
 from vastpath.scenario.base import Finite, Point2, Seed, Strict
-from vastpath.scenario.zones import Zone
+from vastpath.scenario.zones import Zone, simple_ring
 
 FORMAT_VERSION = 2
 """The ``format_version`` this vastpath writes; 1 is a file without the field."""
@@ -197,7 +197,10 @@ class PlanFile(Strict):
     timings_s: Named | None = None
     history: History | None = None
     zones: Annotated[list[ZoneRecord], Field(max_length=MAX_ITEMS)] | None = None
-    geofence_km: Annotated[list[Point2], Field(min_length=3, max_length=MAX_ITEMS)] | None = None
+    geofence_km: (
+        Annotated[list[Point2], Field(min_length=3, max_length=MAX_ITEMS),
+                  AfterValidator(simple_ring)] | None
+    ) = None  # fmt: skip
     refine: Refine | None = None
     heading: Heading | None = None
     corridor: CorridorRecord | None = None

@@ -19,7 +19,8 @@ from pydantic import Field, model_validator
 
 from vastpath.env.obstacles import Cylinders
 from vastpath.env.zones import Geofence, Prisms
-from vastpath.scenario.base import Finite, NonNegative, Point2, Positive, Strict, Vertices
+from vastpath.scenario.base import Finite, NonNegative, Point2, Positive, Strict
+from vastpath.scenario.zones import Ring
 
 if TYPE_CHECKING:
     from vastpath.env.environment import Environment
@@ -27,6 +28,7 @@ if TYPE_CHECKING:
 
 ZONE = "zone"
 """``Cylinders.cause`` of a scenario's cylinder zone."""
+
 
 class ZoneRecord(Strict):
     """A scenario zone as planned: a ``cylinder`` (``center_km``, ``radius_m``) or a
@@ -37,7 +39,7 @@ class ZoneRecord(Strict):
     kind: Literal["cylinder", "polygon"]
     center_km: Point2 | None = None
     radius_m: Positive | None = None
-    vertices_km: Vertices | None = None
+    vertices_km: Ring | None = None
     floor_m: Finite | None = None
     ceiling_m: Finite | None = None
     margin_m: NonNegative | None = None

@@ -2,11 +2,38 @@
 
 from __future__ import annotations
 
-from typing import Literal
+import re
+from typing import Annotated, Literal
 
-from pydantic import model_validator
+import shapely
+from pydantic import AfterValidator, model_validator
 
 from vastpath.scenario.base import Finite, NonNegative, Point2, Positive, Strict, Vertices
+
+
+def simple_ring(vertices: list[Point2]) -> list[Point2]:
+    """``vertices`` unchanged when they outline a valid polygon (closed implicitly; fewer
+    than 3 are left to :func:`check_ring`), else a ValueError naming the first problem and
+    where it is (``self-intersects at (x, y)``), in the vertices' own coordinates."""
+    if len(vertices) < 3:
+        return vertices
+    polygon = shapely.Polygon(vertices)
+    if polygon.convex_hull.area == 0:
+        raise ValueError("encloses no area: its vertices lie on one line")
+    reason = shapely.is_valid_reason(polygon)
+    if reason == "Valid Geometry":
+        return vertices
+    found = re.fullmatch(r"(.*?)\[(\S+) (\S+)\]", reason)
+    what, at = (
+        (found[1], f" at ({float(found[2]):g}, {float(found[3]):g})") if found else (reason, "")
+    )
+    if "self-intersection" in what.lower():
+        raise ValueError(f"self-intersects{at}")
+    raise ValueError(f"is not a valid polygon: {what.lower()}{at}")
+
+
+Ring = Annotated[Vertices, AfterValidator(simple_ring)]
+"""A vertex ring of a zone or the fence: a simple polygon (shapely's validity)."""
 
 
 def check_ring(what: str, km: list | None, latlon: list | None) -> None:
@@ -29,8 +56,8 @@ class Zone(Strict):
     center_km: Point2 | None = None
     center_latlon: Point2 | None = None
     radius_m: Positive | None = None
-    vertices_km: Vertices | None = None
-    vertices_latlon: Vertices | None = None
+    vertices_km: Ring | None = None
+    vertices_latlon: Ring | None = None
     floor_m: Finite | None = None
     ceiling_m: Finite | None = None
     margin_m: NonNegative | None = None
@@ -53,8 +80,8 @@ class Zone(Strict):
 class GeofenceSettings(Strict):
     """The polygon the whole route must stay inside (lat/lon or local km)."""
 
-    vertices_km: Vertices | None = None
-    vertices_latlon: Vertices | None = None
+    vertices_km: Ring | None = None
+    vertices_latlon: Ring | None = None
 
     @model_validator(mode="after")
     def _check(self) -> GeofenceSettings:
