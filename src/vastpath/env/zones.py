@@ -15,8 +15,8 @@ computed for those few edges only and the results are the dense ones.
 
 from __future__ import annotations
 
-import functools
-from dataclasses import dataclass
+import dataclasses
+from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
@@ -62,6 +62,27 @@ def segment_distance(
     return np.where(cross, 0.0, dist), cross
 
 
+class _Index:
+    """Per polygon: its edges ``(E, 2, 2)``, the prepared polygon and an STRtree over the
+    edges; built on first use, kept while the edges are the same array (copies of a
+    :class:`Prisms` with other slabs or margins share it)."""
+
+    def __init__(self) -> None:
+        self.edges: np.ndarray | None = None
+        self.shapes: list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]] = []
+
+    def of(self, edges: np.ndarray, starts: np.ndarray
+           ) -> list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]]:  # fmt: skip
+        if self.edges is not edges:
+            self.shapes = []
+            for part in np.split(edges, starts[1:]) if len(starts) else []:
+                polygon = shapely.Polygon(part[:, 0])
+                shapely.prepare(polygon)
+                self.shapes.append((part, polygon, shapely.STRtree(shapely.linestrings(part))))
+            self.edges = edges
+        return self.shapes
+
+
 @dataclass(frozen=True)
 class Prisms:
     """``k`` polygons over altitude slabs: edges ``(E, 2, 2)`` km grouped by ``owner (E,)``
@@ -74,6 +95,8 @@ class Prisms:
     top_m: np.ndarray
     margin_km: np.ndarray
     name: np.ndarray
+    index: _Index = field(default_factory=lambda: _Index(), compare=False, repr=False)
+    """The polygons' shapely geometry, built on first use."""
 
     @classmethod
     def from_polygons(
@@ -98,19 +121,16 @@ class Prisms:
     def margins(self, safety_km: float) -> np.ndarray:
         return np.where(np.isnan(self.margin_km), safety_km, self.margin_km)
 
+    def with_margins(self, safety_km: float) -> Prisms:
+        """These prisms with every unset margin set to ``safety_km`` (the geometry shared)."""
+        return dataclasses.replace(self, margin_km=self.margins(safety_km))
+
     def _starts(self) -> np.ndarray:
         return np.flatnonzero(np.concatenate([[True], self.owner[1:] != self.owner[:-1]]))
 
-    @functools.cached_property
+    @property
     def _shapes(self) -> list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]]:
-        """Per polygon: its edges ``(E, 2, 2)``, the prepared polygon and an STRtree over the
-        edges."""
-        out = []
-        for edges in np.split(self.edges, self._starts()[1:]) if len(self) else []:
-            polygon = shapely.Polygon(edges[:, 0])
-            shapely.prepare(polygon)
-            out.append((edges, polygon, shapely.STRtree(shapely.linestrings(edges))))
-        return out
+        return self.index.of(self.edges, self._starts() if len(self) else np.zeros(0, int))
 
     def contains(self, xy: np.ndarray) -> np.ndarray:
         """Whether points ``(..., 2)`` lie inside each polygon (its boundary is outside):
@@ -124,13 +144,29 @@ class Prisms:
         return np.stack([shapely.contains_xy(poly, p[:, k, 0], p[:, k, 1])
                          for k, (_, poly, _) in enumerate(self._shapes)], axis=-1)  # fmt: skip
 
-    def boundary_distance(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def boundary_distance(self, a: np.ndarray, b: np.ndarray, within_km: float | None = None
+                          ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         """Distance from 2D segments ``a -> b`` ``(S, k, 2)`` (one per polygon) to each
         polygon's boundary and whether they cross it, each ``(S, k)``: every segment against
-        every edge for few pairs (:data:`DENSE_PAIRS`), else through each polygon's STRtree."""
+        every edge for few pairs (:data:`DENSE_PAIRS`), else through each polygon's STRtree.
+        With ``within_km`` a distance beyond it reads ``+inf`` (the tree then looks no
+        farther: far from a large polygon, the nearest of its edges is costly to find)."""
         if len(a) * len(self.edges) <= DENSE_PAIRS:
-            return self._dense_boundary_distance(a, b)
-        return self._indexed_boundary_distance(a, b)
+            dist, cross = self._dense_boundary_distance(a, b)
+        else:
+            dist, cross = self._indexed_boundary_distance(a, b, within_km)
+        if within_km is not None:
+            dist = np.where(dist <= within_km, dist, np.inf)
+        return dist, cross
+
+    def depth_km(self, p: np.ndarray, where: np.ndarray) -> np.ndarray:
+        """Distance of points ``p (S, k, 2)`` (one per polygon) to their polygon's boundary
+        where ``where (S, k)``, 0 elsewhere (only those rows are measured)."""
+        out = np.zeros(where.shape)
+        rows = np.flatnonzero(where.any(axis=1))
+        if len(rows):
+            out[rows] = np.where(where[rows], self.boundary_distance(p[rows], p[rows])[0], 0.0)
+        return out
 
     def _dense_boundary_distance(self, a: np.ndarray, b: np.ndarray
                                  ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
@@ -140,21 +176,23 @@ class Prisms:
         return (np.minimum.reduceat(dist, starts, axis=1),
                 np.maximum.reduceat(cross, starts, axis=1))  # fmt: skip
 
-    def _indexed_boundary_distance(self, a: np.ndarray, b: np.ndarray
+    def _indexed_boundary_distance(self, a: np.ndarray, b: np.ndarray, within_km: float | None
                                    ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         dist, cross = np.empty(a.shape[:2]), np.empty(a.shape[:2], dtype=bool)
         for k, (edges, _, tree) in enumerate(self._shapes):
             for lo in range(0, len(a), CHUNK):
                 part = slice(lo, lo + CHUNK)
                 dist[part, k], cross[part, k] = _nearest_edges(tree, edges, a[part, k],
-                                                               b[part, k])  # fmt: skip
+                                                               b[part, k], within_km)  # fmt: skip
         return dist, cross
 
-    def clearance_km(self, p0: np.ndarray, p1: np.ndarray) -> np.ndarray:
+    def clearance_km(self, p0: np.ndarray, p1: np.ndarray, within_km: float | None = None
+                     ) -> np.ndarray:  # fmt: skip
         """Clearance (km) of 3D segments ``p0 -> p1`` ``(S, 3)`` to each prism ``(S, k)``: the
         distance of the segment's part inside the prism's slab to the polygon, ``+inf``
         without such a part; where that part enters the polygon, minus the depth of its deeper
-        end inside (0 when it only crosses), so a value <= 0 is a penetration."""
+        end inside (0 when it only crosses), so a value <= 0 is a penetration. With
+        ``within_km`` a clearance beyond it reads ``+inf``."""
         p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
         if len(self) == 0:
             return np.full((len(p0), 0), np.inf)
@@ -162,10 +200,9 @@ class Prisms:
         d = (p1 - p0)[:, None, :2]
         a = p0[:, None, :2] + np.clip(t0, 0, 1)[..., None] * d
         b = p0[:, None, :2] + np.clip(t1, 0, 1)[..., None] * d
-        dist, cross = self.boundary_distance(a, b)
+        dist, cross = self.boundary_distance(a, b, within_km)
         inside_a, inside_b = self._contains_own(a), self._contains_own(b)
-        depth = np.maximum(np.where(inside_a, dist_to(self, a), 0.0),
-                           np.where(inside_b, dist_to(self, b), 0.0))  # fmt: skip
+        depth = np.maximum(self.depth_km(a, inside_a), self.depth_km(b, inside_b))
         enters = cross | inside_a | inside_b
         out = np.where(enters, -depth, dist)
         return np.where(t0 <= t1, out, np.inf)
@@ -198,15 +235,21 @@ class Prisms:
         return out
 
 
-def _nearest_edges(tree: shapely.STRtree, edges: np.ndarray, a: np.ndarray, b: np.ndarray
-                   ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+def _nearest_edges(
+    tree: shapely.STRtree, edges: np.ndarray, a: np.ndarray, b: np.ndarray,
+    within_km: float | None,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Distance from 2D segments ``a -> b`` ``(S, 2)`` to the nearest of ``edges (E, 2, 2)``
-    (``tree`` indexes them) and whether they cross one: closed form on the nearest edge the
-    tree finds and, for a segment that meets the boundary, on every edge its box meets."""
+    (``tree`` indexes them; ``+inf`` where none lies within ``within_km``) and whether they
+    cross one: closed form on the nearest edge the tree finds (GEOS's distance, within
+    rounding of the closed form's) and, for a segment that meets the boundary, on every
+    edge its box meets."""
     geoms = shapely.linestrings(np.stack([a, b], axis=1))
     point = (a == b).all(axis=1)
     geoms[point] = shapely.points(a[point])  # a zero-length line has no extent in GEOS
-    (s, e), near = tree.query_nearest(geoms, all_matches=False, return_distance=True)
+    reach = None if within_km is None else within_km * (1 + 1e-9) + 1e-12
+    (s, e), near = tree.query_nearest(geoms, max_distance=reach, return_distance=True,
+                                      all_matches=False)  # fmt: skip
     meets = np.flatnonzero(near == 0)
     ms, me = tree.query(geoms[s[meets]], predicate="intersects")
     s, e = np.concatenate([s, s[meets][ms]]), np.concatenate([e, me])
@@ -215,11 +258,6 @@ def _nearest_edges(tree: shapely.STRtree, edges: np.ndarray, a: np.ndarray, b: n
     np.minimum.at(dist, s, d)
     np.logical_or.at(cross, s, c)
     return dist, cross
-
-
-def dist_to(prisms: Prisms, p: np.ndarray) -> np.ndarray:
-    """Distance of points ``p (S, k, 2)`` (one per polygon) to each polygon's boundary."""
-    return prisms.boundary_distance(p, p)[0]
 
 
 @dataclass(frozen=True)
@@ -243,12 +281,10 @@ class Geofence:
         crosses out and back (touching the fence counts as leaving it: conservative)."""
         a = np.asarray(p0, dtype=float)[:, None, :2]
         b = np.asarray(p1, dtype=float)[:, None, :2]
-        dist_a = self.prism.boundary_distance(a, a)[0]
-        dist_b = self.prism.boundary_distance(b, b)[0]
-        cross = self.prism.boundary_distance(a, b)[1][:, 0]
-        out_a, out_b = ~self.contains(a[:, 0]), ~self.contains(b[:, 0])
-        depth = np.maximum(np.where(out_a, dist_a[:, 0], 0.0), np.where(out_b, dist_b[:, 0], 0.0))
-        leaves = cross | out_a | out_b
+        out_a, out_b = ~self.prism.contains(a[:, 0]), ~self.prism.contains(b[:, 0])
+        cross = self.prism.boundary_distance(a, b, within_km=0.0)[1][:, 0]
+        depth = np.maximum(self.prism.depth_km(a, out_a), self.prism.depth_km(b, out_b))[:, 0]
+        leaves = cross | out_a[:, 0] | out_b[:, 0]
         return np.where(leaves, np.maximum(depth, 1e-3), 0.0)
 
     def deepest_outside(self, a: np.ndarray, b: np.ndarray) -> tuple[float, np.ndarray]:

@@ -54,7 +54,7 @@ class Limits:
             max_pitch_rad=veh.max_pitch_rad,
             max_yaw_rad=veh.max_yaw_rad,
             step_km=env.resolution_km,
-            prisms=env.prisms,
+            prisms=env.prisms.with_margins(veh.safety_km),
             geofence=env.geofence,
             coverage=env.coverage,
             keep_in=env.keep_in,
@@ -66,11 +66,14 @@ class Limits:
 
 def zone_clearance_km(routes: np.ndarray, prisms: Prisms | None) -> np.ndarray:
     """Eq. 25's d_k for polygonal no-fly zones: clearance of every route to every prism, min
-    over its segments, ``(n, k)`` (:meth:`Prisms.clearance_km`)."""
+    over its segments, ``(n, k)`` (:meth:`Prisms.clearance_km`). Eq. 25 sees only clearances
+    below a margin: when every margin is set (:meth:`Limits.of` sets the unset ones to S),
+    a clearance beyond the largest reads ``+inf``, so only the edges that near are looked at."""
     n, N = routes.shape[:2]
     if prisms is None or len(prisms) == 0:
         return np.full((n, 0), np.inf)
-    d = prisms.clearance_km(routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3))
+    within = None if np.isnan(prisms.margin_km).any() else float(prisms.margin_km.max())
+    d = prisms.clearance_km(routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3), within)
     return d.reshape(n, N - 1, -1).min(axis=1)
 
 
@@ -263,8 +266,8 @@ def _zone_records(route: np.ndarray, limits: Limits) -> list[Violation]:
     records = []
     prisms = limits.prisms
     if prisms is not None and len(prisms):
-        d = prisms.clearance_km(route[:-1], route[1:])
         margins = prisms.margins(limits.safety_km)
+        d = prisms.clearance_km(route[:-1], route[1:], float(margins.max()))
         for seg, k in zip(*np.nonzero(d < margins), strict=True):
             inside = d[seg, k] <= 0
             records.append(Violation(
