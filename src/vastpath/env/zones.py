@@ -241,22 +241,18 @@ def _nearest_edges(
 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """Distance from 2D segments ``a -> b`` ``(S, 2)`` to the nearest of ``edges (E, 2, 2)``
     (``tree`` indexes them; ``+inf`` where none lies within ``within_km``) and whether they
-    cross one: closed form on the nearest edge the tree finds (GEOS's distance, within
-    rounding of the closed form's) and, for a segment that meets the boundary, on every
-    edge its box meets."""
+    cross or touch one: the closed form on the nearest edge the tree finds (GEOS's distance,
+    equal to the closed form's within rounding), and a crossing wherever GEOS's robust
+    predicate finds the segment meeting an edge (distance 0)."""
     geoms = shapely.linestrings(np.stack([a, b], axis=1))
     point = (a == b).all(axis=1)
     geoms[point] = shapely.points(a[point])  # a zero-length line has no extent in GEOS
     reach = None if within_km is None else within_km * (1 + 1e-9) + 1e-12
     (s, e), near = tree.query_nearest(geoms, max_distance=reach, return_distance=True,
                                       all_matches=False)  # fmt: skip
-    meets = np.flatnonzero(near == 0)
-    ms, me = tree.query(geoms[s[meets]], predicate="intersects")
-    s, e = np.concatenate([s, s[meets][ms]]), np.concatenate([e, me])
     d, c = segment_distance(a[s], b[s], edges[e, 0], edges[e, 1])
     dist, cross = np.full(len(a), np.inf), np.zeros(len(a), dtype=bool)
-    np.minimum.at(dist, s, d)
-    np.logical_or.at(cross, s, c)
+    dist[s], cross[s] = np.where(near == 0, 0.0, d), c | (near == 0)
     return dist, cross
 
 
