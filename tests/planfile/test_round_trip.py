@@ -25,7 +25,19 @@ index = st.integers(0, m.MAX_INDEX)
 text = st.text(st.characters(exclude_categories=("Cs",)), max_size=8)
 point2 = st.tuples(finite, finite)
 point3 = st.tuples(finite, finite, finite)
-ring = st.lists(point2, min_size=3, max_size=5)
+
+
+def star(centre: tuple[float, float], scale: float, radii: list[float], turn: float) -> list:
+    """A simple polygon: vertices at equal angles (from ``turn``) and positive radii."""
+    angles = turn + 2 * np.pi * np.arange(len(radii)) / len(radii)
+    x, y = scale * np.asarray(radii) * [np.cos(angles), np.sin(angles)]
+    return [(centre[0] + a, centre[1] + b) for a, b in zip(x, y, strict=True)]
+
+
+# a valid ring (plan files refuse self-intersecting ones) of arbitrary floats
+ring = st.builds(star, st.tuples(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6)),
+                 st.floats(1e-3, 1e4), st.lists(st.floats(0.2, 1.0), min_size=3, max_size=5),
+                 st.floats(0, 2 * np.pi))  # fmt: skip
 named = st.dictionaries(text, number, max_size=3)
 
 
