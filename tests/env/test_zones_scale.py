@@ -43,6 +43,7 @@ def test_zone_clearances_beyond_the_largest_margin_read_inf():
     unset = Prisms.from_polygons(rings, [-np.inf] * 2, [np.inf] * 2, [np.nan, 2.0], ["a", "b"])
     resolved = unset.with_margins(1.0)
     assert resolved.index is unset.index and resolved.margins(5.0).tolist() == [1.0, 2.0]
+    assert unset.with_margins(1.0) is resolved and resolved.with_margins(3.0) is resolved
     routes = np.concatenate([gen.uniform(-30, 40, (30, 6, 2)), np.full((30, 6, 1), 500.0)], -1)
     exact = dense(zone_clearance_km, routes, unset)  # a margin unset: exact everywhere
     assert np.allclose(zone_clearance_km(routes, unset), exact, rtol=0, atol=1e-12)

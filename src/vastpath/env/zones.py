@@ -122,8 +122,14 @@ class Prisms:
         return np.where(np.isnan(self.margin_km), safety_km, self.margin_km)
 
     def with_margins(self, safety_km: float) -> Prisms:
-        """These prisms with every unset margin set to ``safety_km`` (the geometry shared)."""
-        return dataclasses.replace(self, margin_km=self.margins(safety_km))
+        """These prisms with every unset margin set to ``safety_km``: themselves when none is
+        unset, else one copy per ``safety_km`` (the geometry shared)."""
+        if not np.isnan(self.margin_km).any():
+            return self
+        copies = self.__dict__.setdefault("_with_margins", {})  # per instance, not in replace
+        if safety_km not in copies:
+            copies[safety_km] = dataclasses.replace(self, margin_km=self.margins(safety_km))
+        return copies[safety_km]
 
     def _starts(self) -> np.ndarray:
         return np.flatnonzero(np.concatenate([[True], self.owner[1:] != self.owner[:-1]]))

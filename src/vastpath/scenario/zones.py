@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from typing import Annotated, Literal
 
+import numpy as np
 import shapely
 from pydantic import AfterValidator, model_validator
 
@@ -17,10 +18,11 @@ def simple_ring(vertices: list[Point2]) -> list[Point2]:
     where it is (``self-intersects at (x, y)``), in the vertices' own coordinates."""
     if len(vertices) < 3:
         return vertices
-    polygon = shapely.Polygon(vertices)
-    if polygon.convex_hull.area == 0:
-        raise ValueError("encloses no area: its vertices lie on one line")
-    reason = shapely.is_valid_reason(polygon)
+    with np.errstate(all="ignore"):  # coordinates near the float limits overflow in GEOS
+        polygon = shapely.Polygon(vertices)
+        if polygon.convex_hull.area == 0:
+            raise ValueError("encloses no area: its vertices lie on one line")
+        reason = shapely.is_valid_reason(polygon)
     if reason == "Valid Geometry":
         return vertices
     found = re.fullmatch(r"(.*?)\[(\S+) (\S+)\]", reason)
