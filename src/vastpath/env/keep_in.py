@@ -6,7 +6,7 @@ cells (centre inside the disc and the geofence, ground covered by the data) and,
 other cell, the nearest kept cell one cell in from the region's edge
 (``scipy.ndimage.distance_transform_edt`` on the eroded region). Its :meth:`KeepIn.project`
 leaves a point where it is when its cell is kept and the point lies inside the fence (exact
-even-odd test), and otherwise moves it to the centre of that nearest cell, so the moved points
+containment test), and otherwise moves it to the centre of that nearest cell, so the moved points
 and the segments between them keep off the boundary. Every projected point lies inside the
 fence and over covered ground.
 """
