@@ -3,9 +3,11 @@ clearances beyond the margins left out, results those of brute force."""
 
 from __future__ import annotations
 
+import pickle
 import tracemalloc
 
 import numpy as np
+import shapely
 from tests.env.test_zones import dense, even_odd, star
 
 from vastpath.env.zones import Geofence, Prisms, _point_segment_distance
@@ -50,3 +52,12 @@ def test_zone_clearances_beyond_the_largest_margin_read_inf():
     cut = zone_clearance_km(routes, resolved)
     assert np.allclose(cut, np.where(exact <= 2.0, exact, np.inf), rtol=0, atol=1e-12)
     assert np.isinf(cut).any() and (cut <= 0).any()  # both far and entering routes occur
+
+
+def test_prisms_pickle_without_their_index_and_rebuild_it():
+    z = Prisms.from_polygons([star(np.random.default_rng(1), 50)], [0.0], [1.0], [0.2], ["z"])
+    p = np.random.default_rng(2).uniform(-6, 6, (200, 2))
+    inside = z.contains(p)
+    again = pickle.loads(pickle.dumps(z))
+    assert again.index.edges is None  # nothing of GEOS travels
+    assert (again.contains(p) == inside).all() and shapely.is_prepared(again._shapes[0][1])

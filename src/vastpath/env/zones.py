@@ -71,6 +71,9 @@ class _Index:
         self.edges: np.ndarray | None = None
         self.shapes: list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]] = []
 
+    def __getstate__(self) -> dict:
+        return {"edges": None, "shapes": []}  # rebuilt, and prepared, where unpickled
+
     def of(self, edges: np.ndarray, starts: np.ndarray
            ) -> list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]]:  # fmt: skip
         if self.edges is not edges:
