@@ -129,7 +129,6 @@ def test_indexed_checks_equal_the_dense_ones(seed, n):
     assert np.allclose(indexed(z.clearance_km, p0, p1), exact, rtol=0, atol=1e-12)
     near = indexed(z.clearance_km, p0, p1, 0.75)  # only the edges within 0.75 km looked at
     assert np.allclose(near, np.where(exact <= 0.75, exact, np.inf), rtol=0, atol=1e-12)
-    assert np.allclose(dense(z.clearance_km, p0, p1, 0.75), near, rtol=0, atol=1e-12)
     fence = Geofence.from_vertices(polys[0])
     assert np.allclose(indexed(fence.excursion_km, p0, p1), dense(fence.excursion_km, p0, p1),
                        rtol=0, atol=1e-12)  # fmt: skip

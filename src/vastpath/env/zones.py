@@ -24,7 +24,8 @@ import shapely
 from vastpath.env.obstacles import slab_interval
 
 DENSE_PAIRS = 1 << 18
-"""Segment-edge pairs up to which every pair is computed at once (no index)."""
+"""Segment-edge pairs up to which exact distances at any range are computed for every pair
+at once (no index)."""
 CHUNK = 1 << 16
 """Queries handed to an STRtree at once, so the geometries built for them stay bounded."""
 
@@ -156,11 +157,11 @@ class Prisms:
     def boundary_distance(self, a: np.ndarray, b: np.ndarray, within_km: float | None = None
                           ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         """Distance from 2D segments ``a -> b`` ``(S, k, 2)`` (one per polygon) to each
-        polygon's boundary and whether they cross it, each ``(S, k)``: every segment against
-        every edge for few pairs (:data:`DENSE_PAIRS`), else through each polygon's STRtree.
-        With ``within_km`` a distance beyond it reads ``+inf`` (the tree then looks no
-        farther: far from a large polygon, the nearest of its edges is costly to find)."""
-        if len(a) * len(self.edges) <= DENSE_PAIRS:
+        polygon's boundary and whether they cross it, each ``(S, k)``, through each polygon's
+        STRtree. With ``within_km`` a distance beyond it reads ``+inf`` and the tree looks no
+        farther; without, few pairs (:data:`DENSE_PAIRS`) are computed all at once (far
+        from a polygon, the nearest of its edges is costly to find in the tree)."""
+        if within_km is None and len(a) * len(self.edges) <= DENSE_PAIRS:
             dist, cross = self._dense_boundary_distance(a, b)
         else:
             dist, cross = self._indexed_boundary_distance(a, b, within_km)
