@@ -32,8 +32,8 @@ def ring(centre: tuple[float, float], radius_km: float, n: int, waves: int) -> l
 
 def scenario(case: str, n: int) -> sc.Scenario:
     """The paper scenario with, by ``case``, a fence around start and target, a zone far
-    from the route (south-east of the target), both, or a zone across the straight line
-    from start to target (``across``: the route must go round it)."""
+    from the route (south-east of the target), both, a zone across the straight line from
+    start to target (``across``: the route must go round it), or none (``none``)."""
     d = sc.builtin("paper").model_dump(mode="json", exclude_none=True)
     if case in ("fence", "both"):
         d["geofence"] = {"vertices_km": ring((-337.0, 78.0), 440.0, n, 60)}
