@@ -8,7 +8,7 @@ import tracemalloc
 
 import numpy as np
 import shapely
-from tests.env.test_zones import dense, even_odd, star
+from tests.env.test_zones import dense, even_odd, indexed, star
 
 from vastpath.env.zones import Geofence, Prisms, _point_segment_distance
 from vastpath.layer2.constraints import zone_clearance_km
@@ -61,3 +61,12 @@ def test_prisms_pickle_without_their_index_and_rebuild_it():
     again = pickle.loads(pickle.dumps(z))
     assert again.index.edges is None  # nothing of GEOS travels
     assert (again.contains(p) == inside).all() and shapely.is_prepared(again._shapes[0][1])
+
+
+def test_a_segment_with_a_non_finite_end_reads_as_the_closed_form_does():
+    z = Prisms.from_polygons([star(np.random.default_rng(4), 40)], [0.0], [1.0], [0.2], ["z"])
+    a = np.array([[[np.nan, 0.0]], [[9.0, 9.0]], [[0.0, 0.0]]])
+    b = np.array([[[1.0, 1.0]], [[np.inf, 9.0]], [[9.0, 0.0]]])
+    want = dense(z.boundary_distance, a, b)
+    got = indexed(z.boundary_distance, a, b)
+    assert np.array_equal(got[0], want[0], equal_nan=True) and (got[1] == want[1]).all()

@@ -253,7 +253,12 @@ def _nearest_edges(
     (``tree`` indexes them; ``+inf`` where none lies within ``within_km``) and whether they
     cross or touch one: the closed form on the nearest edge the tree finds (GEOS's distance,
     equal to the closed form's within rounding), and a crossing wherever GEOS's robust
-    predicate finds the segment meeting an edge (distance 0)."""
+    predicate finds the segment meeting an edge (distance 0); NaN for a segment with a
+    non-finite end, as the closed form gives."""
+    dist, cross = np.full(len(a), np.inf), np.zeros(len(a), dtype=bool)
+    finite = np.flatnonzero(np.isfinite(a).all(axis=1) & np.isfinite(b).all(axis=1))
+    dist[np.setdiff1d(np.arange(len(a)), finite)] = np.nan
+    a, b = a[finite], b[finite]
     geoms = shapely.linestrings(np.stack([a, b], axis=1))
     point = (a == b).all(axis=1)
     geoms[point] = shapely.points(a[point])  # a zero-length line has no extent in GEOS
@@ -261,8 +266,7 @@ def _nearest_edges(
     (s, e), near = tree.query_nearest(geoms, max_distance=reach, return_distance=True,
                                       all_matches=False)  # fmt: skip
     d, c = segment_distance(a[s], b[s], edges[e, 0], edges[e, 1])
-    dist, cross = np.full(len(a), np.inf), np.zeros(len(a), dtype=bool)
-    dist[s], cross[s] = np.where(near == 0, 0.0, d), c | (near == 0)
+    dist[finite[s]], cross[finite[s]] = np.where(near == 0, 0.0, d), c | (near == 0)
     return dist, cross
 
 
