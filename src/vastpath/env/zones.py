@@ -4,17 +4,30 @@ A route penetrates a prism where a segment, within the prism's altitude slab, en
 polygon; it leaves the geofence where a segment crosses the fence's edges or has an end
 outside. Both are decided in closed form: the part of a segment inside a slab is one parameter
 interval (altitude is linear along the segment), and a 2D segment against a polygon needs only
-segment-segment distances, crossings and an even-odd containment test. Units: km for positions
-and clearances, m for altitudes.
+segment-segment distances, crossings and a containment test. Units: km for positions and
+clearances, m for altitudes.
+
+At scale (polygons of up to 10^5 vertices) every query goes through shapely: containment by
+``shapely.contains_xy`` on the prepared polygon, and the edges a segment may be nearest to or
+cross are found by an STRtree over each polygon's edges, so the closed-form distances are
+computed for those few edges only and the results are the dense ones.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
+from dataclasses import dataclass, field
 
 import numpy as np
+import shapely
 
 from vastpath.env.obstacles import slab_interval
+
+DENSE_PAIRS = 1 << 18
+"""Segment-edge pairs up to which exact distances at any range are computed for every pair
+at once (no index)."""
+CHUNK = 1 << 16
+"""Queries handed to an STRtree at once, so the geometries built for them stay bounded."""
 
 
 def _segment_foot(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -50,6 +63,30 @@ def segment_distance(
     return np.where(cross, 0.0, dist), cross
 
 
+class _Index:
+    """Per polygon: its edges ``(E, 2, 2)``, the prepared polygon and an STRtree over the
+    edges; built on first use, kept while the edges are the same array (copies of a
+    :class:`Prisms` with other slabs or margins share it)."""
+
+    def __init__(self) -> None:
+        self.edges: np.ndarray | None = None
+        self.shapes: list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]] = []
+
+    def __getstate__(self) -> dict:
+        return {"edges": None, "shapes": []}  # rebuilt, and prepared, where unpickled
+
+    def of(self, edges: np.ndarray, starts: np.ndarray
+           ) -> list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]]:  # fmt: skip
+        if self.edges is not edges:
+            self.shapes = []
+            for part in np.split(edges, starts[1:]) if len(starts) else []:
+                polygon = shapely.Polygon(part[:, 0])
+                shapely.prepare(polygon)
+                self.shapes.append((part, polygon, shapely.STRtree(shapely.linestrings(part))))
+            self.edges = edges
+        return self.shapes
+
+
 @dataclass(frozen=True)
 class Prisms:
     """``k`` polygons over altitude slabs: edges ``(E, 2, 2)`` km grouped by ``owner (E,)``
@@ -62,6 +99,8 @@ class Prisms:
     top_m: np.ndarray
     margin_km: np.ndarray
     name: np.ndarray
+    index: _Index = field(default_factory=lambda: _Index(), compare=False, repr=False)
+    """The polygons' shapely geometry, built on first use."""
 
     @classmethod
     def from_polygons(
@@ -86,33 +125,84 @@ class Prisms:
     def margins(self, safety_km: float) -> np.ndarray:
         return np.where(np.isnan(self.margin_km), safety_km, self.margin_km)
 
+    def with_margins(self, safety_km: float) -> Prisms:
+        """These prisms with every unset margin set to ``safety_km``: themselves when none is
+        unset, else one copy per ``safety_km`` (the geometry shared)."""
+        if not np.isnan(self.margin_km).any():
+            return self
+        copies = self.__dict__.setdefault("_with_margins", {})  # per instance, not in replace
+        if safety_km not in copies:
+            copies[safety_km] = dataclasses.replace(self, margin_km=self.margins(safety_km))
+        return copies[safety_km]
+
     def _starts(self) -> np.ndarray:
         return np.flatnonzero(np.concatenate([[True], self.owner[1:] != self.owner[:-1]]))
 
-    def contains(self, xy: np.ndarray) -> np.ndarray:
-        """Even-odd containment of points ``(..., 2)`` in each polygon: ``(..., k)``."""
-        p = np.asarray(xy, dtype=float)[..., None, :]
-        a, b = self.edges[:, 0], self.edges[:, 1]
-        up = (a[:, 1] <= p[..., 1]) != (b[:, 1] <= p[..., 1])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x_at = a[:, 0] + (p[..., 1] - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
-        hits = (up & (p[..., 0] < x_at)).astype(np.int64)
-        return np.add.reduceat(hits, self._starts(), axis=-1) % 2 == 1
+    @property
+    def _shapes(self) -> list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]]:
+        return self.index.of(self.edges, self._starts() if len(self) else np.zeros(0, int))
 
-    def boundary_distance(self, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def contains(self, xy: np.ndarray) -> np.ndarray:
+        """Whether points ``(..., 2)`` lie inside each polygon (its boundary is outside):
+        ``(..., k)``."""
+        p = np.asarray(xy, dtype=float)
+        out = [shapely.contains_xy(poly, p[..., 0], p[..., 1]) for _, poly, _ in self._shapes]
+        return np.stack(out, axis=-1) if out else np.zeros((*p.shape[:-1], 0), dtype=bool)
+
+    def _contains_own(self, p: np.ndarray) -> np.ndarray:
+        """Whether points ``p (S, k, 2)`` (one per polygon) lie inside their polygon."""
+        return np.stack([shapely.contains_xy(poly, p[:, k, 0], p[:, k, 1])
+                         for k, (_, poly, _) in enumerate(self._shapes)], axis=-1)  # fmt: skip
+
+    def boundary_distance(self, a: np.ndarray, b: np.ndarray, within_km: float | None = None
+                          ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         """Distance from 2D segments ``a -> b`` ``(S, k, 2)`` (one per polygon) to each
-        polygon's boundary and whether they cross it, each ``(S, k)``."""
+        polygon's boundary and whether they cross it, each ``(S, k)``, through each polygon's
+        STRtree. With ``within_km`` a distance beyond it reads ``+inf`` and the tree looks no
+        farther; without, few pairs (:data:`DENSE_PAIRS`) are computed all at once (far
+        from a polygon, the nearest of its edges is costly to find in the tree)."""
+        if within_km is None and len(a) * len(self.edges) <= DENSE_PAIRS:
+            dist, cross = self._dense_boundary_distance(a, b)
+        else:
+            dist, cross = self._indexed_boundary_distance(a, b, within_km)
+        if within_km is not None:
+            dist = np.where(dist <= within_km, dist, np.inf)
+        return dist, cross
+
+    def depth_km(self, p: np.ndarray, where: np.ndarray) -> np.ndarray:
+        """Distance of points ``p (S, k, 2)`` (one per polygon) to their polygon's boundary
+        where ``where (S, k)``, 0 elsewhere (only those rows are measured)."""
+        out = np.zeros(where.shape)
+        rows = np.flatnonzero(where.any(axis=1))
+        if len(rows):
+            out[rows] = np.where(where[rows], self.boundary_distance(p[rows], p[rows])[0], 0.0)
+        return out
+
+    def _dense_boundary_distance(self, a: np.ndarray, b: np.ndarray
+                                 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         e0, e1 = self.edges[:, 0], self.edges[:, 1]
         dist, cross = segment_distance(a[:, self.owner], b[:, self.owner], e0, e1)
         starts = self._starts()
         return (np.minimum.reduceat(dist, starts, axis=1),
                 np.maximum.reduceat(cross, starts, axis=1))  # fmt: skip
 
-    def clearance_km(self, p0: np.ndarray, p1: np.ndarray) -> np.ndarray:
+    def _indexed_boundary_distance(self, a: np.ndarray, b: np.ndarray, within_km: float | None
+                                   ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        dist, cross = np.empty(a.shape[:2]), np.empty(a.shape[:2], dtype=bool)
+        for k, (edges, _, tree) in enumerate(self._shapes):
+            for lo in range(0, len(a), CHUNK):
+                part = slice(lo, lo + CHUNK)
+                dist[part, k], cross[part, k] = _nearest_edges(tree, edges, a[part, k],
+                                                               b[part, k], within_km)  # fmt: skip
+        return dist, cross
+
+    def clearance_km(self, p0: np.ndarray, p1: np.ndarray, within_km: float | None = None
+                     ) -> np.ndarray:  # fmt: skip
         """Clearance (km) of 3D segments ``p0 -> p1`` ``(S, 3)`` to each prism ``(S, k)``: the
         distance of the segment's part inside the prism's slab to the polygon, ``+inf``
         without such a part; where that part enters the polygon, minus the depth of its deeper
-        end inside (0 when it only crosses), so a value <= 0 is a penetration."""
+        end inside (0 when it only crosses), so a value <= 0 is a penetration. With
+        ``within_km`` a clearance beyond it reads ``+inf``."""
         p0, p1 = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
         if len(self) == 0:
             return np.full((len(p0), 0), np.inf)
@@ -120,12 +210,9 @@ class Prisms:
         d = (p1 - p0)[:, None, :2]
         a = p0[:, None, :2] + np.clip(t0, 0, 1)[..., None] * d
         b = p0[:, None, :2] + np.clip(t1, 0, 1)[..., None] * d
-        dist, cross = self.boundary_distance(a, b)
-        k = np.arange(len(self))
-        inside_a = self.contains(a)[:, k, k]
-        inside_b = self.contains(b)[:, k, k]
-        depth = np.maximum(np.where(inside_a, dist_to(self, a), 0.0),
-                           np.where(inside_b, dist_to(self, b), 0.0))  # fmt: skip
+        dist, cross = self.boundary_distance(a, b, within_km)
+        inside_a, inside_b = self._contains_own(a), self._contains_own(b)
+        depth = np.maximum(self.depth_km(a, inside_a), self.depth_km(b, inside_b))
         enters = cross | inside_a | inside_b
         out = np.where(enters, -depth, dist)
         return np.where(t0 <= t1, out, np.inf)
@@ -157,29 +244,53 @@ class Prisms:
                      ) -> np.ndarray:  # fmt: skip
         """``(ny, nx)`` bool: grid cells (centres ``x``, ``y`` km) whose centre lies inside a
         polygon or within ``reach_km`` (scalar or one per polygon) of it, whatever the
-        altitude slab; each polygon is tested on its bounding box grown by its reach only."""
+        altitude slab; each polygon is tested on its bounding box grown by its reach only,
+        the centres outside it against the nearest edge the polygon's STRtree finds within
+        the reach."""
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         out = np.zeros((len(y), len(x)), dtype=bool)
         reach = np.broadcast_to(np.asarray(reach_km, dtype=float), (len(self),))
-        for k in range(len(self)):
-            edges = self.edges[self.owner == k]
-            lo, hi = edges.min(axis=(0, 1)) - reach[k], edges.max(axis=(0, 1)) + reach[k]
+        for (edges, polygon, tree), r in zip(self._shapes, reach, strict=True):
+            lo, hi = edges.min(axis=(0, 1)) - r, edges.max(axis=(0, 1)) + r
             ix = np.flatnonzero((x >= lo[0]) & (x <= hi[0]))
             iy = np.flatnonzero((y >= lo[1]) & (y <= hi[1]))
             if len(ix) == 0 or len(iy) == 0:
                 continue
-            one = Prisms(edges, np.zeros(len(edges), dtype=np.int64), np.array([-np.inf]),
-                         np.array([np.inf]), self.margin_km[k : k + 1], self.name[k : k + 1])
             pts = np.stack(np.meshgrid(x[ix], y[iy]), axis=-1).reshape(-1, 2)
-            ends = np.column_stack([pts, np.zeros(len(pts))])
-            near = one.clearance_km(ends, ends)[:, 0] < reach[k]
+            near = shapely.contains_xy(polygon, pts[:, 0], pts[:, 1])
+            rest = np.flatnonzero(~near)
+            for part in np.array_split(rest, -(-len(rest) // CHUNK)) if len(rest) else []:
+                (s, e) = tree.query_nearest(shapely.points(pts[part]), all_matches=False,
+                                            max_distance=r * (1 + 1e-9) + 1e-12)  # fmt: skip
+                d = _point_segment_distance(pts[part[s]], edges[e, 0], edges[e, 1])
+                near[part[s[d < r]]] = True
             out[np.ix_(iy, ix)] |= near.reshape(len(iy), len(ix))
         return out
 
 
-def dist_to(prisms: Prisms, p: np.ndarray) -> np.ndarray:
-    """Distance of points ``p (S, k, 2)`` (one per polygon) to each polygon's boundary."""
-    return prisms.boundary_distance(p, p)[0]
+def _nearest_edges(
+    tree: shapely.STRtree, edges: np.ndarray, a: np.ndarray, b: np.ndarray,
+    within_km: float | None,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Distance from 2D segments ``a -> b`` ``(S, 2)`` to the nearest of ``edges (E, 2, 2)``
+    (``tree`` indexes them; ``+inf`` where none lies within ``within_km``) and whether they
+    cross or touch one: the closed form on the nearest edge the tree finds (GEOS's distance,
+    equal to the closed form's within rounding), and a crossing wherever GEOS's robust
+    predicate finds the segment meeting an edge (distance 0); NaN for a segment with a
+    non-finite end, as the closed form gives."""
+    dist, cross = np.full(len(a), np.inf), np.zeros(len(a), dtype=bool)
+    finite = np.flatnonzero(np.isfinite(a).all(axis=1) & np.isfinite(b).all(axis=1))
+    dist[np.setdiff1d(np.arange(len(a)), finite)] = np.nan
+    a, b = a[finite], b[finite]
+    geoms = shapely.linestrings(np.stack([a, b], axis=1))
+    point = (a == b).all(axis=1)
+    geoms[point] = shapely.points(a[point])  # a zero-length line has no extent in GEOS
+    reach = None if within_km is None else within_km * (1 + 1e-9) + 1e-12
+    (s, e), near = tree.query_nearest(geoms, max_distance=reach, return_distance=True,
+                                      all_matches=False)  # fmt: skip
+    d, c = segment_distance(a[s], b[s], edges[e, 0], edges[e, 1])
+    dist[finite[s]], cross[finite[s]] = np.where(near == 0, 0.0, d), c | (near == 0)
+    return dist, cross
 
 
 @dataclass(frozen=True)
@@ -203,12 +314,10 @@ class Geofence:
         crosses out and back (touching the fence counts as leaving it: conservative)."""
         a = np.asarray(p0, dtype=float)[:, None, :2]
         b = np.asarray(p1, dtype=float)[:, None, :2]
-        dist_a = self.prism.boundary_distance(a, a)[0]
-        dist_b = self.prism.boundary_distance(b, b)[0]
-        cross = self.prism.boundary_distance(a, b)[1][:, 0]
-        out_a, out_b = ~self.contains(a[:, 0]), ~self.contains(b[:, 0])
-        depth = np.maximum(np.where(out_a, dist_a[:, 0], 0.0), np.where(out_b, dist_b[:, 0], 0.0))
-        leaves = cross | out_a | out_b
+        out_a, out_b = ~self.prism.contains(a[:, 0]), ~self.prism.contains(b[:, 0])
+        cross = self.prism.boundary_distance(a, b, within_km=0.0)[1][:, 0]
+        depth = np.maximum(self.prism.depth_km(a, out_a), self.prism.depth_km(b, out_b))[:, 0]
+        leaves = cross | out_a[:, 0] | out_b[:, 0]
         return np.where(leaves, np.maximum(depth, 1e-3), 0.0)
 
     def deepest_outside(self, a: np.ndarray, b: np.ndarray) -> tuple[float, np.ndarray]:
