@@ -54,12 +54,12 @@ def test_toml_zones_and_fences_read_as_in_a_scenario(tmp_path):
      ("[[zones]]\nkind = 'cylinder'\ncenter_latlon = [47.0, 10.0]\n", ".toml", "radius_m"),
      ("{not json", ".geojson", "not valid JSON"), ("title = 'x'\n", ".toml", "no \\[\\[zones")],
 )  # fmt: skip
-def test_bad_zone_files_name_the_option(tmp_path, content, suffix, match):
+def test_bad_zone_files_name_the_field(tmp_path, content, suffix, match):
     path = tmp_path / f"bad{suffix}"
     path.write_text(content)
     with pytest.raises(InputError, match=match) as err:
         read_zones(path)
-    assert err.value.field.startswith("--zones")
+    assert err.value.field.startswith("zones")  # the library's word; scenario new says --zones
 
 
 def test_a_fence_is_one_polygon(tmp_path):

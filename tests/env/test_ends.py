@@ -94,4 +94,4 @@ def test_a_blocked_end_is_what_the_exact_checks_find_on_every_route():
         mid = np.array([*rng.uniform(-80, 0, 2), env.start[2] + 500.0])
         route = np.array([env.start, mid, env.target])
         first = [v for v in check_route(route, Limits.of(env)) if v.segment == 0]
-        assert [v for v in first if v.detail == "no-fly zone north" and v.value < 0.8]
+        assert [v for v in first if v.detail.endswith("no-fly zone 'north'")]

@@ -316,7 +316,7 @@ def _zone_records(route: np.ndarray, limits: Limits) -> list[Violation]:
                                          f"'{prisms.name[k]}'"))  # fmt: skip
                 continue
             records.append(Violation("clearance", int(seg), float(d[seg, k]), float(margins[k]),
-                                     "km", f"no-fly zone {prisms.name[k]}"))  # fmt: skip
+                                     "km", f"no-fly zone '{prisms.name[k]}'"))  # fmt: skip
     if limits.geofence is not None:
         e = limits.geofence.excursion_km(route[:-1], route[1:])
         for seg in np.flatnonzero(e > 0):
