@@ -5,7 +5,8 @@ times. With a ``[forecast]`` table in the scenario this module keeps the time ax
 
 1. the rings come from the layer-1 decomposition of the worst-case environment (Sec. 3.2.1);
 2. the UAV leaves the start at ``forecast.departure`` (default: the file's first time) and
-   flies at ``uav.cruise_speed_ms``; on the straight line to the target it is at distance
+   flies at ``uav.cruise_speed_ms`` (a flight outside the forecast's times is refused,
+   :func:`check_coverage`); on the straight line to the target it is at distance
    ``rho`` from the target at ``t(rho) = (d0 - rho) / v`` (d0: the start's distance), so it
    is in ring ``[a, b)`` during ``[t(min(b, d0)), t(min(a, d0))]`` (:func:`ring_intervals`);
 3. forecast step ``k`` at valid time ``T_k`` holds from ``T_k`` until ``T_{k+1}`` (the first
@@ -110,6 +111,20 @@ def read_slices(
     return TimeSlices(valid[order], np.stack(out)[order])
 
 
+def check_coverage(valid: np.ndarray, departure: np.datetime64, flight_s: float) -> None:
+    """Refuse a mission ``[departure, departure + flight_s]`` outside the forecast: before the
+    first valid time, or past the last step's validity (the last spacing after it)."""
+    valid = np.asarray(valid, dtype="datetime64[s]")
+    end = valid[-1] + (valid[-1] - valid[-2])
+    arrival = departure + np.timedelta64(int(np.ceil(flight_s)), "s")
+    if departure < valid[0] or arrival > end:
+        raise InputError(
+            "forecast.departure",
+            f"the flight {departure} .. {arrival} is not covered by the forecast, valid "
+            f"{valid[0]} .. {end}",
+        )
+
+
 def compose(
     slices: TimeSlices,
     kind: str,
@@ -166,6 +181,8 @@ def forecast_dataset(scenario: Scenario) -> xr.Dataset:
     first = min(s.valid[0] for s in read.values())
     dep = scenario.forecast.departure
     departure = first if dep is None else np.datetime64(dep, "s")
+    for slices in read.values():
+        check_coverage(slices.valid, departure, float(intervals.max(initial=0.0)))
     grids = {k: worst[k].values for k in ("elevation", *WEATHER)}
     record: dict[str, object] = {
         "departure": str(departure), "cruise_speed_ms": speed, "edges_km": edges.tolist(),
