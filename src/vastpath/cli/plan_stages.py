@@ -120,17 +120,27 @@ def write_outputs(
         log.debug("wrote %s", path)
         return path
 
-    written = [step(write_json(out / "plan.json", data))]
-    if geo:
-        written.append(step(export_plan(data, "geojson", out / "route.geojson", origin=geo_origin)))
-    elif note and root.verbosity >= 0:
-        console.print("route.geojson skipped: the scenario is not geo-referenced (pass --origin)")
-    if result.prob_map is not None:
-        written.append(step(write_json(out / "map.json", result.prob_map.to_json_dict())))
-    if figures is not None:
-        report = report_stage(result, data, out)
-        written += [step(p) for p in figures()]
-        written.append(step(report))
+    written: list[Path] = []
+    try:  # on an error or an abort, none of this run's files is left behind
+        written.append(step(write_json(out / "plan.json", data)))
+        if geo:
+            written.append(
+                step(export_plan(data, "geojson", out / "route.geojson", origin=geo_origin))
+            )
+        elif note and root.verbosity >= 0:
+            console.print(
+                "route.geojson skipped: the scenario is not geo-referenced (pass --origin)"
+            )
+        if result.prob_map is not None:
+            written.append(step(write_json(out / "map.json", result.prob_map.to_json_dict())))
+        if figures is not None:
+            report = report_stage(result, data, out)
+            written += [step(p) for p in figures()]
+            written.append(step(report))
+    except BaseException:
+        for path in written:
+            path.unlink(missing_ok=True)
+        raise
     bar.remove_task(task)
     return written
 

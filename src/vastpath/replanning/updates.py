@@ -26,7 +26,7 @@ class LegacyNoFly(sc.Strict):
     the cylinder zone :meth:`zone` (the keys of ``[[zones]]``)."""
 
     center_km: sc.Point2 | None = None
-    center_latlon: sc.Point2 | None = None
+    center_latlon: sc.LatLon | None = None
     radius_km: sc.Positive
     top_m: sc.Finite | None = None
     name: str = "no-fly"

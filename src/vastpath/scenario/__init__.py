@@ -2,9 +2,9 @@
 
 Every field is checked by pydantic; a bad value raises :class:`vastpath.errors.InputError`
 naming the field (``airspace.start_km``) and the problem, in one line. One module per section
-(``airspace``, ``environment``, ``map``, ``planners``, ``zones``, ``limits``), the whole model
-(``model``), reading (``loading``) and the error formatter (``validation``); every name is
-re-exported here (``vastpath.scenario.Scenario``).
+(``airspace``, ``environment``, ``map``, ``planners``, ``zones``, ``geo``, ``limits``), the
+whole model (``model``), reading (``loading``) and the error formatter (``validation``); every
+name is re-exported here (``vastpath.scenario.Scenario``).
 """
 
 from vastpath.scenario.airspace import Airspace
@@ -28,6 +28,7 @@ from vastpath.scenario.environment import (
     RasterField,
     SyntheticField,
 )
+from vastpath.scenario.geo import LatLon, LatLonVertices, check_latlon
 from vastpath.scenario.limits import LIMITS, SizeLimits, check_work, limit
 from vastpath.scenario.loading import (
     builtin,
@@ -57,6 +58,8 @@ __all__ = [
     "Fraction",
     "GeofenceSettings",
     "HeadingSettings",
+    "LatLon",
+    "LatLonVertices",
     "ModelT",
     "NonNegative",
     "ObstacleThresholds",
@@ -75,6 +78,7 @@ __all__ = [
     "Zone",
     "builtin",
     "builtin_names",
+    "check_latlon",
     "check_work",
     "from_dict",
     "limit",

@@ -7,6 +7,7 @@ import math
 from pydantic import model_validator
 
 from vastpath.scenario.base import Finite, NonNegative, Point2, Positive, Strict
+from vastpath.scenario.geo import LatLon
 
 
 class Airspace(Strict):
@@ -20,8 +21,8 @@ class Airspace(Strict):
     """
 
     start_km: Point2 | None = None
-    target_latlon: Point2 | None = None
-    start_latlon: Point2 | None = None
+    target_latlon: LatLon | None = None
+    start_latlon: LatLon | None = None
     radius_km: Positive | None = None
     start_alt_m: Finite | None = None
     target_alt_m: Finite | None = None
@@ -40,10 +41,6 @@ class Airspace(Strict):
             raise ValueError("start_km (or start_latlon with target_latlon) is required")
         if self.start_latlon is not None and self.target_latlon is None:
             raise ValueError("start_latlon needs target_latlon")
-        for name in ("target_latlon", "start_latlon"):
-            ll = getattr(self, name)
-            if ll is not None and not (-90 <= ll[0] <= 90 and -180 <= ll[1] <= 180):
-                raise ValueError(f"{name} {ll} is not a (lat, lon) in degrees")
         if self.start_km is not None:
             d = math.hypot(*self.start_km)
             if d == 0:

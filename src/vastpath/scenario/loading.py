@@ -11,6 +11,7 @@ from pydantic import ValidationError
 
 from vastpath.errors import InputError
 from vastpath.scenario.environment import RasterField
+from vastpath.scenario.geo import check_latlon
 from vastpath.scenario.limits import check_work
 from vastpath.scenario.model import Scenario
 from vastpath.scenario.validation import raise_validation
@@ -26,6 +27,7 @@ def from_dict(data: dict[str, Any]) -> Scenario:
     except RecursionError:
         raise InputError("scenario", "is nested too deeply") from None
     check_work(scenario)
+    check_latlon(scenario)
     return scenario
 
 

@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import model_validator
 
 from vastpath.scenario.base import Finite, NonNegative, Point2, Positive, Strict, Vertices
+from vastpath.scenario.geo import LatLon, LatLonVertices
 
 
 def check_ring(what: str, km: list | None, latlon: list | None) -> None:
@@ -27,10 +28,10 @@ class Zone(Strict):
     name: str = ""
     kind: Literal["cylinder", "polygon"] = "cylinder"
     center_km: Point2 | None = None
-    center_latlon: Point2 | None = None
+    center_latlon: LatLon | None = None
     radius_m: Positive | None = None
     vertices_km: Vertices | None = None
-    vertices_latlon: Vertices | None = None
+    vertices_latlon: LatLonVertices | None = None
     floor_m: Finite | None = None
     ceiling_m: Finite | None = None
     margin_m: NonNegative | None = None
@@ -54,7 +55,7 @@ class GeofenceSettings(Strict):
     """The polygon the whole route must stay inside (lat/lon or local km)."""
 
     vertices_km: Vertices | None = None
-    vertices_latlon: Vertices | None = None
+    vertices_latlon: LatLonVertices | None = None
 
     @model_validator(mode="after")
     def _check(self) -> GeofenceSettings:
