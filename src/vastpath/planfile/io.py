@@ -27,6 +27,11 @@ if TYPE_CHECKING:
 MAX_PLAN_BYTES = 64 * 2**20
 """Largest plan.json read (a plan of the largest allowed route is a few MB)."""
 
+MAX_PLAN_VALUES = 8_000_000
+"""Most JSON values (counted, before parsing, as commas and opening brackets) a plan.json may
+hold: a plan at the model's bounds (100,000 waypoints, a history of 10**6 iterations) holds
+about 5 million; parsing 8 million peaks near 1 GB, 64 MB of ``{},`` near 2 GB."""
+
 FRAME = "local, target at origin, x east / y north (km), altitude above sea level (m)"
 """``plan.json`` ``frame``: what the local coordinates mean."""
 
@@ -86,15 +91,22 @@ def _reject_constant(name: str) -> Any:
 
 def read_plan_file(path: str | os.PathLike[str]) -> PlanFile:
     """The ``plan.json`` at ``path``: strict JSON (no NaN / Infinity), at most
-    :data:`MAX_PLAN_BYTES`, validated; InputError naming the file or the field."""
+    :data:`MAX_PLAN_BYTES` and :data:`MAX_PLAN_VALUES` (counted before parsing), validated;
+    InputError naming the file or the field."""
     path = Path(path)
     field = str(path)
     try:
         if path.stat().st_size > MAX_PLAN_BYTES:
             raise InputError(field, f"is larger than {MAX_PLAN_BYTES // 2**20} MB, not a plan")
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
+        text = raw.decode("utf-8")
     except (OSError, UnicodeDecodeError) as err:
         raise InputError(field, f"cannot be read ({err.__class__.__name__})") from None
+    values = raw.count(b",") + raw.count(b"[") + raw.count(b"{")
+    if values > MAX_PLAN_VALUES:
+        raise InputError(field, f"holds about {values:,} JSON values, more than a plan "
+                         f"({MAX_PLAN_VALUES:,})")  # fmt: skip
+    del raw
     try:
         data = json.loads(text, parse_constant=_reject_constant)
     except json.JSONDecodeError as err:
@@ -137,8 +149,11 @@ def plan_document(result: PlanResult, **sections: Any) -> PlanFile:
         "waypoints": waypoints,
         "decision_waypoints": result.decision_waypoints,
         "searched_route": result.searched,
-        "refine": {"on": result.unrefined is not None, "changed": result.refined,
-                   "route_from": result.route_from},
+        "refine": {
+            "on": result.unrefined is not None,
+            "changed": result.refined,
+            "route_from": result.route_from,
+        },
         "metrics": result.metrics | {"cost": result.terms["F"], "T_unit": "rad"},
         "cost_terms": result.terms,
         "violations": [v.to_json_dict() for v in result.violations],
