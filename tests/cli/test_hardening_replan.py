@@ -8,23 +8,11 @@ import copy
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
-from tests.cli.test_bad_inputs import files, one_line, scene, write_scene
+from tests.cli.test_bad_inputs import files, one_line
 
 from vastpath.planfile.io import MAX_PLAN_BYTES, MAX_PLAN_VALUES
-
-
-@pytest.fixture(scope="module")
-def planned(tmp_path_factory) -> tuple[Path, dict]:
-    """A scenario file and the plan.json of a plan of it."""
-    from tests.helpers.cli import run_cli
-
-    folder = tmp_path_factory.mktemp("planned")
-    path = write_scene(folder, scene(airspace__target_latlon=[30.0, 90.0]))
-    assert run_cli("plan", str(path), "--out", str(folder / "p"), "--no-figures").returncode == 0
-    return path, json.loads((folder / "p" / "plan.json").read_text())
 
 
 def _set(keys: str, value):

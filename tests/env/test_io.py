@@ -193,7 +193,7 @@ def test_scenario_unit_that_contradicts_the_file(tmp_path):
     expect("contradicts the file's 'ft'", read, dem(tmp_path, units="ft"), units="m")
 
 
-UNIT_EXAMPLES = "(e.g. m, km, ft, US survey foot, m/s, km/h, kt)"
+UNIT_EXAMPLES = "(e.g. m, km, ft, US survey foot)"  # lengths: the examples of its kind
 
 
 @pytest.mark.parametrize(

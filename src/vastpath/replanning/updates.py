@@ -3,6 +3,7 @@ fragments (``[[zones]]`` as in a scenario, a ``[scenario]`` table)."""
 
 from __future__ import annotations
 
+import contextlib
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -87,41 +88,94 @@ def _fragment(path: Path) -> Update:
     return Update(zones=zones, scenario=frag.scenario, source=str(path))
 
 
+def _local_axis(ds: xr.Dataset, name: str, path: Path) -> None:
+    """Refuse a local axis that is not 1-D, numeric, finite and strictly monotonic (so its
+    values are unique)."""
+    c = ds[name]
+    if c.ndim != 1 or not _numeric(c.dtype):
+        raise InputError(str(path), f"axis {name} must be one-dimensional km, got {c.dtype} "
+                         f"of dimensions {c.dims}")  # fmt: skip
+    v = np.asarray(c.values, dtype=float)
+    steps = np.diff(v)
+    if v.size < 2 or not np.all(np.isfinite(v)) or not (np.all(steps > 0) or np.all(steps < 0)):
+        raise InputError(str(path), f"axis {name} must hold 2 or more finite km, strictly "
+                         "ascending or descending (no repeated value)")  # fmt: skip
+
+
+def _numeric(dtype: np.dtype) -> bool:
+    """Real numbers: integers or floats (not booleans, complex numbers, strings, times)."""
+    return np.issubdtype(dtype, np.integer) or np.issubdtype(dtype, np.floating)
+
+
 def _local_raster(ds: xr.Dataset, env: Environment, path: Path) -> dict[str, np.ndarray]:
-    """Weather variables of a local-grid NetCDF (km ``x`` / ``y``), on the environment grid."""
+    """Weather variables of a local-grid NetCDF (km ``x`` / ``y``), on the environment grid,
+    converted from their unit tag (none: the base unit) and range-checked."""
+    from vastpath.env import io
+
+    for name in ("x", "y"):
+        _local_axis(ds, name, path)
     x, y = env.dataset["x"].values, env.dataset["y"].values
     grids = {}
     for kind in WEATHER:
         if kind in ds.data_vars:
-            da = ds[kind].transpose("y", "x")
+            da = ds[kind]
+            if set(da.dims) != {"x", "y"}:
+                raise InputError(str(path), f"{kind} has dimensions {da.dims}, not (y, x)")
+            if not _numeric(da.dtype):
+                raise InputError(str(path), f"{kind} holds {da.dtype} values, not numbers")
+            da = da.sortby(["x", "y"]).transpose("y", "x")
             same = (
                 da.sizes == {"y": len(y), "x": len(x)}
                 and np.allclose(da["x"], x)
                 and (np.allclose(da["y"], y))
             )
             da = da if same else da.interp(x=x, y=y, method="linear")
-            values = np.asarray(da.values, dtype=float)
+            parsed = io.parse_unit(da.attrs.get("units"), kind, str(path), "unit tag")
+            unit, factor = parsed if parsed is not None else (io.BASE_UNITS[kind], 1.0)
+            values = np.asarray(da.values, dtype=float) * factor
             if not np.all(np.isfinite(values)):
                 raise InputError(str(path), f"{kind} does not cover the airspace (NaN cells)")
+            io.check_range(values, kind, unit, str(path), kind)
             grids[kind] = values
     return grids
 
 
+def _band_kind(ds: xr.Dataset, path: Path) -> str:
+    """The one weather field a single-band raster holds: by its unit tag's dimension (a
+    length: visibility, a speed: wind), else by a known name in the file's name."""
+    from vastpath.env import io
+
+    unit = ds["band_data"].attrs.get("units")
+    if unit is not None and str(unit).strip():
+        for kind in WEATHER:
+            with contextlib.suppress(InputError):
+                io.parse_unit(unit, kind, str(path), "unit tag")
+                return kind
+        raise InputError(str(path), f"unit tag {str(unit)[:40]!r} is neither a visibility "
+                         "unit (km, m, ...) nor a wind unit (m/s, km/h, kt)")  # fmt: skip
+    stem = path.stem.lower()
+    named = [k for k in WEATHER if any(n.lower() in stem for n in io.NAMES[k])]
+    if len(named) == 1:
+        return named[0]
+    raise InputError(str(path), "a single band holds one field: tag its unit (km: visibility, "
+                     "m/s: wind) or name the file visibility.tif or wind.tif")  # fmt: skip
+
+
 def _geo_raster(path: Path, env: Environment) -> dict[str, np.ndarray]:
-    """Weather fields of a geo-referenced raster, read by :mod:`vastpath.env.io`'s rules."""
+    """Weather fields of a geo-referenced raster, read by :mod:`vastpath.env.io`'s rules (a
+    single band updates the one field :func:`_band_kind` finds)."""
     from vastpath.env import io
 
     if env.frame is None:
         raise InputError(str(path), "a geo-referenced raster needs a scenario with target_latlon")
     x, y = env.dataset["x"].values, env.dataset["y"].values
-    grids = {}
-    for kind in WEATHER:
-        src = sc.RasterField(path=path)
-        with io.open_raster(path, str(path)) as ds:
-            present = io.select(ds, src, kind, str(path)) is not None
-        if present:
-            grids[kind] = io.read_field(src, kind, x, y, env.frame)
-    return grids
+    src = sc.RasterField(path=path)
+    with io.open_raster(path, str(path)) as ds:
+        if "band_data" in ds.data_vars:
+            kinds: tuple[str, ...] = (_band_kind(ds, path),)
+        else:
+            kinds = tuple(k for k in WEATHER if io.select(ds, src, k, str(path)) is not None)
+    return {kind: io.read_field(src, kind, x, y, env.frame) for kind in kinds}
 
 
 def load_update(path: str | Path, env: Environment) -> Update:

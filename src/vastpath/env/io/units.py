@@ -34,6 +34,10 @@ UNIT_ALIASES = {
 }  # fmt: skip
 """Spellings seen in raster files (lower case) -> a pint unit expression."""
 
+_LENGTHS = ("m", "km", "ft", "US survey foot")
+EXAMPLES = {"elevation": _LENGTHS, "visibility": _LENGTHS, "wind": ("m/s", "km/h", "kt")}
+"""Units of each kind that an error message offers as examples."""
+
 _UNIT_TEXT = re.compile(r"[A-Za-z_ /.-]{1,40}")
 """What a unit may look like before pint parses it: no digits or operators, so no expression
 that pint would have to evaluate (``10**10**10`` would take minutes)."""
@@ -59,7 +63,7 @@ def parse_unit(text: object, kind: str, field: str, where: str) -> tuple[str, fl
         return None
     raw = " ".join(str(text).strip().split())
     expr = UNIT_ALIASES.get(raw.lower(), raw)
-    known = ", ".join(("m", "km", "ft", "US survey foot", "m/s", "km/h", "kt"))
+    known = ", ".join(EXAMPLES[kind])
     article = "an" if kind[0] in "aeiou" else "a"
     problem = f"{where} {raw[:40]!r} is not {article} {kind} unit (e.g. {known})"
     if not _UNIT_TEXT.fullmatch(expr):
