@@ -16,6 +16,9 @@ interpolator of this module). Rules, in order:
   hypot(u, v) on the source grid) when given, else the first known name for the kind
   (:data:`NAMES`, :data:`UV_NAMES`). A weather file that lacks the field falls back to the
   constant :data:`DEFAULTS` with a :class:`DataWarning`; a DEM that lacks it is an error.
+- **axes**: rioxarray's names (``x``/``y``, ``longitude``/``latitude``), else the coordinates
+  that CF attributes mark as x / y (``axis``, ``standard_name``, or units ``degrees_east`` /
+  ``degrees_north``: ``lat``/``lon`` too).
 - **CRS**: the file's CRS (GeoTIFF tags, CF ``grid_mapping``), or WGS 84 for grids whose axes are
   latitude / longitude. None, or one pyproj cannot relate to WGS 84, is an error. Of a compound
   CRS (horizontal + vertical) the horizontal part places the pixels.
@@ -60,7 +63,14 @@ from vastpath.env.io.gdal import (
     bound_gdal_cache,
     restrict_gdal,
 )
-from vastpath.env.io.grid import horizontal, raster_crs, spatial_dims
+from vastpath.env.io.grid import (
+    CF_AXES,
+    cf_dim,
+    horizontal,
+    raster_crs,
+    spatial_dims,
+    with_spatial_dims,
+)
 from vastpath.env.io.opening import (
     CHUNK,
     GRIB_SUFFIXES,
@@ -97,6 +107,7 @@ from vastpath.env.io.variables import NAMES, STANDARD_NAMES, UV_NAMES, select
 __all__ = [
     "BASE_NAMES",
     "BASE_UNITS",
+    "CF_AXES",
     "CHUNK",
     "DEFAULTS",
     "DIMENSIONS",
@@ -119,6 +130,7 @@ __all__ = [
     "SourceField",
     "block_means",
     "bound_gdal_cache",
+    "cf_dim",
     "check_path",
     "check_points",
     "check_range",
@@ -135,4 +147,5 @@ __all__ = [
     "source_field",
     "spatial_dims",
     "unit_factor",
+    "with_spatial_dims",
 ]

@@ -12,7 +12,7 @@ from pyproj import CRS
 from scipy import ndimage
 
 from vastpath.env.frame import Frame
-from vastpath.env.io.grid import raster_crs, spatial_dims
+from vastpath.env.io.grid import raster_crs, spatial_dims, with_spatial_dims
 from vastpath.env.io.opening import open_raster, reading
 from vastpath.env.io.resample import sample
 from vastpath.env.io.units import BASE_NAMES, BASE_UNITS, check_range, unit_factor
@@ -53,6 +53,7 @@ def source_field(ds: xr.Dataset, src: RasterField, kind: str, field: str) -> Sou
     arrays = select(ds, src, kind, field)
     if arrays is None:
         return None
+    arrays = [with_spatial_dims(a, src.path, field) for a in arrays]
     first = arrays[0]
     xdim, ydim = spatial_dims(first, src.path, field)
     crs = raster_crs(first, src.path, field)
