@@ -10,6 +10,7 @@ import contextlib
 import json
 import math
 import os
+import re
 import tempfile
 from collections.abc import Iterator, Mapping
 from pathlib import Path
@@ -26,11 +27,14 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success it is renamed onto ``path``.
 
     For writers that want a file name (``savefig``, ``to_netcdf``). On error the temporary
-    file is removed and whatever was at ``path`` before is left untouched.
+    file is removed and whatever was at ``path`` before is left untouched. The temporary's
+    name holds the writer's process id, so that one left by a killed process can be told
+    from one being written (:func:`remove_orphan_temporaries`).
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=target.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=target.suffix,
+                               dir=target.parent)  # fmt: skip
     os.close(fd)
     tmp_path = Path(tmp)
     os.chmod(tmp_path, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual permissions
@@ -39,6 +43,32 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         os.replace(tmp_path, target)
     finally:
         tmp_path.unlink(missing_ok=True)
+
+
+_TEMPORARY = re.compile(r"\..+\.(?P<pid>\d+)\.[a-z0-9_]{8}(\.[^./]+)?")
+"""The name of an :func:`atomic_path` temporary: ``.NAME.PID.XXXXXXXX.SUFFIX``."""
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
+def remove_orphan_temporaries(folder: str | os.PathLike[str]) -> list[str]:
+    """Remove the :func:`atomic_path` temporaries in ``folder`` whose writer is gone (a
+    process killed before it could remove them); their names."""
+    removed = []
+    for p in Path(folder).glob(".*"):
+        m = _TEMPORARY.fullmatch(p.name)
+        if m and p.is_file() and not p.is_symlink() and not _alive(int(m["pid"])):
+            p.unlink(missing_ok=True)
+            removed.append(p.name)
+    return sorted(removed)
 
 
 def write_text(path: str | os.PathLike[str], text: str) -> Path:

@@ -17,7 +17,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from vastpath.atomic import write_json
+from vastpath.atomic import remove_orphan_temporaries, write_json
 
 if TYPE_CHECKING:
     from vastpath.scenario import Scenario
@@ -67,10 +67,12 @@ def write_manifest(
     seed: int | None,
     files: Iterable[Path],
 ) -> Path:
-    """Remove the previous run's stale outputs from ``out`` and write ``out/manifest.json``
+    """Remove the previous run's stale outputs from ``out`` (and the temporaries of a killed
+    run, :func:`~vastpath.atomic.remove_orphan_temporaries`) and write ``out/manifest.json``
     for ``files`` (paths inside ``out`` that this run wrote). Returns the manifest's path."""
     from vastpath import __version__
 
+    remove_orphan_temporaries(out)
     written = [Path(p) for p in files]
     names = {p.name for p in written}
     removed = []

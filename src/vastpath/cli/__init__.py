@@ -1,30 +1,43 @@
 """The ``vastpath`` command: ``main`` runs the typer ``app`` of :mod:`vastpath.cli.root`, on which
-each sub-command module registers when imported here."""
+each sub-command module registers when imported (:func:`load_app`). ``main`` takes SIGTERM
+before it imports them, so a SIGTERM at any moment but the interpreter's first tenth of a
+second ends the command with ``aborted`` and exit 130."""
 
 import signal
 import sys
 import warnings
 
-import typer
-from rich.markup import escape
+__all__ = ["app", "load_app", "main"]
 
-from vastpath.cli import (
-    batch_cmd,  # noqa: F401  (registers its command)
-    experiment_cmd,  # noqa: F401
-    export_cmd,  # noqa: F401
-    map_cmd,  # noqa: F401
-    plan_cmd,  # noqa: F401
-    replan_cmd,  # noqa: F401
-    scenario_cmd,  # noqa: F401
-    scenario_new,  # noqa: F401
-)
-from vastpath.cli.root import app, console
-from vastpath.errors import InputError
 
-__all__ = ["app", "main"]
+def load_app():  # -> typer.Typer (typer is imported here, not at the module's import)
+    """The typer app with every sub-command registered."""
+    from vastpath.cli import (  # noqa: F401  (each registers its command)
+        batch_cmd,
+        experiment_cmd,
+        export_cmd,
+        map_cmd,
+        plan_cmd,
+        replan_cmd,
+        scenario_cmd,
+        scenario_new,
+    )
+    from vastpath.cli.root import app
+
+    return app
+
+
+def __getattr__(name: str):
+    if name == "app":
+        return load_app()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def _warn_one_line(message, category, filename, lineno, file=None, line=None) -> None:
+    from rich.markup import escape
+
+    from vastpath.cli.root import console
+
     console.print(f"[bold yellow]warning:[/] {escape(str(message))}", highlight=False,
                   soft_wrap=True)  # fmt: skip
 
@@ -43,6 +56,25 @@ def main() -> None:
     warnings.filterwarnings("ignore", category=PendingDeprecationWarning)
     signal.signal(signal.SIGTERM, _terminate)  # clean up temporaries as on Ctrl-C
     try:
+        app = load_app()
+    except KeyboardInterrupt:
+        _aborted()
+    _run(app)
+
+
+def _aborted() -> None:
+    sys.stderr.write("aborted\n")
+    sys.exit(130)
+
+
+def _run(app) -> None:
+    import typer
+    from rich.markup import escape
+
+    from vastpath.cli.root import console
+    from vastpath.errors import InputError
+
+    try:
         code = app(standalone_mode=False)  # not standalone: typer returns typer.Exit's code
         if code == 130:  # Ctrl-C
             raise KeyboardInterrupt
@@ -57,8 +89,7 @@ def main() -> None:
                       highlight=False, soft_wrap=True)  # fmt: skip
         sys.exit(2)
     except (typer.Abort, KeyboardInterrupt):
-        console.print("aborted")
-        sys.exit(130)
+        _aborted()
     except typer.Exit as err:
         sys.exit(err.exit_code)
     except Exception as err:

@@ -7,6 +7,7 @@ the two layers are computed; the figures are then drawn by the workers in parall
 is the same function call as a serial drawing, so the PNG files are byte-identical
 (``tests/viz/test_workers.py``). Where fork is not the platform's way (not Linux), there is
 one core or this process is a daemonic worker itself, the figures are drawn in this process.
+The workers die with the command, also when it is killed (:func:`die_with`).
 """
 
 from __future__ import annotations
@@ -27,9 +28,25 @@ Job = tuple[Callable[..., Path], tuple[Any, ...]]
 """One figure: a drawing function of :mod:`vastpath.viz` and its arguments."""
 
 
-def _warm_up() -> None:
-    """Leave signals to the command (SIGTERM ends a worker, Ctrl-C is the command's), import
-    what the figures draw with and draw once (loads fonts and projections)."""
+PR_SET_PDEATHSIG = 1
+"""Linux ``prctl`` option: the signal this process gets when its parent dies."""
+
+
+def die_with(parent: int) -> None:
+    """End this process when ``parent`` (the process that forked it) dies, even by SIGKILL:
+    Linux ``prctl(PR_SET_PDEATHSIG, SIGKILL)``; if the parent is already gone, exit now."""
+    import ctypes
+
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() != parent:  # died before the prctl took effect
+        os._exit(1)
+
+
+def _warm_up(parent: int) -> None:
+    """Die with the command (:func:`die_with`), leave signals to it (SIGTERM ends a worker,
+    Ctrl-C is the command's), import what the figures draw with and draw once (loads fonts
+    and projections)."""
+    die_with(parent)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     from matplotlib.figure import Figure
@@ -60,7 +77,8 @@ class FigureWorkers:
         daemon = multiprocessing.current_process().daemon  # may not have children
         if sys.platform == "linux" and n > 1 and not daemon:
             self._pool = ProcessPoolExecutor(n, multiprocessing.get_context("fork"),
-                                             initializer=_warm_up)  # fmt: skip
+                                             initializer=_warm_up,
+                                             initargs=(os.getpid(),))  # fmt: skip
             self._pool.submit(_ready)  # with fork, all workers start at the first task
 
     def start(self, jobs: Sequence[Job]) -> Callable[[], list[Path]]:
