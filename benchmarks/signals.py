@@ -15,7 +15,6 @@ rerun into the same folder works and leaves the folder whole:
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import os
 import signal
@@ -27,52 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # the tests' helpers
+from tests.helpers.processes import half_written, leftovers
+
 START_S = 0.2
 """The earliest signal: before it Python starts and imports ``vastpath`` (about 0.1 s), and a
 SIGTERM then ends the process by its default action (nothing is written by then)."""
-
-GRACE_S = 5.0
-"""How long the session's other processes may outlive the command."""
-
-
-def session_pids(sid: int) -> list[int]:
-    """Live processes of session ``sid`` (Linux ``/proc``), zombies excluded."""
-    pids = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            text = stat.read_text()
-        except OSError:
-            continue
-        fields = text[text.rindex(")") + 2 :].split()  # after "pid (comm) "
-        if fields[0] != "Z" and int(fields[3]) == sid:
-            pids.append(int(stat.parent.name))
-    return pids
-
-
-def leftovers(sid: int, grace_s: float = GRACE_S) -> list[int]:
-    """The processes of session ``sid`` still alive after ``grace_s``."""
-    end = time.monotonic() + grace_s
-    while (alive := session_pids(sid)) and time.monotonic() < end:
-        time.sleep(0.05)
-    return alive
-
-
-def half_written(out: Path) -> list[str]:
-    """What in ``out`` is not whole: temporaries, JSON that does not parse, files that the
-    manifest names but that are missing or differ from its checksum."""
-    bad = [p.name for p in out.rglob(".*")]
-    for p in out.rglob("*.json"):
-        try:
-            json.loads(p.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
-            bad.append(p.name)
-    manifest = out / "manifest.json"
-    if manifest.is_file() and manifest.name not in bad:
-        for f in json.loads(manifest.read_text(encoding="utf-8"))["files"]:
-            p = out / f["name"]
-            if not p.is_file() or hashlib.sha256(p.read_bytes()).hexdigest() != f["sha256"]:
-                bad.append(f"{f['name']} (not as the manifest says)")
-    return bad
 
 
 def command(scenario: str, out: Path) -> list[str]:

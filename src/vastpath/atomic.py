@@ -7,10 +7,12 @@ that strict parsers reject. numpy scalars and arrays are written as numbers and 
 """
 
 import contextlib
+import errno
 import json
 import math
 import os
 import re
+import stat
 import tempfile
 from collections.abc import Iterator, Mapping
 from pathlib import Path
@@ -27,22 +29,49 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success it is renamed onto ``path``.
 
     For writers that want a file name (``savefig``, ``to_netcdf``). On error the temporary
-    file is removed and whatever was at ``path`` before is left untouched. The temporary's
+    file is removed and whatever was at ``path`` before is left untouched; a read-only file at
+    ``path`` is not replaced (PermissionError), and an OSError names ``path``. The temporary's
     name holds the writer's process id, so that one left by a killed process can be told
     from one being written (:func:`remove_orphan_temporaries`).
     """
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=target.suffix,
-                               dir=target.parent)  # fmt: skip
+    if target.is_file() and not _writable(target):
+        raise PermissionError(errno.EACCES, "is read-only; not replaced", str(target))
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=target.suffix,
+                                   dir=target.parent)  # fmt: skip
+    except OSError as err:  # named after the target, not the temporary
+        raise type(err)(err.errno, err.strerror, str(target)) from None
     os.close(fd)
     tmp_path = Path(tmp)
     os.chmod(tmp_path, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual permissions
     try:
         yield tmp_path
         os.replace(tmp_path, target)
+    except OSError as err:
+        if err.filename != str(tmp_path):
+            raise
+        raise type(err)(err.errno, err.strerror, str(target)) from None
     finally:
         tmp_path.unlink(missing_ok=True)
+
+
+def _writable(path: Path) -> bool:
+    """Whether the user may write ``path``: its owner's write bit (root too) and access."""
+    return bool(path.stat().st_mode & stat.S_IWUSR) and os.access(path, os.W_OK)
+
+
+def check_writable(folder: str | os.PathLike[str]) -> None:
+    """Create ``folder`` and a file in it, so that an unwritable output folder is an OSError
+    naming it before any long work."""
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as err:
+        raise type(err)(err.errno, err.strerror, str(folder)) from None
 
 
 _TEMPORARY = re.compile(r"\..+\.(?P<pid>\d+)\.[a-z0-9_]{8}(\.[^./]+)?")

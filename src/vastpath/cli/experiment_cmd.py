@@ -6,6 +6,7 @@ from typing import Annotated
 
 import typer
 
+from vastpath.atomic import check_writable
 from vastpath.cli.root import app, check_output_folder
 from vastpath.errors import InputError
 
@@ -75,6 +76,7 @@ def experiment(
         raise InputError("name", "give an experiment name, or --list to see them")
     chosen = EXPERIMENTS.get(name)
     check_output_folder(out)
+    check_writable(out)  # an unwritable folder: one error line, before any progress line
     settings = chosen.settings(
         runs=None if runs is None else _int("runs", runs),
         iters=None if iters is None else _int("iters", iters),

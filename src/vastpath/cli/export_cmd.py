@@ -12,6 +12,7 @@ The mission file is named after the plan: ``DIR/NAME.json`` -> ``DIR/NAME.plan``
 from __future__ import annotations
 
 import logging
+import os
 import sys
 from pathlib import Path
 from typing import Annotated, Any
@@ -34,7 +35,8 @@ def export_command(
         str, typer.Option("--format", "-f", help="geojson | kml | qgc | wpl.")
     ] = "geojson",
     out: Annotated[
-        Path | None, typer.Option("--out", "-o", help="Output file (default: beside the plan).")
+        str | None,
+        typer.Option("--out", "-o", metavar="PATH", help="Output file (default: beside the plan)."),
     ] = None,
     altitude: Annotated[
         str,
@@ -88,7 +90,7 @@ def export_command(
 def export(
     plan: Path,
     fmt: str,
-    out: Path | None,
+    out: str | None,
     altitude: str,
     home_alt: str | None,
     vehicle: str,
@@ -99,12 +101,17 @@ def export(
     allow_violations: bool,
     allow_synthetic: bool,
 ) -> None:
-    """``vastpath export`` with the options as given (``speeds``: cruise and hover, text):
-    write the mission file, or exit 3 when the export is refused."""
+    """``vastpath export`` with the options as given (``speeds``: cruise and hover, text; ``out``
+    as typed, so that a trailing separator says it names a folder): write the mission file, or
+    exit 3 when the export is refused."""
     from vastpath.missions import ExportRefused, default_path, export_plan, with_suffix
     from vastpath.planfile import read_plan_file
 
-    target = default_path(plan, fmt) if out is None else with_suffix(out, fmt)
+    named = default_path(plan, fmt)
+    if out is not None and out.endswith(("/", os.sep)):
+        raise InputError("--out", f"{out} names a folder; give the mission file's name (e.g. "
+                         f"{Path(out) / named.name})")  # fmt: skip
+    target = named if out is None else with_suffix(out, fmt)
     home_alt_m = parse_home_alt(home_alt)
     cruise_ms, hover_ms = (parse_number(text, option, "speed in m/s")
                            for text, option in zip(speeds, ("--cruise-speed", "--hover-speed"),
