@@ -4,9 +4,10 @@ Each trial starts ``vastpath plan SCENARIO --out DIR`` in a new session, sends t
 the command (its main process only, as ``kill PID`` does) at a seeded random moment of a full
 run's time (after :data:`START_S`), and checks: SIGTERM exits 130 with the one line
 ``aborted`` (0 or 3 when the run had finished); no process of the session is left 5 s after
-the command ended (the figure workers die with it); no half-written file (no temporary beside
-the outputs, every JSON file parses, every file the manifest names is as it says); and a
-rerun into the same folder works and leaves the folder whole:
+the command ended (the figure workers die with it); no half-written file (every JSON file
+parses, every file the manifest names is as it says, and after SIGTERM no temporary beside
+the outputs; after SIGKILL the writers' hidden temporaries stay); and a rerun into the same
+folder works and leaves the folder whole (a killed run's temporaries removed):
 
     .venv/bin/python benchmarks/signals.py [--trials 20] [--scenario paper] [--seed 0]
         [--out signals.json]
@@ -56,12 +57,14 @@ def trial(scenario: str, out: Path, sig: int, delay_s: float) -> dict:
         ok_exit = proc.returncode in (0, 3) or (proc.returncode == 130 and lines == ["aborted"])
     else:
         ok_exit = proc.returncode == -signal.SIGKILL
-    broken = half_written(out) if out.exists() else []
+    killed = sig == signal.SIGKILL  # its hidden temporaries stay until the rerun
+    broken = half_written(out, temporaries=not killed) if out.exists() else []
+    debris = len(half_written(out)) - len(broken) if out.exists() else 0
     rerun = subprocess.run(command(scenario, out), capture_output=True, text=True, timeout=300)
     return {"signal": signal.Signals(sig).name, "delay_s": round(delay_s, 3),
-            "exit": proc.returncode, "stderr_tail": lines[-1:] , "exit_ok": ok_exit,
-            "orphans": len(alive), "half_written": broken, "rerun_exit": rerun.returncode,
-            "rerun_whole": not half_written(out)}  # fmt: skip
+            "exit": proc.returncode, "stderr_tail": lines[-1:], "exit_ok": ok_exit,
+            "orphans": len(alive), "half_written": broken, "temporaries_left": debris,
+            "rerun_exit": rerun.returncode, "rerun_whole": not half_written(out)}  # fmt: skip
 
 
 def main() -> None:

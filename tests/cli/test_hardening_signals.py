@@ -75,4 +75,5 @@ def test_sigkill_leaves_no_figure_worker(tmp_path):
             os.kill(pid, signal.SIGKILL)
     assert proc.returncode == -signal.SIGKILL
     assert workers and alive == []
+    assert half_written(out, temporaries=False) == []  # hidden temporaries may stay till the rerun
     _rerun_is_whole(scenario, out)

@@ -34,10 +34,11 @@ def leftovers(sid: int, grace_s: float = GRACE_S) -> list[int]:
     return alive
 
 
-def half_written(out: Path) -> list[str]:
-    """What in ``out`` is not whole: temporaries, JSON that does not parse, files that the
-    manifest names but that are missing or differ from its checksum."""
-    bad = [p.name for p in out.rglob(".*")]
+def half_written(out: Path, temporaries: bool = True) -> list[str]:
+    """What in ``out`` is not whole: temporaries (unless not ``temporaries``: a SIGKILL leaves
+    its writers' hidden temporaries, which the next run removes), JSON that does not parse,
+    files that the manifest names but that are missing or differ from its checksum."""
+    bad = [p.name for p in out.rglob(".*")] if temporaries else []
     for p in out.rglob("*.json"):
         try:
             json.loads(p.read_text(encoding="utf-8"))
