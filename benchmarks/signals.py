@@ -56,7 +56,7 @@ def trial(scenario: str, out: Path, sig: int, delay_s: float) -> dict:
     if sig == signal.SIGTERM:
         ok_exit = proc.returncode in (0, 3) or (proc.returncode == 130 and lines == ["aborted"])
     else:
-        ok_exit = proc.returncode == -signal.SIGKILL
+        ok_exit = proc.returncode in (0, 3, -signal.SIGKILL)  # 0 / 3: it had finished
     killed = sig == signal.SIGKILL  # its hidden temporaries stay until the rerun
     broken = half_written(out, temporaries=not killed) if out.exists() else []
     debris = len(half_written(out)) - len(broken) if out.exists() else 0
