@@ -59,7 +59,10 @@ def main() -> None:
         app = load_app()
     except KeyboardInterrupt:
         _aborted()
-    _run(app)
+    try:
+        _run(app)
+    finally:  # done: a SIGTERM during the interpreter's teardown (default handlers) is moot
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)
 
 
 def _aborted() -> None:
