@@ -6,6 +6,7 @@ from typing import Annotated
 
 import typer
 
+from vastpath.atomic import check_writable
 from vastpath.cli import root
 from vastpath.cli.root import app, check_output_folder, shown
 from vastpath.errors import InputError
@@ -82,6 +83,7 @@ def experiment(
         budget=budget,
         seed=_int("seed", seed),
     )
+    check_writable(out)  # an unwritable folder: one error line, before any progress line
     if executor is None:
         executor = "dask" if scheduler else "process"
     pool = make_executor(executor, scheduler)

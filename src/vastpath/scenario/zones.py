@@ -11,6 +11,7 @@ import shapely
 from pydantic import AfterValidator, Field, model_validator
 
 from vastpath.scenario.base import Finite, NonNegative, Point2, Positive, Strict, Vertices
+from vastpath.scenario.geo import LatLon, LatLonVertices
 
 
 def simple_ring(vertices: list[Point2]) -> list[Point2]:
@@ -36,6 +37,7 @@ def simple_ring(vertices: list[Point2]) -> list[Point2]:
 
 
 Ring = Annotated[Vertices, AfterValidator(simple_ring)]
+LatLonRing = Annotated[LatLonVertices, AfterValidator(simple_ring)]
 """A vertex ring of a zone or the fence: a simple polygon (shapely's validity)."""
 
 
@@ -57,10 +59,10 @@ class Zone(Strict):
     name: str = ""
     kind: Literal["cylinder", "polygon"] = "cylinder"
     center_km: Point2 | None = None
-    center_latlon: Point2 | None = None
+    center_latlon: LatLon | None = None
     radius_m: Positive | None = None
     vertices_km: Ring | None = None
-    vertices_latlon: Ring | None = None
+    vertices_latlon: LatLonRing | None = None
     floor_m: Finite | None = None
     ceiling_m: Finite | None = None
     margin_m: NonNegative | None = None
@@ -84,7 +86,7 @@ class GeofenceSettings(Strict):
     """The polygon the whole route must stay inside (lat/lon or local km)."""
 
     vertices_km: Ring | None = None
-    vertices_latlon: Ring | None = None
+    vertices_latlon: LatLonRing | None = None
 
     @model_validator(mode="after")
     def _check(self) -> GeofenceSettings:
