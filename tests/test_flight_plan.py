@@ -8,6 +8,7 @@ import pytest
 from tests.helpers.pipeline_scenes import small_scenario
 
 import vastpath
+from vastpath import pipeline
 from vastpath import scenario as sc
 from vastpath.cli.plan_summary import flight_text
 from vastpath.env.build import build_dataset
@@ -153,3 +154,50 @@ def test_plan_json_flight_section_and_summary(head_route, tmp_path):
     assert flight_text({"time_s": 3725.0, "energy_wh": 812.4, "reserve_wh": 388.0}) == (
         "1 h 02 min / 812 Wh / 388 Wh left"
     )
+
+
+def test_the_time_term_by_hand_in_a_uniform_wind():
+    """A straight leg of L km against a uniform head wind w at air speed V takes L / (V - w):
+    the time term reads it in hours; with the tail wind, L / (V + w)."""
+    from vastpath.layer2.objective import RouteView
+    from vastpath.layer2.terms import make_term
+
+    base = small_scenario()
+    for direction, sign in ((90.0, -1.0), (270.0, 1.0)):  # from the east: the head wind east
+        s = with_wind(base, direction, cruise_speed_ms=20.0)
+        d = s.model_dump(mode="json", exclude_none=True)
+        d["environment"]["wind"].update(std=0.0, mean=8.0, features=[])
+        env = prepare_environment(sc.from_dict(d))
+        route = np.array([[-40.0, 0.0, 3000.0], [-10.0, 0.0, 3000.0]])
+        view = RouteView(route[None], Limits.of(env), 30.0)
+        hours = make_term("time", 1.0, {}).value(view)[0]
+        assert hours == pytest.approx(30e3 / (20.0 + sign * 8.0) / 3600.0, rel=1e-9)
+
+
+def test_the_time_term_trades_length_for_a_calm_lane():
+    """A 15 m/s head wind along the straight line, calm 10 km north of it: with the time term,
+    the direct search flies the longer way through the calm lane, and takes less time."""
+    s = with_wind(small_scenario(), 90.0, cruise_speed_ms=20.0)
+    d = s.model_dump(mode="json", exclude_none=True)
+    d["airspace"] = {"start_km": [-40.0, 0.0], "radius_km": 45.0}
+    d["environment"]["wind"].update(std=0.0, mean=8.0, features=[])
+    d["environment"]["visibility"].update(std=0.0, mean=30.0, features=[])
+    d["environment"]["elevation"].update(std=0.0, mean=200.0, features=[])
+    d["planner"]["path"].update(iterations=60, population=20, waypoints_direct=4)
+    plain = sc.from_dict(d)
+    ds = build_dataset(plain)
+    y = ds["y"].values[:, None] + 0.0 * ds["x"].values[None, :]
+    speed = np.where(np.abs(y) < 8.0, 15.0, 0.0).astype(ds["wind"].dtype)
+    ds["wind"] = ds["wind"].copy(data=speed)
+    ds["wind_u"] = ds["wind_u"].copy(data=-speed)  # from the east
+    ds["wind_v"] = ds["wind_v"].copy(data=np.zeros_like(speed))
+    timed = sc.from_dict(d | {"planner": d["planner"] | {"path": d["planner"]["path"] | {
+        "terms": [{"kind": "time", "weight": 1.0}]}}})  # fmt: skip
+    runs = {}
+    for name, scene in (("plain", plain), ("timed", timed)):
+        env = prepare_environment(scene, ds)
+        r = pipeline.plan(scene, "direct-amdbo", rng=0, environment=env, refine=False)
+        hours = flight_time_s(r.route[None], Flight.of(env.dataset, scene.uav))[0] / 3600
+        runs[name] = (r.metrics["L_km"], hours, np.abs(r.route[:, 1]).max())
+    (l_plain, h_plain, y_plain), (l_timed, h_timed, y_timed) = runs["plain"], runs["timed"]
+    assert l_timed > l_plain and h_timed < 0.7 * h_plain and y_timed > 8.0 > y_plain

@@ -42,7 +42,8 @@ class Limits:
     keep_in: KeepIn | None = None
     """Where the repair moves waypoints back to (not a check itself)."""
     flight: Flight | None = None
-    """The energy budget and wind (None: no endurance check), :mod:`vastpath.flight`."""
+    """The wind, the power model and the energy budget (:mod:`vastpath.flight`): the endurance
+    check runs when the budget is set; the time and energy cost terms read it."""
 
     @classmethod
     def of(cls, env: Environment, cylinders: Cylinders | None = None) -> Limits:
@@ -50,7 +51,7 @@ class Limits:
         against ``cylinders`` (default: all of the environment's)."""
         veh = env.vehicle
         uav = env.scenario.uav
-        flight = Flight.of(env.dataset, uav) if uav.usable_energy_wh is not None else None
+        flight = Flight.of(env.dataset, uav)
         return cls(
             terrain=env.terrain,
             band=veh.band,
@@ -251,7 +252,7 @@ def _angle_records(route: np.ndarray, limits: Limits) -> list[Violation]:
 def _endurance_records(route: np.ndarray, flight: Flight | None) -> list[Violation]:
     """Legs that make no way against the wind; the first leg at which the energy used passes
     the budget (usable less reserve), with the route's total (:mod:`vastpath.flight`)."""
-    if flight is None or len(route) < 2:
+    if flight is None or flight.usable_wh is None or len(route) < 2:
         return []
     legs = flight_legs(route[None], flight)
     air = flight.power.air_speed_ms

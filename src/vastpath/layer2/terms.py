@@ -16,6 +16,7 @@ from pydantic import BaseModel, ValidationError
 
 from vastpath.env.terrain import TerrainGrid
 from vastpath.errors import InputError
+from vastpath.flight import Flight, flight_energy_wh, flight_time_s
 from vastpath.layer2.objective import RouteView, Term, TermValue
 from vastpath.registry import Registry
 from vastpath.scenario.base import NonNegative, Positive, Strict
@@ -118,5 +119,40 @@ class AltitudeParams(Strict):
 def _altitude(p: AltitudeParams) -> TermValue:
     def value(view: RouteView) -> np.ndarray:
         return waypoint_altitude_cost(view.routes, view.limits.terrain, p.agl_m)
+
+    return value
+
+
+# --------------------------------------------------------------------------- time and energy
+
+
+class FlightParams(Strict):
+    """No parameters: the vehicle and the wind are the scenario's (``[uav]``, the wind grids)."""
+
+
+def _flight_of(view: RouteView) -> Flight:
+    flight = view.limits.flight
+    if flight is None:
+        raise InputError("planner.path.terms", "a time or energy term needs the limits' flight")
+    return flight
+
+
+@term_kind("time", FlightParams)
+def _time(p: FlightParams) -> TermValue:
+    """Flight time in hours under the wind (:func:`vastpath.flight.flight_time_s`): a route can
+    trade length for a tail wind; inf where a leg makes no way."""
+
+    def value(view: RouteView) -> np.ndarray:
+        return flight_time_s(view.routes, _flight_of(view)) / 3600.0
+
+    return value
+
+
+@term_kind("energy", FlightParams)
+def _energy(p: FlightParams) -> TermValue:
+    """Energy in kWh under the wind and the climbs (:func:`vastpath.flight.flight_energy_wh`)."""
+
+    def value(view: RouteView) -> np.ndarray:
+        return flight_energy_wh(view.routes, _flight_of(view)) * 1e-3
 
     return value
