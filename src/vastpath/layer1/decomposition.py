@@ -31,7 +31,7 @@ import xarray as xr
 
 from vastpath.errors import InputError
 from vastpath.layer1.probability import factor_grades, is_blocked, selection_probability
-from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
+from vastpath.layer1.probmap import ProbabilityMap, grid_labels
 from vastpath.scenario import Probability, Scenario
 
 BAND_FRACTION = 0.05
@@ -122,9 +122,7 @@ def subregion_sums(
     Cells are labelled once, graded by Table 1 (free cells only) and summed with ``bincount``.
     """
     n_sub = int(np.sum(sectors))
-    labels = subregion_labels(
-        block["x"].values[None, :], block["y"].values[:, None], edges_km, sectors
-    ).ravel()
+    labels = grid_labels(block["x"].values, block["y"].values, edges_km, sectors).ravel()
     inside = labels >= 0
     lab = labels[inside]
     fields = [block[v].values.ravel()[inside] for v in ("elevation", "visibility", "wind")]

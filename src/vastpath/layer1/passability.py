@@ -27,7 +27,7 @@ from vastpath.env.obstacles import Cylinders
 from vastpath.env.sampling import nearest_index
 from vastpath.errors import InputError
 from vastpath.layer1.planners import HeadingResult, plan_headings
-from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
+from vastpath.layer1.probmap import ProbabilityMap, grid_labels
 from vastpath.scenario import HeadingSettings
 
 FOUR_CONNECTED = ndimage.generate_binary_structure(2, 1)
@@ -112,7 +112,7 @@ class PassabilityGrid:
         ends = np.zeros((len(y), len(x)), dtype=bool)
         for px, py in (prob_map.start_km, (0.0, 0.0)):
             ends |= np.hypot(x[None, :] - px, y[:, None] - py) <= safety_km + res
-        labels = subregion_labels(x[None, :], y[:, None], prob_map.edges_km, prob_map.sectors)
+        labels = grid_labels(x, y, prob_map.edges_km, prob_map.sectors)
 
         def cell(px: float, py: float) -> tuple[int, int]:
             return int(nearest_index(y, py)), int(nearest_index(x, px))

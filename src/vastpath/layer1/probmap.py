@@ -48,6 +48,46 @@ def subregion_labels(
     return table.ravel()[ring]
 
 
+def grid_labels(
+    x_km: np.ndarray, y_km: np.ndarray, edges_km: np.ndarray, sectors: np.ndarray
+) -> np.ndarray:
+    """:func:`subregion_labels` of the raster ``y_km x x_km`` (1-D, ``x_km`` increasing), shape
+    ``(len(y_km), len(x_km))``, equal cell for cell, in time linear in the cells.
+
+    Along a row the label is constant between the crossings of the ring circles, of the sector
+    rays and of ``x = 0`` (closed form, per row). Each run takes the label of its first cell, and
+    the cells on both sides of every crossing are labelled by :func:`subregion_labels` itself,
+    so a crossing that rounding moves by a cell changes nothing.
+    """
+    x = np.asarray(x_km, dtype=float)
+    y = np.asarray(y_km, dtype=float)
+    if x.ndim != 1 or y.ndim != 1 or np.any(np.diff(x) <= 0):
+        return subregion_labels(x[None, :], y[:, None], edges_km, sectors)
+    n_bins = int(np.lcm.reduce(np.asarray(sectors, dtype=np.int64)))
+    angles = 2 * np.pi * np.arange(n_bins) / n_bins
+    angles = angles[np.abs(np.sin(angles)) > 1e-12]
+    edges = np.asarray(edges_km, dtype=float)[1:]
+    reach = np.sqrt(np.maximum(edges[None, :] ** 2 - y[:, None] ** 2, 0.0))
+    crossings = np.concatenate(
+        [reach, -reach, y[:, None] / np.tan(angles)[None, :], np.zeros((len(y), 1))], axis=1
+    )
+    starts = np.searchsorted(x, crossings)  # first cell at or past each crossing
+    row = np.broadcast_to(np.arange(len(y))[:, None], starts.shape)
+    flat = np.unique(
+        np.concatenate([(row * len(x) + starts)[starts < len(x)], np.arange(len(y)) * len(x)])
+    )
+    # run starts (every row starts one) and their labels, then the cells before each start
+    rows, cols = np.divmod(flat, len(x))
+    labels = np.repeat(
+        subregion_labels(x[cols], y[rows], edges_km, sectors), np.diff(flat, append=x.size * y.size)
+    )
+    before = flat[cols > 0] - 1
+    fix = np.concatenate([before, flat])
+    rows, cols = np.divmod(fix, len(x))
+    labels[fix] = subregion_labels(x[cols], y[rows], edges_km, sectors)
+    return labels.reshape(len(y), len(x))
+
+
 def annular_sector_geometry(
     r_in: np.ndarray, r_out: np.ndarray, phi0: np.ndarray, phi1: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
