@@ -15,13 +15,12 @@ from vastpath.layer1.decomposition import (
     merge_boundaries,
     row_blocks,
     sector_counts,
-    subregion_labels,
     subregion_statistics,
     subregion_sums,
 )
 from vastpath.layer1.graph import successor_table
 from vastpath.layer1.probability import grade, selection_probability
-from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.layer1.probmap import ProbabilityMap, subregion_labels
 from vastpath.scenario import Probability, builtin
 
 

@@ -7,7 +7,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from vastpath.layer1.corridor import Corridor
-from vastpath.layer1.probmap import ProbabilityMap, annular_sector_geometry
+from vastpath.layer1.probmap import (
+    ProbabilityMap,
+    annular_sector_geometry,
+    grid_labels,
+    subregion_labels,
+)
 
 
 def test_annular_sector_area_and_centroid_match_monte_carlo():
@@ -67,3 +72,40 @@ def test_corridor_round_trip():
     back = Corridor.from_json_dict(json.loads(json.dumps(c.to_json_dict())))
     assert np.array_equal(back.subregions, c.subregions)
     assert np.allclose(back.bounds, m.bounds[seq])
+
+
+@settings(derandomize=True, max_examples=60, deadline=None)
+@given(
+    n=st.integers(1, 120),
+    half_km=st.sampled_from([80.0, 200.0, 310.0, 700.0, 731.5]),
+    shift=st.sampled_from([0.0, 0.5]),
+    rows=st.integers(1, 90),
+    sectors=st.sampled_from([(8, 16, 32, 32, 32, 32), (4, 4, 8, 8, 8, 16), (1, 2, 2, 4, 4, 4)]),
+)
+def test_grid_labels_equal_subregion_labels_cell_for_cell(n, half_km, shift, rows, sectors):
+    # cell centres on the axes, on ring edges (80, 200, 310 km) and past the rim are included
+    x = np.linspace(-half_km, half_km, 2 * n + 1) + shift * half_km / n
+    y = np.linspace(-half_km, half_km, rows)
+    edges = np.asarray(ProbabilityMap.random(0).edges_km)
+    want = subregion_labels(x[None, :], y[:, None], edges, np.asarray(sectors))
+    assert np.array_equal(grid_labels(x, y, edges, np.asarray(sectors)), want)
+
+
+def test_grid_labels_on_the_diagonals_and_axes_of_a_symmetric_grid():
+    # x = y = 0 and |x| = |y| lie on sector rays of 8 sectors: every tie is resolved as by
+    # subregion_labels, and a 1 x 1 raster at the target is sub-region 0
+    c = np.arange(-50.0, 51.0, 5.0)
+    edges, sectors = np.array([0.0, 20.0, 70.0]), np.array([8, 8])
+    want = subregion_labels(c[None, :], c[:, None], edges, sectors)
+    assert np.array_equal(grid_labels(c, c, edges, sectors), want)
+    assert grid_labels(np.zeros(1), np.zeros(1), edges, sectors).tolist() == [[0]]
+
+
+def test_grid_labels_on_rows_within_rounding_of_the_x_axis():
+    # phi = pi - y / |x| rounds to pi for some cells of such a row and not for others
+    x = np.linspace(-700.0, 700.0, 4001)
+    y = np.array([-1e-13, -0.0, 0.0, 1e-15, 1e-13, 3e-11])
+    edges, sectors = np.array([0.0, 300.0, 700.0]), np.array([16, 32])
+    want = subregion_labels(x[None, :], y[:, None], edges, sectors)
+    assert {7, 8} <= set(want[-2].tolist())  # the inner ring's sectors 7 and 8 in one row
+    assert np.array_equal(grid_labels(x, y, edges, sectors), want)

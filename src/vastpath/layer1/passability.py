@@ -110,8 +110,13 @@ class PassabilityGrid:
         x, y = ds["x"].values, ds["y"].values
         res = float(ds.attrs["resolution_km"])
         ends = np.zeros((len(y), len(x)), dtype=bool)
-        for px, py in (prob_map.start_km, (0.0, 0.0)):
-            ends |= np.hypot(x[None, :] - px, y[:, None] - py) <= safety_km + res
+        for px, py in (prob_map.start_km, (0.0, 0.0)):  # within the disc's bounding box only
+            near_x = np.flatnonzero(np.abs(x - px) <= safety_km + res)
+            near_y = np.flatnonzero(np.abs(y - py) <= safety_km + res)
+            box = np.ix_(near_y, near_x)
+            ends[box] |= (
+                np.hypot(x[near_x][None, :] - px, y[near_y][:, None] - py) <= safety_km + res
+            )
         labels = grid_labels(x, y, prob_map.edges_km, prob_map.sectors)
 
         def cell(px: float, py: float) -> tuple[int, int]:
@@ -122,7 +127,10 @@ class PassabilityGrid:
     def first_unreached(self, sequence: np.ndarray) -> int | None:
         """Position in ``sequence`` of the first sub-region the start cannot reach through open
         corridor cells; ``len(sequence)`` when only the target is cut off; None: it passes."""
-        corridor = ndimage.binary_dilation(np.isin(self.labels, sequence), EIGHT_CONNECTED)
+        top = max(int(self.labels.max()), int(np.max(sequence, initial=-1)))
+        chosen = np.zeros(top + 2, dtype=bool)  # the last entry stands for label -1
+        chosen[sequence] = True
+        corridor = ndimage.binary_dilation(chosen[self.labels], EIGHT_CONNECTED)
         corridor |= self.ends
         components, _ = ndimage.label(self.open & corridor, structure=FOUR_CONNECTED)
         mine = components[self.start_cell]

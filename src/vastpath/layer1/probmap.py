@@ -55,9 +55,10 @@ def grid_labels(
     ``(len(y_km), len(x_km))``, equal cell for cell, in time linear in the cells.
 
     Along a row the label is constant between the crossings of the ring circles, of the sector
-    rays and of ``x = 0`` (closed form, per row). Each run takes the label of its first cell, and
-    the cells on both sides of every crossing are labelled by :func:`subregion_labels` itself,
-    so a crossing that rounding moves by a cell changes nothing.
+    rays and of ``x = 0`` (closed form, per row). A run starts at the first cell past each
+    crossing and at the cell after it; the first and the last cell of every run are labelled by
+    :func:`subregion_labels` itself, the others take the first cell's label, so a crossing that
+    rounding moves by a cell changes nothing.
     """
     x = np.asarray(x_km, dtype=float)
     y = np.asarray(y_km, dtype=float)
@@ -71,21 +72,24 @@ def grid_labels(
     crossings = np.concatenate(
         [reach, -reach, y[:, None] / np.tan(angles)[None, :], np.zeros((len(y), 1))], axis=1
     )
-    starts = np.searchsorted(x, crossings)  # first cell at or past each crossing
+    first = np.searchsorted(x, crossings)  # the first cell at or past each crossing
+    starts = np.concatenate([first, first + 1], axis=1)  # and the one after it
     row = np.broadcast_to(np.arange(len(y))[:, None], starts.shape)
     flat = np.unique(
         np.concatenate([(row * len(x) + starts)[starts < len(x)], np.arange(len(y)) * len(x)])
     )
-    # run starts (every row starts one) and their labels, then the cells before each start
+    # runs from every start (each row begins one) to the next, labelled by their first cell
     rows, cols = np.divmod(flat, len(x))
-    labels = np.repeat(
-        subregion_labels(x[cols], y[rows], edges_km, sectors), np.diff(flat, append=x.size * y.size)
-    )
-    before = flat[cols > 0] - 1
-    fix = np.concatenate([before, flat])
-    rows, cols = np.divmod(fix, len(x))
-    labels[fix] = subregion_labels(x[cols], y[rows], edges_km, sectors)
-    return labels.reshape(len(y), len(x))
+    runs = np.diff(flat, append=x.size * y.size)
+    labels = np.repeat(subregion_labels(x[cols], y[rows], edges_km, sectors), runs)
+    before = flat[cols > 0] - 1  # the last cell of each run, a crossing's other side
+    rows, cols = np.divmod(before, len(x))
+    labels[before] = subregion_labels(x[cols], y[rows], edges_km, sectors)
+    labels = labels.reshape(len(y), len(x))
+    # a row within rounding of the x axis runs along the rays at 0 and pi: labelled cell by cell
+    along = np.flatnonzero(np.abs(y) <= 1e-9 * np.max(np.abs(x)))
+    labels[along] = subregion_labels(x[None, :], y[along, None], edges_km, sectors)
+    return labels
 
 
 def annular_sector_geometry(
