@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, TypeVar
+from typing import TYPE_CHECKING, Annotated, TypeVar
 
 import typer
 from rich.console import Console
@@ -13,9 +13,10 @@ from rich.markup import escape
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from vastpath import scenario as sc
 from vastpath.cli.root import app, check_output_folder, console
-from vastpath.layer1.probmap import ProbabilityMap
+
+if TYPE_CHECKING:
+    from vastpath.layer1.probmap import ProbabilityMap
 
 T = TypeVar("T")
 
@@ -38,6 +39,7 @@ def map_command(
     """Build the environment and the layer-1 probability map; write map.json, environment.nc,
     Figs. 11, 12 and 13a, then plan the heading sequence: corridor.json and Fig. 13b; last
     manifest.json (seed, scenario hash, files; an older run's stale outputs are removed)."""
+    from vastpath import scenario as sc
     from vastpath.atomic import write_json
     from vastpath.env.build import check_scenario_sizes, write_environment
     from vastpath.manifest import write_manifest

@@ -15,7 +15,6 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from vastpath import scenario as sc
 from vastpath.cli import root
 from vastpath.cli.options import parse_latlon, parse_seeds
 from vastpath.cli.plan_stages import (
@@ -37,11 +36,14 @@ from vastpath.cli.root import app, check_output_folder
 from vastpath.errors import InputError
 
 if TYPE_CHECKING:
+    from vastpath import scenario as sc
     from vastpath.viz.workers import FigureWorkers
 
 
 def resolve_scenario(name: str) -> sc.Scenario:
     """A built-in scenario or a TOML file; neither is an error listing the built-in names."""
+    from vastpath import scenario as sc
+
     if name not in sc.builtin_names() and not Path(name).exists():
         raise InputError(
             "scenario",

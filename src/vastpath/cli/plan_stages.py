@@ -20,11 +20,11 @@ from rich.progress import (
     TimeElapsedColumn,
 )
 
-from vastpath import scenario as sc
 from vastpath.cli import root
 from vastpath.cli.root import console
 
 if TYPE_CHECKING:
+    from vastpath import scenario as sc
     from vastpath.env.environment import Environment
     from vastpath.pipeline import PlanResult
     from vastpath.viz.workers import FigureWorkers, Job

@@ -10,13 +10,13 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
-from vastpath import scenario as sc
 from vastpath.cli.root import app, check_output_folder, console
 from vastpath.errors import InputError
 
 if TYPE_CHECKING:
     import numpy as np
 
+    from vastpath import scenario as sc
     from vastpath.env.environment import Environment
     from vastpath.planfile import PlanFile
     from vastpath.replanning import ReplanResult
@@ -46,6 +46,8 @@ def parse_position(text: str, env: Environment) -> int | np.ndarray:
 def _scenario(plan: PlanFile, given: str | None) -> sc.Scenario:
     """The plan's scenario (``--scenario``, else its built-in name), started where the plan
     starts."""
+    from vastpath import scenario as sc
+
     name = given or plan.scenario
     if given is None and name not in sc.builtin_names():
         raise InputError("--scenario", f"the plan's scenario {name!r} is not built in; pass it")

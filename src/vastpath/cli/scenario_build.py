@@ -5,11 +5,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import numpy as np
-
-from vastpath import scenario as sc
 from vastpath.errors import InputError
+
+if TYPE_CHECKING:
+    from vastpath import scenario as sc
 
 CELLS_ACROSS = 400
 """Grid cells across the airspace diameter that the default resolution aims at."""
@@ -71,6 +72,9 @@ def new_scenario(
     :data:`DEFAULT_SAFETY_SHARE` of the radius. ``airspace`` adds fields such as
     ``start_agl_m``; ``units`` maps a field kind to the unit of its raster (``{"elevation":
     "ft"}``)."""
+    import numpy as np
+
+    from vastpath import scenario as sc
     from vastpath.env.frame import Frame
 
     frame = Frame(*target)

@@ -6,7 +6,6 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from vastpath import scenario as sc
 from vastpath.cli.root import app
 
 scenario_app = typer.Typer(help="Built-in and user scenarios.", no_args_is_help=True)
@@ -17,6 +16,8 @@ app.add_typer(scenario_app, name="scenario")
 def list_scenarios() -> None:
     """List the built-in scenarios."""
     from rich.console import Console
+
+    from vastpath import scenario as sc
 
     table = Table("name", "description")
     for name in sc.builtin_names():
@@ -29,6 +30,8 @@ def show(
     name: Annotated[str, typer.Argument(help="Built-in name or TOML path.")] = "paper",
 ) -> None:
     """Print a scenario as TOML (a built-in one, or a file after validation)."""
+    from vastpath import scenario as sc
+
     typer.echo(sc.resolve(name).to_toml(), nl=False)
 
 
@@ -36,6 +39,7 @@ def show(
 def check(path: Annotated[str, typer.Argument(help="Scenario TOML file.")]) -> None:
     """Validate a scenario file and its sizes against the limits; prints 'ok' or the first
     bad field (exit 2)."""
+    from vastpath import scenario as sc
     from vastpath.env.build import check_scenario_sizes
 
     s = sc.resolve(path)

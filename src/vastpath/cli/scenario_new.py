@@ -5,12 +5,11 @@ from __future__ import annotations
 
 import warnings
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.markup import escape
 
-from vastpath import scenario as sc
 from vastpath.cli.options import parse_latlon
 from vastpath.cli.root import console
 from vastpath.cli.scenario_build import (
@@ -20,9 +19,11 @@ from vastpath.cli.scenario_build import (
     VEHICLES,
     new_scenario,
 )
-from vastpath.cli.scenario_checks import check_scenario, describe_field, proportion_warnings
 from vastpath.cli.scenario_cmd import scenario_app
 from vastpath.errors import InputError
+
+if TYPE_CHECKING:
+    from vastpath import scenario as sc
 
 
 def _opt(help_text: str) -> typer.models.OptionInfo:
@@ -105,6 +106,7 @@ def _checked_scenario(
     """The scenario of ``scenario new``, its rasters read on a coarse grid (each is opened for
     the point check, the read and the summary); what was read and every warning on stderr. An
     error names the command-line option."""
+    from vastpath.cli.scenario_checks import check_scenario, describe_field
     from vastpath.env.io import DataWarning
 
     try:
@@ -137,6 +139,7 @@ def _report(
 ) -> None:
     """On stderr: constant weather, what was read of each raster, the vehicle's limits, the
     proportion warnings and a terrain below the obstacle threshold."""
+    from vastpath.cli.scenario_checks import proportion_warnings
     from vastpath.env.io import BASE_UNITS, DEFAULTS
 
     for kind in ("visibility", "wind"):
