@@ -17,7 +17,6 @@ improves).
 """
 
 import numpy as np
-from scipy.spatial.distance import cdist
 
 from vastpath.optim.optimiser import Run, Steps, register
 from vastpath.optim.optimisers.gwo import Leaders, hunt
@@ -33,6 +32,8 @@ def halfway_repair(v: np.ndarray, x: np.ndarray, lower: np.ndarray, upper: np.nd
 def neighbourhood(x: np.ndarray, x_gwo: np.ndarray) -> np.ndarray:
     """IGWO Eq. 10-11: wolf ``j`` neighbours wolf ``i`` when ``|x_i - x_j| <= R_i``, with
     ``R_i = |x_i - x_gwo_i|``; returns the boolean matrix (every wolf neighbours itself)."""
+    from scipy.spatial.distance import cdist  # only IGWO needs scipy.spatial (and its linalg)
+
     radius = np.sqrt(np.einsum("ij,ij->i", x - x_gwo, x - x_gwo))
     return cdist(x, x) <= radius[:, None]
 
