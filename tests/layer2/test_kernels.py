@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from vastpath.env.obstacles import Cylinders, segment_clearance_km
 from vastpath.env.terrain import TerrainGrid
 from vastpath.layer2.band import band_profile
-from vastpath.layer2.kernels import band_violation, near_clearance_km
+from vastpath.layer2.kernels import _sorted_index, band_violation, near_clearance_km
 from vastpath.vehicle import AltitudeBand
 
 
@@ -99,3 +99,15 @@ def test_near_clearance_of_one_hand_computed_pair():
     over = route.copy()
     over[..., 2] = 2500.0  # above the top: no clearance to keep
     assert near_clearance_km(over, cyl, 2.5)[0, 0] == np.inf
+
+
+@settings(derandomize=True, max_examples=200, deadline=None)
+@given(
+    xs=st.lists(st.sampled_from([-2.0, -1.0, 0.0, 0.5, 1.0, 3.0, np.inf, np.nan]), max_size=12),
+    v=st.sampled_from([-3.0, -1.0, 0.0, 0.25, 0.5, 1.0, 4.0, np.inf, -np.inf, np.nan]),
+)
+def test_sorted_index_is_numpys_searchsorted(xs, v):
+    # ties, infinities and NaN (numpy sorts NaN last) on both sides
+    a = np.sort(np.asarray(xs, dtype=float))
+    for side in ("left", "right"):
+        assert _sorted_index(a, v, side == "right") == np.searchsorted(a, v, side=side)

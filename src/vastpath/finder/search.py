@@ -76,7 +76,8 @@ def line_of_sight(is_open: np.ndarray, c0: float, r0: float, c1: float, r1: floa
 def _push(keys, nodes, size, key, node):
     if size == len(keys):
         keys2, nodes2 = np.empty(2 * size), np.empty(2 * size, dtype=np.int64)
-        keys2[:size], nodes2[:size] = keys, nodes
+        for k in range(size):  # element copies: no slice-assignment machinery to compile
+            keys2[k], nodes2[k] = keys[k], nodes[k]
         keys, nodes = keys2, nodes2
     k = size
     while k > 0:

@@ -210,18 +210,38 @@ def _segment_clearance(ax, ay, az, bx, by, bz, cx, cy, radius, bottom, top) -> f
 
 
 @numba.njit(**_JIT)
-def _near_clearance(p0, p1, order, xs, ys, radius, bottom, top, reach, per_route, out):
+def _sorted_index(xs, v, right):
+    """``np.searchsorted(xs, v, side="right" if right else "left")``, NaN sorting last as in
+    numpy (written out: numba's own searchsorted costs more to compile than the plan spends
+    in it)."""
+    lo, hi = 0, len(xs)
+    while lo < hi:
+        mid = (lo + hi) // 2
+        a = xs[mid]
+        if right:
+            past = not (v < a or (a != a and v == v))
+        else:
+            past = a < v or (v != v and a == a)
+        if past:
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@numba.njit(**_JIT)
+def _near_clearance(p0, p1, order, xs, ys, radius, r_max, bottom, top, reach, per_route, out):
     """Lower ``out[r, c]`` to the clearance of each segment of route ``r`` to each cylinder
-    ``c`` whose axis lies within the segment's reach (the window of axes sorted by x first)."""
-    r_max = radius.max()
+    ``c`` whose axis lies within the segment's reach (the window of axes sorted by x first;
+    ``r_max`` is the largest radius)."""
     for k in range(p0.shape[0]):
         r = k // per_route
         ax, ay, az = p0[k, 0], p0[k, 1], p0[k, 2]
         bx, by, bz = p1[k, 0], p1[k, 1], p1[k, 2]
         mx, my = 0.5 * (ax + bx), 0.5 * (ay + by)
         ball = 0.5 * math.hypot(bx - ax, by - ay) + r_max + reach
-        lo = np.searchsorted(xs, mx - ball, side="left")
-        hi = np.searchsorted(xs, mx + ball, side="right")
+        lo = _sorted_index(xs, mx - ball, False)
+        hi = _sorted_index(xs, mx + ball, True)
         for q in range(lo, hi):
             c = order[q]
             cx, cy = xs[q], ys[q]
@@ -244,7 +264,7 @@ def near_clearance_km(routes: np.ndarray, cylinders: Cylinders, within_km: float
         order, xs, ys = cylinders.by_x
         _near_clearance(
             routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3), order, xs, ys,
-            cylinders.radius_km, cylinders.bottom_m, cylinders.top_m, float(within_km), N - 1,
-            out,
+            cylinders.radius_km, float(cylinders.radius_km.max()), cylinders.bottom_m,
+            cylinders.top_m, float(within_km), N - 1, out,
         )  # fmt: skip
     return out

@@ -233,11 +233,13 @@ def keep_personal_bests(
         for i in range(n):
             if fit[r, i] < p_fit[r, i]:
                 p_fit[r, i] = fit[r, i]
-                p_x[r, i, :] = x[r, i, :]
+                for k in range(x.shape[2]):  # element loops: no slice-assignment machinery
+                    p_x[r, i, k] = x[r, i, k]
             if p_fit[r, i] < p_fit[r, i_best]:
                 i_best = i
         if p_fit[r, i_best] < best_f[r]:
             best_f[r] = p_fit[r, i_best]
-            best_x[r, :] = p_x[r, i_best, :]
+            for k in range(x.shape[2]):
+                best_x[r, k] = p_x[r, i_best, k]
             new_best[r] = True
     return new_best
