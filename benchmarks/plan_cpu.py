@@ -50,6 +50,7 @@ def archive(rev: str, into: Path) -> Path:
 
 
 def plan(src: Path, out: Path) -> dict[str, float]:
+    """:func:`measure` of the default ``vastpath plan --out out`` (``out`` emptied first)."""
     shutil.rmtree(out, ignore_errors=True)
     return measure(src, "plan", "--out", str(out))
 
@@ -69,8 +70,7 @@ def main() -> None:
         rows: dict[str, dict[str, list[float]]] = {k: {} for k in trees}
         for _ in range(args.rounds):
             for name, src in trees.items():
-                for key, run in (("help", lambda s: measure(s, "--help")), ("plan", plan_in(out))):
-                    got = run(src)
+                for key, got in (("help", measure(src, "--help")), ("plan", plan(src, out))):
                     rows[name].setdefault(f"{key} CPU s", []).append(got["cpu"])
                     rows[name].setdefault(f"{key} peak MiB", []).append(got["rss_mib"])
         if args.fresh:
@@ -85,10 +85,6 @@ def main() -> None:
         for key in this:
             a, b = median(this[key]), median(other[key])
             print(f"{key:<22} {a:>10.2f} {b:>10.2f} {a / b:5.2f}")
-
-
-def plan_in(out: Path):
-    return lambda src: plan(src, out)
 
 
 if __name__ == "__main__":
