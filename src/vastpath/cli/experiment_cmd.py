@@ -6,7 +6,6 @@ from typing import Annotated
 
 import typer
 
-from vastpath.atomic import check_writable
 from vastpath.cli import root
 from vastpath.cli.root import app, check_output_folder, shown
 from vastpath.errors import InputError
@@ -83,6 +82,8 @@ def experiment(
         budget=budget,
         seed=_int("seed", seed),
     )
+    from vastpath.atomic import check_writable
+
     check_writable(out)  # an unwritable folder: one error line, before any progress line
     if executor is None:
         executor = "dask" if scheduler else "process"

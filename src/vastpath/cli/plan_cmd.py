@@ -15,7 +15,6 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from vastpath import scenario as sc
 from vastpath.cli import root
 from vastpath.cli.flags import in_flags
 from vastpath.cli.options import parse_latlon, parse_seeds
@@ -35,15 +34,17 @@ from vastpath.cli.plan_summary import (
     summary_dict,
 )
 from vastpath.cli.root import app, check_output_folder
-from vastpath.cli.scenario_checks import dem_warnings
 from vastpath.errors import InputError
 
 if TYPE_CHECKING:
+    from vastpath import scenario as sc
     from vastpath.viz.workers import FigureWorkers
 
 
 def resolve_scenario(name: str) -> sc.Scenario:
     """A built-in scenario or a TOML file; neither is an error listing the built-in names."""
+    from vastpath import scenario as sc
+
     if name not in sc.builtin_names() and not Path(name).exists():
         raise InputError(
             "scenario",
@@ -98,6 +99,7 @@ def plan_command(
 ) -> None:
     """Plan a 3D route (layer 1 + layer 2) and write plan.json, route.geojson, map.json,
     Figs. 13b (corridor), 14a / 14b (2D and 3D route) and 16 (convergence) and report.html."""
+    from vastpath.cli.scenario_checks import dem_warnings
     from vastpath.pipeline import METHODS
 
     if method not in METHODS:

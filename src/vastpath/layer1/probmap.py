@@ -48,6 +48,50 @@ def subregion_labels(
     return table.ravel()[ring]
 
 
+def grid_labels(
+    x_km: np.ndarray, y_km: np.ndarray, edges_km: np.ndarray, sectors: np.ndarray
+) -> np.ndarray:
+    """:func:`subregion_labels` of the raster ``y_km x x_km`` (1-D, ``x_km`` increasing), shape
+    ``(len(y_km), len(x_km))``, equal cell for cell, in time linear in the cells.
+
+    Along a row the label is constant between the crossings of the ring circles, of the sector
+    rays and of ``x = 0`` (closed form, per row). A run starts at the first cell past each
+    crossing and at the cell after it; the first and the last cell of every run are labelled by
+    :func:`subregion_labels` itself, the others take the first cell's label, so a crossing that
+    rounding moves by a cell changes nothing.
+    """
+    x = np.asarray(x_km, dtype=float)
+    y = np.asarray(y_km, dtype=float)
+    if x.ndim != 1 or y.ndim != 1 or np.any(np.diff(x) <= 0):
+        return subregion_labels(x[None, :], y[:, None], edges_km, sectors)
+    n_bins = int(np.lcm.reduce(np.asarray(sectors, dtype=np.int64)))
+    angles = 2 * np.pi * np.arange(n_bins) / n_bins
+    angles = angles[np.abs(np.sin(angles)) > 1e-12]
+    edges = np.asarray(edges_km, dtype=float)[1:]
+    reach = np.sqrt(np.maximum(edges[None, :] ** 2 - y[:, None] ** 2, 0.0))
+    crossings = np.concatenate(
+        [reach, -reach, y[:, None] / np.tan(angles)[None, :], np.zeros((len(y), 1))], axis=1
+    )
+    first = np.searchsorted(x, crossings)  # the first cell at or past each crossing
+    starts = np.concatenate([first, first + 1], axis=1)  # and the one after it
+    row = np.broadcast_to(np.arange(len(y))[:, None], starts.shape)
+    flat = np.unique(
+        np.concatenate([(row * len(x) + starts)[starts < len(x)], np.arange(len(y)) * len(x)])
+    )
+    # runs from every start (each row begins one) to the next, labelled by their first cell
+    rows, cols = np.divmod(flat, len(x))
+    runs = np.diff(flat, append=x.size * y.size)
+    labels = np.repeat(subregion_labels(x[cols], y[rows], edges_km, sectors), runs)
+    before = flat[cols > 0] - 1  # the last cell of each run, a crossing's other side
+    rows, cols = np.divmod(before, len(x))
+    labels[before] = subregion_labels(x[cols], y[rows], edges_km, sectors)
+    labels = labels.reshape(len(y), len(x))
+    # a row within rounding of the x axis runs along the rays at 0 and pi: labelled cell by cell
+    along = np.flatnonzero(np.abs(y) <= 1e-9 * np.max(np.abs(x)))
+    labels[along] = subregion_labels(x[None, :], y[along, None], edges_km, sectors)
+    return labels
+
+
 def annular_sector_geometry(
     r_in: np.ndarray, r_out: np.ndarray, phi0: np.ndarray, phi1: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
