@@ -10,8 +10,9 @@ form that the band check of layer 2 uses instead of samples that can miss a peak
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -96,15 +97,24 @@ class TerrainGrid:
     dy: float
     values: np.ndarray
     block: int = BLOCK
-    block_min: np.ndarray = field(init=False, repr=False)
-    block_max: np.ndarray = field(init=False, repr=False)
-    max_m: float = field(init=False, repr=False)
 
-    def __post_init__(self) -> None:
-        lo, hi = _block_extremes(np.asarray(self.values, dtype=float), self.block)
-        object.__setattr__(self, "block_min", lo)
-        object.__setattr__(self, "block_max", hi)
-        object.__setattr__(self, "max_m", float(hi.max()))
+    @functools.cached_property
+    def _extremes(self) -> tuple[np.ndarray, np.ndarray]:
+        """The blocks' lowest and highest node values, computed when first read (a grid that
+        is only sampled, such as the wind's, never pays for them)."""
+        return _block_extremes(np.asarray(self.values, dtype=float), self.block)
+
+    @property
+    def block_min(self) -> np.ndarray:
+        return self._extremes[0]
+
+    @property
+    def block_max(self) -> np.ndarray:
+        return self._extremes[1]
+
+    @functools.cached_property
+    def max_m(self) -> float:
+        return float(self.block_max.max())
 
     @classmethod
     def from_dataset(cls, ds: xr.Dataset) -> TerrainGrid:
