@@ -126,3 +126,19 @@ def test_no_way_through_gives_no_path():
     is_open[3, 3] = is_open[5, 3] = is_open[4, 3] = False  # the gap walled off on one side
     path, _ = any_angle_path(is_open, np.array([0.0, 0.0]), np.array([8.0, 8.0]))
     assert path is None
+
+
+def test_the_search_compiles_one_heap_push():
+    # the start's entry is written into the heap directly: a call with a literal size 0 would
+    # be a second specialisation of _push for numba to compile on a first run. A fresh,
+    # uncached copy of the search types its calls again, so the count holds on a warm cache.
+    import numba
+
+    from vastpath.finder import search
+
+    fresh = numba.njit(search._lazy_theta.py_func)
+    grid = np.ones((6, 9), dtype=bool)
+    grid[1:5, 4] = False
+    _, found, expanded = fresh(grid, np.array([0.0, 2.0]), np.array([8.0, 2.0]))
+    assert found and expanded > 0
+    assert len(search._push.signatures) == 1

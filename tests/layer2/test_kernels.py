@@ -111,3 +111,15 @@ def test_sorted_index_is_numpys_searchsorted(xs, v):
     a = np.sort(np.asarray(xs, dtype=float))
     for side in ("left", "right"):
         assert _sorted_index(a, v, side == "right") == np.searchsorted(a, v, side=side)
+
+
+def test_two_node_and_longer_routes_share_one_compiled_clearance_kernel():
+    # the segment ends of a two-node route are strided views; they are copied to C order, so
+    # numba compiles the kernel once, not once per layout (a first run's compile time)
+    from vastpath.layer2.kernels import _near_clearance
+
+    cyl = Cylinders(np.array([[1.0, 1.0]]), np.array([0.5]), np.array([900.0]), np.array(["zone"]))
+    two = np.array([[[0.0, 0.0, 100.0], [3.0, 0.0, 100.0]]] * 2)  # two routes of one segment
+    four = np.array([[[0.0, 0.0, 100.0], [1.0, 0.0, 100.0], [2.0, 0.0, 100.0], [3.0, 0.0, 100.0]]])
+    assert np.all(near_clearance_km(two, cyl, 1.0) == near_clearance_km(four, cyl, 1.0)[0, 0])
+    assert len(_near_clearance.signatures) == 1

@@ -162,6 +162,14 @@ def _band_sums(p0, p1, values, x0, y0, dx, dy, block, block_min, block_max, h_mi
                 graded[r] += length * excess * 1e-3
 
 
+def _segment_ends(routes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Start and end points ``(n (N - 1), 3)`` of every segment of ``routes (n, N, 3)``, both
+    C-contiguous (for two-node routes the reshaped slices are strided views, a second
+    layout for numba to compile)."""
+    return (np.ascontiguousarray(routes[:, :-1].reshape(-1, 3)),
+            np.ascontiguousarray(routes[:, 1:].reshape(-1, 3)))  # fmt: skip
+
+
 def band_violation(
     routes: np.ndarray, terrain: TerrainGrid, band: AltitudeBand, cell_km: float, unit_km: float
 ) -> np.ndarray:
@@ -178,8 +186,9 @@ def band_violation(
     routes = np.ascontiguousarray(routes, dtype=float)
     n, N = routes.shape[:2]
     outside, graded = np.zeros(n), np.zeros(n)
+    p0, p1 = _segment_ends(routes)
     _band_sums(
-        routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3), terrain.values,
+        p0, p1, terrain.values,
         terrain.x0, terrain.y0, terrain.dx, terrain.dy, float(terrain.block), terrain.block_min,
         terrain.block_max, band.h_min_m, band.h_max_m, band.ceiling_m, BAND_TOLERANCE_M, N - 1,
         outside, graded,
@@ -209,11 +218,11 @@ def _segment_clearance(ax, ay, az, bx, by, bz, cx, cy, radius, bottom, top) -> f
     return math.sqrt(ex * ex + ey * ey) - radius
 
 
-@numba.njit(**_JIT)
+@numba.njit("intp(float64[::1], float64, boolean)", **_JIT)
 def _sorted_index(xs, v, right):
     """``np.searchsorted(xs, v, side="right" if right else "left")``, NaN sorting last as in
     numpy (written out: numba's own searchsorted costs more to compile than the plan spends
-    in it)."""
+    in it; one explicit signature, so that the two literal sides are not two compilations)."""
     lo, hi = 0, len(xs)
     while lo < hi:
         mid = (lo + hi) // 2
@@ -262,8 +271,9 @@ def near_clearance_km(routes: np.ndarray, cylinders: Cylinders, within_km: float
     out = np.full((n, len(cylinders)), np.inf)
     if len(cylinders):
         order, xs, ys = cylinders.by_x
+        p0, p1 = _segment_ends(routes)
         _near_clearance(
-            routes[:, :-1].reshape(-1, 3), routes[:, 1:].reshape(-1, 3), order, xs, ys,
+            p0, p1, order, xs, ys,
             cylinders.radius_km, float(cylinders.radius_km.max()), cylinders.bottom_m,
             cylinders.top_m, float(within_km), N - 1, out,
         )  # fmt: skip
