@@ -128,10 +128,11 @@ def test_no_way_through_gives_no_path():
     assert path is None
 
 
-def test_the_search_compiles_one_heap_push():
-    # the start's entry is written into the heap directly: a call with a literal size 0 would
-    # be a second specialisation of _push for numba to compile on a first run. A fresh,
-    # uncached copy of the search types its calls again, so the count holds on a warm cache.
+def test_the_search_compiles_one_heap_push_and_pop():
+    # the start's entry is written into the heap directly, its size typed int64: literal sizes
+    # would be second specialisations of _push and _pop for numba to compile on a first run.
+    # A fresh, uncached copy of the search types its calls again: the count holds on a warm
+    # cache too.
     import numba
 
     from vastpath.finder import search
@@ -141,4 +142,4 @@ def test_the_search_compiles_one_heap_push():
     grid[1:5, 4] = False
     _, found, expanded = fresh(grid, np.array([0.0, 2.0]), np.array([8.0, 2.0]))
     assert found and expanded > 0
-    assert len(search._push.signatures) == 1
+    assert len(search._push.signatures) == 1 and len(search._pop.signatures) == 1

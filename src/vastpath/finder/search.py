@@ -132,8 +132,9 @@ def _lazy_theta(is_open, s_pos, t_pos):
     keys, nodes = np.empty(1024), np.empty(1024, dtype=np.int64)
     tc, tr = t_pos[0], t_pos[1]
     g[s_node], parent[s_node] = 0.0, s_node
-    # the first entry of the heap written out: a literal size 0 would compile _push twice
-    keys[0], nodes[0], size = math.hypot(s_pos[0] - tc, s_pos[1] - tr), s_node, 1
+    # the first entry written out and the size typed int64: literal sizes would compile
+    # _push and _pop twice each
+    keys[0], nodes[0], size = math.hypot(s_pos[0] - tc, s_pos[1] - tr), s_node, np.int64(1)
     expanded = 0
     while size > 0:
         key, s, size = _pop(keys, nodes, size)
