@@ -126,3 +126,20 @@ def test_no_way_through_gives_no_path():
     is_open[3, 3] = is_open[5, 3] = is_open[4, 3] = False  # the gap walled off on one side
     path, _ = any_angle_path(is_open, np.array([0.0, 0.0]), np.array([8.0, 8.0]))
     assert path is None
+
+
+def test_the_search_compiles_one_heap_push_and_pop():
+    # the start's entry is written into the heap directly, its size typed int64: literal sizes
+    # would be second specialisations of _push and _pop for numba to compile on a first run.
+    # A fresh, uncached copy of the search types its calls again: the count holds on a warm
+    # cache too.
+    import numba
+
+    from vastpath.finder import search
+
+    fresh = numba.njit(search._lazy_theta.py_func)
+    grid = np.ones((6, 9), dtype=bool)
+    grid[1:5, 4] = False
+    _, found, expanded = fresh(grid, np.array([0.0, 2.0]), np.array([8.0, 2.0]))
+    assert found and expanded > 0
+    assert len(search._push.signatures) == 1 and len(search._pop.signatures) == 1
