@@ -114,3 +114,28 @@ def test_imports_run_down_the_floors() -> None:
 def test_every_listed_exception_is_still_needed() -> None:
     seen = {(unit, target) for _, unit, target in imports()}
     assert set(BACK_UP) <= seen, sorted(set(BACK_UP) - seen)
+
+
+REPLANNING_LAYER1 = {"vastpath.layer1.stage", "vastpath.layer1.corridor", "vastpath.layer1.probmap"}
+"""What replanning may import of layer 1: its stage's public functions and the data types the
+stage hands over (the corridor, the probability map)."""
+
+
+def test_replanning_uses_layer_1_through_its_stage_only() -> None:
+    wrong = []
+    for path in (SRC / "replanning").rglob("*.py"):
+        tree = ast.parse(path.read_text())
+        skip = _type_checking_lines(tree)
+        for node in ast.walk(tree):
+            if getattr(node, "lineno", None) in skip:
+                continue
+            names = []
+            if isinstance(node, ast.ImportFrom) and node.module == "vastpath":
+                names = [f"vastpath.{a.name}" for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module:
+                names = [node.module]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            wrong += [f"{path.name}: {n}" for n in names if n.startswith("vastpath.layer1")]
+    wrong = [w for w in wrong if w.split(": ")[1] not in REPLANNING_LAYER1]
+    assert not wrong, "\n".join(sorted(wrong))

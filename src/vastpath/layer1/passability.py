@@ -100,9 +100,10 @@ class PassabilityGrid:
         prob_map: ProbabilityMap,
         is_open: np.ndarray,
         safety_km: float,
+        labels: np.ndarray | None = None,
     ) -> PassabilityGrid:
         """The open cells ``is_open`` of ``ds`` (:func:`open_cells`) labelled with
-        ``prob_map``'s sub-regions.
+        ``prob_map``'s sub-regions (``labels``, :func:`grid_labels`, if known).
 
         The cells within S + one cell of the start and of the target stay open: the route must
         leave and reach them, and the exact checks of layer 2 judge how it does.
@@ -117,7 +118,8 @@ class PassabilityGrid:
             ends[box] |= (
                 np.hypot(x[near_x][None, :] - px, y[near_y][:, None] - py) <= safety_km + res
             )
-        labels = grid_labels(x, y, prob_map.edges_km, prob_map.sectors)
+        if labels is None:
+            labels = grid_labels(x, y, prob_map.edges_km, prob_map.sectors)
 
         def cell(px: float, py: float) -> tuple[int, int]:
             return int(nearest_index(y, py)), int(nearest_index(x, px))

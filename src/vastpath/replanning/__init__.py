@@ -31,8 +31,9 @@ Modules: ``updates`` (reading update files), ``apply`` (the new environment), ``
 as a plan); the names are re-exported here (``vastpath.replanning.replan``).
 """
 
+from vastpath.layer1.stage import repaired_map
 from vastpath.replanning.apply import apply_updates, zone_mask
-from vastpath.replanning.corridor import CorridorRepair, repair_corridor, repaired_map
+from vastpath.replanning.corridor import CorridorRepair, repair_corridor
 from vastpath.replanning.driver import replan, split_route
 from vastpath.replanning.plan_json import corridor_plan_from_json, plan_from_json
 from vastpath.replanning.result import ReplanResult

@@ -10,9 +10,7 @@ import numpy as np
 
 from vastpath.env.environment import Environment
 from vastpath.errors import InputError
-from vastpath.layer1.objective import HeadingObjective
-from vastpath.layer1.planners.base import make_result
-from vastpath.layer1.stage import CorridorPlan, adapted_decompositions
+from vastpath.layer1.stage import CorridorPlan, corridor_of, map_of
 from vastpath.pipeline import PlanResult
 from vastpath.planfile import PlanFile, plan_file_of
 from vastpath.replanning.result import plan_result
@@ -26,14 +24,10 @@ def corridor_plan_from_json(env: Environment, plan: PlanFile | Mapping[str, Any]
     """The layer-1 plan of a ``plan.json`` (validated if given as data) on ``env``: the map
     rebuilt with the decomposition the plan used (its ``adaptation``), the recorded
     impassable sub-regions blocked and the recorded sequence."""
-    from vastpath.layer1.decomposition import build_map
-
     h = _plan_file(plan).heading
     if h is None:
         raise InputError("plan.heading", "is missing (not a two-layer plan)")
-    variants = dict(adapted_decompositions(env.scenario.decomposition))
-    dec = variants.get(h.adaptation, env.scenario.decomposition)
-    prob_map = build_map(env.dataset, env.scenario.model_copy(update={"decomposition": dec}))
+    prob_map = map_of(env, h.adaptation)
     for name, indices in (("sequence", h.sequence), ("impassable", h.impassable)):
         beyond = [i for i, k in enumerate(indices) if k >= prob_map.n_subregions]
         if beyond:
@@ -43,11 +37,9 @@ def corridor_plan_from_json(env: Environment, plan: PlanFile | Mapping[str, Any]
     blocked = prob_map.blocked.copy()
     blocked[np.asarray(h.impassable, dtype=np.int64)] = True
     prob_map = dataclasses.replace(prob_map, blocked=blocked)
-    objective = HeadingObjective.from_settings(prob_map, env.scenario.planner.heading)
-    seq = np.asarray(h.sequence, dtype=np.int64)
-    heading = make_result(objective, seq, h.evaluations, h.method)
-    return CorridorPlan(heading, prob_map, heading.corridor(prob_map), tuple(h.impassable),
-                        h.passable, h.adaptation)  # fmt: skip
+    return corridor_of(env, prob_map, h.sequence, evaluations=h.evaluations, method=h.method,
+                       impassable=tuple(h.impassable), passable=h.passable,
+                       adaptation=h.adaptation)  # fmt: skip
 
 
 def plan_from_json(env: Environment, plan: PlanFile | Mapping[str, Any]) -> PlanResult:
