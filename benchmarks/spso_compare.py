@@ -42,18 +42,25 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from vastpath import scenario as sc
+from vastpath.env.build import build_dataset
+from vastpath.env.environment import Environment, prepare_environment
 from vastpath.env.fields import ridged_terrain
 from vastpath.env.obstacles import Cylinders
 from vastpath.env.terrain import TerrainGrid
-from vastpath.layer2.constraints import Limits
+from vastpath.finder import find_route
+from vastpath.layer2.constraints import Limits, check_route
 from vastpath.layer2.encoding import DirectEncoding, full_route
 from vastpath.layer2.objective import Objective, RouteView, Term
+from vastpath.layer2.repair import repair_route
 from vastpath.layer2.terms import make_term
 from vastpath.optim import minimize
+from vastpath.refine import densify, refine_route
 from vastpath.vehicle import AltitudeBand
 
 # ---------------------------------------------------------------- the scene (CreateModel.m)
@@ -90,6 +97,37 @@ def scene_limits(ground: TerrainGrid) -> Limits:
     return Limits(terrain=ground, band=AltitudeBand(Z_MIN, Z_MAX, math.inf), cylinders=cyl,
                   safety_km=DRONE / 1000.0, max_pitch_rad=math.radians(ANGLE_MAX_DEG),
                   max_yaw_rad=math.radians(ANGLE_MAX_DEG), step_km=0.005)  # fmt: skip
+
+
+def scene_env(ground: TerrainGrid) -> Environment:
+    """The scene as a vastpath environment, for the complete finder and the refine stage: the
+    map's square as the geofence (SPSO clamps its nodes to the map), the threats as cylinder
+    zones, calm weather that closes nothing, the UAV of :func:`scene_limits` (1 m safety
+    distance, band 100-200 m above ground, 45 degree pitch and turn) and ``ground`` sampled at
+    its cells (clamped to the map beyond it) as the terrain. The airspace disc circumscribes
+    the map, so its 5 m raster covers all of it."""
+    edge = float(km(1.0)), float(km(MAP))
+    calm = {"source": "synthetic", "std": 0.0, "correlation_km": 1.0}
+    zones = [{"name": f"threat {i}", "kind": "cylinder", "center_km": km(t[:2]).tolist(),
+              "radius_m": float(t[2])} for i, t in enumerate(THREATS)]  # fmt: skip
+    d = {
+        "name": "spso",
+        "airspace": {"start_km": km(START[:2]).tolist(), "radius_km": 0.71},
+        "environment": {"resolution_km": 0.005, "elevation": calm | {"mean": 0.0},
+                        "visibility": calm | {"mean": 10.0}, "wind": calm | {"mean": 0.0}},
+        "decomposition": {"sectors": [8], "min_ring_km": 0.2, "max_ring_km": 0.4},
+        "geofence": {"vertices_km": [[edge[0], edge[0]], [edge[1], edge[0]],
+                                     [edge[1], edge[1]], [edge[0], edge[1]]]},
+        "uav": {"altitude_min_m": Z_MIN, "altitude_max_m": Z_MAX, "ceiling_m": 1e4,
+                "max_pitch_deg": ANGLE_MAX_DEG, "max_yaw_deg": ANGLE_MAX_DEG,
+                "safety_distance_m": DRONE},
+        "zones": zones,
+    }  # fmt: skip
+    scenario = sc.from_dict(d)
+    ds = build_dataset(scenario)
+    x, y = np.clip(ds["x"].values, *edge), np.clip(ds["y"].values, *edge)
+    ds["elevation"] = (("y", "x"), ground(x[None, :], y[:, None]))
+    return prepare_environment(scenario, ds)
 
 
 def ends(ground: TerrainGrid) -> tuple[np.ndarray, np.ndarray]:
@@ -252,13 +290,61 @@ def spso(
     return gbest, gbest_f, nfev
 
 
+# ---------------------------------------------------------------- vastpath's stages
+RESERVE = 300
+"""Evaluations a search leaves of its budget for the repair and the refine after it (they used
+61-70 on this scene); every one they make is counted (:class:`CountedCost`)."""
+
+
+@dataclass
+class CountedCost:
+    """SPSO's F for the stages after a search (``repair_route`` calls ``terms``,
+    ``refine_route`` the cost itself), counting every route it evaluates."""
+
+    f: Callable[[np.ndarray], np.ndarray]
+    evals: int = 0
+
+    def __call__(self, routes: np.ndarray) -> np.ndarray:
+        self.evals += len(routes)
+        return self.f(routes)
+
+    def terms(self, routes: np.ndarray) -> dict[str, np.ndarray]:
+        return {"F": self(routes)}
+
+
+def direct_seed(enc: DirectEncoding, route: np.ndarray) -> np.ndarray:
+    """The direct decision vector ``(dim,)`` of waypoints on ``route (N, 3)``: each at the
+    middle of its slice of the axis (``u0 = 0.5``), where the route first reaches that far along
+    the axis, with the route's offset across it and its altitude there (clipped into the
+    disc's chord and the band)."""
+    start, w = np.asarray(enc.start_km, float), enc.n_waypoints
+    axis = np.asarray(enc.target_km, float) - start
+    e = axis / np.hypot(*axis)
+    normal = np.array([-e[1], e[0]])
+    pts = densify(route, 0.001)
+    rel = pts[:, :2] - start
+    run = max(float(np.hypot(*axis)) - enc.approach_km, 0.0)
+    mid = (np.arange(w) + 0.5) / w * run
+    idx = np.minimum(np.searchsorted(np.maximum.accumulate(rel @ e), mid), len(pts) - 1)
+    foot = start + mid[:, None] * e
+    half = np.sqrt(np.maximum(enc.radius_km**2 - np.sum(foot**2, axis=-1), 1e-12))
+    U = np.full((w, 3), 0.5)
+    U[:, 1] = np.clip(0.5 + (rel[idx] @ normal) / (2 * half), 0.0, 1.0)
+    xy = enc.decode(U.ravel()[None])[0, :, :2]
+    lo, hi = enc.band.limits(enc.terrain(xy[:, 0], xy[:, 1]))
+    U[:, 2] = np.clip((pts[idx, 2] - lo) / np.where(hi > lo, hi - lo, 1.0), 0.0, 1.0)
+    return U.ravel()
+
+
 # ---------------------------------------------------------------- the comparison
-PLANNERS = ("SPSO (port)", "AMDBO direct", "AMDBO spherical")
+PLANNERS = ("SPSO (port)", "AMDBO direct", "AMDBO refined", "finder refined",
+            "seeded refined", "AMDBO spherical")  # fmt: skip
 
 
 def run(seeds: int, budgets: list[int]) -> None:
-    ground = terrain()
-    lim = scene_limits(ground)
+    env = scene_env(terrain())
+    ground = env.terrain
+    lim, checks = scene_limits(ground), Limits.of(env)
     start, end = ends(ground)
     objective = spso_objective()
     d = float(np.linalg.norm(end - start))
@@ -276,26 +362,43 @@ def run(seeds: int, budgets: list[int]) -> None:
     def direct_routes(X: np.ndarray) -> np.ndarray:
         return full_route(enc.decode(X), start, end)
 
+    def cost(routes: np.ndarray) -> np.ndarray:
+        return objective(routes, lim, d)
+
     def cost_of(routes_of):
-        return lambda X: objective(routes_of(X), lim, d)
+        return lambda X: cost(routes_of(X))
+
+    finder_cost = CountedCost(cost)  # the finder's route refined as the plan does: no seed
+    found = refine_route(find_route(env, start=start, target=end).route, checks, finder_cost)
 
     def plan(name: str, seed: int, budget: int) -> tuple[np.ndarray, int]:
         rng = np.random.default_rng(seed)
         if name == PLANNERS[0]:
             best, _, nfev = spso(cost_of(spherical_routes), START, rng, max_evals=budget)
             return spherical_routes(best[None])[0], nfev
-        routes_of = direct_routes if name == PLANNERS[1] else unit_routes
-        init = enc.straight_population(30, rng) if name == PLANNERS[1] else None
-        res = minimize(cost_of(routes_of), "amdbo", bounds=unit, pop_size=30, max_evals=budget,
-                       rng=rng, init=init)  # fmt: skip
-        return routes_of(res.x[None])[0], res.nfev
+        if name == PLANNERS[3]:
+            return found, finder_cost.evals
+        routes_of = unit_routes if name == PLANNERS[5] else direct_routes
+        after = name in PLANNERS[2:5]  # repaired and refined as vastpath's plan does
+        init = None if name == PLANNERS[5] else enc.initial_population(30, rng)
+        used = finder_cost.evals if name == PLANNERS[4] else 0
+        if name == PLANNERS[4]:  # one beetle of the 30 on the finder's refined route
+            init[0] = direct_seed(enc, found)
+        res = minimize(cost_of(routes_of), "amdbo", bounds=unit, pop_size=30, rng=rng,
+                       max_evals=budget - used - (RESERVE if after else 0), init=init)  # fmt: skip
+        route = routes_of(res.x[None])[0]
+        if not after:
+            return route, res.nfev
+        counted = CountedCost(cost)
+        route = refine_route(repair_route(route, checks, counted), checks, counted)
+        return route, res.nfev + used + counted.evals
 
-    straight = objective(np.stack([start, end])[None], lim, d)[0]
+    straight = cost(np.stack([start, end])[None])[0]
     print(f"SPSO scene: {len(THREATS)} threats, {NODES} nodes; cost F = 5 J1 + J2 + 10 J3 + J4 "
           f"(straight line: {straight}); medians over {seeds} seeds")  # fmt: skip
     head = ("budget", "planner", "F", "best F", "worst F", "5 J1", "J2", "10 J3", "J4",
-            "evals", "cpu s")  # fmt: skip
-    print("{:>7} {:<16} {:>8} {:>8} {:>8} {:>7} {:>6} {:>7} {:>6} {:>7} {:>6}".format(*head))
+            "evals", "safe", "cpu s")  # fmt: skip
+    print("{:>7} {:<16} {:>8} {:>8} {:>8} {:>7} {:>6} {:>7} {:>6} {:>7} {:>4} {:>6}".format(*head))
     for budget in budgets:
         for name in PLANNERS:
             rows = []
@@ -305,12 +408,13 @@ def run(seeds: int, budgets: list[int]) -> None:
                 cpu = time.process_time() - t
                 v = objective.values(RouteView(route[None], lim, d))
                 parts = [w.weight * v[w.name][0] for w in objective.terms]
-                rows.append([v["F"][0], *parts, nfev, cpu])
+                rows.append([v["F"][0], *parts, nfev, not check_route(route, checks), cpu])
             a = np.array(rows)
             med = np.median(a, axis=0)
             print(f"{budget:>7} {name:<16} {med[0]:>8.1f} {a[:, 0].min():>8.1f} "
                   f"{a[:, 0].max():>8.1f} {med[1]:>7.1f} {med[2]:>6.1f} {med[3]:>7.1f} "
-                  f"{med[4]:>6.1f} {int(a[:, 5].max()):>7} {med[6]:>6.1f}")  # fmt: skip
+                  f"{med[4]:>6.1f} {int(a[:, 5].max()):>7} {int(a[:, 6].sum()):>4} "
+                  f"{med[7]:>6.1f}")  # fmt: skip
 
 
 def main() -> None:
