@@ -314,25 +314,26 @@ class CountedCost:
 
 def direct_seed(enc: DirectEncoding, route: np.ndarray) -> np.ndarray:
     """The direct decision vector ``(dim,)`` of waypoints on ``route (N, 3)``: each at the
-    middle of its slice of the axis (``u0 = 0.5``), where the route first reaches that far along
-    the axis, with the route's offset across it and its altitude there (clipped into the
-    disc's chord and the band)."""
+    middle of its slice of the axis (``u0 = 0.5``), where the route (sampled every metre) first
+    comes that far along the axis, with the route's offset across it and its altitude there
+    (clipped into the disc's chord and the band)."""
     start, w = np.asarray(enc.start_km, float), enc.n_waypoints
     axis = np.asarray(enc.target_km, float) - start
     e = axis / np.hypot(*axis)
     normal = np.array([-e[1], e[0]])
     pts = densify(route, 0.001)
     rel = pts[:, :2] - start
+    along = np.maximum.accumulate(rel @ e)  # how far along the axis the route has come
     run = max(float(np.hypot(*axis)) - enc.approach_km, 0.0)
     mid = (np.arange(w) + 0.5) / w * run
-    idx = np.minimum(np.searchsorted(np.maximum.accumulate(rel @ e), mid), len(pts) - 1)
     foot = start + mid[:, None] * e
     half = np.sqrt(np.maximum(enc.radius_km**2 - np.sum(foot**2, axis=-1), 1e-12))
     U = np.full((w, 3), 0.5)
-    U[:, 1] = np.clip(0.5 + (rel[idx] @ normal) / (2 * half), 0.0, 1.0)
+    U[:, 1] = np.clip(0.5 + np.interp(mid, along, rel @ normal) / (2 * half), 0.0, 1.0)
     xy = enc.decode(U.ravel()[None])[0, :, :2]
     lo, hi = enc.band.limits(enc.terrain(xy[:, 0], xy[:, 1]))
-    U[:, 2] = np.clip((pts[idx, 2] - lo) / np.where(hi > lo, hi - lo, 1.0), 0.0, 1.0)
+    alt = np.interp(mid, along, pts[:, 2])
+    U[:, 2] = np.clip((alt - lo) / np.where(hi > lo, hi - lo, 1.0), 0.0, 1.0)
     return U.ravel()
 
 

@@ -126,3 +126,22 @@ def test_the_weighted_sum_of_mycost():
     assert values["J1"][0] == pytest.approx(j1) and values["J3"][0] == pytest.approx(0.02)
     assert values["J2"][0] == 0.0 and values["J4"][0] == 0.0
     assert values["F"][0] == pytest.approx(5 * j1 + 10 * 20)
+
+
+def test_the_direct_seed_recovers_the_waypoints_of_a_direct_route():
+    # waypoints at the middles of their slices (u0 = 0.5): the seed reads them back off the route
+    ground = sp.terrain()
+    start, end = sp.ends(ground)
+    enc = sp.DirectEncoding(sp.NODES, 0.5, start[:2], end[:2], ground, sp.scene_limits(ground).band)
+    gen = np.random.default_rng(4)
+    for _ in range(3):
+        U = np.column_stack([np.full(sp.NODES, 0.5), gen.uniform(0.1, 0.9, (2, sp.NODES)).T])
+        route = sp.full_route(enc.decode(U.ravel()[None]), start, end)[0]
+        assert sp.direct_seed(enc, route) == pytest.approx(U.ravel(), abs=1e-9)
+
+
+def test_counted_cost_counts_every_route_both_ways():
+    counted = sp.CountedCost(lambda routes: routes[:, 0, 0])
+    routes = np.zeros((4, 2, 3))
+    assert counted(routes[:3]).tolist() == [0.0] * 3 and counted.terms(routes)["F"].shape == (4,)
+    assert counted.evals == 7
