@@ -32,9 +32,20 @@ the band 100-200 m above ground), started around the straight line as the direct
 ("AMDBO direct"); and AMDBO over SPSO's own encoding, ``(r, psi, phi)`` scaled to [0, 1]
 ("AMDBO spherical"), which tells the optimiser from the encoding.
 
+vastpath's plan on the scene (:func:`scene_env`, checked by ``Limits.of`` of it): "AMDBO
+refined" is the direct search repaired (:func:`~vastpath.layer2.repair.repair_route`) and
+refined (:func:`~vastpath.refine.refine_route`) as ``vastpath plan --method direct-amdbo``
+does, both given SPSO's F; "finder refined" is the complete finder's route
+(:func:`~vastpath.finder.find_route`, no seed, no cost) refined; "seeded refined" is the
+direct search with one of its 30 starting beetles on that route (:func:`direct_seed`, the
+other 29 as for "AMDBO direct"), then repaired and refined. Every F the repair and the refine
+evaluate is counted (:class:`CountedCost`), the seed's refine included; a search stops
+:data:`RESERVE` evaluations short of the budget to leave them room. "safe": the routes of the
+seeds that the exact checks pass (:func:`~vastpath.layer2.constraints.check_route`).
+
 Budgets: ``--budgets`` evaluations for both (default: 9000, vastpath's 30 x 300, and
 SPSO's own 100,500). Printed per budget: the median, best and worst SPSO cost over the seeds,
-the weighted terms (medians), the evaluations used (most) and CPU seconds.
+the weighted terms (medians), the evaluations used (most), the safe routes and CPU seconds.
 """
 
 from __future__ import annotations
