@@ -381,7 +381,9 @@ def run(seeds: int, budgets: list[int]) -> None:
         return lambda X: cost(routes_of(X))
 
     finder_cost = CountedCost(cost)  # the finder's route refined as the plan does: no seed
+    t = time.process_time()
     found = refine_route(find_route(env, start=start, target=end).route, checks, finder_cost)
+    found_cpu = time.process_time() - t  # counted in the rows that use it
 
     def plan(name: str, seed: int, budget: int) -> tuple[np.ndarray, int]:
         rng = np.random.default_rng(seed)
@@ -417,7 +419,7 @@ def run(seeds: int, budgets: list[int]) -> None:
             for seed in range(seeds):
                 t = time.process_time()
                 route, nfev = plan(name, seed, budget)
-                cpu = time.process_time() - t
+                cpu = time.process_time() - t + (found_cpu if name in PLANNERS[3:5] else 0.0)
                 v = objective.values(RouteView(route[None], lim, d))
                 parts = [w.weight * v[w.name][0] for w in objective.terms]
                 rows.append([v["F"][0], *parts, nfev, not check_route(route, checks), cpu])
