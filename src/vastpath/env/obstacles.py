@@ -50,7 +50,7 @@ class Cylinders:
         defaults = {"bottom_m": -np.inf, "margin_km": np.nan}
         for field in ("radius_km", "top_m", "bottom_m", "margin_km"):
             value = getattr(self, field)
-            arr = np.full(m, defaults[field]) if value is None else np.asarray(value, float)
+            arr = np.full(m, defaults[field]) if value is None else np.ascontiguousarray(value, float)
             if arr.shape != (m,):
                 raise ValueError(f"{field} needs shape ({m},), got {arr.shape}")
             object.__setattr__(self, field, arr)
