@@ -102,9 +102,9 @@ def closures(env: Environment, grow_km: float = 0.0, *, core: bool = False) -> l
         alone = dataclasses.replace(env, prisms=one, geofence=None)
         out.append(Closure(str(prisms.name[k]), float(margins[k]), zone_cells(alone),
                            functools.partial(_to_prism, one)))  # fmt: skip
-    centres = np.stack(np.meshgrid(x, y), axis=-1)
     res = env.resolution_km
     if env.geofence is not None:
+        centres = np.stack(np.meshgrid(x, y), axis=-1)
         outside = ~env.geofence.contains(centres)
         if grow > 0:
             edt = ndimage.distance_transform_edt(~outside, sampling=res)
@@ -118,7 +118,7 @@ def closures(env: Environment, grow_km: float = 0.0, *, core: bool = False) -> l
         edt = ndimage.distance_transform_edt(~no_data, sampling=res)
         out.append(Closure("no-data", 0.0, no_data | (edt < grow + res / np.sqrt(2.0))
                            if grow > 0 else no_data))  # fmt: skip
-    beyond = np.hypot(centres[..., 0], centres[..., 1]) > env.radius_km - grow
+    beyond = np.hypot(x[None, :], y[:, None]) > env.radius_km - grow  # no (ny, nx, 2) centres
     if beyond.any():
         out.append(Closure("airspace edge", 0.0, beyond))
     return out
