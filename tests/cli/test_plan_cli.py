@@ -215,3 +215,17 @@ def test_a_rerun_without_figures_removes_the_older_runs_figures(tmp_path):
     assert "report.html" not in names and "fig16_convergence.png" not in names
     listed = {f["name"] for f in json.loads((out / "manifest.json").read_text())["files"]}
     assert "plan.json" in listed and "report.html" not in listed
+
+
+def test_the_plan_freezes_the_heap_it_has_imported_before_the_workers_fork():
+    import gc
+
+    from vastpath.cli.plan_cmd import figure_workers
+
+    gc.unfreeze()
+    try:
+        with figure_workers(False) as workers:
+            assert workers is None
+            assert gc.get_freeze_count() > 0  # later collections skip the imported objects
+    finally:
+        gc.unfreeze()

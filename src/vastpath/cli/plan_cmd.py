@@ -128,8 +128,11 @@ def plan_command(
 def figure_workers(figures: bool) -> contextlib.AbstractContextManager[FigureWorkers | None]:
     """Figure workers, started now (before the bars' thread) so that they warm up while the
     plan runs; none without figures."""
+    import gc
+
     from vastpath.viz.workers import FigureWorkers
 
+    gc.freeze()  # the imported heap: no collection in this process or the workers walks it
     return FigureWorkers() if figures else contextlib.nullcontext()
 
 
