@@ -3,13 +3,15 @@
     .venv/bin/python benchmarks/plan_cpu.py [--baseline a7fdf04] [--rounds 5] [--fresh]
 
 Each round runs, for this tree and then for the baseline (a ``git archive`` of the revision in
-a temporary folder, its numba cache warmed by one plan first), ``vastpath --help`` and the
-default ``vastpath plan --out DIR`` (``paper``, seed 0, figures and report included) in a fresh
-process, and reads the CPU seconds (user + sys, the figure workers included) and the peak
-resident memory of the largest process from ``getrusage(RUSAGE_CHILDREN)`` of a process that
-runs only that command. Medians over the rounds and their ratios are printed. ``--fresh`` adds
-the first plan after a fresh install: each tree copied to an empty folder (so numba's cache,
-which lives beside the sources, is empty), CPU of its first plan against its second.
+a temporary folder, its numba cache warmed by one plan first), ``vastpath --help``, the default
+``vastpath plan --out DIR`` (``paper``, seed 0, figures and report included) and the same with
+``--no-figures`` in a fresh process, and reads the CPU seconds (user + sys, the figure workers
+included) and the peak resident memory of the largest process from
+``getrusage(RUSAGE_CHILDREN)`` of a process that runs only that command. Medians over the
+rounds and their ratios are printed; ``outputs CPU s`` is the median of each round's plan less
+its ``--no-figures`` plan (the figures and the report). ``--fresh`` adds the first plan after a
+fresh install: each tree copied to an empty folder (so numba's cache, which lives beside the
+sources, is empty), CPU of its first plan against its second.
 """
 
 from __future__ import annotations
@@ -49,10 +51,10 @@ def archive(rev: str, into: Path) -> Path:
     return into / "src"
 
 
-def plan(src: Path, out: Path) -> dict[str, float]:
-    """:func:`measure` of the default ``vastpath plan --out out`` (``out`` emptied first)."""
+def plan(src: Path, out: Path, *flags: str) -> dict[str, float]:
+    """:func:`measure` of ``vastpath plan --out out FLAGS`` (``out`` emptied first)."""
     shutil.rmtree(out, ignore_errors=True)
-    return measure(src, "plan", "--out", str(out))
+    return measure(src, "plan", "--out", str(out), *flags)
 
 
 def main() -> None:
@@ -70,9 +72,14 @@ def main() -> None:
         rows: dict[str, dict[str, list[float]]] = {k: {} for k in trees}
         for _ in range(args.rounds):
             for name, src in trees.items():
-                for key, got in (("help", measure(src, "--help")), ("plan", plan(src, out))):
+                bare = plan(src, out, "--no-figures")
+                for key, got in (("help", measure(src, "--help")), ("plan", plan(src, out)),
+                                 ("plan --no-figures", bare)):  # fmt: skip
                     rows[name].setdefault(f"{key} CPU s", []).append(got["cpu"])
                     rows[name].setdefault(f"{key} peak MiB", []).append(got["rss_mib"])
+                rows[name].setdefault("outputs CPU s", []).append(
+                    rows[name]["plan CPU s"][-1] - bare["cpu"]
+                )
         if args.fresh:
             for name, rev in (("this tree", "HEAD"), (args.baseline, args.baseline)):
                 for i in range(args.rounds):
@@ -81,10 +88,10 @@ def main() -> None:
                     rows[name].setdefault("first plan CPU s", []).append(first)
                     rows[name].setdefault("first / second plan", []).append(first / second)
         this, other = rows.values()
-        print(f"{'median of ' + str(args.rounds):<22} {'this tree':>10} {args.baseline:>10} ratio")
+        print(f"{'median of ' + str(args.rounds):<28} {'this tree':>10} {args.baseline:>10} ratio")
         for key in this:
             a, b = median(this[key]), median(other[key])
-            print(f"{key:<22} {a:>10.2f} {b:>10.2f} {a / b:5.2f}")
+            print(f"{key:<28} {a:>10.2f} {b:>10.2f} {a / b:5.2f}")
 
 
 if __name__ == "__main__":
