@@ -3,6 +3,7 @@ clearances (exact point checks as the oracle); at the margins themselves every o
 centre does; the closures name what closes each cell."""
 
 import functools
+import math
 
 import numpy as np
 from hypothesis import given, settings
@@ -80,3 +81,13 @@ def test_closures_name_what_closes_each_cell():
     core = {c.name: c for c in closures(env, core=True)}
     assert not core["zone hut"].cells[row, col]  # the hut itself is 0.3 km wide
     assert core["zone hut"].cells.sum() < found["zone hut"].cells.sum()
+
+
+def test_without_a_fence_the_disc_edge_closes_the_centres_beyond_the_shrunk_radius():
+    env = flat_env()  # no fence, no zone: the disc is the only closure
+    x, y = env.dataset["x"].values, env.dataset["y"].values
+    for grow in (0.0, safe_growth_km(env)):
+        (edge,) = closures(env, grow)
+        assert edge.name == "airspace edge"
+        by_cell = [[math.hypot(a, b) > 20.0 - grow for a in x] for b in y]
+        assert (edge.cells == np.array(by_cell)).all()
