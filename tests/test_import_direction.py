@@ -73,28 +73,34 @@ def _type_checking_lines(tree: ast.AST) -> set[int]:
     return lines
 
 
+def imported(path: Path) -> list[str]:
+    """The ``vastpath`` modules (or package names) that the file at ``path`` imports, lazy
+    imports included, those under ``TYPE_CHECKING`` not."""
+    tree = ast.parse(path.read_text())
+    skip = _type_checking_lines(tree)
+    out = []
+    for node in ast.walk(tree):
+        if getattr(node, "lineno", None) in skip:
+            continue
+        names = []
+        if isinstance(node, ast.ImportFrom) and node.module == "vastpath":
+            # from vastpath import env; the version is the package's, imported first anyway
+            names = [f"vastpath.{a.name}" for a in node.names if a.name != "__version__"]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names = [node.module]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        out += [n for n in names if n == "vastpath" or n.startswith("vastpath.")]
+    return out
+
+
 def imports() -> list[tuple[str, str, str]]:
     """``(file, importing unit, imported unit)`` for every ``vastpath`` import."""
     out = []
     for path in SRC.rglob("*.py"):
         rel = path.relative_to(SRC)
         unit = rel.parts[0].removesuffix(".py")
-        tree = ast.parse(path.read_text())
-        skip = _type_checking_lines(tree)
-        for node in ast.walk(tree):
-            if getattr(node, "lineno", None) in skip:
-                continue
-            names = []
-            if isinstance(node, ast.ImportFrom) and node.module == "vastpath":
-                # from vastpath import env; the version is the package's, imported first anyway
-                names = [f"vastpath.{a.name}" for a in node.names if a.name != "__version__"]
-            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-                names = [node.module]
-            elif isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            for name in names:
-                if name == "vastpath" or name.startswith("vastpath."):
-                    out.append((str(rel), unit, _unit(name)))
+        out += [(str(rel), unit, _unit(name)) for name in imported(path)]
     return out
 
 
@@ -122,20 +128,10 @@ stage hands over (the corridor, the probability map)."""
 
 
 def test_replanning_uses_layer_1_through_its_stage_only() -> None:
-    wrong = []
-    for path in (SRC / "replanning").rglob("*.py"):
-        tree = ast.parse(path.read_text())
-        skip = _type_checking_lines(tree)
-        for node in ast.walk(tree):
-            if getattr(node, "lineno", None) in skip:
-                continue
-            names = []
-            if isinstance(node, ast.ImportFrom) and node.module == "vastpath":
-                names = [f"vastpath.{a.name}" for a in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.module:
-                names = [node.module]
-            elif isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            wrong += [f"{path.name}: {n}" for n in names if n.startswith("vastpath.layer1")]
-    wrong = [w for w in wrong if w.split(": ")[1] not in REPLANNING_LAYER1]
-    assert not wrong, "\n".join(sorted(wrong))
+    wrong = sorted(
+        f"{path.name}: {name}"
+        for path in (SRC / "replanning").rglob("*.py")
+        for name in imported(path)
+        if name.startswith("vastpath.layer1") and name not in REPLANNING_LAYER1
+    )
+    assert not wrong, "\n".join(wrong)
