@@ -351,11 +351,12 @@ def with_complete_route(result: PlanResult, found: FoundRoute | None = None) -> 
             pass
     refined = [(refine_route(f.route, final, cost), f) for f in founds
                if np.all(np.isfinite(f.route))]  # fmt: skip
+    ranked = [(_rank(r, final, cost), r, f) for r, f in refined]
     timings = result.timings_s | {"finder": time.perf_counter() - t0}
-    if not refined:
+    if not ranked:
         return dataclasses.replace(result, timings_s=timings)
-    candidate, found = min(refined, key=lambda c: _rank(c[0], final, cost))
-    if _rank(candidate, final, cost) >= _rank(result.route, final, cost):
+    rank, candidate, found = min(ranked, key=lambda c: c[0])
+    if rank >= _rank(result.route, final, cost):
         return dataclasses.replace(result, timings_s=timings)
     terms = cost.terms(candidate[None])
     return dataclasses.replace(

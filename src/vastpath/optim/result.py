@@ -30,6 +30,14 @@ class OptimizeResult:
     status: Status
     message: str
 
+    @classmethod
+    def without_search(cls, f: float, message: str) -> "OptimizeResult":
+        """The result of a route that no search produced (read from a file, found by the
+        complete finder): no point, no evaluations, no history; ``f`` its cost (NaN: unknown)."""
+        return cls(x=np.zeros(0), f=float(f), nfev=0, nit=0, history=np.zeros(0),
+                   history_nfev=np.zeros(0, dtype=np.int64), method="",
+                   status="done" if np.isfinite(f) else "nonfinite", message=message)
+
 
 def outcome(f: float, termination_message: str) -> tuple[Status, str]:
     """The ``status`` and ``message`` of a run whose best value is ``f``."""

@@ -110,10 +110,8 @@ def _complete_remaining(env: Environment, flown: np.ndarray) -> _Layer2 | None:
     violations = [v for v in check_route(full, final) if v.segment >= junction]
     if violations:
         return None
-    nothing = OptimizeResult(x=np.zeros(0), f=float(cost(route[None])[0]), nfev=0, nit=0,
-                             history=np.zeros(0), history_nfev=np.zeros(0, dtype=np.int64),
-                             method="", status="done",
-                             message="no search: the complete finder's route")  # fmt: skip
+    nothing = OptimizeResult.without_search(cost(route[None])[0],
+                                            "no search: the complete finder's route")
     return _Layer2(route, found.route, nothing, cost, final, [], "complete finder, refined")
 
 

@@ -51,9 +51,7 @@ def plan_from_json(env: Environment, plan: PlanFile | Mapping[str, Any]) -> Plan
     if len(plan.waypoints) < 2:
         raise InputError("plan.waypoints", "hold no route (an infeasible plan cannot be replanned)")
     route = plan.route()
-    opt = OptimizeResult(x=np.zeros(0), f=float("nan"), nfev=0, nit=0, history=np.zeros(0),
-                         history_nfev=np.zeros(0, dtype=np.int64), method="", status="nonfinite",
-                         message="read from a plan file: no search was run")  # fmt: skip
+    opt = OptimizeResult.without_search(float("nan"), "read from a plan file: no search was run")
     return plan_result(
         method=plan.method or "two-layer", optimiser=plan.optimiser, seed=plan.seed,
         route=route, decision_waypoints=0, searched=route, terms={}, metrics={}, violations=[],
