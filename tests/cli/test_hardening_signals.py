@@ -40,18 +40,25 @@ def _rerun_is_whole(scenario: Path, out: Path) -> None:
     assert half_written(out) == []
 
 
-def test_sigterm_while_writing_the_outputs_exits_130(tmp_path):
-    scenario = write_scene(tmp_path, scene(airspace__target_latlon=[30.0, 90.0]))
-    out, log = tmp_path / "out", tmp_path / "stderr.txt"
-    proc = _start(scenario, out, log)
+def _signalled(proc: subprocess.Popen, ready, signum: int) -> list[int]:
+    """Send ``signum`` to the command once ``ready()``, wait for it to end, and return the
+    processes of its session still alive then (killed, so no test leaves any behind)."""
     try:
-        _until(lambda: out.is_dir() and any(out.iterdir()))  # the first output (or temporary)
-        proc.send_signal(signal.SIGTERM)
+        _until(ready)
+        proc.send_signal(signum)
         proc.wait(timeout=60)
     finally:
         alive = leftovers(proc.pid)
         for pid in alive:
             os.kill(pid, signal.SIGKILL)
+    return alive
+
+
+def test_sigterm_while_writing_the_outputs_exits_130(tmp_path):
+    scenario = write_scene(tmp_path, scene(airspace__target_latlon=[30.0, 90.0]))
+    out, log = tmp_path / "out", tmp_path / "stderr.txt"
+    proc = _start(scenario, out, log)
+    alive = _signalled(proc, lambda: out.is_dir() and any(out.iterdir()), signal.SIGTERM)
     assert proc.returncode == 130, log.read_text()
     assert log.read_text().strip().splitlines() == ["aborted"]
     assert alive == []
@@ -64,15 +71,13 @@ def test_sigkill_leaves_no_figure_worker(tmp_path):
     scenario = write_scene(tmp_path, scene(airspace__target_latlon=[30.0, 90.0]))
     out, log = tmp_path / "out", tmp_path / "stderr.txt"
     proc = _start(scenario, out, log)
-    try:
-        _until(lambda: len(session_pids(proc.pid)) >= 3)  # the command and two workers
-        workers = set(session_pids(proc.pid)) - {proc.pid}
-        proc.send_signal(signal.SIGKILL)
-        proc.wait(timeout=60)
-    finally:
-        alive = leftovers(proc.pid)
-        for pid in alive:
-            os.kill(pid, signal.SIGKILL)
+    workers: set[int] = set()
+
+    def workers_started() -> bool:  # the command and two workers
+        workers.update(set(session_pids(proc.pid)) - {proc.pid})
+        return len(workers) >= 2
+
+    alive = _signalled(proc, workers_started, signal.SIGKILL)
     assert proc.returncode == -signal.SIGKILL
     assert workers and alive == []
     assert half_written(out, temporaries=False) == []  # hidden temporaries may stay till the rerun
