@@ -243,6 +243,17 @@ def spherical_to_cart(pos: np.ndarray, start: np.ndarray) -> np.ndarray:
     return out
 
 
+def cart_to_spherical(nodes: np.ndarray, start: np.ndarray, box: Box) -> np.ndarray:
+    """The inverse of :func:`spherical_to_cart` for nodes ``(n, 3)`` in map units: the position
+    ``(3, n)`` of the steps between them (``phi`` as SphericalToCart.m measures it, from +y
+    towards +x), clipped into ``box``."""
+    step = np.diff(np.vstack([start, nodes]), axis=0)
+    r = np.linalg.norm(step, axis=1)
+    psi = np.arcsin(np.divide(step[:, 2], r, out=np.zeros_like(r), where=r > 0))
+    phi = np.arctan2(step[:, 0], step[:, 1])
+    return np.clip(np.stack([r, psi, phi]), box.lo[:, None], box.hi[:, None])
+
+
 def to_routes(nodes: np.ndarray, ground: TerrainGrid, start: np.ndarray,
               end: np.ndarray) -> np.ndarray:  # fmt: skip
     """Nodes ``(m, n, 3)`` in map units (height above ground) -> vastpath routes."""
@@ -270,14 +281,19 @@ def pso_step(
 def spso(
     cost: callable, start: np.ndarray, rng: np.random.Generator, *, n_pop: int = 500,
     max_it: int = 200, max_evals: int | None = None, w: float = 1.0, wdamp: float = 0.98,
+    seed: np.ndarray | None = None,
 ) -> tuple[np.ndarray, float, int]:  # fmt: skip
     """SPSO_MAIN.m: ``(best position (3, n), its cost, evaluations)``; ``cost`` maps positions
-    ``(m, 3, n)`` to ``(m,)``. ``max_evals`` stops before an iteration that would pass it."""
+    ``(m, 3, n)`` to ``(m,)``. ``max_evals`` stops before an iteration that would pass it.
+    ``seed`` (a position ``(3, n)``, not in SPSO) replaces the first particle of the first
+    draw, as the seeded AMDBO rows replace one beetle."""
     box = Box.of(START, END, NODES)
     size = (n_pop, 3, NODES)
     nfev = 0
     while True:  # the initialisation loop: until one particle has a finite cost
         x = rng.uniform(box.lo[:, None], box.hi[:, None], size)
+        if seed is not None and nfev == 0:
+            x[0] = seed
         f = cost(x)
         nfev += n_pop
         if np.isfinite(f).any():
@@ -323,11 +339,12 @@ class CountedCost:
         return {"F": self(routes)}
 
 
-def direct_seed(enc: DirectEncoding, route: np.ndarray) -> np.ndarray:
+def direct_seed(enc: DirectEncoding, route: np.ndarray, heights: str = "route") -> np.ndarray:
     """The direct decision vector ``(dim,)`` of waypoints on ``route (N, 3)``: each at the
     middle of its slice of the axis (``u0 = 0.5``), where the route (sampled every metre) first
-    comes that far along the axis, with the route's offset across it and its altitude there
-    (clipped into the disc's chord and the band)."""
+    comes that far along the axis, with the route's offset across it (clipped into the disc's
+    chord) and, by ``heights``, the route's altitude there clipped into the band (``"route"``)
+    or the band's middle (``"middle"``, ``u2 = 0.5``: the ground track alone)."""
     start, w = np.asarray(enc.start_km, float), enc.n_waypoints
     axis = np.asarray(enc.target_km, float) - start
     e = axis / np.hypot(*axis)
@@ -341,16 +358,45 @@ def direct_seed(enc: DirectEncoding, route: np.ndarray) -> np.ndarray:
     half = np.sqrt(np.maximum(enc.radius_km**2 - np.sum(foot**2, axis=-1), 1e-12))
     U = np.full((w, 3), 0.5)
     U[:, 1] = np.clip(0.5 + np.interp(mid, along, rel @ normal) / (2 * half), 0.0, 1.0)
-    xy = enc.decode(U.ravel()[None])[0, :, :2]
-    lo, hi = enc.band.limits(enc.terrain(xy[:, 0], xy[:, 1]))
-    alt = np.interp(mid, along, pts[:, 2])
-    U[:, 2] = np.clip((alt - lo) / np.where(hi > lo, hi - lo, 1.0), 0.0, 1.0)
+    if heights == "route":
+        xy = enc.decode(U.ravel()[None])[0, :, :2]
+        lo, hi = enc.band.limits(enc.terrain(xy[:, 0], xy[:, 1]))
+        alt = np.interp(mid, along, pts[:, 2])
+        U[:, 2] = np.clip((alt - lo) / np.where(hi > lo, hi - lo, 1.0), 0.0, 1.0)
     return U.ravel()
 
 
 # ---------------------------------------------------------------- the comparison
-PLANNERS = ("SPSO (port)", "AMDBO direct", "AMDBO refined", "finder refined",
-            "seeded refined", "AMDBO spherical")  # fmt: skip
+@dataclass(frozen=True)
+class Planner:
+    """One row: SPSO, the finder's route, or AMDBO in an ``encoding`` (``direct`` or
+    ``spherical``) with ``pop`` beetles, one of them on the finder's route by ``seed``
+    (``None``: none; ``"route"`` or ``"middle"``: the heights of :func:`direct_seed`), the
+    search's route bare or, ``after``, repaired and refined as ``vastpath plan`` does."""
+
+    name: str
+    kind: str = "amdbo"  # "spso", "finder", "amdbo"
+    encoding: str = "direct"
+    pop: int = 30
+    seed: str | None = None
+    after: bool = False
+
+
+PLANNERS = (
+    Planner("SPSO (port)", "spso"),
+    Planner("SPSO seeded", "spso", seed="middle"),
+    Planner("AMDBO direct"),
+    Planner("AMDBO direct 500", pop=500),
+    Planner("AMDBO spherical", encoding="spherical"),
+    Planner("seeded", seed="middle"),
+    Planner("seeded 500", pop=500, seed="middle"),
+    Planner("AMDBO refined", after=True),
+    Planner("finder refined", "finder"),
+    Planner("seeded refined", seed="route", after=True),
+)
+"""The bare searches first (SPSO's own rules: its cost alone decides), then the safe plans of
+``vastpath plan --method direct-amdbo`` on the scene (repaired and refined by the exact checks).
+``500``: SPSO's population (at its default budget also SPSO's 200 iterations)."""
 
 
 def run(seeds: int, budgets: list[int]) -> None:
@@ -384,51 +430,66 @@ def run(seeds: int, budgets: list[int]) -> None:
     t = time.process_time()
     found = refine_route(find_route(env, start=start, target=end).route, checks, finder_cost)
     found_cpu = time.process_time() - t  # counted in the rows that use it
+    seed_nodes = enc.decode(direct_seed(enc, found, "middle")[None])[0]  # (NODES, 3) km, km, m
+    seed_nodes = np.column_stack(
+        [
+            seed_nodes[:, :2] * 1000.0 + CENTRE,
+            seed_nodes[:, 2] - ground(seed_nodes[:, 0], seed_nodes[:, 1]),
+        ]
+    )
+    spso_seed = cart_to_spherical(seed_nodes, START, box)  # the same nodes for SPSO, if in its box
 
-    def plan(name: str, seed: int, budget: int) -> tuple[np.ndarray, int]:
+    def plan(p: Planner, seed: int, budget: int) -> tuple[np.ndarray, int]:
         rng = np.random.default_rng(seed)
-        if name == PLANNERS[0]:
-            best, _, nfev = spso(cost_of(spherical_routes), START, rng, max_evals=budget)
-            return spherical_routes(best[None])[0], nfev
-        if name == PLANNERS[3]:
+        if p.kind == "spso":
+            init = spso_seed if p.seed else None
+            best, _, nfev = spso(cost_of(spherical_routes), START, rng, max_evals=budget,
+                                 seed=init)  # fmt: skip
+            return spherical_routes(best[None])[0], nfev + (finder_cost.evals if p.seed else 0)
+        if p.kind == "finder":
             return found, finder_cost.evals
-        routes_of = unit_routes if name == PLANNERS[5] else direct_routes
-        after = name in PLANNERS[2:5]  # repaired and refined as vastpath's plan does
-        init = None if name == PLANNERS[5] else enc.initial_population(30, rng)
-        used = finder_cost.evals if name == PLANNERS[4] else 0
-        if name == PLANNERS[4]:  # one beetle of the 30 on the finder's refined route
-            init[0] = direct_seed(enc, found)
-        res = minimize(cost_of(routes_of), "amdbo", bounds=unit, pop_size=30, rng=rng,
-                       max_evals=budget - used - (RESERVE if after else 0), init=init)  # fmt: skip
+        routes_of = unit_routes if p.encoding == "spherical" else direct_routes
+        init = None if p.encoding == "spherical" else enc.initial_population(p.pop, rng)
+        used = finder_cost.evals if p.seed else 0
+        if p.seed:  # one beetle on the finder's refined route
+            init[0] = direct_seed(enc, found, p.seed)
+        evals = budget - used - (RESERVE if p.after else 0)
+        res = minimize(cost_of(routes_of), "amdbo", bounds=unit, pop_size=p.pop, rng=rng,
+                       max_evals=evals, init=init)  # fmt: skip
         route = routes_of(res.x[None])[0]
-        if not after:
-            return route, res.nfev
+        if not p.after:
+            return route, res.nfev + used
         counted = CountedCost(cost)
         route = refine_route(repair_route(route, checks, counted), checks, counted)
         return route, res.nfev + used + counted.evals
 
     straight = cost(np.stack([start, end])[None])[0]
+    seed_f = cost(direct_routes(direct_seed(enc, found, "middle")[None]))[0]
+    print(
+        f"finder's ground track as a seed (heights at the band's middle): F {seed_f:.1f} in the "
+        f"direct encoding, {cost(spherical_routes(spso_seed[None]))[0]:.1f} in SPSO's"
+    )
     print(f"SPSO scene: {len(THREATS)} threats, {NODES} nodes; cost F = 5 J1 + J2 + 10 J3 + J4 "
           f"(straight line: {straight}); medians over {seeds} seeds")  # fmt: skip
     head = ("budget", "planner", "F", "best F", "worst F", "5 J1", "J2", "10 J3", "J4",
             "evals", "safe", "cpu s")  # fmt: skip
-    print("{:>7} {:<16} {:>8} {:>8} {:>8} {:>7} {:>6} {:>7} {:>6} {:>7} {:>4} {:>6}".format(*head))
+    print("{:>7} {:<17} {:>8} {:>8} {:>8} {:>7} {:>6} {:>7} {:>6} {:>7} {:>4} {:>6}".format(*head))
     for budget in budgets:
-        for name in PLANNERS:
+        for p in PLANNERS:
             rows = []
             for seed in range(seeds):
                 t = time.process_time()
-                route, nfev = plan(name, seed, budget)
-                cpu = time.process_time() - t + (found_cpu if name in PLANNERS[3:5] else 0.0)
+                route, nfev = plan(p, seed, budget)
+                cpu = time.process_time() - t + (found_cpu if p.kind == "finder" or p.seed else 0.0)
                 v = objective.values(RouteView(route[None], lim, d))
                 parts = [w.weight * v[w.name][0] for w in objective.terms]
                 rows.append([v["F"][0], *parts, nfev, not check_route(route, checks), cpu])
             a = np.array(rows)
             med = np.median(a, axis=0)
-            print(f"{budget:>7} {name:<16} {med[0]:>8.1f} {a[:, 0].min():>8.1f} "
+            print(f"{budget:>7} {p.name:<17} {med[0]:>8.1f} {a[:, 0].min():>8.1f} "
                   f"{a[:, 0].max():>8.1f} {med[1]:>7.1f} {med[2]:>6.1f} {med[3]:>7.1f} "
                   f"{med[4]:>6.1f} {int(a[:, 5].max()):>7} {int(a[:, 6].sum()):>4} "
-                  f"{med[7]:>6.1f}")  # fmt: skip
+                  f"{med[7]:>6.1f}", flush=True)  # fmt: skip
 
 
 def main() -> None:

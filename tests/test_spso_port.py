@@ -40,6 +40,23 @@ def test_spherical_to_cart_steps_and_carries_clamps():
     assert sp.spherical_to_cart(far[None], start)[0, 0, 0] == 1000.0
 
 
+def test_cart_to_spherical_inverts_spherical_to_cart_inside_the_box():
+    # positions drawn inside the box (heights kept in the band) come back exactly; a step
+    # beyond r_max is clipped to it
+    box = sp.Box.of(sp.START, sp.END, sp.NODES)
+    gen = np.random.default_rng(3)
+    for _ in range(5):
+        pos = gen.uniform(box.lo[:, None], box.hi[:, None], (3, sp.NODES))
+        pos[0] /= 3  # short steps and small climbs: neither the map nor the band clamps
+        pos[1] *= 0.05
+        nodes = sp.spherical_to_cart(pos[None], sp.START)[0]
+        assert np.all((nodes[:, 2] > sp.Z_MIN) & (nodes[:, 2] < sp.Z_MAX))
+        assert np.all((nodes[:, :2] > 1) & (nodes[:, :2] < sp.MAP))
+        assert sp.cart_to_spherical(nodes, sp.START, box) == pytest.approx(pos, abs=1e-9)
+    far = sp.START[None] + np.array([[0.0, 500.0, 0.0]])
+    assert sp.cart_to_spherical(far, sp.START, box)[0, 0] == pytest.approx(box.hi[0])
+
+
 def test_particle_update_clamp_mirror_and_bounds():
     box = sp.Box(np.zeros(3), np.ones(3))  # vmax 0.5 on every part
     one = np.ones((3, 1))
@@ -138,6 +155,17 @@ def test_the_direct_seed_recovers_the_waypoints_of_a_direct_route():
         U = np.column_stack([np.full(sp.NODES, 0.5), gen.uniform(0.1, 0.9, (2, sp.NODES)).T])
         route = sp.full_route(enc.decode(U.ravel()[None]), start, end)[0]
         assert sp.direct_seed(enc, route) == pytest.approx(U.ravel(), abs=1e-9)
+
+
+def test_the_direct_seed_at_the_band_middle_keeps_the_ground_track():
+    ground = sp.terrain()
+    start, end = sp.ends(ground)
+    enc = sp.DirectEncoding(sp.NODES, 0.5, start[:2], end[:2], ground, sp.scene_limits(ground).band)
+    U = np.column_stack([np.full(sp.NODES, 0.5), np.linspace(0.3, 0.7, sp.NODES),
+                         np.linspace(0.0, 1.0, sp.NODES)])  # fmt: skip
+    route = sp.full_route(enc.decode(U.ravel()[None]), start, end)[0]
+    seed = sp.direct_seed(enc, route, "middle").reshape(-1, 3)
+    assert seed[:, :2] == pytest.approx(U[:, :2], abs=1e-9) and np.all(seed[:, 2] == 0.5)
 
 
 def test_counted_cost_counts_every_route_both_ways():
