@@ -23,7 +23,7 @@ FLOORS = [
     {"flight"},
     {"layer1"},
     {"layer2"},
-    {"missions"},
+    {"exports"},
     {"refine"},
     {"finder"},
     {"planfile"},

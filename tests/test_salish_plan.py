@@ -10,7 +10,7 @@ import xarray as xr
 from pymavlink import mavwp
 
 from vastpath import scenario as sc
-from vastpath.missions import export_plan
+from vastpath.exports import export_plan
 
 
 def test_salish_plan_is_georeferenced_from_start_to_target(salish_result):

@@ -5,7 +5,7 @@
     result = vastpath.plan(scenario, method="two-layer", seed=3)
     print(result.status, result.status_reason)           # safe / unsafe, and why
     for v in result.violations: print(v)                 # empty for a safe route
-    vastpath.export(result, "qgc", "mission.plan")       # refused unless the route is safe
+    vastpath.export(result, "qgc", "route.plan")       # refused unless the route is safe
     new = vastpath.replan(result, 4, ["storm.nc"])        # from waypoint 4, after an update
 
 Errors from bad arguments are :class:`vastpath.errors.InputError` naming the argument.
@@ -73,10 +73,10 @@ def export(
     ``plan.json`` dict, validated as one) as ``fmt`` (``geojson``,
     ``kml``, ``qgc``, ``wpl``) to ``path``. A plan that is not ``safe`` is refused unless
     ``allow_violations``, and then marked in the file; ``options`` go to
-    :func:`vastpath.missions.export_plan` (``altitude`` amsl / relative / terrain, ``origin``,
+    :func:`vastpath.exports.export_plan` (``altitude`` amsl / relative / terrain, ``origin``,
     ``home_alt_m``, ``allow_synthetic``, ``vehicle``, ``firmware``, ``cruise_speed_ms``,
     ``hover_speed_ms``, ``end``)."""
-    from vastpath.missions import export_plan
+    from vastpath.exports import export_plan
     from vastpath.planfile import PlanFile, plan_document, plan_file_of
 
     if isinstance(result, dict):

@@ -81,12 +81,12 @@ def test_distances_by_hand():
 
 def test_an_error_while_writing_the_outputs_leaves_no_plan_json(run_cli, tmp_path, monkeypatch):
     """The route.geojson export fails after plan.json was written: plan.json goes too."""
-    import vastpath.missions
+    import vastpath.exports
 
     def broken(*args, **kwargs):
         raise InputError("route.geojson", "cannot be written")
 
-    monkeypatch.setattr(vastpath.missions, "export_plan", broken)
+    monkeypatch.setattr(vastpath.exports, "export_plan", broken)
     path = write_scene(tmp_path, scene(airspace__target_latlon=TARGET))
     out = tmp_path / "out"
     one_line(run_cli("plan", str(path), "--out", str(out), "--no-figures"), "route.geojson")

@@ -5,7 +5,7 @@ not ``safe`` and ``--allow-violations`` was not given (or it is ``infeasible``, 
 asked for an unsafe plan, or for a plan over synthetic terrain without ``--allow-synthetic``):
 one line naming the status and the number of violations, and nothing written.
 
-The mission file is named after the plan: ``DIR/NAME.json`` -> ``DIR/NAME.plan`` (qgc),
+The export is named after the plan: ``DIR/NAME.json`` -> ``DIR/NAME.plan`` (qgc),
 ``.waypoints`` (wpl), ``.geojson``, ``.kml``; an ``--out`` without a suffix gets the format's.
 """
 
@@ -93,7 +93,7 @@ def export_command(
         ),
     ] = False,
 ) -> None:
-    """Export a plan's route as a mission file (a plan that is not safe only when allowed)."""
+    """Export a plan's route for a ground station or a map (a plan not safe only when allowed)."""
     speeds = (cruise_speed, hover_speed)
     with in_flags("export"):
         export(plan, fmt, out, altitude, home_alt, vehicle, firmware, speeds, origin, end=end,
@@ -116,14 +116,14 @@ def export(
     allow_synthetic: bool,
 ) -> None:
     """``vastpath export`` with the options as given (``speeds``: cruise and hover, text; ``out``
-    as typed, so that a trailing separator says it names a folder): write the mission file, or
+    as typed, so that a trailing separator says it names a folder): write the export, or
     exit 3 when the export is refused."""
-    from vastpath.missions import ExportRefused, default_path, export_plan, with_suffix
+    from vastpath.exports import ExportRefused, default_path, export_plan, with_suffix
     from vastpath.planfile import read_plan_file
 
     named = default_path(plan, fmt)
     if out is not None and out.endswith(("/", os.sep)):
-        raise InputError("--out", f"{out} names a folder; give the mission file's name (e.g. "
+        raise InputError("--out", f"{out} names a folder; give the export's file name (e.g. "
                          f"{Path(out) / named.name})")  # fmt: skip
     target = named if out is None else with_suffix(out, fmt)
     home_alt_m = parse_home_alt(home_alt)
@@ -133,7 +133,7 @@ def export(
     geo_origin = parse_latlon(origin, "--origin") if origin else None
     data = read_plan_file(plan).to_json_dict()
     if target.is_dir():
-        raise InputError("--out", f"{target} is a folder; give the mission file's name")
+        raise InputError("--out", f"{target} is a folder; give the export's file name")
     if target.exists() and plan.exists() and target.resolve() == plan.resolve():
         raise InputError("--out", f"{target} is the plan itself; choose another file")
     try:

@@ -107,7 +107,7 @@ def write_outputs(
     # the figures first: the workers draw them while everything else is written here
     figures = None if workers is None else workers.start(figure_jobs(result, out))
     from vastpath.atomic import write_json
-    from vastpath.missions import export_plan
+    from vastpath.exports import export_plan
 
     data = result.to_json_dict()
     geo = "lat" in data["waypoints"][0] or geo_origin is not None

@@ -120,7 +120,7 @@ def replan_plan(
     and a one-line summary; exit 3 unless the replanned plan is safe."""
     from vastpath.atomic import json_text, write_text
     from vastpath.errors import PlanInfeasible
-    from vastpath.missions import export_plan
+    from vastpath.exports import export_plan
     from vastpath.planfile import read_plan_file
     from vastpath.replanning import load_update, plan_from_json, replan
 

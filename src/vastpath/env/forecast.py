@@ -120,7 +120,7 @@ def read_slices(
 
 
 def check_coverage(valid: np.ndarray, departure: np.datetime64, flight_s: float) -> None:
-    """Refuse a mission ``[departure, departure + flight_s]`` outside the forecast: before the
+    """Refuse a flight ``[departure, departure + flight_s]`` outside the forecast: before the
     first valid time, or past the last step's validity (the last spacing after it)."""
     valid = np.asarray(valid, dtype="datetime64[s]")
     end = valid[-1] + (valid[-1] - valid[-2])

@@ -85,7 +85,7 @@ def _points(points: np.ndarray) -> list[list[float]]:
 
 def constraint_records(env: Environment) -> dict[str, Any]:
     """``zones`` and ``geofence_km`` of ``env`` as ``plan.json`` data, each only
-    when there is one (the mission exports turn them into a ground station's fence)."""
+    when there is one (the exports turn them into a ground station's fence)."""
     cyl, prisms = env.cylinders, env.prisms
     zones: list[dict[str, Any]] = []
     for k in np.flatnonzero(cyl.cause == ZONE):

@@ -15,7 +15,7 @@ of a ``.plan`` are options (:class:`VehicleOptions`; the cruise speed defaults t
 the rally points (``rallyPoints`` version 2: altitudes relative to home), and records the plan's
 status, its terrain and what the format cannot carry (:func:`format_notes`: zone floors and
 ceilings) in a top-level ``vastpath`` object; WPL cannot hold any of these (so
-:func:`vastpath.missions.export_plan` refuses a WPL export of a plan that is not safe, or of one
+:func:`vastpath.exports.export_plan` refuses a WPL export of a plan that is not safe, or of one
 over synthetic terrain unless allowed).
 """
 
@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from vastpath.errors import InputError
-from vastpath.missions.mission import AltitudeFrame, Mission
+from vastpath.exports.georoute import AltitudeFrame, GeoRoute
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_LOITER_UNLIM = 17
@@ -59,7 +59,7 @@ MAX_SPEED_MS = 350.0
 
 @dataclass(frozen=True)
 class VehicleOptions:
-    """What a mission says about the vehicle: type, firmware, cruise and hover speed (m/s;
+    """What an export says about the vehicle: type, firmware, cruise and hover speed (m/s;
     cruise None: the plan's, else :data:`DEFAULT_CRUISE_MS`) and the end item (:data:`ENDS`)."""
 
     vehicle: str = "fixed-wing"
@@ -85,24 +85,24 @@ class VehicleOptions:
                                  f"got {value!r}")  # fmt: skip
 
 
-def _end_item(mission: Mission, alts: np.ndarray, frame: int, options: VehicleOptions) -> dict:
+def _end_item(geo: GeoRoute, alts: np.ndarray, frame: int, options: VehicleOptions) -> dict:
     """The last item: return to launch, land at the target (on the ground under it when the
     plan gives it) or loiter over it."""
     if options.end == "return":
         return {"command": MAV_CMD_NAV_RETURN_TO_LAUNCH, "frame": MAV_FRAME_MISSION,
                 "params": [0.0] * 7}  # fmt: skip
-    lat, lon, alt = float(mission.lat[-1]), float(mission.lon[-1]), float(alts[-1])
+    lat, lon, alt = float(geo.lat[-1]), float(geo.lon[-1]), float(alts[-1])
     if options.end == "loiter":
         return {"command": MAV_CMD_NAV_LOITER_UNLIM, "frame": frame,
                 "params": [0.0, 0.0, 0.0, None, lat, lon, alt]}  # fmt: skip
-    if mission.agl_m is not None:
-        alt -= float(mission.agl_m[-1])
+    if geo.agl_m is not None:
+        alt -= float(geo.agl_m[-1])
     land = MAV_CMD_NAV_VTOL_LAND if options.vehicle == "vtol" else MAV_CMD_NAV_LAND
     return {"command": land, "frame": frame, "params": [0.0, 0.0, 0.0, None, lat, lon, alt]}
 
 
 def mission_items(
-    mission: Mission,
+    geo: GeoRoute,
     altitude: AltitudeFrame,
     options: VehicleOptions | None = None,
     cruise_speed_ms: float | None = None,
@@ -111,17 +111,17 @@ def mission_items(
     change before each leg of a new speed (the plan's leg speeds, else ``cruise_speed_ms`` on
     every leg when given), the waypoints, the end item."""
     options = options or VehicleOptions()
-    alts = mission.altitudes(altitude)
+    alts = geo.altitudes(altitude)
     frame = MAV_FRAME[altitude]
     takeoff = MAV_CMD_NAV_VTOL_TAKEOFF if options.vehicle == "vtol" else MAV_CMD_NAV_TAKEOFF
-    speeds = mission.leg_speeds_ms
+    speeds = geo.leg_speeds_ms
     if speeds is None and cruise_speed_ms is not None:
-        speeds = np.full(len(mission) - 1, float(cruise_speed_ms))
-    changes = np.zeros(len(mission), dtype=bool)  # a change before waypoint i (leg i - 1)
+        speeds = np.full(len(geo) - 1, float(cruise_speed_ms))
+    changes = np.zeros(len(geo), dtype=bool)  # a change before waypoint i (leg i - 1)
     if speeds is not None:
         changes[1:] = np.r_[True, speeds[1:] != speeds[:-1]]
     items: list[dict[str, Any]] = []
-    for i, (lat, lon, alt) in enumerate(zip(mission.lat, mission.lon, alts, strict=True)):
+    for i, (lat, lon, alt) in enumerate(zip(geo.lat, geo.lon, alts, strict=True)):
         if changes[i]:
             params = [1.0, float(speeds[i - 1]), -1.0, 0.0, 0.0, 0.0, 0.0]  # ground speed
             items.append({"command": MAV_CMD_DO_CHANGE_SPEED, "frame": MAV_FRAME_MISSION,
@@ -129,15 +129,15 @@ def mission_items(
         command = takeoff if i == 0 else MAV_CMD_NAV_WAYPOINT
         point = [0.0, 0.0, 0.0, None, float(lat), float(lon), float(alt)]
         items.append({"command": command, "frame": frame, "params": point})
-    items.append(_end_item(mission, alts, frame, options))
+    items.append(_end_item(geo, alts, frame, options))
     return [{"seq": k, **item} for k, item in enumerate(items, start=1)]
 
 
-def format_notes(mission: Mission, fmt: str) -> list[str]:
-    """What ``fmt`` (``qgc`` or ``wpl``) cannot carry of the mission, one line each."""
+def format_notes(geo: GeoRoute, fmt: str) -> list[str]:
+    """What ``fmt`` (``qgc`` or ``wpl``) cannot carry of the route, one line each."""
     notes = []
     if fmt == "qgc":
-        slabs = [z for z in mission.zones if z.floor_m is not None or z.ceiling_m is not None]
+        slabs = [z for z in geo.zones if z.floor_m is not None or z.ceiling_m is not None]
         if slabs:
             shown = ", ".join(
                 f"'{z.name or f'#{k}'}' ({_slab_text(z.floor_m, z.ceiling_m)})"
@@ -148,9 +148,9 @@ def format_notes(mission: Mission, fmt: str) -> list[str]:
                 f"zone {shown} are not carried (the fence bars the whole column)"
             )
     elif fmt == "wpl":
-        rally = 0 if mission.rally is None else len(mission.rally)
-        parts = [(f"{len(mission.zones)} zones", bool(mission.zones)),
-                 ("the geofence", mission.keep_in is not None),
+        rally = 0 if geo.rally is None else len(geo.rally)
+        parts = [(f"{len(geo.zones)} zones", bool(geo.zones)),
+                 ("the geofence", geo.keep_in is not None),
                  (f"{rally} rally points", rally > 0)]  # fmt: skip
         held = ", ".join(p for p, shown in parts if shown)
         if held:
@@ -165,24 +165,24 @@ def _slab_text(floor_m: float | None, ceiling_m: float | None) -> str:
     return f"{low} to {high} AMSL"
 
 
-def geofence(mission: Mission) -> dict[str, Any]:
+def geofence(geo: GeoRoute) -> dict[str, Any]:
     """QGroundControl's ``geoFence``: the no-fly zones as exclusion circles and polygons, the
     geofence as an inclusion polygon (QGC fences have no altitude: a zone's floor and ceiling
     are not carried)."""
     circles = [{"circle": {"center": [z.circle[0], z.circle[1]], "radius": z.circle[2]},
                 "inclusion": False, "version": 1}
-               for z in mission.zones if z.circle is not None]  # fmt: skip
+               for z in geo.zones if z.circle is not None]  # fmt: skip
     polygons = [{"inclusion": False, "polygon": z.ring.tolist(), "version": 1}
-                for z in mission.zones if z.circle is None]  # fmt: skip
-    if mission.keep_in is not None:
-        polygons.append({"inclusion": True, "polygon": mission.keep_in.tolist(), "version": 1})
+                for z in geo.zones if z.circle is None]  # fmt: skip
+    if geo.keep_in is not None:
+        polygons.append({"inclusion": True, "polygon": geo.keep_in.tolist(), "version": 1})
     return {"circles": circles, "polygons": polygons, "version": 2}
 
 
 def to_qgc_plan(
-    mission: Mission, altitude: AltitudeFrame = "amsl", options: VehicleOptions | None = None
+    geo: GeoRoute, altitude: AltitudeFrame = "amsl", options: VehicleOptions | None = None
 ) -> dict[str, Any]:
-    """The mission as a QGroundControl plan (``fileType`` "Plan", version 1) dict."""
+    """The route as a QGroundControl plan (``fileType`` "Plan", version 1) dict."""
     options = options or VehicleOptions()
     items = [
         {
@@ -193,9 +193,9 @@ def to_qgc_plan(
             "frame": item["frame"],
             "params": item["params"],
         }
-        for item in mission_items(mission, altitude, options)
+        for item in mission_items(geo, altitude, options)
     ]
-    cruise = options.cruise_speed_ms or mission.cruise_speed_ms or DEFAULT_CRUISE_MS
+    cruise = options.cruise_speed_ms or geo.cruise_speed_ms or DEFAULT_CRUISE_MS
     return {
         "fileType": "Plan",
         "version": 1,
@@ -206,44 +206,44 @@ def to_qgc_plan(
             "vehicleType": VEHICLES[options.vehicle],
             "cruiseSpeed": float(cruise),
             "hoverSpeed": float(options.hover_speed_ms),
-            "plannedHomePosition": list(mission.planned_home),
+            "plannedHomePosition": list(geo.planned_home),
             "items": items,
         },
-        "geoFence": geofence(mission),
-        "rallyPoints": {"points": rally_points(mission), "version": 2},
-        **_status(mission),
+        "geoFence": geofence(geo),
+        "rallyPoints": {"points": rally_points(geo), "version": 2},
+        **_status(geo),
     }
 
 
-def rally_points(mission: Mission) -> list[list[float]]:
+def rally_points(geo: GeoRoute) -> list[list[float]]:
     """QGroundControl's rally points (version 2): ``[lat, lon, alt]``, the altitude relative to
     home (a point without one at the start's altitude)."""
-    if mission.rally is None:
+    if geo.rally is None:
         return []
-    home = mission.planned_home[2]
-    alt = np.where(np.isnan(mission.rally[:, 2]), mission.alt_m[0], mission.rally[:, 2]) - home
-    return np.column_stack([mission.rally[:, :2], alt]).tolist()
+    home = geo.planned_home[2]
+    alt = np.where(np.isnan(geo.rally[:, 2]), geo.alt_m[0], geo.rally[:, 2]) - home
+    return np.column_stack([geo.rally[:, :2], alt]).tolist()
 
 
-def _status(mission: Mission) -> dict[str, Any]:
+def _status(geo: GeoRoute) -> dict[str, Any]:
     """The top-level ``vastpath`` object of a .plan: the plan's status and terrain and what the
     format cannot carry (QGC ignores it)."""
-    notes = format_notes(mission, "qgc")
-    if mission.status is None and mission.terrain is None and not notes:
+    notes = format_notes(geo, "qgc")
+    if geo.status is None and geo.terrain is None and not notes:
         return {}
     info: dict[str, Any] = {"notes": notes} if notes else {}
-    if mission.status is not None:
-        status = mission.status
+    if geo.status is not None:
+        status = geo.status
         info |= {
             "status": status.status,
             "status_reason": status.reason,
             "violations": status.violations,
-            "warning": mission.status_line() if mission.marked else None,
+            "warning": geo.status_line() if geo.marked else None,
         }
-    if mission.terrain is not None:
-        info["terrain"] = mission.terrain
-    if mission.synthetic:
-        info["terrain_warning"] = mission.terrain_line()
+    if geo.terrain is not None:
+        info["terrain"] = geo.terrain
+    if geo.synthetic:
+        info["terrain_warning"] = geo.terrain_line()
     return {"vastpath": info}
 
 
@@ -255,16 +255,16 @@ def _wpl_line(seq: int, current: int, frame: int, command: int, params: list) ->
 
 
 def to_wpl(
-    mission: Mission, altitude: AltitudeFrame = "amsl", options: VehicleOptions | None = None
+    geo: GeoRoute, altitude: AltitudeFrame = "amsl", options: VehicleOptions | None = None
 ) -> str:
-    """The mission as ``QGC WPL 110`` text: line 0 is home (the ground under the start, AMSL),
+    """The route as ``QGC WPL 110`` text: line 0 is home (the ground under the start, AMSL),
     then the mission items. WPL has no field for the vehicle or the cruise speed: without leg
     speeds the cruise speed (the option's, else the plan's) is a speed change before the
     first leg."""
     options = options or VehicleOptions()
-    home = [0.0, 0.0, 0.0, 0.0, *mission.planned_home]
+    home = [0.0, 0.0, 0.0, 0.0, *geo.planned_home]
     lines = ["QGC WPL 110", _wpl_line(0, 1, MAV_FRAME["amsl"], MAV_CMD_NAV_WAYPOINT, home)]
-    cruise = options.cruise_speed_ms or mission.cruise_speed_ms
-    for item in mission_items(mission, altitude, options, cruise):
+    cruise = options.cruise_speed_ms or geo.cruise_speed_ms
+    for item in mission_items(geo, altitude, options, cruise):
         lines.append(_wpl_line(item["seq"], 0, item["frame"], item["command"], item["params"]))
     return "\n".join(lines) + "\n"

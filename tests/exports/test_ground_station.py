@@ -11,11 +11,11 @@ import warnings
 import numpy as np
 import pytest
 from pymavlink import mavutil
-from tests.missions.test_export import TARGET, ground_plan, wpl_items
+from tests.exports.test_export import TARGET, ground_plan, wpl_items
 
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.missions import MissionWarning, export_plan
+from vastpath.exports import ExportWarning, export_plan
 
 MAV = mavutil.mavlink
 
@@ -106,7 +106,7 @@ def test_rally_points_relative_to_home_as_qgroundcontrol_loads_them(tmp_path):
     assert first == pytest.approx([lat[0], lon[0], 700.0 - 120.0], abs=1e-9)
     start_alt = plan["waypoints"][0]["alt_m"]  # no alt_m: the start's altitude
     assert second == pytest.approx([49.15, -124.08, start_alt - 120.0])
-    with pytest.warns(MissionWarning, match="2 rally points not carried"):
+    with pytest.warns(ExportWarning, match="2 rally points not carried"):
         export_plan(plan, "wpl", tmp_path / "r.waypoints")
 
 
@@ -117,13 +117,13 @@ def test_zone_floors_and_ceilings_warn_and_are_noted_in_the_plan(tmp_path):
          "floor_m": None, "ceiling_m": 400.0},
         {"name": "range", "kind": "polygon", "vertices_km": [[-5, 5], [-3, 5], [-3, 7]]},
     ]  # fmt: skip
-    with pytest.warns(MissionWarning, match=r"'tower' \(ground to 400 m AMSL\)") as caught:
+    with pytest.warns(ExportWarning, match=r"'tower' \(ground to 400 m AMSL\)") as caught:
         data = qgc(plan, tmp_path)
     assert len(caught) == 1  # the polygon has no slab: nothing lost
     (note,) = data["vastpath"]["notes"]
     assert "tower" in note and "range" not in note
     assert len(data["geoFence"]["circles"]) == 1 and len(data["geoFence"]["polygons"]) == 1
-    with pytest.warns(MissionWarning, match="2 zones"):
+    with pytest.warns(ExportWarning, match="2 zones"):
         export_plan(plan, "wpl", tmp_path / "z.waypoints", allow_synthetic=True)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # nothing to note without zones

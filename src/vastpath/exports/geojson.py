@@ -17,33 +17,33 @@ from typing import Any
 
 import numpy as np
 
-from vastpath.missions.mission import Mission
+from vastpath.exports.georoute import GeoRoute
 
 ALTITUDE_NOTE = "metres above mean sea level (DEM datum); no geoid correction"
 
 
-def _status(mission: Mission) -> dict[str, Any]:
+def _status(geo: GeoRoute) -> dict[str, Any]:
     """The route's status and terrain properties (none of what is unknown)."""
     props: dict[str, Any] = {}
-    if mission.status is not None:
+    if geo.status is not None:
         props |= {
-            "status": mission.status.status,
-            "status_reason": mission.status.reason,
-            "violations": mission.status.violations,
-            "warning": mission.status_line() if mission.marked else None,
+            "status": geo.status.status,
+            "status_reason": geo.status.reason,
+            "violations": geo.status.violations,
+            "warning": geo.status_line() if geo.marked else None,
         }
-    if mission.terrain is not None:
-        props["terrain"] = mission.terrain
-    if mission.synthetic:
-        props["terrain_warning"] = mission.terrain_line()
+    if geo.terrain is not None:
+        props["terrain"] = geo.terrain
+    if geo.synthetic:
+        props["terrain_warning"] = geo.terrain_line()
     return props
 
 
-def to_geojson(mission: Mission) -> dict[str, Any]:
-    """The mission as a GeoJSON FeatureCollection dict."""
+def to_geojson(geo: GeoRoute) -> dict[str, Any]:
+    """The route as a GeoJSON FeatureCollection dict."""
     positions = [
         [float(lon), float(lat), float(alt)]
-        for lat, lon, alt in zip(mission.lat, mission.lon, mission.alt_m, strict=True)
+        for lat, lon, alt in zip(geo.lat, geo.lon, geo.alt_m, strict=True)
     ]
     last = len(positions) - 1
     points = [
@@ -62,9 +62,9 @@ def to_geojson(mission: Mission) -> dict[str, Any]:
     route = {
         "type": "Feature",
         "geometry": {"type": "LineString", "coordinates": positions},
-        "properties": {"name": mission.name, "altitude": ALTITUDE_NOTE, **_status(mission)},
+        "properties": {"name": geo.name, "altitude": ALTITUDE_NOTE, **_status(geo)},
     }
-    return {"type": "FeatureCollection", "features": [route, *points, *_areas(mission)]}
+    return {"type": "FeatureCollection", "features": [route, *points, *_areas(geo)]}
 
 
 def _polygon(ring: np.ndarray, properties: dict[str, Any]) -> dict[str, Any]:
@@ -74,16 +74,16 @@ def _polygon(ring: np.ndarray, properties: dict[str, Any]) -> dict[str, Any]:
     return {"type": "Feature", "geometry": geometry, "properties": properties}
 
 
-def _areas(mission: Mission) -> list[dict[str, Any]]:
+def _areas(geo: GeoRoute) -> list[dict[str, Any]]:
     """The zones and the geofence as Polygon features."""
     features = []
-    for zone in mission.zones:
+    for zone in geo.zones:
         props: dict[str, Any] = {"role": "zone", "name": zone.name,
                                  "kind": "polygon" if zone.circle is None else "cylinder",
                                  "floor_m": zone.floor_m, "ceiling_m": zone.ceiling_m}  # fmt: skip
         if zone.circle is not None:
             props["radius_m"] = zone.circle[2]
         features.append(_polygon(zone.ring, props))
-    if mission.keep_in is not None:
-        features.append(_polygon(mission.keep_in, {"role": "geofence", "name": "geofence"}))
+    if geo.keep_in is not None:
+        features.append(_polygon(geo.keep_in, {"role": "geofence", "name": "geofence"}))
     return features

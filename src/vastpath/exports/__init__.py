@@ -1,9 +1,9 @@
-"""Mission exports of a plan: GeoJSON, KML, QGroundControl ``.plan`` and ``QGC WPL 110``.
+"""GeoRoute exports of a plan: GeoJSON, KML, QGroundControl ``.plan`` and ``QGC WPL 110``.
 
 Safety: ``export_plan(..., allow_violations=False)`` (what ``vastpath export`` does unless
 ``--allow-violations``) refuses a plan whose status is not ``safe`` with :class:`ExportRefused`
 (exit 3). An ``infeasible`` plan has no route and is always refused. With violations allowed,
-the mission file is marked: GeoJSON ``status`` / ``status_reason`` / ``violations`` properties on
+the export is marked: GeoJSON ``status`` / ``status_reason`` / ``violations`` properties on
 the route, a KML document name ending in ``[UNSAFE]`` and a description that starts with
 ``UNSAFE ROUTE``, a QGC ``.plan`` top-level ``vastpath`` object (QGroundControl ignores
 unknown keys). ``QGC WPL 110`` has no field for a comment (QGroundControl rejects extra lines),
@@ -15,7 +15,7 @@ Synthetic terrain: a plan of a scenario whose elevation is synthetic (plan.json 
 ``terrain_warning``, a KML name ending in ``[SYNTHETIC TERRAIN]``, the ``.plan``'s ``vastpath``
 object); its WPL export is refused unless ``allow_synthetic`` (``--allow-synthetic``).
 
-File names: the default mission file is named after the input, ``<input stem><suffix>`` beside
+File names: the default export is named after the input, ``<input stem><suffix>`` beside
 it (:func:`default_path`); an output name without a suffix gets the format's.
 """
 
@@ -28,18 +28,18 @@ from typing import Any
 
 from vastpath.atomic import json_text, write_text
 from vastpath.errors import InputError
-from vastpath.missions.geojson import to_geojson
-from vastpath.missions.kml import to_kml
-from vastpath.missions.mission import (
+from vastpath.exports.geojson import to_geojson
+from vastpath.exports.georoute import (
     ALTITUDE_FRAMES,
     AltitudeFrame,
-    Mission,
-    MissionWarning,
+    ExportWarning,
+    GeoRoute,
     check_home_alt,
-    mission_from_plan,
+    georoute_from_plan,
     plan_status,
 )
-from vastpath.missions.qgc import (
+from vastpath.exports.kml import to_kml
+from vastpath.exports.qgc import (
     ENDS,
     FIRMWARES,
     VEHICLES,
@@ -56,7 +56,7 @@ __all__ = [
     "SUFFIXES",
     "VEHICLES",
     "ExportRefused",
-    "MissionWarning",
+    "ExportWarning",
     "VehicleOptions",
     "default_path",
     "export_plan",
@@ -75,7 +75,7 @@ class ExportRefused(InputError):
 
 
 def default_path(plan_path: str | os.PathLike[str], fmt: str) -> Path:
-    """The mission file of ``fmt`` named after the plan file: ``<stem><suffix>`` beside it."""
+    """The export of ``fmt`` named after the plan file: ``<stem><suffix>`` beside it."""
     if fmt not in SUFFIXES:
         raise InputError("fmt", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
     return Path(plan_path).with_suffix(SUFFIXES[fmt])
@@ -98,20 +98,20 @@ def with_suffix(path: str | os.PathLike[str], fmt: str) -> Path:
 
 
 def render(
-    mission: Mission,
+    geo: GeoRoute,
     fmt: str,
     altitude: AltitudeFrame = "amsl",
     options: VehicleOptions | None = None,
 ) -> str:
-    """The mission as text in ``fmt``; GeoJSON and KML are always above mean sea level."""
+    """The route as text in ``fmt``; GeoJSON and KML are always above mean sea level."""
     if fmt == "geojson":
-        return json_text(to_geojson(mission))
+        return json_text(to_geojson(geo))
     if fmt == "kml":
-        return to_kml(mission)
+        return to_kml(geo)
     if fmt == "qgc":
-        return json_text(to_qgc_plan(mission, altitude, options))
+        return json_text(to_qgc_plan(geo, altitude, options))
     if fmt == "wpl":
-        return to_wpl(mission, altitude, options)
+        return to_wpl(geo, altitude, options)
     raise InputError("fmt", f"unknown format {fmt!r} (known: {', '.join(SUFFIXES)})")
 
 
@@ -138,9 +138,9 @@ def export_plan(
     nothing is written when anything is refused. Home is the plan's ground under the start
     unless ``home_alt_m`` (m AMSL) is given. ``vehicle`` (:data:`VEHICLES`), ``firmware``
     (:data:`FIRMWARES`) and the speeds (m/s; cruise None: the plan's ``vehicle``) go into a
-    ``.plan``, the end item (:data:`ENDS`) into both MAVLink formats. A relative mission that
-    descends below home warns (:class:`MissionWarning`), and so does what the format cannot
-    carry (:func:`~vastpath.missions.qgc.format_notes`: zone floors and ceilings in a ``.plan``,
+    ``.plan``, the end item (:data:`ENDS`) into both MAVLink formats. A relative export that
+    descends below home warns (:class:`ExportWarning`), and so does what the format cannot
+    carry (:func:`~vastpath.exports.qgc.format_notes`: zone floors and ceilings in a ``.plan``,
     noted in the file too; zones, fence and rally points in a WPL).
     """
     if fmt not in SUFFIXES:
@@ -165,14 +165,14 @@ def export_plan(
             f"the plan has {status.describe()}: QGC WPL 110 cannot carry the unsafe mark, "
             "export --format qgc instead"
         )
-    mission = mission_from_plan(plan, origin=origin, home_alt_m=home_alt_m)
-    if fmt == "wpl" and mission.synthetic and not allow_synthetic:
+    geo = georoute_from_plan(plan, origin=origin, home_alt_m=home_alt_m)
+    if fmt == "wpl" and geo.synthetic and not allow_synthetic:
         raise ExportRefused(
             "the plan is over synthetic terrain and QGC WPL 110 cannot carry that mark: "
             "--allow-synthetic exports it anyway, or export --format qgc",
             "plan.terrain",
         )
-    text = render(mission, fmt, altitude, options)
-    for note in format_notes(mission, fmt):
-        warnings.warn(note, MissionWarning, stacklevel=2)
+    text = render(geo, fmt, altitude, options)
+    for note in format_notes(geo, fmt):
+        warnings.warn(note, ExportWarning, stacklevel=2)
     return write_text(path, text)

@@ -1,4 +1,4 @@
-"""A plan's route as a geo-referenced mission: lat, lon and altitude of every waypoint.
+"""A plan's route as a geo-referenced route: lat, lon and altitude of every waypoint.
 
 Altitudes in ``plan.json`` are metres above mean sea level, the vertical datum of the DEM
 (``alt_m``); each waypoint also records the terrain under it (``ground_m``) and its height above
@@ -8,11 +8,11 @@ it (``agl_m``). Exports state their altitude frame: ``"amsl"`` (``alt_m``), ``"r
 plan's ``ground_m`` of waypoint 0 unless a home altitude is given, so a takeoff climbs.
 
 A plan of a scenario with synthetic terrain (``"terrain": "synthetic"`` in plan.json) is
-marked so in every export that can hold a mark (see :mod:`vastpath.missions`).
+marked so in every export that can hold a mark (see :mod:`vastpath.exports`).
 
 A plan's safety ``status`` (``safe``, ``unsafe``, ``infeasible``; derived from ``violations``
-for older files) travels with the mission: every format but WPL records it, and a mission of a
-plan that is not safe says so (see :mod:`vastpath.missions`). Every waypoint value must be a
+for older files) travels with the route: every format but WPL records it, and an export of a
+plan that is not safe says so (see :mod:`vastpath.exports`). Every waypoint value must be a
 finite JSON number: a bool (``"alt_m": true``), a string, ``null`` or a nested value is an
 error naming the waypoint index and the field. Text from the plan (the method name, the status
 reason) is reduced to one line of characters that XML 1.0 can hold.
@@ -38,12 +38,12 @@ TERRAINS = ("synthetic", "raster")
 """plan.json ``terrain`` values: the scenario's elevation is synthetic or read from a raster."""
 
 
-class MissionWarning(UserWarning):
-    """A mission that is written but deserves a look (negative relative altitudes, ...)."""
+class ExportWarning(UserWarning):
+    """An export that is written but deserves a look (negative relative altitudes, ...)."""
 
 
 @dataclass(frozen=True)
-class MissionZone:
+class GeoZone:
     """A no-fly zone placed on the globe: its ``ring`` (lat/lon, counter-clockwise, not
     closed; a cylinder's circle as a polygon), ``circle`` ``(lat, lon, radius_m)`` for a
     cylinder, and its altitude slab (m AMSL, None: from the ground / without top)."""
@@ -56,7 +56,7 @@ class MissionZone:
 
 
 @dataclass(frozen=True)
-class Mission:
+class GeoRoute:
     """Waypoints from start (index 0) to target; ``home_alt_m`` is the ground (AMSL) under the
     start when known, ``agl_m`` each waypoint's height above the terrain when known;
     ``terrain`` is the plan's ``terrain`` (``synthetic``, ``raster``, or None: unknown).
@@ -72,7 +72,7 @@ class Mission:
     status: PlanStatus | None = None
     agl_m: np.ndarray | None = None
     terrain: str | None = None
-    zones: tuple[MissionZone, ...] = ()
+    zones: tuple[GeoZone, ...] = ()
     keep_in: np.ndarray | None = None
     rally: np.ndarray | None = None
     cruise_speed_ms: float | None = None
@@ -104,7 +104,7 @@ class Mission:
                 f"relative altitudes go down to {rel[low]:.1f} m (waypoint {low}) below home: "
                 "the route descends below the start's ground; check the vehicle accepts "
                 "negative relative altitudes or use --altitude amsl / terrain",
-                MissionWarning,
+                ExportWarning,
                 stacklevel=2,
             )
         return rel
@@ -122,11 +122,11 @@ class Mission:
 
     @property
     def marked(self) -> bool:
-        """Whether the mission must carry a warning: its plan is not known to be safe."""
+        """Whether the export must carry a warning: its plan is not known to be safe."""
         return self.status is not None and not self.status.safe
 
     def status_line(self) -> str:
-        """One line for the mission file: the plan's status, and a warning if not safe."""
+        """One line for the export: the plan's status, and a warning if not safe."""
         if self.status is None:
             return "status unknown"
         if self.status.safe:
@@ -141,7 +141,7 @@ class Mission:
 
 
 MAX_WAYPOINTS = 100_000
-"""Most waypoints an exported plan may hold (a mission of more is not a route we wrote)."""
+"""Most waypoints an exported plan may hold (a plan of more is not a route we wrote)."""
 
 STATUSES = ("safe", "unsafe", "infeasible")
 """plan.json ``status`` values: a route with no violation, a route with violations, no route."""
@@ -153,7 +153,7 @@ _NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 
 
 def clean_text(text: object, limit: int = 200) -> str:
-    """``text`` as one printable line for a mission file or a message: characters XML 1.0
+    """``text`` as one printable line for an export or a message: characters XML 1.0
     cannot hold (control characters, lone surrogates) and line breaks become spaces; at most
     ``limit`` characters."""
     line = _NOT_XML.sub(" ", str(text)).replace("\n", " ").replace("\r", " ").replace("\t", " ")
@@ -238,13 +238,13 @@ def _number(wp: dict[str, Any], key: str, index: int, where: str = "") -> float:
     return number
 
 
-def mission_from_plan(
+def georoute_from_plan(
     plan: dict[str, Any],
     *,
     origin: tuple[float, float] | None = None,
     home_alt_m: float | None = None,
-) -> Mission:
-    """The mission of a ``plan.json`` dict.
+) -> GeoRoute:
+    """The geo-referenced route of a ``plan.json`` dict.
 
     Waypoints with ``lat``/``lon`` are used as they are. A local-frame plan (no lat/lon) is
     placed with its target at ``origin`` (lat, lon) on the target-centred azimuthal-equidistant
@@ -299,7 +299,7 @@ def mission_from_plan(
     cruise = vehicle.get("cruise_speed_ms") if isinstance(vehicle, dict) else None
     if cruise is not None:
         cruise = _number(vehicle, "cruise_speed_ms", 0, "plan.vehicle")
-    return Mission(lat, lon, alt, home_alt_m, name, plan_status(plan), agl, plan_terrain(plan),
+    return GeoRoute(lat, lon, alt, home_alt_m, name, plan_status(plan), agl, plan_terrain(plan),
                    zones, keep_in, _rally(plan, frame), cruise,
                    _leg_speeds(plan, len(waypoints) - 1))  # fmt: skip
 
@@ -337,9 +337,7 @@ def _slab(z: dict[str, Any], key: str, field: str) -> float | None:
     return float(value)
 
 
-def plan_zones(
-    plan: dict[str, Any], frame: Frame
-) -> tuple[tuple[MissionZone, ...], np.ndarray | None]:
+def plan_zones(plan: dict[str, Any], frame: Frame) -> tuple[tuple[GeoZone, ...], np.ndarray | None]:
     """The plan's no-fly zones and keep-in polygon (the geofence, counter-clockwise lat/lon),
     from its ``zones`` / ``geofence_km`` (local km)."""
 
@@ -371,7 +369,7 @@ def plan_zones(
         name = z.get("name", "")
         name = clean_text(name, 100) if isinstance(name, str) else ""
         slab = _slab(z, "floor_m", field), _slab(z, "ceiling_m", field)
-        placed.append(MissionZone(name, counter_clockwise(ring), circle, *slab))
+        placed.append(GeoZone(name, counter_clockwise(ring), circle, *slab))
     fence = plan.get("geofence_km")
     keep_in = None
     if fence is not None:

@@ -7,8 +7,8 @@ the ground / without top) are in its ``ExtendedData``. Rings are closed and coun
 
 ``altitudeMode`` is ``absolute``: altitudes are metres above mean sea level, as in plan.json.
 Text from the plan is reduced to characters XML 1.0 can hold (:func:`clean_text`), so the file
-is always well-formed. The document's description states the plan's status; the name of a
-mission from a plan that is not safe ends in ``[UNSAFE]``, from a plan over synthetic terrain
+is always well-formed. The document's description states the plan's status; the name of an
+export of a plan that is not safe ends in ``[UNSAFE]``, from a plan over synthetic terrain
 in ``[SYNTHETIC TERRAIN]`` (and the description says so).
 """
 
@@ -18,13 +18,13 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from vastpath.missions.mission import Mission, clean_text
+from vastpath.exports.georoute import GeoRoute, clean_text
 
 KML_NS = "http://www.opengis.net/kml/2.2"
 
 
-def to_kml(mission: Mission) -> str:
-    """The mission as KML text (UTF-8 XML)."""
+def to_kml(geo: GeoRoute) -> str:
+    """The route as KML text (UTF-8 XML)."""
     ET.register_namespace("", KML_NS)
 
     def sub(parent: ET.Element, tag: str, text: str | None = None) -> ET.Element:
@@ -35,15 +35,15 @@ def to_kml(mission: Mission) -> str:
 
     coords = [
         f"{lon:.9f},{lat:.9f},{alt:.3f}"
-        for lat, lon, alt in zip(mission.lat, mission.lon, mission.alt_m, strict=True)
+        for lat, lon, alt in zip(geo.lat, geo.lon, geo.alt_m, strict=True)
     ]
     root = ET.Element(f"{{{KML_NS}}}kml")
     doc = sub(root, "Document")
-    marks = (" [UNSAFE]" if mission.marked else "") + (" [SYNTHETIC TERRAIN]" * mission.synthetic)
-    sub(doc, "name", clean_text(mission.name + marks))
+    marks = (" [UNSAFE]" if geo.marked else "") + (" [SYNTHETIC TERRAIN]" * geo.synthetic)
+    sub(doc, "name", clean_text(geo.name + marks))
     frame_note = "altitudeMode absolute: metres above mean sea level (DEM datum)"
-    terrain = f"{mission.terrain_line()}. " if mission.synthetic else ""
-    description = f"{mission.status_line()}. {terrain}{frame_note}"
+    terrain = f"{geo.terrain_line()}. " if geo.synthetic else ""
+    description = f"{geo.status_line()}. {terrain}{frame_note}"
     sub(doc, "description", clean_text(description, 1000))
     route = sub(doc, "Placemark")
     sub(route, "name", "route")
@@ -58,7 +58,7 @@ def to_kml(mission: Mission) -> str:
         point = sub(mark, "Point")
         sub(point, "altitudeMode", "absolute")
         sub(point, "coordinates", c)
-    _areas(doc, mission, sub)
+    _areas(doc, geo, sub)
     ET.indent(root)
     return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
 
@@ -71,13 +71,13 @@ def _ring(ring: np.ndarray, alt: float | None) -> str:
     return " ".join(f"{lon:.9f},{lat:.9f},{alt:.3f}" for lat, lon in rows)
 
 
-def _areas(doc: ET.Element, mission: Mission, sub) -> None:
+def _areas(doc: ET.Element, geo: GeoRoute, sub) -> None:
     """The zones (extruded to the ground from their ceiling) and the geofence."""
-    if mission.zones:
+    if geo.zones:
         folder = sub(doc, "Folder")
         sub(folder, "name", "zones")
-        top = float(np.max(mission.alt_m))
-        for k, zone in enumerate(mission.zones):
+        top = float(np.max(geo.alt_m))
+        for k, zone in enumerate(geo.zones):
             mark = sub(folder, "Placemark")
             sub(mark, "name", clean_text(zone.name or f"zone {k}"))
             data = sub(mark, "ExtendedData")
@@ -91,11 +91,11 @@ def _areas(doc: ET.Element, mission: Mission, sub) -> None:
             alt = top if zone.ceiling_m is None else zone.ceiling_m
             boundary = sub(sub(polygon, "outerBoundaryIs"), "LinearRing")
             sub(boundary, "coordinates", _ring(zone.ring, alt))
-    if mission.keep_in is not None:
+    if geo.keep_in is not None:
         mark = sub(doc, "Placemark")
         sub(mark, "name", "geofence")
         polygon = sub(mark, "Polygon")
         sub(polygon, "tessellate", "1")
         sub(polygon, "altitudeMode", "clampToGround")
         boundary = sub(sub(polygon, "outerBoundaryIs"), "LinearRing")
-        sub(boundary, "coordinates", _ring(mission.keep_in, None))
+        sub(boundary, "coordinates", _ring(geo.keep_in, None))

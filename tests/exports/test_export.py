@@ -1,4 +1,4 @@
-"""Mission exports read back by independent readers: pymavlink, ElementTree, JSON structure."""
+"""GeoRoute exports read back by independent readers: pymavlink, ElementTree, JSON structure."""
 
 from __future__ import annotations
 
@@ -14,8 +14,8 @@ from pymavlink import mavwp
 
 from vastpath.env.frame import Frame
 from vastpath.errors import InputError
-from vastpath.missions import SUFFIXES, MissionWarning, export_plan
-from vastpath.missions.mission import mission_from_plan
+from vastpath.exports import SUFFIXES, ExportWarning, export_plan
+from vastpath.exports.georoute import georoute_from_plan
 
 TARGET = (49.165, -123.94)
 
@@ -150,8 +150,8 @@ def test_geojson_is_rfc7946_lon_lat_alt(tmp_path):
 
 def test_local_plan_needs_an_origin_and_then_puts_the_target_there():
     with pytest.raises(InputError, match="--origin"):
-        mission_from_plan(local_plan())
-    mission = mission_from_plan(local_plan(), origin=TARGET)
+        georoute_from_plan(local_plan())
+    mission = georoute_from_plan(local_plan(), origin=TARGET)
     geo = geo_plan()["waypoints"]
     np.testing.assert_allclose(mission.lat, [wp["lat"] for wp in geo], atol=1e-9)
     np.testing.assert_allclose(mission.lon, [wp["lon"] for wp in geo], atol=1e-9)
@@ -226,7 +226,7 @@ def test_relative_needs_no_home_alt_and_warns_below_home(tmp_path):
     for item, wp in zip(items[1:-1], plan["waypoints"], strict=True):
         assert item.frame == 3 and item.z == pytest.approx(wp["alt_m"] - 120.0, abs=1e-3)
     plan["waypoints"][3]["alt_m"] = 100.0  # 20 m below the ground at home
-    with pytest.warns(MissionWarning, match=r"-20\.0 m \(waypoint 3\)"):
+    with pytest.warns(ExportWarning, match=r"-20\.0 m \(waypoint 3\)"):
         export_plan(plan, "qgc", tmp_path / "r.plan", altitude="relative")
 
 
@@ -316,8 +316,8 @@ def test_export_is_quiet_with_q_and_warns_when_home_is_not_the_ground(tmp_path, 
 
 
 def test_qgc_geofence_carries_the_zones_and_the_fence():
-    from vastpath.missions import render
-    from vastpath.missions.mission import mission_from_plan
+    from vastpath.exports import render
+    from vastpath.exports.georoute import georoute_from_plan
 
     wps = [{"x_km": -10.0, "y_km": 0.0, "alt_m": 500.0, "lat": 49.0, "lon": -124.137},
            {"x_km": 0.0, "y_km": 0.0, "alt_m": 500.0, "lat": 49.0, "lon": -124.0}]  # fmt: skip
@@ -327,7 +327,7 @@ def test_qgc_geofence_carries_the_zones_and_the_fence():
                       {"name": "r", "kind": "polygon",
                        "vertices_km": [[-6, -1], [-4, -1], [-4, 1], [-6, 1]]}],
             "geofence_km": [[-20, -20], [20, -20], [20, 20], [-20, 20]]}  # fmt: skip
-    fence = json.loads(render(mission_from_plan(plan), "qgc"))["geoFence"]
+    fence = json.loads(render(georoute_from_plan(plan), "qgc"))["geoFence"]
     (circle,) = fence["circles"]
     assert circle["inclusion"] is False and circle["circle"]["radius"] == 2000.0
     lat, lon = circle["circle"]["center"]
@@ -337,4 +337,4 @@ def test_qgc_geofence_carries_the_zones_and_the_fence():
     assert keep_in["inclusion"] is True and keep_in["polygon"][0][0] < 49.0
     bad = plan | {"zones": [{"kind": "cylinder", "center_km": [0, 5], "radius_m": True}]}
     with pytest.raises(InputError, match="must be a positive number"):
-        mission_from_plan(bad)
+        georoute_from_plan(bad)

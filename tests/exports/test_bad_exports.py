@@ -9,8 +9,8 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
+from tests.exports.test_export import geo_plan, local_plan
 from tests.helpers.cli import one_line
-from tests.missions.test_export import geo_plan, local_plan
 
 from vastpath.atomic import json_text, write_json
 

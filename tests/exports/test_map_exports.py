@@ -10,10 +10,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 from pyproj import Geod
-from tests.missions.test_export import TARGET, check_geojson, ground_plan
+from tests.exports.test_export import TARGET, check_geojson, ground_plan
 
 from vastpath.env.frame import Frame
-from vastpath.missions import export_plan
+from vastpath.exports import export_plan
 
 NS = {"k": "http://www.opengis.net/kml/2.2"}
 CLOCKWISE = [[-5.0, 5.0], [-5.0, 7.0], [-3.0, 7.0], [-3.0, 5.0]]  # in x east, y north
