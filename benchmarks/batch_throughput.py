@@ -29,7 +29,7 @@ def missions_text(n: int, seed: int, iterations: int | None, folder: Path) -> Pa
     s = sc.builtin("paper")
     if iterations is not None:
         d = s.model_dump(mode="json", exclude_none=True)
-        d["planner"]["path"]["iterations"] = iterations
+        d["planner"]["route"]["iterations"] = iterations
         s = sc.from_dict(d)
     (folder / "scene.toml").write_text(s.to_toml())
     rng = np.random.default_rng(seed)

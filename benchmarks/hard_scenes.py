@@ -21,7 +21,7 @@ with the known ones), and one row of a markdown table:
 Under the table: how many scenes each method got right, and for each scene and method the reason
 given by the first seed that was infeasible or refused.
 
-``--iterations N`` sets layer 2's iterations (``planner.path.iterations``) for a quick run.
+``--iterations N`` sets layer 2's iterations (``planner.route.iterations``) for a quick run.
 ``--ompl`` adds OMPL BIT* with its simplifier on equal terms, as ``ompl_compare.py`` sets it up
 (its venv, validity checker and motion validator: band, cylinders, polygonal zones and geofence
 in closed form; no pitch or yaw limits), on the scenes whose environment builds, one run a seed.
@@ -108,7 +108,7 @@ def warm_up(scenario, methods: list[str]) -> None:
     from vastpath.errors import InputError
 
     quick = scenario.model_copy(deep=True)
-    quick.planner.path.iterations = 1
+    quick.planner.route.iterations = 1
     for method in methods:
         try:
             plan_once(quick, method, 0)
@@ -202,7 +202,7 @@ def main() -> None:
         scenarios = [sc.load(SCENES / e["file"]) for e in entries]
         for s in scenarios:
             if args.iterations is not None:
-                s.planner.path.iterations = args.iterations
+                s.planner.route.iterations = args.iterations
         warm_up(scenarios[0], methods)
     except InputError as err:
         parser.error(str(err))

@@ -39,7 +39,7 @@ def fenced_scene(fence: list[list[float]]) -> sc.Scenario:
     """The tests' small scene (:func:`tests.helpers.pipeline_scenes.small_scenario`) with
     searches of population 30 and 100 iterations, inside ``fence``."""
     d = small_scenario().model_dump(mode="json", exclude_none=True)
-    d["planner"]["path"].update(population=30, iterations=100)
+    d["planner"]["route"].update(population=30, iterations=100)
     return sc.from_dict(d | {"geofence": {"vertices_km": fence}})
 
 

@@ -53,7 +53,7 @@ def mission(wind: Path, usable_wh: float) -> sc.Scenario:
     d["uav"] |= {"cruise_speed_ms": 22.0, "profile": "fixed-wing", "mass_kg": 25.0,
                  "usable_energy_wh": usable_wh, "reserve_fraction": 0.2}  # fmt: skip
     d["forecast"] = {}
-    d["planner"]["path"]["iterations"] = 60
+    d["planner"]["route"]["iterations"] = 60
     return sc.from_dict(d)
 
 

@@ -73,14 +73,14 @@ def corridor_problem() -> tuple[RouteProblem, np.ndarray]:
     s = sc.builtin("paper")
     env = prepare_environment(s)
     cp = plan_corridor(env, stage_generators(s, 0)[0])
-    veh, path = env.vehicle, s.planner.path
+    veh, settings = env.vehicle, s.planner.route
     lo, hi = cp.corridor.box(env.start)
     near = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
     limits = Limits.of(env, near)
-    weights = Weights.from_settings(path, straight_km(env.start, env.target))
+    weights = Weights.from_settings(settings, straight_km(env.start, env.target))
     encoding = CorridorEncoding.of(env, cp.corridor)
     problem = RouteProblem(encoding, RouteCost(env.start, env.target, limits, weights))
-    return problem, np.random.default_rng(0).random((path.population, problem.dim))
+    return problem, np.random.default_rng(0).random((settings.population, problem.dim))
 
 
 def cost_rows(repeats: int) -> list[tuple[str, float]]:

@@ -41,7 +41,7 @@ def main() -> None:
         s = sc.resolve(name)
         env = prepare_environment(s)
         limits = Limits.of(env)
-        cost = RouteCost.of(env.start, env.target, limits, s.planner.path)
+        cost = RouteCost.of(env.start, env.target, limits, s.planner.route)
         found = find_route(env)
         finder = refine_route(found.route, limits, cost)
         for seed in seeds:

@@ -28,5 +28,5 @@ def salish_result():
 
     s = sc.builtin("salish")
     s.planner.heading.ants, s.planner.heading.iterations = 10, 15
-    s.planner.path.population, s.planner.path.iterations = 12, 25
+    s.planner.route.population, s.planner.route.iterations = 12, 25
     return plan(s, "two-layer", rng=0)

@@ -70,12 +70,12 @@ def test_export_errors_name_the_argument_not_the_cli_option(tmp_path, result):
 
 def test_progress_is_true_under_an_evaluation_budget():
     """The layer-2 progress rises to 1 under max_evals, though the search then runs fewer
-    iterations than planner.path.iterations (the bar once showed 3 of 25)."""
+    iterations than planner.route.iterations (the bar once showed 3 of 25)."""
     scenario = small_scenario()
     seen: list[tuple[float, float]] = []
-    pop = scenario.planner.path.population
+    pop = scenario.planner.route.population
     vastpath.plan(scenario, seed=1, max_evals=pop * 4, progress=lambda d, f: seen.append((d, f)))
     done = [d for d, _ in seen]
-    assert 0 < len(done) < scenario.planner.path.iterations
+    assert 0 < len(done) < scenario.planner.route.iterations
     assert done[-1] == 1.0 and done == sorted(done) and len(set(done)) == len(done)
     assert [d * len(done) for d in done] == pytest.approx(range(1, len(done) + 1))

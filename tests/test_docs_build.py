@@ -36,7 +36,7 @@ def test_docs_site_builds_strict_with_the_api_reference(tmp_path):
         "api/api": ("load_scenario", "export"),
         "api/pipeline": ("prepare_environment", "plan_route"),
         "api/planfile": ("PlanFile", "read_plan_file", "plan_document", "constraints"),
-        "api/scenario": ("PathSettings", "preferred_agl_m", "start_agl_m", "RasterField"),
+        "api/scenario": ("RouteSettings", "preferred_agl_m", "start_agl_m", "RasterField"),
         "api/cost": ("RouteCost", "height_cost", "from_settings"),
         "api/constraints": ("band_profile", "check_route"),
         "api/kernels": ("band_violation", "near_clearance_km"),

@@ -183,7 +183,7 @@ def test_the_time_term_trades_length_for_a_calm_lane():
     d["environment"]["wind"].update(std=0.0, mean=8.0, features=[])
     d["environment"]["visibility"].update(std=0.0, mean=30.0, features=[])
     d["environment"]["elevation"].update(std=0.0, mean=200.0, features=[])
-    d["planner"]["path"].update(iterations=60, population=20, waypoints_direct=4)
+    d["planner"]["route"].update(iterations=60, population=20, waypoints_direct=4)
     plain = sc.from_dict(d)
     ds = build_dataset(plain)
     y = ds["y"].values[:, None] + 0.0 * ds["x"].values[None, :]
@@ -191,7 +191,7 @@ def test_the_time_term_trades_length_for_a_calm_lane():
     ds["wind"] = ds["wind"].copy(data=speed)
     ds["wind_u"] = ds["wind_u"].copy(data=-speed)  # from the east
     ds["wind_v"] = ds["wind_v"].copy(data=np.zeros_like(speed))
-    timed = sc.from_dict(d | {"planner": d["planner"] | {"path": d["planner"]["path"] | {
+    timed = sc.from_dict(d | {"planner": d["planner"] | {"route": d["planner"]["route"] | {
         "terms": [{"kind": "time", "weight": 1.0}]}}})  # fmt: skip
     runs = {}
     for name, scene in (("plain", plain), ("timed", timed)):

@@ -67,7 +67,7 @@ def test_history_and_terms_agree_with_the_optimiser(two_layer):
 def cost_of(result, routes, cylinders):
     """The cost terms of ``routes`` over ``cylinders``, recomputed from the environment."""
     env = result.env
-    weights = Weights.from_settings(env.scenario.planner.path, straight_km(env.start, env.target))
+    weights = Weights.from_settings(env.scenario.planner.route, straight_km(env.start, env.target))
     return RouteCost(env.start, env.target, Limits.of(env, cylinders), weights).terms(routes)
 
 
@@ -80,8 +80,8 @@ def test_terms_are_the_cost_of_the_returned_route(request, result):
     d = np.linalg.norm((route[-1] - route[0]) * [1.0, 1.0, 1e-3])
     assert r.terms["length_km"] == pytest.approx(length)
     assert r.terms["F_l"] == pytest.approx(length / d)
-    w1, w2, w3 = r.env.scenario.planner.path.weights
-    weights = Weights.from_settings(r.env.scenario.planner.path, d)
+    w1, w2, w3 = r.env.scenario.planner.route.weights
+    weights = Weights.from_settings(r.env.scenario.planner.route, d)
     penalties = sum(r.terms[k] for k in ("penetration", "pitch_excess", "yaw_excess",
                                          "band_violation", "geofence", "coverage"))  # fmt: skip
     assert r.terms["F"] == pytest.approx(

@@ -95,7 +95,7 @@ def test_the_pipeline_refines_by_default_and_not_when_told() -> None:
     assert default.to_json_dict()["refine"]["on"] is True
     assert default.route_from in ("layer 2", "complete finder")
     assert default.terms["F"] <= plan(s, rng=2, refine=False).terms["F"] + 1e-12
-    s.planner.path.refine = False
+    s.planner.route.refine = False
     assert np.array_equal(plan(s, rng=2).route, plan(s, rng=2, refine=False).route)
 
 

@@ -138,7 +138,7 @@ def scene(tmp_path_factory) -> Path:
     data["geofence"] = {"vertices_latlon": FENCE}
     planner = data.setdefault("planner", {})
     planner["heading"] = planner.get("heading", {}) | {"ants": 10, "iterations": 10}
-    planner["path"] = planner.get("path", {}) | {"population": 16, "iterations": 25}
+    planner["route"] = planner.get("route", {}) | {"population": 16, "iterations": 25}
     path = folder / "walk.toml"
     path.write_text(tomli_w.dumps(data))
     return path

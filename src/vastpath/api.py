@@ -45,9 +45,9 @@ def plan(
     """Plan ``scenario`` (a :class:`~vastpath.scenario.Scenario`, a built-in name or a TOML
     path) with ``method`` (``two-layer``, ``direct-amdbo``, ``direct-dbo``); ``seed`` defaults
     to the scenario's ``planner.seed``; ``refine`` turns the refine stage on or off (None: the
-    scenario's ``planner.path.refine``, on by default); ``progress(fraction, best_cost)`` is
+    scenario's ``planner.route.refine``, on by default); ``progress(fraction, best_cost)`` is
     called after every layer-2 iteration, ``fraction`` of the search done under its budget
-    (``planner.path.iterations``, or ``max_evals`` evaluations). Raises
+    (``planner.route.iterations``, or ``max_evals`` evaluations). Raises
     :class:`~vastpath.errors.PlanInfeasible` when no route exists at all; otherwise check
     ``result.status``."""
     from vastpath import pipeline

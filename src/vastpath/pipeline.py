@@ -186,15 +186,15 @@ def _minimize(
 ) -> OptimizeResult:
     """The layer-2 search, from its encoding's initial population (the direct methods start
     around the straight line)."""
-    path = scenario.planner.path
+    settings = scenario.planner.route
     callback = None if progress is None else (lambda _nit, best, done: progress(done, best))
-    init = problem.encoding.initial_population(path.population, rng)
+    init = problem.encoding.initial_population(settings.population, rng)
     return minimize(
         problem,
         optimiser,
         bounds=problem.bounds,
-        pop_size=path.population,
-        max_iter=None if max_evals else path.iterations,
+        pop_size=settings.population,
+        max_iter=None if max_evals else settings.iterations,
         max_evals=max_evals,
         rng=rng,
         callback=callback,
@@ -218,23 +218,23 @@ def plan_route(
 ) -> PlanResult:
     """Layer 2 on ``env``: waypoints in the corridor (``corridor_plan``; None for the direct
     methods), searched by the optimiser, repaired, refined (:func:`~vastpath.refine.
-    refine_route`, unless ``refine`` is False; None: ``planner.path.refine``), then checked
+    refine_route`, unless ``refine`` is False; None: ``planner.route.refine``), then checked
     exactly over every cylinder; ``seed`` is the run's seed as the plan records it."""
     t0 = time.perf_counter()
     require_open_ends(env)  # an end that blocks every route: infeasible before any search
-    path, veh = env.scenario.planner.path, env.vehicle
+    settings, veh = env.scenario.planner.route, env.vehicle
     if corridor_plan is not None:
         corridor = corridor_plan.corridor
         encoding: CorridorEncoding | DirectEncoding = CorridorEncoding.of(env, corridor)
         lo, hi = corridor.box(env.start)
         relevant = env.cylinders.near_box(lo, hi, margin_km=veh.safety_km)
-        optimiser = path.method
+        optimiser = settings.method
     else:
         encoding = DirectEncoding.of(env)
         relevant = env.cylinders
         optimiser = METHODS[method]
     limits = Limits.of(env, relevant)
-    problem = RouteProblem(encoding, RouteCost.of(env.start, env.target, limits, path))
+    problem = RouteProblem(encoding, RouteCost.of(env.start, env.target, limits, settings))
     result = _minimize(problem, optimiser, env.scenario, as_generator(rng), max_evals, progress)
     searched = problem.routes(result.x[None])[0]
     final = Limits.of(env)  # every cylinder
@@ -242,7 +242,7 @@ def plan_route(
     route = repair_route(searched, final, problem.cost)
     t_refine = time.perf_counter()
     unrefined = None
-    if path.refine if refine is None else refine:
+    if settings.refine if refine is None else refine:
         unrefined, route = route, refine_route(route, final, final_cost)
     t_end = time.perf_counter()
     final_terms = final_cost.terms(route[None])
@@ -285,7 +285,7 @@ def plan(
     children of it (:func:`stage_generators`). ``max_evals`` replaces the iteration budget by
     an evaluation budget; ``environment`` reuses an already built environment (typed, or its
     Dataset) of this scenario; ``refine`` turns the refine stage on or off (None:
-    ``planner.path.refine``; off, the route is the paper's method's). Raises
+    ``planner.route.refine``; off, the route is the paper's method's). Raises
     :class:`~vastpath.errors.PlanInfeasible` when an end blocks every route
     (:func:`~vastpath.env.ends.blocked_ends`, before any search), when layer 1 finds no
     heading sequence at all, or when layer 1's corridor does not pass and the complete finder
@@ -303,7 +303,7 @@ def plan(
     t_env = time.perf_counter()
     corridor_plan = plan_corridor(env, gen_l1) if method == "two-layer" else None
     t_l1 = time.perf_counter()
-    complete = method == "two-layer" and (scenario.planner.path.refine if refine is None
+    complete = method == "two-layer" and (scenario.planner.route.refine if refine is None
                                           else refine)  # fmt: skip
     found = None
     if complete and not corridor_plan.passable:  # a complete search decides before layer 2
@@ -342,7 +342,7 @@ def with_complete_route(result: PlanResult, found: FoundRoute | None = None) -> 
         except PlanInfeasible:  # the raster closes what layer 1 let pass: keep layer 2's
             return dataclasses.replace(result, timings_s=result.timings_s | {"finder": 0.0})
     final = Limits.of(env)
-    cost = RouteCost.of(env.start, env.target, final, env.scenario.planner.path)
+    cost = RouteCost.of(env.start, env.target, final, env.scenario.planner.route)
     founds = [found]
     if found.grow_km > 0:  # the grown raster may have closed a shorter way: the ungrown too
         try:

@@ -27,7 +27,7 @@ steps, then the exact checks decide:
 (:func:`~vastpath.layer2.constraints.check_route`) find no more violations of any kind than on
 the route it was given, it is not longer and its cost F (Eq. 20, the objective the search
 minimised) is not higher, so the stage never makes a route worse (a vastpath
-addition, not in the paper; ``planner.path.refine = false`` and ``--no-refine`` skip it).
+addition, not in the paper; ``planner.route.refine = false`` and ``--no-refine`` skip it).
 """
 
 from __future__ import annotations

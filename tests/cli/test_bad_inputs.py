@@ -41,7 +41,7 @@ max_ring_km = 20.0
 [planner.heading]
 ants = 10
 iterations = 10
-[planner.path]
+[planner.route]
 population = 10
 iterations = 10
 """
@@ -92,10 +92,10 @@ SIZE_BOMBS = [  # (changes, field named); each would allocate GBs or run for day
      "decomposition.max_ring_km"),
     ({"decomposition__min_ring_km": 1e-3, "decomposition__max_ring_km": 2e-3},
      "decomposition.max_ring_km"),
-    ({"planner__path__population": 1_000_000}, "planner.path.population"),
-    ({"planner__path__population": 10_000, "planner__path__iterations": 100_000},
-     "planner.path.population"),
-    ({"planner__path__iterations": 10**12}, "planner.path.iterations"),
+    ({"planner__route__population": 1_000_000}, "planner.route.population"),
+    ({"planner__route__population": 10_000, "planner__route__iterations": 100_000},
+     "planner.route.population"),
+    ({"planner__route__iterations": 10**12}, "planner.route.iterations"),
     ({"planner__heading__ants": 1_000_000}, "planner.heading.ants"),
     ({"planner__heading__ants": 10_000, "planner__heading__iterations": 10_000},
      "planner.heading.ants"),
@@ -314,14 +314,14 @@ STRICT = [  # (changes, field): a string, bool or float that is not meant
     ({"planner__seed": 3.0}, "planner.seed"),
     ({"planner__heading__ants": "50"}, "planner.heading.ants"),
     ({"planner__heading__ants": 50.5}, "planner.heading.ants"),
-    ({"planner__path__population": True}, "planner.path.population"),
-    ({"planner__path__weights": ["0.4", 0.3, 0.3]}, "planner.path.weights[0]"),
+    ({"planner__route__population": True}, "planner.route.population"),
+    ({"planner__route__weights": ["0.4", 0.3, 0.3]}, "planner.route.weights[0]"),
     ({"uav": {"max_pitch_deg": "30"}}, "uav.max_pitch_deg"),
     ({"planner__heading__method": "nope"}, "planner.heading.method"),
     ({"planner__heading__method": "amdbo"}, "planner.heading.method"),
-    ({"planner__path__method": "nope"}, "planner.path.method"),
-    ({"planner__path__method": ""}, "planner.path.method"),
-    ({"planner__path__method": "iaco"}, "planner.path.method"),
+    ({"planner__route__method": "nope"}, "planner.route.method"),
+    ({"planner__route__method": ""}, "planner.route.method"),
+    ({"planner__route__method": "iaco"}, "planner.route.method"),
 ]  # fmt: skip
 
 
@@ -334,9 +334,9 @@ def test_scenario_check_refuses_what_would_be_coerced_or_unknown(run_cli, tmp_pa
 
 def test_ints_are_still_floats_and_known_methods_pass():
     s = sc.from_dict(scene(airspace__radius_km=45, planner__heading__method="aco",
-                           planner__path__method="pso"))  # fmt: skip
+                           planner__route__method="pso"))  # fmt: skip
     assert s.airspace.radius_km == 45.0 and isinstance(s.airspace.radius_km, float)
-    assert (s.planner.heading.method, s.planner.path.method) == ("aco", "pso")
+    assert (s.planner.heading.method, s.planner.route.method) == ("aco", "pso")
 
 
 # --------------------------------------------------------------------------- 5. leftovers

@@ -79,7 +79,7 @@ def test_map_and_plan_give_the_same_corridor(tmp_path):
     out = tmp_path / "out"
     assert CliRunner().invoke(app, ["map", str(scenario), "--out", str(out)]).exit_code == 0
     s = sc.load(scenario)
-    s.planner.path.iterations = 2
+    s.planner.route.iterations = 2
     planned = plan(s, "two-layer")
     assert json.loads((out / "corridor.json").read_text()) == json.loads(
         json.dumps(planned.corridor.to_json_dict())

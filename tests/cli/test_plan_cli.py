@@ -73,7 +73,7 @@ def test_an_unsafe_plan_exits_3_with_one_line_and_keeps_its_violations(tmp_path)
     # complete finder) finds no route that keeps it
     s = small_scenario()
     s.uav.max_pitch_deg = 1.0
-    s.planner.path.refine = False
+    s.planner.route.refine = False
     scene = tmp_path / "steep.toml"
     scene.write_text(s.to_toml())
     proc = run(str(scene), "--out", "out", "--no-figures", cwd=tmp_path)
@@ -183,7 +183,7 @@ def test_seeds_reuse_one_environment_and_match_single_runs(tmp_path):
 def test_seeds_exit_3_when_any_run_is_not_safe(tmp_path):
     s = small_scenario()
     s.uav.max_pitch_deg = 1.0
-    s.planner.path.refine = False  # the paper's method: no route keeps the limit
+    s.planner.route.refine = False  # the paper's method: no route keeps the limit
     scene = tmp_path / "steep.toml"
     scene.write_text(s.to_toml())
     proc = run_cli("plan", str(scene), "--out", "o", "--seeds", "0,1", "--json", cwd=tmp_path)

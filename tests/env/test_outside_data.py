@@ -26,7 +26,7 @@ def scene(tmp_path) -> sc.Scenario:
                         "visibility": weather, "wind": weather | {"mean": 5.0}},
         "decomposition": {"sectors": [8, 16], "min_ring_km": 5.0, "max_ring_km": 10.0},
         "planner": {"heading": {"ants": 10, "iterations": 10},
-                    "path": {"population": 12, "iterations": 40}},
+                    "route": {"population": 12, "iterations": 40}},
     })  # fmt: skip
 
 
@@ -63,7 +63,7 @@ def small_disc(tmp_path) -> sc.Scenario:
                         "visibility": weather, "wind": weather | {"mean": 5.0}},
         "decomposition": {"sectors": [8, 16], "min_ring_km": 1.0, "max_ring_km": 2.0},
         "planner": {"heading": {"ants": 10, "iterations": 10},
-                    "path": {"population": 12, "iterations": 30}},
+                    "route": {"population": 12, "iterations": 30}},
     })  # fmt: skip
 
 

@@ -42,5 +42,5 @@ def small_scenario(**airspace) -> sc.Scenario:
     shrink_features(d, 8, 4.0)
     d["decomposition"] = {"sectors": [8, 16], "min_ring_km": 15.0, "max_ring_km": 40.0}
     d["planner"]["heading"].update(ants=10, iterations=10)
-    d["planner"]["path"].update(population=10, iterations=15, waypoints_direct=6)
+    d["planner"]["route"].update(population=10, iterations=15, waypoints_direct=6)
     return sc.from_dict(d)

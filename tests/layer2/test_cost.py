@@ -149,15 +149,15 @@ def test_cost_invariants_on_random_routes(seed):
 
 
 def test_weights_from_the_physical_trade_off():
-    from vastpath.scenario import PathSettings
+    from vastpath.scenario import RouteSettings
 
-    path = PathSettings(weights=(0.4, 0.3, 0.3), turn_km_per_rad=10.0, clearance_km_per_unit=500.0)
+    path = RouteSettings(weights=(0.4, 0.3, 0.3), turn_km_per_rad=10.0, clearance_km_per_unit=500.0)
     w = Weights.from_settings(path, 100.0)
     # one radian of turn (lambda1 w2) costs what 10 km of detour (w1 / D per km) costs
     assert w.scale_smoothness * 0.3 == pytest.approx(10.0 * 0.4 / 100.0)
     assert w.scale_safety * 0.3 == pytest.approx(500.0 * 0.4 / 100.0)
     assert w.km_per_rad(100.0) == pytest.approx(10.0)
-    explicit = PathSettings(scale_smoothness=100.0, scale_safety=100.0)
+    explicit = RouteSettings(scale_smoothness=100.0, scale_safety=100.0)
     w = Weights.from_settings(explicit, 692.0)
     assert (w.scale_smoothness, w.scale_safety) == (100.0, 100.0)
     assert w.km_per_rad(692.0) == pytest.approx(100 * 0.3 * 692 / 0.4)  # the old default
@@ -183,9 +183,9 @@ def test_preferred_height_is_off_by_default_and_leaves_the_cost_unchanged():
     expected = (0.4 * t["F_l"] + 100 * 0.3 * t["F_e"] + 100 * 0.3 * t["F_s"]
                 + 1e4 * t["pitch_excess"])  # fmt: skip
     assert t["F"] == pytest.approx(expected)
-    from vastpath.scenario import PathSettings
+    from vastpath.scenario import RouteSettings
 
-    w = Weights.from_settings(PathSettings(), 10.0)
+    w = Weights.from_settings(RouteSettings(), 10.0)
     assert (w.scale_agl, w.preferred_agl_m) == (0.0, 0.0)
 
 
@@ -215,10 +215,12 @@ def test_preferred_height_follows_the_terrain():
 
 
 def test_preferred_height_settings_give_lambda_h():
-    from vastpath.scenario import PathSettings
+    from vastpath.scenario import RouteSettings
 
-    path = PathSettings(weights=(0.4, 0.3, 0.3), preferred_agl_m=300.0, preferred_agl_km_per_km=5.0)
-    w = Weights.from_settings(path, 100.0)
+    settings = RouteSettings(
+        weights=(0.4, 0.3, 0.3), preferred_agl_m=300.0, preferred_agl_km_per_km=5.0
+    )
+    w = Weights.from_settings(settings, 100.0)
     assert w.preferred_agl_m == 300.0
     # a km flown 1000 m off (F_h = 1 / D) costs what 5 km of detour (5 w1 / D) costs
     assert w.scale_agl * (1 / 100.0) == pytest.approx(5.0 * 0.4 / 100.0)
@@ -245,7 +247,7 @@ def test_preferred_height_steers_a_plan():
                             "visibility": const | {"mean": 30.0}, "wind": const | {"mean": 5.0}},
             "decomposition": {"min_ring_km": 5.0, "max_ring_km": 10.0},
             "uav": {"altitude_min_m": 100.0, "altitude_max_m": 1500.0, "safety_distance_m": 300.0},
-            "planner": {"path": path},
+            "planner": {"route": path},
         })  # fmt: skip
         r = vastpath.plan(s, method="two-layer", seed=0)
         assert r.status == "safe"

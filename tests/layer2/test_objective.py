@@ -1,5 +1,5 @@
 """The objective of named, weighted terms: Eq. 20 unchanged bit for bit, the added kinds by
-hand, and terms from a scenario's ``[[planner.path.terms]]``."""
+hand, and terms from a scenario's ``[[planner.route.terms]]``."""
 
 import dataclasses
 import math
@@ -91,10 +91,10 @@ def test_default_objective_gives_the_former_F_bit_for_bit(weights, seed):
 
 def test_paper_plan_is_unchanged_by_a_term_of_weight_zero():
     scenario = vastpath.load_scenario("paper")
-    scenario.planner.path.iterations = 15
+    scenario.planner.route.iterations = 15
     plain = vastpath.plan(scenario, seed=3)
     again = vastpath.plan(scenario, seed=3)
-    scenario.planner.path.terms = [{"kind": "standoff", "weight": 0.0, "band_m": 3000.0}]
+    scenario.planner.route.terms = [{"kind": "standoff", "weight": 0.0, "band_m": 3000.0}]
     zero = vastpath.plan(scenario, seed=3)
     assert np.array_equal(plain.route, again.route)  # seeded
     assert np.array_equal(plain.route, zero.route)
@@ -175,12 +175,12 @@ PAPER_TOML = vastpath.load_scenario("paper").to_toml()
 
 def test_terms_from_a_scenario():
     extra = """
-[[planner.path.terms]]
+[[planner.route.terms]]
 kind = "standoff"
 weight = 0.5
 band_m = 2500.0
 
-[[planner.path.terms]]
+[[planner.route.terms]]
 kind = "altitude"
 name = "cruise_height"
 weight = 2.0
@@ -188,7 +188,7 @@ agl_m = 400.0
 """
     scenario = loads(PAPER_TOML + extra)
     env = vastpath.pipeline.prepare_environment(scenario)
-    cost = RouteCost.of(env.start, env.target, Limits.of(env), scenario.planner.path)
+    cost = RouteCost.of(env.start, env.target, Limits.of(env), scenario.planner.route)
     assert [(t.name, t.weight) for t in cost.extra] == [("standoff", 0.5), ("cruise_height", 2.0)]
     route = np.linspace(env.start, env.target, 5)[None]
     t = cost.terms(route)
@@ -196,8 +196,8 @@ agl_m = 400.0
     assert t["cruise_height"][0] == pytest.approx(np.abs(route[0, 1:-1, 2] - ground - 400).sum()
                                                   / 1000)  # fmt: skip
     assert "terms" not in PAPER_TOML  # unset by default: `scenario show` is unchanged
-    assert loads(scenario.to_toml()).planner.path.terms == scenario.planner.path.terms
-    assert scenario.planner.path.terms[1].params == {"agl_m": 400.0}
+    assert loads(scenario.to_toml()).planner.route.terms == scenario.planner.route.terms
+    assert scenario.planner.route.terms[1].params == {"agl_m": 400.0}
 
 
 @pytest.mark.parametrize(
@@ -212,13 +212,13 @@ agl_m = 400.0
 )
 def test_bad_terms_in_a_scenario_name_the_field(fragment, problem):
     with pytest.raises(InputError) as err:
-        loads(PAPER_TOML + "\n[[planner.path.terms]]\n" + fragment + "\n")
-    assert err.value.field.startswith("planner.path.terms[0]")
+        loads(PAPER_TOML + "\n[[planner.route.terms]]\n" + fragment + "\n")
+    assert err.value.field.startswith("planner.route.terms[0]")
     assert problem in err.value.problem
 
 
 def test_weights_stay_those_of_the_settings():
-    path = vastpath.load_scenario("paper").planner.path
+    path = vastpath.load_scenario("paper").planner.route
     cost = RouteCost.of(np.zeros(3), np.array([30.0, 40.0, 0.0]), SCENE, path)
     assert cost.weights == Weights.from_settings(path, 50.0) and cost.extra == ()
     assert math.isclose(cost.straight_km, 50.0)

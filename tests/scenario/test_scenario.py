@@ -116,9 +116,9 @@ def test_defaults_are_the_papers():
     assert (h.method, h.ants, h.iterations, h.q) == ("iaco", 50, 100, 20.0)
     assert (h.alpha, h.beta, h.rho) == (2.0, 5.0, 0.3)
     assert u.safety_distance_m == 800.0
-    assert sc.PathSettings().method == "amdbo" and sc.PlannerSettings().passable_corridor
+    assert sc.RouteSettings().method == "amdbo" and sc.PlannerSettings().passable_corridor
     # Sec. 3.4 and the project's choices where the paper gives none (docs/paper-mapping.md)
-    p = sc.PathSettings()
+    p = sc.RouteSettings()
     assert (p.population, p.iterations, p.weights) == (30, 300, (0.4, 0.3, 0.3))
     assert (u.altitude_min_m, u.altitude_max_m, u.max_pitch_deg, u.max_yaw_deg) == (
         200.0, 3000.0, 30.0, 60.0)  # fmt: skip
@@ -154,24 +154,24 @@ def test_end_heights_above_ground():
 def test_raster_units_and_preferred_height_fields():
     data = small_dict()
     data["environment"]["elevation"] = {"source": "file", "path": "dem.tif", "units": "ft"}
-    data["planner"] = {"path": {"preferred_agl_m": 300.0, "preferred_agl_km_per_km": 2.0}}
+    data["planner"] = {"route": {"preferred_agl_m": 300.0, "preferred_agl_km_per_km": 2.0}}
     s = sc.loads(sc.from_dict(data).to_toml())
     assert s.environment.elevation.units == "ft"
-    assert (s.planner.path.preferred_agl_m, s.planner.path.preferred_agl_km_per_km) == (300, 2)
-    assert sc.PathSettings().preferred_agl_m is None  # off by default
+    assert (s.planner.route.preferred_agl_m, s.planner.route.preferred_agl_km_per_km) == (300, 2)
+    assert sc.RouteSettings().preferred_agl_m is None  # off by default
     with pytest.raises(InputError) as info:
-        sc.from_dict(data | {"planner": {"path": {"preferred_agl_m": -1.0}}})
-    assert info.value.field == "planner.path.preferred_agl_m"
+        sc.from_dict(data | {"planner": {"route": {"preferred_agl_m": -1.0}}})
+    assert info.value.field == "planner.route.preferred_agl_m"
 
 
 def test_counts_and_work_are_bounded_and_limits_override(monkeypatch):
     """Issue 11: counts bounded in the model, work against limits.max_evaluations."""
     base = sc.builtin("m1").model_dump(mode="json", exclude_none=True)
-    path = base["planner"]["path"]
+    path = base["planner"]["route"]
     with pytest.raises(InputError) as info:
-        sc.from_dict(base | {"planner": {"path": path | {"population": 10_001}}})
-    assert info.value.field == "planner.path.population"
-    big = base | {"planner": {"path": path | {"population": 10_000, "iterations": 10_000}}}
+        sc.from_dict(base | {"planner": {"route": path | {"population": 10_001}}})
+    assert info.value.field == "planner.route.population"
+    big = base | {"planner": {"route": path | {"population": 10_000, "iterations": 10_000}}}
     with pytest.raises(InputError, match=r"limits\.max_evaluations"):
         sc.from_dict(big)
     assert sc.from_dict(big | {"limits": {"max_evaluations": 10**8}}).limits.max_evaluations
@@ -181,9 +181,9 @@ def test_counts_and_work_are_bounded_and_limits_override(monkeypatch):
 
 def test_strict_values_and_known_methods():
     base = sc.builtin("m1").model_dump(mode="json", exclude_none=True)
-    for section, key, value in [("path", "iterations", "300"), ("path", "population", 30.0),
+    for section, key, value in [("route", "iterations", "300"), ("route", "population", 30.0),
                                 ("heading", "ants", True), ("heading", "method", "amdbo"),
-                                ("path", "method", "iaco")]:  # fmt: skip
+                                ("route", "method", "iaco")]:  # fmt: skip
         bad = base | {"planner": {section: base["planner"][section] | {key: value}}}
         with pytest.raises(InputError) as info:
             sc.from_dict(bad)

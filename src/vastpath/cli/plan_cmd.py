@@ -93,7 +93,7 @@ def plan_command(
             max=1_000_000,
             metavar="N",
             help="Layer-2 iterations, for a quick look (default: the scenario's "
-            "planner.path.iterations).",
+            "planner.route.iterations).",
         ),
     ] = None,
 ) -> None:
@@ -114,9 +114,9 @@ def plan_command(
     if not refine or iterations is not None:
         s = s.model_copy(deep=True)
         if not refine:
-            s.planner.path.refine = False
+            s.planner.route.refine = False
         if iterations is not None:
-            s.planner.path.iterations = iterations
+            s.planner.route.iterations = iterations
     geo_origin = parse_latlon(origin, "--origin") if origin else None
     with in_flags("plan"):
         if seed_list is None:

@@ -2,7 +2,7 @@
 shared by Table 6 and Fig. 16.
 
 Each run plans the scenario once with one method. Under the iteration budget every method
-runs ``iters`` iterations of population ``planner.path.population`` (as the paper); under the
+runs ``iters`` iterations of population ``planner.route.population`` (as the paper); under the
 evaluation budget every method gets ``population x iters`` cost evaluations.
 """
 
@@ -49,8 +49,8 @@ def execute(spec: PlanRun, settings: Settings, seed: np.random.SeedSequence) -> 
     from vastpath.pipeline import plan
 
     s = sc.builtin(SCENARIO)
-    s.planner.path.iterations = settings.iters
-    evals = s.planner.path.population * settings.iters if settings.budget == "evals" else None
+    s.planner.route.iterations = settings.iters
+    evals = s.planner.route.population * settings.iters if settings.budget == "evals" else None
     res = plan(s, spec.method, rng=seed, max_evals=evals, refine=False)
     opt = res.optimisation
     return {

@@ -1,7 +1,7 @@
 """The length / turn trade-off of the layer-2 cost, as a sweep (beyond the paper).
 
 The paper gives no values for its scale factors; vastpath sets lambda1 from
-``planner.path.turn_km_per_rad``, the km of detour that one radian of turning is worth
+``planner.route.turn_km_per_rad``, the km of detour that one radian of turning is worth
 (:meth:`vastpath.layer2.cost.Weights.from_settings`). Each run plans the ``paper`` scenario
 (two-layer, ``iters`` iterations) at one value of the sweep; the summary gives mean route
 length and turn sum per value, and draws T against L.
@@ -41,9 +41,9 @@ def execute(spec: TradeoffRun, settings: Settings, seed: np.random.SeedSequence)
     from vastpath.pipeline import plan
 
     s = sc.builtin(SCENARIO)
-    s.planner.path.iterations = settings.iters
-    s.planner.path.turn_km_per_rad = float(spec.km_per_rad)
-    evals = s.planner.path.population * settings.iters if settings.budget == "evals" else None
+    s.planner.route.iterations = settings.iters
+    s.planner.route.turn_km_per_rad = float(spec.km_per_rad)
+    evals = s.planner.route.population * settings.iters if settings.budget == "evals" else None
     res = plan(s, "two-layer", rng=seed, max_evals=evals, refine=False)
     return {"L_km": res.metrics["L_km"], "T": res.metrics["T"], "status": res.status,
             "F": res.terms["F"]}  # fmt: skip

@@ -16,10 +16,10 @@ geofence + coverage) + lambda_h F_h + sum_j w_j T_j``
   (beyond the paper);
 - ``F_h`` (beyond the paper, off by default) is the flight's mean distance from a preferred
   height above ground, in units of 1000 m: ``(1 / D) * integral |AGL(s) - h_pref| / 1000 ds``
-  over the route's 3D length; ``lambda_h = w1 * planner.path.preferred_agl_km_per_km``, so one
+  over the route's 3D length; ``lambda_h = w1 * planner.route.preferred_agl_km_per_km``, so one
   km flown 1000 m off the preferred height costs as much as one km of detour at that setting;
 - ``T_j`` are added terms (:mod:`vastpath.layer2.terms`, a scenario's
-  ``[[planner.path.terms]]``) with their weights ``w_j``, summed after Eq. 20's
+  ``[[planner.route.terms]]``) with their weights ``w_j``, summed after Eq. 20's
   (:class:`~vastpath.layer2.objective.Objective`).
 """
 
@@ -50,7 +50,7 @@ from vastpath.layer2.geometry import (
 from vastpath.layer2.kernels import band_violation
 from vastpath.layer2.objective import Objective, RouteView, Term
 from vastpath.layer2.terms import make_term
-from vastpath.scenario import PathSettings
+from vastpath.scenario import RouteSettings
 
 Terms = dict[str, np.ndarray]
 
@@ -68,8 +68,8 @@ class Weights:
     preferred_agl_m: float = 0.0
 
     @classmethod
-    def from_settings(cls, path: PathSettings, straight_km: float) -> Weights:
-        """The weights of a scenario's ``planner.path`` for a start -> target distance D.
+    def from_settings(cls, settings: RouteSettings, straight_km: float) -> Weights:
+        """The weights of a scenario's ``planner.route`` for a start -> target distance D.
 
         ``F_l`` is the length over D, so one km of detour adds ``w1 / D`` to F; one radian of
         turn adds ``lambda1 w2``. A turn worth ``turn_km_per_rad`` km of detour therefore has
@@ -80,16 +80,16 @@ class Weights:
         with ``lambda_h = preferred_agl_km_per_km w1``: one km flown 1000 m off the preferred
         height costs as much as ``preferred_agl_km_per_km`` km of detour.
         """
-        w1, w2, w3 = path.weights
-        lam1, lam2 = path.scale_smoothness, path.scale_safety
+        w1, w2, w3 = settings.weights
+        lam1, lam2 = settings.scale_smoothness, settings.scale_safety
         if lam1 is None:
-            lam1 = path.turn_km_per_rad * w1 / (w2 * straight_km) if w2 > 0 else 0.0
+            lam1 = settings.turn_km_per_rad * w1 / (w2 * straight_km) if w2 > 0 else 0.0
         if lam2 is None:
-            lam2 = path.clearance_km_per_unit * w1 / (w3 * straight_km) if w3 > 0 else 0.0
-        agl = path.preferred_agl_m
-        lam_h = 0.0 if agl is None else path.preferred_agl_km_per_km * w1
-        return cls(tuple(path.weights), float(lam1), float(lam2), path.penalty, float(lam_h),
-                   0.0 if agl is None else float(agl))  # fmt: skip
+            lam2 = settings.clearance_km_per_unit * w1 / (w3 * straight_km) if w3 > 0 else 0.0
+        agl = settings.preferred_agl_m
+        lam_h = 0.0 if agl is None else settings.preferred_agl_km_per_km * w1
+        return cls(tuple(settings.weights), float(lam1), float(lam2), settings.penalty,
+                   float(lam_h), 0.0 if agl is None else float(agl))  # fmt: skip
 
     def km_per_rad(self, straight_km: float) -> float:
         """Km of detour that one radian of turn costs as much as (the readable lambda1)."""
@@ -240,10 +240,10 @@ class RouteCost:
 
     @classmethod
     def of(cls, start: np.ndarray, target: np.ndarray, limits: Limits,
-           path: PathSettings) -> RouteCost:  # fmt: skip
-        """The cost a scenario's ``planner.path`` sets: its weights and its added terms."""
-        weights = Weights.from_settings(path, straight_km(start, target))
-        extra = tuple(make_term(t.kind, t.weight, t.params, t.name) for t in path.terms or ())
+           settings: RouteSettings) -> RouteCost:  # fmt: skip
+        """The cost a scenario's ``planner.route`` sets: its weights and its added terms."""
+        weights = Weights.from_settings(settings, straight_km(start, target))
+        extra = tuple(make_term(t.kind, t.weight, t.params, t.name) for t in settings.terms or ())
         return cls(start, target, limits, weights, extra)
 
     @property

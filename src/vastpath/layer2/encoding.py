@@ -71,7 +71,7 @@ class CorridorEncoding:
     def of(cls, env: Environment, corridor: Corridor) -> CorridorEncoding:
         """The encoding of ``corridor`` in ``env`` with the scenario's waypoints per ring."""
         veh = env.vehicle
-        return cls(corridor, env.scenario.planner.path.waypoints_per_ring, env.terrain,
+        return cls(corridor, env.scenario.planner.route.waypoints_per_ring, env.terrain,
                    veh.band, veh.approach_km, env.keep_in)  # fmt: skip
 
     @property
@@ -130,7 +130,7 @@ class DirectEncoding:
     def of(cls, env: Environment) -> DirectEncoding:
         """The direct encoding of ``env`` with the scenario's ``waypoints_direct``."""
         veh = env.vehicle
-        return cls(env.scenario.planner.path.waypoints_direct, env.radius_km, env.start[:2],
+        return cls(env.scenario.planner.route.waypoints_direct, env.radius_km, env.start[:2],
                    env.target[:2], env.terrain, veh.band, veh.approach_km, env.keep_in)  # fmt: skip
 
     @property

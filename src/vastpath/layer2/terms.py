@@ -1,4 +1,4 @@
-"""Term kinds beyond Eq. 20, filed by name: a scenario's ``[[planner.path.terms]]`` picks one.
+"""Term kinds beyond Eq. 20, filed by name: a scenario's ``[[planner.route.terms]]`` picks one.
 
 A kind is its parameters' model and a builder of the term's value from them; adding a kind is
 one :func:`term_kind` entry. Values are dimensionless ``(n,)``; a term's weight prices one unit
@@ -133,7 +133,7 @@ class FlightParams(Strict):
 def _flight_of(view: RouteView) -> Flight:
     flight = view.limits.flight
     if flight is None:
-        raise InputError("planner.path.terms", "a time or energy term needs the limits' flight")
+        raise InputError("planner.route.terms", "a time or energy term needs the limits' flight")
     return flight
 
 

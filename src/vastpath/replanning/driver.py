@@ -98,7 +98,7 @@ def _complete_remaining(env: Environment, flown: np.ndarray) -> _Layer2 | None:
     search is needed), or when the finder proves no passage (the search then tries)."""
     prev = flown[-2] if len(flown) > 1 else None
     final = Limits.of(env)
-    cost = RouteCost.of(env.start, env.target, final, env.scenario.planner.path)
+    cost = RouteCost.of(env.start, env.target, final, env.scenario.planner.route)
     try:
         found = find_route(env)
     except PlanInfeasible:
@@ -128,8 +128,8 @@ def _search_remaining(
     prev = flown[-2] if len(flown) > 1 else None
     junction = len(flown) - 1
     label = "warm"
-    n_warm = iterations or warm_iterations(env.scenario.planner.path.iterations)
-    for budget in (n_warm, max(1, env.scenario.planner.path.iterations - n_warm)):
+    n_warm = iterations or warm_iterations(env.scenario.planner.route.iterations)
+    for budget in (n_warm, max(1, env.scenario.planner.route.iterations - n_warm)):
         route_new, searched, opt, cost, final = warm_route(env, corridor_plan, remaining_old,
                                                            rng, budget, prev)  # fmt: skip
         full = np.vstack([flown[:-1], route_new])

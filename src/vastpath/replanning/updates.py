@@ -85,7 +85,9 @@ def _fragment(path: Path) -> Update:
                       "radius_m, top_m -> ceiling_m); write [[zones]]", FutureWarning,
                       stacklevel=2)  # fmt: skip
     zones = (*frag.zones, *(z.zone() for z in frag.no_fly))
-    return Update(zones=zones, scenario=frag.scenario, source=str(path))
+    return Update(
+        zones=zones, scenario=sc.renamed(frag.scenario, f"{path}: scenario."), source=str(path)
+    )
 
 
 def _local_axis(ds: xr.Dataset, name: str, path: Path) -> None:

@@ -138,13 +138,13 @@ def warm_route(
     population seeded around ``remaining_old``: ``(route, searched, result, cost, final)``.
     ``prev`` (the flown waypoint before the current position) puts the turn at the current
     position into the searched cost, and :func:`lead_out` fixes it after the repair."""
-    path, veh = env.scenario.planner.path, env.vehicle
+    settings, veh = env.scenario.planner.route, env.vehicle
     corridor: Corridor = corridor_plan.corridor
     encoding = CorridorEncoding.of(env, corridor)
     lo, hi = corridor.box(env.start)
     # the zones and the geofence too, as plan_route (they were left out before)
     limits = Limits.of(env, env.cylinders.near_box(lo, hi, margin_km=veh.safety_km))
-    problem = RouteProblem(encoding, RouteCost.of(env.start, env.target, limits, path))
+    problem = RouteProblem(encoding, RouteCost.of(env.start, env.target, limits, settings))
     objective = problem
     if prev is not None:
         prefixed = dataclasses.replace(problem.cost, start=prev)
@@ -154,12 +154,13 @@ def warm_route(
             head = np.broadcast_to(prev, (len(routes), 1, 3))
             return prefixed(np.concatenate([head, routes], axis=1))
 
-    n_iter = iterations or warm_iterations(path.iterations)
+    n_iter = iterations or warm_iterations(settings.iterations)
     final = dataclasses.replace(limits, cylinders=env.cylinders)
     around = steer_clear(remaining_old, final)  # the old route bent around new obstacles
-    init = seeded_population(seed_vector(encoding, around), path.population, rng)
-    result = minimize(objective, path.method, bounds=problem.bounds, pop_size=path.population,
-                      max_iter=n_iter, rng=rng, init=init)  # fmt: skip
+    init = seeded_population(seed_vector(encoding, around), settings.population, rng)
+    result = minimize(objective, settings.method, bounds=problem.bounds,
+                      pop_size=settings.population, max_iter=n_iter, rng=rng,
+                      init=init)  # fmt: skip
     searched = problem.routes(result.x[None])[0]
     cost = dataclasses.replace(problem.cost, limits=final)
 

@@ -41,12 +41,14 @@ from vastpath.scenario.loading import (
 )
 from vastpath.scenario.map import Decomposition, Probability
 from vastpath.scenario.model import Scenario
-from vastpath.scenario.planners import UAV, HeadingSettings, PathSettings, PlannerSettings
+from vastpath.scenario.planners import UAV, HeadingSettings, PlannerSettings, RouteSettings
+from vastpath.scenario.renamed import RENAMED, renamed
 from vastpath.scenario.validation import validated
 from vastpath.scenario.zones import GeofenceSettings, RallyPoint, Zone
 
 __all__ = [
     "LIMITS",
+    "RENAMED",
     "UAV",
     "Airspace",
     "Decomposition",
@@ -63,13 +65,13 @@ __all__ = [
     "ModelT",
     "NonNegative",
     "ObstacleThresholds",
-    "PathSettings",
     "PlannerSettings",
     "Point2",
     "Positive",
     "Probability",
     "RallyPoint",
     "RasterField",
+    "RouteSettings",
     "Scenario",
     "Seed",
     "SizeLimits",
@@ -86,6 +88,7 @@ __all__ = [
     "load",
     "loads",
     "read_toml",
+    "renamed",
     "resolve",
     "validated",
 ]

@@ -88,8 +88,8 @@ def limit(scenario: Scenario, name: str) -> int:
 def check_work(scenario: Scenario) -> None:
     """Optimiser work within ``limits.max_evaluations``, checked before any run starts."""
     cap = limit(scenario, "max_evaluations")
-    h, p = scenario.planner.heading, scenario.planner.path
-    for field, n in (("planner.path.population", p.population * p.iterations),
+    h, p = scenario.planner.heading, scenario.planner.route
+    for field, n in (("planner.route.population", p.population * p.iterations),
                      ("planner.heading.ants", h.ants * h.iterations)):  # fmt: skip
         if n > cap:
             raise InputError(

@@ -14,13 +14,15 @@ from vastpath.scenario.environment import RasterField
 from vastpath.scenario.geo import check_latlon
 from vastpath.scenario.limits import check_work
 from vastpath.scenario.model import Scenario
+from vastpath.scenario.renamed import renamed
 from vastpath.scenario.validation import raise_validation
 
 
 def from_dict(data: dict[str, Any]) -> Scenario:
-    """Validate a parsed scenario; InputError names the first bad field."""
+    """Validate a parsed scenario (old field names read as their new ones, :mod:`~vastpath.
+    scenario.renamed`); InputError names the first bad field."""
     try:
-        scenario = Scenario.model_validate(data)
+        scenario = Scenario.model_validate(renamed(data))
     except ValidationError as err:
         raise_validation(err)
         raise  # unreachable

@@ -115,8 +115,8 @@ class TermSettings(Strict):
         return self
 
 
-class PathSettings(Strict):
-    """Layer-2 path optimiser settings (Eq. 20-28, Sec. 3.4)."""
+class RouteSettings(Strict):
+    """Layer-2 route optimiser settings (Eq. 20-28, Sec. 3.4)."""
 
     method: str = "amdbo"
     waypoints_per_ring: Annotated[int, Field(strict=True, ge=1, le=20)] = 2
@@ -138,7 +138,7 @@ class PathSettings(Strict):
     preferred_agl_m: NonNegative | None = None
     preferred_agl_km_per_km: NonNegative = 1.0
     penalty: NonNegative = 1e4
-    # terms added after Eq. 20's ([[planner.path.terms]], beyond the paper); unset: none
+    # terms added after Eq. 20's ([[planner.route.terms]], beyond the paper); unset: none
     terms: list[TermSettings] | None = None
     # the refine stage after the search (vastpath.refine, beyond the paper): off, the route is
     # the paper's method's exactly
@@ -167,4 +167,4 @@ class PlannerSettings(Strict):
     # when no corridor passes, try finer rings and coarser outer sectors (vastpath addition)
     adapt_corridor: StrictBool = True
     heading: HeadingSettings = Field(default_factory=HeadingSettings)
-    path: PathSettings = Field(default_factory=PathSettings)
+    route: RouteSettings = Field(default_factory=RouteSettings)
