@@ -203,7 +203,7 @@ def test_ant_moves_follow_eq3_probabilities():
     cand = succ[m.start_subregion]
     blocked[cand[0]] = True  # outside the allow set
     walk = walk_ants(weights, succ, blocked, m.start_subregion, 1, 40000, np.random.default_rng(1))
-    freq = np.array([(walk.paths[:, 1] == c).mean() for c in cand])
+    freq = np.array([(walk.sequences[:, 1] == c).mean() for c in cand])
     expected = np.where(blocked[cand], 0, weights[cand]) / weights[cand[1:]].sum()
     np.testing.assert_allclose(freq, expected, atol=0.01)
 
@@ -225,9 +225,9 @@ def test_dead_end_ants_stop_and_are_flagged():
     )
     dead = ~walk.complete
     assert 0.25 < dead.mean() < 0.42
-    assert np.all(walk.paths[dead, 1] == first[0]) and np.all(walk.paths[dead, 2:] == -1)
+    assert np.all(walk.sequences[dead, 1] == first[0]) and np.all(walk.sequences[dead, 2:] == -1)
     assert np.all(walk.last[dead] == first[0])
-    assert np.all(walk.paths[~dead] >= 0) and not blocked[walk.paths[~dead]].any()
+    assert np.all(walk.sequences[~dead] >= 0) and not blocked[walk.sequences[~dead]].any()
 
 
 def test_distance_term_by_hand():

@@ -33,5 +33,5 @@ class ACOPlanner(AntColony):
         self, tau: np.ndarray, walk: Walk, J: np.ndarray, objective: HeadingObjective
     ) -> np.ndarray:
         ok = walk.complete
-        gain = pool(walk.paths[ok], self.settings.q * J[ok], len(tau), "sum")
+        gain = pool(walk.sequences[ok], self.settings.q * J[ok], len(tau), "sum")
         return evaporate_and_deposit(tau, gain, self.settings.rho)

@@ -25,12 +25,13 @@ from vastpath.rng import RngLike, as_generator
 
 @dataclass(frozen=True)
 class Walk:
-    """One iteration's ants: ``paths (A, N)`` (-1 after a dead end) and which reached the target.
+    """One iteration's ants: their heading ``sequences (A, N)`` (-1 after a dead end) and which
+    reached the target.
 
     ``last`` is the last sub-region each ant entered (for a dead-end ant, where it got stuck).
     """
 
-    paths: np.ndarray
+    sequences: np.ndarray
     complete: np.ndarray
     last: np.ndarray
 
@@ -42,7 +43,7 @@ def transition_weights(tau: np.ndarray, eta: np.ndarray, alpha: float, beta: flo
 
 def pool(subregions: np.ndarray, amounts: np.ndarray, n: int, pooling: str) -> np.ndarray:
     """Per sub-region total (``"sum"``) or mean (``"mean"``) of ``amounts`` of the ants whose
-    ``(ants, N)`` paths (-1 = not entered) pass it; 0 where none does."""
+    ``(ants, N)`` heading sequences (-1 = not entered) pass it; 0 where none does."""
     entered = subregions >= 0
     k = subregions[entered]
     total = np.bincount(k, np.broadcast_to(amounts[:, None], subregions.shape)[entered], n)
@@ -68,9 +69,9 @@ def walk_ants(
     taken as equally likely.
     """
     rows = np.arange(ants)
-    paths = np.full((ants, steps + 1), -1, dtype=np.int64)
-    paths[:, 0] = start
-    cur = paths[:, 0].copy()
+    sequences = np.full((ants, steps + 1), -1, dtype=np.int64)
+    sequences[:, 0] = start
+    cur = sequences[:, 0].copy()
     alive = np.ones(ants, dtype=bool)
     for step in range(1, steps + 1):
         cand = successors[cur]
@@ -82,8 +83,8 @@ def walk_ants(
         u = (1.0 - gen.random(ants)) * cum[:, -1]  # in (0, total]: never a zero-weight slot
         slot = np.minimum((cum < u[:, None]).sum(axis=1), cand.shape[1] - 1)
         cur = np.where(alive, cand[rows, slot], cur)
-        paths[:, step] = np.where(alive, cur, -1)
-    return Walk(paths=paths, complete=alive, last=cur)
+        sequences[:, step] = np.where(alive, cur, -1)
+    return Walk(sequences=sequences, complete=alive, last=cur)
 
 
 class AntColony(SettingsPlanner):
@@ -126,11 +127,11 @@ class AntColony(SettingsPlanner):
             )
             J = np.full(s.ants, np.nan)
             if walk.complete.any():
-                J[walk.complete] = objective(walk.paths[walk.complete])
+                J[walk.complete] = objective(walk.sequences[walk.complete])
                 evaluations += int(walk.complete.sum())
                 i = int(np.nanargmax(J))
                 if J[i] > best_j:
-                    best_seq, best_j = walk.paths[i].copy(), float(J[i])
+                    best_seq, best_j = walk.sequences[i].copy(), float(J[i])
             history[t] = best_j if best_seq is not None else np.nan
             tau = self.update(tau, walk, J, objective)
         if best_seq is None:

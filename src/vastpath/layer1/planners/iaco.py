@@ -83,6 +83,6 @@ class IACOPlanner(AntColony):
         gain = np.zeros(n)
         if ok.any():
             d_tau = deposit(J[ok], float(J[ok].max()), self.settings.q)
-            gain = pool(walk.paths[ok], d_tau, n, pooling)
-        loss = pool(walk.paths[~ok], self._p_d(objective)[walk.last[~ok]], n, pooling)
+            gain = pool(walk.sequences[ok], d_tau, n, pooling)
+        loss = pool(walk.sequences[~ok], self._p_d(objective)[walk.last[~ok]], n, pooling)
         return feedback_update(tau, gain, loss, self.settings.rho, self.settings.tau_min)
