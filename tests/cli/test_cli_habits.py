@@ -7,7 +7,7 @@ import json
 import re
 
 import pytest
-from tests.missions.test_export import ground_plan
+from tests.exports.test_export import ground_plan
 
 from vastpath.cli.root import hoist_global_options, printable
 
