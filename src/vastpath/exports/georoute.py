@@ -1,4 +1,4 @@
-"""A plan's route as a geo-referenced route: lat, lon and altitude of every waypoint.
+"""A plan's route on the globe (:class:`GeoRoute`): lat, lon and altitude of every waypoint.
 
 Altitudes in ``plan.json`` are metres above mean sea level, the vertical datum of the DEM
 (``alt_m``); each waypoint also records the terrain under it (``ground_m``) and its height above
