@@ -10,6 +10,7 @@ import warnings
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from tests.helpers.cli import one_line
 from tests.helpers.pipeline_scenes import small_scenario
 
 from vastpath import scenario as sc
@@ -103,3 +104,12 @@ def test_every_renamed_field_names_a_table_of_the_model():
         for key in table:
             model = model.model_fields[key].annotation
         assert new in model.model_fields and old not in model.model_fields
+
+
+def test_the_command_line_reads_an_old_file_with_one_warning_line(run_cli, texts, tmp_path):
+    new, old = texts
+    path = tmp_path / "old.toml"
+    path.write_text(old)
+    one_line(run_cli("scenario", "check", str(path)), OLD_NAME, code=0, start="warning: ")
+    path.write_text(new + "\n[planner.path]\niterations = 20\n")
+    one_line(run_cli("scenario", "check", str(path)), "planner.path", start="error: planner.route")
