@@ -30,15 +30,18 @@ vastpath: AMDBO (population 30) over the direct encoding
 start -> end axis, across the airspace disc, here the disc inscribed in the map, heights in
 the band 100-200 m above ground), started around the straight line as the direct planner is
 ("AMDBO direct"); and AMDBO over SPSO's own encoding, ``(r, psi, phi)`` scaled to [0, 1]
-("AMDBO spherical"), which tells the optimiser from the encoding.
+("AMDBO spherical"), which tells the optimiser from the encoding; "500": SPSO's population.
+"seeded": one starting beetle on the complete finder's refined route, its ground track with
+heights at the band's middle (:func:`direct_seed`); "SPSO seeded": SPSO's first particle on
+the same nodes (:func:`cart_to_spherical`), so both optimisers get the same start.
 
 vastpath's plan on the scene (:func:`scene_env`, checked by ``Limits.of`` of it): "AMDBO
 refined" is the direct search repaired (:func:`~vastpath.layer2.repair.repair_route`) and
 refined (:func:`~vastpath.refine.refine_route`) as ``vastpath plan --method direct-amdbo``
 does, both given SPSO's F; "finder refined" is the complete finder's route
 (:func:`~vastpath.finder.find_route`, no seed, no cost) refined; "seeded refined" is the
-direct search with one of its 30 starting beetles on that route (:func:`direct_seed`, the
-other 29 as for "AMDBO direct"), then repaired and refined. Every F the repair and the refine
+direct search with one of its 30 starting beetles on that route, heights included (the other
+29 as for "AMDBO direct"), then repaired and refined. Every F the repair and the refine
 evaluate is counted (:class:`CountedCost`), the seed's refine included; a search stops
 :data:`RESERVE` evaluations short of the budget to leave them room. "safe": the routes of the
 seeds that the exact checks pass (:func:`~vastpath.layer2.constraints.check_route`).
