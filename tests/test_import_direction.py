@@ -28,7 +28,7 @@ FLOORS = [
     {"finder"},
     {"planfile"},
     {"pipeline"},
-    {"replanning", "viz", "runs"},
+    {"replanning", "viz", "runs", "precompile"},
     {"experiments", "batch"},
     {"api"},
     {"__init__"},
