@@ -9,15 +9,19 @@ a temporary folder, its numba cache warmed by one plan first), ``vastpath --help
 included) and the peak resident memory of the largest process from
 ``getrusage(RUSAGE_CHILDREN)`` of a process that runs only that command. Medians over the
 rounds and their ratios are printed; ``outputs CPU s`` is the median of each round's plan less
-its ``--no-figures`` plan (the figures and the report). ``--fresh`` adds the first plan after a
-fresh install: each tree copied to an empty folder (so numba's cache, which lives beside the
-sources, is empty), CPU of its first plan against its second.
+its ``--no-figures`` plan (the figures and the report). ``--fresh`` adds what a new user gets,
+alternating the trees in each round: a ``git archive`` of the tree in an empty folder, a new
+virtual environment and ``pip install -e`` of it (its CPU is ``install CPU s``; pip's caches are
+the machine's, so after the first round it downloads nothing), then the CPU of the default plan
+run twice by that environment's ``vastpath`` (``NUMBA_CACHE_DIR`` unset): the first plan and
+the first against the second.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -30,17 +34,23 @@ PYTHON = sys.executable
 
 _MEASURE = """
 import json, resource, subprocess, sys
-subprocess.run(sys.argv[2:], check=True, capture_output=True, env={**__import__('os').environ,
-               'PYTHONPATH': sys.argv[1]})
+subprocess.run(sys.argv[1:], check=True, capture_output=True)
 u = resource.getrusage(resource.RUSAGE_CHILDREN)
 print(json.dumps({"cpu": u.ru_utime + u.ru_stime, "rss_mib": u.ru_maxrss / 1024}))
 """
 
 
+def measured(cmd: list[str], env: dict[str, str]) -> dict[str, float]:
+    """CPU seconds and peak RSS (MiB) of ``cmd`` (its children included) run in ``env``."""
+    run = [PYTHON, "-c", _MEASURE, *cmd]
+    return json.loads(
+        subprocess.run(run, check=True, capture_output=True, text=True, env=env).stdout
+    )
+
+
 def measure(src: Path, *args: str) -> dict[str, float]:
-    """CPU seconds and peak RSS (MiB) of ``python -m vastpath ARGS`` run with ``src`` first."""
-    cmd = [PYTHON, "-c", _MEASURE, str(src), PYTHON, "-m", "vastpath", *args]
-    return json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+    """:func:`measured` ``python -m vastpath ARGS`` run with ``src`` first on the path."""
+    return measured([PYTHON, "-m", "vastpath", *args], {**os.environ, "PYTHONPATH": str(src)})
 
 
 def archive(rev: str, into: Path) -> Path:
@@ -55,6 +65,31 @@ def plan(src: Path, out: Path, *flags: str) -> dict[str, float]:
     """:func:`measure` of ``vastpath plan --out out FLAGS`` (``out`` emptied first)."""
     shutil.rmtree(out, ignore_errors=True)
     return measure(src, "plan", "--out", str(out), *flags)
+
+
+def user_env() -> dict[str, str]:
+    """This process's environment without ``NUMBA_CACHE_DIR`` and ``PYTHONPATH``: a user's."""
+    return {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONPATH")}
+
+
+def fresh_install(rev: str, into: Path) -> tuple[float, Path]:
+    """``rev`` archived into ``into/tree`` and ``pip install -e``'d into a new environment
+    ``into/venv``: the install's CPU seconds and the environment's ``vastpath`` command."""
+    tree, venv = into / "tree", into / "venv"
+    archive(rev, tree)
+    subprocess.run([PYTHON, "-m", "venv", str(venv)], check=True)
+    pip = [str(venv / "bin" / "pip"), "install", "-q", "-e", str(tree)]
+    return measured(pip, user_env())["cpu"], venv / "bin" / "vastpath"
+
+
+def first_plans(vastpath: Path, out: Path) -> tuple[float, float]:
+    """CPU seconds of the first and the second default plan by ``vastpath`` (``NUMBA_CACHE_DIR``
+    unset, so numba's cache is the one beside the installed sources)."""
+    cpu = []
+    for _ in range(2):
+        shutil.rmtree(out, ignore_errors=True)
+        cpu.append(measured([str(vastpath), "plan", "--out", str(out)], user_env())["cpu"])
+    return cpu[0], cpu[1]
 
 
 def main() -> None:
@@ -81,11 +116,15 @@ def main() -> None:
                     rows[name]["plan CPU s"][-1] - bare["cpu"]
                 )
         if args.fresh:
-            for name, rev in (("this tree", "HEAD"), (args.baseline, args.baseline)):
-                for i in range(args.rounds):
-                    src = archive(rev, Path(tmp) / f"fresh-{rev}-{i}")
-                    first, second = plan(src, out)["cpu"], plan(src, out)["cpu"]
+            for i in range(args.rounds):
+                for name, rev in (("this tree", "HEAD"), (args.baseline, args.baseline)):
+                    folder = Path(tmp) / f"fresh-{i}-{rev}"
+                    install, vastpath = fresh_install(rev, folder)
+                    first, second = first_plans(vastpath, out)
+                    shutil.rmtree(folder)
+                    rows[name].setdefault("install CPU s", []).append(install)
                     rows[name].setdefault("first plan CPU s", []).append(first)
+                    rows[name].setdefault("second plan CPU s", []).append(second)
                     rows[name].setdefault("first / second plan", []).append(first / second)
         this, other = rows.values()
         print(f"{'median of ' + str(args.rounds):<28} {'this tree':>10} {args.baseline:>10} ratio")
