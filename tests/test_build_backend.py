@@ -1,0 +1,143 @@
+"""The build backend (build_backend/precompiling.py) is setuptools' with an editable install
+that fills numba's cache; the warm-up (vastpath.precompile) leaves nothing for a default plan to
+compile, needs only the build requirements and never fails an install."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+from build_backend import precompiling
+from setuptools import build_meta
+
+ROOT = Path(__file__).resolve().parents[1]
+PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
+TOOLS = {"setuptools", "wheel"}
+
+
+def _name(requirement: str) -> str:
+    """The distribution ``requirement`` names, normalised (PEP 503: ``tomli_w`` is ``tomli-w``)."""
+    return re.sub(r"[-_.]+", "-", re.split(r"[\[<>=~! ;]", requirement, maxsplit=1)[0]).lower()
+
+
+def test_pyproject_names_this_backend_and_it_exports_every_setuptools_hook() -> None:
+    system = PYPROJECT["build-system"]
+    assert (system["build-backend"], system["backend-path"]) == ("precompiling", ["build_backend"])
+    for hook in build_meta.__all__:
+        ours = getattr(precompiling, hook)
+        assert hook in precompiling.__all__
+        assert (ours is getattr(build_meta, hook)) == (hook != "build_editable"), hook
+
+
+def test_build_requirements_carry_the_runtime_specifiers() -> None:
+    runtime = set(PYPROJECT["project"]["dependencies"])
+    build = [r for r in PYPROJECT["build-system"]["requires"] if _name(r) not in TOOLS]
+    assert "numba>=0.60" in build
+    assert set(build) <= runtime, sorted(set(build) - runtime)
+
+
+def _fake_tree(tmp_path: Path, body: str) -> Path:
+    """A ``src`` whose ``vastpath.precompile`` runs ``body``."""
+    package = tmp_path / "src" / "vastpath"
+    package.mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    (package / "precompile.py").write_text(body)
+    return tmp_path / "src"
+
+
+def test_a_failing_warm_up_prints_one_warning_line(tmp_path, capsys) -> None:
+    src = _fake_tree(tmp_path, "print('noise')\nraise RuntimeError('no compiler here')\n")
+    assert precompiling.warm_numba_cache(src) is False
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == [f"{precompiling.WARNING} RuntimeError: no compiler here"]
+
+
+def test_a_hung_warm_up_times_out_with_one_warning_line(tmp_path, capsys) -> None:
+    src = _fake_tree(tmp_path, "import time\ntime.sleep(60)\n")
+    assert precompiling.warm_numba_cache(src, timeout=0.5) is False
+    [line] = capsys.readouterr().err.splitlines()
+    assert line.startswith(precompiling.WARNING) and "timed out" in line
+
+
+def test_the_warm_up_runs_this_src_first_on_the_build_path(tmp_path, capsys) -> None:
+    src = _fake_tree(
+        tmp_path,
+        "import pathlib, sys, vastpath\n"
+        "pathlib.Path('seen.json').write_text("
+        "__import__('json').dumps([vastpath.__file__, sys.path]))\n",
+    )
+    assert precompiling.warm_numba_cache(src) is True
+    package, path = json.loads((src / "seen.json").read_text())
+    assert Path(package) == src / "vastpath" / "__init__.py"  # run in src, this src first
+    assert set(p for p in sys.path if p) <= set(path)  # the build environment's packages
+    assert capsys.readouterr().err.startswith("vastpath: numba kernels precompiled")
+
+
+def test_an_unwritable_tree_is_skipped_without_numba_cache_dir(tmp_path, capsys, monkeypatch):
+    src = _fake_tree(tmp_path, "raise SystemExit('must not run')\n")
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr(precompiling.os, "access", lambda path, mode: False)
+    assert precompiling.warm_numba_cache(src) is False
+    assert capsys.readouterr().err == f"{precompiling.WARNING} {src / 'vastpath'} is not writable\n"
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))  # numba writes there instead
+    assert precompiling.warm_numba_cache(src) is False
+    assert "must not run" in capsys.readouterr().err
+
+
+def test_build_editable_builds_as_setuptools_then_warms(monkeypatch) -> None:
+    calls = []
+    monkeypatch.setattr(
+        build_meta, "build_editable", lambda *args: calls.append(("build", args)) or "x.whl"
+    )
+    monkeypatch.setattr(precompiling, "warm_numba_cache", lambda: calls.append(("warm", ())))
+    assert precompiling.build_editable("dist", {"k": "v"}, "meta") == "x.whl"
+    assert calls == [("build", ("dist", {"k": "v"}, "meta")), ("warm", ())]
+
+
+_AFTER_WARM_UP = """
+import json, sys
+from importlib.metadata import packages_distributions
+from numba.core.registry import CPUDispatcher
+from vastpath import precompile, scenario
+from vastpath.pipeline import plan
+
+if sys.argv[1] == "warm-up":
+    precompile.main()
+    found = packages_distributions()
+    top = {name.split(".")[0] for name in sys.modules}
+    print(json.dumps(sorted({d.lower() for t in top for d in found.get(t, [])})))
+else:
+    plan(scenario.builtin("paper"))
+    kernels = {f"{m}.{k}": v.stats for m, mod in list(sys.modules.items())
+               if m.startswith("vastpath") for k, v in vars(mod).items()
+               if isinstance(v, CPUDispatcher)}
+    print(json.dumps({k: [len(s.cache_hits), len(s.cache_misses)] for k, s in kernels.items()}))
+"""
+
+
+@pytest.mark.slow
+def test_after_the_warm_up_a_default_plan_compiles_nothing(tmp_path) -> None:
+    env = {
+        **os.environ,
+        "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
+        "PYTHONPATH": str(ROOT / "src"),
+    }
+
+    def run(step: str) -> object:
+        cmd = [sys.executable, "-c", _AFTER_WARM_UP, step]
+        return json.loads(subprocess.run(cmd, env=env, check=True, capture_output=True).stdout)
+
+    imported = {_name(d) for d in run("warm-up")}
+    runtime = {_name(r) for r in PYPROJECT["project"]["dependencies"]}
+    build = {_name(r) for r in PYPROJECT["build-system"]["requires"]}
+    assert imported & runtime <= build, sorted(imported & runtime - build)
+    counts = run("plan")
+    assert all(misses == 0 for _, misses in counts.values()), counts
+    loaded = {k for k, (hits, _) in counts.items() if hits}
+    assert {"vastpath.finder.search._lazy_theta", "vastpath.layer2.kernels._band_sums"} <= loaded
