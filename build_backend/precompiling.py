@@ -1,23 +1,26 @@
 """The build backend: setuptools' own, and an editable install that leaves numba's cache warm.
 
-pip builds ``pip install -e .`` in an isolated environment that holds ``[build-system]
-requires``: setuptools, and numba with what a plan imports, under the specifiers of ``[project]
-dependencies`` (so the numba the cache was written by is, as a rule, the runtime's; numba
-ignores a cache of another version). :func:`build_editable` builds as setuptools does, then
-runs ``python -m vastpath.precompile`` on this tree's ``src`` in a subprocess, so the first
-``vastpath plan`` loads the kernels from numba's cache instead of compiling them. The warm-up
-never fails the build (an error or a timeout prints one warning line) and writes only into
-``src`` (numba's cache and Python's bytecode beside the sources) or into ``NUMBA_CACHE_DIR``
-when that is set; without it, it is skipped where ``src/vastpath`` is not writable (numba
-would cache in the user's home instead). Every other hook is setuptools'.
+pip builds ``pip install -e .`` in an isolated environment. For an editable build,
+:func:`get_requires_for_build_editable` asks for setuptools' needs and for what a plan imports
+(:data:`PLAN_IMPORTS`, numba among them) under the specifiers of ``[project] dependencies``, so
+pip resolves them as it does the runtime's: the numba that writes the cache is, as a rule, the
+one that reads it (numba ignores a cache written by another version). :func:`build_editable`
+builds as setuptools does, then runs ``python -m vastpath.precompile`` on this tree's ``src`` in
+a subprocess, so the first ``vastpath plan`` loads the kernels from numba's cache instead of
+compiling them. The warm-up never fails the build (an error or a timeout prints one warning
+line) and writes only into ``src`` (numba's cache and Python's bytecode beside the sources) or
+into ``NUMBA_CACHE_DIR`` when that is set; without it, it is skipped where ``src/vastpath`` is
+not writable (numba would cache in the user's home instead). Wheels and sdists are setuptools'.
 """
 
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 from setuptools import build_meta
@@ -26,7 +29,6 @@ from setuptools.build_meta import (
     __legacy__,
     build_sdist,
     build_wheel,
-    get_requires_for_build_editable,
     get_requires_for_build_sdist,
     get_requires_for_build_wheel,
     prepare_metadata_for_build_editable,
@@ -42,12 +44,18 @@ __all__ = [
     "get_requires_for_build_editable",
     "get_requires_for_build_sdist",
     "get_requires_for_build_wheel",
+    "plan_requirements",
     "prepare_metadata_for_build_editable",
     "prepare_metadata_for_build_wheel",
+    "requirement_name",
     "warm_numba_cache",
 ]
 
-SRC = Path(__file__).resolve().parents[1] / "src"
+ROOT = Path(__file__).resolve().parents[1]
+SRC = ROOT / "src"
+PLAN_IMPORTS = ("numpy", "scipy", "xarray", "pandas", "pydantic", "tomli-w", "pyproj", "shapely",
+                "numba")  # fmt: skip
+"""The distributions ``python -m vastpath.precompile`` imports (``[project] dependencies``)."""
 TIMEOUT_S = 900.0
 """The warm-up's wall-clock limit: it takes 5-15 s of CPU; a hung one must not hang pip."""
 
@@ -81,6 +89,24 @@ def warm_numba_cache(src: Path = SRC, timeout: float = TIMEOUT_S) -> bool:
         return False
     print(f"vastpath: numba kernels precompiled ({time.monotonic() - t0:.0f} s)", file=sys.stderr)
     return True
+
+
+def plan_requirements(pyproject: Path = ROOT / "pyproject.toml") -> list[str]:
+    """The ``[project] dependencies`` of :data:`PLAN_IMPORTS`, as written there."""
+    dependencies = tomllib.loads(pyproject.read_text())["project"]["dependencies"]
+    return [d for d in dependencies if requirement_name(d) in PLAN_IMPORTS]
+
+
+def requirement_name(requirement: str) -> str:
+    """The distribution ``requirement`` names, normalised (PEP 503: ``tomli_w`` is ``tomli-w``)."""
+    return re.sub(r"[-_.]+", "-", re.split(r"[\[<>=~!; ]", requirement, maxsplit=1)[0]).lower()
+
+
+def get_requires_for_build_editable(
+    config_settings: dict[str, str | list[str]] | None = None,
+) -> list[str]:
+    """setuptools' requirements for an editable build, and :func:`plan_requirements`."""
+    return [*build_meta.get_requires_for_build_editable(config_settings), *plan_requirements()]
 
 
 def build_editable(

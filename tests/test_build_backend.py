@@ -1,12 +1,11 @@
 """The build backend (build_backend/precompiling.py) is setuptools' with an editable install
 that fills numba's cache; the warm-up (vastpath.precompile) leaves nothing for a default plan to
-compile, needs only the build requirements and never fails an install."""
+compile, imports only what the editable build asks for and never fails an install."""
 
 from __future__ import annotations
 
 import json
 import os
-import re
 import subprocess
 import sys
 import tomllib
@@ -18,28 +17,35 @@ from setuptools import build_meta
 
 ROOT = Path(__file__).resolve().parents[1]
 PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
-TOOLS = {"setuptools", "wheel"}
-
-
-def _name(requirement: str) -> str:
-    """The distribution ``requirement`` names, normalised (PEP 503: ``tomli_w`` is ``tomli-w``)."""
-    return re.sub(r"[-_.]+", "-", re.split(r"[\[<>=~! ;]", requirement, maxsplit=1)[0]).lower()
 
 
 def test_pyproject_names_this_backend_and_it_exports_every_setuptools_hook() -> None:
     system = PYPROJECT["build-system"]
     assert (system["build-backend"], system["backend-path"]) == ("precompiling", ["build_backend"])
+    ours = {"build_editable", "get_requires_for_build_editable"}
     for hook in build_meta.__all__:
-        ours = getattr(precompiling, hook)
         assert hook in precompiling.__all__
-        assert (ours is getattr(build_meta, hook)) == (hook != "build_editable"), hook
+        assert (getattr(precompiling, hook) is getattr(build_meta, hook)) == (hook not in ours)
 
 
-def test_build_requirements_carry_the_runtime_specifiers() -> None:
-    runtime = set(PYPROJECT["project"]["dependencies"])
-    build = [r for r in PYPROJECT["build-system"]["requires"] if _name(r) not in TOOLS]
-    assert "numba>=0.60" in build
-    assert set(build) <= runtime, sorted(set(build) - runtime)
+def test_an_editable_build_asks_for_the_plan_s_dependencies_as_the_project_writes_them(
+    tmp_path, monkeypatch
+) -> None:
+    pyproject = tmp_path / "pyproject.toml"
+    pyproject.write_text(
+        '[project]\ndependencies = ["numba>=0.61", "dask[array]>=2024.1", "tomli_w>=1",'
+        ' "matplotlib>=3.8", "NumPy==2.1.*"]\n'
+    )
+    assert precompiling.plan_requirements(pyproject) == [
+        "numba>=0.61",
+        "tomli_w>=1",
+        "NumPy==2.1.*",
+    ]
+    plan = precompiling.plan_requirements()  # this project's: every name listed, once
+    assert sorted(map(precompiling.requirement_name, plan)) == sorted(precompiling.PLAN_IMPORTS)
+    assert set(plan) <= set(PYPROJECT["project"]["dependencies"])
+    monkeypatch.setattr(build_meta, "get_requires_for_build_editable", lambda settings: ["wheel"])
+    assert precompiling.get_requires_for_build_editable() == ["wheel", *plan]
 
 
 def _fake_tree(tmp_path: Path, body: str) -> Path:
@@ -133,10 +139,10 @@ def test_after_the_warm_up_a_default_plan_compiles_nothing(tmp_path) -> None:
         cmd = [sys.executable, "-c", _AFTER_WARM_UP, step]
         return json.loads(subprocess.run(cmd, env=env, check=True, capture_output=True).stdout)
 
-    imported = {_name(d) for d in run("warm-up")}
-    runtime = {_name(r) for r in PYPROJECT["project"]["dependencies"]}
-    build = {_name(r) for r in PYPROJECT["build-system"]["requires"]}
-    assert imported & runtime <= build, sorted(imported & runtime - build)
+    name = precompiling.requirement_name
+    imported = {name(d) for d in run("warm-up")}
+    runtime = {name(r) for r in PYPROJECT["project"]["dependencies"]}
+    assert imported & runtime <= set(precompiling.PLAN_IMPORTS), imported & runtime
     counts = run("plan")
     assert all(misses == 0 for _, misses in counts.values()), counts
     loaded = {k for k, (hits, _) in counts.items() if hits}
