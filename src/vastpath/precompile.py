@@ -4,11 +4,10 @@
 
 Plans the built-in default scenario (``paper`` with its own seed, as ``vastpath plan`` does)
 for :data:`ITERATIONS` layer-2 iterations and writes no output: every compiled kernel that plan
-calls (the layer-2 cost, the optimiser's rules, the finder's search, the coverage walk) is
-compiled for the types a plan passes and saved by numba (``cache=True``: ``__pycache__``
-beside the sources, or ``NUMBA_CACHE_DIR``), so a following plan loads it instead. The
-editable install runs it (``build_backend/``); after a non-editable install it can be run once
-by hand.
+calls (the layer-2 cost, the optimiser's rules, the finder's search) is compiled for the types
+a plan passes and saved by numba (``cache=True``: ``__pycache__`` beside the sources, or
+``NUMBA_CACHE_DIR``), so a following plan loads it instead. The editable install runs it
+(``build_backend/``); after a non-editable install it can be run once by hand.
 """
 
 from __future__ import annotations
