@@ -77,6 +77,7 @@ def warm_numba_cache(src: Path = SRC, timeout: float = TIMEOUT_S) -> bool:
             env={**os.environ, "PYTHONPATH": path},
             capture_output=True,
             text=True,
+            errors="replace",
             timeout=timeout,
             check=True,
         )
@@ -84,7 +85,7 @@ def warm_numba_cache(src: Path = SRC, timeout: float = TIMEOUT_S) -> bool:
         lines = [line for line in (error.stderr or "").splitlines() if line.strip()]
         print(f"{WARNING} {lines[-1] if lines else error}", file=sys.stderr)
         return False
-    except (OSError, subprocess.SubprocessError) as error:
+    except Exception as error:  # a timeout, no interpreter: whatever it is, the build goes on
         print(f"{WARNING} {error}", file=sys.stderr)
         return False
     print(f"vastpath: numba kernels precompiled ({time.monotonic() - t0:.0f} s)", file=sys.stderr)

@@ -64,6 +64,14 @@ def test_a_failing_warm_up_prints_one_warning_line(tmp_path, capsys) -> None:
     assert lines == [f"{precompiling.WARNING} RuntimeError: no compiler here"]
 
 
+def test_a_warm_up_failing_in_bytes_that_are_no_text_still_prints_one_line(tmp_path, capsys):
+    src = _fake_tree(
+        tmp_path, "import sys\nsys.stderr.buffer.write(b'bad \\xff\\n')\nsys.exit(3)\n"
+    )
+    assert precompiling.warm_numba_cache(src) is False
+    assert capsys.readouterr().err == f"{precompiling.WARNING} bad \ufffd\n"
+
+
 def test_a_hung_warm_up_times_out_with_one_warning_line(tmp_path, capsys) -> None:
     src = _fake_tree(tmp_path, "import time\ntime.sleep(60)\n")
     assert precompiling.warm_numba_cache(src, timeout=0.5) is False
