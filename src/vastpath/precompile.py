@@ -22,7 +22,7 @@ def main() -> None:
     from vastpath.pipeline import plan
 
     scenario = sc.builtin("paper")
-    scenario.planner.path.iterations = ITERATIONS
+    scenario.planner.route.iterations = ITERATIONS
     plan(scenario)
 
 
