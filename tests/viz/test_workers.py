@@ -23,8 +23,8 @@ def jobs(folder):
 def test_workers_draw_the_same_bytes_as_this_process_in_job_order(tmp_path):
     (tmp_path / "here").mkdir()
     (tmp_path / "workers").mkdir()
-    here = FigureWorkers(processes=1).start(jobs(tmp_path / "here"))()
-    with FigureWorkers(processes=2) as workers:
+    here = FigureWorkers(processes=0).start(jobs(tmp_path / "here"))()
+    with FigureWorkers() as workers:
         assert workers._pool is not None  # really in other processes
         paths = workers.start(jobs(tmp_path / "workers"))()
     assert [p.name for p in paths] == ["c1.png", "c2.png", "c3.png"]
@@ -49,7 +49,7 @@ def test_a_worker_that_dies_leaves_its_figures_to_this_process(tmp_path):
     assert paths == [tmp_path / "a.png"]
 
 
-@pytest.mark.parametrize("processes", [1, 2])
+@pytest.mark.parametrize("processes", [0, 1])
 def test_a_failing_job_raises_here_and_the_workers_end(tmp_path, processes):
     with FigureWorkers(processes=processes) as workers:
         wait = workers.start([(failing_job, (tmp_path / "x.png",))])

@@ -1,18 +1,18 @@
-"""Figures drawn by worker processes that start before the planning.
+"""Figures drawn by a worker process that starts before the planning.
 
-matplotlib's import and its first drawing (fonts, projections) cost about half a second of
-CPU, more than any of ``vastpath plan``'s figures. :class:`FigureWorkers` forks its workers
-when the command starts, so that this warm-up runs on the other core while the environment and
-the two layers are computed; the figures are then drawn by the workers in parallel. Each figure
-is the same function call as a serial drawing, so the PNG files are byte-identical
-(``tests/viz/test_workers.py``). Where fork is not the platform's way (not Linux), there is
-one core or this process is a daemonic worker itself, the figures are drawn in this process.
-The workers die with the command, also when it is killed (:func:`die_with`).
+matplotlib's import costs about a quarter of a second of CPU, about as much as two of
+``vastpath plan``'s figures. :class:`FigureWorkers` forks its worker when the command starts,
+so that this import runs on the other core while the environment and the two layers are
+computed; the figures are then drawn there while this process writes the other files. One
+worker, not two: a second one pays matplotlib's import again to save a fraction of the
+figures' wall time. Each figure is the same function call as a serial drawing, so the PNG files
+are byte-identical (``tests/viz/test_workers.py``). Where fork is not the platform's way (not
+Linux), there is one core or this process is a daemonic worker itself, the figures are drawn in
+this process. The workers die with the command, also when it is killed (:func:`die_with`).
 """
 
 from __future__ import annotations
 
-import io
 import multiprocessing
 import os
 import signal
@@ -44,20 +44,14 @@ def die_with(parent: int) -> None:
 
 def _warm_up(parent: int) -> None:
     """Die with the command (:func:`die_with`), leave signals to it (SIGTERM ends a worker,
-    Ctrl-C is the command's), import what the figures draw with and draw once (loads fonts
-    and projections)."""
+    Ctrl-C is the command's) and import what the figures draw with."""
     die_with(parent)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    from matplotlib.figure import Figure
+    import matplotlib.backends.backend_agg  # noqa: F401
     from mpl_toolkits import mplot3d  # noqa: F401
 
     import vastpath.viz.route  # noqa: F401
-
-    fig = Figure(figsize=(2, 2))
-    fig.add_subplot(121, projection="polar").set_title("warm-up")
-    fig.add_subplot(122, projection="3d")
-    fig.savefig(io.BytesIO(), format="png")
 
 
 def _ready() -> None:
@@ -69,14 +63,15 @@ def _draw_here(jobs: Sequence[Job]) -> list[Path]:
 
 
 class FigureWorkers:
-    """Up to ``processes`` warmed-up workers for drawing figures (a context manager)."""
+    """``processes`` warmed-up workers for drawing figures (a context manager); none, so the
+    figures are drawn here, with ``processes=0`` or a single core."""
 
-    def __init__(self, processes: int = 2) -> None:
-        n = min(processes, os.cpu_count() or 1)
+    def __init__(self, processes: int = 1) -> None:
         self._pool: ProcessPoolExecutor | None = None
         daemon = multiprocessing.current_process().daemon  # may not have children
-        if sys.platform == "linux" and n > 1 and not daemon:
-            self._pool = ProcessPoolExecutor(n, multiprocessing.get_context("fork"),
+        cores = os.cpu_count() or 1
+        if sys.platform == "linux" and processes > 0 and cores > 1 and not daemon:
+            self._pool = ProcessPoolExecutor(processes, multiprocessing.get_context("fork"),
                                              initializer=_warm_up,
                                              initargs=(os.getpid(),))  # fmt: skip
             self._pool.submit(_ready)  # with fork, all workers start at the first task
