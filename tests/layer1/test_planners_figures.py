@@ -1,5 +1,6 @@
 """Heading-sequence figures: the drawn course follows the straight legs; the PNGs are written.
-Route figures of the planners' output: cylinders drawn as one collection, plain log labels."""
+Route figures of the planners' output: cylinders drawn as one collection, plain log labels,
+the terrain's pixels those of colouring every cell."""
 
 import io
 
@@ -138,3 +139,41 @@ def test_convergence_labels_are_plain_text(low, high, tmp_path, monkeypatch):
         assert "100k" in labels and "1000" in labels
     else:  # under a decade: the minor ticks are labelled, or the axis would have no number
         assert len(labels) >= 2
+
+
+def _pixels(path) -> np.ndarray:
+    from PIL import Image
+
+    with Image.open(path) as image:
+        return np.asarray(image.convert("RGBA"))
+
+
+def test_route_2d_terrain_has_the_pixels_of_colouring_every_cell_first(
+    coarse_scene, tmp_path, monkeypatch
+):
+    """The terrain is resampled to the output's pixels before its colour map: the same
+    pixels as the colour map on every cell, then resampled (a grid finer than the axes, with
+    no-data cells, as a DEM has)."""
+    import matplotlib.axes
+    import xarray as xr
+
+    _, cyl, route = coarse_scene
+    rng = np.random.default_rng(5)
+    ny, nx = 801, 999  # more cells than the axes have pixels: downsampled
+    z = rng.uniform(0.0, 3000.0, (ny, nx)).astype(np.float32)
+    z[rng.random((ny, nx)) < 0.05] = np.nan
+    x, y = np.linspace(-499.5, 499.5, nx), np.linspace(-400.0, 400.0, ny)
+    attrs = {"resolution_km": 1.0, "start_x_km": -300.0, "start_y_km": 100.0}
+    env = xr.Dataset({"elevation": (("y", "x"), z)}, coords={"x": x, "y": y}, attrs=attrs)
+    none = cyl.select(np.zeros(len(cyl), dtype=bool))
+    fast = route_viz.plot_route_2d(env, {"two-layer": route}, none, tmp_path / "fast.png")
+    imshow = matplotlib.axes.Axes.imshow
+
+    def colour_first(self, *args, **kwargs):
+        return imshow(self, *args, **{**kwargs, "interpolation_stage": "rgba"})
+
+    monkeypatch.setattr(matplotlib.axes.Axes, "imshow", colour_first)
+    slow = route_viz.plot_route_2d(env, {"two-layer": route}, none, tmp_path / "slow.png")
+    a, b = _pixels(fast), _pixels(slow)
+    assert a.shape == b.shape and a.shape[1] < nx
+    assert np.array_equal(a, b)

@@ -48,7 +48,8 @@ def _warm_up(parent: int) -> None:
     die_with(parent)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.backends.backend_agg
+    import matplotlib.figure  # noqa: F401
     from mpl_toolkits import mplot3d  # noqa: F401
 
     import vastpath.viz.route  # noqa: F401
