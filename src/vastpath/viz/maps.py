@@ -26,8 +26,9 @@ if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by t
 
 Overlay = Callable[["Axes", ProbabilityMap], None]
 
-PNG_COMPRESSION = 3
-"""zlib level of the PNGs (pixels are the same at every level; 3 encodes ~3x faster than 6)."""
+PNG_COMPRESSION = 1
+"""zlib level of the PNGs (pixels are the same at every level; the RGB PNGs at level 1 are
+smaller than matplotlib's RGBA ones at level 3, and encode 1.4x faster)."""
 
 
 def mark_start_and_target(ax: Axes, prob_map: ProbabilityMap) -> None:
@@ -145,9 +146,18 @@ def draw_probability(ax: Axes, prob_map: ProbabilityMap, overlays: Sequence[Over
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110) -> Path:
-    """Write ``fig`` as PNG to ``path``, atomically."""
+    """Write ``fig`` as PNG to ``path``, atomically: the pixels of ``fig.savefig`` as RGB
+    (the figures are opaque, so the alpha channel that matplotlib writes is 255 throughout)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    fig.set_dpi(dpi)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    size = canvas.get_width_height()
+    rgba = Image.frombuffer("RGBA", size, canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
     with atomic_path(path) as tmp:
-        fig.savefig(tmp, format="png", dpi=dpi, pil_kwargs={"compress_level": PNG_COMPRESSION})
+        rgba.convert("RGB").save(tmp, format="png", compress_level=PNG_COMPRESSION, dpi=(dpi, dpi))
     return Path(path)
 
 
