@@ -1,5 +1,7 @@
-"""Figure workers: the same PNG bytes as drawing here, job order kept, errors raised here."""
+"""Figure workers: the same PNG bytes as drawing here, job order kept, errors raised here,
+the imported heap frozen in a worker."""
 
+import gc
 import multiprocessing
 import os
 import sys
@@ -73,3 +75,18 @@ def test_a_daemonic_process_draws_its_figures_itself(tmp_path):
     assert proc.exitcode == 0
     assert (tmp_path / "pool.txt").read_text() == "True"  # no children of a daemon
     assert sorted(p.name for p in tmp_path.glob("*.png")) == ["c1.png", "c2.png", "c3.png"]
+
+
+def freeze_count():
+    return gc.get_freeze_count()
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="workers fork on Linux only")
+def test_a_worker_freezes_the_heap_it_has_imported():
+    gc.unfreeze()
+    try:
+        with FigureWorkers() as workers:
+            (frozen,) = workers.start([(freeze_count, ())])()
+        assert gc.get_freeze_count() == 0 and frozen > 0  # in the worker, not here
+    finally:
+        gc.unfreeze()

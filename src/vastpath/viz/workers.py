@@ -13,6 +13,7 @@ this process. The workers die with the command, also when it is killed (:func:`d
 
 from __future__ import annotations
 
+import gc
 import multiprocessing
 import os
 import signal
@@ -44,7 +45,8 @@ def die_with(parent: int) -> None:
 
 def _warm_up(parent: int) -> None:
     """Die with the command (:func:`die_with`), leave signals to it (SIGTERM ends a worker,
-    Ctrl-C is the command's) and import what the figures draw with."""
+    Ctrl-C is the command's), import what the figures draw with and freeze the imported heap
+    (no collection walks matplotlib's modules while the figures are drawn)."""
     die_with(parent)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -53,6 +55,8 @@ def _warm_up(parent: int) -> None:
     from mpl_toolkits import mplot3d  # noqa: F401
 
     import vastpath.viz.route  # noqa: F401
+
+    gc.freeze()
 
 
 def _ready() -> None:
