@@ -78,6 +78,17 @@ def test_lattice_noise_is_standard_normal_and_position_determined():
     assert np.array_equal(lattice_noise(5, 0, iy[10:20], ix[::7]), z[10:20, ::7])
 
 
+def test_lattice_noise_is_the_same_in_any_blocks(monkeypatch):
+    import vastpath.env.fields as fields
+
+    iy, ix = np.arange(-20, 17), np.arange(3, 41)
+    monkeypatch.setattr(fields, "NOISE_BLOCK", 10**9)
+    whole = lattice_noise(2, 1, iy, ix)  # one block
+    for block in (1, 3 * len(ix) + 5, 10 * len(ix)):  # rows one by one, 3 and 10 rows a block
+        monkeypatch.setattr(fields, "NOISE_BLOCK", block)
+        assert np.array_equal(lattice_noise(2, 1, iy, ix), whole)
+
+
 def test_paper_scene_is_the_same_landscape_at_two_resolutions(make_scenario):
     coarse = build_dataset(make_scenario(resolution_km=10.0))
     fine = build_dataset(make_scenario(resolution_km=5.0))

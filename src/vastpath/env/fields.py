@@ -64,15 +64,26 @@ def _mix(z: np.ndarray) -> np.ndarray:
     return z ^ (z >> np.uint64(31))
 
 
+NOISE_BLOCK = 1 << 17
+"""Lattice points per block of :func:`lattice_noise`: its temporaries (about six arrays of
+the block) stay at a few MiB whatever the lattice."""
+
+
 def lattice_noise(seed: int, stream: int, iy: np.ndarray, ix: np.ndarray) -> np.ndarray:
     """Standard normal white noise on lattice points ``(iy[:, None], ix[None, :])``, a pure
     function of ``(seed, stream, iy, ix)``: counter-based (SplitMix64 hash of the indices,
-    Box-Muller), so a point's value does not depend on which part of the lattice is drawn."""
+    Box-Muller), so a point's value does not depend on which part of the lattice is drawn.
+    Drawn in blocks of rows (:data:`NOISE_BLOCK` points)."""
     key = _mix(np.array([seed % 2**64], np.uint64) ^ _mix(np.array([stream], np.uint64)))
-    h = _mix(_mix(key ^ iy.astype(np.uint64)[:, None]) ^ ix.astype(np.uint64)[None, :])
-    u1 = ((h >> np.uint64(11)).astype(np.float64) + 0.5) / 2.0**53
-    u2 = (_mix(h) >> np.uint64(11)).astype(np.float64) / 2.0**53
-    return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
+    cols = ix.astype(np.uint64)[None, :]
+    out = np.empty((len(iy), len(ix)))
+    step = max(1, NOISE_BLOCK // max(1, len(ix)))
+    for a in range(0, len(iy), step):
+        h = _mix(_mix(key ^ iy[a : a + step].astype(np.uint64)[:, None]) ^ cols)
+        u1 = ((h >> np.uint64(11)).astype(np.float64) + 0.5) / 2.0**53
+        u2 = (_mix(h) >> np.uint64(11)).astype(np.float64) / 2.0**53
+        out[a : a + step] = np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
+    return out
 
 
 def _gaussian_transfer(n: int, spacing_km: float, correlation_km: float, half: bool) -> np.ndarray:
@@ -125,6 +136,7 @@ def gaussian_random_field(
     hx_full = _gaussian_transfer(nx, spacing, correlation_km, half=False)
     hx = _gaussian_transfer(nx, spacing, correlation_km, half=True)
     spectrum = fft.rfft2(noise, workers=-1)
+    del noise  # one lattice less while the inverse transform runs
     spectrum *= (hy / np.sqrt(np.mean(hy**2) * np.mean(hx_full**2)))[:, None]
     spectrum *= hx[None, :]
     lattice = fft.irfft2(spectrum, s=(ny, nx), workers=-1, overwrite_x=True)
