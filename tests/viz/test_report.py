@@ -25,6 +25,7 @@ from vastpath.viz.report import (
     convergence_figure,
     cylinder_lines,
     cylinder_wireframe,
+    get_colorscale,
     map_figure,
     p_level,
     plotly_bundle,
@@ -160,6 +161,18 @@ def test_probability_map_fills_every_subregion_once_in_its_colour_level(salish_r
 def test_colour_levels_split_the_unit_interval():
     np.testing.assert_array_equal(p_level(np.array([0.0, 0.05, 0.1, 0.55, 0.999, 1.0])),
                                   [0, 0, 1, 5, P_LEVELS - 1, P_LEVELS - 1])  # fmt: skip
+
+
+@pytest.mark.parametrize("name", ["Earth", "Viridis", "Twilight", "RdBu", "Plasma", "Tropic"])
+def test_named_colour_scales_are_plotlys(name):
+    import plotly.colors
+
+    assert get_colorscale(name) == plotly.colors.get_colorscale(name)
+
+
+def test_an_unknown_colour_scale_is_an_error():
+    with pytest.raises(ValueError, match="no plotly colour scale"):
+        get_colorscale("NoSuchScale")
 
 
 def page_data(text: str) -> list[list[dict]]:

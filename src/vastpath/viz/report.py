@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 import plotly
 import xarray as xr
-from plotly.colors import get_colorscale, sample_colorscale
+from plotly.colors import cyclical, diverging, make_colorscale, sample_colorscale, sequential
 from plotly.offline import get_plotlyjs, get_plotlyjs_version
 
 from vastpath.atomic import write_text
@@ -84,6 +84,17 @@ def plotly_template() -> dict[str, Any]:
     """plotly's default ('plotly') template, as plotly.py would embed it (empty if missing)."""
     path = Path(plotly.__file__).parent / "package_data" / "templates" / "plotly.json"
     return json.loads(path.read_text(encoding="utf-8")) if path.is_file() else {}
+
+
+def get_colorscale(name: str) -> list[list[Any]]:
+    """plotly's named colour scale, ``plotly.colors.get_colorscale(name)`` (the last of the
+    sequential, diverging and cyclical scales of that name, as plotly looks it up), without
+    importing plotly's validators and narwhals (about 25 ms, a tenth of the report)."""
+    for scales in (cyclical, diverging, sequential):
+        colours = getattr(scales, name, None)
+        if isinstance(colours, list):
+            return make_colorscale(colours)
+    raise ValueError(f"no plotly colour scale {name!r}")
 
 
 def typed(values: Any, dtype: str = "float64") -> dict[str, str]:
@@ -304,7 +315,7 @@ def probability_figure(prob_map: ProbabilityMap, corridor: Corridor | None) -> F
     centroid shows its ring, sector and P."""
     b = prob_map.bounds
     levels = p_level(prob_map.P)
-    colours = sample_colorscale("Viridis", (np.arange(P_LEVELS) + 0.5) / P_LEVELS)
+    colours = sample_colorscale(get_colorscale("Viridis"), (np.arange(P_LEVELS) + 0.5) / P_LEVELS)
     data: list[dict[str, Any]] = []
     for level in np.unique(levels):
         x, y = outlines(b[levels == level])
