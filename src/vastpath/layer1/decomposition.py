@@ -30,7 +30,12 @@ import numpy as np
 import xarray as xr
 
 from vastpath.errors import InputError
-from vastpath.layer1.probability import factor_grades, is_blocked, selection_probability
+from vastpath.layer1.probability import (
+    GRADED,
+    factor_grade,
+    is_blocked,
+    selection_probability,
+)
 from vastpath.layer1.probmap import ProbabilityMap, grid_labels
 from vastpath.scenario import Probability, Scenario
 
@@ -119,25 +124,26 @@ def subregion_sums(
 ) -> np.ndarray:
     """Per-sub-region partial sums of one block of cells, shape ``(len(SUMS), K)``; additive.
 
-    Cells are labelled once, graded by Table 1 (free cells only) and summed with ``bincount``.
+    Cells are labelled once, graded by Table 1 (free cells only) and summed with ``bincount``,
+    one factor at a time (its cells and grades are the pass's largest temporaries).
     """
     n_sub = int(np.sum(sectors))
     labels = grid_labels(block["x"].values, block["y"].values, edges_km, sectors).ravel()
     inside = labels >= 0
     lab = labels[inside]
-    fields = [block[v].values.ravel()[inside] for v in ("elevation", "visibility", "wind")]
+    del labels
     free = ~block["obstacle"].values.ravel()[inside]
     lab_free = lab[free]
-    grades = factor_grades(*(f[free] for f in fields), settings)
 
     def total(where: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
         return np.bincount(where, weights=weights, minlength=n_sub)
 
-    return np.stack(
-        [total(lab), total(lab_free)]
-        + [total(lab_free, g) for g in grades]
-        + [total(lab, f) for f in fields]
-    )
+    graded, summed = [], []
+    for kind in GRADED:
+        values = block[kind].values.ravel()[inside]
+        graded.append(total(lab_free, factor_grade(kind, values[free], settings)))
+        summed.append(total(lab, values))
+    return np.stack([total(lab), total(lab_free), *graded, *summed])
 
 
 def subregion_statistics(sums: np.ndarray) -> dict[str, np.ndarray]:

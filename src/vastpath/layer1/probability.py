@@ -60,19 +60,20 @@ def grade(
     return fn(np.asarray(values, dtype=float), edges, g)
 
 
-def factor_grades(
-    elevation_m: np.ndarray,
-    visibility_km: np.ndarray,
-    wind_ms: np.ndarray,
-    settings: Probability,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Table 1 grades ``(Pe, Pv, Pw)`` per cell: low terrain, high visibility, low wind are good."""
+GRADED = ("elevation", "visibility", "wind")
+"""The graded factors, in the order of the grades ``(Pe, Pv, Pw)``."""
+
+
+def factor_grade(kind: str, values: np.ndarray, settings: Probability) -> np.ndarray:
+    """Table 1 grade per cell of one of :data:`GRADED`: low terrain, high visibility, low
+    wind are good."""
     s = settings
-    return (
-        grade(elevation_m, s.elevation_edges_m, s.grades, low_is_good=True, grading=s.grading),
-        grade(visibility_km, s.visibility_edges_km, s.grades, low_is_good=False, grading=s.grading),
-        grade(wind_ms, s.wind_edges_ms, s.grades, low_is_good=True, grading=s.grading),
-    )
+    edges, low_is_good = {
+        "elevation": (s.elevation_edges_m, True),
+        "visibility": (s.visibility_edges_km, False),
+        "wind": (s.wind_edges_ms, True),
+    }[kind]
+    return grade(values, edges, s.grades, low_is_good=low_is_good, grading=s.grading)
 
 
 def selection_probability(
