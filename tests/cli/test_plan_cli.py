@@ -1,10 +1,14 @@
-"""`vastpath plan`: the files it writes, and exit status 2 on bad input."""
+"""`vastpath plan`: the files it writes, exit status 2 on bad input, the heap frozen before
+the workers fork and the freed memory given back before the outputs."""
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+import pytest
 from tests.helpers.cli import run_cli
 from tests.helpers.pipeline_scenes import shrink_features, small_scenario
 
@@ -229,3 +233,23 @@ def test_the_plan_freezes_the_heap_it_has_imported_before_the_workers_fork():
             assert gc.get_freeze_count() > 0  # later collections skip the imported objects
     finally:
         gc.unfreeze()
+
+
+def _rss_mib() -> float:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="glibc's malloc_trim")
+def test_memory_the_plan_has_freed_goes_back_before_the_outputs():
+    import ctypes
+
+    from vastpath.cli.plan_cmd import release_freed_memory
+
+    if getattr(ctypes.CDLL(None), "malloc_trim", None) is None:
+        pytest.skip("not glibc")
+    blocks = [np.ones(12_000) for _ in range(1000)]  # 96 KB each: heap, not mmap, ~92 MiB
+    del blocks[:-1]  # freed, but the allocator keeps the pages (the last block pins the top)
+    before = _rss_mib()
+    release_freed_memory()
+    assert before - _rss_mib() > 50

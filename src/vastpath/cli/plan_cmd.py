@@ -9,6 +9,7 @@ Every long stage shows progress on stderr (environment, layer 1, layer 2, output
 from __future__ import annotations
 
 import contextlib
+import sys
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -136,6 +137,17 @@ def figure_workers(figures: bool) -> contextlib.AbstractContextManager[FigureWor
     return FigureWorkers() if figures else contextlib.nullcontext()
 
 
+def release_freed_memory() -> None:
+    """Give the memory that the plan has freed back to the system (glibc's ``malloc_trim``)
+    before the outputs allocate theirs, so that the command's peak is the plan's (the pool's
+    threads allocate in malloc arenas of their own). A no-op without glibc."""
+    import ctypes
+
+    trim = getattr(ctypes.CDLL(None), "malloc_trim", None) if sys.platform == "linux" else None
+    if trim is not None:
+        trim(0)
+
+
 # --------------------------------------------------------------------------- one seed
 
 
@@ -163,6 +175,7 @@ def _plan_one(
                 typer.echo(json_line({"status": "infeasible", "status_reason": err.reason}))
             exit_unsafe("infeasible", err.reason)
         t0 = time.perf_counter()
+        release_freed_memory()
         written = write_outputs(result, out, geo_origin, workers, bar)
         # the manifest names this run's files; an older run's other outputs are removed
         written.append(write_manifest(out, command="plan", scenario=s, seed=result.seed,
