@@ -73,9 +73,9 @@ def test_sigkill_leaves_no_figure_worker(tmp_path):
     proc = _start(scenario, out, log)
     workers: set[int] = set()
 
-    def workers_started() -> bool:  # the command and two workers
+    def workers_started() -> bool:  # the command and its figure worker
         workers.update(set(session_pids(proc.pid)) - {proc.pid})
-        return len(workers) >= 2
+        return len(workers) >= 1
 
     alive = _signalled(proc, workers_started, signal.SIGKILL)
     assert proc.returncode == -signal.SIGKILL
