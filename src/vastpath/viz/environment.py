@@ -23,6 +23,11 @@ CAUSE_COLOURS = ("#f4f4f0", "#8c5a2b", "#5b6f9e", "#c0392b")
 
 START_COLOUR, TARGET_COLOUR = "#2ecc71", "#f1c40f"
 
+NEAREST_CELLS = {"interpolation": "nearest", "interpolation_stage": "data"}
+"""``imshow`` keywords of the rasters: each pixel shows its nearest cell, the cells resampled
+to the output's pixels before the colour map: the same pixels as colouring every cell first,
+at a fraction of the cost on a grid with more cells than the axes have pixels."""
+
 
 @cache
 def land_cmap() -> Colormap:
@@ -85,7 +90,7 @@ def _obstacle_panel(
         extent=extent,
         cmap=cmap,
         norm=BoundaryNorm(np.arange(-0.5, 4.5), cmap.N),
-        interpolation="nearest",
+        **NEAREST_CELLS,
     )
     if cylinders is not None:
         outline_cylinders(ax, cylinders, "0.35", 0.3)
@@ -126,7 +131,7 @@ def plot_environment(
     )
     for ax, (name, title, cmap, units) in zip(axes.flat[:3], panels, strict=True):
         image = ax.imshow(
-            ds[name].values, origin="lower", extent=extent, cmap=cmap, interpolation="nearest"
+            ds[name].values, origin="lower", extent=extent, cmap=cmap, **NEAREST_CELLS
         )
         bar = fig.colorbar(
             image, ax=ax, shrink=0.85, label=f"{ds[name].attrs['long_name']} ({units})"

@@ -18,7 +18,7 @@ import xarray as xr
 
 from vastpath.env.obstacles import Cylinders
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.viz.environment import CAUSE_COLOURS, land_cmap, outline_cylinders
+from vastpath.viz.environment import CAUSE_COLOURS, NEAREST_CELLS, land_cmap, outline_cylinders
 from vastpath.viz.headings import sequence_overlay
 from vastpath.viz.maps import Overlay, plot_probability, save_figure
 
@@ -84,15 +84,12 @@ def plot_route_2d(
     fig.subplots_adjust(left=0.1, right=0.95, bottom=0.08, top=0.94)
     ax = fig.add_subplot()
     step = max(1, len(x) // 500)  # a display raster of at most ~500 px a side
-    # nearest cells, resampled to the output's pixels before the colour map: the same pixels
-    # as colouring every cell first, at a fraction of the cost on a grid finer than the axes
     image = ax.imshow(
         ds["elevation"].values[::step, ::step],
         origin="lower",
         extent=(x[0] - half, x[-1] + half, y[0] - half, y[-1] + half),
         cmap=land_cmap(),
-        interpolation="nearest",
-        interpolation_stage="data",
+        **NEAREST_CELLS,
     )
     fig.colorbar(image, ax=ax, shrink=0.8, label="elevation (m)")
     outline_cylinders(ax, cylinders, [CAUSE_COLOUR.get(str(c), "k") for c in cylinders.cause], 0.6)
