@@ -18,7 +18,7 @@ import xarray as xr
 
 from vastpath.env.obstacles import Cylinders
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.viz.environment import CAUSE_COLOURS, land_cmap, outline_cylinders
+from vastpath.viz.environment import CAUSE_COLOURS, NEAREST_CELLS, land_cmap, outline_cylinders
 from vastpath.viz.headings import sequence_overlay
 from vastpath.viz.maps import Overlay, plot_probability, save_figure
 
@@ -89,7 +89,7 @@ def plot_route_2d(
         origin="lower",
         extent=(x[0] - half, x[-1] + half, y[0] - half, y[-1] + half),
         cmap=land_cmap(),
-        interpolation="nearest",
+        **NEAREST_CELLS,
     )
     fig.colorbar(image, ax=ax, shrink=0.8, label="elevation (m)")
     outline_cylinders(ax, cylinders, [CAUSE_COLOUR.get(str(c), "k") for c in cylinders.cause], 0.6)
