@@ -149,7 +149,7 @@ def test_geojson_is_rfc7946_lon_lat_alt(tmp_path):
 
 
 def test_local_plan_needs_an_origin_and_then_puts_the_target_there():
-    with pytest.raises(InputError, match="--origin"):
+    with pytest.raises(InputError, match="give `origin`"):
         georoute_from_plan(local_plan())
     mission = georoute_from_plan(local_plan(), origin=TARGET)
     geo = geo_plan()["waypoints"]
@@ -159,7 +159,7 @@ def test_local_plan_needs_an_origin_and_then_puts_the_target_there():
 
 
 def test_relative_altitudes_need_the_home_ground_altitude(tmp_path):
-    with pytest.raises(InputError, match="--home-alt"):
+    with pytest.raises(InputError, match="give `home_alt_m`"):
         export_plan(geo_plan(), "qgc", tmp_path / "m.plan", altitude="relative")
     with pytest.raises(InputError, match="above mean sea level only"):
         export_plan(geo_plan(), "kml", tmp_path / "m.kml", altitude="relative", home_alt_m=0)

@@ -34,9 +34,11 @@ def __getattr__(name: str):
 
 
 def _warn_one_line(message, category, filename, lineno, file=None, line=None) -> None:
+    from vastpath.cli.flags import in_cli_words
     from vastpath.cli.root import console, shown
 
-    console.print(f"[bold yellow]warning:[/] {shown(message)}", highlight=False, soft_wrap=True)
+    text = shown(in_cli_words(str(message)))
+    console.print(f"[bold yellow]warning:[/] {text}", highlight=False, soft_wrap=True)
 
 
 def _terminate(signum: int, frame: object) -> None:

@@ -10,6 +10,7 @@ import typer
 from rich.table import Table
 
 from vastpath.cli import root
+from vastpath.cli.flags import in_flags
 from vastpath.cli.root import app, check_output_folder, console, shown
 from vastpath.errors import InputError
 
@@ -39,7 +40,8 @@ def plan_batch_command(
     from vastpath.runs.executors import DaskExecutor, ProcessExecutor, make_executor
 
     check_output_folder(out)
-    pool = make_executor(executor, scheduler)  # checks the names
+    with in_flags("plan-batch"):
+        pool = make_executor(executor, scheduler)  # checks the names
     if workers is not None:
         if executor == "serial" or scheduler is not None:
             raise InputError("--workers", "needs --executor process or a local dask cluster")

@@ -7,6 +7,7 @@ from typing import Annotated
 import typer
 
 from vastpath.cli import root
+from vastpath.cli.flags import in_flags
 from vastpath.cli.root import app, check_output_folder, shown
 from vastpath.errors import InputError
 
@@ -87,7 +88,8 @@ def experiment(
     check_writable(out)  # an unwritable folder: one error line, before any progress line
     if executor is None:
         executor = "dask" if scheduler else "process"
-    pool = make_executor(executor, scheduler)
+    with in_flags("experiment"):
+        pool = make_executor(executor, scheduler)
     signal.signal(signal.SIGTERM, _interrupt)  # stop workers cleanly, as on Ctrl-C
     for path in run_campaign(chosen, settings, out, pool, progress=root.verbosity >= 0):
         if root.verbosity >= 0:

@@ -20,7 +20,7 @@ from typing import Annotated, Any
 import typer
 
 from vastpath.cli import root
-from vastpath.cli.flags import in_flags
+from vastpath.cli.flags import in_cli_words, in_flags
 from vastpath.cli.options import parse_home_alt, parse_latlon, parse_number
 from vastpath.cli.root import app, console, shown
 from vastpath.errors import InputError
@@ -153,7 +153,8 @@ def export(
             end=end,
         )
     except ExportRefused as err:
-        console.print(f"[bold red]refused:[/] {shown(str(err))}", highlight=False, soft_wrap=True)
+        console.print(f"[bold red]refused:[/] {shown(in_cli_words(str(err)))}", highlight=False,
+                      soft_wrap=True)  # fmt: skip
         sys.exit(3)
     _warnings(data, fmt, home_alt_m)
     if root.verbosity >= 0:

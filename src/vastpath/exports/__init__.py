@@ -157,19 +157,19 @@ def export_plan(
         raise ExportRefused(f"the plan has {status.describe()}: there is no route to export")
     if not status.safe and not allow_violations:
         raise ExportRefused(
-            f"the plan has {status.describe()}: not exported (--allow-violations exports it, "
+            f"the plan has {status.describe()}: not exported (`allow_violations` exports it, "
             "marked as unsafe)"
         )
     if not status.safe and fmt == "wpl":
         raise ExportRefused(
-            f"the plan has {status.describe()}: QGC WPL 110 cannot carry the unsafe mark, "
-            "export --format qgc instead"
+            f"the plan has {status.describe()}: QGC WPL 110 cannot carry the unsafe mark: "
+            "export `fmt` qgc instead"
         )
     geo = georoute_from_plan(plan, origin=origin, home_alt_m=home_alt_m)
     if fmt == "wpl" and geo.synthetic and not allow_synthetic:
         raise ExportRefused(
             "the plan is over synthetic terrain and QGC WPL 110 cannot carry that mark: "
-            "--allow-synthetic exports it anyway, or export --format qgc",
+            "`allow_synthetic` exports it anyway, or export `fmt` qgc",
             "plan.terrain",
         )
     text = render(geo, fmt, altitude, options)

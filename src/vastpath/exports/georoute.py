@@ -95,7 +95,7 @@ class GeoRoute:
         if self.home_alt_m is None:
             raise InputError(
                 "home_alt_m", "relative altitudes need the ground altitude at home: the plan "
-                "has no ground_m under the start, give --home-alt M"
+                "has no ground_m under the start: give `home_alt_m`"
             )  # fmt: skip
         rel = self.alt_m - self.home_alt_m
         low = int(np.argmin(rel))
@@ -103,7 +103,7 @@ class GeoRoute:
             warnings.warn(
                 f"relative altitudes go down to {rel[low]:.1f} m (waypoint {low}) below home: "
                 "the route descends below the start's ground; check the vehicle accepts "
-                "negative relative altitudes or use --altitude amsl / terrain",
+                "negative relative altitudes or use `altitude` amsl or terrain",
                 ExportWarning,
                 stacklevel=2,
             )
@@ -131,7 +131,7 @@ class GeoRoute:
             return "status unknown"
         if self.status.safe:
             return f"vastpath plan {self.status.describe()}"
-        return f"UNSAFE ROUTE, exported with --allow-violations: plan {self.status.describe()}"
+        return f"UNSAFE ROUTE, exported with its violations allowed: plan {self.status.describe()}"
 
     @property
     def planned_home(self) -> tuple[float, float, float]:
@@ -276,12 +276,13 @@ def georoute_from_plan(
     elif origin is None:
         raise InputError(
             "plan.waypoints",
-            "have no lat/lon (local-frame scenario): pass --origin LAT,LON to put the target there",
+            "have no lat/lon (local-frame scenario): give `origin` (lat, lon) to put the target "
+            "there",
         )
     else:
         lat, lon = Frame(*origin).to_latlon(values["x_km"], values["y_km"])
         if not (np.all(np.isfinite(lat)) and np.all(np.isfinite(lon))):
-            raise InputError("plan.waypoints", "x_km / y_km too far from --origin to place")
+            raise InputError("plan.waypoints", "x_km / y_km too far from `origin` to place")
     method = plan.get("method", "route")
     name = f"vastpath {clean_text(method, 60) if isinstance(method, str) else 'route'}"
     if home_alt_m is None and "ground_m" in waypoints[0]:

@@ -155,7 +155,7 @@ def format_notes(geo: GeoRoute, fmt: str) -> list[str]:
         held = ", ".join(p for p, shown in parts if shown)
         if held:
             notes.append(f"QGC WPL 110 holds mission items only: {held} not carried "
-                         "(export --format qgc for them)")  # fmt: skip
+                         "(export `fmt` qgc for them)")  # fmt: skip
     return notes
 
 

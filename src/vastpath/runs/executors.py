@@ -176,7 +176,7 @@ def make_executor(name: str, scheduler: str | None = None) -> Executor:
     if name not in EXECUTOR_NAMES:
         raise InputError("executor", f"must be one of {', '.join(EXECUTOR_NAMES)}, got {name!r}")
     if scheduler is not None and name != "dask":
-        raise InputError("scheduler", f"needs --executor dask, not {name!r}")
+        raise InputError("scheduler", f"needs `executor` dask, not {name!r}")
     if name == "serial":
         return SerialExecutor()
     if name == "process":
