@@ -53,8 +53,8 @@ def test_list_names_the_paper_experiments(monkeypatch, capsys):
         (("table4", "--iters", "-5"), "iters"),
         (("table4", "--seed", "x"), "seed"),
         (("table4", "--budget", "seconds"), "budget"),
-        (("table4", "--executor", "threads"), "executor"),
-        (("table4", "--executor", "serial", "--scheduler", "tcp://h:1"), "scheduler"),
+        (("table4", "--executor", "threads"), "--executor"),
+        (("table4", "--executor", "serial", "--scheduler", "tcp://h:1"), "--scheduler"),
         ((), "name"),
     ],
 )
