@@ -5,8 +5,9 @@ import dataclasses
 
 import numpy as np
 import pytest
-from tests.helpers.finder_scenes import flat_env
+from tests.helpers.finder_scenes import box, flat_env
 
+from vastpath.env.ends import blocked_ends
 from vastpath.layer1.stage import (
     cell_labels,
     corridor_of,
@@ -64,3 +65,28 @@ def test_the_map_is_recomputed_only_where_cells_changed(planned):
     assert list(idx) == [k] and new.P[k] < old.P[k]
     others = np.arange(len(old.P)) != k
     assert np.array_equal(new.P[others], old.P[others])
+
+
+def test_the_ring_keeps_no_sequence_through_a_zone(planned):
+    # a zone across the last sub-region of the sequence, short of the target (its cells 2 km
+    # or more from it, by their bounding box): the kept sequence would cross it, so the ring
+    # plans again and, as a first plan with that zone on the same rings does, finds no
+    # corridor that passes (the start's sub-region borders this one alone); a first plan
+    # that may adapt the rings finds one on finer rings
+    env, cp = planned
+    seq = cp.heading.sequence
+    k = int(seq[-1])
+    x, y = env.dataset["x"].values, env.dataset["y"].values
+    cells = (cell_labels(env, cp.prob_map) == k) & (np.hypot(x[None, :], y[:, None]) >= 2.0)
+    ys, xs = np.nonzero(cells)
+    zone = box("across k", x[xs].min() - 0.5, x[xs].max() + 0.5, y[ys].min() - 0.5,
+               y[ys].max() + 0.5)  # fmt: skip
+    zoned = flat_env(zones=[zone])
+    assert np.hypot(*zoned.target[:2]) == 0.0 and blocked_ends(zoned) is None
+    again = headings_from_ring(zoned, cp.prob_map, seq, np.random.default_rng(1))
+    assert again.adaptation == "replanned (exact)"
+    same_rings = flat_env(zones=[zone], planner={"adapt_corridor": False})
+    first = find_corridor(same_rings, np.random.default_rng(0))
+    assert again.passable is first.passable is False
+    adapted = find_corridor(zoned, np.random.default_rng(0))
+    assert adapted.passable and adapted.adaptation != "kept"

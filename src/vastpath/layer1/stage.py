@@ -76,7 +76,7 @@ def find_corridor(env: Environment, rng: np.random.Generator) -> CorridorPlan:
             prob_map = build_map(env.dataset, scenario)
             heading = plan_headings(prob_map, planner.heading, rng)
             return CorridorPlan(heading, prob_map, heading.corridor(prob_map), (), None, "off")
-        is_open = _band_open(env) & ~zone_cells(env)
+        is_open = _open_cells(env)
         variants = adapted_decompositions(scenario.decomposition)
         first: CorridorPlan | None = None
         for name, dec in variants if planner.adapt_corridor else variants[:1]:
@@ -98,10 +98,12 @@ def find_corridor(env: Environment, rng: np.random.Generator) -> CorridorPlan:
         raise PlanInfeasible(f"layer 1: {err.problem}") from None
 
 
-def _band_open(env: Environment) -> np.ndarray:
-    """``(ny, nx)`` bool: the cells the band can cross (:func:`open_cells`)."""
+def _open_cells(env: Environment) -> np.ndarray:
+    """``(ny, nx)`` bool: the cells a corridor may use: those the band can cross
+    (:func:`open_cells`) that no zone closes (:func:`zone_cells`)."""
     band_top = env.vehicle.band.limits(env.terrain.values)[1]
-    return open_cells(env.dataset, env.cylinders, env.vehicle.safety_km, band_top)
+    band_open = open_cells(env.dataset, env.cylinders, env.vehicle.safety_km, band_top)
+    return band_open & ~zone_cells(env)
 
 
 def cell_labels(env: Environment, prob_map: ProbabilityMap) -> np.ndarray:
@@ -172,11 +174,12 @@ def headings_from_ring(
 ) -> CorridorPlan:  # fmt: skip
     """Layer 1 from ``prob_map``'s start (the UAV's ring): the ``remaining`` sequence kept
     (adaptation ``kept``) when ``keep``, it is not empty, none of it is blocked and its corridor
-    passes the band-open cells; else the exact heading planner with the passability
-    replanning (``replanned (exact)``). ``labels``: :func:`cell_labels`, if known. Raises
-    :class:`~vastpath.errors.PlanInfeasible` when no heading sequence is left."""
+    passes the open cells (:func:`_open_cells`, zones closed as in :func:`find_corridor`);
+    else the exact heading planner with the passability replanning (``replanned (exact)``).
+    ``labels``: :func:`cell_labels`, if known. Raises :class:`~vastpath.errors.PlanInfeasible`
+    when no heading sequence is left."""
     remaining = np.asarray(remaining, dtype=np.int64)
-    grid = PassabilityGrid.build(env.dataset, prob_map, _band_open(env), env.vehicle.safety_km,
+    grid = PassabilityGrid.build(env.dataset, prob_map, _open_cells(env), env.vehicle.safety_km,
                                  labels)  # fmt: skip
     if (keep and len(remaining) and not prob_map.blocked[remaining].any()
             and grid.first_unreached(remaining) is None):  # fmt: skip
