@@ -10,6 +10,7 @@ from tests.helpers.pipeline_scenes import small_scenario
 
 from vastpath import scenario as sc
 from vastpath.env.environment import prepare_environment
+from vastpath.errors import InputError
 from vastpath.layer2.constraints import Limits, check_route
 from vastpath.pipeline import plan
 from vastpath.replanning import Update, apply_updates, load_update, replan
@@ -99,3 +100,21 @@ def test_a_replan_takes_the_complete_finders_route_when_it_is_safe(planned) -> N
     assert check_route(rr.plan.route, Limits.of(rr.plan.env)) == []
     searched = replan(planned, k, [Update(zones=(zone,))], rng=0, iterations=2)
     assert searched.layer2 != "complete finder, refined"  # a fixed budget searches
+
+
+def test_an_updates_swapped_lat_lon_is_named_like_a_scenarios(tmp_path) -> None:
+    # the update's zone written (lon, lat), both in range: outside the airspace, but inside it
+    # swapped; the same check as the scenario's own zones get, named by file and field
+    d = small_scenario().model_dump(mode="json", exclude_none=True)
+    d["airspace"]["target_latlon"] = [10.0, 20.0]
+    env = prepare_environment(sc.from_dict(d))
+    frag = tmp_path / "u.toml"
+    zone = '[[zones]]\nname = "storm"\ncenter_latlon = [{}, {}]\nradius_m = 2000\n'
+    frag.write_text(zone.format(20.05, 10.05))
+    with pytest.raises(InputError, match=r"u\.toml: zones\[0\]\.center_latlon: .*swapped\?"):
+        load_update(frag, env)
+    frag.write_text(zone.format(10.05, 20.05))
+    assert load_update(frag, env).zones[0].center_latlon == (10.05, 20.05)
+    with pytest.raises(InputError, match="swapped"):  # the scenario's own, for comparison
+        sc.from_dict(d | {"zones": [{"name": "s", "center_latlon": [20.05, 10.05],
+                                     "radius_m": 2000}]})  # fmt: skip

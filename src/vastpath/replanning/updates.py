@@ -17,6 +17,7 @@ from pydantic import Field, model_validator
 from vastpath import scenario as sc
 from vastpath.env.environment import Environment
 from vastpath.errors import InputError
+from vastpath.scenario.geo import zone_points
 
 WEATHER = ("visibility", "wind")
 """The fields a weather raster may update."""
@@ -186,7 +187,9 @@ def load_update(path: str | Path, env: Environment) -> Update:
     if not p.is_file():
         raise InputError("updates", f"{p} does not exist")
     if p.suffix.lower() == ".toml":
-        return _fragment(p)
+        update = _fragment(p)
+        sc.check_latlon(env.scenario, zone_points(update.zones, f"{p}: zones"))
+        return update
     grids: dict[str, np.ndarray] = {}
     if p.suffix.lower() in (".nc", ".nc4", ".cdf"):
         try:

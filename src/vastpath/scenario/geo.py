@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Annotated
 
 import numpy as np
@@ -13,6 +14,7 @@ from vastpath.scenario.base import Point2
 
 if TYPE_CHECKING:
     from vastpath.scenario.model import Scenario
+    from vastpath.scenario.zones import Zone
 
 EARTH_RADIUS_KM = 6371.0088
 """Mean Earth radius (IUGG), for the great-circle distances of :func:`check_latlon`."""
@@ -47,25 +49,33 @@ def distance_km(lat0: float, lon0: float, lat: np.ndarray, lon: np.ndarray) -> n
     return 2 * EARTH_RADIUS_KM * np.arcsin(np.sqrt(np.clip(h, 0.0, 1.0)))
 
 
+def zone_points(zones: Sequence[Zone], field: str = "zones") -> list[tuple[str, list]]:
+    """Every lat/lon list of ``zones`` (written under ``field``), with its field name."""
+    out = []
+    for i, z in enumerate(zones):
+        if z.center_latlon is not None:
+            out.append((f"{field}[{i}].center_latlon", [z.center_latlon]))
+        if z.vertices_latlon is not None:
+            out.append((f"{field}[{i}].vertices_latlon", z.vertices_latlon))
+    return out
+
+
 def _written(scenario: Scenario) -> list[tuple[str, list]]:
     """Every lat/lon list the scenario holds besides the target, with its field name."""
     out = []
     if scenario.airspace.start_latlon is not None:
         out.append(("airspace.start_latlon", [scenario.airspace.start_latlon]))
-    for i, z in enumerate(scenario.zones):
-        if z.center_latlon is not None:
-            out.append((f"zones[{i}].center_latlon", [z.center_latlon]))
-        if z.vertices_latlon is not None:
-            out.append((f"zones[{i}].vertices_latlon", z.vertices_latlon))
+    out += zone_points(scenario.zones)
     if scenario.geofence is not None and scenario.geofence.vertices_latlon is not None:
         out.append(("geofence.vertices_latlon", scenario.geofence.vertices_latlon))
     return out
 
 
-def check_latlon(scenario: Scenario) -> None:
+def check_latlon(scenario: Scenario, points: list[tuple[str, list]] | None = None) -> None:
     """Refuse a lat/lon point outside the airspace whose swap (lon, lat) lies inside it (the
     airspace: ``radius_km`` about the target, else the start's distance), and one farther
-    than :data:`FARTHEST_KM` from the target."""
+    than :data:`FARTHEST_KM` from the target. ``points``: the field names and lat/lon lists
+    to check (default: every one the scenario holds; a replan's update gives its zones')."""
     air = scenario.airspace
     if air.target_latlon is None:
         return
@@ -77,8 +87,8 @@ def check_latlon(scenario: Scenario) -> None:
     else:
         s = air.start_latlon
         reach = float(distance_km(lat0, lon0, np.array(s[0]), np.array(s[1])))
-    for field, points in _written(scenario):
-        ll = np.asarray(points, dtype=float).reshape(-1, 2)
+    for field, written in _written(scenario) if points is None else points:
+        ll = np.asarray(written, dtype=float).reshape(-1, 2)
         swapped = np.abs(ll[:, 1]) <= 90
         d = distance_km(lat0, lon0, ll[:, 0], ll[:, 1])
         ds = distance_km(lat0, lon0, np.where(swapped, ll[:, 1], 0.0), ll[:, 0])
