@@ -14,6 +14,7 @@ nav:
   - Home: index.md
   - Scenes and vehicles: scenes.md
   - Cost and weights: cost.md
+  - Build on vastpath: library.md
   - Glossary: glossary.md
   - API reference:
       - vastpath.api: api/api.md
@@ -26,6 +27,13 @@ nav:
       - vastpath.layer2.constraints: api/constraints.md
       - vastpath.layer2.band: api/band.md
       - vastpath.layer2.kernels: api/kernels.md
+      - vastpath.layer1.stage: api/stage.md
+      - vastpath.layer1.planners: api/planners.md
+      - vastpath.refine: api/refine.md
+      - vastpath.finder: api/finder.md
+      - vastpath.exports: api/exports.md
+      - vastpath.optim: api/optim.md
+      - vastpath.runs: api/runs.md
 markdown_extensions:
   - admonition
   - tables
