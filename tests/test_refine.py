@@ -11,8 +11,10 @@ from hypothesis import strategies as st
 from tests.helpers.layer2_scenes import cylinders, limits
 from tests.helpers.pipeline_scenes import small_scenario
 
+import vastpath
+from vastpath import pipeline
 from vastpath.layer2.constraints import check_route, count_kinds
-from vastpath.layer2.geometry import pitch_angles, route_length_km, yaw_angles
+from vastpath.layer2.geometry import DEGENERATE_KM, pitch_angles, route_length_km, yaw_angles
 from vastpath.pipeline import plan
 from vastpath.refine import refine_route, taut_profile
 
@@ -114,3 +116,17 @@ def test_a_right_angle_in_open_ground_is_spread_over_a_fillet() -> None:
     length = float(np.hypot(*np.diff(out, axis=0).T).sum())
     chord_arc = 6 * 2 * 2.0 * math.sin(math.pi / 24)  # 6 chords of the quarter circle
     assert length == pytest.approx(20.0 - 4.0 + chord_arc, abs=1e-9)
+
+
+def test_the_refined_profile_has_no_leg_of_no_length_and_exports(tmp_path):
+    # paper, seed 3, 20 iterations each: the taut profile once ended with the target twice
+    # (the corners' distance summed in other pieces than the samples'), a leg of no length
+    # whose ground speed 0 the export then refused
+    s = vastpath.load_scenario("paper")
+    s.planner.heading.iterations = s.planner.route.iterations = 20
+    env = pipeline.prepare_environment(s)
+    gen_l1, gen_l2 = pipeline.stage_generators(s, 3)
+    result = pipeline.plan_route(env, pipeline.plan_corridor(env, gen_l1), gen_l2, seed=3)
+    legs = np.hypot(*np.diff(result.route[:, :2], axis=0).T)
+    assert result.status == "safe" and legs.min() > DEGENERATE_KM
+    assert vastpath.export(result, "qgc", tmp_path / "r.plan").exists()

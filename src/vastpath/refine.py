@@ -305,6 +305,9 @@ def taut_profile(track: np.ndarray, z0: float, z1: float, limits: Limits) -> np.
     z = np.array([v for _, v in bends])
     corner_s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(track, axis=0).T))])
     keep_s = np.union1d(s[at], corner_s)
+    # the corners' distances are summed over fewer pieces than the samples': one point where
+    # the two agree but for rounding (else a leg of no length, as at the target)
+    keep_s = keep_s[np.concatenate([[True], np.diff(keep_s) > DEGENERATE_KM])]
     xy = np.column_stack([np.interp(keep_s, s, dense[:, 0]), np.interp(keep_s, s, dense[:, 1])])
     return np.column_stack([xy, np.interp(keep_s, s[at], z)])
 
