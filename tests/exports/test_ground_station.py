@@ -94,6 +94,19 @@ def test_leg_speeds_become_speed_changes_where_they_change(tmp_path):
         qgc(plan, tmp_path)
 
 
+def test_a_leg_of_no_horizontal_length_keeps_the_speed_before_it(tmp_path):
+    # the flight model gives 0 m/s to a climb in place: no speed change to 0 is written, the
+    # leg keeps its neighbour's speed (the first leg, the next one's); a negative one is an error
+    plan = ground_plan()  # 5 legs
+    plan["flight"] = {"legs": [{"ground_speed_ms": v} for v in [0.0, 20.0, 0.0, 15.0, 15.0]]}
+    items = wpl_items(export_plan(plan, "wpl", tmp_path / "z.waypoints"))[1:]
+    changes = [it.param2 for it in items if it.command == MAV.MAV_CMD_DO_CHANGE_SPEED]
+    assert changes == [20.0, 15.0]  # before leg 0 (as leg 1) and before leg 3
+    plan["flight"]["legs"][2]["ground_speed_ms"] = -1.0
+    with pytest.raises(InputError, match=r"legs\[2\]\.ground_speed_ms: must not be negative"):
+        qgc(plan, tmp_path)
+
+
 def test_rally_points_relative_to_home_as_qgroundcontrol_loads_them(tmp_path):
     plan = ground_plan()  # home: the ground under the start, 120 m
     plan["rally"] = [{"x_km": -40.0, "y_km": 5.0, "alt_m": 700.0},

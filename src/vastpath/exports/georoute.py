@@ -402,7 +402,9 @@ def _rally(plan: dict[str, Any], frame: Frame) -> np.ndarray | None:
 
 
 def _leg_speeds(plan: dict[str, Any], legs_expected: int) -> np.ndarray | None:
-    """``flight.legs[i].ground_speed_ms`` of every leg (m/s), None when the plan has none."""
+    """``flight.legs[i].ground_speed_ms`` of every leg (m/s), None when the plan has none. A
+    speed of 0 is the flight model's for a leg of no horizontal length (a climb in place): such
+    a leg keeps the speed of the leg before it (the first one, of the leg after it)."""
     flight = plan.get("flight")
     legs = flight.get("legs") if isinstance(flight, dict) else None
     if not isinstance(legs, list) or not legs:
@@ -416,10 +418,15 @@ def _leg_speeds(plan: dict[str, Any], legs_expected: int) -> np.ndarray | None:
         if not isinstance(leg, dict) or leg.get("ground_speed_ms") is None:
             return None
         v = _number(leg, "ground_speed_ms", i, field)
-        if not v > 0:
-            raise InputError(f"{field}.ground_speed_ms", f"must be positive, got {v:g}")
+        if not v >= 0:
+            raise InputError(f"{field}.ground_speed_ms", f"must not be negative, got {v:g}")
         speeds.append(v)
-    return np.array(speeds)
+    moving = np.flatnonzero(np.array(speeds) > 0)
+    if not len(moving):
+        return None
+    # each leg takes the speed of the nearest moving leg at or before it, else the first one
+    at = np.maximum.accumulate(np.where(np.array(speeds) > 0, np.arange(len(speeds)), -1))
+    return np.array(speeds)[np.where(at >= 0, at, moving[0])]
 
 
 def plan_terrain(plan: dict[str, Any]) -> str | None:
