@@ -52,8 +52,10 @@ def test_the_readme_example_runs(tmp_path, monkeypatch):
     readme = (ROOT / "README.md").read_text()
     (code,) = re.findall(r"```python\n(.*?)```", readme, re.DOTALL)
     monkeypatch.chdir(tmp_path)
-    exec(compile(code, "README.md", "exec"), {})
-    assert (tmp_path / "mission.plan").exists() or "unsafe" in code
+    names: dict = {}
+    exec(compile(code, "README.md", "exec"), names)
+    # the export is written exactly when the plan is safe (the example exports only then)
+    assert (tmp_path / "route.plan").exists() == (names["result"].status == "safe")
 
 
 def test_export_errors_name_the_argument_not_the_cli_option(tmp_path, result):

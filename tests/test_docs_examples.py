@@ -41,7 +41,7 @@ def run_blocks(code: list[tuple[str, str]], folder: Path) -> subprocess.Complete
                           capture_output=True, text=True, cwd=folder, timeout=600)  # fmt: skip
 
 
-@pytest.mark.parametrize("page", ["library.md", "index.md"])
+@pytest.mark.parametrize("page", ["library.md", "index.md", "cost.md"])
 def test_the_python_snippets_of_a_page_run(page, tmp_path):
     code = blocks(ROOT / "docs/site" / page)
     assert len(code) >= (10 if page == "library.md" else 1)
