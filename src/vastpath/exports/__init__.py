@@ -123,7 +123,7 @@ def export_plan(
     altitude: AltitudeFrame = "amsl",
     origin: tuple[float, float] | None = None,
     home_alt_m: float | None = None,
-    allow_violations: bool = True,
+    allow_violations: bool = False,
     allow_synthetic: bool = False,
     vehicle: str = "fixed-wing",
     firmware: str = "generic",
