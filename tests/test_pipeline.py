@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from tests.helpers.pipeline_scenes import small_scenario
 
+from vastpath import pipeline
 from vastpath.errors import InputError, PlanInfeasible
 from vastpath.layer2.constraints import Limits
 from vastpath.layer2.cost import RouteCost, Weights
@@ -170,3 +171,20 @@ def test_start_inside_an_obstacle_is_infeasible():
 def test_unknown_method_is_an_input_error(scene):
     with pytest.raises(InputError, match="unknown planner"):
         plan(scene, "straight-line")
+
+
+def test_the_stages_called_alone_draw_as_plan_does():
+    # without a generator, each stage draws from its child of the scenario's seed (with an int,
+    # of that seed), so the stages one by one give plan()'s corridor, route and recorded seed
+    s = small_scenario()
+    s.planner.route.iterations = 10
+    env = pipeline.prepare_environment(s)
+    for rng in (None, 5):
+        whole = pipeline.plan(s, rng=rng, environment=env, refine=False)
+        cp = pipeline.plan_corridor(env, rng)
+        alone = pipeline.plan_route(env, cp, rng, refine=False)
+        assert np.array_equal(cp.heading.sequence, whole.corridor_plan.heading.sequence)
+        assert np.array_equal(alone.route, whole.route)
+        assert alone.seed == whole.seed == (s.planner.seed if rng is None else rng)
+    other = pipeline.plan_route(env, cp, 6, refine=False)
+    assert not np.array_equal(other.route, alone.route)  # the seed does reach the search

@@ -170,10 +170,18 @@ def stage_generators(scenario: Scenario, rng: RngLike = None) -> tuple[np.random
     return gen_l1, gen_l2
 
 
+def _stage_rng(scenario: Scenario, rng: RngLike, stage: int) -> np.random.Generator:
+    """``rng`` itself when it is a generator (a stage's, from :func:`stage_generators`), else
+    the ``stage``-th child of the seed ``rng`` (None: the scenario's), as :func:`plan` draws."""
+    return rng if isinstance(rng, np.random.Generator) else stage_generators(scenario, rng)[stage]
+
+
 def plan_corridor(env: Environment, rng: RngLike = None) -> CorridorPlan:
     """Layer 1 on ``env``: the probability map, the heading sequence and its corridor, with the
-    passability check and its adaptations when ``planner.passable_corridor`` is on."""
-    return find_corridor(env, as_generator(rng))
+    passability check and its adaptations when ``planner.passable_corridor`` is on. ``rng``: a
+    generator, or a seed (None: the scenario's ``planner.seed``) whose layer-1 child
+    (:func:`stage_generators`) it draws from, so that the corridor is :func:`plan`'s."""
+    return find_corridor(env, _stage_rng(env.scenario, rng, 0))
 
 
 def _minimize(
@@ -219,7 +227,9 @@ def plan_route(
     """Layer 2 on ``env``: waypoints in the corridor (``corridor_plan``; None for the direct
     methods), searched by the optimiser, repaired, refined (:func:`~vastpath.refine.
     refine_route`, unless ``refine`` is False; None: ``planner.route.refine``), then checked
-    exactly over every cylinder; ``seed`` is the run's seed as the plan records it."""
+    exactly over every cylinder. ``rng``: a generator, or a seed (None: the scenario's) whose
+    layer-2 child it draws from, as :func:`plan` does; ``seed`` is the run's seed as the plan
+    records it (default: that seed, when ``rng`` is one)."""
     t0 = time.perf_counter()
     require_open_ends(env)  # an end that blocks every route: infeasible before any search
     settings, veh = env.scenario.planner.route, env.vehicle
@@ -235,7 +245,10 @@ def plan_route(
         optimiser = METHODS[method]
     limits = Limits.of(env, relevant)
     problem = RouteProblem(encoding, RouteCost.of(env.start, env.target, limits, settings))
-    result = _minimize(problem, optimiser, env.scenario, as_generator(rng), max_evals, progress)
+    if seed is None and not isinstance(rng, np.random.Generator | np.random.SeedSequence):
+        seed = env.scenario.planner.seed if rng is None else int(rng)
+    result = _minimize(problem, optimiser, env.scenario, _stage_rng(env.scenario, rng, 1),
+                       max_evals, progress)  # fmt: skip
     searched = problem.routes(result.x[None])[0]
     final = Limits.of(env)  # every cylinder
     final_cost = dataclasses.replace(problem.cost, limits=final)
