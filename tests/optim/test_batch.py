@@ -113,3 +113,10 @@ def test_no_batched_form_is_an_input_error():
         minimize_batch(SPHERE, "pso", [0], max_iter=2)
     with pytest.raises(InputError):
         minimize_batch(SPHERE, "dbo", [0], max_iter=2, pop_size=3)
+
+
+def test_a_batched_form_is_filed_once():
+    from vastpath.optim.batch import register_batched
+
+    with pytest.raises(ValueError, match="registered twice"):
+        register_batched("dbo", BATCHED.get("dbo"))

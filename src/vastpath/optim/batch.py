@@ -30,6 +30,7 @@ from vastpath.optim.optimiser import OPTIMISERS
 from vastpath.optim.problem import Problem
 from vastpath.optim.result import OptimizeResult, outcome
 from vastpath.optim.termination import Termination
+from vastpath.registry import Registry
 from vastpath.rng import RngLike
 
 #: name of the batched random stream, stored with every batched record
@@ -132,15 +133,15 @@ class BatchRun:
 
 
 BatchSteps = Iterator[None]
-BATCHED: dict[str, Callable[..., BatchSteps]] = {}
+BATCHED: Registry[Callable[..., BatchSteps]] = Registry("batched optimiser")
 """Optimisers with a batched form: name -> ``run(batch, **options)`` generator (options as in
 ``OPTIMISERS``), yielding after each iteration like the single-run ``Optimiser.run``."""
 
 
 def register_batched(name: str, run: Callable[..., BatchSteps]) -> None:
-    """File the batched form of the registered optimiser ``name``."""
+    """File the batched form of the registered optimiser ``name`` (once)."""
     OPTIMISERS.get(name)  # the single-run optimiser must exist (its options are the defaults)
-    BATCHED[name] = run
+    BATCHED.register(name)(run)
 
 
 def minimize_batch(
@@ -156,7 +157,7 @@ def minimize_batch(
     """One result per seed, as ``minimize`` with ``rng=seed`` would give (in distribution;
     see the module docstring). Only optimisers in ``BATCHED``; no ``init``, no callback."""
     if method not in BATCHED:
-        raise InputError("method", f"{method!r} has no batched form (have: {sorted(BATCHED)})")
+        raise InputError("method", f"{method!r} has no batched form (have: {BATCHED.names()})")
     optimiser = OPTIMISERS.get(method)
     if pop_size < MIN_POP:
         raise InputError("pop_size", f"must be >= {MIN_POP}, got {pop_size}")
@@ -171,7 +172,7 @@ def minimize_batch(
     history = np.empty((batch.n_runs, n_iter))
     history_nfev = np.empty((batch.n_runs, n_iter), dtype=np.int64)
     nit = 0
-    for nit, _ in enumerate(BATCHED[method](batch, **opts), start=1):
+    for nit, _ in enumerate(BATCHED.get(method)(batch, **opts), start=1):
         history[:, nit - 1] = evaluate.best_f
         history_nfev[:, nit - 1] = evaluate.nfev
     results = []
