@@ -1,6 +1,7 @@
 """The compiled cost measures against independent array code: Eq. 28's band violation against
 the sums over :func:`band_profile`'s pieces, Eq. 25's near clearances against every
-segment-cylinder pair in closed form (:func:`segment_clearance_km`)."""
+segment-cylinder pair in closed form (:func:`segment_clearance_km`), Eq. 21-27's sums against
+the geometry and cost functions bit for bit."""
 
 import numpy as np
 from hypothesis import given, settings
@@ -9,7 +10,17 @@ from hypothesis import strategies as st
 from vastpath.env.obstacles import Cylinders, segment_clearance_km
 from vastpath.env.terrain import TerrainGrid
 from vastpath.layer2.band import band_profile
-from vastpath.layer2.kernels import _sorted_index, band_violation, near_clearance_km
+from vastpath.layer2.constraints import pitch_excess, yaw_excess
+from vastpath.layer2.cost import safety_cost, smoothness_cost
+from vastpath.layer2.geometry import pitch_angles, route_length_km, yaw_angles
+from vastpath.layer2.kernels import (
+    _pairwise_sum,
+    _sorted_index,
+    _sum_frames,
+    band_violation,
+    eq20_sums,
+    near_clearance_km,
+)
 from vastpath.vehicle import AltitudeBand
 
 
@@ -123,3 +134,47 @@ def test_two_node_and_longer_routes_share_one_compiled_clearance_kernel():
     four = np.array([[[0.0, 0.0, 100.0], [1.0, 0.0, 100.0], [2.0, 0.0, 100.0], [3.0, 0.0, 100.0]]])
     assert np.all(near_clearance_km(two, cyl, 1.0) == near_clearance_km(four, cyl, 1.0)[0, 0])
     assert len(_near_clearance.signatures) == 1
+
+
+def test_the_compiled_sum_adds_in_numpys_pairwise_order():
+    gen = np.random.default_rng(7)
+    for n in [*range(300), 1000, 1029, 4099]:
+        a = gen.random(n) * 10.0 ** gen.uniform(-8, 8, n)  # magnitudes that expose the order
+        assert _pairwise_sum(a, n, *_sum_frames()) == a.sum(), n
+    plain = sum(a.tolist())  # a left-to-right sum of the last one differs
+    assert plain != a.sum()
+
+
+def awkward_routes(gen: np.random.Generator, n: int, nodes: int) -> np.ndarray:
+    """Random routes with stacked waypoints, vertical climbs, U-turns and straight runs."""
+    xy = gen.uniform(-20, 20, (n, nodes, 2))
+    z = gen.uniform(0, 6000, (n, nodes, 1))
+    routes = np.concatenate([xy, z], axis=-1)
+    if nodes > 3:
+        routes[: n // 5, 2] = routes[: n // 5, 1]  # a segment of no length
+        routes[n // 5 : 2 * n // 5, 3, :2] = routes[n // 5 : 2 * n // 5, 2, :2]  # vertical
+        back = slice(2 * n // 5, 3 * n // 5)
+        routes[back, 2] = 2 * routes[back, 1] - routes[back, 0]  # straight on
+        routes[back, 3, :2] = routes[back, 1, :2]  # and straight back
+    return routes
+
+
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([2, 3, 5, 12, 40, 140]),
+       st.sampled_from([0, 1, 9, 178, 300]))  # fmt: skip
+def test_eq20_sums_equal_the_array_code_bit_for_bit(seed, nodes, m):
+    gen = np.random.default_rng(seed)
+    routes = awkward_routes(gen, 20, nodes)
+    d = gen.uniform(-1.0, 3.0, (20, m))
+    d[gen.random((20, m)) < 0.4] = np.inf  # beyond the reach or above the top
+    d[:, : m // 4] = 0.0  # on the surface: penetrated
+    margins = gen.uniform(0.3, 1.5, m)
+    max_pitch, max_yaw = 0.4, 1.0
+    got = eq20_sums(routes, d, margins, max_pitch, max_yaw)
+    yaw, pitch_change = smoothness_cost(routes)
+    want = np.stack([
+        route_length_km(routes), yaw, pitch_change,
+        pitch_excess(pitch_angles(routes), max_pitch), yaw_excess(yaw_angles(routes), max_yaw),
+        *safety_cost(d, margins),
+    ])  # fmt: skip
+    assert got.tobytes() == want.tobytes()

@@ -34,20 +34,17 @@ from vastpath.errors import InputError
 from vastpath.layer2.constraints import (
     Limits,
     geofence_excursion_km,
-    pitch_excess,
     uncovered_km,
-    yaw_excess,
 )
 from vastpath.layer2.encoding import Encoding, full_route
 from vastpath.layer2.geometry import (
     norm,
-    pitch_angles,
     pitch_changes,
     segment_vectors_km,
     straight_km,
     yaw_angles,
 )
-from vastpath.layer2.kernels import band_violation
+from vastpath.layer2.kernels import band_violation, eq20_sums
 from vastpath.layer2.objective import Objective, RouteView, Term
 from vastpath.layer2.terms import make_term
 from vastpath.scenario import RouteSettings
@@ -171,20 +168,23 @@ def total_cost(terms: Terms, weights: Weights) -> np.ndarray:
 
 
 def _eq20(view: RouteView) -> Terms:
-    """Eq. 21-28's terms and their parts (every key but ``F_h`` and ``F``), once per view."""
+    """Eq. 21-28's terms and their parts (every key but ``F_h`` and ``F``), once per view: the
+    sums of Eq. 21-27 compiled (:func:`~vastpath.layer2.kernels.eq20_sums`, equal bit for bit
+    to :func:`smoothness_cost`, :func:`safety_cost` and the excess measures)."""
     lim, routes = view.limits, view.routes
-    yaw, pitch_change = smoothness_cost(routes, view.yaw_rad)
-    f_s, penetration = safety_cost(*view.clearance())
+    length, yaw, pitch_change, pitch_ex, yaw_ex, f_s, penetration = eq20_sums(
+        routes, *view.clearance(), lim.max_pitch_rad, lim.max_yaw_rad
+    )
     return {
-        "length_km": view.length_km,
-        "F_l": view.length_km / view.straight_km,
+        "length_km": length,
+        "F_l": length / view.straight_km,
         "yaw_sum": yaw,
         "pitch_change_sum": pitch_change,
         "F_e": yaw + pitch_change,
         "F_s": f_s,
         "penetration": penetration,
-        "pitch_excess": pitch_excess(pitch_angles(routes), lim.max_pitch_rad),
-        "yaw_excess": yaw_excess(view.yaw_rad, lim.max_yaw_rad),
+        "pitch_excess": pitch_ex,
+        "yaw_excess": yaw_ex,
         "band_violation": band_violation(
             routes, lim.terrain, lim.band, lim.step_km, view.straight_km
         ),
