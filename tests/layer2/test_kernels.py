@@ -178,3 +178,15 @@ def test_eq20_sums_equal_the_array_code_bit_for_bit(seed, nodes, m):
         *safety_cost(d, margins),
     ])  # fmt: skip
     assert got.tobytes() == want.tobytes()
+
+
+def test_two_node_and_longer_routes_share_one_compiled_eq20_kernel_each():
+    from vastpath.layer2.kernels import _route_sums, _segment_geometry
+
+    two = np.array([[[0.0, 0.0, 100.0], [3.0, 4.0, 100.0]]])
+    four = np.array([[[0.0, 0.0, 100.0], [3.0, 4.0, 100.0], [3.0, 4.0, 100.0], [6.0, 8.0, 100.0]]])
+    for routes, length in ((two, 5.0), (four, 10.0), (four[:, ::-1], 10.0)):  # strided: copied
+        sums = eq20_sums(routes, np.zeros((1, 0)), np.zeros(0), 0.5, 1.0)
+        assert sums[0, 0] == length
+        assert np.all(sums[1:] == 0.0)  # straight and level; the stacked waypoint does not turn
+    assert len(_segment_geometry.signatures) == 1 and len(_route_sums.signatures) == 1

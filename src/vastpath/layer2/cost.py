@@ -26,6 +26,7 @@ geofence + coverage) + lambda_h F_h + sum_j w_j T_j``
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -246,9 +247,10 @@ class RouteCost:
         extra = tuple(make_term(t.kind, t.weight, t.params, t.name) for t in settings.terms or ())
         return cls(start, target, limits, weights, extra)
 
-    @property
+    @cached_property
     def straight_km(self) -> float:
-        """D: the 3D straight-line distance from start to target, the unit of ``F_l``."""
+        """D: the 3D straight-line distance from start to target, the unit of ``F_l`` (once
+        per cost: every call reads it)."""
         return straight_km(self.start, self.target)
 
     @property

@@ -153,13 +153,18 @@ def _band_sums(p0, p1, values, x0, y0, dx, dy, block, block_min, block_max, h_mi
                 j = min(int(0.5 * (gay + gby)), ny - 2)
                 v00, v10 = values[j, i], values[j, i + 1]
                 v01, v11 = values[j + 1, i], values[j + 1, i + 1]
+                pa, pb = z0 + t0 * dz, z0 + t1 * dz
+                lowest = min(min(v00, v10), min(v01, v11))
+                highest = max(max(v00, v10), max(v01, v11))
+                if min(pa, pb) >= highest + h_min and max(pa, pb) <= min(lowest + h_max, ceiling):
+                    continue  # the altitude clears the cell's terrain (its corners bound it)
                 a, b, cc, d = v00, v10 - v00, v01 - v00, v11 - v10 - v01 + v00
                 u0, w0, du, dw = gax - i, gay - j, gbx - gax, gby - gay
                 excess = _piece_excess(
                     a + b * u0 + cc * w0 + d * u0 * w0,
                     b * du + cc * dw + d * (u0 * dw + w0 * du),
                     d * du * dw,
-                    z0 + t0 * dz,
+                    pa,
                     (t1 - t0) * dz,
                     capped, h_min, h_max, ceiling, tol,
                 )  # fmt: skip
