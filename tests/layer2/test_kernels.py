@@ -14,9 +14,7 @@ from vastpath.layer2.constraints import pitch_excess, yaw_excess
 from vastpath.layer2.cost import safety_cost, smoothness_cost
 from vastpath.layer2.geometry import pitch_angles, route_length_km, yaw_angles
 from vastpath.layer2.kernels import (
-    _pairwise_sum,
     _sorted_index,
-    _sum_frames,
     band_violation,
     eq20_sums,
     near_clearance_km,
@@ -136,15 +134,6 @@ def test_two_node_and_longer_routes_share_one_compiled_clearance_kernel():
     assert len(_near_clearance.signatures) == 1
 
 
-def test_the_compiled_sum_adds_in_numpys_pairwise_order():
-    gen = np.random.default_rng(7)
-    for n in [*range(300), 1000, 1029, 4099]:
-        a = gen.random(n) * 10.0 ** gen.uniform(-8, 8, n)  # magnitudes that expose the order
-        assert _pairwise_sum(a, n, *_sum_frames()) == a.sum(), n
-    plain = sum(a.tolist())  # a left-to-right sum of the last one differs
-    assert plain != a.sum()
-
-
 def awkward_routes(gen: np.random.Generator, n: int, nodes: int) -> np.ndarray:
     """Random routes with stacked waypoints, vertical climbs, U-turns and straight runs."""
     xy = gen.uniform(-20, 20, (n, nodes, 2))
@@ -170,7 +159,7 @@ def test_eq20_sums_equal_the_array_code_bit_for_bit(seed, nodes, m):
     d[:, : m // 4] = 0.0  # on the surface: penetrated
     margins = gen.uniform(0.3, 1.5, m)
     max_pitch, max_yaw = 0.4, 1.0
-    got = eq20_sums(routes, d, margins, max_pitch, max_yaw)
+    got = np.stack(eq20_sums(routes, d, margins, max_pitch, max_yaw))
     yaw, pitch_change = smoothness_cost(routes)
     want = np.stack([
         route_length_km(routes), yaw, pitch_change,
@@ -181,12 +170,12 @@ def test_eq20_sums_equal_the_array_code_bit_for_bit(seed, nodes, m):
 
 
 def test_two_node_and_longer_routes_share_one_compiled_eq20_kernel_each():
-    from vastpath.layer2.kernels import _route_sums, _segment_geometry
+    from vastpath.layer2.kernels import _route_terms, _segment_geometry
 
     two = np.array([[[0.0, 0.0, 100.0], [3.0, 4.0, 100.0]]])
     four = np.array([[[0.0, 0.0, 100.0], [3.0, 4.0, 100.0], [3.0, 4.0, 100.0], [6.0, 8.0, 100.0]]])
     for routes, length in ((two, 5.0), (four, 10.0), (four[:, ::-1], 10.0)):  # strided: copied
-        sums = eq20_sums(routes, np.zeros((1, 0)), np.zeros(0), 0.5, 1.0)
+        sums = np.stack(eq20_sums(routes, np.zeros((1, 0)), np.zeros(0), 0.5, 1.0))
         assert sums[0, 0] == length
         assert np.all(sums[1:] == 0.0)  # straight and level; the stacked waypoint does not turn
-    assert len(_segment_geometry.signatures) == 1 and len(_route_sums.signatures) == 1
+    assert len(_segment_geometry.signatures) == 1 and len(_route_terms.signatures) == 1

@@ -16,8 +16,8 @@ follow the closed forms of the array code exactly, with no sampling:
 - :func:`eq20_sums`: length, yaw and pitch sums, pitch and yaw excess and Eq. 25's safety
   sums of every route, bit for bit as the array code (:mod:`vastpath.layer2.geometry`,
   :func:`~vastpath.layer2.cost.smoothness_cost`, :func:`~vastpath.layer2.cost.safety_cost`,
-  :mod:`vastpath.layer2.constraints`): the same operations in the same order, numpy's
-  pairwise summation included, and numpy's own ``arccos`` and ``arctan2``.
+  :mod:`vastpath.layer2.constraints`): the same operations in the same order, with numpy's
+  own ``arccos``, ``arctan2`` and sums.
 
 The tests hold them against the array code on random and adversarial routes.
 """
@@ -293,69 +293,14 @@ def near_clearance_km(routes: np.ndarray, cylinders: Cylinders, within_km: float
 
 
 @numba.njit(**_JIT)
-def _block_sum(a, lo, n):
-    """The sum of ``a[lo : lo + n]``, ``n <= 128``, in the order of numpy's pairwise summation:
-    a plain loop below 8 terms, else eight running sums."""
-    if n < 8:
-        res = 0.0
-        for i in range(lo, lo + n):
-            res += a[i]
-        return res
-    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
-    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
-    for i in range(lo + 8, lo + n - n % 8, 8):
-        r0, r1, r2, r3 = r0 + a[i], r1 + a[i + 1], r2 + a[i + 2], r3 + a[i + 3]
-        r4, r5, r6, r7 = r4 + a[i + 4], r5 + a[i + 5], r6 + a[i + 6], r7 + a[i + 7]
-    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
-    for i in range(lo + n - n % 8, lo + n):
-        res += a[i]
-    return res
-
-
-def _sum_frames() -> tuple[np.ndarray, np.ndarray]:
-    """Scratch for :func:`_pairwise_sum`: one frame per halving, far more than any length."""
-    return np.empty((3, 64), dtype=np.intp), np.empty(64)
-
-
-@numba.njit(**_JIT)
-def _pairwise_sum(a, n, frames, left):
-    """``0.0 + a[:n].sum()`` in numpy's order: its pairwise summation, blocks of up to 128
-    (:func:`_block_sum`) in halves rounded down to 8, the halving walked with the scratch
-    ``frames`` (start, length, step) and ``left`` (numba cannot load a recursive function
-    from its cache)."""
-    if n <= 128:
-        return 0.0 + _block_sum(a, 0, n)
-    top, res = 0, 0.0
-    frames[0, 0], frames[1, 0], frames[2, 0] = 0, n, 0
-    while top >= 0:
-        lo, k = frames[0, top], frames[1, top]
-        if k <= 128:
-            res, top = _block_sum(a, lo, k), top - 1
-            continue
-        half = k // 2 - (k // 2) % 8
-        step = frames[2, top]
-        frames[2, top] = step + 1
-        if step == 0:  # the left half first
-            top += 1
-            frames[0, top], frames[1, top], frames[2, top] = lo, half, 0
-        elif step == 1:  # then the right half
-            left[top] = res
-            top += 1
-            frames[0, top], frames[1, top], frames[2, top] = lo + half, k - half, 0
-        else:
-            res, top = left[top] + res, top - 1
-    return 0.0 + res
-
-
-@numba.njit(**_JIT)
-def _segment_geometry(routes, length, horizontal, climb, cos, prev, frames, left):
-    """Per route of ``routes (n, N, 3)``: its 3D length (Eq. 21, km) into ``length``; per
-    segment its horizontal length and climb (km), whose arctan2 is its pitch (Eq. 23); per
-    inner waypoint the cosine of the turn from the last segment with a heading (Eq. 22; 1
-    where there is none) and ``prev``, the last segment of non-zero 3D length before the next
-    one (-1 where the next has none or none is before it: no pitch change, Eq. 24)."""
+def _segment_geometry(routes, norm, horizontal, climb, cos, prev):
+    """Per segment of every route of ``routes (n, N, 3)``: its 3D length (Eq. 21), horizontal
+    length and climb (km), whose arctan2 is its pitch (Eq. 23); per inner waypoint the cosine
+    of the turn from the last segment with a heading (Eq. 22; 1 where there is none) and
+    ``prev``, the last segment of non-zero 3D length before the next one (-1 where the next
+    has none or none is before it: no pitch change, Eq. 24)."""
     n, N = routes.shape[0], routes.shape[1]
-    norm, hx, hy, hn = np.empty(N - 1), np.empty(N - 1), np.empty(N - 1), np.empty(N - 1)
+    hx, hy, hn = np.empty(N - 1), np.empty(N - 1), np.empty(N - 1)
     for r in range(n):
         last_h = last_3 = -1
         for k in range(N - 1):
@@ -363,9 +308,9 @@ def _segment_geometry(routes, length, horizontal, climb, cos, prev, frames, left
             vy = routes[r, k + 1, 1] - routes[r, k, 1]
             vz = (routes[r, k + 1, 2] - routes[r, k, 2]) * 1e-3
             hh = vx * vx + vy * vy
-            hx[k], hy[k], hn[k], norm[k] = vx, vy, math.sqrt(hh), math.sqrt(hh + vz * vz)
+            hx[k], hy[k], hn[k], norm[r, k] = vx, vy, math.sqrt(hh), math.sqrt(hh + vz * vz)
             horizontal[r, k], climb[r, k] = math.hypot(vx, vy), vz
-            heading, moving = hn[k] > DEGENERATE_KM, norm[k] > DEGENERATE_KM
+            heading, moving = hn[k] > DEGENERATE_KM, norm[r, k] > DEGENERATE_KM
             if k > 0:
                 c = 1.0
                 if heading and last_h >= 0:
@@ -379,7 +324,6 @@ def _segment_geometry(routes, length, horizontal, climb, cos, prev, frames, left
                 last_h = k
             if moving:
                 last_3 = k
-        length[r] = _pairwise_sum(norm, N - 1, frames, left)
 
 
 @numba.njit(**_JIT)
@@ -389,51 +333,49 @@ def _positive(x: float) -> float:
 
 
 @numba.njit(**_JIT)
-def _route_sums(yaw, pitch, prev, clearance, margins, max_yaw, max_pitch, out, frames, left):
-    """Per route ``r``: the yaw sum and the pitch-change sum (Eq. 24), the pitch and yaw excess
-    (Eq. 26-27), F_s and the penetration measure (Eq. 25), into ``out[0..5, r]``."""
+def _route_terms(yaw, pitch, prev, clearance, margins, max_yaw, max_pitch, turns, pitches,
+                 safety):  # fmt: skip
+    """The summands of Eq. 24, 26-27 and 25: per inner waypoint the pitch change, the yaw's
+    and the pitch's excess into ``turns[0..1]``; per segment the pitch's excess into
+    ``pitches``; per cylinder or zone F_s's and the penetration's into ``safety[0..1]``."""
     n, M, m = pitch.shape[0], pitch.shape[1], clearance.shape[1]
-    terms = np.empty(max(M, m))
     for r in range(n):
-        out[0, r] = _pairwise_sum(yaw[r], M - 1, frames, left)
         for i in range(M - 1):
             p = prev[r, i]
-            terms[i] = abs(pitch[r, i + 1] - pitch[r, p]) if p >= 0 else 0.0
-        out[1, r] = _pairwise_sum(terms, M - 1, frames, left)
+            turns[0, r, i] = abs(pitch[r, i + 1] - pitch[r, p]) if p >= 0 else 0.0
+            turns[1, r, i] = _positive(yaw[r, i] - max_yaw)
         for k in range(M):
-            terms[k] = _positive(abs(pitch[r, k]) - max_pitch)
-        out[2, r] = _pairwise_sum(terms, M, frames, left)
-        for i in range(M - 1):
-            terms[i] = _positive(yaw[r, i] - max_yaw)
-        out[3, r] = _pairwise_sum(terms, M - 1, frames, left)
+            pitches[r, k] = _positive(abs(pitch[r, k]) - max_pitch)
         for c in range(m):
             d, s = clearance[r, c], margins[c]
             near = _positive((s - d) / s)
-            terms[c] = 1.0 if d <= 0 else (near if near < 1.0 or near != near else 1.0)
-        out[4, r] = _pairwise_sum(terms, m, frames, left)
-        for c in range(m):
-            d = clearance[r, c]
-            terms[c] = 1.0 - d / margins[c] if d <= 0 else 0.0
-        out[5, r] = _pairwise_sum(terms, m, frames, left)
+            safety[0, r, c] = 1.0 if d <= 0 else (near if near < 1.0 or near != near else 1.0)
+            safety[1, r, c] = 1.0 - d / s if d <= 0 else 0.0
 
 
 def eq20_sums(
     routes: np.ndarray, clearance_km: np.ndarray, margins_km: np.ndarray, max_pitch_rad: float,
     max_yaw_rad: float,
-) -> np.ndarray:  # fmt: skip
-    """Eq. 21-27's sums of every route ``(n, N, 3)``, ``(7, n)``: length (km), yaw sum and
+) -> tuple[np.ndarray, ...]:  # fmt: skip
+    """Eq. 21-27's sums of every route ``(n, N, 3)``, each ``(n,)``: length (km), yaw sum and
     pitch-change sum (rad, Eq. 24's two parts), pitch and yaw excess (rad, Eq. 26-27), F_s and
     penetration of the clearances ``clearance_km (n, m)`` with safety distances
-    ``margins_km (m,)`` (Eq. 25). Two compiled passes around numpy's ``arccos`` and
-    ``arctan2`` (a compiled libm call may differ from numpy's vectorised one in the last bit)."""
+    ``margins_km (m,)`` (Eq. 25). Two compiled passes write the summands; numpy takes the
+    ``arccos``, the ``arctan2`` and the sums (its vectorised functions and its pairwise
+    summation: the array code's bits)."""
     routes = np.ascontiguousarray(routes, dtype=float)
     n, N = routes.shape[:2]
-    out, frames = np.empty((7, n)), _sum_frames()
-    horizontal, climb = np.empty((n, N - 1)), np.empty((n, N - 1))
+    m = np.shape(clearance_km)[1]
+    norm, horizontal, climb = np.empty((3, n, N - 1))
     cos, prev = np.empty((n, max(N - 2, 0))), np.empty((n, max(N - 2, 0)), dtype=np.intp)
-    _segment_geometry(routes, out[0], horizontal, climb, cos, prev, *frames)
-    _route_sums(np.arccos(cos), np.arctan2(climb, horizontal), prev,
-                np.ascontiguousarray(clearance_km, dtype=float),
-                np.ascontiguousarray(margins_km, dtype=float), float(max_yaw_rad),
-                float(max_pitch_rad), out[1:], *frames)  # fmt: skip
-    return out
+    _segment_geometry(routes, norm, horizontal, climb, cos, prev)
+    yaw = np.arccos(cos)
+    turns, pitches = np.empty((2, n, max(N - 2, 0))), np.empty((n, N - 1))
+    safety = np.empty((2, n, m))
+    _route_terms(yaw, np.arctan2(climb, horizontal), prev,
+                 np.ascontiguousarray(clearance_km, dtype=float),
+                 np.ascontiguousarray(margins_km, dtype=float), float(max_yaw_rad),
+                 float(max_pitch_rad), turns, pitches, safety)  # fmt: skip
+    (pitch_change, yaw_excess), (f_s, penetration) = turns.sum(axis=-1), safety.sum(axis=-1)
+    return (norm.sum(axis=-1), yaw.sum(axis=-1), pitch_change, pitches.sum(axis=-1), yaw_excess,
+            f_s, penetration)  # fmt: skip
