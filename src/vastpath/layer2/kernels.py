@@ -55,19 +55,18 @@ def _cuts(ax: float, ay: float, bx: float, by: float, nx: int, ny: int, out: np.
     cx, cy = max(lx - fx + 1, 0), max(ly - fy + 1, 0)
     out[0] = 0.0
     i = j = 0
+    tx = ((fx if bx > ax else lx) - ax) / (bx - ax) if cx > 0 else np.inf
+    ty = ((fy if by > ay else ly) - ay) / (by - ay) if cy > 0 else np.inf
     m = 1
-    while i < cx or j < cy:
-        tx = ty = np.inf
-        if i < cx:
-            tx = ((fx + i if bx > ax else lx - i) - ax) / (bx - ax)
-        if j < cy:
-            ty = ((fy + j if by > ay else ly - j) - ay) / (by - ay)
+    while i < cx or j < cy:  # merge the two ascending runs, each next crossing computed once
         if tx <= ty:
             out[m] = tx
             i += 1
+            tx = ((fx + i if bx > ax else lx - i) - ax) / (bx - ax) if i < cx else np.inf
         else:
             out[m] = ty
             j += 1
+            ty = ((fy + j if by > ay else ly - j) - ay) / (by - ay) if j < cy else np.inf
         m += 1
     out[m] = 1.0
     return m + 1
@@ -266,8 +265,8 @@ def _near_clearance(p0, p1, order, xs, ys, radius, r_max, bottom, top, reach, pe
         for q in range(lo, hi):
             c = order[q]
             cx, cy = xs[q], ys[q]
-            if math.hypot(cx - mx, cy - my) > ball:
-                continue
+            if abs(cy - my) > ball or math.hypot(cx - mx, cy - my) > ball:
+                continue  # (hypot is never below |dy|: the first test only saves its call)
             d = _segment_clearance(ax, ay, az, bx, by, bz, cx, cy, radius[c], bottom[c], top[c])
             if d < out[r, c]:
                 out[r, c] = d
