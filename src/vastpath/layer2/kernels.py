@@ -8,9 +8,10 @@ follow the closed forms of the array code exactly, with no sampling:
 
 - :func:`band_violation`: the terrain along a segment is a quadratic on each grid piece
   (:class:`~vastpath.env.terrain.TerrainGrid`), so the largest excess over the band lies at
-  a piece end, the vertex of the clearance, or where the top switches to the ceiling; block
-  bounds prove whole stretches clean first (the same steps as
-  :func:`~vastpath.layer2.band.band_profile`, which the exact report and the repair read);
+  a piece end, the vertex of the clearance, or where the top switches to the ceiling (the
+  same steps as :func:`~vastpath.layer2.band.band_profile`, which the exact report and the
+  repair read); block bounds prove whole stretches clean first, and cell corners single
+  pieces;
 - :func:`near_clearance_km`: the segment-cylinder pairs that may come within a reach, in the
   closed form of :func:`~vastpath.env.obstacles.segment_clearance_km`;
 - :func:`eq20_sums`: length, yaw and pitch sums, pitch and yaw excess and Eq. 25's safety
@@ -334,9 +335,9 @@ def _positive(x: float) -> float:
 @numba.njit(**_JIT)
 def _route_terms(yaw, pitch, prev, clearance, margins, max_yaw, max_pitch, turns, pitches,
                  safety):  # fmt: skip
-    """The summands of Eq. 24, 26-27 and 25: per inner waypoint the pitch change, the yaw's
-    and the pitch's excess into ``turns[0..1]``; per segment the pitch's excess into
-    ``pitches``; per cylinder or zone F_s's and the penetration's into ``safety[0..1]``."""
+    """The summands of Eq. 24, 26-27 and 25: per inner waypoint the pitch change and the yaw's
+    excess into ``turns[0..1]``; per segment the pitch's excess into ``pitches``; per cylinder
+    or zone F_s's and the penetration's into ``safety[0..1]``."""
     n, M, m = pitch.shape[0], pitch.shape[1], clearance.shape[1]
     for r in range(n):
         for i in range(M - 1):
@@ -364,13 +365,12 @@ def eq20_sums(
     summation: the array code's bits)."""
     routes = np.ascontiguousarray(routes, dtype=float)
     n, N = routes.shape[:2]
-    m = np.shape(clearance_km)[1]
+    inner, m = max(N - 2, 0), np.shape(clearance_km)[1]
     norm, horizontal, climb = np.empty((3, n, N - 1))
-    cos, prev = np.empty((n, max(N - 2, 0))), np.empty((n, max(N - 2, 0)), dtype=np.intp)
+    cos, prev = np.empty((n, inner)), np.empty((n, inner), dtype=np.intp)
     _segment_geometry(routes, norm, horizontal, climb, cos, prev)
     yaw = np.arccos(cos)
-    turns, pitches = np.empty((2, n, max(N - 2, 0))), np.empty((n, N - 1))
-    safety = np.empty((2, n, m))
+    turns, pitches, safety = np.empty((2, n, inner)), np.empty((n, N - 1)), np.empty((2, n, m))
     _route_terms(yaw, np.arctan2(climb, horizontal), prev,
                  np.ascontiguousarray(clearance_km, dtype=float),
                  np.ascontiguousarray(margins_km, dtype=float), float(max_yaw_rad),
