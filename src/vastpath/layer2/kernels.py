@@ -1,19 +1,26 @@
-"""Compiled population measures of the layer-2 cost: Eq. 25's clearances and Eq. 28's band.
+"""Compiled population measures of the layer-2 cost: Eq. 25's clearances, Eq. 28's band and
+the per-route sums of Eq. 21-27.
 
-The optimiser costs thousands of routes a second; these two measures were 80% of a cost call
+The optimiser costs thousands of routes a second; these measures were most of a cost call
 as array code (many short numpy calls per population). Here each is one fused loop over the
-segments, compiled by numba (``cache=True``: compiled once per machine, then loaded). Both
+segments, compiled by numba (``cache=True``: compiled once per machine, then loaded). They
 follow the closed forms of the array code exactly, with no sampling:
 
 - :func:`band_violation`: the terrain along a segment is a quadratic on each grid piece
   (:class:`~vastpath.env.terrain.TerrainGrid`), so the largest excess over the band lies at
-  a piece end, the vertex of the clearance, or where the top switches to the ceiling; block
-  bounds prove whole stretches clean first (the same steps as
-  :func:`~vastpath.layer2.band.band_profile`, which the exact report and the repair read);
+  a piece end, the vertex of the clearance, or where the top switches to the ceiling (the
+  same steps as :func:`~vastpath.layer2.band.band_profile`, which the exact report and the
+  repair read); block bounds prove whole stretches clean first, and cell corners single
+  pieces;
 - :func:`near_clearance_km`: the segment-cylinder pairs that may come within a reach, in the
-  closed form of :func:`~vastpath.env.obstacles.segment_clearance_km`.
+  closed form of :func:`~vastpath.env.obstacles.segment_clearance_km`;
+- :func:`eq20_sums`: length, yaw and pitch sums, pitch and yaw excess and Eq. 25's safety
+  sums of every route, bit for bit as the array code (:mod:`vastpath.layer2.geometry`,
+  :func:`~vastpath.layer2.cost.smoothness_cost`, :func:`~vastpath.layer2.cost.safety_cost`,
+  :mod:`vastpath.layer2.constraints`): the same operations in the same order, with numpy's
+  own ``arccos``, ``arctan2`` and sums.
 
-The tests hold both against the array code on random and adversarial routes.
+The tests hold them against the array code on random and adversarial routes.
 """
 
 from __future__ import annotations
@@ -26,6 +33,7 @@ import numpy as np
 from vastpath.env.obstacles import Cylinders
 from vastpath.env.terrain import TerrainGrid
 from vastpath.layer2.band import BAND_TOLERANCE_M
+from vastpath.layer2.geometry import DEGENERATE_KM
 from vastpath.vehicle import AltitudeBand
 
 _JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
@@ -48,19 +56,18 @@ def _cuts(ax: float, ay: float, bx: float, by: float, nx: int, ny: int, out: np.
     cx, cy = max(lx - fx + 1, 0), max(ly - fy + 1, 0)
     out[0] = 0.0
     i = j = 0
+    tx = ((fx if bx > ax else lx) - ax) / (bx - ax) if cx > 0 else np.inf
+    ty = ((fy if by > ay else ly) - ay) / (by - ay) if cy > 0 else np.inf
     m = 1
-    while i < cx or j < cy:
-        tx = ty = np.inf
-        if i < cx:
-            tx = ((fx + i if bx > ax else lx - i) - ax) / (bx - ax)
-        if j < cy:
-            ty = ((fy + j if by > ay else ly - j) - ay) / (by - ay)
+    while i < cx or j < cy:  # merge the two ascending runs, each next crossing computed once
         if tx <= ty:
             out[m] = tx
             i += 1
+            tx = ((fx + i if bx > ax else lx - i) - ax) / (bx - ax) if i < cx else np.inf
         else:
             out[m] = ty
             j += 1
+            ty = ((fy + j if by > ay else ly - j) - ay) / (by - ay) if j < cy else np.inf
         m += 1
     out[m] = 1.0
     return m + 1
@@ -146,13 +153,18 @@ def _band_sums(p0, p1, values, x0, y0, dx, dy, block, block_min, block_max, h_mi
                 j = min(int(0.5 * (gay + gby)), ny - 2)
                 v00, v10 = values[j, i], values[j, i + 1]
                 v01, v11 = values[j + 1, i], values[j + 1, i + 1]
+                pa, pb = z0 + t0 * dz, z0 + t1 * dz
+                lowest = min(min(v00, v10), min(v01, v11))
+                highest = max(max(v00, v10), max(v01, v11))
+                if min(pa, pb) >= highest + h_min and max(pa, pb) <= min(lowest + h_max, ceiling):
+                    continue  # the altitude clears the cell's terrain (its corners bound it)
                 a, b, cc, d = v00, v10 - v00, v01 - v00, v11 - v10 - v01 + v00
                 u0, w0, du, dw = gax - i, gay - j, gbx - gax, gby - gay
                 excess = _piece_excess(
                     a + b * u0 + cc * w0 + d * u0 * w0,
                     b * du + cc * dw + d * (u0 * dw + w0 * du),
                     d * du * dw,
-                    z0 + t0 * dz,
+                    pa,
                     (t1 - t0) * dz,
                     capped, h_min, h_max, ceiling, tol,
                 )  # fmt: skip
@@ -254,8 +266,8 @@ def _near_clearance(p0, p1, order, xs, ys, radius, r_max, bottom, top, reach, pe
         for q in range(lo, hi):
             c = order[q]
             cx, cy = xs[q], ys[q]
-            if math.hypot(cx - mx, cy - my) > ball:
-                continue
+            if abs(cy - my) > ball or math.hypot(cx - mx, cy - my) > ball:
+                continue  # (hypot is never below |dy|: the first test only saves its call)
             d = _segment_clearance(ax, ay, az, bx, by, bz, cx, cy, radius[c], bottom[c], top[c])
             if d < out[r, c]:
                 out[r, c] = d
@@ -278,3 +290,91 @@ def near_clearance_km(routes: np.ndarray, cylinders: Cylinders, within_km: float
             cylinders.top_m, float(within_km), N - 1, out,
         )  # fmt: skip
     return out
+
+
+@numba.njit(**_JIT)
+def _segment_geometry(routes, norm, horizontal, climb, cos, prev):
+    """Per segment of every route of ``routes (n, N, 3)``: its 3D length (Eq. 21), horizontal
+    length and climb (km), whose arctan2 is its pitch (Eq. 23); per inner waypoint the cosine
+    of the turn from the last segment with a heading (Eq. 22; 1 where there is none) and
+    ``prev``, the last segment of non-zero 3D length before the next one (-1 where the next
+    has none or none is before it: no pitch change, Eq. 24)."""
+    n, N = routes.shape[0], routes.shape[1]
+    hx, hy, hn = np.empty(N - 1), np.empty(N - 1), np.empty(N - 1)
+    for r in range(n):
+        last_h = last_3 = -1
+        for k in range(N - 1):
+            vx = routes[r, k + 1, 0] - routes[r, k, 0]
+            vy = routes[r, k + 1, 1] - routes[r, k, 1]
+            vz = (routes[r, k + 1, 2] - routes[r, k, 2]) * 1e-3
+            hh = vx * vx + vy * vy
+            hx[k], hy[k], hn[k], norm[r, k] = vx, vy, math.sqrt(hh), math.sqrt(hh + vz * vz)
+            horizontal[r, k], climb[r, k] = math.hypot(vx, vy), vz
+            heading, moving = hn[k] > DEGENERATE_KM, norm[r, k] > DEGENERATE_KM
+            if k > 0:
+                c = 1.0
+                if heading and last_h >= 0:
+                    lengths = hn[last_h] * hn[k]
+                    if lengths > 0:
+                        c = (hx[last_h] * vx + hy[last_h] * vy) / lengths
+                        c = -1.0 if c < -1.0 else (1.0 if c > 1.0 else c)
+                cos[r, k - 1] = c
+                prev[r, k - 1] = last_3 if moving else -1
+            if heading:
+                last_h = k
+            if moving:
+                last_3 = k
+
+
+@numba.njit(**_JIT)
+def _positive(x: float) -> float:
+    """``np.maximum(x, 0.0)``."""
+    return x if x > 0.0 or x != x else 0.0
+
+
+@numba.njit(**_JIT)
+def _route_terms(yaw, pitch, prev, clearance, margins, max_yaw, max_pitch, turns, pitches,
+                 safety):  # fmt: skip
+    """The summands of Eq. 24, 26-27 and 25: per inner waypoint the pitch change and the yaw's
+    excess into ``turns[0..1]``; per segment the pitch's excess into ``pitches``; per cylinder
+    or zone F_s's and the penetration's into ``safety[0..1]``."""
+    n, M, m = pitch.shape[0], pitch.shape[1], clearance.shape[1]
+    for r in range(n):
+        for i in range(M - 1):
+            p = prev[r, i]
+            turns[0, r, i] = abs(pitch[r, i + 1] - pitch[r, p]) if p >= 0 else 0.0
+            turns[1, r, i] = _positive(yaw[r, i] - max_yaw)
+        for k in range(M):
+            pitches[r, k] = _positive(abs(pitch[r, k]) - max_pitch)
+        for c in range(m):
+            d, s = clearance[r, c], margins[c]
+            near = _positive((s - d) / s)
+            safety[0, r, c] = 1.0 if d <= 0 else (near if near < 1.0 or near != near else 1.0)
+            safety[1, r, c] = 1.0 - d / s if d <= 0 else 0.0
+
+
+def eq20_sums(
+    routes: np.ndarray, clearance_km: np.ndarray, margins_km: np.ndarray, max_pitch_rad: float,
+    max_yaw_rad: float,
+) -> tuple[np.ndarray, ...]:  # fmt: skip
+    """Eq. 21-27's sums of every route ``(n, N, 3)``, each ``(n,)``: length (km), yaw sum and
+    pitch-change sum (rad, Eq. 24's two parts), pitch and yaw excess (rad, Eq. 26-27), F_s and
+    penetration of the clearances ``clearance_km (n, m)`` with safety distances
+    ``margins_km (m,)`` (Eq. 25). Two compiled passes write the summands; numpy takes the
+    ``arccos``, the ``arctan2`` and the sums (its vectorised functions and its pairwise
+    summation: the array code's bits)."""
+    routes = np.ascontiguousarray(routes, dtype=float)
+    n, N = routes.shape[:2]
+    inner, m = max(N - 2, 0), np.shape(clearance_km)[1]
+    norm, horizontal, climb = np.empty((3, n, N - 1))
+    cos, prev = np.empty((n, inner)), np.empty((n, inner), dtype=np.intp)
+    _segment_geometry(routes, norm, horizontal, climb, cos, prev)
+    yaw = np.arccos(cos)
+    turns, pitches, safety = np.empty((2, n, inner)), np.empty((n, N - 1)), np.empty((2, n, m))
+    _route_terms(yaw, np.arctan2(climb, horizontal), prev,
+                 np.ascontiguousarray(clearance_km, dtype=float),
+                 np.ascontiguousarray(margins_km, dtype=float), float(max_yaw_rad),
+                 float(max_pitch_rad), turns, pitches, safety)  # fmt: skip
+    (pitch_change, yaw_excess), (f_s, penetration) = turns.sum(axis=-1), safety.sum(axis=-1)
+    return (norm.sum(axis=-1), yaw.sum(axis=-1), pitch_change, pitches.sum(axis=-1), yaw_excess,
+            f_s, penetration)  # fmt: skip
