@@ -135,7 +135,8 @@ def pitch_excess(pitch_rad: np.ndarray, max_pitch_rad: float) -> np.ndarray:
 
 def yaw_excess(yaw_rad: np.ndarray, max_yaw_rad: float) -> np.ndarray:
     """Eq. 27 violation from the turn angles ``(n, N - 2)``
-    (:func:`~vastpath.layer2.geometry.yaw_angles`): sum of ``max(0, yaw - yaw_max)`` (rad)."""
+    (:func:`~vastpath.layer2.geometry.yaw_angles`): sum of ``max(0, yaw - yaw_max)`` (rad); the
+    array form of what F computes in :func:`~vastpath.layer2.kernels.eq20_sums`."""
     return np.maximum(yaw_rad - max_yaw_rad, 0.0).sum(axis=-1)
 
 

@@ -104,6 +104,8 @@ def smoothness_cost(
     ``phi_i - phi_{i-1}`` is taken in absolute value, as the reading of the task fixes;
     segments of no length are skipped (:func:`~vastpath.layer2.geometry.pitch_changes`).
     ``yaw_rad`` passes the routes' :func:`~vastpath.layer2.geometry.yaw_angles` if known.
+    The array form of the equation: F itself computes it in
+    :func:`~vastpath.layer2.kernels.eq20_sums`, which the tests hold equal to this bit for bit.
     """
     yaw_rad = yaw_angles(routes) if yaw_rad is None else yaw_rad
     return yaw_rad.sum(axis=-1), pitch_changes(routes).sum(axis=-1)
@@ -117,7 +119,8 @@ def safety_cost(
 
     ``F_s`` sums ``(S - d_k) / S`` over the cylinders with ``0 < d_k < S`` (1 for a penetrated
     one); ``penetration`` sums ``1 + |d_k| / S`` over the penetrated ones (``d_k <= 0``), the
-    measure that the large penalty multiplies, so a deeper penetration costs more.
+    measure that the large penalty multiplies, so a deeper penetration costs more. The array
+    form, as :func:`smoothness_cost` (F computes it in :func:`~vastpath.layer2.kernels.eq20_sums`).
     """
     d = clearance_km
     inside = d <= 0
