@@ -1,6 +1,6 @@
 """GeoRoute exports of a plan: GeoJSON, KML, QGroundControl ``.plan`` and ``QGC WPL 110``.
 
-Safety: ``export_plan(..., allow_violations=False)`` (what ``vastpath export`` does unless
+Safety: ``export_plan`` (``allow_violations=False`` by default, as ``vastpath export`` without
 ``--allow-violations``) refuses a plan whose status is not ``safe`` with :class:`ExportRefused`
 (exit 3). An ``infeasible`` plan has no route and is always refused. With violations allowed,
 the export is marked: GeoJSON ``status`` / ``status_reason`` / ``violations`` properties on
