@@ -151,6 +151,7 @@ def test_json_summary_is_the_run_and_lengths_are_in_m_on_small_scenes(tmp_path):
     assert summary["metrics"]["L_km"] == plan["metrics"]["L_km"]
     assert summary["flight"] == plan["flight"]["total"]
     assert summary["nodes_returned"] == len(plan["waypoints"])
+    assert summary["route_from"] == plan["refine"]["route_from"]  # whose route it is
     assert set(summary["timings_s"]) >= {"environment", "layer1", "layer2", "total", "outputs"}
     assert plan["terrain"] == "synthetic"
     proc = run_cli("plan", str(scene), "--out", "o", "--no-figures", cwd=tmp_path)
@@ -160,6 +161,9 @@ def test_json_summary_is_the_run_and_lengths_are_in_m_on_small_scenes(tmp_path):
     row = next(ln for ln in proc.stdout.splitlines() if "time / energy / reserve" in ln)
     energy = round(plan["flight"]["total"]["energy_wh"])
     assert f"{energy} Wh / no usable energy set" in row
+    row = next(ln for ln in proc.stdout.splitlines() if "route from" in ln)
+    refined = ", refined" if plan["refine"]["changed"] else ""
+    assert row.split("│")[2].strip() == plan["refine"]["route_from"] + refined
 
 
 def test_seeds_reuse_one_environment_and_match_single_runs(tmp_path):

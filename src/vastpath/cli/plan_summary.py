@@ -73,6 +73,7 @@ def summary_dict(
         "seed": result.seed,
         "status": result.status,
         "status_reason": result.status_reason,
+        "route_from": result.route_from,
         "metrics": result.metrics,
         "cost": result.terms["F"],
         "optimiser_best_cost": result.optimisation.f,
@@ -103,6 +104,7 @@ def print_summary(name: str, result: PlanResult, t_out: float, written: list[Pat
     style = "green" if result.status == "safe" else "bold red"
     rows = [
         ("status", f"[{style}]{result.status}[/]: {shown(result.status_reason)}"),
+        ("route from", result.route_from + (", refined" if result.refined else "")),
         (f"L ({unit})", length_text(m["L_km"], small)),
         ("H (m)", f"{m['H_m']:.0f}"),
         ("T (rad)", f"{m['T']:.3f}"),
