@@ -3,7 +3,8 @@
     .venv/bin/python benchmarks/plan_cpu.py [--baseline a7fdf04] [--rounds 5] [--fresh]
 
 Each round runs, for this tree and then for the baseline (a ``git archive`` of the revision in
-a temporary folder, its numba cache warmed by one plan first), ``vastpath --help``, the default
+a temporary folder, its numba cache warmed by one plan first), ``vastpath --help``, the import
+part of a plan (a process that imports only :data:`PLAN_IMPORTS`), the default
 ``vastpath plan --out DIR`` (``paper``, seed 0, figures and report included) and the same with
 ``--no-figures`` in a fresh process, and reads the CPU seconds (user + sys, the figure workers
 included) and the peak resident memory of the largest process from
@@ -51,6 +52,15 @@ def measured(cmd: list[str], env: dict[str, str]) -> dict[str, float]:
 def measure(src: Path, *args: str) -> dict[str, float]:
     """:func:`measured` ``python -m vastpath ARGS`` run with ``src`` first on the path."""
     return measured([PYTHON, "-m", "vastpath", *args], {**os.environ, "PYTHONPATH": str(src)})
+
+
+PLAN_IMPORTS = "import vastpath.cli, vastpath.pipeline"
+"""What ``vastpath plan`` imports before it plans: the command line and the pipeline."""
+
+
+def imports(src: Path) -> dict[str, float]:
+    """:func:`measured` of a process that only imports :data:`PLAN_IMPORTS` from ``src``."""
+    return measured([PYTHON, "-c", PLAN_IMPORTS], {**os.environ, "PYTHONPATH": str(src)})
 
 
 def archive(rev: str, into: Path) -> Path:
@@ -108,8 +118,9 @@ def main() -> None:
         for _ in range(args.rounds):
             for name, src in trees.items():
                 bare = plan(src, out, "--no-figures")
-                for key, got in (("help", measure(src, "--help")), ("plan", plan(src, out)),
-                                 ("plan --no-figures", bare)):  # fmt: skip
+                runs = (("help", measure(src, "--help")), ("imports", imports(src)),
+                        ("plan", plan(src, out)), ("plan --no-figures", bare))  # fmt: skip
+                for key, got in runs:
                     rows[name].setdefault(f"{key} CPU s", []).append(got["cpu"])
                     rows[name].setdefault(f"{key} peak MiB", []).append(got["rss_mib"])
                 rows[name].setdefault("outputs CPU s", []).append(
