@@ -230,11 +230,12 @@ def _segment_clearance(ax, ay, az, bx, by, bz, cx, cy, radius, bottom, top) -> f
     return math.sqrt(ex * ex + ey * ey) - radius
 
 
-@numba.njit("intp(float64[::1], float64, boolean)", **_JIT)
+@numba.njit(inline="always", **_JIT)
 def _sorted_index(xs, v, right):
     """``np.searchsorted(xs, v, side="right" if right else "left")``, NaN sorting last as in
     numpy (written out: numba's own searchsorted costs more to compile than the plan spends
-    in it; one explicit signature, so that the two literal sides are not two compilations)."""
+    in it; inlined where it is called, so that neither its two literal sides nor an explicit
+    signature compile it on their own, at import or at the first call)."""
     lo, hi = 0, len(xs)
     while lo < hi:
         mid = (lo + hi) // 2
