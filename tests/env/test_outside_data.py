@@ -12,22 +12,32 @@ from vastpath.pipeline import plan
 SOUTH_EDGE = 48.93  # the DEM stops ~7.8 km south of the start-target line
 
 
+WEATHER = {"source": "synthetic", "mean": 10.0, "std": 0.0, "correlation_km": 5.0}
+
+
+def dem_scenario(name: str, dem, start_latlon, radius_km: float, resolution_km: float,
+                 rings_km: tuple[float, float], iterations: int) -> sc.Scenario:  # fmt: skip
+    """A scenario around the target (49, -124) on the GeoTIFF ``dem``, calm weather, small
+    planner budgets."""
+    return sc.from_dict({
+        "name": name,
+        "airspace": {"target_latlon": [49.0, -124.0], "start_latlon": start_latlon,
+                     "radius_km": radius_km},
+        "environment": {"resolution_km": resolution_km,
+                        "elevation": {"source": "file", "path": str(dem)},
+                        "visibility": WEATHER, "wind": WEATHER | {"mean": 5.0}},
+        "decomposition": {"sectors": [8, 16], "min_ring_km": rings_km[0],
+                          "max_ring_km": rings_km[1]},
+        "planner": {"heading": {"ants": 10, "iterations": 10},
+                    "route": {"population": 12, "iterations": iterations}},
+    })  # fmt: skip
+
+
 def scene(tmp_path) -> sc.Scenario:
     lon, lat = lonlat_grid(-124.6, -123.4, SOUTH_EDGE, 49.4, 0.005)
     hills = 300.0 + 200.0 * np.sin(lon[None, :] * 40.0) * np.cos(lat[:, None] * 30.0)
     dem = geotiff(tmp_path / "north.tif", hills, west=-124.6, north=49.4, step=0.005, units="m")
-    weather = {"source": "synthetic", "mean": 10.0, "std": 0.0, "correlation_km": 5.0}
-    return sc.from_dict({
-        "name": "partial-dem",
-        "airspace": {"target_latlon": [49.0, -124.0], "start_latlon": [49.0, -124.4],
-                     "radius_km": 32.0},
-        "environment": {"resolution_km": 0.5,
-                        "elevation": {"source": "file", "path": str(dem)},
-                        "visibility": weather, "wind": weather | {"mean": 5.0}},
-        "decomposition": {"sectors": [8, 16], "min_ring_km": 5.0, "max_ring_km": 10.0},
-        "planner": {"heading": {"ants": 10, "iterations": 10},
-                    "route": {"population": 12, "iterations": 40}},
-    })  # fmt: skip
+    return dem_scenario("partial-dem", dem, [49.0, -124.4], 32.0, 0.5, (5.0, 10.0), 40)
 
 
 def test_cells_outside_the_dem_are_no_fly_and_the_route_keeps_out(tmp_path):
@@ -54,17 +64,7 @@ def small_disc(tmp_path) -> sc.Scenario:
     lon, lat = lonlat_grid(-124.08, -123.92, 48.99, 49.05, 0.0005)
     hills = 200.0 + 80.0 * np.sin(lon[None, :] * 300.0) * np.cos(lat[:, None] * 200.0)
     dem = geotiff(tmp_path / "dem.tif", hills, west=-124.08, north=49.05, step=0.0005, units="m")
-    weather = {"source": "synthetic", "mean": 10.0, "std": 0.0, "correlation_km": 5.0}
-    return sc.from_dict({
-        "name": "partial-dem-5km",
-        "airspace": {"target_latlon": [49.0, -124.0], "start_latlon": [49.01, -124.06],
-                     "radius_km": 5.0},
-        "environment": {"resolution_km": 0.1, "elevation": {"source": "file", "path": str(dem)},
-                        "visibility": weather, "wind": weather | {"mean": 5.0}},
-        "decomposition": {"sectors": [8, 16], "min_ring_km": 1.0, "max_ring_km": 2.0},
-        "planner": {"heading": {"ants": 10, "iterations": 10},
-                    "route": {"population": 12, "iterations": 30}},
-    })  # fmt: skip
+    return dem_scenario("partial-dem-5km", dem, [49.01, -124.06], 5.0, 0.1, (1.0, 2.0), 30)
 
 
 def test_a_disc_past_the_dem_plans_over_the_covered_part(tmp_path):

@@ -421,12 +421,13 @@ def _leg_speeds(plan: dict[str, Any], legs_expected: int) -> np.ndarray | None:
         if not v >= 0:
             raise InputError(f"{field}.ground_speed_ms", f"must not be negative, got {v:g}")
         speeds.append(v)
-    moving = np.flatnonzero(np.array(speeds) > 0)
+    speed = np.array(speeds)
+    moving = np.flatnonzero(speed > 0)
     if not len(moving):
         return None
     # each leg takes the speed of the nearest moving leg at or before it, else the first one
-    at = np.maximum.accumulate(np.where(np.array(speeds) > 0, np.arange(len(speeds)), -1))
-    return np.array(speeds)[np.where(at >= 0, at, moving[0])]
+    at = np.maximum.accumulate(np.where(speed > 0, np.arange(len(speed)), -1))
+    return speed[np.where(at >= 0, at, moving[0])]
 
 
 def plan_terrain(plan: dict[str, Any]) -> str | None:
