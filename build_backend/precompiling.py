@@ -1,16 +1,17 @@
-"""The build backend: setuptools' own, and an editable install that leaves numba's cache warm.
+"""The build backend: setuptools' own, and an editable install that compiles the kernels.
 
 pip builds ``pip install -e .`` in an isolated environment. For an editable build,
 :func:`get_requires_for_build_editable` asks for setuptools' needs and for what a plan imports
 (:data:`PLAN_IMPORTS`, numba among them) under the specifiers of ``[project] dependencies``, so
-pip resolves them as it does the runtime's: the numba that writes the cache is, as a rule, the
-one that reads it (numba ignores a cache written by another version). :func:`build_editable`
-builds as setuptools does, then runs ``python -m vastpath.precompile`` on this tree's ``src`` in
-a subprocess, so the first ``vastpath plan`` loads the kernels from numba's cache instead of
-compiling them. The warm-up never fails the build (an error or a timeout prints one warning
-line) and writes only into ``src`` (numba's cache and Python's bytecode beside the sources) or
-into ``NUMBA_CACHE_DIR`` when that is set; without it, it is skipped where ``src/vastpath`` is
-not writable (numba would cache in the user's home instead). Wheels and sdists are setuptools'.
+pip resolves them as it does the runtime's (numpy's ABI for the extension; numba's version for
+its cache, which ignores a cache written by another version). :func:`build_editable` builds as
+setuptools does, then runs ``python -m vastpath.precompile`` on this tree's ``src`` in a
+subprocess: it builds the kernels' ahead-of-time extension (``vastpath/_kernels_*.so``), or
+fills numba's cache where it cannot, so the first ``vastpath plan`` compiles nothing. The
+step never fails the build (an error or a timeout prints one warning line) and writes only
+into ``src`` (the extension, numba's cache and Python's bytecode beside the sources) or into
+``NUMBA_CACHE_DIR`` when that is set; without it, it is skipped where ``src/vastpath`` is not
+writable (numba would cache in the user's home instead). Wheels and sdists are setuptools'.
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ __all__ = [
     "prepare_metadata_for_build_editable",
     "prepare_metadata_for_build_wheel",
     "requirement_name",
-    "warm_numba_cache",
+    "precompile_kernels",
 ]
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -59,10 +60,10 @@ PLAN_IMPORTS = ("numpy", "scipy", "xarray", "pandas", "pydantic", "tomli-w", "py
 TIMEOUT_S = 900.0
 """The warm-up's wall-clock limit: it takes 5-15 s of CPU; a hung one must not hang pip."""
 
-WARNING = "warning: vastpath's numba kernels were not precompiled (the first plan compiles them):"
+WARNING = "warning: vastpath's kernels were not precompiled (the first plan compiles them):"
 
 
-def warm_numba_cache(src: Path = SRC, timeout: float = TIMEOUT_S) -> bool:
+def precompile_kernels(src: Path = SRC, timeout: float = TIMEOUT_S) -> bool:
     """Run ``python -m vastpath.precompile`` with ``src`` first on the path; True when it ran to
     the end, else False after one warning line on stderr (never an exception)."""
     if "NUMBA_CACHE_DIR" not in os.environ and not os.access(src / "vastpath", os.W_OK):
@@ -88,7 +89,7 @@ def warm_numba_cache(src: Path = SRC, timeout: float = TIMEOUT_S) -> bool:
     except Exception as error:  # a timeout, no interpreter: whatever it is, the build goes on
         print(f"{WARNING} {error}", file=sys.stderr)
         return False
-    print(f"vastpath: numba kernels precompiled ({time.monotonic() - t0:.0f} s)", file=sys.stderr)
+    print(f"vastpath: kernels precompiled ({time.monotonic() - t0:.0f} s)", file=sys.stderr)
     return True
 
 
@@ -115,7 +116,7 @@ def build_editable(
     config_settings: dict[str, str | list[str]] | None = None,
     metadata_directory: str | None = None,
 ) -> str:
-    """setuptools' editable wheel, then :func:`warm_numba_cache` of this tree."""
+    """setuptools' editable wheel, then :func:`precompile_kernels` of this tree."""
     name = build_meta.build_editable(wheel_directory, config_settings, metadata_directory)
-    warm_numba_cache()
+    precompile_kernels()
     return name

@@ -1,11 +1,13 @@
 """The build backend (build_backend/precompiling.py) is setuptools' with an editable install
-that fills numba's cache; the warm-up (vastpath.precompile) leaves nothing for a default plan to
-compile, imports only what the editable build asks for and never fails an install."""
+that compiles the kernels (vastpath.precompile: the ahead-of-time extension, or numba's cache
+without a compiler); it leaves nothing for a default plan to compile, imports only what the
+editable build asks for and never fails an install."""
 
 from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -59,7 +61,7 @@ def _fake_tree(tmp_path: Path, body: str) -> Path:
 
 def test_a_failing_warm_up_prints_one_warning_line(tmp_path, capsys) -> None:
     src = _fake_tree(tmp_path, "print('noise')\nraise RuntimeError('no compiler here')\n")
-    assert precompiling.warm_numba_cache(src) is False
+    assert precompiling.precompile_kernels(src) is False
     lines = capsys.readouterr().err.splitlines()
     assert lines == [f"{precompiling.WARNING} RuntimeError: no compiler here"]
 
@@ -68,13 +70,13 @@ def test_a_warm_up_failing_in_bytes_that_are_no_text_still_prints_one_line(tmp_p
     src = _fake_tree(
         tmp_path, "import sys\nsys.stderr.buffer.write(b'bad \\xff\\n')\nsys.exit(3)\n"
     )
-    assert precompiling.warm_numba_cache(src) is False
+    assert precompiling.precompile_kernels(src) is False
     assert capsys.readouterr().err == f"{precompiling.WARNING} bad \ufffd\n"
 
 
 def test_a_hung_warm_up_times_out_with_one_warning_line(tmp_path, capsys) -> None:
     src = _fake_tree(tmp_path, "import time\ntime.sleep(60)\n")
-    assert precompiling.warm_numba_cache(src, timeout=0.5) is False
+    assert precompiling.precompile_kernels(src, timeout=0.5) is False
     [line] = capsys.readouterr().err.splitlines()
     assert line.startswith(precompiling.WARNING) and "timed out" in line
 
@@ -86,21 +88,21 @@ def test_the_warm_up_runs_this_src_first_on_the_build_path(tmp_path, capsys) -> 
         "pathlib.Path('seen.json').write_text("
         "__import__('json').dumps([vastpath.__file__, sys.path]))\n",
     )
-    assert precompiling.warm_numba_cache(src) is True
+    assert precompiling.precompile_kernels(src) is True
     package, path = json.loads((src / "seen.json").read_text())
     assert Path(package) == src / "vastpath" / "__init__.py"  # run in src, this src first
     assert set(p for p in sys.path if p) <= set(path)  # the build environment's packages
-    assert capsys.readouterr().err.startswith("vastpath: numba kernels precompiled")
+    assert capsys.readouterr().err.startswith("vastpath: kernels precompiled")
 
 
 def test_an_unwritable_tree_is_skipped_without_numba_cache_dir(tmp_path, capsys, monkeypatch):
     src = _fake_tree(tmp_path, "raise SystemExit('must not run')\n")
     monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
     monkeypatch.setattr(precompiling.os, "access", lambda path, mode: False)
-    assert precompiling.warm_numba_cache(src) is False
+    assert precompiling.precompile_kernels(src) is False
     assert capsys.readouterr().err == f"{precompiling.WARNING} {src / 'vastpath'} is not writable\n"
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))  # numba writes there instead
-    assert precompiling.warm_numba_cache(src) is False
+    assert precompiling.precompile_kernels(src) is False
     assert "must not run" in capsys.readouterr().err
 
 
@@ -109,7 +111,7 @@ def test_build_editable_builds_as_setuptools_then_warms(monkeypatch) -> None:
     monkeypatch.setattr(
         build_meta, "build_editable", lambda *args: calls.append(("build", args)) or "x.whl"
     )
-    monkeypatch.setattr(precompiling, "warm_numba_cache", lambda: calls.append(("warm", ())))
+    monkeypatch.setattr(precompiling, "precompile_kernels", lambda: calls.append(("warm", ())))
     assert precompiling.build_editable("dist", {"k": "v"}, "meta") == "x.whl"
     assert calls == [("build", ("dist", {"k": "v"}, "meta")), ("warm", ())]
 
@@ -117,41 +119,52 @@ def test_build_editable_builds_as_setuptools_then_warms(monkeypatch) -> None:
 _AFTER_WARM_UP = """
 import json, sys
 from importlib.metadata import packages_distributions
-from numba.core.registry import CPUDispatcher
-from vastpath import precompile, scenario
+from vastpath import compiled, precompile, scenario
 from vastpath.pipeline import plan
 
-if sys.argv[1] == "warm-up":
+if sys.argv[1].startswith("warm-up"):
+    if sys.argv[1] == "warm-up-without-compiler":
+        def no_compiler():
+            raise OSError("unable to execute 'gcc'")
+        compiled.build = no_compiler
     precompile.main()
     found = packages_distributions()
     top = {name.split(".")[0] for name in sys.modules}
     print(json.dumps(sorted({d.lower() for t in top for d in found.get(t, [])})))
 else:
     plan(scenario.builtin("paper"))
-    kernels = {f"{m}.{k}": v.stats for m, mod in list(sys.modules.items())
-               if m.startswith("vastpath") for k, v in vars(mod).items()
-               if isinstance(v, CPUDispatcher)}
-    print(json.dumps({k: [len(s.cache_hits), len(s.cache_misses)] for k, s in kernels.items()}))
+    stats = {k.export_name: k._dispatcher.stats for k in compiled.kernels() if k._dispatcher}
+    print(json.dumps({
+        "numba": "numba" in sys.modules,
+        "native": [k.export_name for k in compiled.kernels() if k.native is not None],
+        "cache": {k: [len(s.cache_hits), len(s.cache_misses)] for k, s in stats.items()},
+    }))
 """
 
 
 @pytest.mark.slow
-def test_after_the_warm_up_a_default_plan_compiles_nothing(tmp_path) -> None:
-    env = {
-        **os.environ,
-        "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
-        "PYTHONPATH": str(ROOT / "src"),
-    }
+@pytest.mark.parametrize("compiler", [True, False], ids=["ahead-of-time", "numba-cache"])
+def test_after_the_warm_up_a_default_plan_compiles_nothing(tmp_path, compiler) -> None:
+    src = tmp_path / "src"
+    ignore = shutil.ignore_patterns("__pycache__", "_kernels_*")
+    shutil.copytree(ROOT / "src" / "vastpath", src / "vastpath", ignore=ignore)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"), "PYTHONPATH": str(src)}
 
     def run(step: str) -> object:
         cmd = [sys.executable, "-c", _AFTER_WARM_UP, step]
         return json.loads(subprocess.run(cmd, env=env, check=True, capture_output=True).stdout)
 
     name = precompiling.requirement_name
-    imported = {name(d) for d in run("warm-up")}
+    imported = {name(d) for d in run("warm-up" if compiler else "warm-up-without-compiler")}
     runtime = {name(r) for r in PYPROJECT["project"]["dependencies"]}
     assert imported & runtime <= set(precompiling.PLAN_IMPORTS), imported & runtime
-    counts = run("plan")
-    assert all(misses == 0 for _, misses in counts.values()), counts
-    loaded = {k for k, (hits, _) in counts.items() if hits}
-    assert {"vastpath.finder.search._lazy_theta", "vastpath.layer2.kernels._band_sums"} <= loaded
+    after = run("plan")
+    if compiler:  # the extension: numba is not even imported
+        assert not after["numba"] and not after["cache"]
+        assert "vastpath__layer2__kernels___band_sums" in after["native"]
+    else:  # numba's cache: every kernel loaded, none compiled
+        assert after["numba"] and not after["native"]
+        assert all(misses == 0 for _, misses in after["cache"].values()), after["cache"]
+        loaded = {k for k, (hits, _) in after["cache"].items() if hits}
+        assert {"vastpath__finder__search___lazy_theta",
+                "vastpath__layer2__kernels___band_sums"} <= loaded  # fmt: skip

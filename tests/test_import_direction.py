@@ -15,7 +15,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "vastpath"
 
 FLOORS = [
     {"errors"},
-    {"atomic", "rng", "registry", "worker_server"},
+    {"atomic", "compiled", "rng", "registry", "worker_server"},
     {"optim"},
     {"scenario"},
     {"vehicle", "manifest"},

@@ -1,22 +1,26 @@
-"""Fill numba's cache with the kernels a default ``vastpath plan`` compiles.
+"""Compile the kernels a default ``vastpath plan`` calls before the first plan needs them.
 
     python -m vastpath.precompile
 
-Plans the built-in default scenario (``paper`` with its own seed, as ``vastpath plan`` does)
-for :data:`ITERATIONS` layer-2 iterations and writes no output: every compiled kernel that plan
-calls (the layer-2 cost, the optimiser's rules, the finder's search) is compiled for the types
-a plan passes and saved by numba (``cache=True``: ``__pycache__`` beside the sources, or
-``NUMBA_CACHE_DIR``), so a following plan loads it instead. The editable install runs it
+Builds the ahead-of-time extension of :mod:`vastpath.compiled` beside the sources, so that a
+plan loads its kernels without numba. Where it cannot be built (no C compiler, a package
+folder that is not writable), it says why in one line on stderr and fills numba's cache
+instead: it plans the built-in default scenario (``paper`` with its own seed, as ``vastpath
+plan`` does) for :data:`ITERATIONS` layer-2 iterations, writing no output, so every kernel that
+plan calls is compiled for the types a plan passes and saved by numba (``cache=True``:
+``__pycache__`` beside the sources, or ``NUMBA_CACHE_DIR``). The editable install runs it
 (``build_backend/``); after a non-editable install it can be run once by hand.
 """
 
 from __future__ import annotations
 
+import sys
+
 ITERATIONS = 2
 """Layer-2 iterations of the warm-up plan: the kernels' types do not depend on the budget."""
 
 
-def main() -> None:
+def warm_numba_cache() -> None:
     """Plan ``paper`` briefly, for its compiled kernels (nothing is written but numba's cache)."""
     from vastpath import scenario as sc
     from vastpath.pipeline import plan
@@ -24,6 +28,19 @@ def main() -> None:
     scenario = sc.builtin("paper")
     scenario.planner.route.iterations = ITERATIONS
     plan(scenario)
+
+
+def main() -> None:
+    """Build the kernels' extension; where that fails, warm numba's cache instead."""
+    from vastpath import compiled
+
+    try:
+        compiled.build()
+    except Exception as error:  # no compiler, no write access: the kernels still compile
+        reason = (str(error).strip().splitlines() or [type(error).__name__])[-1]
+        print(f"vastpath: kernels not built ahead of time ({reason}); numba compiles them",
+              file=sys.stderr)  # fmt: skip
+        warm_numba_cache()
 
 
 if __name__ == "__main__":

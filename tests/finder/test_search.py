@@ -135,11 +135,12 @@ def test_the_search_compiles_one_heap_push_and_pop():
     # cache too.
     import numba
 
+    from vastpath.compiled import _compilable
     from vastpath.finder import search
 
-    fresh = numba.njit(search._lazy_theta.py_func)
+    fresh = numba.njit(_compilable(search._lazy_theta.py_func))
     grid = np.ones((6, 9), dtype=bool)
     grid[1:5, 4] = False
     _, found, expanded = fresh(grid, np.array([0.0, 2.0]), np.array([8.0, 2.0]))
     assert found and expanded > 0
-    assert len(search._push.signatures) == 1 and len(search._pop.signatures) == 1
+    assert len(search._push.jitted.signatures) == 1 and len(search._pop.jitted.signatures) == 1

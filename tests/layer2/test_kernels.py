@@ -122,16 +122,19 @@ def test_sorted_index_is_numpys_searchsorted(xs, v):
         assert _sorted_index(a, v, side == "right") == np.searchsorted(a, v, side=side)
 
 
-def test_two_node_and_longer_routes_share_one_compiled_clearance_kernel():
+def test_two_node_and_longer_routes_share_one_compiled_clearance_kernel(monkeypatch):
     # the segment ends of a two-node route are strided views; they are copied to C order, so
-    # numba compiles the kernel once, not once per layout (a first run's compile time)
+    # numba compiles the kernel once, not once per layout (a first run's compile time), and
+    # the ahead-of-time extension takes both (its one signature)
     from vastpath.layer2.kernels import _near_clearance
+
+    monkeypatch.setattr(_near_clearance, "_native", None)  # numba's dispatcher, always
 
     cyl = Cylinders(np.array([[1.0, 1.0]]), np.array([0.5]), np.array([900.0]), np.array(["zone"]))
     two = np.array([[[0.0, 0.0, 100.0], [3.0, 0.0, 100.0]]] * 2)  # two routes of one segment
     four = np.array([[[0.0, 0.0, 100.0], [1.0, 0.0, 100.0], [2.0, 0.0, 100.0], [3.0, 0.0, 100.0]]])
     assert np.all(near_clearance_km(two, cyl, 1.0) == near_clearance_km(four, cyl, 1.0)[0, 0])
-    assert len(_near_clearance.signatures) == 1
+    assert len(_near_clearance.jitted.signatures) == 1
 
 
 def awkward_routes(gen: np.random.Generator, n: int, nodes: int) -> np.ndarray:
@@ -169,8 +172,11 @@ def test_eq20_sums_equal_the_array_code_bit_for_bit(seed, nodes, m):
     assert got.tobytes() == want.tobytes()
 
 
-def test_two_node_and_longer_routes_share_one_compiled_eq20_kernel_each():
+def test_two_node_and_longer_routes_share_one_compiled_eq20_kernel_each(monkeypatch):
     from vastpath.layer2.kernels import _route_terms, _segment_geometry
+
+    for k in (_route_terms, _segment_geometry):
+        monkeypatch.setattr(k, "_native", None)  # numba's dispatcher, always
 
     two = np.array([[[0.0, 0.0, 100.0], [3.0, 4.0, 100.0]]])
     four = np.array([[[0.0, 0.0, 100.0], [3.0, 4.0, 100.0], [3.0, 4.0, 100.0], [6.0, 8.0, 100.0]]])
@@ -178,4 +184,5 @@ def test_two_node_and_longer_routes_share_one_compiled_eq20_kernel_each():
         sums = np.stack(eq20_sums(routes, np.zeros((1, 0)), np.zeros(0), 0.5, 1.0))
         assert sums[0, 0] == length
         assert np.all(sums[1:] == 0.0)  # straight and level; the stacked waypoint does not turn
-    assert len(_segment_geometry.signatures) == 1 and len(_route_terms.signatures) == 1
+    assert len(_segment_geometry.jitted.signatures) == 1
+    assert len(_route_terms.jitted.signatures) == 1

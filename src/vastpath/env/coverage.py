@@ -16,9 +16,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 import xarray as xr
+
+from vastpath.compiled import kernel
 
 TOUCH_KM = 1e-9
 """A point this close to a grid line touches the cells on both sides (rounding, conservative)."""
@@ -97,16 +98,14 @@ class Coverage:
 
 # --------------------------------------------------------------------------- compiled walk
 
-_JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 
-
-@numba.njit(**_JIT)
+@kernel
 def _cell_bad(iu: int, iv: int, covered: np.ndarray) -> bool:
     ny, nx = covered.shape
     return iu < 0 or iu >= nx or iv < 0 or iv >= ny or not covered[iv, iu]
 
 
-@numba.njit(**_JIT)
+@kernel
 def _point_bad(u: float, v: float, covered: np.ndarray, eps: float) -> bool:
     """Whether the point ``(u, v)`` (cell units) touches an uncovered cell: the cells of its
     closed square's neighbourhood within ``eps``."""
@@ -116,14 +115,14 @@ def _point_bad(u: float, v: float, covered: np.ndarray, eps: float) -> bool:
             or _cell_bad(u0, v1, covered) or _cell_bad(u1, v1, covered))  # fmt: skip
 
 
-@numba.njit(**_JIT)
+@kernel(aot="void(f8[::1], f8[::1], b1[:, ::1], f8, b1[::1])")
 def _points_bad(u: np.ndarray, v: np.ndarray, covered: np.ndarray, eps: float,
                 out: np.ndarray) -> None:  # fmt: skip
     for i in range(len(u)):
         out[i] = _point_bad(u[i], v[i], covered, eps)
 
 
-@numba.njit(**_JIT)
+@kernel
 def _next_line(c: float, dc: float, n: int) -> float:
     """The first grid line ``0 .. n`` beyond ``c`` in the direction ``dc`` (inf if none)."""
     if dc > 0:
@@ -135,7 +134,12 @@ def _next_line(c: float, dc: float, n: int) -> float:
     return np.inf
 
 
-@numba.njit(**_JIT)
+@kernel(
+    aot=(
+        "void(f8[::1], f8[::1], f8[::1], f8[::1], f8[::1], b1[:, ::1], i8[:, ::1], f8, f8, "
+        "f8[::1], f8[::1], f8[::1])"
+    )
+)
 def _walk(ua: np.ndarray, va: np.ndarray, ub: np.ndarray, vb: np.ndarray,
           horizontal: np.ndarray, covered: np.ndarray, table: np.ndarray, eps: float,
           touch: float, km: np.ndarray, first: np.ndarray, last: np.ndarray) -> None:  # fmt: skip

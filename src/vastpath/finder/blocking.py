@@ -20,10 +20,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 from scipy import ndimage
 
+from vastpath.compiled import kernel
 from vastpath.env.environment import Environment
 from vastpath.env.obstacles import point_clearance_km
 from vastpath.env.sampling import nearest_index
@@ -81,7 +81,7 @@ class Gap:
     sides: tuple[str, str]
 
 
-@numba.njit(cache=True, nogil=True)
+@kernel(aot="i8(i8[::1], i8)")
 def _find(root: np.ndarray, a: int) -> int:
     while root[a] != a:
         root[a] = root[root[a]]
@@ -89,7 +89,7 @@ def _find(root: np.ndarray, a: int) -> int:
     return a
 
 
-@numba.njit(cache=True, nogil=True)
+@kernel(aot="i8(i8[::1], i8, i8, i8, i8)")
 def _bottleneck(order: np.ndarray, nx: int, ny: int, s: int, t: int) -> int:
     """The cell whose addition (in ``order``) first joins cells ``s`` and ``t``."""
     root = np.arange(nx * ny)

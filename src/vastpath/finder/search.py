@@ -18,32 +18,32 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
-_JIT = {"cache": True, "nogil": True}
+from vastpath.compiled import kernel
+
 _EPS = 1e-9
 _DI = np.array([-1, -1, -1, 0, 0, 1, 1, 1])
 _DJ = np.array([-1, 0, 1, -1, 1, -1, 0, 1])
 
 
-@numba.njit(**_JIT)
+@kernel
 def _cell(v: float) -> int:
     """The cell (row or column) a position in cell units lies in."""
     return math.floor(v + 0.5)
 
 
-@numba.njit(**_JIT)
+@kernel(aot="i8(f8[::1], i8)")
 def _node(pos: np.ndarray, nx: int) -> int:
     return _cell(pos[1]) * nx + _cell(pos[0])
 
 
-@numba.njit(**_JIT)
+@kernel
 def _open(is_open: np.ndarray, i: int, j: int) -> bool:
     return 0 <= i < is_open.shape[0] and 0 <= j < is_open.shape[1] and is_open[i, j]
 
 
-@numba.njit(**_JIT)
+@kernel
 def line_of_sight(is_open: np.ndarray, c0: float, r0: float, c1: float, r1: float) -> bool:
     """Whether every cell the segment ``(c0, r0) -> (c1, r1)`` touches is open (positions in
     cell units: column, row; cell ``(i, j)`` spans ``[j - 0.5, j + 0.5] x [i - 0.5, i + 0.5]``);
@@ -72,7 +72,7 @@ def line_of_sight(is_open: np.ndarray, c0: float, r0: float, c1: float, r1: floa
     return True
 
 
-@numba.njit(**_JIT)
+@kernel
 def _push(keys, nodes, size, key, node):
     if size == len(keys):
         keys2, nodes2 = np.empty(2 * size), np.empty(2 * size, dtype=np.int64)
@@ -90,7 +90,7 @@ def _push(keys, nodes, size, key, node):
     return keys, nodes, size + 1
 
 
-@numba.njit(**_JIT)
+@kernel
 def _pop(keys, nodes, size):
     key, node = keys[0], nodes[0]
     size -= 1
@@ -111,7 +111,7 @@ def _pop(keys, nodes, size):
     return key, node, size
 
 
-@numba.njit(**_JIT)
+@kernel
 def _position(node, nx, s_node, s_pos, t_node, t_pos):
     if node == s_node:
         return s_pos[0], s_pos[1]
@@ -120,7 +120,7 @@ def _position(node, nx, s_node, s_pos, t_node, t_pos):
     return float(node % nx), float(node // nx)
 
 
-@numba.njit(**_JIT)
+@kernel(aot="Tuple((i8[::1], b1, i8))(b1[:, ::1], f8[::1], f8[::1])")
 def _lazy_theta(is_open, s_pos, t_pos):
     """Parent of every node, whether the target was reached, and the expansions."""
     ny, nx = is_open.shape

@@ -27,26 +27,24 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 
+from vastpath.compiled import kernel
 from vastpath.env.obstacles import Cylinders
 from vastpath.env.terrain import TerrainGrid
 from vastpath.layer2.band import BAND_TOLERANCE_M
 from vastpath.layer2.geometry import DEGENERATE_KM
 from vastpath.vehicle import AltitudeBand
 
-_JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
 
-
-@numba.njit(**_JIT)
+@kernel
 def _line_range(fa: float, fb: float, n: int) -> tuple[int, int]:
     """First and last of the grid lines ``0 .. n - 1`` strictly between ``fa`` and ``fb``."""
     lo, hi = min(fa, fb), max(fa, fb)
     return max(math.floor(lo) + 1, 0), min(math.ceil(hi) - 1, n - 1)
 
 
-@numba.njit(**_JIT)
+@kernel
 def _cuts(ax: float, ay: float, bx: float, by: float, nx: int, ny: int, out: np.ndarray) -> int:
     """Write ``0``, the parameters of every crossing of the track ``a -> b`` (fractional grid
     coordinates) with the grid lines ``0 .. nx - 1`` and ``0 .. ny - 1``, and ``1`` into
@@ -73,7 +71,7 @@ def _cuts(ax: float, ay: float, bx: float, by: float, nx: int, ny: int, out: np.
     return m + 1
 
 
-@numba.njit(**_JIT)
+@kernel
 def _worst(s: float, h0: float, h1: float, h2: float, za: float, dzp: float, h_min: float,
            h_max: float, ceiling: float, tol: float, below: float,
            above: float) -> tuple[float, float]:  # fmt: skip
@@ -90,7 +88,7 @@ def _worst(s: float, h0: float, h1: float, h2: float, za: float, dzp: float, h_m
     return max(below, b if b > tol else 0.0), max(above, a if a > tol else 0.0)
 
 
-@numba.njit(**_JIT)
+@kernel
 def _piece_excess(h0: float, h1: float, h2: float, za: float, dzp: float, capped: bool,
                   h_min: float, h_max: float, ceiling: float, tol: float) -> float:  # fmt: skip
     """Largest metres below plus largest above the band on one piece (Eq. 28 in closed form):
@@ -111,7 +109,12 @@ def _piece_excess(h0: float, h1: float, h2: float, za: float, dzp: float, capped
     return below + above
 
 
-@numba.njit(**_JIT)
+@kernel(
+    aot=(
+        "void(f8[:, ::1], f8[:, ::1], f8[:, ::1], f8, f8, f8, f8, f8, f8[:, ::1], f8[:, ::1],"
+        " f8, f8, f8, f8, i8, f8[::1], f8[::1])"
+    )
+)
 def _band_sums(p0, p1, values, x0, y0, dx, dy, block, block_min, block_max, h_min, h_max,
                ceiling, tol, per_route, outside, graded):  # fmt: skip
     """Add each segment's length outside the band and its graded excess to its route's
@@ -208,7 +211,7 @@ def band_violation(
     return outside / cell_km + graded / unit_km
 
 
-@numba.njit(**_JIT)
+@kernel
 def _segment_clearance(ax, ay, az, bx, by, bz, cx, cy, radius, bottom, top) -> float:
     """:func:`~vastpath.env.obstacles.segment_clearance_km` of one segment to one cylinder."""
     dz = bz - az
@@ -230,7 +233,7 @@ def _segment_clearance(ax, ay, az, bx, by, bz, cx, cy, radius, bottom, top) -> f
     return math.sqrt(ex * ex + ey * ey) - radius
 
 
-@numba.njit(inline="always", **_JIT)
+@kernel(inline="always")
 def _sorted_index(xs, v, right):
     """``np.searchsorted(xs, v, side="right" if right else "left")``, NaN sorting last as in
     numpy (written out: numba's own searchsorted costs more to compile than the plan spends
@@ -251,7 +254,12 @@ def _sorted_index(xs, v, right):
     return lo
 
 
-@numba.njit(**_JIT)
+@kernel(
+    aot=(
+        "void(f8[:, ::1], f8[:, ::1], i8[::1], f8[::1], f8[::1], f8[::1], f8, f8[::1],"
+        " f8[::1], f8, i8, f8[:, ::1])"
+    )
+)
 def _near_clearance(p0, p1, order, xs, ys, radius, r_max, bottom, top, reach, per_route, out):
     """Lower ``out[r, c]`` to the clearance of each segment of route ``r`` to each cylinder
     ``c`` whose axis lies within the segment's reach (the window of axes sorted by x first;
@@ -293,7 +301,7 @@ def near_clearance_km(routes: np.ndarray, cylinders: Cylinders, within_km: float
     return out
 
 
-@numba.njit(**_JIT)
+@kernel(aot="void(f8[:, :, ::1], f8[:, ::1], f8[:, ::1], f8[:, ::1], f8[:, ::1], i8[:, ::1])")
 def _segment_geometry(routes, norm, horizontal, climb, cos, prev):
     """Per segment of every route of ``routes (n, N, 3)``: its 3D length (Eq. 21), horizontal
     length and climb (km), whose arctan2 is its pitch (Eq. 23); per inner waypoint the cosine
@@ -327,13 +335,18 @@ def _segment_geometry(routes, norm, horizontal, climb, cos, prev):
                 last_3 = k
 
 
-@numba.njit(**_JIT)
+@kernel
 def _positive(x: float) -> float:
     """``np.maximum(x, 0.0)``."""
     return x if x > 0.0 or x != x else 0.0
 
 
-@numba.njit(**_JIT)
+@kernel(
+    aot=(
+        "void(f8[:, ::1], f8[:, ::1], i8[:, ::1], f8[:, ::1], f8[::1], f8, f8, f8[:, :, ::1],"
+        " f8[:, ::1], f8[:, :, ::1])"
+    )
+)
 def _route_terms(yaw, pitch, prev, clearance, margins, max_yaw, max_pitch, turns, pitches,
                  safety):  # fmt: skip
     """The summands of Eq. 24, 26-27 and 25: per inner waypoint the pitch change and the yaw's

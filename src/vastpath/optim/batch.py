@@ -21,9 +21,9 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import numba
 import numpy as np
 
+from vastpath.compiled import kernel
 from vastpath.errors import InputError
 from vastpath.optim.minimize import MIN_POP
 from vastpath.optim.optimiser import OPTIMISERS
@@ -213,7 +213,7 @@ def random_permutations(u: np.ndarray) -> np.ndarray:
     return np.argsort(u, axis=1, kind="stable")
 
 
-@numba.njit(cache=True, nogil=True)
+@kernel(aot="b1[::1](f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, ::1], f8[::1])")
 def keep_personal_bests(
     x: np.ndarray,
     fit: np.ndarray,

@@ -3,10 +3,10 @@
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
+from vastpath.compiled import kernel
 from vastpath.errors import InputError
 from vastpath.rng import RngLike, as_generator
 
@@ -61,7 +61,7 @@ class Problem:
         return np.fmin(np.fmax(x, self.lower), self.upper)
 
 
-@numba.njit(cache=True, nogil=True)
+@kernel
 def clip_to_box(v: float, lower: float, upper: float) -> float:
     """``Problem.clip`` of one coordinate for compiled rules: ``fmin(fmax(v, lower), upper)``,
     a NaN (``inf - inf``) to ``lower``."""

@@ -8,9 +8,9 @@ IGWO's neighbourhood (Eq. 10-11) compares squared distances from one batched mat
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from vastpath.compiled import kernel
 from vastpath.errors import InputError
 from vastpath.optim.batch import (
     BatchRun,
@@ -24,7 +24,7 @@ from vastpath.optim.optimisers.gwo import LEADER_RULES
 from vastpath.optim.problem import clip_to_box
 
 
-@numba.njit(cache=True, nogil=True)
+@kernel
 def halfway_repair(v: float, x: float, lower: float, upper: float) -> float:
     """``igwo.halfway_repair`` of one coordinate: below the box, halfway from ``x`` to the lower
     bound; then above it, halfway to the upper bound (as I-GWO.m)."""
@@ -35,7 +35,7 @@ def halfway_repair(v: float, x: float, lower: float, upper: float) -> float:
     return v
 
 
-@numba.njit(cache=True, nogil=True)
+@kernel
 def hunt_into(
     x: np.ndarray,
     leaders: np.ndarray,
@@ -130,7 +130,7 @@ def neighbourhood_batch(x: np.ndarray, x_gwo: np.ndarray) -> np.ndarray:
     return mask
 
 
-@numba.njit(cache=True, nogil=True)
+@kernel
 def dlh_into(
     x: np.ndarray,
     neighbour: np.ndarray,

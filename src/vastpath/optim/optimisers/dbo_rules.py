@@ -13,9 +13,9 @@ reference's order of operations (the bits of the earlier numpy form, and of ``DB
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
+from vastpath.compiled import kernel
 from vastpath.errors import InputError
 from vastpath.optim.problem import clip_to_box
 from vastpath.optim.rounding import round_half_up
@@ -24,8 +24,6 @@ ROLL, BREED, FORAGE, STEAL = range(4)
 
 #: values of the ``brood_clip`` option
 BROOD_CLIPS = ("reference", "ordered")
-
-_JIT = {"cache": True, "nogil": True}
 
 
 def group_sizes(n: int) -> tuple[int, int, int, int]:
@@ -40,13 +38,13 @@ def initial_roles(n: int) -> np.ndarray:
     return np.repeat(np.arange(4), group_sizes(n))
 
 
-@numba.njit(**_JIT)
+@kernel
 def roll(x: float, x_prev: float, worst: float, b: float, signed_k: float) -> float:
     """Eq. 4: ball rolling, ``x + b |x - x_worst| + sign k x_prev`` (``signed_k = sign k``)."""
     return x + abs(x - worst) * b + signed_k * x_prev
 
 
-@numba.njit(**_JIT)
+@kernel
 def dance(x: float, x_prev: float, slope: float) -> float:
     """Eq. 5: dancing, ``x + tan(theta) |x - x_prev|`` (``slope = tan(theta)``, see
     ``dance_slope``)."""
@@ -59,7 +57,7 @@ def dance_slope(degrees: np.ndarray) -> np.ndarray:
     return np.where(degrees % 90 == 0, 0.0, np.tan(degrees * np.pi / 180.0))
 
 
-@numba.njit(**_JIT)
+@kernel
 def area_bound(centre: float, factor: float, lower: float, upper: float) -> float:
     """Eq. 6 (centre = local best: spawning area) and Eq. 8 (centre = global best: foraging
     area), one bound: ``Lb = max(centre (1 - R), lb)`` with ``factor = 1 - R``, ``Ub = min(centre
@@ -68,7 +66,7 @@ def area_bound(centre: float, factor: float, lower: float, upper: float) -> floa
     return clip_to_box(centre * factor, lower, upper)
 
 
-@numba.njit(**_JIT)
+@kernel
 def breed(
     local_best: float, x: float, lo: float, hi: float, b1: float, b2: float, ordered: bool
 ) -> float:
@@ -89,7 +87,7 @@ def breed(
     return v
 
 
-@numba.njit(**_JIT)
+@kernel
 def forage(x: float, lo: float, hi: float, c1: float, c2: float) -> float:
     """Eq. 9: small beetles foraging, ``x + (C1 (x - Lb**) + C2 (x - Ub**))``.
 
@@ -99,7 +97,7 @@ def forage(x: float, lo: float, hi: float, c1: float, c2: float) -> float:
     return x + (c1 * (x - lo) + c2 * (x - hi))
 
 
-@numba.njit(**_JIT)
+@kernel
 def steal(global_best: float, local_best: float, x: float, g: float, s: float) -> float:
     """Eq. 10: thieves, ``x_gbest + g (|x - x_lbest| + |x - x_gbest|) S`` with ``g`` normal.
 
@@ -109,7 +107,12 @@ def steal(global_best: float, local_best: float, x: float, g: float, s: float) -
     return global_best + g * (abs(x - local_best) + abs(x - global_best)) * s
 
 
-@numba.njit(**_JIT)
+@kernel(
+    aot=(
+        "void(f8[:, :, ::1], f8[:, :, ::1], f8[:, :, ::1], i8[::1], UniTuple(i8, 2),"
+        " f8[:, ::1], b1[::1], f8[:, ::1], f8, f8[::1], f8[::1])"
+    )
+)
 def move_rollers(
     p_x: np.ndarray,
     prev_p_x: np.ndarray,
@@ -141,7 +144,13 @@ def move_rollers(
                 x[r, i, j] = clip_to_box(v, lower[j], upper[j])
 
 
-@numba.njit(**_JIT)
+@kernel(
+    aot=(
+        "void(f8[:, :, ::1], f8[:, :, ::1], i8[:, ::1], f8[:, ::1], f8[:, ::1], f8, f8[::1],"
+        " f8[::1], f8[:, :, ::1], f8[:, :, ::1], f8[:, ::1], f8[:, :, ::1], f8[:, :, ::1],"
+        " f8, b1, b1[::1])"
+    )
+)
 def move_by_areas(
     p_x: np.ndarray,
     x: np.ndarray,
@@ -180,12 +189,24 @@ def move_by_areas(
         if plain[run]:
             for i in range(b0, b_end):
                 for j in range(d):
-                    x[run, i, j] = breed(lb[j], p_x[run, i, j], areas[0, j], areas[1, j],
-                                         b1[run, i - b0, j], b2[run, i - b0, j], ordered)
+                    x[run, i, j] = breed(
+                        lb[j],
+                        p_x[run, i, j],
+                        areas[0, j],
+                        areas[1, j],
+                        b1[run, i - b0, j],
+                        b2[run, i - b0, j],
+                        ordered,
+                    )
             for i in range(f0, f_end):
                 for j in range(d):
-                    v = forage(p_x[run, i, j], areas[2, j], areas[3, j], c1[run, i - f0],
-                               c2[run, i - f0, j])
+                    v = forage(
+                        p_x[run, i, j],
+                        areas[2, j],
+                        areas[3, j],
+                        c1[run, i - f0],
+                        c2[run, i - f0, j],
+                    )
                     x[run, i, j] = clip_to_box(v, lower[j], upper[j])
         for i in range(s0, s_end):
             for j in range(d):
