@@ -34,6 +34,7 @@ nav:
       - vastpath.exports: api/exports.md
       - vastpath.optim: api/optim.md
       - vastpath.runs: api/runs.md
+      - vastpath.compiled: api/compiled.md
 markdown_extensions:
   - admonition
   - tables
