@@ -94,8 +94,8 @@ _TOKEN = re.compile(r"UniTuple\((\w+), (\d+)\)|(\w+)\[([^\]]*)\]|(\w+)")
 
 @dataclass(frozen=True)
 class _Arg:
-    """What one argument of an ``aot`` signature accepts: a C-contiguous writeable array of
-    ``dtype`` and ``ndim``, or a scalar whose type is one of ``kinds`` (exactly: numba would
+    """What one argument of an ``aot`` signature accepts: a C-contiguous, aligned, writeable
+    array of ``dtype`` and ``ndim``, or a scalar whose type is one of ``kinds`` (exactly: numba would
     type another scalar otherwise), or a tuple of ``length`` such scalars."""
 
     dtype: np.dtype | None = None
@@ -104,13 +104,12 @@ class _Arg:
     length: int = 0
 
     def accepts(self, value: object) -> bool:
-        if self.dtype is not None:
+        if self.dtype is not None:  # carray: C-contiguous, aligned and writeable
             return (
                 type(value) is np.ndarray
-                and value.dtype == self.dtype
                 and value.ndim == self.ndim
-                and value.flags.c_contiguous
-                and value.flags.writeable
+                and (value.dtype is self.dtype or value.dtype == self.dtype)
+                and value.flags.carray
             )
         if self.length:
             return (
@@ -176,9 +175,12 @@ class Kernel:
 
     def accepts(self, args: tuple[object, ...]) -> bool:
         """Whether the extension may take ``args`` (each exactly of the signature's type)."""
-        return len(args) == len(self._args) and all(
-            a.accepts(v) for a, v in zip(self._args, args, strict=True)
-        )
+        if len(args) != len(self._args):
+            return False
+        for a, v in zip(self._args, args):  # a loop: a call's check is a few microseconds
+            if not a.accepts(v):
+                return False
+        return True
 
     def __call__(self, *args: object) -> Any:
         if self._native is not None and self.accepts(args):
