@@ -17,11 +17,14 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import shapely
 
 from vastpath.env.obstacles import slab_interval
+
+if TYPE_CHECKING:
+    import shapely  # imported where the geometry is used: a plan without zones needs none
 
 DENSE_PAIRS = 1 << 18
 """Segment-edge pairs up to which exact distances at any range are computed for every pair
@@ -77,6 +80,8 @@ class _Index:
 
     def of(self, edges: np.ndarray, starts: np.ndarray
            ) -> list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]]:  # fmt: skip
+        import shapely
+
         if self.edges is not edges:
             self.shapes = []
             for part in np.split(edges, starts[1:]) if len(starts) else []:
@@ -145,12 +150,16 @@ class Prisms:
     def contains(self, xy: np.ndarray) -> np.ndarray:
         """Whether points ``(..., 2)`` lie inside each polygon (its boundary is outside):
         ``(..., k)``."""
+        import shapely
+
         p = np.asarray(xy, dtype=float)
         out = [shapely.contains_xy(poly, p[..., 0], p[..., 1]) for _, poly, _ in self._shapes]
         return np.stack(out, axis=-1) if out else np.zeros((*p.shape[:-1], 0), dtype=bool)
 
     def _contains_own(self, p: np.ndarray) -> np.ndarray:
         """Whether points ``p (S, k, 2)`` (one per polygon) lie inside their polygon."""
+        import shapely
+
         return np.stack([shapely.contains_xy(poly, p[:, k, 0], p[:, k, 1])
                          for k, (_, poly, _) in enumerate(self._shapes)], axis=-1)  # fmt: skip
 
@@ -247,6 +256,8 @@ class Prisms:
         altitude slab; each polygon is tested on its bounding box grown by its reach only,
         the centres outside it against the nearest edge the polygon's STRtree finds within
         the reach."""
+        import shapely
+
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         out = np.zeros((len(y), len(x)), dtype=bool)
         reach = np.broadcast_to(np.asarray(reach_km, dtype=float), (len(self),))
@@ -278,6 +289,8 @@ def _nearest_edges(
     equal to the closed form's within rounding), and a crossing wherever GEOS's robust
     predicate finds the segment meeting an edge (distance 0); NaN for a segment with a
     non-finite end, as the closed form gives."""
+    import shapely
+
     dist, cross = np.full(len(a), np.inf), np.zeros(len(a), dtype=bool)
     finite = np.flatnonzero(np.isfinite(a).all(axis=1) & np.isfinite(b).all(axis=1))
     dist[np.setdiff1d(np.arange(len(a)), finite)] = np.nan

@@ -7,7 +7,6 @@ import re
 from typing import Annotated, Literal
 
 import numpy as np
-import shapely
 from pydantic import AfterValidator, Field, model_validator
 
 from vastpath.scenario.base import Finite, NonNegative, Point2, Positive, Strict, Vertices
@@ -20,6 +19,8 @@ def simple_ring(vertices: list[Point2]) -> list[Point2]:
     where it is (``self-intersects at (x, y)``), in the vertices' own coordinates."""
     if len(vertices) < 3:
         return vertices
+    import shapely  # here: a scenario without zones or a fence needs no shapely
+
     with np.errstate(all="ignore"):  # coordinates near the float limits overflow in GEOS
         polygon = shapely.Polygon(vertices)
         if polygon.convex_hull.area == 0:
