@@ -80,11 +80,11 @@ class _Index:
 
     def of(self, edges: np.ndarray, starts: np.ndarray
            ) -> list[tuple[np.ndarray, shapely.Polygon, shapely.STRtree]]:  # fmt: skip
-        import shapely
-
         if self.edges is not edges:
             self.shapes = []
             for part in np.split(edges, starts[1:]) if len(starts) else []:
+                import shapely  # here, for a polygon: a plan without zones loads none
+
                 polygon = shapely.Polygon(part[:, 0])
                 shapely.prepare(polygon)
                 self.shapes.append((part, polygon, shapely.STRtree(shapely.linestrings(part))))
@@ -256,8 +256,6 @@ class Prisms:
         altitude slab; each polygon is tested on its bounding box grown by its reach only,
         the centres outside it against the nearest edge the polygon's STRtree finds within
         the reach."""
-        import shapely
-
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         out = np.zeros((len(y), len(x)), dtype=bool)
         reach = np.broadcast_to(np.asarray(reach_km, dtype=float), (len(self),))
@@ -267,6 +265,8 @@ class Prisms:
             iy = np.flatnonzero((y >= lo[1]) & (y <= hi[1]))
             if len(ix) == 0 or len(iy) == 0:
                 continue
+            import shapely  # here, for a polygon: a plan without zones loads none
+
             pts = np.stack(np.meshgrid(x[ix], y[iy]), axis=-1).reshape(-1, 2)
             near = shapely.contains_xy(polygon, pts[:, 0], pts[:, 1])
             rest = np.flatnonzero(~near)
