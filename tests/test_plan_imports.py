@@ -1,5 +1,5 @@
-"""The import part of ``vastpath plan`` loads no package the default plan does not use, and
-what it leaves out is imported where it is used."""
+"""The import part of ``vastpath plan`` loads no package that a run may never use, and what it
+leaves out is imported where it is used."""
 
 import json
 import subprocess
@@ -7,19 +7,24 @@ import sys
 
 import pytest
 
-LAZY = ("shapely",)
-"""Imported only by scenarios with zones or a geofence (``scenario.zones``, ``env.zones``)."""
+LAZY = ("pyproj", "shapely")
+"""pyproj: at the first projection to or from lat/lon (``env.frame``); shapely: for zones or a
+geofence (``scenario.zones``, ``env.zones``)."""
 
 _PROBE = """
 import json, sys
+def loaded():
+    return sorted(m for m in sys.modules if m.split(".")[0] in {lazy})
 import vastpath.cli, vastpath.pipeline
-loaded = sorted(m for m in sys.modules if m.split(".")[0] in {lazy})
+after_import = loaded()
 import numpy as np
+from vastpath.env.frame import Frame
 from vastpath.env.zones import Prisms
 from vastpath.scenario.zones import simple_ring
+frame = Frame(48.0, 11.0)
 none = Prisms.from_polygons([], [], [], [], [])  # what a plan without zones asks of them
 blocked = int(none.cells_within(np.arange(3.0), np.arange(2.0), 0.5).sum())
-loaded_by_no_zones = sorted(m for m in sys.modules if m.split(".")[0] in {lazy})
+unused = loaded()
 try:
     simple_ring([(0.0, 0.0), (2.0, 2.0), (2.0, 0.0), (0.0, 2.0)])
     ring = "accepted"
@@ -29,9 +34,10 @@ square = Prisms.from_polygons([np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.
                               [0.0], [100.0], [0.1], ["z"])
 inside = square.contains(np.array([[1.0, 1.0], [3.0, 1.0], [2.0, 1.0]]))[:, 0].tolist()
 near = square.cells_within(np.array([1.0, 2.4, 3.0]), np.array([1.0]), 0.5)[0].tolist()
-after = sorted(m for m in sys.modules if m in {lazy})
-print(json.dumps({{"loaded": loaded, "blocked": blocked, "loaded_by_no_zones": loaded_by_no_zones,
-                  "ring": ring, "inside": inside, "near": near, "after": after}}))
+lat, lon = frame.to_latlon(np.array([0.0]), np.array([0.0]))
+print(json.dumps({{"after_import": after_import, "blocked": blocked, "unused": unused,
+                  "ring": ring, "inside": inside, "near": near,
+                  "target": [float(lat[0]), float(lon[0])], "used": sorted(set(loaded()))}}))
 """
 
 
@@ -43,20 +49,22 @@ def probe() -> dict:
 
 
 def test_the_plan_imports_do_not_load_the_lazy_packages(probe):
-    assert probe["loaded"] == []
+    assert probe["after_import"] == []
 
 
-def test_a_plan_without_zones_does_not_load_them_either(probe):
+def test_a_frame_and_no_zones_do_not_load_them_either(probe):
     # The zone mask of layer 1 over a 2 x 3 grid when there is no zone: no cell blocked.
     assert probe["blocked"] == 0
-    assert probe["loaded_by_no_zones"] == []
+    assert probe["unused"] == []
 
 
-def test_the_zone_geometry_still_works_once_used(probe):
+def test_the_lazy_packages_work_once_used(probe):
     # The bow tie (0,0)-(2,2)-(2,0)-(0,2) crosses itself at its centre (1, 1).
     assert probe["ring"] == "self-intersects at (1, 1)"
     # Inside the square, outside it, and on its boundary (which counts as outside).
     assert probe["inside"] == [True, False, False]
     # Cell centres 1 km inside, 0.4 km and 1 km outside the edge x = 2, within 0.5 km of it.
     assert probe["near"] == [True, True, False]
-    assert probe["after"] == list(LAZY)
+    # The frame's origin is its target.
+    assert probe["target"] == pytest.approx([48.0, 11.0], abs=1e-12)
+    assert {m.split(".")[0] for m in probe["used"]} == set(LAZY)

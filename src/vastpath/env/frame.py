@@ -4,9 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
-from pyproj import CRS, Transformer
+
+if TYPE_CHECKING:
+    from pyproj import CRS, Transformer  # imported at the first projection (below)
 
 
 @dataclass(frozen=True)
@@ -19,6 +22,8 @@ class Frame:
     @cached_property
     def crs(self) -> CRS:
         """The projection as a pyproj CRS, in metres, centred on the target."""
+        from pyproj import CRS  # here: a run that never projects (``vastpath map``) needs none
+
         return CRS.from_proj4(
             f"+proj=aeqd +lat_0={self.target_lat} +lon_0={self.target_lon} "
             "+x_0=0 +y_0=0 +datum=WGS84 +units=m +no_defs"
@@ -26,10 +31,14 @@ class Frame:
 
     @cached_property
     def _to_geo(self) -> Transformer:
+        from pyproj import Transformer
+
         return Transformer.from_crs(self.crs, "EPSG:4326", always_xy=True)
 
     @cached_property
     def _from_geo(self) -> Transformer:
+        from pyproj import Transformer
+
         return Transformer.from_crs("EPSG:4326", self.crs, always_xy=True)
 
     def to_latlon(self, x_km: np.ndarray, y_km: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
