@@ -46,10 +46,10 @@ __all__ = [
     "get_requires_for_build_sdist",
     "get_requires_for_build_wheel",
     "plan_requirements",
+    "precompile_kernels",
     "prepare_metadata_for_build_editable",
     "prepare_metadata_for_build_wheel",
     "requirement_name",
-    "precompile_kernels",
 ]
 
 ROOT = Path(__file__).resolve().parents[1]

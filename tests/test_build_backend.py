@@ -159,6 +159,8 @@ def test_after_the_warm_up_a_default_plan_compiles_nothing(tmp_path, compiler) -
     runtime = {name(r) for r in PYPROJECT["project"]["dependencies"]}
     assert imported & runtime <= set(precompiling.PLAN_IMPORTS), imported & runtime
     after = run("plan")
+    assert (src / "vastpath" / "__pycache__").is_dir()  # the bytecode, written once
+    assert list((src / "vastpath" / "layer2" / "__pycache__").glob("kernels.*.pyc"))
     if compiler:  # the extension: numba is not even imported
         assert not after["numba"] and not after["cache"]
         assert "vastpath__layer2__kernels___band_sums" in after["native"]

@@ -143,6 +143,7 @@ def test_precompile_falls_back_to_numba_s_cache_in_one_line(monkeypatch, capsys)
         raise OSError("error: command 'gcc' failed\nunable to execute 'gcc': No such file")
 
     warmed = []
+    monkeypatch.setattr(precompile.compileall, "compile_dir", lambda *args, **kwargs: True)
     monkeypatch.setattr(compiled, "build", no_compiler)
     monkeypatch.setattr(precompile, "warm_numba_cache", lambda: warmed.append(True))
     precompile.main()

@@ -95,8 +95,8 @@ _TOKEN = re.compile(r"UniTuple\((\w+), (\d+)\)|(\w+)\[([^\]]*)\]|(\w+)")
 @dataclass(frozen=True)
 class _Arg:
     """What one argument of an ``aot`` signature accepts: a C-contiguous, aligned, writeable
-    array of ``dtype`` and ``ndim``, or a scalar whose type is one of ``kinds`` (exactly: numba would
-    type another scalar otherwise), or a tuple of ``length`` such scalars."""
+    array of ``dtype`` and ``ndim``, or a scalar whose type is one of ``kinds`` (exactly:
+    numba would type another scalar otherwise), or a tuple of ``length`` such scalars."""
 
     dtype: np.dtype | None = None
     ndim: int = 0
@@ -177,7 +177,7 @@ class Kernel:
         """Whether the extension may take ``args`` (each exactly of the signature's type)."""
         if len(args) != len(self._args):
             return False
-        for a, v in zip(self._args, args):  # a loop: a call's check is a few microseconds
+        for a, v in zip(self._args, args, strict=True):  # a loop: a few microseconds a call
             if not a.accepts(v):
                 return False
         return True
