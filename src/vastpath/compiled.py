@@ -5,14 +5,16 @@ calls from Python carry an ``aot`` signature; :func:`build` compiles those into 
 module beside the sources (``vastpath/_kernels_<fingerprint>.so``, numba's ahead-of-time
 compiler), which the editable install runs (``python -m vastpath.precompile``). Importing a
 kernel then loads the extension: no numba import, no LLVM, no compilation (numba and its
-CPU target are 0.3 s of CPU and 110 MiB of a plan otherwise). The fingerprint hashes the
+CPU target are about 0.3 s of CPU and 100 MiB of a plan otherwise). The extension is built for
+any x86-64 (numba's default target for it), not for this machine's CPU: a tree copied to
+another machine still runs. The fingerprint hashes the
 sources of :data:`KERNEL_MODULES` and of the vastpath modules they import, so an edited
 kernel or constant never runs stale code: its extension is not found, and numba compiles.
 
 A compiled extension checks nothing: an argument of another dtype, layout or rank would be
 read as the signature says. A call goes to the extension only when every argument matches
-the signature exactly (C-contiguous, writeable arrays of its dtype and rank; Python or numpy
-scalars of its kind); any other call goes to the numba dispatcher of the same function,
+the signature exactly (C-contiguous, aligned, writeable arrays of its dtype and rank; Python
+or numpy scalars of its kind); any other call goes to the numba dispatcher of the same function,
 compiled at its first use (``cache=True``), as a call without the extension does.
 """
 
@@ -71,7 +73,7 @@ def _extension_name() -> str:
 def _load() -> Any | None:
     try:
         return importlib.import_module(f"vastpath.{_extension_name()}")
-    except ImportError:
+    except (ImportError, OSError):  # not built, built for other sources, no sources to hash
         return None
 
 
