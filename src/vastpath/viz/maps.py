@@ -18,6 +18,7 @@ import numpy as np
 
 from vastpath.atomic import atomic_path
 from vastpath.layer1.probmap import ProbabilityMap
+from vastpath.viz.png import png_bytes
 
 if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by this module
     from matplotlib.axes import Axes
@@ -25,10 +26,6 @@ if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by t
     from matplotlib.figure import Figure
 
 Overlay = Callable[["Axes", ProbabilityMap], None]
-
-PNG_COMPRESSION = 1
-"""zlib level of the PNGs (pixels are the same at every level; the RGB PNGs at level 1 are
-smaller than matplotlib's RGBA ones at level 3, and encode 1.4x faster)."""
 
 
 def mark_start_and_target(ax: Axes, prob_map: ProbabilityMap) -> None:
@@ -147,17 +144,16 @@ def draw_probability(ax: Axes, prob_map: ProbabilityMap, overlays: Sequence[Over
 
 def save_figure(fig: Figure, path: str | os.PathLike[str], dpi: int = 110) -> Path:
     """Write ``fig`` as PNG to ``path``, atomically: the pixels of ``fig.savefig`` as RGB
-    (the figures are opaque, so the alpha channel that matplotlib writes is 255 throughout)."""
+    (the figures are opaque, so the alpha channel that matplotlib writes is 255 throughout),
+    encoded by :func:`vastpath.viz.png.png_bytes`."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from PIL import Image
 
     fig.set_dpi(dpi)
     canvas = FigureCanvasAgg(fig)
     canvas.draw()
-    size = canvas.get_width_height()
-    rgba = Image.frombuffer("RGBA", size, canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+    data = png_bytes(np.asarray(canvas.buffer_rgba()), dpi)
     with atomic_path(path) as tmp:
-        rgba.convert("RGB").save(tmp, format="png", compress_level=PNG_COMPRESSION, dpi=(dpi, dpi))
+        tmp.write_bytes(data)
     return Path(path)
 
 
