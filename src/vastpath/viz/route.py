@@ -26,6 +26,9 @@ if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by t
     from matplotlib.axes import Axes
 
 ROUTE_COLOURS = {"two-layer": "#d10fbf", "direct-amdbo": "#1f3fbf", "direct-dbo": "#e67e22"}
+TITLE = {"loc": "left", "fontsize": 11, "y": 1.0}
+"""Titles of Figs. 14 and 16 at the top of their axes: where matplotlib's automatic placement
+puts them over axes with tick labels below only, without laying out the y ticks an extra time."""
 CAUSE_COLOUR = dict(zip(("elevation", "visibility", "wind"), CAUSE_COLOURS[1:], strict=True))
 
 
@@ -105,7 +108,7 @@ def plot_route_2d(
     ax.set_xlabel("x east of target (km)")
     ax.set_ylabel("y north of target (km)")
     ax.set_aspect("equal")
-    ax.set_title(title, loc="left", fontsize=11)
+    ax.set_title(title, **TITLE)
     return save_figure(fig, path)
 
 
@@ -169,7 +172,7 @@ def plot_route_3d(
     ax.set_ylabel("y (km)")
     ax.set_zlabel("altitude (m)")
     ax.legend(loc="upper left", fontsize=8)
-    ax.set_title(title, loc="left", fontsize=11)
+    ax.set_title(title, **TITLE)
     ax.view_init(elev=35, azim=-115)
     return save_figure(fig, path)
 
@@ -207,7 +210,7 @@ def plot_convergence(
     ax.set_ylabel("best cost F (Eq. 20 + penalties)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    ax.set_title(title, loc="left", fontsize=11)
+    ax.set_title(title, **TITLE)
     return save_figure(fig, path)
 
 

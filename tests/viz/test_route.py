@@ -1,0 +1,41 @@
+"""Figs. 14a, 14b and 16: their titles at the top of the axes are where matplotlib's automatic
+placement puts them (the same PNG bytes)."""
+
+import numpy as np
+import pytest
+
+from vastpath.env.build import build_dataset
+from vastpath.env.obstacles import cylinders_from_mask
+from vastpath.scenario import builtin
+from vastpath.viz import route as route_viz
+
+
+@pytest.fixture(scope="module")
+def scene():
+    """The paper environment on a 10 km grid, its cylinders and a straight route at 6 km."""
+    s = builtin("paper")
+    s.environment.resolution_km = 10.0
+    ds = build_dataset(s)
+    start = np.array([ds.attrs["start_x_km"], ds.attrs["start_y_km"]])
+    xy = start + np.linspace(0, 1, 6)[:, None] * (0 - start)
+    return ds, cylinders_from_mask(ds), {"two-layer": np.c_[xy, np.full(6, 6000.0)]}
+
+
+def figures(scene, folder):
+    ds, cyl, routes = scene
+    folder.mkdir()
+    history = np.geomspace(3e5, 120.0, 40)
+    return [
+        route_viz.plot_route_2d(ds, routes, cyl, folder / "14a.png"),
+        route_viz.plot_route_3d(ds, routes, cyl, folder / "14b.png"),
+        route_viz.plot_convergence({"two-layer": (np.arange(1, 41), history)}, folder / "16.png"),
+    ]
+
+
+def test_titles_at_the_top_are_where_the_automatic_placement_puts_them(scene, tmp_path,
+                                                                        monkeypatch):  # fmt: skip
+    fixed = figures(scene, tmp_path / "fixed")
+    monkeypatch.delitem(route_viz.TITLE, "y")  # matplotlib places the titles
+    automatic = figures(scene, tmp_path / "automatic")
+    for a, b in zip(fixed, automatic, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
