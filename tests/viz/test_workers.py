@@ -1,9 +1,10 @@
 """Figure workers: the same PNG bytes as drawing here, job order kept, errors raised here,
-the imported heap frozen in a worker."""
+the imported heap frozen in a worker, matplotlib's ``set()`` docstrings skipped there."""
 
 import gc
 import multiprocessing
 import os
+import subprocess
 import sys
 
 import numpy as np
@@ -90,3 +91,45 @@ def test_a_worker_freezes_the_heap_it_has_imported():
         assert gc.get_freeze_count() == 0 and frozen > 0  # in the worker, not here
     finally:
         gc.unfreeze()
+
+
+def gc_enabled():
+    return gc.isenabled()
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="workers fork on Linux only")
+def test_a_worker_collects_again_once_warmed_up():
+    with FigureWorkers() as workers:
+        assert workers.start([(gc_enabled, ())])() == [True]
+
+
+DRAW = """
+import sys
+if sys.argv[1] == "skip":
+    from vastpath.viz.workers import skip_set_docstrings
+    skip_set_docstrings()
+from matplotlib.artist import Artist
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from vastpath.viz.maps import save_figure
+fig = Figure(figsize=(3, 2))
+ax = fig.add_subplot()
+(line,) = ax.plot([0, 1, 3], [2, 0, 1], "o-", label="route")
+line.set(lw=3, color="C1")  # an alias and a property, through Line2D's own set()
+ax.legend()
+ax.set_title("a title")
+save_figure(fig, sys.argv[2])
+documented = "Supported properties" in (Line2D.set.__doc__ or "")
+print(line.get_linewidth(), Line2D.set is not Artist.set, documented)
+"""
+
+
+def test_skipping_the_set_docstrings_draws_the_same_bytes(tmp_path):
+    answers = {}
+    for mode in ("skip", "keep"):
+        done = subprocess.run([sys.executable, "-c", DRAW, mode, str(tmp_path / f"{mode}.png")],
+                              capture_output=True, text=True, check=True, timeout=300)  # fmt: skip
+        answers[mode] = done.stdout.split()
+    assert answers["skip"] == ["3.0", "True", "False"]  # Line2D's own set() works, undocumented
+    assert answers["keep"] == ["3.0", "True", "True"]
+    assert (tmp_path / "skip.png").read_bytes() == (tmp_path / "keep.png").read_bytes()
