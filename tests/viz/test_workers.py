@@ -1,5 +1,5 @@
 """Figure workers: the same PNG bytes as drawing here, job order kept, errors raised here,
-the imported heap frozen in a worker, matplotlib's ``set()`` docstrings skipped there."""
+the imported heap frozen in a worker, matplotlib's documentation skipped there."""
 
 import gc
 import multiprocessing
@@ -106,8 +106,8 @@ def test_a_worker_collects_again_once_warmed_up():
 DRAW = """
 import sys
 if sys.argv[1] == "skip":
-    from vastpath.viz.workers import skip_set_docstrings
-    skip_set_docstrings()
+    from vastpath.viz.workers import skip_artist_docs
+    skip_artist_docs()
 from matplotlib.artist import Artist
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
@@ -120,16 +120,17 @@ ax.legend()
 ax.set_title("a title")
 save_figure(fig, sys.argv[2])
 documented = "Supported properties" in (Line2D.set.__doc__ or "")
-print(line.get_linewidth(), Line2D.set is not Artist.set, documented)
+tables = "agg_filter" in ax.plot.__doc__  # Line2D's property table in plot's docstring
+print(line.get_linewidth(), Line2D.set is not Artist.set, documented, tables)
 """
 
 
-def test_skipping_the_set_docstrings_draws_the_same_bytes(tmp_path):
+def test_skipping_matplotlibs_documentation_draws_the_same_bytes(tmp_path):
     answers = {}
     for mode in ("skip", "keep"):
         done = subprocess.run([sys.executable, "-c", DRAW, mode, str(tmp_path / f"{mode}.png")],
                               capture_output=True, text=True, check=True, timeout=300)  # fmt: skip
         answers[mode] = done.stdout.split()
-    assert answers["skip"] == ["3.0", "True", "False"]  # Line2D's own set() works, undocumented
-    assert answers["keep"] == ["3.0", "True", "True"]
+    assert answers["skip"] == ["3.0", "True", "False", "False"]  # Line2D's own set() works
+    assert answers["keep"] == ["3.0", "True", "True", "True"]
     assert (tmp_path / "skip.png").read_bytes() == (tmp_path / "keep.png").read_bytes()
