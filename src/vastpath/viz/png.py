@@ -29,7 +29,9 @@ def png_bytes(pixels: np.ndarray, dpi: float) -> bytes:
     dropped) as 8-bit RGB, its resolution ``dpi`` in a pHYs chunk (rounded to whole pixels per
     metre, as Pillow writes it)."""
     height, width = pixels.shape[:2]
-    rows = np.hstack([np.zeros((height, 1), np.uint8), pixels[..., :3].reshape(height, -1)])
+    rows = np.empty((height, 1 + 3 * width), np.uint8)
+    rows[:, 0] = 0  # filter type 0: None
+    rows[:, 1:].reshape(height, width, 3)[...] = pixels[..., :3]  # a view: one copy in all
     per_metre = int(dpi / 0.0254 + 0.5)
     header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8-bit RGB, no interlace
     return b"".join((

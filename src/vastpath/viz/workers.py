@@ -3,12 +3,13 @@
 matplotlib's import costs about a tenth of a second of CPU in a worker (a fifth elsewhere: the
 worker skips what only documentation uses), as much as one or two of ``vastpath plan``'s
 figures. :class:`FigureWorkers` forks its worker when the command starts, so that this import
-runs on the other core while the environment and the two layers are computed; the figures are then drawn there while this process writes the other files. One
-worker, not two: a second one pays matplotlib's import again to save a fraction of the
-figures' wall time. Each figure is the same function call as a serial drawing, so the PNG files
-are byte-identical (``tests/viz/test_workers.py``). Where fork is not the platform's way (not
-Linux), there is one core or this process is a daemonic worker itself, the figures are drawn in
-this process. The workers die with the command, also when it is killed (:func:`die_with`).
+runs on the other core while the environment and the two layers are computed; the figures are
+then drawn there while this process writes the other files. One worker, not two: a second one
+pays matplotlib's import again to save a fraction of the figures' wall time. Each figure is the
+same function call as a serial drawing, so the PNG files are byte-identical
+(``tests/viz/test_workers.py``). Where fork is not the platform's way (not Linux), there is one
+core or this process is a daemonic worker itself, the figures are drawn in this process. The
+workers die with the command, also when it is killed (:func:`die_with`).
 """
 
 from __future__ import annotations
