@@ -12,6 +12,9 @@ working tree, each in a fresh process as in ``vastpath plan``:
   first in the same process, as the CLI does, so whatever that step imports is not counted;
 * **environment**: ``build_dataset`` of the scenario in a fresh process, imports included
   (where xarray imported dask, dask.array and pint before);
+* **worker**: the figure worker as ``vastpath plan`` runs it (forked once the plan's modules
+  are imported and the heap frozen): the CPU of its warm-up (matplotlib's import) and of the
+  four figures drawn there, by the worker's own ``getrusage``;
 * **imports**: which of matplotlib, plotly, dask, dask.array, pint the outputs and
   ``vastpath plan --no-figures`` import.
 
@@ -139,6 +142,51 @@ def child_outputs(pickled: Path, out: Path) -> dict[str, object]:
     }
 
 
+def rusage_cpu() -> float:
+    """CPU seconds of this process so far (a job for a figure worker)."""
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
+def child_worker(pickled: Path, out: Path) -> dict[str, object]:
+    """In a fresh process that imported what ``vastpath plan`` imports before it forks its
+    figure worker: the worker's warm-up CPU, then the four figures' CPU and wall time there."""
+    import gc
+
+    import vastpath.cli
+    import vastpath.pipeline  # noqa: F401
+    from vastpath.viz.route import (
+        plot_convergence,
+        plot_route_2d,
+        plot_route_3d,
+        plot_route_on_map,
+    )
+    from vastpath.viz.workers import FigureWorkers
+
+    d = pickle.loads(pickled.read_bytes())
+    out.mkdir(parents=True, exist_ok=True)
+    routes, ds, m = {d["method"]: d["route"]}, d["env"][["elevation"]], d["method"]
+    history = (range(1, len(d["history"]) + 1), d["history"])
+    jobs = [
+        (plot_route_on_map, (d["prob_map"], d["sequence"], d["route"], out / FIGURES[0])),
+        (plot_route_2d, (ds, routes, d["cylinders"], out / FIGURES[1],
+                         f"{m}: route over the terrain")),
+        (plot_route_3d, (ds, routes, d["cylinders"], out / FIGURES[2], f"{m}: route in 3D")),
+        (plot_convergence, ({m: history}, out / FIGURES[3])),
+    ]  # fmt: skip
+    gc.freeze()  # as `vastpath plan` does before the fork
+    with FigureWorkers() as workers:
+        (warm,) = workers.start([(rusage_cpu, ())])()  # runs once the warm-up is done
+        t0 = time.perf_counter()
+        workers.start(jobs)()
+        wall = time.perf_counter() - t0
+        (done,) = workers.start([(rusage_cpu, ())])()
+    return {"times": {"worker figures": wall},
+            "cpu": {"worker warm-up": warm, "worker figures": done - warm}}  # fmt: skip
+
+
 def child_environment() -> dict[str, object]:
     """In a fresh process: import and build the paper environment."""
     t0, c0 = time.perf_counter(), time.process_time()
@@ -201,6 +249,8 @@ def main() -> None:
     if args.child is not None:
         if args.child[0] == "outputs":
             answer = child_outputs(Path(args.child[1]), Path(args.child[2]))
+        elif args.child[0] == "worker":
+            answer = child_worker(Path(args.child[1]), Path(args.child[2]))
         else:
             answer = child_environment()
         print(json.dumps(answer))
@@ -218,10 +268,13 @@ def main() -> None:
         pieces(pickled)
         runs: dict[str, list[dict]] = {"old": [], "new": []}
         envs: dict[str, list[dict]] = {"old": [], "new": []}
+        workers: dict[str, list[dict]] = {"old": [], "new": []}
         for _ in range(args.repeats):
             for name, src in trees.items():  # alternate, so that load drifts hit both
                 runs[name].append(run_child(src, "outputs", str(pickled), str(keep / name)))
                 envs[name].append(run_child(src, "environment"))
+                workers[name].append(run_child(src, "worker", str(pickled),
+                                               str(tmp / f"worker-{name}")))  # fmt: skip
         imports = {name: no_figures_imports(src, tmp / f"nofig-{name}")
                    for name, src in trees.items()}  # fmt: skip
         profiles = {}
@@ -233,14 +286,19 @@ def main() -> None:
 
     print(f"outputs of `vastpath plan` (paper, seed 0), medians of {args.repeats} fresh "
           f"processes; old = {commit}, new = working tree at {head}")  # fmt: skip
-    print(f"{'step':<14}{'old s':>8}{'new s':>8}{'ratio':>7}   {'old cpu':>8}{'new cpu':>8}"
+    print(f"{'step':<16}{'old s':>8}{'new s':>8}{'ratio':>7}   {'old cpu':>8}{'new cpu':>8}"
           f"{'ratio':>7}")  # fmt: skip
-    for step in [*runs["old"][0]["times"], "environment"]:
-        rows = envs if step == "environment" else runs
-        old, new = (median([r["times"][step] for r in rows[k]]) for k in ("old", "new"))
-        old_c, new_c = (median([r["cpu"][step] for r in rows[k]]) for k in ("old", "new"))
-        print(f"{step:<14}{old:8.3f}{new:8.3f}{old / new:7.2f}   {old_c:8.3f}{new_c:8.3f}"
-              f"{old_c / new_c:7.2f}")  # fmt: skip
+    table = [(step, runs) for step in runs["old"][0]["cpu"]] + [("environment", envs)]
+    table += [(step, workers) for step in workers["old"][0]["cpu"]]
+    for step, rows in table:
+        cells = ""
+        for key in ("times", "cpu"):  # wall (when measured), then CPU
+            if step in rows["old"][0][key]:
+                old, new = (median([r[key][step] for r in rows[k]]) for k in ("old", "new"))
+                cells += f"{old:8.3f}{new:8.3f}{old / new:7.2f}   "
+            else:
+                cells += " " * 26
+        print(f"{step:<16}{cells.rstrip()}")
     print(
         "(wall and CPU seconds; environment: a fresh process importing and building it; "
         f"imported there: old {', '.join(envs['old'][0]['imported']) or 'none'}; "
