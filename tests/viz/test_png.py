@@ -25,7 +25,7 @@ def chunks(data: bytes) -> list[tuple[bytes, bytes]]:
     return found
 
 
-@pytest.mark.parametrize("shape", [(1, 1, 3), (7, 5, 3), (40, 64, 4)])
+@pytest.mark.parametrize("shape", [(1, 1, 4), (7, 5, 4), (40, 64, 4)])
 def test_pillow_decodes_the_pixels_as_rgb_without_the_alpha(shape):
     pixels = np.random.default_rng(3).integers(0, 256, shape, dtype=np.uint8)
     with Image.open(io.BytesIO(png_bytes(pixels, 110))) as image:

@@ -1,4 +1,4 @@
-"""PNG files of RGB pixels (the PNG specification, ISO/IEC 15948), written with zlib alone.
+"""PNG files of RGB pixels (the PNG specification, ISO/IEC 15948), compressed by zlib itself.
 
 Every scanline is unfiltered (filter type 0) and the whole image is compressed at zlib level 1:
 on the figures' flat colours this is both smaller and faster than Pillow's adaptive per-line
@@ -24,14 +24,18 @@ def chunk(kind: bytes, data: bytes) -> bytes:
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
 
 
-def png_bytes(pixels: np.ndarray, dpi: float) -> bytes:
-    """A PNG of ``pixels`` (``(height, width, 3 or 4)`` uint8; a fourth, alpha, channel is
-    dropped) as 8-bit RGB, its resolution ``dpi`` in a pHYs chunk (rounded to whole pixels per
+def png_bytes(rgba: np.ndarray, dpi: float) -> bytes:
+    """A PNG of the ``(height, width, 4)`` uint8 pixels ``rgba`` as 8-bit RGB (the alpha
+    channel dropped), its resolution ``dpi`` in a pHYs chunk (rounded to whole pixels per
     metre, as Pillow writes it)."""
-    height, width = pixels.shape[:2]
+    from PIL import Image
+
+    height, width = rgba.shape[:2]
+    # Pillow's packer drops the alpha about 8x faster than a strided numpy copy
+    rgb = Image.frombuffer("RGBA", (width, height), rgba, "raw", "RGBA", 0, 1).tobytes("raw", "RGB")
     rows = np.empty((height, 1 + 3 * width), np.uint8)
     rows[:, 0] = 0  # filter type 0: None
-    rows[:, 1:].reshape(height, width, 3)[...] = pixels[..., :3]  # a view: one copy in all
+    rows[:, 1:] = np.frombuffer(rgb, np.uint8).reshape(height, 3 * width)
     per_metre = int(dpi / 0.0254 + 0.5)
     header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)  # 8-bit RGB, no interlace
     return b"".join((
