@@ -1,5 +1,5 @@
 """Figs. 14a, 14b and 16: their titles at the top of the axes are where matplotlib's automatic
-placement puts them (the same PNG bytes)."""
+placement puts them (the same PNG bytes); Fig. 14b drawn from its terrain window alone."""
 
 import numpy as np
 import pytest
@@ -39,3 +39,16 @@ def test_titles_at_the_top_are_where_the_automatic_placement_puts_them(scene, tm
     automatic = figures(scene, tmp_path / "automatic")
     for a, b in zip(fixed, automatic, strict=True):
         assert a.read_bytes() == b.read_bytes(), a.name
+
+
+def test_fig14b_drawn_from_its_terrain_window_is_the_same_figure(scene, tmp_path):
+    ds, cyl, routes = scene
+    window = route_viz.terrain_window(ds, routes)
+    xy = routes["two-layer"][:, :2]
+    for axis, k in (("x", 0), ("y", 1)):
+        inside = (ds[axis] >= xy[:, k].min() - 40.0) & (ds[axis] <= xy[:, k].max() + 40.0)
+        np.testing.assert_array_equal(window[axis], ds[axis][inside])
+    assert route_viz.terrain_window(window, routes).equals(window)
+    whole = route_viz.plot_route_3d(ds, routes, cyl, tmp_path / "whole.png")
+    part = route_viz.plot_route_3d(window, routes, cyl, tmp_path / "window.png")
+    assert whole.read_bytes() == part.read_bytes()

@@ -162,6 +162,7 @@ def figure_jobs(result: PlanResult, out: Path) -> list[Job]:
         plot_route_2d,
         plot_route_3d,
         plot_route_on_map,
+        terrain_window,
     )
 
     routes = {result.method: result.route}
@@ -172,7 +173,8 @@ def figure_jobs(result: PlanResult, out: Path) -> list[Job]:
                                          out / "fig13b_route_map.png")))  # fmt: skip
     jobs.append((plot_route_2d, (ds, routes, cyl, out / "fig14a_route_2d.png",
                                  f"{result.method}: route over the terrain")))  # fmt: skip
-    jobs.append((plot_route_3d, (ds, routes, cyl, out / "fig14b_route_3d.png",
+    window = terrain_window(ds, routes)  # the cells Fig. 14b draws: less to send to a worker
+    jobs.append((plot_route_3d, (window, routes, cyl, out / "fig14b_route_3d.png",
                                  f"{result.method}: route in 3D")))  # fmt: skip
     history = result.optimisation.history
     curves = {result.method: (range(1, len(history) + 1), history)}

@@ -123,6 +123,15 @@ def cylinder_rings(cylinders: Cylinders, z_top_m: float, sides: int = 12) -> np.
     return np.stack([x, y, z], axis=-1)
 
 
+def terrain_window(ds: xr.Dataset, routes: Mapping[str, np.ndarray], pad_km: float = 40.0
+                   ) -> xr.Dataset:  # fmt: skip
+    """The cells of ``ds`` within ``pad_km`` of the routes' bounding box: what Fig. 14b draws
+    (a window of a window is the window itself)."""
+    xy = np.vstack([r[:, :2] for r in routes.values()])
+    lo, hi = xy.min(axis=0) - pad_km, xy.max(axis=0) + pad_km
+    return ds.sel(x=slice(lo[0], hi[0]), y=slice(lo[1], hi[1]))
+
+
 def plot_route_3d(
     ds: xr.Dataset,
     routes: Mapping[str, np.ndarray],
@@ -140,9 +149,7 @@ def plot_route_3d(
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
     pts = np.vstack([r for r in routes.values()])
-    pad = 40.0
-    lo, hi = pts[:, :2].min(axis=0) - pad, pts[:, :2].max(axis=0) + pad
-    sub = ds["elevation"].sel(x=slice(lo[0], hi[0]), y=slice(lo[1], hi[1]))
+    sub = terrain_window(ds, routes)["elevation"]
     stride = max(1, int(np.ceil(max(sub.shape) / cells)))
     sub = sub[::stride, ::stride]
     X, Y = np.meshgrid(sub["x"].values, sub["y"].values)
