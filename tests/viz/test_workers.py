@@ -120,7 +120,7 @@ ax.legend()
 ax.set_title("a title")
 save_figure(fig, sys.argv[2])
 documented = "Supported properties" in (Line2D.set.__doc__ or "")
-tables = "agg_filter" in ax.plot.__doc__  # Line2D's property table in plot's docstring
+tables = "agg_filter" in (ax.plot.__doc__ or "")  # Line2D's property table in plot's docstring
 print(line.get_linewidth(), Line2D.set is not Artist.set, documented, tables)
 """
 
