@@ -34,6 +34,12 @@ def test_pillow_decodes_the_pixels_as_rgb_without_the_alpha(shape):
         assert np.array_equal(np.asarray(image), pixels[..., :3])
 
 
+def test_pixels_of_any_memory_layout():
+    pixels = np.random.default_rng(5).integers(0, 256, (6, 9, 4), dtype=np.uint8)[:, ::-2]
+    with Image.open(io.BytesIO(png_bytes(pixels, 72))) as image:
+        assert np.array_equal(np.asarray(image), pixels[..., :3])
+
+
 def test_the_chunks_header_resolution_and_unfiltered_rows():
     pixels = np.random.default_rng(4).integers(0, 256, (3, 2, 4), dtype=np.uint8)
     found = chunks(png_bytes(pixels, 110))

@@ -32,7 +32,9 @@ def png_bytes(rgba: np.ndarray, dpi: float) -> bytes:
 
     height, width = rgba.shape[:2]
     # Pillow's packer drops the alpha about 8x faster than a strided numpy copy
-    rgb = Image.frombuffer("RGBA", (width, height), rgba, "raw", "RGBA", 0, 1).tobytes("raw", "RGB")
+    pixels = np.ascontiguousarray(rgba)  # the buffer Pillow reads, row after row
+    image = Image.frombuffer("RGBA", (width, height), pixels, "raw", "RGBA", 0, 1)
+    rgb = image.tobytes("raw", "RGB")
     rows = np.empty((height, 1 + 3 * width), np.uint8)
     rows[:, 0] = 0  # filter type 0: None
     rows[:, 1:] = np.frombuffer(rgb, np.uint8).reshape(height, 3 * width)
