@@ -26,6 +26,9 @@ if TYPE_CHECKING:  # matplotlib is imported by the functions that draw, not by t
     from matplotlib.axes import Axes
 
 ROUTE_COLOURS = {"two-layer": "#d10fbf", "direct-amdbo": "#1f3fbf", "direct-dbo": "#e67e22"}
+TITLE = {"loc": "left", "fontsize": 11, "y": 1.0}
+"""Titles of Figs. 14 and 16 at the top of their axes: where matplotlib's automatic placement
+puts them over axes with tick labels below only, without laying out the y ticks an extra time."""
 CAUSE_COLOUR = dict(zip(("elevation", "visibility", "wind"), CAUSE_COLOURS[1:], strict=True))
 
 
@@ -105,7 +108,7 @@ def plot_route_2d(
     ax.set_xlabel("x east of target (km)")
     ax.set_ylabel("y north of target (km)")
     ax.set_aspect("equal")
-    ax.set_title(title, loc="left", fontsize=11)
+    ax.set_title(title, **TITLE)
     return save_figure(fig, path)
 
 
@@ -118,6 +121,15 @@ def cylinder_rings(cylinders: Cylinders, z_top_m: float, sides: int = 12) -> np.
     y = cylinders.xy_km[:, 1:] + r * np.sin(phi)
     z = np.broadcast_to(np.minimum(cylinders.top_m, z_top_m)[:, None], x.shape)
     return np.stack([x, y, z], axis=-1)
+
+
+def terrain_window(ds: xr.Dataset, routes: Mapping[str, np.ndarray], pad_km: float = 40.0
+                   ) -> xr.Dataset:  # fmt: skip
+    """The cells of ``ds`` within ``pad_km`` of the routes' bounding box: what Fig. 14b draws
+    (a window of a window is the window itself)."""
+    xy = np.vstack([r[:, :2] for r in routes.values()])
+    lo, hi = xy.min(axis=0) - pad_km, xy.max(axis=0) + pad_km
+    return ds.sel(x=slice(lo[0], hi[0]), y=slice(lo[1], hi[1]))
 
 
 def plot_route_3d(
@@ -137,9 +149,7 @@ def plot_route_3d(
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
     pts = np.vstack([r for r in routes.values()])
-    pad = 40.0
-    lo, hi = pts[:, :2].min(axis=0) - pad, pts[:, :2].max(axis=0) + pad
-    sub = ds["elevation"].sel(x=slice(lo[0], hi[0]), y=slice(lo[1], hi[1]))
+    sub = terrain_window(ds, routes)["elevation"]
     stride = max(1, int(np.ceil(max(sub.shape) / cells)))
     sub = sub[::stride, ::stride]
     X, Y = np.meshgrid(sub["x"].values, sub["y"].values)
@@ -169,7 +179,7 @@ def plot_route_3d(
     ax.set_ylabel("y (km)")
     ax.set_zlabel("altitude (m)")
     ax.legend(loc="upper left", fontsize=8)
-    ax.set_title(title, loc="left", fontsize=11)
+    ax.set_title(title, **TITLE)
     ax.view_init(elev=35, azim=-115)
     return save_figure(fig, path)
 
@@ -207,7 +217,7 @@ def plot_convergence(
     ax.set_ylabel("best cost F (Eq. 20 + penalties)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    ax.set_title(title, loc="left", fontsize=11)
+    ax.set_title(title, **TITLE)
     return save_figure(fig, path)
 
 
