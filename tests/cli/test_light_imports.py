@@ -1,8 +1,12 @@
 """``vastpath --help`` loads the command-line layer only: the scientific stack and the
 scenario models are imported by the command that runs."""
 
+import os
 import subprocess
 import sys
+from pathlib import Path
+
+import pytest
 
 HEAVY = ("numpy", "pydantic", "scipy", "xarray", "numba", "matplotlib", "plotly", "pandas")
 
@@ -31,3 +35,32 @@ def test_a_command_still_imports_what_it_needs():
     )
     out = subprocess.run([sys.executable, "-c", probe], check=True, capture_output=True, text=True)
     assert out.stdout.strip() == "True"
+
+
+_BLAS_PROBE = (
+    "import os, sys\n"
+    "from vastpath.cli import main\n"
+    "sys.argv = ['vastpath', '--help']\n"
+    "try:\n"
+    "    main()\n"
+    "except SystemExit:\n"
+    "    pass\n"
+    "import numpy\n"  # numpy's OpenBLAS starts its threads now, as in a command
+    "print(os.environ['OPENBLAS_NUM_THREADS'], len(os.listdir('/proc/self/task')))\n"
+)
+
+
+@pytest.mark.skipif(
+    not Path("/proc/self/task").is_dir() or (os.cpu_count() or 1) < 2,
+    reason="counts the threads of a Linux process on two cores or more",
+)
+def test_a_command_runs_one_blas_thread_unless_the_user_sets_them():
+    def run(**env: str) -> list[str]:
+        base = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+        cmd = [sys.executable, "-c", _BLAS_PROBE]
+        out = subprocess.run(cmd, env={**base, **env}, check=True, capture_output=True, text=True)
+        return out.stdout.split()[-2:]
+
+    assert run() == ["1", "1"]  # no OpenBLAS worker thread
+    variable, threads = run(OPENBLAS_NUM_THREADS="2")
+    assert variable == "2" and int(threads) == 2  # the user's choice is kept

@@ -3,11 +3,12 @@ each sub-command module registers when imported (:func:`load_app`). ``main`` tak
 before it imports them, so a SIGTERM at any moment but the interpreter's first tenth of a
 second ends the command with ``aborted`` and exit 130."""
 
+import os
 import signal
 import sys
 import warnings
 
-__all__ = ["app", "load_app", "main"]
+__all__ = ["BLAS_THREADS", "app", "load_app", "main"]
 
 
 def load_app():  # -> typer.Typer (typer is imported here, not at the module's import)
@@ -45,10 +46,18 @@ def _terminate(signum: int, frame: object) -> None:
     raise KeyboardInterrupt  # unwinds the atomic writers' context managers
 
 
+BLAS_THREADS = "1"
+"""OpenBLAS threads of a command (``OPENBLAS_NUM_THREADS`` where the user has not set it): its
+arrays are a population or a block of raster rows, too small for threads, and OpenBLAS's pool
+costs 0.05 s of CPU to start and more to spin after each call (0.2 s of a default plan); the
+parallel runs are processes, which would each start a pool of as many threads as cores."""
+
+
 def main() -> None:
     """Entry point: bad input (or an OS error such as an output folder that is a file) prints
     one line ``error: field: problem`` and exits with 2; warnings print as one line
-    ``warning: message``."""
+    ``warning: message``. Sets :data:`BLAS_THREADS` before numpy is imported."""
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", BLAS_THREADS)
     warnings.showwarning = _warn_one_line
     # the libraries' notes to their own callers (deprecations) are not the user's business
     warnings.filterwarnings("ignore", category=DeprecationWarning)
