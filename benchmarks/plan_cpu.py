@@ -54,8 +54,14 @@ def measure(src: Path, *args: str) -> dict[str, float]:
     return measured([PYTHON, "-m", "vastpath", *args], {**os.environ, "PYTHONPATH": str(src)})
 
 
-PLAN_IMPORTS = "import vastpath.cli, vastpath.pipeline"
-"""What ``vastpath plan`` imports before it plans: the command line and the pipeline."""
+PLAN_IMPORTS = (
+    "import vastpath.cli\n"
+    "getattr(vastpath.cli, 'command_environment', lambda: None)()\n"
+    "import vastpath.pipeline"
+)
+"""What ``vastpath plan`` imports before it plans: the command line and, in the process
+settings the command makes first (``command_environment``, where the tree has it), the
+pipeline."""
 
 
 def imports(src: Path) -> dict[str, float]:

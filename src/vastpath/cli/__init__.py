@@ -8,7 +8,7 @@ import signal
 import sys
 import warnings
 
-__all__ = ["BLAS_THREADS", "app", "load_app", "main"]
+__all__ = ["BLAS_THREADS", "app", "command_environment", "load_app", "main"]
 
 
 def load_app():  # -> typer.Typer (typer is imported here, not at the module's import)
@@ -53,11 +53,16 @@ costs 0.05 s of CPU to start and more to spin after each call (0.2 s of a defaul
 parallel runs are processes, which would each start a pool of as many threads as cores."""
 
 
+def command_environment() -> None:
+    """What a command sets in its process before numpy is imported: :data:`BLAS_THREADS`."""
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", BLAS_THREADS)
+
+
 def main() -> None:
     """Entry point: bad input (or an OS error such as an output folder that is a file) prints
     one line ``error: field: problem`` and exits with 2; warnings print as one line
-    ``warning: message``. Sets :data:`BLAS_THREADS` before numpy is imported."""
-    os.environ.setdefault("OPENBLAS_NUM_THREADS", BLAS_THREADS)
+    ``warning: message``. Runs :func:`command_environment` first."""
+    command_environment()
     warnings.showwarning = _warn_one_line
     # the libraries' notes to their own callers (deprecations) are not the user's business
     warnings.filterwarnings("ignore", category=DeprecationWarning)
