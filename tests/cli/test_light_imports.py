@@ -1,6 +1,7 @@
 """``vastpath --help`` loads the command-line layer only: the scientific stack and the
 scenario models are imported by the command that runs."""
 
+import gc
 import os
 import subprocess
 import sys
@@ -64,3 +65,39 @@ def test_a_command_runs_one_blas_thread_unless_the_user_sets_them():
     assert run() == ["1", "1"]  # no OpenBLAS worker thread
     variable, threads = run(OPENBLAS_NUM_THREADS="2")
     assert variable == "2" and int(threads) == 2  # the user's choice is kept
+
+
+def test_the_collector_waits_for_the_imports_then_runs_as_before():
+    from vastpath.cli import IMPORT_GC_THRESHOLD, command_environment, imported
+
+    before = gc.get_threshold()
+    try:
+        command_environment()
+        command_environment()  # twice: the thresholds to restore are still Python's
+        assert gc.get_threshold() == IMPORT_GC_THRESHOLD
+        imported()
+        assert gc.get_threshold() == before
+        imported()  # without command_environment: the thresholds are left as they are
+        assert gc.get_threshold() == before
+    finally:
+        gc.set_threshold(*before)
+        gc.unfreeze()
+
+
+_PLAN_PROBE = (
+    "import gc, sys\n"
+    "from vastpath.cli import main\n"
+    "out = sys.argv[1]\n"
+    "sys.argv = ['vastpath', '-q', 'plan', '--iterations', '2', '--no-figures', '--out', out]\n"
+    "try:\n"
+    "    main()\n"
+    "except SystemExit as done:\n"
+    "    assert done.code in (0, None), done.code\n"
+    "print(*gc.get_threshold())\n"
+)
+
+
+def test_a_plan_collects_at_python_s_thresholds_once_imported(tmp_path):
+    cmd = [sys.executable, "-c", _PLAN_PROBE, str(tmp_path / "out")]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True)
+    assert out.stdout.split()[-3:] == [str(t) for t in gc.get_threshold()]

@@ -3,12 +3,14 @@ each sub-command module registers when imported (:func:`load_app`). ``main`` tak
 before it imports them, so a SIGTERM at any moment but the interpreter's first tenth of a
 second ends the command with ``aborted`` and exit 130."""
 
+import gc
 import os
 import signal
 import sys
 import warnings
 
-__all__ = ["BLAS_THREADS", "app", "command_environment", "load_app", "main"]
+__all__ = ["BLAS_THREADS", "IMPORT_GC_THRESHOLD", "app", "command_environment", "imported",
+           "load_app", "main"]  # fmt: skip
 
 
 def load_app():  # -> typer.Typer (typer is imported here, not at the module's import)
@@ -53,9 +55,31 @@ costs 0.05 s of CPU to start and more to spin after each call (0.2 s of a defaul
 parallel runs are processes, which would each start a pool of as many threads as cores."""
 
 
+IMPORT_GC_THRESHOLD = (1_000_000, 100, 100)
+"""The collector's thresholds while a command imports its modules (:func:`imported` restores
+Python's): an import makes objects that live, and each collection during the imports walks
+all of them so far (about 0.05-0.1 s of a plan's 0.6 s of imports). The commands that run long
+(plan, map, replan, plan-batch, experiment) say :func:`imported` once their modules are; the
+others end soon after their imports, and collect there too, rarely."""
+_thresholds = gc.get_threshold()
+
+
 def command_environment() -> None:
-    """What a command sets in its process before numpy is imported: :data:`BLAS_THREADS`."""
+    """What a command sets in its process before numpy is imported: :data:`BLAS_THREADS`, and
+    :data:`IMPORT_GC_THRESHOLD` until :func:`imported`."""
+    global _thresholds
     os.environ.setdefault("OPENBLAS_NUM_THREADS", BLAS_THREADS)
+    if gc.get_threshold() != IMPORT_GC_THRESHOLD:
+        _thresholds = gc.get_threshold()
+    gc.set_threshold(*IMPORT_GC_THRESHOLD)
+
+
+def imported() -> None:
+    """The command's modules are imported: freeze them (no collection walks them again, in this
+    process or a forked worker) and collect at Python's thresholds again."""
+    gc.freeze()
+    if gc.get_threshold() == IMPORT_GC_THRESHOLD:
+        gc.set_threshold(*_thresholds)
 
 
 def main() -> None:

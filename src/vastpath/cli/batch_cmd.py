@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from vastpath.cli import root
+from vastpath.cli import imported, root
 from vastpath.cli.flags import in_flags
 from vastpath.cli.root import app, check_output_folder, console, shown
 from vastpath.errors import InputError
@@ -39,6 +39,7 @@ def plan_batch_command(
     from vastpath.batch import load_missions, run_batch
     from vastpath.runs.executors import DaskExecutor, ProcessExecutor, make_executor
 
+    imported()
     check_output_folder(out)
     with in_flags("plan-batch"):
         pool = make_executor(executor, scheduler)  # checks the names

@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from vastpath.cli import root
+from vastpath.cli import imported, root
 from vastpath.cli.flags import in_flags
 from vastpath.cli.root import app, check_output_folder, shown
 from vastpath.errors import InputError
@@ -65,6 +65,7 @@ def experiment(
     from vastpath.runs import run_campaign
     from vastpath.runs.executors import make_executor
 
+    imported()
     if list_all:
         table = Table("name", "description", "runs", "iters")
         for known in EXPERIMENTS:

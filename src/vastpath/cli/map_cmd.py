@@ -11,7 +11,7 @@ import typer
 from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from vastpath.cli import root
+from vastpath.cli import imported, root
 from vastpath.cli.root import app, check_output_folder, console, shown
 
 if TYPE_CHECKING:
@@ -47,6 +47,7 @@ def map_command(
     from vastpath.viz.headings import plot_heading_sequence
     from vastpath.viz.maps import plot_probability, plot_subregions
 
+    imported()
     s = sc.resolve(scenario)
     check_output_folder(out)
     check_scenario_sizes(s)  # from the settings, before any progress line or allocation

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from vastpath.cli import root
+from vastpath.cli import imported, root
 from vastpath.cli.flags import in_flags
 from vastpath.cli.options import parse_latlon, parse_seeds
 from vastpath.cli.plan_stages import (
@@ -129,11 +129,9 @@ def plan_command(
 def figure_workers(figures: bool) -> contextlib.AbstractContextManager[FigureWorkers | None]:
     """Figure workers, started now (before the bars' thread) so that they warm up while the
     plan runs; none without figures."""
-    import gc
-
     from vastpath.viz.workers import FigureWorkers
 
-    gc.freeze()  # the imported heap: no collection in this process or the workers walks it
+    imported()  # the imported heap: no collection in this process or the workers walks it
     return FigureWorkers() if figures else contextlib.nullcontext()
 
 

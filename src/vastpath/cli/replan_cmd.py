@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from vastpath.cli import root
+from vastpath.cli import imported, root
 from vastpath.cli.flags import in_flags
 from vastpath.cli.root import app, check_output_folder, console, shown
 from vastpath.errors import InputError
@@ -124,6 +124,7 @@ def replan_plan(
     from vastpath.planfile import read_plan_file
     from vastpath.replanning import load_update, plan_from_json, replan
 
+    imported()
     check_output_folder(out)
     plan = read_plan_file(plan_file)
     if plan.status in ("infeasible", "invalid") or len(plan.waypoints) < 2:
