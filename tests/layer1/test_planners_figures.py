@@ -6,13 +6,12 @@ import io
 
 import numpy as np
 import pytest
+from tests.helpers.figure_scenes import coarse_paper_scene
 
-from vastpath.env.build import build_dataset
-from vastpath.env.obstacles import cylinders_from_mask
 from vastpath.layer1.objective import course_points
 from vastpath.layer1.planners import plan_headings
 from vastpath.layer1.probmap import ProbabilityMap
-from vastpath.scenario import HeadingSettings, builtin
+from vastpath.scenario import HeadingSettings
 from vastpath.viz import route as route_viz
 from vastpath.viz.headings import course_polar, plot_heading_panels, plot_heading_sequence
 
@@ -47,13 +46,8 @@ def test_heading_figures_are_written(tmp_path):
 
 @pytest.fixture(scope="module")
 def coarse_scene():
-    """The paper environment on a 10 km grid, its cylinders and a straight route at 6 km."""
-    s = builtin("paper")
-    s.environment.resolution_km = 10.0
-    env = build_dataset(s)
-    start = np.array([env.attrs["start_x_km"], env.attrs["start_y_km"]])
-    xy = start + np.linspace(0, 1, 8)[:, None] * (0 - start)
-    return env, cylinders_from_mask(env), np.c_[xy, np.full(8, 6000.0)]
+    """The coarse paper scene with a straight route of 8 waypoints at 6 km."""
+    return coarse_paper_scene(8)
 
 
 def _captured(monkeypatch) -> list:

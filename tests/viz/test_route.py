@@ -3,22 +3,16 @@ placement puts them (the same PNG bytes); Fig. 14b drawn from its terrain window
 
 import numpy as np
 import pytest
+from tests.helpers.figure_scenes import coarse_paper_scene
 
-from vastpath.env.build import build_dataset
-from vastpath.env.obstacles import cylinders_from_mask
-from vastpath.scenario import builtin
 from vastpath.viz import route as route_viz
 
 
 @pytest.fixture(scope="module")
 def scene():
-    """The paper environment on a 10 km grid, its cylinders and a straight route at 6 km."""
-    s = builtin("paper")
-    s.environment.resolution_km = 10.0
-    ds = build_dataset(s)
-    start = np.array([ds.attrs["start_x_km"], ds.attrs["start_y_km"]])
-    xy = start + np.linspace(0, 1, 6)[:, None] * (0 - start)
-    return ds, cylinders_from_mask(ds), {"two-layer": np.c_[xy, np.full(6, 6000.0)]}
+    """The coarse paper scene and its straight route at 6 km, as the two-layer route."""
+    ds, cyl, route = coarse_paper_scene(6)
+    return ds, cyl, {"two-layer": route}
 
 
 def figures(scene, folder):
