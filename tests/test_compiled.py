@@ -68,7 +68,9 @@ def test_a_call_outside_the_signature_goes_to_numba_with_the_same_result() -> No
 
 
 def test_every_signature_has_one_type_per_parameter() -> None:
-    exported = [k for k in kernels() if k.aot]
+    found = kernels()
+    assert len({id(k) for k in found}) == len(found)  # each once, where it is defined
+    exported = [k for k in found if k.aot]
     assert {k.export_name for k in exported} >= {
         "vastpath__layer2__kernels___band_sums",
         "vastpath__optim__optimisers__dbo_rules__move_by_areas",

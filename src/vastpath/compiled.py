@@ -223,11 +223,13 @@ def kernel(fn: Callable[..., Any] | None = None, *, aot: str | None = None, **op
 
 
 def kernels() -> list[Kernel]:
-    """Every kernel of :data:`KERNEL_MODULES` (imported), in module order."""
+    """Every kernel defined in :data:`KERNEL_MODULES` (imported), in module order, once (not
+    again where another kernel module imports it)."""
     found: list[Kernel] = []
     for name in KERNEL_MODULES:
         module = importlib.import_module(name)
-        found.extend(v for v in vars(module).values() if isinstance(v, Kernel))
+        found.extend(v for v in vars(module).values()
+                     if isinstance(v, Kernel) and v.__module__ == name)  # fmt: skip
     return found
 
 
