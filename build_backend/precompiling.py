@@ -1,4 +1,5 @@
-"""The build backend: setuptools' own, and an editable install that compiles the kernels.
+"""The build backend: setuptools' own, and an editable install and a wheel that carry the
+kernels compiled ahead of time.
 
 pip builds ``pip install -e .`` in an isolated environment. For an editable build,
 :func:`get_requires_for_build_editable` asks for setuptools' needs and for what a plan imports
@@ -7,21 +8,27 @@ pip resolves them as it does the runtime's (numpy's ABI for the extension; numba
 its cache, which ignores a cache written by another version). :func:`build_editable` builds as
 setuptools does, then runs ``python -m vastpath.precompile`` on this tree's ``src`` in a
 subprocess: it builds the kernels' ahead-of-time extension (``vastpath/_kernels_*.so``), or
-fills numba's cache where it cannot, so the first ``vastpath plan`` compiles nothing. The
-step never fails the build (an error or a timeout prints one warning line) and writes only
+fills numba's cache where it cannot, so the first ``vastpath plan`` compiles nothing. A wheel
+(``pip install .``, :func:`build_wheel`) is setuptools' with that extension added and the tag
+of this interpreter and platform, or setuptools' pure wheel where no extension could be built.
+The step never fails the build (an error or a timeout prints one warning line) and writes only
 into ``src`` (the extension, numba's cache and Python's bytecode beside the sources) or into
 ``NUMBA_CACHE_DIR`` when that is set; without it, it is skipped where ``src/vastpath`` is not
-writable (numba would cache in the user's home instead). Wheels and sdists are setuptools'.
+writable (numba would cache in the user's home instead). Sdists are setuptools'.
 """
 
 from __future__ import annotations
 
+import base64
+import hashlib
 import os
 import re
 import subprocess
 import sys
+import sysconfig
 import time
 import tomllib
+import zipfile
 from pathlib import Path
 
 from setuptools import build_meta
@@ -29,9 +36,7 @@ from setuptools.build_meta import (
     SetupRequirementsError,
     __legacy__,
     build_sdist,
-    build_wheel,
     get_requires_for_build_sdist,
-    get_requires_for_build_wheel,
     prepare_metadata_for_build_editable,
     prepare_metadata_for_build_wheel,
 )
@@ -39,9 +44,11 @@ from setuptools.build_meta import (
 __all__ = [
     "SetupRequirementsError",
     "__legacy__",
+    "add_extension",
     "build_editable",
     "build_sdist",
     "build_wheel",
+    "current_extension",
     "get_requires_for_build_editable",
     "get_requires_for_build_sdist",
     "get_requires_for_build_wheel",
@@ -120,3 +127,69 @@ def build_editable(
     name = build_meta.build_editable(wheel_directory, config_settings, metadata_directory)
     precompile_kernels()
     return name
+
+
+def get_requires_for_build_wheel(
+    config_settings: dict[str, str | list[str]] | None = None,
+) -> list[str]:
+    """setuptools' requirements for a wheel, and :func:`plan_requirements` (the extension's)."""
+    return [*build_meta.get_requires_for_build_wheel(config_settings), *plan_requirements()]
+
+
+def current_extension(src: Path = SRC) -> Path | None:
+    """The kernels' extension of ``src``'s sources, where it is built (None otherwise)."""
+    code = "from vastpath import compiled; print(compiled._extension_name())"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(src), *(p for p in sys.path if p)])}
+    try:
+        name = subprocess.run([sys.executable, "-c", code], env=env, cwd=src, check=True,
+                              capture_output=True, text=True).stdout.strip()  # fmt: skip
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    return next((src / "vastpath").glob(f"{name}.*"), None)
+
+
+def _record_hash(data: bytes) -> str:
+    return "sha256=" + base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
+
+
+def add_extension(wheel: Path, extension: Path) -> Path:
+    """``wheel`` again with ``extension`` in its ``vastpath`` package: tagged for this
+    interpreter and platform (``cp311-cp311-linux_x86_64``; a pure wheel must hold no
+    binary), its ``RECORD`` rewritten. The new wheel replaces ``wheel``; returns its path."""
+    python = f"cp{sys.version_info.major}{sys.version_info.minor}"
+    tag = f"{python}-{python}-{re.sub(r'[-.]', '_', sysconfig.get_platform())}"
+    name, version = wheel.name.split("-")[:2]
+    target = wheel.with_name(f"{name}-{version}-{tag}.whl")
+    with zipfile.ZipFile(wheel) as old:
+        files = {i.filename: old.read(i) for i in old.infolist() if not i.is_dir()}
+    info = next(f.rsplit("/", 1)[0] for f in files if f.endswith(".dist-info/WHEEL"))
+    files[f"vastpath/{extension.name}"] = extension.read_bytes()
+    wheel_file = files[f"{info}/WHEEL"].decode()
+    wheel_file = re.sub(r"(?m)^Root-Is-Purelib: true$", "Root-Is-Purelib: false", wheel_file)
+    wheel_file = re.sub(r"(?m)^Tag: .*\n", "", wheel_file).rstrip("\n") + f"\nTag: {tag}\n\n"
+    files[f"{info}/WHEEL"] = wheel_file.encode()
+    record = f"{info}/RECORD"
+    files.pop(record, None)
+    lines = [f"{path},{_record_hash(data)},{len(data)}" for path, data in files.items()]
+    files[record] = ("\n".join([*lines, f"{record},,"]) + "\n").encode()
+    with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as new:
+        for path, data in files.items():
+            new.writestr(path, data)
+    if target != wheel:
+        wheel.unlink()
+    return target
+
+
+def build_wheel(
+    wheel_directory: str,
+    config_settings: dict[str, str | list[str]] | None = None,
+    metadata_directory: str | None = None,
+) -> str:
+    """setuptools' wheel with the kernels' extension of this tree (:func:`precompile_kernels`,
+    :func:`add_extension`): a plan from a ``pip install .`` compiles nothing either. Where the
+    extension cannot be built, setuptools' wheel as it is (the kernels compile at first use)."""
+    name = build_meta.build_wheel(wheel_directory, config_settings, metadata_directory)
+    extension = current_extension() if precompile_kernels() else None
+    if extension is None:
+        return name
+    return add_extension(Path(wheel_directory) / name, extension).name

@@ -5,12 +5,15 @@ editable build asks for and never fails an install."""
 
 from __future__ import annotations
 
+import base64
+import hashlib
 import json
 import os
 import shutil
 import subprocess
 import sys
 import tomllib
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -24,7 +27,8 @@ PYPROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())
 def test_pyproject_names_this_backend_and_it_exports_every_setuptools_hook() -> None:
     system = PYPROJECT["build-system"]
     assert (system["build-backend"], system["backend-path"]) == ("precompiling", ["build_backend"])
-    ours = {"build_editable", "get_requires_for_build_editable"}
+    ours = {"build_editable", "build_wheel", "get_requires_for_build_editable",
+            "get_requires_for_build_wheel"}  # fmt: skip
     for hook in build_meta.__all__:
         assert hook in precompiling.__all__
         assert (getattr(precompiling, hook) is getattr(build_meta, hook)) == (hook not in ours)
@@ -170,3 +174,76 @@ def test_after_the_warm_up_a_default_plan_compiles_nothing(tmp_path, compiler) -
         loaded = {k for k, (hits, _) in after["cache"].items() if hits}
         assert {"vastpath__finder__search___lazy_theta",
                 "vastpath__layer2__kernels___band_sums"} <= loaded  # fmt: skip
+
+
+def _wheel(path: Path, files: dict[str, bytes]) -> Path:
+    """A wheel of ``files`` with setuptools' pure-Python WHEEL and a RECORD."""
+    info = "vastpath-0.1.0.dist-info"
+    wheel = path / "vastpath-0.1.0-py3-none-any.whl"
+    body = {**files, f"{info}/WHEEL": b"Wheel-Version: 1.0\nGenerator: x\nRoot-Is-Purelib: true\n"
+            b"Tag: py3-none-any\n\n", f"{info}/RECORD": b"stale\n"}  # fmt: skip
+    with zipfile.ZipFile(wheel, "w") as z:
+        for name, data in body.items():
+            z.writestr(name, data)
+    return wheel
+
+
+def test_the_extension_goes_into_a_wheel_tagged_for_this_platform(tmp_path) -> None:
+    extension = tmp_path / "_kernels_abc.cpython-311-x86_64-linux-gnu.so"
+    extension.write_bytes(b"\x7fELF binary")
+    wheel = _wheel(tmp_path, {"vastpath/__init__.py": b"x = 1\n"})
+    new = precompiling.add_extension(wheel, extension)
+    python = f"cp{sys.version_info.major}{sys.version_info.minor}"
+    assert new.name.startswith(f"vastpath-0.1.0-{python}-{python}-") and not wheel.exists()
+    with zipfile.ZipFile(new) as z:
+        names = set(z.namelist())
+        assert z.read(f"vastpath/{extension.name}") == b"\x7fELF binary"
+        meta = z.read("vastpath-0.1.0.dist-info/WHEEL").decode()
+        record = z.read("vastpath-0.1.0.dist-info/RECORD").decode().splitlines()
+        contents = {n: z.read(n) for n in names}
+    tag = new.stem.split("-", 2)[2]
+    assert "Root-Is-Purelib: false\n" in meta and meta.endswith(f"Tag: {tag}\n\n")
+    assert meta.count("Tag:") == 1
+    rows = {line.split(",")[0]: line.split(",")[1:] for line in record}
+    assert set(rows) == names and rows["vastpath-0.1.0.dist-info/RECORD"] == ["", ""]
+    for name, (digest, size) in rows.items():
+        if name.endswith("RECORD"):
+            continue
+        data = contents[name]
+        expected = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=").decode()
+        assert (digest, int(size)) == (f"sha256={expected}", len(data))
+
+
+def test_a_wheel_without_an_extension_is_setuptools_own(tmp_path, monkeypatch) -> None:
+    monkeypatch.setattr(build_meta, "build_wheel", lambda *args: "vastpath-0.1.0-py3-none-any.whl")
+    monkeypatch.setattr(precompiling, "precompile_kernels", lambda: False)
+    assert precompiling.build_wheel(str(tmp_path)) == "vastpath-0.1.0-py3-none-any.whl"
+
+
+@pytest.mark.slow
+def test_a_built_wheel_plans_without_numba(tmp_path) -> None:
+    tree = tmp_path / "tree"
+    ignore = shutil.ignore_patterns("__pycache__", "_kernels_*", "*.egg-info")
+    for part in ("src", "build_backend"):
+        shutil.copytree(ROOT / part, tree / part, ignore=ignore)
+    for name in ("pyproject.toml", "README.md", "MANIFEST.in"):
+        shutil.copy(ROOT / name, tree / name)
+    pip = [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps"]  # isolated, as pip builds it
+    subprocess.run([*pip, "-w", str(tmp_path / "dist"), str(tree)], check=True, capture_output=True)
+    [wheel] = (tmp_path / "dist").glob("*.whl")
+    assert "-none-any" not in wheel.name
+    with zipfile.ZipFile(wheel) as z:
+        z.extractall(tmp_path / "site")
+    env = {**os.environ, "PYTHONPATH": str(tmp_path / "site"), "NUMBA_CACHE_DIR": str(tmp_path)}
+    probe = (
+        "import sys\n"
+        "from vastpath import compiled, scenario\n"
+        "from vastpath.pipeline import plan\n"
+        "s = scenario.builtin('paper')\n"
+        "s.planner.route.iterations = 3\n"
+        "plan(s)\n"
+        "print(compiled.extension().__file__, 'numba' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], env=env, check=True, capture_output=True,
+                         text=True, cwd=tmp_path).stdout.split()  # fmt: skip
+    assert out[0].startswith(str(tmp_path / "site")) and out[1] == "False"

@@ -11,8 +11,9 @@ why in one line on stderr and fills numba's cache instead: it plans the built-in
 scenario (``paper`` with its own seed, as ``vastpath plan`` does) for :data:`ITERATIONS`
 layer-2 iterations, writing no output, so every kernel that plan calls is compiled for the
 types a plan passes and saved by numba (``cache=True``: ``__pycache__`` beside the sources,
-or ``NUMBA_CACHE_DIR``). The editable install runs it (``build_backend/``); after a
-non-editable install it can be run once by hand.
+or ``NUMBA_CACHE_DIR``). The editable install and a wheel's build run it
+(``build_backend/``); after an install from a wheel without the extension it can be run once
+by hand.
 """
 
 from __future__ import annotations
