@@ -70,19 +70,23 @@ TIMEOUT_S = 900.0
 WARNING = "warning: vastpath's kernels were not precompiled (the first plan compiles them):"
 
 
+def _src_first(src: Path) -> dict[str, str]:
+    """This process's environment with ``src`` first on the path, then the build's packages."""
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([str(src), *(p for p in sys.path if p)])}
+
+
 def precompile_kernels(src: Path = SRC, timeout: float = TIMEOUT_S) -> bool:
     """Run ``python -m vastpath.precompile`` with ``src`` first on the path; True when it ran to
     the end, else False after one warning line on stderr (never an exception)."""
     if "NUMBA_CACHE_DIR" not in os.environ and not os.access(src / "vastpath", os.W_OK):
         print(f"{WARNING} {src / 'vastpath'} is not writable", file=sys.stderr)
         return False
-    path = os.pathsep.join([str(src), *(p for p in sys.path if p)])
     t0 = time.monotonic()
     try:
         subprocess.run(
             [sys.executable, "-m", "vastpath.precompile"],
             cwd=src,
-            env={**os.environ, "PYTHONPATH": path},
+            env=_src_first(src),
             capture_output=True,
             text=True,
             errors="replace",
@@ -139,10 +143,10 @@ def get_requires_for_build_wheel(
 def current_extension(src: Path = SRC) -> Path | None:
     """The kernels' extension of ``src``'s sources, where it is built (None otherwise)."""
     code = "from vastpath import compiled; print(compiled._extension_name())"
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(src), *(p for p in sys.path if p)])}
     try:
-        name = subprocess.run([sys.executable, "-c", code], env=env, cwd=src, check=True,
-                              capture_output=True, text=True).stdout.strip()  # fmt: skip
+        run = subprocess.run([sys.executable, "-c", code], env=_src_first(src), cwd=src,
+                             check=True, capture_output=True, text=True)  # fmt: skip
+        name = run.stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return None
     return next((src / "vastpath").glob(f"{name}.*"), None)

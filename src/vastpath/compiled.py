@@ -23,7 +23,6 @@ from __future__ import annotations
 import hashlib
 import importlib
 import re
-import sys
 import types
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -261,5 +260,4 @@ def build(directory: Path = PACKAGE) -> Path:
     for old in directory.glob("_kernels_*"):
         if old.name != built.name:
             old.unlink()
-    sys.modules.pop(f"vastpath.{_extension_name()}", None)
     return built

@@ -61,16 +61,13 @@ Python's): an import makes objects that live, and each collection during the imp
 all of them so far (about 0.05-0.1 s of a plan's 0.6 s of imports). The commands that run long
 (plan, map, replan, plan-batch, experiment) say :func:`imported` once their modules are; the
 others end soon after their imports, and collect there too, rarely."""
-_thresholds = gc.get_threshold()
+_PYTHON_THRESHOLDS = gc.get_threshold()
 
 
 def command_environment() -> None:
     """What a command sets in its process before numpy is imported: :data:`BLAS_THREADS`, and
     :data:`IMPORT_GC_THRESHOLD` until :func:`imported`."""
-    global _thresholds
     os.environ.setdefault("OPENBLAS_NUM_THREADS", BLAS_THREADS)
-    if gc.get_threshold() != IMPORT_GC_THRESHOLD:
-        _thresholds = gc.get_threshold()
     gc.set_threshold(*IMPORT_GC_THRESHOLD)
 
 
@@ -79,7 +76,7 @@ def imported() -> None:
     process or a forked worker) and collect at Python's thresholds again."""
     gc.freeze()
     if gc.get_threshold() == IMPORT_GC_THRESHOLD:
-        gc.set_threshold(*_thresholds)
+        gc.set_threshold(*_PYTHON_THRESHOLDS)
 
 
 def main() -> None:
